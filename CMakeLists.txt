@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.20)
+project(hddyn VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(HDD_WERROR "Treat warnings as errors" ON)
+option(HDD_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+add_compile_options(-Wall -Wextra -Wshadow -Wconversion -Wstrict-prototypes)
+if(HDD_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(HDD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+pkg_check_modules(ARPACK REQUIRED IMPORTED_TARGET arpack)
+find_package(LAPACK REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(MPI REQUIRED COMPONENTS C)
+find_library(SUNDIALS_CVODE sundials_cvode REQUIRED)
+find_library(SUNDIALS_NVECSERIAL sundials_nvecserial REQUIRED)
+find_library(CHOLMOD_LIB cholmod REQUIRED)
+find_path(CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+
+# One library, one directory per module; every .c under src/ belongs to it.
+file(GLOB_RECURSE HDD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+add_library(hddyn STATIC ${HDD_SOURCES})
+target_include_directories(hddyn PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})
+target_link_libraries(hddyn PUBLIC PkgConfig::INIH PkgConfig::JANSSON PkgConfig::PLPLOT PkgConfig::ARPACK
+  ${SUNDIALS_CVODE} ${SUNDIALS_NVECSERIAL} ${CHOLMOD_LIB} ${LAPACK_LIBRARIES} OpenMP::OpenMP_C m)
+target_compile_definitions(hddyn PRIVATE HDD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+file(GLOB HDD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
+add_executable(hddyn_cli ${HDD_CLI_SOURCES})
+set_target_properties(hddyn_cli PROPERTIES OUTPUT_NAME hddyn)
+target_link_libraries(hddyn_cli PRIVATE hddyn MPI::MPI_C)
+
+file(GLOB HDD_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)
+foreach(src ${HDD_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE hddyn)
+endforeach()
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,55 @@
+/* cli.h: the command-line program's internal interface. Each subcommand lives in its own
+ * cli/cmd_<name>.c and is listed once in the table in cli/main.c. The CLI only handles
+ * arguments, calls the library, prints errors and maps status codes to exit codes. */
+#ifndef HDDYN_CLI_H
+#define HDDYN_CLI_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "hddyn/core.h"
+#include "hddyn/io.h"
+
+typedef struct hdd_cli_command {
+    const char *name;
+    const char *summary;                 /* one line for `hddyn help` */
+    int (*run)(int argc, char **argv);   /* argv[0] is the command name; returns exit code */
+    void (*help)(void);                  /* prints `hddyn help <name>` */
+} hdd_cli_command;
+
+/* Common options shared by the analysis commands. */
+typedef struct hdd_cli_opts {
+    const char *file;        /* positional scenario/deck file, or NULL */
+    const char *out_dir;     /* --out, default given by the command */
+    const char **sets;       /* --set values, in order */
+    size_t nsets;
+    int quiet;               /* --quiet */
+    /* options the generic parser does not know are left here for the command: */
+    char **rest;
+    size_t nrest;
+} hdd_cli_opts;
+
+/* Parses argv[1..] into opts. Options listed in `valued` (NULL-terminated, e.g. "--method")
+ * take a value and are kept in rest[] as "--name", "value" pairs; flags listed in `flags`
+ * are kept in rest[] alone. Unknown options: message and returns 2. Returns 0 on success. */
+int hdd_cli_parse(int argc, char **argv, const char *const *valued, const char *const *flags, hdd_cli_opts *opts);
+void hdd_cli_opts_free(hdd_cli_opts *opts);
+/* Value of a valued option from rest[] (last wins), or NULL. */
+const char *hdd_cli_opt(const hdd_cli_opts *opts, const char *name);
+int hdd_cli_flag(const hdd_cli_opts *opts, const char *name);
+
+/* Loads opts->file (if any) and every --set into sc. Prints the error and returns the exit
+ * code (2) on failure, 0 on success. */
+int hdd_cli_load_scenario(hdd_scenario *sc, const hdd_cli_opts *opts, const char *cmd);
+
+/* Prints "hddyn <cmd>: <formatted error>" to stderr and returns the exit code of err->code. */
+int hdd_cli_report(const char *cmd, const hdd_error *err);
+
+/* Set by SIGINT/SIGTERM (installed by main); analyses poll it through their cancel pointer. */
+extern volatile sig_atomic_t hdd_cli_interrupted;
+
+/* The commands */
+
+
+
+#endif

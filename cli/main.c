@@ -1,0 +1,74 @@
+/* main.c: hddyn's entry point: --version, help, and dispatch to the subcommands. */
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+volatile sig_atomic_t hdd_cli_interrupted = 0;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    hdd_cli_interrupted = 1;
+}
+
+static const hdd_cli_command commands[] = {
+    {NULL, NULL, NULL, NULL},
+};
+static const size_t ncommands = sizeof commands / sizeof commands[0] - 1;
+
+static void usage(FILE *f)
+{
+    fprintf(f, "hddyn %s: vibration analysis of hard-disk-drive mechanics\n\n", HDD_VERSION_STRING);
+    fprintf(f, "usage: hddyn <command> [FILE] [--set section.key=value ...] [--out DIR]\n\ncommands:\n");
+    for (size_t i = 0; i < ncommands; i++) fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "  %-10s %s\n", "help", "help [command]: this text, or a command's options and scenario keys");
+    fprintf(f, "\nexit codes: 0 success, 1 analysis failure, 2 bad usage or bad input\n");
+}
+
+static const hdd_cli_command *find(const char *name)
+{
+    for (size_t i = 0; i < ncommands; i++)
+        if (strcmp(commands[i].name, name) == 0) return &commands[i];
+    return NULL;
+}
+
+int main(int argc, char **argv)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
+        printf("hddyn %s\n", HDD_VERSION_STRING);
+        return 0;
+    }
+    if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
+        if (argc < 3) {
+            usage(stdout);
+            return 0;
+        }
+        const hdd_cli_command *c = find(argv[2]);
+        if (!c) {
+            fprintf(stderr, "hddyn help: unknown command '%s' (try: hddyn help)\n", argv[2]);
+            return 2;
+        }
+        c->help();
+        return 0;
+    }
+    const hdd_cli_command *c = find(cmd);
+    if (!c) {
+        fprintf(stderr, "hddyn: unknown command '%s' (try: hddyn help)\n", cmd);
+        return 2;
+    }
+    return c->run(argc - 1, argv + 1);
+}

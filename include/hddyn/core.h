@@ -1,0 +1,95 @@
+/* core.h: status codes, error context and small shared helpers of libhddyn.
+ *
+ * Every function that can fail returns an int status: 0 (HDD_OK) on success, a negative
+ * HDD_E* code on failure. Detail goes into an hdd_error the caller owns (never a global):
+ * the file and line the fault was found at, and a message. The library never prints and
+ * never exits; the CLI maps codes to exit status with hdd_status_exit_code().
+ */
+#ifndef HDDYN_CORE_H
+#define HDDYN_CORE_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HDD_VERSION_STRING "0.1.0"
+
+/* X-macro list: name, value, description, exit code class (2 bad input, 1 analysis). */
+#define HDD_STATUS_LIST(X)                                                          \
+    X(HDD_OK, 0, "success", 0)                                                      \
+    X(HDD_EINVAL, -1, "invalid argument", 2)                                        \
+    X(HDD_ENOMEM, -2, "out of memory", 1)                                           \
+    X(HDD_EIO, -3, "input/output error", 1)                                         \
+    X(HDD_EPARSE, -4, "bad input", 2)                                               \
+    X(HDD_ESINGULAR, -5, "singular matrix", 1)                                      \
+    X(HDD_ENOCONV, -6, "no convergence", 1)                                         \
+    X(HDD_ENUMERIC, -7, "numerical fault (NaN or Inf)", 1)                          \
+    X(HDD_ELAPACK, -8, "LAPACK failure", 1)                                         \
+    X(HDD_EINTR, -9, "interrupted", 1)                                              \
+    X(HDD_ELIMIT, -10, "size limit exceeded", 2)                                    \
+    X(HDD_EUSAGE, -11, "bad usage", 2)                                              \
+    X(HDD_ESOLVER, -12, "solver failure", 1)                                        \
+    X(HDD_EUNSTABLE, -13, "unstable", 1)
+
+#define HDD_STATUS_ENUM_(name, value, text, exitc) name = value,
+typedef enum hdd_status { HDD_STATUS_LIST(HDD_STATUS_ENUM_) } hdd_status;
+#undef HDD_STATUS_ENUM_
+
+/* Name of a status code ("bad input"); never NULL. */
+const char *hdd_strerror(int code);
+
+/* Process exit code for a status: 0 ok, 2 bad usage or input, 1 analysis failure. */
+int hdd_status_exit_code(int code);
+
+#define HDD_ERROR_FILE_MAX 512
+#define HDD_ERROR_MSG_MAX 1024
+
+/* Error context. file[0] == '\0' when the fault has no file; line 0 when it has no line. */
+typedef struct hdd_error {
+    int code;
+    char file[HDD_ERROR_FILE_MAX];
+    long line;
+    char msg[HDD_ERROR_MSG_MAX];
+} hdd_error;
+
+/* Resets err (may be NULL). */
+void hdd_error_clear(hdd_error *err);
+
+/* Records code, file (may be NULL), line and a printf-style message in err (may be NULL).
+ * Returns code, so that `return hdd_error_set(...)` reads naturally. The first error
+ * recorded wins: a set on an err that already holds an error is ignored. */
+int hdd_error_set(hdd_error *err, int code, const char *file, long line, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
+/* Formats err as "file:line: message" (or "file: message", or "message") into buf. */
+void hdd_error_format(const hdd_error *err, char *buf, size_t len);
+
+/* Allocator hook: every allocation of the library goes through these. A test can install
+ * a counting allocator to prove that hot loops do not allocate. Not thread-safe to change
+ * while other threads use the library; install once at start. */
+typedef struct hdd_allocator {
+    void *(*malloc_fn)(size_t size, void *ud);
+    void *(*realloc_fn)(void *ptr, size_t size, void *ud);
+    void (*free_fn)(void *ptr, void *ud);
+    void *ud;
+} hdd_allocator;
+
+void hdd_set_allocator(const hdd_allocator *a); /* NULL restores the C library's */
+void *hdd_malloc(size_t size);
+void *hdd_calloc(size_t n, size_t size);
+void *hdd_realloc(void *ptr, size_t size);
+void hdd_free(void *ptr);
+char *hdd_strdup(const char *s);
+
+/* 1 if every one of the n values is finite. */
+int hdd_all_finite(const double *v, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,126 @@
+/* io.h: scenario files (INI, through libinih), command-line overrides, and the output set
+ * that writes every result file atomically.
+ *
+ * Scenario binding. A command describes its keys once, in a table of hdd_key_spec (type,
+ * unit, default, range, documentation, and the "form" group of alternative spellings of
+ * one physical parameter, such as bearing.k | bearing.Omega1). hdd_scenario then loads a
+ * file and --set overrides against that table:
+ *   - unknown section or key, duplicate key, non-numeric / out-of-range / NaN / Inf value,
+ *     a wrong list length, two forms of one parameter in one file: HDD_EPARSE with the
+ *     file and line in the error context;
+ *   - a form given in the file or by --set replaces every other form of the same group
+ *     that a default, the file or an earlier --set gave.
+ * The docs (hddyn help <command>) are printed from the same table.
+ */
+#ifndef HDDYN_IO_H
+#define HDDYN_IO_H
+
+#include <stdio.h>
+
+#include "hddyn/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum hdd_key_type {
+    HDD_KEY_REAL,      /* one double */
+    HDD_KEY_REAL_LIST, /* comma-separated doubles */
+    HDD_KEY_INT,       /* one integer (stored as double too) */
+    HDD_KEY_BOOL,      /* true/false, yes/no, on/off, 1/0 */
+    HDD_KEY_ENUM       /* one word of `choices` ("linear|hertz") */
+} hdd_key_type;
+
+/* Range flags */
+#define HDD_KEY_MIN_OPEN 1u /* value must be > min (not >=) */
+#define HDD_KEY_MAX_OPEN 2u /* value must be < max */
+
+typedef struct hdd_key_spec {
+    const char *section;
+    const char *key;
+    hdd_key_type type;
+    const char *unit;    /* "m", "kg m^2", "1" for nondimensional, "" for none */
+    const char *def;     /* default in file syntax, or NULL: no default (optional key) */
+    double min, max;     /* inclusive unless flags say open; use -HUGE_VAL/HUGE_VAL for none */
+    unsigned flags;
+    const char *choices; /* HDD_KEY_ENUM only: words separated by '|' */
+    const char *group;   /* keys sharing a group are alternative forms; NULL: none */
+    const char *doc;     /* one line */
+} hdd_key_spec;
+
+typedef enum hdd_key_source {
+    HDD_SRC_NONE = 0, /* not given and no default */
+    HDD_SRC_DEFAULT,
+    HDD_SRC_FILE,
+    HDD_SRC_SET
+} hdd_key_source;
+
+typedef struct hdd_scenario hdd_scenario;
+
+/* Creates a scenario over `n` specs (the table must outlive the scenario) and applies the
+ * defaults. Returns 0, HDD_ENOMEM, or HDD_EINVAL (a default that does not parse: a bug). */
+int hdd_scenario_create(const hdd_key_spec *specs, size_t n, hdd_scenario **out, hdd_error *err);
+void hdd_scenario_free(hdd_scenario *sc);
+
+/* Loads an INI file. Errors name path and line. */
+int hdd_scenario_load_file(hdd_scenario *sc, const char *path, hdd_error *err);
+/* Loads INI text held in memory; `name` is used in error messages. */
+int hdd_scenario_load_string(hdd_scenario *sc, const char *name, const char *text, hdd_error *err);
+/* Applies "section.key=value" (a --set argument). Errors name "--set". */
+int hdd_scenario_set(hdd_scenario *sc, const char *assignment, hdd_error *err);
+
+/* Accessors: return 0 and the value, or HDD_EINVAL when the key is not in the table
+ * (a programming error), or HDD_EPARSE... never; absent optional keys give source NONE. */
+hdd_key_source hdd_scenario_source(const hdd_scenario *sc, const char *section, const char *key);
+double hdd_scenario_real(const hdd_scenario *sc, const char *section, const char *key); /* NAN if absent */
+/* List values: *n elements at *v (owned by the scenario). A scalar key gives n = 1. */
+int hdd_scenario_list(const hdd_scenario *sc, const char *section, const char *key, const double **v, size_t *n);
+int hdd_scenario_bool(const hdd_scenario *sc, const char *section, const char *key);  /* 0/1, -1 absent */
+const char *hdd_scenario_text(const hdd_scenario *sc, const char *section, const char *key); /* raw text or NULL */
+
+/* Where a key's value came from, for error messages raised by the analysis (for example
+ * "unbalance.me has 7 values, the model has 8 disks"). *file is "--set", the file path,
+ * or "default"; *line is 0 when there is no line. */
+void hdd_scenario_where(const hdd_scenario *sc, const char *section, const char *key, const char **file, long *line);
+/* Records an HDD_EPARSE error about key `section.key` at its source location. Returns HDD_EPARSE. */
+int hdd_scenario_fail(const hdd_scenario *sc, const char *section, const char *key, hdd_error *err, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
+/* Writes the key table as Markdown (section, key, type, unit, default, range, doc). */
+void hdd_scenario_write_doc(const hdd_key_spec *specs, size_t n, FILE *f);
+
+/* Parses a real number the way scenario values are parsed (whole string, finite). 0 or HDD_EPARSE. */
+int hdd_parse_real(const char *text, double *v);
+
+/* ---- Output set: every result file is written under a temporary name in DIR and renamed
+ * into place by hdd_outset_commit(), so a failed or interrupted run leaves earlier results
+ * intact and never leaves a half-written file. ---- */
+typedef struct hdd_outset hdd_outset;
+
+/* Creates DIR (and parents) if needed. Nothing is written into it until a file is opened. */
+int hdd_outset_create(const char *dir, hdd_outset **out, hdd_error *err);
+/* Opens DIR/name for writing under a temporary name. The FILE belongs to the outset:
+ * do not fclose it. */
+int hdd_outset_fopen(hdd_outset *os, const char *name, FILE **f, hdd_error *err);
+/* For files written by another library (PLplot): returns the temporary path to write to;
+ * the string belongs to the outset. */
+int hdd_outset_path(hdd_outset *os, const char *name, const char **tmp_path, hdd_error *err);
+/* Flushes, fsyncs and renames every file into place. Checks write errors. */
+int hdd_outset_commit(hdd_outset *os, hdd_error *err);
+/* Removes temporaries that were not committed; frees. NULL is allowed. */
+void hdd_outset_free(hdd_outset *os);
+const char *hdd_outset_dir(const hdd_outset *os);
+
+/* Writes a single file atomically (temp + rename) with a callback. */
+int hdd_write_atomic(const char *path, int (*write_fn)(FILE *f, void *ud), void *ud, hdd_error *err);
+
+/* Number formatting for CSV: shortest round-trip-safe text for a double ("%.17g" trimmed). */
+void hdd_fmt_real(char *buf, size_t len, double v);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

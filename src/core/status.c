@@ -1,0 +1,67 @@
+/* status.c: status names, exit-code classes and the error context (see core.h). */
+#include "hddyn/core.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *hdd_strerror(int code)
+{
+#define HDD_STATUS_CASE_(name, value, text, exitc) \
+    case value:                                    \
+        return text;
+    switch (code) {
+        HDD_STATUS_LIST(HDD_STATUS_CASE_)
+    default:
+        return "unknown status";
+    }
+#undef HDD_STATUS_CASE_
+}
+
+int hdd_status_exit_code(int code)
+{
+#define HDD_STATUS_EXIT_(name, value, text, exitc) \
+    case value:                                    \
+        return exitc;
+    switch (code) {
+        HDD_STATUS_LIST(HDD_STATUS_EXIT_)
+    default:
+        return 1;
+    }
+#undef HDD_STATUS_EXIT_
+}
+
+void hdd_error_clear(hdd_error *err)
+{
+    if (err) memset(err, 0, sizeof *err);
+}
+
+int hdd_error_set(hdd_error *err, int code, const char *file, long line, const char *fmt, ...)
+{
+    if (!err || err->code != 0) return code;
+    err->code = code;
+    err->line = line;
+    err->file[0] = '\0';
+    if (file) snprintf(err->file, sizeof err->file, "%s", file);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    va_end(ap);
+    return code;
+}
+
+void hdd_error_format(const hdd_error *err, char *buf, size_t len)
+{
+    if (!buf || len == 0) return;
+    if (!err) {
+        snprintf(buf, len, "unknown error");
+        return;
+    }
+    const char *msg = err->msg[0] ? err->msg : hdd_strerror(err->code);
+    if (err->file[0] && err->line > 0)
+        snprintf(buf, len, "%s:%ld: %s", err->file, err->line, msg);
+    else if (err->file[0])
+        snprintf(buf, len, "%s: %s", err->file, msg);
+    else
+        snprintf(buf, len, "%s", msg);
+}

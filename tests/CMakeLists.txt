@@ -1,0 +1,24 @@
+# Unit tests: every tests/unit/test_*.c is one cmocka program and one ctest test.
+# CLI tests: every tests/cli/*.sh runs with HDDYN (the binary), SRC (source dir) and
+# TMPDIR_BASE (a scratch dir) set; exit 0 passes, 77 skips.
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+file(GLOB HDD_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
+foreach(src ${HDD_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+  target_link_libraries(${name} PRIVATE hddyn PkgConfig::CMOCKA)
+  target_compile_definitions(${name} PRIVATE HDD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_test(NAME unit/${name} COMMAND ${name})
+  set_tests_properties(unit/${name} PROPERTIES ENVIRONMENT "HDD_SOURCE_DIR=${CMAKE_SOURCE_DIR}" TIMEOUT 600)
+endforeach()
+
+file(GLOB HDD_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(src ${HDD_CLI_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_test(NAME cli/${name} COMMAND bash ${src})
+  set_tests_properties(cli/${name} PROPERTIES
+    ENVIRONMENT "HDDYN=$<TARGET_FILE:hddyn_cli>;SRC=${CMAKE_SOURCE_DIR};TMPDIR_BASE=${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    SKIP_RETURN_CODE 77 TIMEOUT 900)
+endforeach()
