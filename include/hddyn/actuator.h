@@ -1,0 +1,261 @@
+/* actuator.h: the rotary actuator with pivot-bearing clearance under servo control
+ * (thesis Chapter 2; MODEL-NOTES.md section 1; docs/theory.md section 3).
+ *
+ * Model, in the nondimensional time tau = w t / (2 pi) (revolutions) and the state
+ * z = (z1, z2, z3, z4) = (y_g/a, dz1/dtau, l theta/a, dz3/dtau):
+ *
+ *     dz/dtau = A_s z + f_s(tau),     s = contact side: -1 (y_p <= -r), 0 (|y_p| < r), +1 (y_p >= r)
+ *
+ * with Y_p = z1 + L2 z3 (bearing displacement / a) and E_h = S(tau) + sin(2 pi tau + phi)
+ * - (L1 z3 - z1) (head positioning error / a), S(tau) the seek position in units of a.
+ * Within one side the system is linear time-invariant with constant and harmonic forcing;
+ * it switches side when |Y_p| crosses R. `contact = hertz` replaces the linear contact
+ * spring by k_h * penetration^1.5 (only the cvode method integrates it).
+ *
+ * Usage (FFTW shape): build parameters (hdd_actuator_params_from_scenario, or fill
+ * hdd_actuator_params by hand and call hdd_actuator_params_derive), create a plan once per
+ * parameter set (all matrix exponentials are computed there), create one workspace per
+ * thread, then call hdd_actuator_execute as often as needed. execute never allocates and
+ * touches no global state: many threads may execute one plan concurrently, each with its own
+ * workspace.
+ */
+#ifndef HDDYN_ACTUATOR_H
+#define HDDYN_ACTUATOR_H
+
+#include <stddef.h>
+
+#include "hddyn/core.h"
+#include "hddyn/io.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- Parameters ---------------------------------------------------------------------- */
+
+typedef enum hdd_actuator_contact {
+    HDD_ACTUATOR_CONTACT_LINEAR = 0, /* the thesis's spring k and damper c in contact (2.5) */
+    HDD_ACTUATOR_CONTACT_HERTZ = 1   /* k_h * penetration^1.5 + c * penetration rate */
+} hdd_actuator_contact;
+
+/* Dimensional (SI) form. */
+typedef struct hdd_actuator_dim {
+    double M;     /* arm mass, kg */
+    double J;     /* arm moment of inertia about its centre of mass, kg m^2 */
+    double l1;    /* centre of mass to head, m */
+    double l2;    /* centre of mass to pivot bearing, m */
+    double l3;    /* centre of mass to the servo force's line of action, m */
+    double l;     /* reference length for z3 and alpha, m (default l1) */
+    double k;     /* bearing contact stiffness, N/m (linear contact) */
+    double kh;    /* Hertz contact coefficient, N/m^1.5 (hertz contact; 0 otherwise) */
+    double c;     /* bearing damping in contact, N s/m */
+    double r;     /* radial clearance, m */
+    double K1;    /* servo position gain, N/m */
+    double K2;    /* servo velocity gain, N s/m */
+    double rpm;   /* disk speed, rev/min (w = 2 pi rpm / 60) */
+    double a;     /* track runout amplitude, m */
+} hdd_actuator_dim;
+
+/* Nondimensional form, thesis (2.12)-(2.25). */
+typedef struct hdd_actuator_nondim {
+    double Omega1; /* sqrt(4 pi^2 k / (M w^2)) */
+    double Omegah; /* hertz: sqrt(4 pi^2 kh sqrt(a) / (M w^2)); 0 for linear contact */
+    double eta1;   /* 2 pi c / (M w) */
+    double zeta;   /* c / (2 sqrt(k M)) = eta1 / (2 Omega1) */
+    double Omega2; /* sqrt(4 pi^2 K1 / (M w^2)) */
+    double eta2;   /* 2 pi K2 / (M w) */
+    double R;      /* r / a */
+    double alpha;  /* J / (M l^2) */
+    double L1, L2, L3; /* l_i / l */
+} hdd_actuator_nondim;
+
+/* Which form hdd_actuator_params_derive reads. */
+typedef enum hdd_actuator_form {
+    HDD_ACTUATOR_FROM_DIM = 0,   /* dim -> nondim */
+    HDD_ACTUATOR_FROM_NONDIM = 1 /* nondim -> dim, keeping dim.M, J, l1, l2, l3, l, rpm, a;
+                                    nondim.L1..L3 and alpha are recomputed from those */
+} hdd_actuator_form;
+
+typedef struct hdd_actuator_params {
+    hdd_actuator_dim dim;
+    hdd_actuator_nondim nd;
+    hdd_actuator_contact contact;
+    /* track */
+    double step;             /* seek step, units of a (default 10) */
+    double seek_interval;    /* revolutions between successive seeks; 0 = one seek at tau 0 */
+    double runout_phase_deg; /* phi in the runout a sin(w t + phi), degrees */
+} hdd_actuator_params;
+
+/* Fills p with the base configuration of Table 2.1 (R = 1e-2, one seek, linear contact),
+ * both forms consistent. */
+void hdd_actuator_params_default(hdd_actuator_params *p);
+
+/* Computes the other form from `from` and validates both (positive masses, lengths, speed;
+ * k, c, K1, K2, r >= 0; l2 != l3; finite values). Returns 0 or HDD_EINVAL with a message
+ * naming the parameter. */
+int hdd_actuator_params_derive(hdd_actuator_params *p, hdd_actuator_form from, hdd_error *err);
+
+/* ---- Run options ----------------------------------------------------------------------- */
+
+typedef enum hdd_actuator_method {
+    HDD_ACTUATOR_EXACT = 0,  /* per-regime matrix exponential, event location to machine precision */
+    HDD_ACTUATOR_THESIS = 1, /* eqs (2.30)-(2.33) as the thesis states them, fixed step */
+    HDD_ACTUATOR_RKGILL = 2, /* Runge-Kutta-Gill, fixed step */
+    HDD_ACTUATOR_CVODE = 3   /* SUNDIALS CVODE with root finding and re-initialisation */
+} hdd_actuator_method;
+
+/* Name ("exact", ...) of a method; parse returns 0 and the method or HDD_EINVAL. */
+const char *hdd_actuator_method_name(hdd_actuator_method m);
+int hdd_actuator_method_parse(const char *name, hdd_actuator_method *m);
+
+typedef struct hdd_actuator_options {
+    hdd_actuator_method method;
+    double dt;           /* output step, revolutions (default 1e-3); 1/dt must be an integer */
+    double revolutions;  /* run length, revolutions (default 10); a whole number of steps */
+    double rtol, atol;   /* cvode tolerances (defaults 1e-10, 1e-12) */
+    double steady_revs;  /* steady window = last steady_revs revolutions (default 4) */
+    double fundamental_max_amp; /* eh_amplification <= this: fundamental impact (default 1.05) */
+    double settle_tol;   /* settling: |E_h(tau) - E_h(tau - 1)| <= settle_tol (default 1e-2) */
+    int keep_history;    /* 1 (default): keep every output row in the workspace */
+    size_t max_events;   /* events stored (later ones are counted, not stored); default 65536 */
+    size_t max_events_per_step; /* chattering bound per output step (default 64): more is an
+                                   HDD_ENOCONV failure naming tau */
+    size_t sample_every; /* > 0: store the state every sample_every output steps (Poincare */
+    size_t sample_offset;/*   samples: sample_every = steps per revolution), first at offset */
+    int reference;       /* 1 (default): also run R = 0 (exact) for eh_amplification */
+} hdd_actuator_options;
+
+void hdd_actuator_options_default(hdd_actuator_options *o);
+
+/* ---- Scenario binding ------------------------------------------------------------------ */
+
+/* The scenario key table of `hddyn actuator` (sections actuator, bearing, servo, track,
+ * solver, metrics, output); `hddyn sweep` can bind any section.key of it. Never NULL. */
+const hdd_key_spec *hdd_actuator_keys(size_t *n);
+
+/* Builds parameters and options from a scenario created over hdd_actuator_keys() (either
+ * form of each parameter; the form given wins). Errors name the key's file:line
+ * (HDD_EPARSE). `out_history` (may be NULL) receives output.history (1/0). */
+int hdd_actuator_params_from_scenario(const hdd_scenario *sc, hdd_actuator_params *p, hdd_actuator_options *o,
+                                      int *out_history, hdd_error *err);
+
+/* ---- Regime matrices --------------------------------------------------------------------- */
+
+/* dz/dtau = A z + f0 + S(tau) fs + sin(2 pi tau + phi) fsin + cos(2 pi tau + phi) fcos
+ * in contact side `side` (-1, 0, +1) of the linear contact model. A is column-major 4x4. */
+typedef struct hdd_actuator_regime {
+    double A[16];
+    double f0[4];   /* constant: the clearance offset -delta lambda R Omega1^2 (2.5) */
+    double fs[4];   /* multiplies the seek position S (units of a) */
+    double fsin[4], fcos[4];
+} hdd_actuator_regime;
+
+/* Returns 0, or HDD_EINVAL for a side other than -1, 0, +1. Valid for linear contact; for
+ * hertz contact only side 0 is linear (sides +-1 give HDD_EINVAL). */
+int hdd_actuator_regime_get(const hdd_actuator_params *p, int side, hdd_actuator_regime *out, hdd_error *err);
+
+/* Seek position S(tau) in units of a (step, 2 step, ... after each seek). */
+double hdd_actuator_seek_position(const hdd_actuator_params *p, double tau);
+
+/* Vector field dz/dtau at (tau, z) evaluated in side `side` (either contact model), for
+ * saltation matrices and Floquet analysis. */
+void hdd_actuator_field(const hdd_actuator_params *p, int side, double tau, const double z[4], double dz[4]);
+
+/* Contact side the state z belongs to: sign(Y_p) when |Y_p| >= R, else 0; at |Y_p| = R the
+ * direction of motion decides. With R = 0 the bearing is always in contact (+1 or -1). */
+int hdd_actuator_side_of(const hdd_actuator_params *p, const double z[4]);
+
+/* Y_p and E_h of state z at tau. */
+double hdd_actuator_Yp(const hdd_actuator_params *p, const double z[4]);
+double hdd_actuator_Eh(const hdd_actuator_params *p, double tau, const double z[4]);
+
+/* ---- Plan / workspace / execute ------------------------------------------------------------ */
+
+typedef struct hdd_actuator_plan hdd_actuator_plan;
+typedef struct hdd_actuator_work hdd_actuator_work;
+
+/* Plans a run: validates p and o, computes every per-regime propagator for the output step.
+ * p and o are copied. Returns 0, HDD_EINVAL (bad parameter or option, message names it),
+ * HDD_ENOMEM, or a numerical failure code. */
+int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_options *o, hdd_actuator_plan **out,
+                             hdd_error *err);
+void hdd_actuator_plan_free(hdd_actuator_plan *plan);
+const hdd_actuator_params *hdd_actuator_plan_params(const hdd_actuator_plan *plan);
+const hdd_actuator_options *hdd_actuator_plan_options(const hdd_actuator_plan *plan);
+/* Output steps of a full run (excluding the initial row) and steps per revolution. */
+size_t hdd_actuator_plan_steps(const hdd_actuator_plan *plan);
+size_t hdd_actuator_plan_steps_per_rev(const hdd_actuator_plan *plan);
+
+/* Allocates everything one run needs (history if kept, events, samples, solver memory). */
+int hdd_actuator_work_create(const hdd_actuator_plan *plan, hdd_actuator_work **out, hdd_error *err);
+void hdd_actuator_work_free(hdd_actuator_work *w);
+
+/* Optional start state; NULL in execute means rest at tau = 0 (z = 0). */
+typedef struct hdd_actuator_start {
+    double tau0; /* must be a whole number of output steps */
+    double z[4];
+} hdd_actuator_start;
+
+/* Runs the plan into w: revolutions from start->tau0. Allocates nothing. `cancel` (may be
+ * NULL) is polled; nonzero stops the run with HDD_EINTR. Returns 0, HDD_ENOCONV (chattering
+ * beyond max_events_per_step, or cvode failure), HDD_ENUMERIC, HDD_EINTR. */
+int hdd_actuator_execute(const hdd_actuator_plan *plan, hdd_actuator_work *w, const hdd_actuator_start *start,
+                         const volatile int *cancel, hdd_error *err);
+
+typedef enum hdd_actuator_vibration {
+    HDD_ACTUATOR_SINUSOIDAL = 0,           /* bearing never separates in the steady window */
+    HDD_ACTUATOR_FUNDAMENTAL_IMPACT = 1,   /* separates, eh_amplification <= fundamental_max_amp */
+    HDD_ACTUATOR_HIGH_FREQUENCY_IMPACT = 2 /* separates, larger head positioning error */
+} hdd_actuator_vibration;
+const char *hdd_actuator_vibration_name(hdd_actuator_vibration v); /* "sinusoidal", ... */
+
+/* Summary metrics; steady-window quantities over the last steady_revs revolutions. */
+typedef struct hdd_actuator_summary {
+    double max_abs_Yp, max_abs_Eh;  /* steady window */
+    double impacts_per_rev;         /* contact onsets per revolution, steady window */
+    double contact_fraction;        /* fraction of output steps in contact, steady window */
+    double ref_max_abs_Eh;          /* same scenario with R = 0 (NAN if options.reference = 0) */
+    double eh_amplification;        /* max_abs_Eh / ref_max_abs_Eh (NAN if no reference) */
+    hdd_actuator_vibration vibration_type;
+    size_t events;                  /* contact transitions in the whole run (stored or not) */
+    size_t onsets;                  /* contact onsets in the whole run */
+    size_t separations_steady;      /* separations in the steady window */
+    size_t max_events_in_step;      /* most transitions found inside one output step */
+    size_t grazings;                /* crossing pairs found inside one step (touch and turn back) */
+} hdd_actuator_summary;
+
+typedef enum hdd_actuator_event_kind {
+    HDD_ACTUATOR_ONSET = 1,      /* contact begins: |Y_p| reaches R from inside */
+    HDD_ACTUATOR_SEPARATION = 0  /* contact ends */
+} hdd_actuator_event_kind;
+
+typedef struct hdd_actuator_event {
+    double tau;               /* revolutions */
+    hdd_actuator_event_kind kind;
+    int side;                 /* -1 or +1: which side of the clearance */
+    double impact_velocity;   /* dY_p/dtau at the event (units of a per revolution) */
+    double z[4];              /* state at the event */
+} hdd_actuator_event;
+
+/* History rows: HDD_ACTUATOR_HIST_COLS doubles each, columns tau,Yp,Eh,z1,z2,z3,z4,contact. */
+#define HDD_ACTUATOR_HIST_COLS 8
+/* Sample rows: tau, z1, z2, z3, z4, contact. */
+#define HDD_ACTUATOR_SAMPLE_COLS 6
+
+typedef struct hdd_actuator_result {
+    hdd_actuator_summary summary;
+    const double *history;  size_t nhistory;   /* rows (0 when keep_history = 0) */
+    const hdd_actuator_event *events; size_t nevents; /* stored events (<= summary.events) */
+    const double *samples;  size_t nsamples;   /* sample rows */
+    const double *settling_rev; size_t nseeks; /* per seek: revolutions to settle, NAN = did not */
+    double z_final[4];      /* state at the end of the run */
+    double tau_final;
+} hdd_actuator_result;
+
+/* The result of the last execute on w (owned by w, valid until the next execute or free). */
+const hdd_actuator_result *hdd_actuator_work_result(const hdd_actuator_work *w);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
