@@ -49,6 +49,8 @@ int hdd_cli_report(const char *cmd, const hdd_error *err);
 extern volatile sig_atomic_t hdd_cli_interrupted;
 
 /* The commands */
+int hdd_cmd_spindle(int argc, char **argv);
+void hdd_cmd_spindle_help(void);
 
 
 

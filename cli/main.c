@@ -14,6 +14,8 @@ static void on_signal(int sig)
 }
 
 static const hdd_cli_command commands[] = {
+    {"spindle", "natural frequencies, mode shapes, critical speeds and forced response of the disk spindle (thesis ch. 4)",
+     hdd_cmd_spindle, hdd_cmd_spindle_help},
     {NULL, NULL, NULL, NULL},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0] - 1;

@@ -89,8 +89,9 @@ int hdd_scenario_fail(const hdd_scenario *sc, const char *section, const char *k
 #endif
     ;
 
-/* Writes the key table as Markdown (section, key, type, unit, default, range, doc). */
-void hdd_scenario_write_doc(const hdd_key_spec *specs, size_t n, FILE *f);
+/* Writes the key table (section, key, type, unit, default, range, doc, alternative forms)
+ * as text for `hddyn help <command>`; markdown != 0 writes a Markdown table instead. */
+void hdd_scenario_write_doc(const hdd_key_spec *specs, size_t n, FILE *f, int markdown);
 
 /* Parses a real number the way scenario values are parsed (whole string, finite). 0 or HDD_EPARSE. */
 int hdd_parse_real(const char *text, double *v);

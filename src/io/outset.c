@@ -1,0 +1,251 @@
+/* outset.c: atomic output files (see io.h). Each file is created as DIR/.NAME.tmp.PID.N with
+ * O_EXCL, and hdd_outset_commit() fsyncs and renames all of them into place, then fsyncs the
+ * directory. Until then, earlier results in DIR stay as they were; if the run fails,
+ * hdd_outset_free() removes the temporaries (and DIR itself if this outset created it and it
+ * is empty). */
+#include "hddyn/io.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+typedef struct ofile {
+    char *name;     /* final path */
+    char *tmp;      /* temporary path */
+    FILE *f;        /* NULL for files written by others (hdd_outset_path) */
+} ofile;
+
+struct hdd_outset {
+    char *dir;
+    int created;    /* 1 if this outset made DIR */
+    int dir_ready;
+    ofile *files;
+    size_t n, cap;
+    unsigned counter;
+    int committed;
+};
+
+int hdd_outset_create(const char *dir, hdd_outset **out, hdd_error *err)
+{
+    *out = NULL;
+    if (!dir || !dir[0]) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "empty output directory name");
+    hdd_outset *os = hdd_calloc(1, sizeof *os);
+    if (!os) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    os->dir = hdd_strdup(dir);
+    if (!os->dir) {
+        hdd_free(os);
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    }
+    struct stat st;
+    if (stat(dir, &st) == 0 && !S_ISDIR(st.st_mode)) {
+        hdd_outset_free(os);
+        return hdd_error_set(err, HDD_EUSAGE, dir, 0, "output path exists and is not a directory");
+    }
+    *out = os;
+    return HDD_OK;
+}
+
+const char *hdd_outset_dir(const hdd_outset *os) { return os->dir; }
+
+/* mkdir -p, remembering whether the leaf was created here */
+static int ensure_dir(hdd_outset *os, hdd_error *err)
+{
+    if (os->dir_ready) return HDD_OK;
+    char *p = hdd_strdup(os->dir);
+    if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    size_t len = strlen(p);
+    for (size_t i = 1; i <= len; i++) {
+        if (p[i] != '/' && p[i] != '\0') continue;
+        char c = p[i];
+        p[i] = '\0';
+        if (mkdir(p, 0777) == 0) {
+            if (i == len) os->created = 1;
+        } else if (errno != EEXIST) {
+            int e = errno;
+            hdd_error_set(err, HDD_EIO, p, 0, "cannot create directory: %s", strerror(e));
+            hdd_free(p);
+            return HDD_EIO;
+        }
+        p[i] = c;
+    }
+    hdd_free(p);
+    struct stat st;
+    if (stat(os->dir, &st) != 0 || !S_ISDIR(st.st_mode))
+        return hdd_error_set(err, HDD_EIO, os->dir, 0, "output path is not a directory");
+    os->dir_ready = 1;
+    return HDD_OK;
+}
+
+static int add_file(hdd_outset *os, const char *name, int open_stream, hdd_error *err)
+{
+    if (!name[0] || strchr(name, '/'))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "internal: bad output file name '%s'", name);
+    for (size_t i = 0; i < os->n; i++) {
+        const char *base = strrchr(os->files[i].name, '/');
+        if (base && strcmp(base + 1, name) == 0)
+            return hdd_error_set(err, HDD_EINVAL, NULL, 0, "internal: output file '%s' opened twice", name);
+    }
+    int rc = ensure_dir(os, err);
+    if (rc) return rc;
+    if (os->n == os->cap) {
+        size_t nc = os->cap ? 2 * os->cap : 8;
+        ofile *nf = hdd_realloc(os->files, nc * sizeof *nf);
+        if (!nf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        os->files = nf;
+        os->cap = nc;
+    }
+    size_t dl = strlen(os->dir), nl = strlen(name);
+    ofile of = {0};
+    of.name = hdd_malloc(dl + nl + 2);
+    of.tmp = hdd_malloc(dl + nl + 64);
+    if (!of.name || !of.tmp) {
+        hdd_free(of.name);
+        hdd_free(of.tmp);
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    }
+    snprintf(of.name, dl + nl + 2, "%s/%s", os->dir, name);
+    snprintf(of.tmp, dl + nl + 64, "%s/.%s.tmp.%ld.%u", os->dir, name, (long)getpid(), os->counter++);
+    int fd = open(of.tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        int e = errno;
+        hdd_free(of.name);
+        hdd_free(of.tmp);
+        return hdd_error_set(err, HDD_EIO, os->dir, 0, "cannot create a file for %s: %s", name, strerror(e));
+    }
+    if (open_stream) {
+        of.f = fdopen(fd, "w");
+        if (!of.f) {
+            close(fd);
+            unlink(of.tmp);
+            hdd_free(of.name);
+            hdd_free(of.tmp);
+            return hdd_error_set(err, HDD_EIO, os->dir, 0, "cannot open a stream for %s", name);
+        }
+    } else {
+        close(fd);
+    }
+    os->files[os->n++] = of;
+    return HDD_OK;
+}
+
+int hdd_outset_fopen(hdd_outset *os, const char *name, FILE **f, hdd_error *err)
+{
+    *f = NULL;
+    int rc = add_file(os, name, 1, err);
+    if (rc) return rc;
+    *f = os->files[os->n - 1].f;
+    return HDD_OK;
+}
+
+int hdd_outset_path(hdd_outset *os, const char *name, const char **tmp_path, hdd_error *err)
+{
+    *tmp_path = NULL;
+    int rc = add_file(os, name, 0, err);
+    if (rc) return rc;
+    *tmp_path = os->files[os->n - 1].tmp;
+    return HDD_OK;
+}
+
+static int sync_path(const char *path)
+{
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return -1;
+    int rc = fsync(fd);
+    close(fd);
+    return rc;
+}
+
+int hdd_outset_commit(hdd_outset *os, hdd_error *err)
+{
+    /* First make every file durable and check it; rename only if all are good. */
+    for (size_t i = 0; i < os->n; i++) {
+        ofile *of = &os->files[i];
+        if (of->f) {
+            int bad = fflush(of->f) != 0 || ferror(of->f);
+            if (!bad) bad = fsync(fileno(of->f)) != 0;
+            int cl = fclose(of->f);
+            of->f = NULL;
+            if (bad || cl != 0) return hdd_error_set(err, HDD_EIO, of->name, 0, "write failed (disk full?)");
+        } else {
+            struct stat st;
+            if (stat(of->tmp, &st) != 0) return hdd_error_set(err, HDD_EIO, of->name, 0, "was not written");
+            if (sync_path(of->tmp) != 0) return hdd_error_set(err, HDD_EIO, of->name, 0, "cannot sync");
+        }
+    }
+    for (size_t i = 0; i < os->n; i++) {
+        ofile *of = &os->files[i];
+        if (rename(of->tmp, of->name) != 0) {
+            int e = errno;
+            return hdd_error_set(err, HDD_EIO, of->name, 0, "cannot rename into place: %s", strerror(e));
+        }
+        hdd_free(of->tmp);
+        of->tmp = NULL;
+    }
+    if (os->dir_ready) sync_path(os->dir);
+    os->committed = 1;
+    return HDD_OK;
+}
+
+void hdd_outset_free(hdd_outset *os)
+{
+    if (!os) return;
+    for (size_t i = 0; i < os->n; i++) {
+        ofile *of = &os->files[i];
+        if (of->f) fclose(of->f);
+        if (of->tmp) {
+            unlink(of->tmp);
+            hdd_free(of->tmp);
+        }
+        hdd_free(of->name);
+    }
+    if (!os->committed && os->created) rmdir(os->dir); /* only succeeds if empty */
+    hdd_free(os->files);
+    hdd_free(os->dir);
+    hdd_free(os);
+}
+
+int hdd_write_atomic(const char *path, int (*write_fn)(FILE *f, void *ud), void *ud, hdd_error *err)
+{
+    size_t len = strlen(path);
+    char *tmp = hdd_malloc(len + 64);
+    if (!tmp) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    snprintf(tmp, len + 64, "%s.tmp.%ld", path, (long)getpid());
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) {
+        int e = errno;
+        hdd_free(tmp);
+        return hdd_error_set(err, HDD_EIO, path, 0, "cannot create: %s", strerror(e));
+    }
+    FILE *f = fdopen(fd, "w");
+    if (!f) {
+        close(fd);
+        unlink(tmp);
+        hdd_free(tmp);
+        return hdd_error_set(err, HDD_EIO, path, 0, "cannot open stream");
+    }
+    int rc = write_fn(f, ud);
+    int bad = rc != 0 || fflush(f) != 0 || ferror(f) || fsync(fileno(f)) != 0;
+    if (fclose(f) != 0) bad = 1;
+    if (bad || rename(tmp, path) != 0) {
+        unlink(tmp);
+        hdd_free(tmp);
+        if (rc < 0) return rc;
+        return hdd_error_set(err, HDD_EIO, path, 0, "write failed");
+    }
+    hdd_free(tmp);
+    return HDD_OK;
+}
+
+void hdd_fmt_real(char *buf, size_t len, double v)
+{
+    /* shortest of %.15g/%.16g/%.17g that reads back exactly */
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(buf, len, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v) return;
+    }
+}

@@ -1,0 +1,638 @@
+/* scenario.c: INI scenario binding (see io.h). Files are read with libinih through
+ * ini_parse_stream and a line reader of ours, so that every key knows the line it came from
+ * (Debian's inih is built without INI_HANDLER_LINENO). Values are validated against the
+ * command's hdd_key_spec table at the moment they are read. */
+#include "hddyn/io.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+typedef struct entry {
+    hdd_key_source src;
+    double *vals;
+    size_t n;
+    char *text;
+    const char *file; /* points into scenario's file list, "--set" or "default" */
+    long line;
+} entry;
+
+struct hdd_scenario {
+    const hdd_key_spec *specs;
+    size_t nspecs;
+    entry *e;
+    char **files; /* paths of loaded files (owned) */
+    size_t nfiles;
+};
+
+static const char SRC_SET[] = "--set";
+static const char SRC_DEFAULT[] = "default";
+
+static long find_spec(const hdd_scenario *sc, const char *section, const char *key)
+{
+    for (size_t i = 0; i < sc->nspecs; i++)
+        if (strcmp(sc->specs[i].section, section) == 0 && strcmp(sc->specs[i].key, key) == 0) return (long)i;
+    return -1;
+}
+
+int hdd_parse_real(const char *text, double *v)
+{
+    while (isspace((unsigned char)*text)) text++;
+    if (*text == '\0') return HDD_EPARSE;
+    char *end = NULL;
+    errno = 0;
+    double x = strtod(text, &end);
+    if (end == text) return HDD_EPARSE;
+    while (isspace((unsigned char)*end)) end++;
+    if (*end != '\0') return HDD_EPARSE;
+    if (!isfinite(x) || errno == ERANGE) return HDD_EPARSE;
+    *v = x;
+    return HDD_OK;
+}
+
+static void entry_clear(entry *en)
+{
+    hdd_free(en->vals);
+    hdd_free(en->text);
+    memset(en, 0, sizeof *en);
+}
+
+static void trim_copy(char *dst, size_t len, const char *src)
+{
+    while (isspace((unsigned char)*src)) src++;
+    snprintf(dst, len, "%s", src);
+    size_t n = strlen(dst);
+    while (n > 0 && isspace((unsigned char)dst[n - 1])) dst[--n] = '\0';
+}
+
+static int range_ok(const hdd_key_spec *s, double x)
+{
+    if (s->flags & HDD_KEY_MIN_OPEN) {
+        if (!(x > s->min)) return 0;
+    } else if (!(x >= s->min))
+        return 0;
+    if (s->flags & HDD_KEY_MAX_OPEN) {
+        if (!(x < s->max)) return 0;
+    } else if (!(x <= s->max))
+        return 0;
+    return 1;
+}
+
+static void describe_range(const hdd_key_spec *s, char *buf, size_t len)
+{
+    char lo[64] = "", hi[64] = "";
+    if (isfinite(s->min)) snprintf(lo, sizeof lo, "%s %g", (s->flags & HDD_KEY_MIN_OPEN) ? ">" : ">=", s->min);
+    if (isfinite(s->max)) snprintf(hi, sizeof hi, "%s %g", (s->flags & HDD_KEY_MAX_OPEN) ? "<" : "<=", s->max);
+    if (lo[0] && hi[0]) snprintf(buf, len, "%s and %s", lo, hi);
+    else if (lo[0]) snprintf(buf, len, "%s", lo);
+    else if (hi[0]) snprintf(buf, len, "%s", hi);
+    else snprintf(buf, len, "any finite number");
+}
+
+/* Parses `value` for spec s into a fresh entry. On failure writes the reason into why. */
+static int parse_value(const hdd_key_spec *s, const char *value, entry *out, char *why, size_t whylen)
+{
+    char buf[4096];
+    trim_copy(buf, sizeof buf, value);
+    memset(out, 0, sizeof *out);
+    if (buf[0] == '\0') {
+        snprintf(why, whylen, "empty value");
+        return HDD_EPARSE;
+    }
+    out->text = hdd_strdup(buf);
+    if (!out->text) return HDD_ENOMEM;
+    switch (s->type) {
+    case HDD_KEY_REAL:
+    case HDD_KEY_INT: {
+        double x;
+        if (hdd_parse_real(buf, &x) != HDD_OK) {
+            snprintf(why, whylen, "'%s' is not a finite number", buf);
+            goto fail;
+        }
+        if (s->type == HDD_KEY_INT && (x != floor(x) || fabs(x) > 9.0e15)) {
+            snprintf(why, whylen, "'%s' is not an integer", buf);
+            goto fail;
+        }
+        if (!range_ok(s, x)) {
+            char r[160];
+            describe_range(s, r, sizeof r);
+            snprintf(why, whylen, "%s is out of range (must be %s)", buf, r);
+            goto fail;
+        }
+        out->vals = hdd_malloc(sizeof(double));
+        if (!out->vals) goto nomem;
+        out->vals[0] = x;
+        out->n = 1;
+        return HDD_OK;
+    }
+    case HDD_KEY_REAL_LIST: {
+        size_t cap = 1;
+        for (const char *p = buf; *p; p++)
+            if (*p == ',') cap++;
+        out->vals = hdd_malloc(cap * sizeof(double));
+        if (!out->vals) goto nomem;
+        char *save = NULL;
+        size_t k = 0;
+        /* strtok_r would skip empty items; walk by hand to reject "1,,2" */
+        char *p = buf;
+        (void)save;
+        for (;;) {
+            char *comma = strchr(p, ',');
+            if (comma) *comma = '\0';
+            double x;
+            if (hdd_parse_real(p, &x) != HDD_OK) {
+                char item[128];
+                trim_copy(item, sizeof item, p);
+                snprintf(why, whylen, "item %zu of the list, '%s', is not a finite number", k + 1, item);
+                goto fail;
+            }
+            if (!range_ok(s, x)) {
+                char r[160];
+                describe_range(s, r, sizeof r);
+                snprintf(why, whylen, "item %zu of the list, %g, is out of range (must be %s)", k + 1, x, r);
+                goto fail;
+            }
+            out->vals[k++] = x;
+            if (!comma) break;
+            p = comma + 1;
+        }
+        out->n = k;
+        return HDD_OK;
+    }
+    case HDD_KEY_BOOL: {
+        double x;
+        if (!strcasecmp(buf, "true") || !strcasecmp(buf, "yes") || !strcasecmp(buf, "on") || !strcmp(buf, "1")) x = 1;
+        else if (!strcasecmp(buf, "false") || !strcasecmp(buf, "no") || !strcasecmp(buf, "off") || !strcmp(buf, "0")) x = 0;
+        else {
+            snprintf(why, whylen, "'%s' is not a boolean (true/false)", buf);
+            goto fail;
+        }
+        out->vals = hdd_malloc(sizeof(double));
+        if (!out->vals) goto nomem;
+        out->vals[0] = x;
+        out->n = 1;
+        return HDD_OK;
+    }
+    case HDD_KEY_ENUM: {
+        const char *c = s->choices ? s->choices : "";
+        size_t len = strlen(buf);
+        int idx = 0;
+        while (*c) {
+            const char *bar = strchr(c, '|');
+            size_t wl = bar ? (size_t)(bar - c) : strlen(c);
+            if (wl == len && strncmp(c, buf, len) == 0) {
+                out->vals = hdd_malloc(sizeof(double));
+                if (!out->vals) goto nomem;
+                out->vals[0] = idx;
+                out->n = 1;
+                return HDD_OK;
+            }
+            idx++;
+            if (!bar) break;
+            c = bar + 1;
+        }
+        snprintf(why, whylen, "'%s' is not one of %s", buf, s->choices ? s->choices : "(none)");
+        goto fail;
+    }
+    }
+    snprintf(why, whylen, "internal: unknown key type");
+fail:
+    entry_clear(out);
+    return HDD_EPARSE;
+nomem:
+    entry_clear(out);
+    snprintf(why, whylen, "out of memory");
+    return HDD_ENOMEM;
+}
+
+void hdd_scenario_free(hdd_scenario *sc)
+{
+    if (!sc) return;
+    if (sc->e)
+        for (size_t i = 0; i < sc->nspecs; i++) entry_clear(&sc->e[i]);
+    hdd_free(sc->e);
+    for (size_t i = 0; i < sc->nfiles; i++) hdd_free(sc->files[i]);
+    hdd_free(sc->files);
+    hdd_free(sc);
+}
+
+int hdd_scenario_create(const hdd_key_spec *specs, size_t n, hdd_scenario **out, hdd_error *err)
+{
+    *out = NULL;
+    hdd_scenario *sc = hdd_calloc(1, sizeof *sc);
+    if (!sc) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    sc->specs = specs;
+    sc->nspecs = n;
+    sc->e = hdd_calloc(n ? n : 1, sizeof(entry));
+    if (!sc->e) {
+        hdd_scenario_free(sc);
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (!specs[i].def) continue;
+        char why[512];
+        int rc = parse_value(&specs[i], specs[i].def, &sc->e[i], why, sizeof why);
+        if (rc != HDD_OK) {
+            hdd_scenario_free(sc);
+            return hdd_error_set(err, rc == HDD_ENOMEM ? HDD_ENOMEM : HDD_EINVAL, NULL, 0,
+                                 "internal: default of %s.%s: %s", specs[i].section, specs[i].key, why);
+        }
+        sc->e[i].src = HDD_SRC_DEFAULT;
+        sc->e[i].file = SRC_DEFAULT;
+    }
+    *out = sc;
+    return HDD_OK;
+}
+
+/* Applies a parsed value for spec index i coming from (file, line, src). */
+static int apply(hdd_scenario *sc, size_t i, const char *value, const char *file, long line, hdd_key_source src,
+                 hdd_error *err)
+{
+    const hdd_key_spec *s = &sc->specs[i];
+    char why[600];
+    entry ne;
+    int rc = parse_value(s, value, &ne, why, sizeof why);
+    if (rc != HDD_OK) {
+        if (src == HDD_SRC_SET)
+            return hdd_error_set(err, rc, file, line, "--set %s.%s: %s", s->section, s->key, why);
+        return hdd_error_set(err, rc, file, line, "[%s] %s: %s", s->section, s->key, why);
+    }
+    if (src == HDD_SRC_FILE && sc->e[i].src == HDD_SRC_FILE && sc->e[i].file == file) {
+        long first = sc->e[i].line;
+        entry_clear(&ne);
+        return hdd_error_set(err, HDD_EPARSE, file, line, "[%s] %s: duplicate key (first given at line %ld)", s->section,
+                             s->key, first);
+    }
+    if (s->group) {
+        for (size_t j = 0; j < sc->nspecs; j++) {
+            if (j == i || !sc->specs[j].group || strcmp(sc->specs[j].group, s->group) != 0) continue;
+            if (sc->specs[j].section != s->section && strcmp(sc->specs[j].section, s->section) != 0) continue;
+            if (src == HDD_SRC_FILE && sc->e[j].src == HDD_SRC_FILE && sc->e[j].file == file) {
+                long first = sc->e[j].line;
+                entry_clear(&ne);
+                return hdd_error_set(err, HDD_EPARSE, file, line,
+                                     "[%s] %s conflicts with %s given at line %ld: they are two forms of one "
+                                     "parameter, give only one",
+                                     s->section, s->key, sc->specs[j].key, first);
+            }
+            entry_clear(&sc->e[j]); /* one form replaces the others */
+        }
+    }
+    entry_clear(&sc->e[i]);
+    ne.src = src;
+    ne.file = file;
+    ne.line = line;
+    sc->e[i] = ne;
+    return HDD_OK;
+}
+
+/* ---- reading files through inih with line tracking ---- */
+typedef struct reader_state {
+    const char *text; /* remaining text */
+    long line;        /* number of the line last returned */
+    int indented;     /* that line starts with white space */
+    int too_long;     /* line number of a line longer than INI_MAX_LINE - 1, or 0 */
+} reader_state;
+
+static char *line_reader(char *str, int num, void *stream)
+{
+    reader_state *rs = stream;
+    if (!rs->text || *rs->text == '\0') return NULL;
+    const char *nl = strchr(rs->text, '\n');
+    size_t len = nl ? (size_t)(nl - rs->text) + 1 : strlen(rs->text);
+    rs->line++;
+    rs->indented = (rs->text[0] == ' ' || rs->text[0] == '\t');
+    if (len > (size_t)num - 1) {
+        if (!rs->too_long) rs->too_long = (int)rs->line;
+        len = (size_t)num - 1;
+        memcpy(str, rs->text, len);
+        str[len] = '\0';
+        rs->text = nl ? nl + 1 : rs->text + strlen(rs->text);
+        return str;
+    }
+    memcpy(str, rs->text, len);
+    str[len] = '\0';
+    rs->text += len;
+    return str;
+}
+
+typedef struct parse_ctx {
+    hdd_scenario *sc;
+    reader_state rs;
+    const char *file;
+    hdd_error *err;
+    int failed;
+    char last_key[256];
+} parse_ctx;
+
+static void suggest(const hdd_scenario *sc, const char *section, const char *key, char *buf, size_t len)
+{
+    buf[0] = '\0';
+    for (size_t i = 0; i < sc->nspecs; i++) {
+        if (strcasecmp(sc->specs[i].section, section) != 0) continue;
+        if (key && strcasecmp(sc->specs[i].key, key) != 0) continue;
+        if (key) snprintf(buf, len, " (did you mean [%s] %s?)", sc->specs[i].section, sc->specs[i].key);
+        else snprintf(buf, len, " (did you mean [%s]?)", sc->specs[i].section);
+        return;
+    }
+}
+
+static int known_section(const hdd_scenario *sc, const char *section)
+{
+    for (size_t i = 0; i < sc->nspecs; i++)
+        if (strcmp(sc->specs[i].section, section) == 0) return 1;
+    return 0;
+}
+
+static void list_keys(const hdd_scenario *sc, const char *section, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < sc->nspecs && used + 2 < len; i++) {
+        if (strcmp(sc->specs[i].section, section) != 0) continue;
+        int w = snprintf(buf + used, len - used, "%s%s", used ? ", " : "", sc->specs[i].key);
+        if (w < 0) break;
+        used += (size_t)w;
+    }
+}
+
+static int ini_handler_fn(void *user, const char *section, const char *name, const char *value)
+{
+    parse_ctx *pc = user;
+    if (pc->failed) return 0;
+    long line = pc->rs.line;
+    if (pc->rs.indented && pc->last_key[0]) {
+        pc->failed = 1;
+        hdd_error_set(pc->err, HDD_EPARSE, pc->file, line,
+                      "indented line continues the value of '%s'; values must fit on one line", pc->last_key);
+        return 0;
+    }
+    snprintf(pc->last_key, sizeof pc->last_key, "%s", name);
+    if (section[0] == '\0') {
+        pc->failed = 1;
+        hdd_error_set(pc->err, HDD_EPARSE, pc->file, line, "key '%s' appears before any [section]", name);
+        return 0;
+    }
+    if (!known_section(pc->sc, section)) {
+        char s[256];
+        suggest(pc->sc, section, NULL, s, sizeof s);
+        pc->failed = 1;
+        hdd_error_set(pc->err, HDD_EPARSE, pc->file, line, "unknown section [%s]%s", section, s);
+        return 0;
+    }
+    long i = find_spec(pc->sc, section, name);
+    if (i < 0) {
+        char s[256], keys[1024];
+        suggest(pc->sc, section, name, s, sizeof s);
+        list_keys(pc->sc, section, keys, sizeof keys);
+        pc->failed = 1;
+        if (s[0])
+            hdd_error_set(pc->err, HDD_EPARSE, pc->file, line, "unknown key '%s' in [%s]%s", name, section, s);
+        else
+            hdd_error_set(pc->err, HDD_EPARSE, pc->file, line, "unknown key '%s' in [%s] (known: %s)", name, section,
+                          keys);
+        return 0;
+    }
+    if (apply(pc->sc, (size_t)i, value, pc->file, line, HDD_SRC_FILE, pc->err) != HDD_OK) {
+        pc->failed = 1;
+        return 0;
+    }
+    return 1;
+}
+
+int hdd_scenario_load_string(hdd_scenario *sc, const char *name, const char *text, hdd_error *err)
+{
+    char **nf = hdd_realloc(sc->files, (sc->nfiles + 1) * sizeof(char *));
+    if (!nf) return hdd_error_set(err, HDD_ENOMEM, name, 0, "out of memory");
+    sc->files = nf;
+    sc->files[sc->nfiles] = hdd_strdup(name);
+    if (!sc->files[sc->nfiles]) return hdd_error_set(err, HDD_ENOMEM, name, 0, "out of memory");
+    const char *file = sc->files[sc->nfiles++];
+
+    if (memchr(text, '\0', 1) == NULL) { /* never: text is a C string */
+    }
+    parse_ctx pc;
+    memset(&pc, 0, sizeof pc);
+    pc.sc = sc;
+    pc.rs.text = text;
+    pc.file = file;
+    pc.err = err;
+    int rc = ini_parse_stream(line_reader, &pc.rs, ini_handler_fn, &pc);
+    if (pc.rs.too_long)
+        return hdd_error_set(err, HDD_EPARSE, file, pc.rs.too_long, "line is longer than %d characters",
+                             INI_MAX_LINE - 1);
+    if (pc.failed) return err ? err->code : HDD_EPARSE;
+    if (rc > 0)
+        return hdd_error_set(err, HDD_EPARSE, file, rc,
+                             "syntax error: expected '[section]', 'key = value', or a comment starting with ; or #");
+    if (rc < 0) return hdd_error_set(err, HDD_EIO, file, 0, "cannot read");
+    return HDD_OK;
+}
+
+int hdd_scenario_load_file(hdd_scenario *sc, const char *path, hdd_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
+    size_t cap = 4096, len = 0;
+    char *buf = hdd_malloc(cap);
+    if (!buf) {
+        fclose(f);
+        return hdd_error_set(err, HDD_ENOMEM, path, 0, "out of memory");
+    }
+    const size_t max_size = (size_t)16 << 20;
+    for (;;) {
+        if (len + 1 >= cap) {
+            if (cap >= max_size) {
+                hdd_free(buf);
+                fclose(f);
+                return hdd_error_set(err, HDD_ELIMIT, path, 0, "scenario file is larger than 16 MiB");
+            }
+            char *nb = hdd_realloc(buf, cap * 2);
+            if (!nb) {
+                hdd_free(buf);
+                fclose(f);
+                return hdd_error_set(err, HDD_ENOMEM, path, 0, "out of memory");
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + len, 1, cap - 1 - len, f);
+        len += got;
+        if (got == 0) break;
+    }
+    int rerr = ferror(f);
+    fclose(f);
+    if (rerr) {
+        hdd_free(buf);
+        return hdd_error_set(err, HDD_EPARSE, path, 0, "read error (is it a directory?)");
+    }
+    buf[len] = '\0';
+    if (strlen(buf) != len) {
+        long line = 1;
+        for (size_t i = 0; i < len && buf[i]; i++)
+            if (buf[i] == '\n') line++;
+        hdd_free(buf);
+        return hdd_error_set(err, HDD_EPARSE, path, line, "file contains a NUL byte (not a text file?)");
+    }
+    int rc = hdd_scenario_load_string(sc, path, buf, err);
+    hdd_free(buf);
+    return rc;
+}
+
+int hdd_scenario_set(hdd_scenario *sc, const char *assignment, hdd_error *err)
+{
+    const char *eq = strchr(assignment, '=');
+    const char *dot = strchr(assignment, '.');
+    if (!eq || !dot || dot > eq)
+        return hdd_error_set(err, HDD_EPARSE, SRC_SET, 0, "--set '%s': expected section.key=value", assignment);
+    char section[128], key[128];
+    size_t sl = (size_t)(dot - assignment), kl = (size_t)(eq - dot - 1);
+    if (sl == 0 || kl == 0 || sl >= sizeof section || kl >= sizeof key)
+        return hdd_error_set(err, HDD_EPARSE, SRC_SET, 0, "--set '%s': expected section.key=value", assignment);
+    memcpy(section, assignment, sl);
+    section[sl] = '\0';
+    memcpy(key, dot + 1, kl);
+    key[kl] = '\0';
+    trim_copy(section, sizeof section, section);
+    trim_copy(key, sizeof key, key);
+    long i = find_spec(sc, section, key);
+    if (i < 0) {
+        char s[256];
+        suggest(sc, section, known_section(sc, section) ? key : NULL, s, sizeof s);
+        if (!known_section(sc, section))
+            return hdd_error_set(err, HDD_EPARSE, SRC_SET, 0, "--set %s.%s: unknown section [%s]%s", section, key,
+                                 section, s);
+        char keys[1024];
+        list_keys(sc, section, keys, sizeof keys);
+        if (s[0]) return hdd_error_set(err, HDD_EPARSE, SRC_SET, 0, "--set %s.%s: unknown key%s", section, key, s);
+        return hdd_error_set(err, HDD_EPARSE, SRC_SET, 0, "--set %s.%s: unknown key (known in [%s]: %s)", section, key,
+                             section, keys);
+    }
+    return apply(sc, (size_t)i, eq + 1, SRC_SET, 0, HDD_SRC_SET, err);
+}
+
+static const entry *get(const hdd_scenario *sc, const char *section, const char *key)
+{
+    long i = find_spec(sc, section, key);
+    return i < 0 ? NULL : &sc->e[i];
+}
+
+hdd_key_source hdd_scenario_source(const hdd_scenario *sc, const char *section, const char *key)
+{
+    const entry *en = get(sc, section, key);
+    return en ? en->src : HDD_SRC_NONE;
+}
+
+double hdd_scenario_real(const hdd_scenario *sc, const char *section, const char *key)
+{
+    const entry *en = get(sc, section, key);
+    if (!en || en->src == HDD_SRC_NONE || en->n < 1) return NAN;
+    return en->vals[0];
+}
+
+int hdd_scenario_list(const hdd_scenario *sc, const char *section, const char *key, const double **v, size_t *n)
+{
+    const entry *en = get(sc, section, key);
+    if (!en) return HDD_EINVAL;
+    *v = en->vals;
+    *n = en->src == HDD_SRC_NONE ? 0 : en->n;
+    return HDD_OK;
+}
+
+int hdd_scenario_bool(const hdd_scenario *sc, const char *section, const char *key)
+{
+    const entry *en = get(sc, section, key);
+    if (!en || en->src == HDD_SRC_NONE || en->n < 1) return -1;
+    return en->vals[0] != 0.0;
+}
+
+const char *hdd_scenario_text(const hdd_scenario *sc, const char *section, const char *key)
+{
+    const entry *en = get(sc, section, key);
+    if (!en || en->src == HDD_SRC_NONE) return NULL;
+    return en->text;
+}
+
+void hdd_scenario_where(const hdd_scenario *sc, const char *section, const char *key, const char **file, long *line)
+{
+    const entry *en = get(sc, section, key);
+    *file = (en && en->file) ? en->file : SRC_DEFAULT;
+    *line = en ? en->line : 0;
+}
+
+int hdd_scenario_fail(const hdd_scenario *sc, const char *section, const char *key, hdd_error *err, const char *fmt,
+                      ...)
+{
+    const char *file;
+    long line;
+    hdd_scenario_where(sc, section, key, &file, &line);
+    char msg[HDD_ERROR_MSG_MAX];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (file == SRC_SET) return hdd_error_set(err, HDD_EPARSE, SRC_SET, 0, "--set %s.%s: %s", section, key, msg);
+    if (file == SRC_DEFAULT)
+        return hdd_error_set(err, HDD_EPARSE, NULL, 0, "%s.%s (default): %s", section, key, msg);
+    return hdd_error_set(err, HDD_EPARSE, file, line, "[%s] %s: %s", section, key, msg);
+}
+
+static const char *type_name(hdd_key_type t)
+{
+    switch (t) {
+    case HDD_KEY_REAL: return "real";
+    case HDD_KEY_REAL_LIST: return "list of reals";
+    case HDD_KEY_INT: return "integer";
+    case HDD_KEY_BOOL: return "true/false";
+    case HDD_KEY_ENUM: return "word";
+    }
+    return "?";
+}
+
+static void forms_of(const hdd_key_spec *specs, size_t n, const hdd_key_spec *s, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    if (!s->group) return;
+    for (size_t j = 0; j < n && used + 2 < len; j++)
+        if (specs[j].group && strcmp(specs[j].group, s->group) == 0 && strcmp(specs[j].section, s->section) == 0 &&
+            &specs[j] != s) {
+            int w = snprintf(buf + used, len - used, "%s%s", used ? ", " : "", specs[j].key);
+            if (w < 0) break;
+            used += (size_t)w;
+        }
+}
+
+void hdd_scenario_write_doc(const hdd_key_spec *specs, size_t n, FILE *f, int markdown)
+{
+    const char *cur = NULL;
+    if (markdown) fprintf(f, "| section | key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|---|\n");
+    for (size_t i = 0; i < n; i++) {
+        const hdd_key_spec *s = &specs[i];
+        char range[160] = "", forms[256];
+        if (s->type == HDD_KEY_ENUM) snprintf(range, sizeof range, "one of %s", s->choices);
+        else if (s->type != HDD_KEY_BOOL) describe_range(s, range, sizeof range);
+        forms_of(specs, n, s, forms, sizeof forms);
+        const char *unit = (s->unit && s->unit[0]) ? s->unit : "-";
+        const char *def = s->def ? s->def : "(none)";
+        if (markdown) {
+            fprintf(f, "| %s | `%s` | %s | %s | %s | %s | %s%s%s%s |\n", s->section, s->key, type_name(s->type), unit,
+                    def, range, s->doc ? s->doc : "", forms[0] ? " Alternative to " : "", forms,
+                    forms[0] ? "; giving one form replaces the others." : "");
+            continue;
+        }
+        if (!cur || strcmp(cur, s->section) != 0) {
+            cur = s->section;
+            fprintf(f, "\n  [%s]\n", cur);
+        }
+        fprintf(f, "    %-16s %-13s %-12s default %-12s %s\n", s->key, type_name(s->type), unit, def,
+                s->doc ? s->doc : "");
+        if (range[0]) fprintf(f, "    %-16s allowed: %s\n", "", range);
+        if (forms[0]) fprintf(f, "    %-16s alternative to: %s (giving one replaces the others)\n", "", forms);
+    }
+}

@@ -1,0 +1,197 @@
+/* response.c: steady-state forced response of the spindle by modal superposition,
+ * thesis eqs. (4.26)-(4.40), and by a direct complex solve for verification.
+ *
+ * Whirl: unbalance force m_i e_i w^2 at disk i with phase phi_i, F = Im(m e w^2 e^{i(wt+phi)}).
+ * Torsion: motor torque T_m at station 1 at frequency w_t (an order of the running speed, or
+ * fixed). With mass-normalised modes Phi and modal damping zeta_k:
+ *     P_k = (Phi^T F)_k / (w_k^2 - w^2 + 2 i zeta_k w_k w),   X = Phi P      (4.40, 4.35)
+ * and the equivalent physical damping C = M Phi diag(2 zeta_k w_k) Phi^T M. */
+#include <complex.h>
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+#include "hddyn/rotor.h"
+
+typedef struct chain_plan {
+    hdd_rotor_modes modes;
+    double *M, *K, *C;       /* n x n */
+    double *zeta;            /* n */
+    double complex *F0;      /* forcing amplitude pattern (whirl: me e^{i phi}, torsion: unit at station 1) */
+    double complex *P;       /* n, modal workspace */
+    double complex *D;       /* n x n, direct-solve workspace */
+    lapack_int *ipiv;
+} chain_plan;
+
+struct hdd_rotor_plan {
+    size_t n;
+    chain_plan ch[2];
+    double torque_amp, torque_order, torque_freq_hz;
+};
+
+static void chain_free(chain_plan *c)
+{
+    hdd_rotor_modes_free(&c->modes);
+    hdd_free(c->M);
+    hdd_free(c->K);
+    hdd_free(c->C);
+    hdd_free(c->zeta);
+    hdd_free(c->F0);
+    hdd_free(c->P);
+    hdd_free(c->D);
+    hdd_free(c->ipiv);
+}
+
+void hdd_rotor_plan_free(hdd_rotor_plan *p)
+{
+    if (!p) return;
+    chain_free(&p->ch[0]);
+    chain_free(&p->ch[1]);
+    hdd_free(p);
+}
+
+const hdd_rotor_modes *hdd_rotor_plan_modes(const hdd_rotor_plan *p, hdd_rotor_chain chain)
+{
+    return &p->ch[chain].modes;
+}
+
+static int chain_init(chain_plan *c, const hdd_rotor_model *m, hdd_rotor_chain chain, const double *zeta,
+                      hdd_error *err)
+{
+    size_t n = m->n;
+    int rc = hdd_rotor_modes_solve(m, chain, &c->modes, err);
+    if (rc) return rc;
+    c->M = hdd_malloc(n * n * sizeof(double));
+    c->K = hdd_malloc(n * n * sizeof(double));
+    c->C = hdd_calloc(n * n, sizeof(double));
+    c->zeta = hdd_malloc(n * sizeof(double));
+    c->F0 = hdd_calloc(n, sizeof(double complex));
+    c->P = hdd_calloc(n, sizeof(double complex));
+    c->D = hdd_calloc(n * n, sizeof(double complex));
+    c->ipiv = hdd_calloc(n, sizeof(lapack_int));
+    if (!c->M || !c->K || !c->C || !c->zeta || !c->F0 || !c->P || !c->D || !c->ipiv)
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    hdd_rotor_assemble(m, chain, c->M, c->K);
+    for (size_t k = 0; k < n; k++) {
+        double z = zeta ? zeta[k] : 0.0;
+        if (!(isfinite(z) && z >= 0))
+            return hdd_error_set(err, HDD_EINVAL, NULL, 0, "damping ratio of mode %zu must be >= 0 and finite", k + 1);
+        c->zeta[k] = z;
+    }
+    /* C = (M Phi) diag(2 zeta w) (M Phi)^T ; M is diagonal in this model but do it generally */
+    const double *Phi = c->modes.shapes;
+    for (size_t k = 0; k < n; k++) {
+        double d = 2.0 * c->zeta[k] * c->modes.omega[k];
+        if (d == 0) continue;
+        for (size_t i = 0; i < n; i++) {
+            double mpi = 0;
+            for (size_t l = 0; l < n; l++) mpi += c->M[i + n * l] * Phi[l + n * k];
+            for (size_t j = 0; j < n; j++) {
+                double mpj = 0;
+                for (size_t l = 0; l < n; l++) mpj += c->M[j + n * l] * Phi[l + n * k];
+                c->C[i + n * j] += d * mpi * mpj;
+            }
+        }
+    }
+    return HDD_OK;
+}
+
+int hdd_rotor_plan_create(const hdd_rotor_model *m, const hdd_rotor_excitation *ex, hdd_rotor_plan **out,
+                          hdd_error *err)
+{
+    *out = NULL;
+    hdd_rotor_plan *p = hdd_calloc(1, sizeof *p);
+    if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    p->n = m->n;
+    int rc = chain_init(&p->ch[0], m, HDD_ROTOR_WHIRL, ex ? ex->zeta_whirl : NULL, err);
+    if (!rc) rc = chain_init(&p->ch[1], m, HDD_ROTOR_TORSION, ex ? ex->zeta_torsion : NULL, err);
+    if (rc) {
+        hdd_rotor_plan_free(p);
+        return rc;
+    }
+    const double deg = acos(-1.0) / 180.0;
+    for (size_t i = 0; i < m->n; i++) {
+        double me = ex && ex->me ? ex->me[i] : 0.0;
+        double ph = ex && ex->phase_deg ? ex->phase_deg[i] * deg : 0.0;
+        if (!isfinite(me) || !isfinite(ph)) {
+            hdd_rotor_plan_free(p);
+            return hdd_error_set(err, HDD_EINVAL, NULL, 0, "unbalance of disk %zu is not finite", i + 1);
+        }
+        p->ch[0].F0[i] = me * cexp(I * ph);
+    }
+    p->ch[1].F0[0] = 1.0;
+    if (ex) {
+        p->torque_amp = ex->torque_amp;
+        p->torque_order = ex->torque_order;
+        p->torque_freq_hz = ex->torque_freq_hz;
+    }
+    if (!isfinite(p->torque_amp) || !isfinite(p->torque_order) || !isfinite(p->torque_freq_hz)) {
+        hdd_rotor_plan_free(p);
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "torque excitation is not finite");
+    }
+    *out = p;
+    return HDD_OK;
+}
+
+/* forcing frequency (rad/s) and scale of each chain at running speed w */
+static void forcing(const hdd_rotor_plan *p, double w, double *wf, double *scale)
+{
+    wf[0] = w;
+    scale[0] = w * w;
+    wf[1] = p->torque_order > 0 ? p->torque_order * w : 2.0 * acos(-1.0) * p->torque_freq_hz;
+    scale[1] = p->torque_amp;
+}
+
+int hdd_rotor_response_modal(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
+                             double *xt_im)
+{
+    size_t n = p->n;
+    double w = 2.0 * acos(-1.0) * speed_rpm / 60.0, wf[2], scale[2];
+    forcing(p, w, wf, scale);
+    double *re[2] = {xw_re, xt_re}, *im[2] = {xw_im, xt_im};
+    for (int c = 0; c < 2; c++) {
+        chain_plan *ch = &p->ch[c];
+        const double *Phi = ch->modes.shapes;
+        for (size_t k = 0; k < n; k++) {
+            double complex sigma = 0;
+            for (size_t i = 0; i < n; i++) sigma += Phi[i + n * k] * ch->F0[i];
+            double wk = ch->modes.omega[k];
+            double complex den = wk * wk - wf[c] * wf[c] + 2.0 * I * ch->zeta[k] * wk * wf[c];
+            if (cabs(den) == 0) return HDD_ESINGULAR;
+            ch->P[k] = scale[c] * sigma / den;
+        }
+        for (size_t i = 0; i < n; i++) {
+            double complex x = 0;
+            for (size_t k = 0; k < n; k++) x += Phi[i + n * k] * ch->P[k];
+            if (!isfinite(creal(x)) || !isfinite(cimag(x))) return HDD_ENUMERIC;
+            re[c][i] = creal(x);
+            im[c][i] = cimag(x);
+        }
+    }
+    return HDD_OK;
+}
+
+int hdd_rotor_response_direct(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
+                              double *xt_im)
+{
+    size_t n = p->n;
+    double w = 2.0 * acos(-1.0) * speed_rpm / 60.0, wf[2], scale[2];
+    forcing(p, w, wf, scale);
+    double *re[2] = {xw_re, xt_re}, *im[2] = {xw_im, xt_im};
+    for (int c = 0; c < 2; c++) {
+        chain_plan *ch = &p->ch[c];
+        for (size_t j = 0; j < n; j++)
+            for (size_t i = 0; i < n; i++)
+                ch->D[i + n * j] = ch->K[i + n * j] - wf[c] * wf[c] * ch->M[i + n * j] + I * wf[c] * ch->C[i + n * j];
+        for (size_t i = 0; i < n; i++) ch->P[i] = scale[c] * ch->F0[i];
+        lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, (lapack_complex_double *)ch->D,
+                                        (lapack_int)n, ch->ipiv, (lapack_complex_double *)ch->P, (lapack_int)n);
+        if (info > 0) return HDD_ESINGULAR;
+        if (info < 0) return HDD_ELAPACK;
+        for (size_t i = 0; i < n; i++) {
+            re[c][i] = creal(ch->P[i]);
+            im[c][i] = cimag(ch->P[i]);
+        }
+    }
+    return HDD_OK;
+}
