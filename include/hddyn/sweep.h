@@ -1,0 +1,220 @@
+/* sweep.h: parameter studies. A sweep is a plan (which scenario keys take which values at
+ * which point), a model (what one point computes: a vector of named metrics), a results
+ * table, and an append-only journal that commits every finished point to disk so that an
+ * interrupted sweep can be resumed with no point lost or repeated.
+ *
+ * Plan. Each --param KEY=SPEC adds one parameter:
+ *   v1,v2,...        list (numbers, or words for enum keys such as solver.method)
+ *   lin:a:b:n        n values from a to b, evenly spaced (n >= 1; n = 1 gives a)
+ *   log:a:b:n        n values from a to b, evenly spaced in log (a, b same sign, nonzero)
+ *   normal:mean:sd   Monte Carlo: one normal draw per sample (sd >= 0)
+ *   uniform:a:b      Monte Carlo: one uniform draw in [a, b) per sample (a < b)
+ * Grid parameters (list, lin, log) form their Cartesian product, the first parameter varying
+ * slowest. Monte Carlo parameters need `samples`; each grid point then has `samples` points,
+ * the sample index varying fastest: point p has grid index p / samples, sample s = p % samples.
+ * The draws of sample s depend only on (seed, s, parameter position): the same sample set at
+ * every grid point (common random numbers), and the same numbers whatever the threads or
+ * ranks. The generator is Philox4x32-10 (Salmon et al., SC'11), a counter-based RNG.
+ *
+ * Execution (hdd_sweep_run) evaluates a list of point indices with OpenMP threads; every
+ * finished point is appended to the journal. Results are stored by point index, so output
+ * files written from the table do not depend on the order points finished in.
+ *
+ * The library knows nothing of MPI: the CLI splits points across ranks and gathers rows.
+ */
+#ifndef HDDYN_SWEEP_H
+#define HDDYN_SWEEP_H
+
+#include <signal.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "hddyn/core.h"
+#include "hddyn/io.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HDD_SWEEP_KEY_MAX 96
+#define HDD_SWEEP_MAX_POINTS ((size_t)100000000) /* larger sweeps: HDD_ELIMIT */
+
+typedef enum hdd_sweep_kind {
+    HDD_SWEEP_LIST = 0,
+    HDD_SWEEP_LIN,
+    HDD_SWEEP_LOG,
+    HDD_SWEEP_NORMAL,
+    HDD_SWEEP_UNIFORM
+} hdd_sweep_kind;
+
+/* ---- Counter-based random numbers ---- */
+
+/* Philox4x32-10 block function: out = philox(ctr, key). Pure; thread-safe. */
+void hdd_philox4x32_10(const uint32_t ctr[4], const uint32_t key[2], uint32_t out[4]);
+/* Two uniform numbers in the open interval (0, 1), 53 random bits each, for counter
+ * (c0, c1) under a 64-bit seed. */
+void hdd_sweep_uniform2(uint64_t seed, uint64_t c0, uint64_t c1, double u[2]);
+/* One standard normal number (Box-Muller on hdd_sweep_uniform2). */
+double hdd_sweep_normal(uint64_t seed, uint64_t c0, uint64_t c1);
+
+/* ---- Plan ---- */
+
+typedef struct hdd_sweep_plan hdd_sweep_plan;
+
+/* Creates an empty plan. `specs` (n entries, outliving the plan) is the key table of the
+ * scenario the sweep drives: every swept key must be in it, list words must be valid for
+ * enum keys, numbers must lie in the key's range; two keys of one form group (bearing.k and
+ * bearing.Omega1) cannot both be swept. Returns 0 or HDD_ENOMEM. */
+int hdd_sweep_plan_create(const hdd_key_spec *specs, size_t n, hdd_sweep_plan **out, hdd_error *err);
+void hdd_sweep_plan_free(hdd_sweep_plan *p);
+
+/* Adds "KEY=SPEC". HDD_EPARSE (error file "--param") for a malformed spec, an unknown or
+ * repeated key, n < 1, a log range through zero, a value outside the key's range. */
+int hdd_sweep_plan_add(hdd_sweep_plan *p, const char *arg, hdd_error *err);
+/* Sets the Monte Carlo sample count and seed (samples 0: not given). */
+void hdd_sweep_plan_set_samples(hdd_sweep_plan *p, size_t samples, uint64_t seed);
+/* Validates the whole plan: at least one parameter; Monte Carlo parameters iff samples > 0;
+ * the point count fits HDD_SWEEP_MAX_POINTS (HDD_ELIMIT). Call before the queries below. */
+int hdd_sweep_plan_finish(hdd_sweep_plan *p, hdd_error *err);
+
+size_t hdd_sweep_plan_npoints(const hdd_sweep_plan *p);
+size_t hdd_sweep_plan_nparams(const hdd_sweep_plan *p);
+const char *hdd_sweep_plan_key(const hdd_sweep_plan *p, size_t j);          /* "bearing.R" */
+hdd_sweep_kind hdd_sweep_plan_kind(const hdd_sweep_plan *p, size_t j);
+/* Grid parameter j: number of values and value i (NAN for a word of a list). Monte Carlo
+ * parameters have no grid values (0). */
+size_t hdd_sweep_plan_grid_n(const hdd_sweep_plan *p, size_t j);
+double hdd_sweep_plan_grid_value(const hdd_sweep_plan *p, size_t j, size_t i);
+/* Numeric value of parameter j at point `index` (NAN for a word). */
+double hdd_sweep_plan_value(const hdd_sweep_plan *p, size_t index, size_t j);
+/* Text of parameter j at point `index`: the word, or the number in shortest round-trip form
+ * (so "KEY=<text>" sets exactly the double the plan computed). */
+void hdd_sweep_plan_text(const hdd_sweep_plan *p, size_t index, size_t j, char *buf, size_t len);
+/* Grid index of parameter j at point `index` (0 for Monte Carlo parameters). */
+size_t hdd_sweep_plan_grid_index(const hdd_sweep_plan *p, size_t index, size_t j);
+/* Canonical description of the plan ("param bearing.R=log:1e-05:0.1:5\n..."), for the sweep
+ * identity. Owned by the plan. */
+const char *hdd_sweep_plan_describe(const hdd_sweep_plan *p);
+
+/* ---- Model: what one point computes ---- */
+
+typedef enum hdd_sweep_metric_kind {
+    HDD_METRIC_REAL = 0,   /* written in shortest round-trip form */
+    HDD_METRIC_INT,        /* an integer held in a double */
+    HDD_METRIC_CATEGORY    /* index into `categories`, written as the word */
+} hdd_sweep_metric_kind;
+
+typedef struct hdd_sweep_metric {
+    const char *name;
+    hdd_sweep_metric_kind kind;
+    const char *const *categories; /* HDD_METRIC_CATEGORY: names by index */
+    size_t ncategories;
+} hdd_sweep_metric;
+
+/* A model evaluates points. Workers are created once per thread and reused across points.
+ * eval() receives the point's assignments "section.key=value" (nassign of them) and writes
+ * the model's nmetrics values; it returns 0, or a negative status for a point that failed
+ * (the sweep records the status and goes on). eval() must be reentrant across workers. */
+typedef struct hdd_sweep_model {
+    const char *name; /* part of the sweep identity, e.g. "actuator" */
+    const hdd_sweep_metric *metrics;
+    size_t nmetrics;
+    void *ctx;
+    int (*worker_create)(void *ctx, void **worker, hdd_error *err);
+    void (*worker_free)(void *worker);
+    int (*eval)(void *worker, const char *const *assign, size_t nassign, double *metrics, hdd_error *err);
+} hdd_sweep_model;
+
+/* ---- Results table ---- */
+
+typedef struct hdd_sweep_results {
+    size_t npoints, nmetrics;
+    double *metrics;        /* npoints x nmetrics, row-major: metrics[i * nmetrics + k] */
+    int *status;            /* per point: 0 ok, negative: the point failed */
+    unsigned char *done;    /* per point: 1 when evaluated (or loaded from the journal) */
+} hdd_sweep_results;
+
+int hdd_sweep_results_init(hdd_sweep_results *r, size_t npoints, size_t nmetrics, hdd_error *err);
+void hdd_sweep_results_free(hdd_sweep_results *r);
+size_t hdd_sweep_results_count_done(const hdd_sweep_results *r);
+
+/* Writes results.csv: header "point,<keys>,<metrics>,status", one row per point in index
+ * order. Every point must be done (HDD_EINVAL otherwise). Failed points have empty metric
+ * cells and the status word (hdd_strerror) in the last column; "ok" otherwise. */
+int hdd_sweep_write_csv(FILE *f, const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_sweep_results *r,
+                        hdd_error *err);
+
+/* ---- Journal: crash-safe record of finished points ----
+ * DIR/journal.<tag> holds a header (magic, sweep fingerprint, metric count) and one
+ * fixed-size record per finished point (index, status, metrics, checksum). A record is
+ * written with one write(2) the moment its point finishes, so killing the process loses no
+ * finished point; the file is fdatasync'ed at least every `sync_interval` seconds (0: after
+ * every point) and on close, which bounds what a power failure can lose. A torn last record
+ * (killed mid-write) fails its checksum and is dropped when the journal is reopened. */
+typedef struct hdd_sweep_journal hdd_sweep_journal;
+
+/* FNV-1a 64-bit hash (the sweep fingerprint is this hash of the identity text). */
+uint64_t hdd_sweep_hash(const void *data, size_t n, uint64_t h);
+#define HDD_SWEEP_HASH_INIT UINT64_C(0xcbf29ce484222325)
+
+/* Opens DIR/journal.<tag> for appending. fresh != 0 truncates it; otherwise an existing
+ * journal must carry this fingerprint and metric count (HDD_EPARSE otherwise) and its torn
+ * tail, if any, is cut off. */
+int hdd_sweep_journal_open(const char *dir, const char *tag, uint64_t fingerprint, size_t nmetrics, int fresh,
+                           double sync_interval, hdd_sweep_journal **out, hdd_error *err);
+/* Appends one record; thread-safe. */
+int hdd_sweep_journal_append(hdd_sweep_journal *j, size_t index, int status, const double *metrics, hdd_error *err);
+/* fdatasync now. */
+int hdd_sweep_journal_sync(hdd_sweep_journal *j, hdd_error *err);
+/* Syncs and closes; NULL allowed. Returns the first write/sync error seen (0 if none). */
+int hdd_sweep_journal_close(hdd_sweep_journal *j, hdd_error *err);
+
+/* Loads every DIR/journal.* file into r (points already done are kept: the first record of a
+ * point wins). Records of a different fingerprint or metric count: HDD_EPARSE, r unchanged
+ * for that file. *loaded (may be NULL) receives the number of points newly marked done. */
+int hdd_sweep_journal_load_dir(const char *dir, uint64_t fingerprint, hdd_sweep_results *r, size_t *loaded,
+                               hdd_error *err);
+/* Removes every DIR/journal.* file (a fresh start). */
+int hdd_sweep_journal_remove_all(const char *dir, hdd_error *err);
+
+/* ---- Manifest: identifies the sweep a directory holds ----
+ * DIR/sweep.json (written atomically) records the identity text (model, base scenario,
+ * parameters, samples, seed, metrics), its fingerprint, and the point count. */
+
+/* Builds the identity text: "hddyn-sweep 1\nmodel <name>\nmetrics ...\n<plan>\nbase:\n<base>".
+ * `base` is the canonical text of the base scenario (every key=value). Caller frees with
+ * hdd_free. */
+int hdd_sweep_identity(const hdd_sweep_plan *p, const hdd_sweep_model *m, const char *base, char **out,
+                       hdd_error *err);
+int hdd_sweep_manifest_write(const char *dir, const char *identity, size_t npoints, hdd_error *err);
+/* *present = 0 when DIR/sweep.json does not exist. When it exists and records another
+ * identity: HDD_EPARSE ("DIR holds a different sweep"). */
+int hdd_sweep_manifest_check(const char *dir, const char *identity, int *present, hdd_error *err);
+
+/* ---- Execution ---- */
+
+typedef struct hdd_sweep_run_opts {
+    int threads;                 /* OpenMP threads; 0 = the OpenMP default */
+    const size_t *points;        /* indices to evaluate; NULL: every point not yet done */
+    size_t npoints;
+    hdd_sweep_journal *journal;  /* NULL: keep results in memory only */
+    /* Called from one thread at a time, at most every `progress_interval` s (and at the end). */
+    void (*progress)(void *ud, size_t done, size_t total, double elapsed_s);
+    void *progress_ud;
+    double progress_interval;
+    const volatile sig_atomic_t *cancel; /* when *cancel != 0, stops after the points in flight */
+    hdd_error *point_error;      /* receives the message of the first failed point (may be NULL) */
+} hdd_sweep_run_opts;
+
+/* Evaluates the points into r (already initialised for the plan and model) and journals them.
+ * Returns 0 when every requested point was evaluated (some may have failed: see r->status),
+ * HDD_EINTR when cancelled, or a negative status for a failure of the machinery (worker
+ * creation, journal I/O). */
+int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_sweep_run_opts *opts,
+                  hdd_sweep_results *r, hdd_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
