@@ -208,7 +208,7 @@ static int parse_spec(const char *arg, char *text, sweep_param *q, hdd_error *er
     if (strcmp(kind, "lin") == 0 || strcmp(kind, "log") == 0) {
         q->kind = kind[1] == 'i' ? HDD_SWEEP_LIN : HDD_SWEEP_LOG;
         if (nf != 4) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: expected %s:a:b:n", arg, kind);
-        size_t n;
+        size_t n = 0;
         if ((rc = parse_num(arg, f[1], "a", &q->a, err)) || (rc = parse_num(arg, f[2], "b", &q->b, err)) ||
             (rc = parse_count(arg, f[3], &n, err)))
             return rc;
