@@ -297,6 +297,7 @@ typedef struct reader_state {
     long line;        /* number of the line last returned */
     int indented;     /* that line starts with white space */
     int too_long;     /* line number of a line longer than INI_MAX_LINE - 1, or 0 */
+    long section_line;/* line of the last [section] header */
 } reader_state;
 
 static char *line_reader(char *str, int num, void *stream)
@@ -307,6 +308,11 @@ static char *line_reader(char *str, int num, void *stream)
     size_t len = nl ? (size_t)(nl - rs->text) + 1 : strlen(rs->text);
     rs->line++;
     rs->indented = (rs->text[0] == ' ' || rs->text[0] == '\t');
+    {
+        const char *q = rs->text;
+        while (*q == ' ' || *q == '\t') q++;
+        if (*q == '[') rs->section_line = rs->line;
+    }
     if (len > (size_t)num - 1) {
         if (!rs->too_long) rs->too_long = (int)rs->line;
         len = (size_t)num - 1;
@@ -328,7 +334,42 @@ typedef struct parse_ctx {
     hdd_error *err;
     int failed;
     char last_key[256];
+    /* a list value being collected over continuation lines */
+    long pend_i;
+    long pend_line;
+    char *pend_text;
+    size_t pend_len, pend_cap;
 } parse_ctx;
+
+static int pend_append(parse_ctx *pc, const char *v, int sep)
+{
+    size_t vl = strlen(v);
+    if (pc->pend_len + vl + 2 > pc->pend_cap) {
+        size_t nc = (pc->pend_len + vl + 2) * 2;
+        char *nt = hdd_realloc(pc->pend_text, nc);
+        if (!nt) return HDD_ENOMEM;
+        pc->pend_text = nt;
+        pc->pend_cap = nc;
+    }
+    if (sep) pc->pend_text[pc->pend_len++] = ',';
+    memcpy(pc->pend_text + pc->pend_len, v, vl + 1);
+    pc->pend_len += vl;
+    return HDD_OK;
+}
+
+/* Applies a collected list value. */
+static int pend_flush(parse_ctx *pc)
+{
+    if (pc->pend_i < 0) return HDD_OK;
+    long i = pc->pend_i;
+    pc->pend_i = -1;
+    int rc = apply(pc->sc, (size_t)i, pc->pend_text ? pc->pend_text : "", pc->file, pc->pend_line, HDD_SRC_FILE,
+                   pc->err);
+    pc->pend_len = 0;
+    if (pc->pend_text) pc->pend_text[0] = '\0';
+    if (rc) pc->failed = 1;
+    return rc;
+}
 
 static void suggest(const hdd_scenario *sc, const char *section, const char *key, char *buf, size_t len)
 {
@@ -366,6 +407,20 @@ static int ini_handler_fn(void *user, const char *section, const char *name, con
     parse_ctx *pc = user;
     if (pc->failed) return 0;
     long line = pc->rs.line;
+    if (pc->rs.indented && pc->pend_i >= 0 && strcmp(name, pc->sc->specs[pc->pend_i].key) == 0 &&
+        strcmp(section, pc->sc->specs[pc->pend_i].section) == 0) {
+        /* continuation of a list: join with a comma unless the previous line ended in one */
+        int sep = pc->pend_len > 0 && pc->pend_text[pc->pend_len - 1] != ',';
+        char tmp[INI_MAX_LINE + 1];
+        trim_copy(tmp, sizeof tmp, value);
+        if (pend_append(pc, tmp, sep)) {
+            pc->failed = 1;
+            hdd_error_set(pc->err, HDD_ENOMEM, pc->file, line, "out of memory");
+            return 0;
+        }
+        return 1;
+    }
+    if (pend_flush(pc)) return 0;
     if (pc->rs.indented && pc->last_key[0]) {
         pc->failed = 1;
         hdd_error_set(pc->err, HDD_EPARSE, pc->file, line,
@@ -382,7 +437,8 @@ static int ini_handler_fn(void *user, const char *section, const char *name, con
         char s[256];
         suggest(pc->sc, section, NULL, s, sizeof s);
         pc->failed = 1;
-        hdd_error_set(pc->err, HDD_EPARSE, pc->file, line, "unknown section [%s]%s", section, s);
+        hdd_error_set(pc->err, HDD_EPARSE, pc->file, pc->rs.section_line ? pc->rs.section_line : line,
+                      "unknown section [%s]%s", section, s);
         return 0;
     }
     long i = find_spec(pc->sc, section, name);
@@ -397,6 +453,20 @@ static int ini_handler_fn(void *user, const char *section, const char *name, con
             hdd_error_set(pc->err, HDD_EPARSE, pc->file, line, "unknown key '%s' in [%s] (known: %s)", name, section,
                           keys);
         return 0;
+    }
+    if (pc->sc->specs[i].type == HDD_KEY_REAL_LIST) {
+        /* collect: the value may continue on indented lines */
+        pc->pend_i = i;
+        pc->pend_line = line;
+        pc->pend_len = 0;
+        char tmp[INI_MAX_LINE + 1];
+        trim_copy(tmp, sizeof tmp, value);
+        if (pend_append(pc, tmp, 0)) {
+            pc->failed = 1;
+            hdd_error_set(pc->err, HDD_ENOMEM, pc->file, line, "out of memory");
+            return 0;
+        }
+        return 1;
     }
     if (apply(pc->sc, (size_t)i, value, pc->file, line, HDD_SRC_FILE, pc->err) != HDD_OK) {
         pc->failed = 1;
@@ -421,12 +491,22 @@ int hdd_scenario_load_string(hdd_scenario *sc, const char *name, const char *tex
     pc.sc = sc;
     pc.rs.text = text;
     pc.file = file;
-    pc.err = err;
+    hdd_error local;
+    hdd_error_clear(&local);
+    pc.err = &local;
+    pc.pend_i = -1;
     int rc = ini_parse_stream(line_reader, &pc.rs, ini_handler_fn, &pc);
-    if (pc.rs.too_long)
-        return hdd_error_set(err, HDD_EPARSE, file, pc.rs.too_long, "line is longer than %d characters",
+    if (!pc.failed) pend_flush(&pc);
+    hdd_free(pc.pend_text);
+    /* report whichever fault comes first in the file */
+    if (pc.rs.too_long && (!pc.failed || pc.rs.too_long <= local.line) && (rc <= 0 || pc.rs.too_long <= rc))
+        return hdd_error_set(err, HDD_EPARSE, file, pc.rs.too_long,
+                             "line is longer than %d characters (continue a list on indented lines)",
                              INI_MAX_LINE - 1);
-    if (pc.failed) return err ? err->code : HDD_EPARSE;
+    if (pc.failed && (rc <= 0 || local.line <= rc)) {
+        if (err && err->code == 0) *err = local;
+        return local.code;
+    }
     if (rc > 0)
         return hdd_error_set(err, HDD_EPARSE, file, rc,
                              "syntax error: expected '[section]', 'key = value', or a comment starting with ; or #");
@@ -498,8 +578,11 @@ int hdd_scenario_set(hdd_scenario *sc, const char *assignment, hdd_error *err)
     section[sl] = '\0';
     memcpy(key, dot + 1, kl);
     key[kl] = '\0';
-    trim_copy(section, sizeof section, section);
-    trim_copy(key, sizeof key, key);
+    char tmp[128];
+    trim_copy(tmp, sizeof tmp, section);
+    memcpy(section, tmp, sizeof tmp);
+    trim_copy(tmp, sizeof tmp, key);
+    memcpy(key, tmp, sizeof tmp);
     long i = find_spec(sc, section, key);
     if (i < 0) {
         char s[256];
@@ -577,8 +660,13 @@ int hdd_scenario_fail(const hdd_scenario *sc, const char *section, const char *k
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     if (file == SRC_SET) return hdd_error_set(err, HDD_EPARSE, SRC_SET, 0, "--set %s.%s: %s", section, key, msg);
-    if (file == SRC_DEFAULT)
-        return hdd_error_set(err, HDD_EPARSE, NULL, 0, "%s.%s (default): %s", section, key, msg);
+    if (file == SRC_DEFAULT) {
+        const entry *en = get(sc, section, key);
+        const char *scen = sc->nfiles ? sc->files[sc->nfiles - 1] : NULL;
+        if (en && en->src == HDD_SRC_NONE)
+            return hdd_error_set(err, HDD_EPARSE, scen, 0, "[%s] %s: %s", section, key, msg);
+        return hdd_error_set(err, HDD_EPARSE, scen, 0, "[%s] %s (default value): %s", section, key, msg);
+    }
     return hdd_error_set(err, HDD_EPARSE, file, line, "[%s] %s: %s", section, key, msg);
 }
 

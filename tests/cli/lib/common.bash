@@ -1,0 +1,27 @@
+# common.bash: helpers for the CLI tests (sourced; not a test itself).
+# Env from ctest: HDDYN (binary), SRC (source dir), TMPDIR_BASE (scratch).
+set -u
+: "${HDDYN:?HDDYN not set}" "${SRC:?SRC not set}"
+mkdir -p "${TMPDIR_BASE:-/tmp}"
+T=$(mktemp -d "${TMPDIR_BASE:-/tmp}/cli.XXXXXX")
+trap 'rm -rf "$T"' EXIT
+fails=0
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+ok() { echo "ok: $*"; }
+finish() { if [ "$fails" -ne 0 ]; then echo "$fails failure(s)" >&2; exit 1; fi; echo "all passed"; exit 0; }
+
+# expect_bad NAME EXPECTED_SUBSTRING -- command...: exit code 2, one message containing the
+# substring, and the output directory $T/out_bad untouched (must not exist afterwards).
+expect_bad() {
+  local name=$1 needle=$2; shift 3
+  rm -rf "$T/out_bad"
+  local err rc
+  err=$("$@" 2>&1 >/dev/null); rc=$?
+  if [ $rc -ne 2 ]; then fail "$name: exit $rc, want 2 ($err)"; return; fi
+  case "$err" in *"$needle"*) ;; *) fail "$name: message '$err' lacks '$needle'"; return;; esac
+  if [ -e "$T/out_bad" ]; then fail "$name: wrote $T/out_bad"; return; fi
+  ok "$name -> $err"
+}
+
+# json_get FILE EXPR: evaluates a python expression on the parsed JSON `j`.
+json_get() { python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"; }

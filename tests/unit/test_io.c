@@ -1,0 +1,278 @@
+/* test_io.c: scenario binding (every error names file and line; forms replace each other)
+ * and atomic output sets (earlier results survive a failed run). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "hddyn/io.h"
+
+static const hdd_key_spec specs[] = {
+    {"bearing", "k", HDD_KEY_REAL, "N/m", "28.1e6", 0, HUGE_VAL, HDD_KEY_MIN_OPEN, NULL, "stiff", "stiffness"},
+    {"bearing", "Omega1", HDD_KEY_REAL, "1", NULL, 0, HUGE_VAL, HDD_KEY_MIN_OPEN, NULL, "stiff", "nondim"},
+    {"bearing", "zeta", HDD_KEY_REAL, "1", "0.05", 0, 1, 0, NULL, NULL, "damping ratio"},
+    {"disk", "me", HDD_KEY_REAL_LIST, "kg m", "1,2,3", 0, HUGE_VAL, 0, NULL, NULL, "unbalances"},
+    {"solver", "steps", HDD_KEY_INT, "1", "10", 1, 1000, 0, NULL, NULL, "steps"},
+    {"solver", "method", HDD_KEY_ENUM, "", "exact", 0, 0, 0, "exact|thesis|rkgill", NULL, "method"},
+    {"output", "history", HDD_KEY_BOOL, "", "true", 0, 0, 0, NULL, NULL, "write history"},
+};
+#define NSPECS (sizeof specs / sizeof specs[0])
+
+static hdd_scenario *make(void)
+{
+    hdd_scenario *sc = NULL;
+    assert_int_equal(hdd_scenario_create(specs, NSPECS, &sc, NULL), HDD_OK);
+    return sc;
+}
+
+/* Loads text; returns status and the error. */
+static int load(hdd_scenario *sc, const char *text, hdd_error *e)
+{
+    hdd_error_clear(e);
+    return hdd_scenario_load_string(sc, "s.ini", text, e);
+}
+
+static void test_defaults_and_values(void **state)
+{
+    (void)state;
+    hdd_scenario *sc = make();
+    assert_true(hdd_scenario_real(sc, "bearing", "k") == 28.1e6);
+    assert_int_equal(hdd_scenario_source(sc, "bearing", "Omega1"), HDD_SRC_NONE);
+    assert_true(isnan(hdd_scenario_real(sc, "bearing", "Omega1")));
+    const double *v;
+    size_t n;
+    assert_int_equal(hdd_scenario_list(sc, "disk", "me", &v, &n), HDD_OK);
+    assert_int_equal(n, 3);
+    assert_true(v[2] == 3.0);
+    hdd_error e;
+    assert_int_equal(load(sc, "; comment\n[bearing]\nzeta = 0.1 ; inline\n[disk]\nme = 1e-6, 2e-6\n[output]\nhistory = no\n", &e), HDD_OK);
+    assert_true(hdd_scenario_real(sc, "bearing", "zeta") == 0.1);
+    assert_int_equal(hdd_scenario_list(sc, "disk", "me", &v, &n), HDD_OK);
+    assert_int_equal(n, 2);
+    assert_true(v[1] == 2e-6);
+    assert_int_equal(hdd_scenario_bool(sc, "output", "history"), 0);
+    /* a list continues on indented lines, with or without a trailing comma */
+    assert_int_equal(load(sc, "[disk]\nme = 1, 2,\n   3\n   4, 5\n[bearing]\nzeta=0.2\n", &e), HDD_OK);
+    assert_int_equal(hdd_scenario_list(sc, "disk", "me", &v, &n), HDD_OK);
+    assert_int_equal(n, 5);
+    assert_true(v[4] == 5.0 && v[2] == 3.0);
+    assert_true(hdd_scenario_real(sc, "bearing", "zeta") == 0.2);
+    const char *file;
+    long line;
+    hdd_scenario_where(sc, "disk", "me", &file, &line);
+    assert_string_equal(file, "s.ini");
+    assert_int_equal(line, 2);
+    hdd_scenario_free(sc);
+}
+
+typedef struct bad_case {
+    const char *text;
+    long line;
+    const char *needle;
+} bad_case;
+
+static void test_bad_inputs_name_the_line(void **state)
+{
+    (void)state;
+    const bad_case cases[] = {
+        {"[bearing]\nzeta = 0.1\nzeta = 0.2\n", 3, "duplicate key"},
+        {"[bearing]\nkk = 1\n", 2, "unknown key"},
+        {"[disk]\nme = 1\nme = 2\n", 3, "duplicate key"},
+        {"[disk]\nme = 1,\n  x\n", 2, "item 2"},
+        {"\n[nosuch]\n\nk = 1\n", 2, "unknown section"},
+        {"[bearing]\nomega1 = 1\n", 2, "did you mean [bearing] Omega1"},
+        {"[bear]\nk = 1\n", 1, "unknown section"},
+        {"[bearing]\nzeta = abc\n", 2, "not a finite number"},
+        {"[bearing]\nzeta = nan\n", 2, "not a finite number"},
+        {"[bearing]\nzeta = inf\n", 2, "not a finite number"},
+        {"[bearing]\nzeta = 1e999\n", 2, "not a finite number"},
+        {"[bearing]\nzeta = 2\n", 2, "out of range"},
+        {"[bearing]\nk = 0\n", 2, "out of range"},
+        {"[bearing]\nk = 1\n\nOmega1 = 100\n", 4, "two forms of one parameter"},
+        {"[disk]\nme = 1,,2\n", 2, "item 2"},
+        {"[disk]\nme = 1, -2\n", 2, "out of range"},
+        {"[solver]\nsteps = 2.5\n", 2, "not an integer"},
+        {"[solver]\nsteps = 0\n", 2, "out of range"},
+        {"[solver]\nmethod = euler\n", 2, "not one of exact|thesis|rkgill"},
+        {"[output]\nhistory = maybe\n", 2, "not a boolean"},
+        {"k = 1\n", 1, "before any [section]"},
+        {"[bearing]\nthis is not a key\n", 2, "syntax error"},
+        {"[bearing\nk = 1\n", 1, "syntax error"},
+        {"[bearing]\nzeta =\n", 2, "empty value"},
+        {"[bearing]\nzeta = 0.1\n  2\n", 3, "indented line"},
+        {"[disk]\nme = 1,\n", 2, "item 2"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        hdd_scenario *sc = make();
+        hdd_error e;
+        int rc = load(sc, cases[i].text, &e);
+        if (rc != HDD_EPARSE || e.line != cases[i].line || !strstr(e.msg, cases[i].needle))
+            fail_msg("case %zu: rc %d line %ld msg '%s' (want line %ld, '%s')", i, rc, e.line, e.msg, cases[i].line,
+                     cases[i].needle);
+        assert_string_equal(e.file, "s.ini");
+        hdd_scenario_free(sc);
+    }
+    /* a line longer than inih's buffer */
+    char big[600];
+    memset(big, ' ', sizeof big);
+    memcpy(big, "[bearing]\nzeta = 0.1", 20);
+    big[sizeof big - 2] = '\n';
+    big[sizeof big - 1] = '\0';
+    hdd_scenario *sc = make();
+    hdd_error e;
+    assert_int_equal(load(sc, big, &e), HDD_EPARSE);
+    assert_int_equal(e.line, 2);
+    assert_non_null(strstr(e.msg, "longer than"));
+    hdd_scenario_free(sc);
+}
+
+static void test_set_and_forms(void **state)
+{
+    (void)state;
+    hdd_scenario *sc = make();
+    hdd_error e;
+    hdd_error_clear(&e);
+    /* a form given by --set replaces the default form */
+    assert_int_equal(hdd_scenario_set(sc, "bearing.Omega1=150", &e), HDD_OK);
+    assert_int_equal(hdd_scenario_source(sc, "bearing", "k"), HDD_SRC_NONE);
+    assert_int_equal(hdd_scenario_source(sc, "bearing", "Omega1"), HDD_SRC_SET);
+    /* a form in a file replaces a form from --set given earlier, and vice versa */
+    assert_int_equal(load(sc, "[bearing]\nk = 1e6\n", &e), HDD_OK);
+    assert_int_equal(hdd_scenario_source(sc, "bearing", "Omega1"), HDD_SRC_NONE);
+    assert_true(hdd_scenario_real(sc, "bearing", "k") == 1e6);
+    assert_int_equal(hdd_scenario_set(sc, "bearing.Omega1 = 120", &e), HDD_OK);
+    assert_int_equal(hdd_scenario_source(sc, "bearing", "k"), HDD_SRC_NONE);
+    /* --set errors */
+    const char *bad[] = {"bearing.zeta", "zeta=1", "bearing.zeta=x", "bearing.nokey=1", "nosec.k=1", "bearing.zeta=5",
+                         ".k=1"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        hdd_error_clear(&e);
+        assert_int_equal(hdd_scenario_set(sc, bad[i], &e), HDD_EPARSE);
+        assert_string_equal(e.file, "--set");
+        assert_true(strlen(e.msg) > 10);
+    }
+    /* errors raised later by an analysis point at the key's origin */
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_scenario_fail(sc, "bearing", "Omega1", &e, "too %s", "big"), HDD_EPARSE);
+    assert_non_null(strstr(e.msg, "--set bearing.Omega1: too big"));
+    hdd_scenario_free(sc);
+}
+
+static char *tmpdir(void)
+{
+    static char tpl[256];
+    const char *base = getenv("TMPDIR");
+    snprintf(tpl, sizeof tpl, "%s/hddyn-io-XXXXXX", base ? base : "/tmp");
+    assert_non_null(mkdtemp(tpl));
+    return tpl;
+}
+
+static void slurp(const char *path, char *buf, size_t len)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    size_t n = fread(buf, 1, len - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+}
+
+static size_t count_entries(const char *dir)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "ls -A '%s' | wc -l", dir);
+    FILE *p = popen(cmd, "r");
+    size_t n = 0;
+    assert_int_equal(fscanf(p, "%zu", &n), 1);
+    pclose(p);
+    return n;
+}
+
+static void test_outset_atomic(void **state)
+{
+    (void)state;
+    char *dir = tmpdir();
+    char path[512], buf[256];
+    snprintf(path, sizeof path, "%s/a.csv", dir);
+    FILE *f0 = fopen(path, "w");
+    fputs("old\n", f0);
+    fclose(f0);
+
+    /* a run that fails before commit leaves the earlier file and no temporaries */
+    hdd_outset *os;
+    FILE *f;
+    assert_int_equal(hdd_outset_create(dir, &os, NULL), HDD_OK);
+    assert_int_equal(hdd_outset_fopen(os, "a.csv", &f, NULL), HDD_OK);
+    fputs("new\n", f);
+    assert_int_equal(hdd_outset_fopen(os, "b.csv", &f, NULL), HDD_OK);
+    fputs("b\n", f);
+    slurp(path, buf, sizeof buf);
+    assert_string_equal(buf, "old\n");
+    hdd_outset_free(os);
+    slurp(path, buf, sizeof buf);
+    assert_string_equal(buf, "old\n");
+    assert_int_equal(count_entries(dir), 1);
+
+    /* a committed run replaces it */
+    assert_int_equal(hdd_outset_create(dir, &os, NULL), HDD_OK);
+    assert_int_equal(hdd_outset_fopen(os, "a.csv", &f, NULL), HDD_OK);
+    fputs("new\n", f);
+    const char *tmp;
+    assert_int_equal(hdd_outset_path(os, "c.txt", &tmp, NULL), HDD_OK);
+    FILE *g = fopen(tmp, "w");
+    fputs("c\n", g);
+    fclose(g);
+    assert_int_equal(hdd_outset_fopen(os, "a.csv", &f, NULL), HDD_EINVAL); /* twice */
+    assert_int_equal(hdd_outset_commit(os, NULL), HDD_OK);
+    hdd_outset_free(os);
+    slurp(path, buf, sizeof buf);
+    assert_string_equal(buf, "new\n");
+    assert_int_equal(count_entries(dir), 2);
+
+    /* a new directory that a failed run created is removed again */
+    char sub[512];
+    snprintf(sub, sizeof sub, "%s/x/y", dir);
+    assert_int_equal(hdd_outset_create(sub, &os, NULL), HDD_OK);
+    assert_int_equal(hdd_outset_fopen(os, "a.csv", &f, NULL), HDD_OK);
+    hdd_outset_free(os);
+    struct stat st;
+    assert_int_not_equal(stat(sub, &st), 0);
+
+    /* an output path that is a file */
+    hdd_error e;
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_outset_create(path, &os, &e), HDD_EUSAGE);
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+static void test_fmt_real_round_trips(void **state)
+{
+    (void)state;
+    const double v[] = {0.1, 1.0 / 3.0, 19314.2, -2.5e-300, 1e22, 5e-324};
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        char b[40];
+        hdd_fmt_real(b, sizeof b, v[i]);
+        assert_true(strtod(b, NULL) == v[i]);
+    }
+    char b[40];
+    hdd_fmt_real(b, sizeof b, 0.1);
+    assert_string_equal(b, "0.1");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_defaults_and_values), cmocka_unit_test(test_bad_inputs_name_the_line),
+        cmocka_unit_test(test_set_and_forms),       cmocka_unit_test(test_outset_atomic),
+        cmocka_unit_test(test_fmt_real_round_trips),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,174 @@
+/* test_rotor.c: the spindle model against thesis Table 4.2, closed-form chains, eigen
+ * residuals, and modal superposition against the direct complex solve. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <complex.h>
+#include <math.h>
+#include <string.h>
+
+#include "hddyn/rotor.h"
+
+static const double table42_whirl[8] = {19310, 57670, 94930, 129800, 160700, 186300, 205400, 217200};
+static const double table42_torsion[8] = {1921, 5705, 9315, 12630, 15540, 17930, 19700, 20800};
+
+static hdd_rotor_model *thesis_model(void)
+{
+    hdd_rotor_geometry g = {8, 0.0635, 68.6e9, 26.5e9, 0.032, 0.028, 0.105, 0.00066, 2710};
+    hdd_rotor_model *m = NULL;
+    hdd_error e;
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_rotor_model_from_geometry(&g, &m, &e), HDD_OK);
+    return m;
+}
+
+static void test_table_4_2(void **state)
+{
+    (void)state;
+    hdd_rotor_model *m = thesis_model();
+    hdd_rotor_modes w, t;
+    assert_int_equal(hdd_rotor_modes_solve(m, HDD_ROTOR_WHIRL, &w, NULL), HDD_OK);
+    assert_int_equal(hdd_rotor_modes_solve(m, HDD_ROTOR_TORSION, &t, NULL), HDD_OK);
+    /* Table 4.2 prints 4 significant digits; the issue asks for 0.1% */
+    for (int k = 0; k < 8; k++) {
+        assert_true(fabs(w.freq_hz[k] / table42_whirl[k] - 1) < 1e-3);
+        assert_true(fabs(t.freq_hz[k] / table42_torsion[k] - 1) < 1e-3);
+    }
+    /* round-off level: the chains are 8x8 with entries ~1e10 */
+    assert_true(w.residual < 1e-13);
+    assert_true(t.residual < 1e-13);
+    assert_true(w.orth_error < 1e-12);
+    assert_true(t.orth_error < 1e-12);
+    hdd_rotor_modes_free(&w);
+    hdd_rotor_modes_free(&t);
+    hdd_rotor_model_free(m);
+}
+
+/* Fixed-free chain of n equal masses and springs: w_j = 2 sqrt(k/m) sin((2j-1) pi / (2(2n+1))). */
+static void test_uniform_chain_closed_form(void **state)
+{
+    (void)state;
+    const size_t sizes[] = {1, 2, 8, 50};
+    for (size_t s = 0; s < 4; s++) {
+        size_t n = sizes[s];
+        hdd_rotor_model *m;
+        assert_int_equal(hdd_rotor_model_create(n, &m, NULL), HDD_OK);
+        for (size_t i = 0; i < n; i++) {
+            m->mass[i] = 2.0;
+            m->inertia[i] = 0.5;
+            m->k_whirl[i] = 3.0e4;
+            m->k_torsion[i] = 7.0e2;
+        }
+        hdd_rotor_modes w, t;
+        assert_int_equal(hdd_rotor_modes_solve(m, HDD_ROTOR_WHIRL, &w, NULL), HDD_OK);
+        assert_int_equal(hdd_rotor_modes_solve(m, HDD_ROTOR_TORSION, &t, NULL), HDD_OK);
+        for (size_t j = 1; j <= n; j++) {
+            double arg = (2.0 * (double)j - 1) * M_PI / (2.0 * (2.0 * (double)n + 1));
+            double ww = 2 * sqrt(3.0e4 / 2.0) * sin(arg), wt = 2 * sqrt(7.0e2 / 0.5) * sin(arg);
+            assert_true(fabs(w.omega[j - 1] / ww - 1) < 1e-11);
+            assert_true(fabs(t.omega[j - 1] / wt - 1) < 1e-11);
+        }
+        hdd_rotor_modes_free(&w);
+        hdd_rotor_modes_free(&t);
+        hdd_rotor_model_free(m);
+    }
+}
+
+static void test_modal_equals_direct(void **state)
+{
+    (void)state;
+    hdd_rotor_model *m = thesis_model();
+    m->k9_whirl = 1e8; /* exercise the end stiffness too */
+    double me[8], ph[8], zw[8], zt[8];
+    for (int i = 0; i < 8; i++) {
+        me[i] = 1e-6 * (1 + i);
+        ph[i] = 45.0 * i;
+        zw[i] = 0.01 + 0.005 * i;
+        zt[i] = 0.02;
+    }
+    hdd_rotor_excitation ex = {me, ph, zw, zt, 0.05, 3.0, 0};
+    hdd_rotor_plan *p;
+    assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
+    const hdd_rotor_modes *w = hdd_rotor_plan_modes(p, HDD_ROTOR_WHIRL);
+    const hdd_rotor_modes *t = hdd_rotor_plan_modes(p, HDD_ROTOR_TORSION);
+    /* speeds through the resonances: whirl mode 1, torsion mode 1 (order 3), plus ordinary */
+    double speeds[] = {3000, 60 * w->freq_hz[0], 60 * t->freq_hz[0] / 3.0, 60 * w->freq_hz[3] * 1.01, 1e6};
+    for (size_t s = 0; s < 5; s++) {
+        double a[4][8], b[4][8];
+        assert_int_equal(hdd_rotor_response_modal(p, speeds[s], a[0], a[1], a[2], a[3]), HDD_OK);
+        assert_int_equal(hdd_rotor_response_direct(p, speeds[s], b[0], b[1], b[2], b[3]), HDD_OK);
+        for (int c = 0; c < 2; c++) {
+            double num = 0, den = 0;
+            for (int i = 0; i < 8; i++) {
+                num = fmax(num, hypot(a[2 * c][i] - b[2 * c][i], a[2 * c + 1][i] - b[2 * c + 1][i]));
+                den = fmax(den, hypot(b[2 * c][i], b[2 * c + 1][i]));
+            }
+            assert_true(den > 0);
+            assert_true(num / den < 1e-9);
+        }
+    }
+    hdd_rotor_plan_free(p);
+    hdd_rotor_model_free(m);
+}
+
+/* One station: X = me w^2 / (k - m w^2 + 2 i zeta sqrt(k m) w). */
+static void test_single_station_analytic(void **state)
+{
+    (void)state;
+    hdd_rotor_model *m;
+    assert_int_equal(hdd_rotor_model_create(1, &m, NULL), HDD_OK);
+    m->mass[0] = 0.3;
+    m->inertia[0] = 0.01;
+    m->k_whirl[0] = 1e7;
+    m->k_torsion[0] = 1e4;
+    double me = 2e-6, ph = 30, zeta = 0.05, zt = 0.1;
+    hdd_rotor_excitation ex = {&me, &ph, &zeta, &zt, 0.2, 0, 100.0};
+    hdd_rotor_plan *p;
+    assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
+    double rpm = 40000, w = 2 * M_PI * rpm / 60, wt = 2 * M_PI * 100.0;
+    double xr, xi, tr, ti;
+    assert_int_equal(hdd_rotor_response_modal(p, rpm, &xr, &xi, &tr, &ti), HDD_OK);
+    double complex X = me * w * w * cexp(I * ph * M_PI / 180) /
+                       (1e7 - 0.3 * w * w + 2 * I * zeta * sqrt(1e7 * 0.3) * w);
+    double complex T = 0.2 / (1e4 - 0.01 * wt * wt + 2 * I * zt * sqrt(1e4 * 0.01) * wt);
+    assert_true(cabs(xr + I * xi - X) / cabs(X) < 1e-12);
+    assert_true(cabs(tr + I * ti - T) / cabs(T) < 1e-12);
+    hdd_rotor_plan_free(p);
+    hdd_rotor_model_free(m);
+}
+
+static void test_bad_models(void **state)
+{
+    (void)state;
+    hdd_rotor_model *m = thesis_model();
+    hdd_error e;
+    hdd_error_clear(&e);
+    m->mass[3] = -1;
+    hdd_rotor_modes w;
+    assert_int_equal(hdd_rotor_modes_solve(m, HDD_ROTOR_WHIRL, &w, &e), HDD_EINVAL);
+    assert_non_null(strstr(e.msg, "station 4"));
+    m->mass[3] = NAN;
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_rotor_model_validate(m, &e), HDD_EINVAL);
+    hdd_rotor_model_free(m);
+    hdd_rotor_model *big = NULL;
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_rotor_model_create(100000, &big, &e), HDD_ELIMIT);
+    assert_null(big);
+    hdd_rotor_geometry g = {8, 0.0635, 68.6e9, 26.5e9, 0.0, 0.028, 0.105, 0.00066, 2710};
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_rotor_model_from_geometry(&g, &big, &e), HDD_EINVAL);
+    assert_non_null(strstr(e.msg, "L1"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_table_4_2),           cmocka_unit_test(test_uniform_chain_closed_form),
+        cmocka_unit_test(test_modal_equals_direct), cmocka_unit_test(test_single_station_analytic),
+        cmocka_unit_test(test_bad_models),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
