@@ -15,6 +15,8 @@ typedef struct hdd_cli_command {
     const char *summary;                 /* one line for `hddyn help` */
     int (*run)(int argc, char **argv);   /* argv[0] is the command name; returns exit code */
     void (*help)(void);                  /* prints `hddyn help <name>` */
+    const hdd_key_spec *keys;            /* scenario key table, or NULL */
+    const size_t *nkeys;                 /* its length */
 } hdd_cli_command;
 
 /* Common options shared by the analysis commands. */

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "hddyn/rotor.h"
 
 volatile sig_atomic_t hdd_cli_interrupted = 0;
 
@@ -15,8 +16,8 @@ static void on_signal(int sig)
 
 static const hdd_cli_command commands[] = {
     {"spindle", "natural frequencies, mode shapes, critical speeds and forced response of the disk spindle (thesis ch. 4)",
-     hdd_cmd_spindle, hdd_cmd_spindle_help},
-    {NULL, NULL, NULL, NULL},
+     hdd_cmd_spindle, hdd_cmd_spindle_help, hdd_spindle_keys, &hdd_spindle_nkeys},
+    {NULL, NULL, NULL, NULL, NULL, NULL},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0] - 1;
 
@@ -63,6 +64,14 @@ int main(int argc, char **argv)
         if (!c) {
             fprintf(stderr, "hddyn help: unknown command '%s' (try: hddyn help)\n", argv[2]);
             return 2;
+        }
+        if (argc > 3 && strcmp(argv[3], "--markdown") == 0) {
+            if (!c->keys) {
+                fprintf(stderr, "hddyn help: '%s' has no scenario keys\n", argv[2]);
+                return 2;
+            }
+            hdd_scenario_write_doc(c->keys, *c->nkeys, stdout, 1);
+            return 0;
         }
         c->help();
         return 0;

@@ -709,6 +709,8 @@ void hdd_scenario_write_doc(const hdd_key_spec *specs, size_t n, FILE *f, int ma
         const char *unit = (s->unit && s->unit[0]) ? s->unit : "-";
         const char *def = s->def ? s->def : "(none)";
         if (markdown) {
+            for (char *q = range; *q; q++)
+                if (*q == '|') *q = '/';
             fprintf(f, "| %s | `%s` | %s | %s | %s | %s | %s%s%s%s |\n", s->section, s->key, type_name(s->type), unit,
                     def, range, s->doc ? s->doc : "", forms[0] ? " Alternative to " : "", forms,
                     forms[0] ? "; giving one form replaces the others." : "");
