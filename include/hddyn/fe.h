@@ -51,14 +51,14 @@ typedef struct hdd_fe_loc {
 } hdd_fe_loc;
 
 typedef enum hdd_fe_elem_type {
-    HDD_FE_B31 = 0,  /* 2-node 3D Timoshenko beam */
-    HDD_FE_S3,       /* 3-node shell */
-    HDD_FE_S4,       /* 4-node shell (full integration, MITC4 shear) */
-    HDD_FE_S4R,      /* 4-node shell, treated like S4 (MITC4 needs no hourglass control) */
-    HDD_FE_MASS,     /* 1-node point mass */
-    HDD_FE_ROTARYI,  /* 1-node rotary inertia */
-    HDD_FE_SPRING1,  /* 1-node spring to ground in one DOF */
-    HDD_FE_SPRING2,  /* 2-node spring between a DOF of each node */
+    HDD_FE_B31 = 0, /* 2-node 3D Timoshenko beam */
+    HDD_FE_S3,      /* 3-node shell */
+    HDD_FE_S4,      /* 4-node shell (full integration, MITC4 shear) */
+    HDD_FE_S4R,     /* 4-node shell, treated like S4 (MITC4 needs no hourglass control) */
+    HDD_FE_MASS,    /* 1-node point mass */
+    HDD_FE_ROTARYI, /* 1-node rotary inertia */
+    HDD_FE_SPRING1, /* 1-node spring to ground in one DOF */
+    HDD_FE_SPRING2, /* 2-node spring between a DOF of each node */
     HDD_FE_NTYPES
 } hdd_fe_elem_type;
 
@@ -78,25 +78,25 @@ typedef struct hdd_fe_node {
 typedef struct hdd_fe_element {
     long id;
     hdd_fe_elem_type type;
-    int nnode;       /* hdd_fe_elem_nnodes(type) */
-    long node[4];    /* node ids (not indices), first nnode used */
+    int nnode;    /* hdd_fe_elem_nnodes(type) */
+    long node[4]; /* node ids (not indices), first nnode used */
     hdd_fe_loc loc;
 } hdd_fe_element;
 
 typedef struct hdd_fe_material {
     char name[HDD_FE_NAME_MAX + 1];
     int has_elastic, has_density;
-    double E, nu, rho;   /* Young's modulus, Poisson's ratio, density */
-    hdd_fe_loc loc;      /* of *MATERIAL */
+    double E, nu, rho; /* Young's modulus, Poisson's ratio, density */
+    hdd_fe_loc loc;    /* of *MATERIAL */
     hdd_fe_loc loc_elastic, loc_density;
 } hdd_fe_material;
 
 typedef enum hdd_fe_beam_shape {
-    HDD_FE_RECT = 0,  /* dim: a (width along local 1 / n1), b (height along local 2) */
-    HDD_FE_CIRC,      /* dim: r */
-    HDD_FE_PIPE,      /* dim: r (outer radius), t (wall) */
-    HDD_FE_BOX,       /* dim: a, b (outer), t1, t2, t3, t4 (Abaqus order: wall thicknesses
-                         at local +1 side, +2 side, -1 side, -2 side) */
+    HDD_FE_RECT = 0, /* dim: a (width along local 1 / n1), b (height along local 2) */
+    HDD_FE_CIRC,     /* dim: r */
+    HDD_FE_PIPE,     /* dim: r (outer radius), t (wall) */
+    HDD_FE_BOX,      /* dim: a, b (outer), t1, t2, t3, t4 (Abaqus order: wall thicknesses
+                        at local +1 side, +2 side, -1 side, -2 side) */
     HDD_FE_NSHAPES
 } hdd_fe_beam_shape;
 
@@ -109,9 +109,9 @@ typedef struct hdd_fe_beam_section {
     char elset[HDD_FE_NAME_MAX + 1];
     char material[HDD_FE_NAME_MAX + 1];
     hdd_fe_beam_shape shape;
-    double dim[6];        /* first hdd_fe_beam_shape_ndim(shape) used */
-    int has_n1;           /* 0: default n1 = (0, 0, -1) as in Abaqus */
-    double n1[3];         /* approximate direction of the section's local 1 axis */
+    double dim[6]; /* first hdd_fe_beam_shape_ndim(shape) used */
+    int has_n1;    /* 0: default n1 = (0, 0, -1) as in Abaqus */
+    double n1[3];  /* approximate direction of the section's local 1 axis */
     hdd_fe_loc loc;
 } hdd_fe_beam_section;
 
@@ -140,7 +140,7 @@ typedef struct hdd_fe_rotary_prop {
  * the first node (SPRING1: to ground) and dof2 of the second node (SPRING2). DOFs 1..6. */
 typedef struct hdd_fe_spring_prop {
     char elset[HDD_FE_NAME_MAX + 1];
-    int dof1, dof2;       /* dof2 = 0 for SPRING1 */
+    int dof1, dof2; /* dof2 = 0 for SPRING1 */
     double k;
     hdd_fe_loc loc;
 } hdd_fe_spring_prop;
@@ -148,18 +148,19 @@ typedef struct hdd_fe_spring_prop {
 typedef enum hdd_fe_set_kind { HDD_FE_NSET = 0, HDD_FE_ELSET = 1 } hdd_fe_set_kind;
 
 typedef struct hdd_fe_set {
-    char name[HDD_FE_NAME_MAX + 1];  /* compared case-insensitively */
+    char name[HDD_FE_NAME_MAX + 1]; /* compared case-insensitively */
     hdd_fe_set_kind kind;
     size_t n, cap;
-    long *ids;            /* member node or element ids, in order of addition */
-    hdd_fe_loc loc;       /* where the set was first named */
+    long *ids;        /* member node or element ids, in order of addition */
+    hdd_fe_loc *locs; /* where each member was added */
+    hdd_fe_loc loc;   /* where the set was first named */
 } hdd_fe_set;
 
 /* *BOUNDARY: fixes DOFs first..last (1..6) of one node (nset[0] == '\0') or of every node
  * of a node set. Only homogeneous (zero) conditions exist in a modal analysis. */
 typedef struct hdd_fe_boundary {
     char nset[HDD_FE_NAME_MAX + 1];
-    long node;            /* used when nset is empty */
+    long node; /* used when nset is empty */
     int first, last;
     hdd_fe_loc loc;
 } hdd_fe_boundary;
@@ -173,22 +174,32 @@ typedef struct hdd_fe_frequency {
     hdd_fe_loc loc;
 } hdd_fe_frequency;
 
-typedef struct hdd_fe_index hdd_fe_index;  /* private: id -> index hash maps */
+typedef struct hdd_fe_index hdd_fe_index; /* private: id -> index hash maps */
 
 typedef struct hdd_fe_model {
-    char *heading;                 /* *HEADING text or NULL */
-    char **sources;                /* file names, see hdd_fe_model_add_source */
+    char *heading;  /* *HEADING text or NULL */
+    char **sources; /* file names, see hdd_fe_model_add_source */
     int nsources;
-    hdd_fe_node *nodes;            size_t nnodes;
-    hdd_fe_element *elems;         size_t nelems;
-    hdd_fe_material *materials;    size_t nmaterials;
-    hdd_fe_beam_section *beams;    size_t nbeams;
-    hdd_fe_shell_section *shells;  size_t nshells;
-    hdd_fe_mass_prop *masses;      size_t nmasses;
-    hdd_fe_rotary_prop *rotary;    size_t nrotary;
-    hdd_fe_spring_prop *springs;   size_t nsprings;
-    hdd_fe_set *sets;              size_t nsets;
-    hdd_fe_boundary *bcs;          size_t nbcs;
+    hdd_fe_node *nodes;
+    size_t nnodes;
+    hdd_fe_element *elems;
+    size_t nelems;
+    hdd_fe_material *materials;
+    size_t nmaterials;
+    hdd_fe_beam_section *beams;
+    size_t nbeams;
+    hdd_fe_shell_section *shells;
+    size_t nshells;
+    hdd_fe_mass_prop *masses;
+    size_t nmasses;
+    hdd_fe_rotary_prop *rotary;
+    size_t nrotary;
+    hdd_fe_spring_prop *springs;
+    size_t nsprings;
+    hdd_fe_set *sets;
+    size_t nsets;
+    hdd_fe_boundary *bcs;
+    size_t nbcs;
     hdd_fe_frequency frequency;
     /* capacities and the id maps: private */
     size_t cap_[10];
@@ -225,9 +236,8 @@ int hdd_fe_material_set_elastic(hdd_fe_model *m, size_t idx, double E, double nu
 int hdd_fe_material_set_density(hdd_fe_model *m, size_t idx, double rho, hdd_fe_loc at, hdd_error *err);
 
 /* n1 may be NULL (default orientation). dim: hdd_fe_beam_shape_ndim(shape) values. */
-int hdd_fe_model_add_beam_section(hdd_fe_model *m, const char *elset, const char *material,
-                                  hdd_fe_beam_shape shape, const double *dim, const double *n1, hdd_fe_loc at,
-                                  hdd_error *err);
+int hdd_fe_model_add_beam_section(hdd_fe_model *m, const char *elset, const char *material, hdd_fe_beam_shape shape,
+                                  const double *dim, const double *n1, hdd_fe_loc at, hdd_error *err);
 int hdd_fe_model_add_shell_section(hdd_fe_model *m, const char *elset, const char *material, double thickness,
                                    hdd_fe_loc at, hdd_error *err);
 int hdd_fe_model_add_mass(hdd_fe_model *m, const char *elset, double mass, hdd_fe_loc at, hdd_error *err);
@@ -244,16 +254,15 @@ int hdd_fe_model_add_spring(hdd_fe_model *m, const char *elset, int dof1, int do
 int hdd_fe_model_set_add(hdd_fe_model *m, hdd_fe_set_kind kind, const char *name, long id, hdd_fe_loc at,
                          hdd_error *err);
 /* Declares an (possibly empty) set. */
-int hdd_fe_model_set_declare(hdd_fe_model *m, hdd_fe_set_kind kind, const char *name, hdd_fe_loc at,
-                             hdd_error *err);
+int hdd_fe_model_set_declare(hdd_fe_model *m, hdd_fe_set_kind kind, const char *name, hdd_fe_loc at, hdd_error *err);
 
 /* Boundary: nset NULL or "" fixes node `node`; otherwise every node of set nset.
  * 1 <= first <= last <= 6. ENCASTRE is 1..6, PINNED 1..3. */
 int hdd_fe_model_add_boundary(hdd_fe_model *m, const char *nset, long node, int first, int last, hdd_fe_loc at,
                               hdd_error *err);
 /* *FREQUENCY: nmodes >= 1; fmin_hz / fmax_hz NULL when not given. */
-int hdd_fe_model_set_frequency(hdd_fe_model *m, int nmodes, const double *fmin_hz, const double *fmax_hz,
-                               hdd_fe_loc at, hdd_error *err);
+int hdd_fe_model_set_frequency(hdd_fe_model *m, int nmodes, const double *fmin_hz, const double *fmax_hz, hdd_fe_loc at,
+                               hdd_error *err);
 
 /* Lookups: index of a node / element by id, or -1. Set by name and kind, or NULL. */
 long hdd_fe_model_node_index(const hdd_fe_model *m, long id);
@@ -272,29 +281,31 @@ int hdd_fe_model_validate(const hdd_fe_model *m, hdd_error *err);
 
 /* ---- Modal analysis ------------------------------------------------------------------ */
 
-#define HDD_FE_DOF_ALL 0x3Fu   /* bit d-1 set for each kept DOF d */
+#define HDD_FE_DOF_ALL 0x3Fu /* bit d-1 set for each kept DOF d */
 
 typedef enum hdd_fe_solver {
-    HDD_FE_SOLVER_AUTO = 0,    /* dense if free DOFs <= dense_max, else sparse */
-    HDD_FE_SOLVER_DENSE,       /* LAPACK dsygvx on the full matrices */
-    HDD_FE_SOLVER_SPARSE       /* ARPACK shift-invert Lanczos on a CHOLMOD LDL^T */
+    HDD_FE_SOLVER_AUTO = 0, /* dense if free DOFs <= dense_max, else sparse */
+    HDD_FE_SOLVER_DENSE,    /* LAPACK dsygvx on the full matrices */
+    HDD_FE_SOLVER_SPARSE    /* ARPACK shift-invert Lanczos on a CHOLMOD LDL^T */
 } hdd_fe_solver;
 
 typedef struct hdd_fe_options {
-    int nmodes;            /* modes wanted; 0: from *FREQUENCY, else 10 */
-    unsigned dof_mask;     /* DOFs kept at every node (HDD_FE_DOF_ALL default) */
+    int nmodes;        /* modes wanted; 0: from *FREQUENCY, else 10 */
+    unsigned dof_mask; /* DOFs kept at every node (HDD_FE_DOF_ALL default) */
     hdd_fe_solver solver;
-    size_t dense_max;      /* AUTO threshold on free DOFs (default 2000) */
-    double shift;          /* sigma in (rad/s)^2 for shift-invert; < 0 (default -1): the
-                              solver picks a negative shift from the stiffness scale so
-                              that free structures factor */
-    double tol;            /* ARPACK relative tolerance (default 1e-10) */
-    int maxiter;           /* ARPACK restarts (default 1000) */
-    double zero_tol;       /* modes with |omega| < zero_tol * omega_scale count as rigid
-                              (zero) modes; default 1e-4 */
-    int has_ref;           /* reference point for participation and inertia given */
-    double ref[3];         /* default: centroid of the constrained nodes, or the centre
-                              of mass when nothing is constrained */
+    size_t dense_max;                    /* AUTO threshold on free DOFs (default 500) */
+    double shift;                        /* sigma in (rad/s)^2 for shift-invert; < 0 (default -1): the
+                                            solver picks sigma = -1e-12 lambda_ref (see zero_tol), which
+                                            makes K - sigma M positive definite for free structures, and
+                                            raises it if the factorisation still fails */
+    double tol;                          /* ARPACK relative tolerance (default 1e-10) */
+    int maxiter;                         /* ARPACK restarts (default 1000) */
+    double zero_tol;                     /* a mode is rigid (zero) when |omega2| < zero_tol * lambda_ref,
+                                            lambda_ref = max K_ii / M_ii over the free DOFs (an estimate
+                                            of the top of the spectrum); default 1e-13 */
+    int has_ref;                         /* reference point for participation and inertia given */
+    double ref[3];                       /* default: centroid of the constrained nodes, or the centre
+                                            of mass when nothing is constrained */
     const volatile sig_atomic_t *cancel; /* polled between iterations; HDD_EINTR */
 } hdd_fe_options;
 
@@ -304,12 +315,12 @@ void hdd_fe_options_default(hdd_fe_options *o);
 int hdd_fe_dofs_parse(const char *list, unsigned *mask, hdd_error *err);
 
 typedef struct hdd_fe_modes {
-    size_t nmodes;         /* modes found (may be < requested in a frequency window) */
-    size_t nnodes;         /* = model->nnodes; shapes are per model node, in model order */
-    size_t ndof_free;      /* equations solved after constraints and DOF restriction */
-    double *omega2;        /* eigenvalues (rad/s)^2, ascending; rigid modes set to 0 */
-    double *freq_hz;       /* sqrt(max(omega2, 0)) / (2 pi) */
-    int *rigid;            /* 1 for a zero (rigid-body) mode */
+    size_t nmodes;    /* modes found (may be < requested in a frequency window) */
+    size_t nnodes;    /* = model->nnodes; shapes are per model node, in model order */
+    size_t ndof_free; /* equations solved after constraints and DOF restriction */
+    double *omega2;   /* eigenvalues (rad/s)^2, ascending; rigid modes set to 0 */
+    double *freq_hz;  /* sqrt(max(omega2, 0)) / (2 pi) */
+    int *rigid;       /* 1 for a zero (rigid-body) mode */
     size_t nrigid;
     double *shape;         /* 6*nnodes x nmodes, column-major: ux uy uz rx ry rz per node,
                               0 at constrained or removed DOFs; scaled so the largest
@@ -342,19 +353,19 @@ void hdd_fe_modes_free(hdd_fe_modes *r);
 /* Sparse symmetric matrix, compressed sparse column, upper triangle (row <= col) stored. */
 typedef struct hdd_fe_csc {
     size_t n;
-    size_t *colptr;        /* n + 1 */
-    size_t *rowind;        /* colptr[n] */
+    size_t *colptr; /* n + 1 */
+    size_t *rowind; /* colptr[n] */
     double *val;
 } hdd_fe_csc;
 
 typedef struct hdd_fe_system {
     size_t nnodes;
-    size_t ndof_all;       /* 6 * nnodes */
-    size_t ndof;           /* free equations */
-    long *eq;              /* 6*nnodes: equation number of node DOF, or -1 (constrained
-                              or removed) */
+    size_t ndof_all; /* 6 * nnodes */
+    size_t ndof;     /* free equations */
+    long *eq;        /* 6*nnodes: equation number of node DOF, or -1 (constrained
+                        or removed) */
     unsigned dof_mask;
-    hdd_fe_csc K, M;       /* free equations only */
+    hdd_fe_csc K, M;         /* free equations only */
     hdd_fe_csc K_all, M_all; /* all 6*nnodes DOFs, before constraints */
 } hdd_fe_system;
 

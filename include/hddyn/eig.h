@@ -1,0 +1,60 @@
+/* eig.h: generalised symmetric eigenproblems K x = lambda M x, lowest eigenvalues above a
+ * shift sigma, with K - sigma M positive definite and M positive semi-definite.
+ *
+ * Dense: LAPACK dsygvx on the inverted pencil M z = mu (K - sigma M) z, mu = 1/(lambda -
+ * sigma), so that a singular M (massless DOFs) is allowed and a singular K (free
+ * structures) is handled by the shift. Sparse: ARPACK dsaupd/dseupd in shift-invert mode
+ * (mode 3, B = M) on a CHOLMOD factorisation of K - sigma M (supernodal LL^T; simplicial
+ * LDL^T when K - sigma M is not positive definite, i.e. a shift inside the spectrum).
+ * Eigenvectors come back M-orthonormal (X^T M X = I). */
+#ifndef HDDYN_EIG_H
+#define HDDYN_EIG_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "hddyn/core.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Lowest nev eigenpairs of dense symmetric K, M (n x n column-major, leading dimension
+ * ld, only the upper triangles are read). lambda[nev] ascending; X (n x nev, leading
+ * dimension ldx) M-orthonormal. Codes: HDD_EINVAL (sizes), HDD_ESINGULAR (K - sigma M not
+ * positive definite), HDD_ELAPACK, HDD_ENOMEM; HDD_ENUMERIC when fewer than nev finite
+ * eigenvalues exist (nev exceeds the rank of M). */
+int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double sigma, size_t nev, double *lambda,
+                  double *X, size_t ldx, hdd_error *err);
+
+typedef struct hdd_eig_sparse_opts {
+    double tol;                          /* ARPACK relative accuracy of Ritz values (default 1e-10) */
+    int maxiter;                         /* Arnoldi restarts (default 1000) */
+    size_t ncv;                          /* Lanczos basis size; 0: max(2 nev + 1, nev + 20), at most n */
+    int allow_ldlt;                      /* 1 (default): fall back to LDL^T when K - sigma M is not positive
+                                            definite; 0: return HDD_ESINGULAR instead */
+    const volatile sig_atomic_t *cancel; /* polled every iteration (HDD_EINTR) */
+} hdd_eig_sparse_opts;
+
+void hdd_eig_sparse_opts_default(hdd_eig_sparse_opts *o);
+
+typedef struct hdd_eig_sparse_info {
+    int iterations;    /* Arnoldi restarts */
+    int nop;           /* operator applications (solves) */
+    size_t factor_nnz; /* entries of the factor */
+    int ldlt;          /* 1 when the LDL^T fallback was used */
+} hdd_eig_sparse_info;
+
+/* Lowest nev eigenpairs above sigma of the sparse pencil (K, M): both upper-triangle CSC
+ * matrices of order n sharing one pattern (colptr[n+1], rowind[colptr[n]]) with values
+ * Kval, Mval. lambda ascending, X (n x nev, ld ldx) M-orthonormal. info may be NULL.
+ * Needs nev < n. Codes: HDD_EINVAL, HDD_ESINGULAR (factorisation failed), HDD_ENOCONV,
+ * HDD_ESOLVER (ARPACK error), HDD_EINTR, HDD_ENOMEM. */
+int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const double *Kval, const double *Mval,
+                   double sigma, size_t nev, const hdd_eig_sparse_opts *opt, double *lambda, double *X, size_t ldx,
+                   hdd_eig_sparse_info *info, hdd_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

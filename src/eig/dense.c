@@ -1,0 +1,83 @@
+/* dense.c: lowest eigenpairs of a dense symmetric pencil with LAPACK dsygvx (eig.h).
+ *
+ * Solves the inverted pencil M z = mu (K - sigma M) z: B = K - sigma M is positive definite
+ * by the caller's choice of sigma, while M may be singular. The largest mu give the lowest
+ * lambda = sigma + 1/mu; z^T B z = 1 means z^T M z = mu, so x = z / sqrt(mu) is
+ * M-normalised. dsygvx computes only the wanted eigenvectors (RANGE = 'I'). */
+#include "hddyn/eig.h"
+
+#include <math.h>
+#include <string.h>
+
+extern void dsygvx_(const int *itype, const char *jobz, const char *range, const char *uplo, const int *n, double *a,
+                    const int *lda, double *b, const int *ldb, const double *vl, const double *vu, const int *il,
+                    const int *iu, const double *abstol, int *m, double *w, double *z, const int *ldz, double *work,
+                    const int *lwork, int *iwork, int *ifail, int *info, size_t, size_t, size_t);
+extern double dlamch_(const char *cmach, size_t);
+
+int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double sigma, size_t nev, double *lambda,
+                  double *X, size_t ldx, hdd_error *err)
+{
+    if (n == 0 || nev == 0 || nev > n || ld < n || ldx < n || n > 46000)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "dense eigensolver: bad sizes (n %zu, nev %zu)", n, nev);
+    int rc = HDD_OK;
+    int N = (int)n, one = 1, il = (int)(n - nev + 1), iu = (int)n, mfound = 0, info = 0, lwork = -1;
+    double *A = hdd_malloc(n * n * sizeof *A), *B = hdd_malloc(n * n * sizeof *B);
+    double *W = hdd_malloc(n * sizeof *W), *Z = hdd_malloc(n * nev * sizeof *Z), *work = NULL;
+    int *iwork = hdd_malloc(5 * n * sizeof *iwork), *ifail = hdd_malloc(n * sizeof *ifail);
+    if (!A || !B || !W || !Z || !iwork || !ifail) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dense eigensolver: out of memory (n = %zu)", n);
+        goto done;
+    }
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i <= j; i++) {
+            A[j * n + i] = M[j * ld + i];
+            B[j * n + i] = K[j * ld + i] - sigma * M[j * ld + i];
+        }
+    double vl = 0, vu = 0, abstol = 2 * dlamch_("S", 1), wq = 0;
+    dsygvx_(&one, "V", "I", "U", &N, A, &N, B, &N, &vl, &vu, &il, &iu, &abstol, &mfound, W, Z, &N, &wq, &lwork, iwork,
+            ifail, &info, 1, 1, 1);
+    lwork = (int)wq;
+    if (lwork < 8 * N) lwork = 8 * N;
+    work = hdd_malloc((size_t)lwork * sizeof *work);
+    if (!work) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dense eigensolver: out of memory");
+        goto done;
+    }
+    dsygvx_(&one, "V", "I", "U", &N, A, &N, B, &N, &vl, &vu, &il, &iu, &abstol, &mfound, W, Z, &N, work, &lwork, iwork,
+            ifail, &info, 1, 1, 1);
+    if (info > N) {
+        rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
+                           "dense eigensolver: K - sigma M is not positive definite (sigma = %g, minor %d)", sigma,
+                           info - N);
+        goto done;
+    }
+    if (info != 0 || mfound != (int)nev) {
+        rc = hdd_error_set(err, HDD_ELAPACK, NULL, 0, "dense eigensolver: dsygvx info %d, %d of %zu eigenvalues", info,
+                           mfound, nev);
+        goto done;
+    }
+    double mumax = fabs(W[nev - 1]);
+    for (size_t k = 0; k < nev; k++) {
+        size_t src = nev - 1 - k; /* largest mu first */
+        double mu = W[src];
+        if (!(mu > 1e-14 * mumax)) {
+            rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0,
+                               "dense eigensolver: only %zu finite eigenvalues (the mass matrix has lower rank)", k);
+            goto done;
+        }
+        lambda[k] = sigma + 1.0 / mu;
+        double sc = 1.0 / sqrt(mu);
+        for (size_t i = 0; i < n; i++)
+            X[k * ldx + i] = Z[src * n + i] * sc;
+    }
+done:
+    hdd_free(A);
+    hdd_free(B);
+    hdd_free(W);
+    hdd_free(Z);
+    hdd_free(work);
+    hdd_free(iwork);
+    hdd_free(ifail);
+    return rc;
+}

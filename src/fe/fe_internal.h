@@ -1,0 +1,60 @@
+/* fe_internal.h: declarations shared by the files of src/fe (not public). */
+#ifndef HDDYN_FE_INTERNAL_H
+#define HDDYN_FE_INTERNAL_H
+
+#include <stdio.h>
+
+#include "hddyn/fe.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define HDD_FE_SRC(m, at) hdd_fe_model_source((m), (at)), (at).line
+
+/* The model with every reference resolved to an index (hdd_fe_resolve). */
+typedef struct hdd_fe_resolved {
+    size_t nelems;
+    size_t *enode; /* 4 per element: node indices */
+    long *prop;    /* index into the property array of the element's type */
+    long *mat;     /* material index for beams and shells, else -1 */
+} hdd_fe_resolved;
+
+/* Validates the model (see hdd_fe_model_validate) and resolves references. */
+int hdd_fe_resolve(const hdd_fe_model *m, hdd_fe_resolved *r, hdd_error *err);
+void hdd_fe_resolved_free(hdd_fe_resolved *r);
+
+/* Section properties in the beam's local axes y = n1 (section axis 1), z = n2 = t x n1. */
+typedef struct hdd_fe_beam_props {
+    double A;        /* area */
+    double Iyy;      /* int z^2 dA: bending in the x-z plane (deflection along z = n2) */
+    double Izz;      /* int y^2 dA: bending in the x-y plane (deflection along y = n1) */
+    double J;        /* St Venant torsion constant */
+    double Ip;       /* polar moment Iyy + Izz (rotary inertia of torsion) */
+    double Asy, Asz; /* shear areas for shear along y and along z */
+} hdd_fe_beam_props;
+
+/* Section properties of a beam section for Poisson ratio nu (shear coefficients).
+ * Returns HDD_EPARSE with a reason in *why for impossible dimensions. */
+int hdd_fe_beam_section_props(const hdd_fe_beam_section *s, double nu, hdd_fe_beam_props *p, const char **why);
+
+/* Local frame of a beam: rows of lam (3x3, row-major: lam[3*i+j]) are t, n1', n2.
+ * Returns HDD_EPARSE when the length is zero or n1 is parallel to the axis. */
+int hdd_fe_beam_frame(const double x1[3], const double x2[3], const double n1[3], double lam[9], double *L);
+
+/* 12x12 global stiffness and consistent mass (column-major) of a B31 Timoshenko beam. */
+int hdd_fe_beam_matrices(const double x1[3], const double x2[3], const double n1[3], const hdd_fe_beam_props *p,
+                         double E, double G, double rho, double *K, double *M);
+
+/* Shell element matrices in global coordinates, 6 DOFs per node (column-major,
+ * 6*nn x 6*nn). nn = 3 (membrane CST + MITC3 bending/shear) or 4 (QM6 membrane + MITC4).
+ * Return HDD_EPARSE for a degenerate (zero area, inverted) element. */
+int hdd_fe_shell_matrices(int nn, const double (*x)[3], double t, double E, double nu, double rho, double *K,
+                          double *M);
+/* Area of a shell element (for validation and mass checks). */
+double hdd_fe_shell_area(int nn, const double (*x)[3]);
+
+/* Drilling stiffness factor: k_drill = HDD_FE_DRILL * G * t * area (see theory.md 5.3). */
+#define HDD_FE_DRILL 1e-3
+
+#endif

@@ -1,0 +1,468 @@
+/* modal.c: modal analysis of an FE model (theory.md 5.5-5.6): assembly, choice of solver
+ * and shift, then the modal quantities: shapes on all nodes, generalised masses,
+ * participation factors and effective masses for the six rigid-body directions about a
+ * reference point, eigen-residuals, and the rigid-body mass properties of the model. */
+#include "fe/fe_internal.h"
+
+#include "hddyn/eig.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <string.h>
+#include <strings.h>
+
+void hdd_fe_options_default(hdd_fe_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->dof_mask = HDD_FE_DOF_ALL;
+    o->solver = HDD_FE_SOLVER_AUTO;
+    o->dense_max = 500;
+    o->shift = -1.0;
+    o->tol = 1e-10;
+    o->maxiter = 1000;
+    o->zero_tol = 1e-13;
+}
+
+int hdd_fe_dofs_parse(const char *list, unsigned *mask, hdd_error *err)
+{
+    static const char *const names[6] = {"ux", "uy", "uz", "rx", "ry", "rz"};
+    unsigned m = 0;
+    const char *p = list ? list : "";
+    while (*p) {
+        while (*p == ',' || isspace((unsigned char)*p))
+            p++;
+        if (!*p) break;
+        const char *q = p;
+        while (*q && *q != ',' && !isspace((unsigned char)*q))
+            q++;
+        size_t len = (size_t)(q - p);
+        int found = 0;
+        if (len == 3 && strncasecmp(p, "all", 3) == 0) {
+            m |= HDD_FE_DOF_ALL;
+            found = 1;
+        }
+        for (int d = 0; d < 6 && !found; d++)
+            if ((len == 2 && strncasecmp(p, names[d], 2) == 0) || (len == 1 && *p == (char)('1' + d))) {
+                m |= 1u << d;
+                found = 1;
+            }
+        if (!found)
+            return hdd_error_set(err, HDD_EUSAGE, NULL, 0,
+                                 "unknown degree of freedom '%.*s' (use ux, uy, uz, rx, ry, rz, 1-6 or all)", (int)len,
+                                 p);
+        p = q;
+    }
+    if (m == 0) return hdd_error_set(err, HDD_EUSAGE, NULL, 0, "empty degree-of-freedom list");
+    *mask = m;
+    return HDD_OK;
+}
+
+void hdd_fe_modes_free(hdd_fe_modes *r)
+{
+    if (!r) return;
+    hdd_free(r->omega2);
+    hdd_free(r->freq_hz);
+    hdd_free(r->rigid);
+    hdd_free(r->shape);
+    hdd_free(r->gen_mass);
+    hdd_free(r->residual);
+    hdd_free(r->partic);
+    hdd_free(r->eff_mass);
+    hdd_free(r);
+}
+
+/* Rigid-body vector d (0..5: ux uy uz rx ry rz about ref) at node DOF (x, dof). */
+static double rigid_value(int d, const double *x, const double *ref, int dof)
+{
+    if (d < 3) return dof == d ? 1.0 : 0.0;
+    if (dof >= 3) return dof == d ? 1.0 : 0.0;
+    double rr[3] = {x[0] - ref[0], x[1] - ref[1], x[2] - ref[2]};
+    int a = d - 3; /* displacement = e_a x rr */
+    double e[3] = {0, 0, 0};
+    e[a] = 1.0;
+    double u[3] = {e[1] * rr[2] - e[2] * rr[1], e[2] * rr[0] - e[0] * rr[2], e[0] * rr[1] - e[1] * rr[0]};
+    return u[dof];
+}
+
+/* 6x6 R^T M_all R about ref. */
+static int rigid_mass(const hdd_fe_model *m, const hdd_fe_system *s, const double *ref, double *out)
+{
+    size_t nd = s->ndof_all;
+    double *R = hdd_malloc(6 * nd * sizeof *R), *MR = hdd_malloc(nd * sizeof *MR);
+    if (!R || !MR) {
+        hdd_free(R);
+        hdd_free(MR);
+        return HDD_ENOMEM;
+    }
+    for (int d = 0; d < 6; d++)
+        for (size_t i = 0; i < nd; i++)
+            R[(size_t)d * nd + i] = rigid_value(d, m->nodes[i / 6].x, ref, (int)(i % 6));
+    for (int b = 0; b < 6; b++) {
+        hdd_fe_csc_symv(&s->M_all, R + (size_t)b * nd, MR);
+        for (int a = 0; a < 6; a++) {
+            double sum = 0;
+            for (size_t i = 0; i < nd; i++)
+                sum += R[(size_t)a * nd + i] * MR[i];
+            out[b * 6 + a] = sum;
+        }
+    }
+    hdd_free(R);
+    hdd_free(MR);
+    return HDD_OK;
+}
+
+static int choose_ref(const hdd_fe_model *m, const hdd_fe_system *s, const hdd_fe_options *opt, double *ref)
+{
+    if (opt->has_ref) {
+        memcpy(ref, opt->ref, 3 * sizeof *ref);
+        return HDD_OK;
+    }
+    /* centroid of the nodes that carry a boundary condition */
+    double c[3] = {0, 0, 0};
+    size_t cnt = 0;
+    for (size_t i = 0; i < m->nbcs; i++) {
+        const hdd_fe_boundary *b = &m->bcs[i];
+        const hdd_fe_set *set = b->nset[0] ? hdd_fe_model_find_set(m, HDD_FE_NSET, b->nset) : NULL;
+        size_t n = set ? set->n : 1;
+        for (size_t k = 0; k < n; k++) {
+            long ni = hdd_fe_model_node_index(m, set ? set->ids[k] : b->node);
+            if (ni < 0) continue;
+            for (int d = 0; d < 3; d++)
+                c[d] += m->nodes[ni].x[d];
+            cnt++;
+        }
+    }
+    if (cnt > 0) {
+        for (int d = 0; d < 3; d++)
+            ref[d] = c[d] / (double)cnt;
+        return HDD_OK;
+    }
+    /* no constraint: centre of mass */
+    double zero[3] = {0, 0, 0}, rb[36];
+    if (rigid_mass(m, s, zero, rb) != HDD_OK) return HDD_ENOMEM;
+    double mass = (rb[0] + rb[7] + rb[14]) / 3.0;
+    if (!(mass > 0)) return HDD_ENUMERIC;
+    ref[0] = rb[5 * 6 + 1] / mass;
+    ref[1] = rb[3 * 6 + 2] / mass;
+    ref[2] = rb[4 * 6 + 0] / mass;
+    return HDD_OK;
+}
+
+/* Dense copy (upper triangle) of a free-DOF CSC matrix. */
+static void to_dense(const hdd_fe_csc *A, double *D)
+{
+    size_t n = A->n;
+    memset(D, 0, n * n * sizeof *D);
+    for (size_t j = 0; j < n; j++)
+        for (size_t p = A->colptr[j]; p < A->colptr[j + 1]; p++)
+            D[j * n + A->rowind[p]] = A->val[p];
+}
+
+static double diag_of(const hdd_fe_csc *A, size_t j)
+{
+    return A->val[A->colptr[j + 1] - 1];
+}
+
+static double norm2(const double *v, size_t n)
+{
+    double s = 0;
+    for (size_t i = 0; i < n; i++)
+        s += v[i] * v[i];
+    return sqrt(s);
+}
+
+/* Solves for nev modes with shift sigma; returns lambda and M-orthonormal X (n x nev). */
+static int solve(const hdd_fe_system *s, const hdd_fe_options *opt, int dense, double sigma, int strict, size_t nev,
+                 double *lambda, double *X, hdd_error *err)
+{
+    size_t n = s->ndof;
+    if (dense) {
+        double *Kd = hdd_malloc(n * n * sizeof *Kd), *Md = hdd_malloc(n * n * sizeof *Md);
+        if (!Kd || !Md) {
+            hdd_free(Kd);
+            hdd_free(Md);
+            return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the dense matrices (%zu DOFs)", n);
+        }
+        to_dense(&s->K, Kd);
+        to_dense(&s->M, Md);
+        int rc = hdd_eig_dense(n, Kd, Md, n, sigma, nev, lambda, X, n, err);
+        hdd_free(Kd);
+        hdd_free(Md);
+        return rc;
+    }
+    hdd_eig_sparse_opts so;
+    hdd_eig_sparse_opts_default(&so);
+    so.tol = opt->tol;
+    so.maxiter = opt->maxiter;
+    so.cancel = opt->cancel;
+    so.allow_ldlt = !strict;
+    return hdd_eig_sparse(n, s->K.colptr, s->K.rowind, s->K.val, s->M.val, sigma, nev, &so, lambda, X, n, NULL, err);
+}
+
+int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_modes **out, hdd_error *err)
+{
+    *out = NULL;
+    hdd_fe_options opt;
+    if (opt_in)
+        opt = *opt_in;
+    else
+        hdd_fe_options_default(&opt);
+    if (opt.nmodes < 0 || !(opt.tol > 0) || opt.maxiter < 1 || !(opt.zero_tol >= 0) || !isfinite(opt.shift))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "invalid modal analysis options");
+    int want = opt.nmodes > 0 ? opt.nmodes : (m->frequency.present ? m->frequency.nmodes : 10);
+    hdd_fe_system *s = NULL;
+    hdd_fe_modes *r = NULL;
+    double *lambda = NULL, *X = NULL, *tmp1 = NULL, *tmp2 = NULL, *R = NULL;
+    int rc = hdd_fe_assemble(m, opt.dof_mask, &s, err);
+    if (rc != HDD_OK) return rc;
+    size_t n = s->ndof;
+
+    /* spectrum scale and mass rank */
+    double lam_ref = 0;
+    size_t nmass = 0;
+    for (size_t j = 0; j < n; j++) {
+        double kd = diag_of(&s->K, j), md = diag_of(&s->M, j);
+        if (md > 0) {
+            nmass++;
+            if (kd / md > lam_ref) lam_ref = kd / md;
+        }
+    }
+    if (nmass == 0) {
+        rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "the free degrees of freedom carry no mass");
+        goto fail;
+    }
+    if (!(lam_ref > 0)) lam_ref = 1.0;
+    const hdd_fe_frequency *fr = &m->frequency;
+    int window = fr->present && (fr->has_fmin || fr->has_fmax);
+    int dense = opt.solver == HDD_FE_SOLVER_DENSE || (opt.solver == HDD_FE_SOLVER_AUTO && n <= opt.dense_max);
+    size_t nev = (size_t)want;
+    double sigma = opt.shift >= 0 ? opt.shift : -1e-12 * lam_ref;
+    if (window && fr->has_fmin && fr->fmin_hz > 0) {
+        if (dense)
+            nev = nmass; /* small: all finite modes, filtered below */
+        else {
+            nev = 2 * (size_t)want;
+            if (opt.shift < 0) sigma = pow(2 * M_PI * fr->fmin_hz, 2);
+        }
+    }
+    if (nev > nmass) nev = nmass;
+    if (!dense && nev >= n) dense = 1; /* ARPACK needs nev < n */
+    lambda = hdd_malloc(nev * sizeof *lambda);
+    X = hdd_malloc(n * nev * sizeof *X);
+    if (!lambda || !X) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for %zu modes of %zu DOFs", nev, n);
+        goto fail;
+    }
+    int auto_shift = opt.shift < 0 && sigma < 0;
+    for (int attempt = 0;; attempt++) {
+        hdd_error e2;
+        hdd_error_clear(&e2);
+        rc = solve(s, &opt, dense, sigma, auto_shift, nev, lambda, X, &e2);
+        if (rc == HDD_ESINGULAR && auto_shift && attempt < 3) {
+            sigma *= 1e3; /* roundoff made K - sigma M indefinite: move further down */
+            continue;
+        }
+        if (rc != HDD_OK) {
+            hdd_error_set(err, e2.code, e2.file[0] ? e2.file : NULL, e2.line, "%s", e2.msg);
+            goto fail;
+        }
+        break;
+    }
+    if (auto_shift) {
+        /* A free structure factors with the tiny shift, but the elastic modes then carry
+         * errors of order eps * lambda_ref / |sigma|. Re-solve with the shift at minus the
+         * first elastic eigenvalue: K - sigma M is then as well conditioned as for a
+         * supported structure and the rigid modes stay well separated. */
+        size_t first = nev;
+        for (size_t k = 0; k < nev && first == nev; k++)
+            if (!(fabs(lambda[k]) < opt.zero_tol * lam_ref)) first = k;
+        if (first > 0 && first < nev) {
+            hdd_error e2;
+            hdd_error_clear(&e2);
+            double sigma2 = -lambda[first];
+            double *l2 = hdd_malloc(nev * sizeof *l2), *X2 = hdd_malloc(n * nev * sizeof *X2);
+            if (l2 && X2 && solve(s, &opt, dense, sigma2, 1, nev, l2, X2, &e2) == HDD_OK) {
+                hdd_free(lambda);
+                hdd_free(X);
+                lambda = l2;
+                X = X2;
+                sigma = sigma2;
+            } else {
+                hdd_free(l2);
+                hdd_free(X2);
+            }
+        }
+    }
+
+    r = hdd_calloc(1, sizeof *r);
+    if (!r) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        goto fail;
+    }
+    size_t nd = s->ndof_all;
+    r->nnodes = m->nnodes;
+    r->ndof_free = n;
+    r->shift = dense ? 0.0 : sigma;
+    snprintf(r->solver, sizeof r->solver, "%s", dense ? "dense (LAPACK dsygvx)" : "sparse (ARPACK+CHOLMOD)");
+    if ((rc = choose_ref(m, s, &opt, r->ref)) != HDD_OK) {
+        rc = hdd_error_set(err, rc, NULL, 0, "cannot place the reference point (no mass?)");
+        goto fail;
+    }
+    if (rigid_mass(m, s, r->ref, r->rigid_mass) != HDD_OK) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        goto fail;
+    }
+    const double *rb = r->rigid_mass;
+    r->total_mass = (rb[0] + rb[7] + rb[14]) / 3.0;
+    if (r->total_mass > 0) {
+        r->com[0] = r->ref[0] + rb[5 * 6 + 1] / r->total_mass;
+        r->com[1] = r->ref[1] + rb[3 * 6 + 2] / r->total_mass;
+        r->com[2] = r->ref[2] + rb[4 * 6 + 0] / r->total_mass;
+    }
+    for (int b = 0; b < 3; b++)
+        for (int a = 0; a < 3; a++)
+            r->inertia[b * 3 + a] = rb[(3 + b) * 6 + 3 + a];
+
+    /* select modes (frequency window), ascending */
+    size_t keep = 0;
+    size_t *sel = hdd_malloc((nev + 1) * sizeof *sel);
+    if (!sel) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        goto fail;
+    }
+    for (size_t k = 0; k < nev && keep < (size_t)want; k++) {
+        double f = sqrt(fmax(lambda[k], 0)) / (2 * M_PI);
+        if (window && fr->has_fmin && f < fr->fmin_hz) continue;
+        if (window && fr->has_fmax && f > fr->fmax_hz) continue;
+        sel[keep++] = k;
+    }
+    r->nmodes = keep;
+    size_t nk = keep ? keep : 1;
+    r->omega2 = hdd_calloc(nk, sizeof *r->omega2);
+    r->freq_hz = hdd_calloc(nk, sizeof *r->freq_hz);
+    r->rigid = hdd_calloc(nk, sizeof *r->rigid);
+    r->shape = hdd_calloc(nd * nk, sizeof *r->shape);
+    r->gen_mass = hdd_calloc(nk, sizeof *r->gen_mass);
+    r->residual = hdd_calloc(nk, sizeof *r->residual);
+    r->partic = hdd_calloc(6 * nk, sizeof *r->partic);
+    r->eff_mass = hdd_calloc(6 * nk, sizeof *r->eff_mass);
+    tmp1 = hdd_malloc(n * sizeof *tmp1);
+    tmp2 = hdd_malloc(n * sizeof *tmp2);
+    R = hdd_malloc(6 * n * sizeof *R);
+    if (!r->omega2 || !r->freq_hz || !r->rigid || !r->shape || !r->gen_mass || !r->residual || !r->partic ||
+        !r->eff_mass || !tmp1 || !tmp2 || !R) {
+        hdd_free(sel);
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the mode shapes");
+        goto fail;
+    }
+    /* rigid-body influence vectors on the free DOFs, and M r */
+    double *MR = hdd_malloc(6 * n * sizeof *MR);
+    if (!MR) {
+        hdd_free(sel);
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        goto fail;
+    }
+    for (size_t i = 0; i < nd; i++) {
+        if (s->eq[i] < 0) continue;
+        for (int d = 0; d < 6; d++)
+            R[(size_t)d * n + (size_t)s->eq[i]] = rigid_value(d, m->nodes[i / 6].x, r->ref, (int)(i % 6));
+    }
+    for (int d = 0; d < 6; d++) {
+        hdd_fe_csc_symv(&s->M, R + (size_t)d * n, MR + (size_t)d * n);
+        double sum = 0;
+        for (size_t i = 0; i < n; i++)
+            sum += R[(size_t)d * n + i] * MR[(size_t)d * n + i];
+        r->eff_total[d] = sum;
+    }
+    /* Purify: elastic modes are M-orthogonal to the rigid ones in exact arithmetic; the
+     * near-singular factor of a free structure leaves rigid-body components of relative
+     * size eps * cond in them, which this Gram-Schmidt step removes. */
+    for (size_t k = 0; k < nev; k++) {
+        if (fabs(lambda[k]) < opt.zero_tol * lam_ref) continue;
+        double *phi = X + k * n;
+        for (size_t j = 0; j < nev; j++) {
+            if (!(fabs(lambda[j]) < opt.zero_tol * lam_ref)) continue;
+            const double *z = X + j * n;
+            hdd_fe_csc_symv(&s->M, z, tmp1);
+            double zz = 0, zp = 0;
+            for (size_t i = 0; i < n; i++) {
+                zz += z[i] * tmp1[i];
+                zp += phi[i] * tmp1[i];
+            }
+            if (zz > 0)
+                for (size_t i = 0; i < n; i++)
+                    phi[i] -= zp / zz * z[i];
+        }
+    }
+    for (size_t q = 0; q < keep; q++) {
+        size_t k = sel[q];
+        double *phi = X + k * n;
+        double lam = lambda[k];
+        int rigid = fabs(lam) < opt.zero_tol * lam_ref;
+        /* scale: largest translation component +1 (rotation if no translation) */
+        double big = 0, val = 0;
+        for (int pass = 0; pass < 2 && big == 0; pass++)
+            for (size_t i = 0; i < nd; i++) {
+                if (s->eq[i] < 0 || ((i % 6 < 3) != (pass == 0))) continue;
+                double v = phi[s->eq[i]];
+                if (fabs(v) > big) {
+                    big = fabs(v);
+                    val = v;
+                }
+            }
+        double sc = val != 0 ? 1.0 / val : 1.0;
+        for (size_t i = 0; i < n; i++)
+            phi[i] *= sc;
+        for (size_t i = 0; i < nd; i++)
+            r->shape[q * nd + i] = s->eq[i] >= 0 ? phi[s->eq[i]] : 0.0;
+        hdd_fe_csc_symv(&s->K, phi, tmp1);
+        hdd_fe_csc_symv(&s->M, phi, tmp2);
+        double gm = 0;
+        for (size_t i = 0; i < n; i++)
+            gm += phi[i] * tmp2[i];
+        double nk1 = norm2(tmp1, n), nm1 = norm2(tmp2, n);
+        for (size_t i = 0; i < n; i++)
+            tmp1[i] -= lam * tmp2[i];
+        /* rigid modes: K phi ~ 0, so measure against the top of the spectrum instead */
+        double res =
+            rigid ? norm2(tmp1, n) / (lam_ref * nm1 + 1e-300) : norm2(tmp1, n) / (nk1 + fabs(lam) * nm1 + 1e-300);
+        r->omega2[q] = rigid ? 0.0 : lam;
+        r->freq_hz[q] = sqrt(fmax(r->omega2[q], 0)) / (2 * M_PI);
+        r->rigid[q] = rigid;
+        r->nrigid += (size_t)rigid;
+        r->gen_mass[q] = gm;
+        r->residual[q] = res;
+        for (int d = 0; d < 6; d++) {
+            double L = 0;
+            for (size_t i = 0; i < n; i++)
+                L += phi[i] * MR[(size_t)d * n + i];
+            r->partic[q * 6 + (size_t)d] = L / gm;
+            r->eff_mass[q * 6 + (size_t)d] = L * L / gm;
+        }
+        if (!isfinite(res) || !isfinite(gm) || !(gm > 0)) {
+            hdd_free(sel);
+            hdd_free(MR);
+            rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "mode %zu is not finite or has no mass", q + 1);
+            goto fail;
+        }
+    }
+    hdd_free(sel);
+    hdd_free(MR);
+    hdd_free(lambda);
+    hdd_free(X);
+    hdd_free(tmp1);
+    hdd_free(tmp2);
+    hdd_free(R);
+    hdd_fe_system_free(s);
+    *out = r;
+    return HDD_OK;
+fail:
+    hdd_free(lambda);
+    hdd_free(X);
+    hdd_free(tmp1);
+    hdd_free(tmp2);
+    hdd_free(R);
+    hdd_fe_system_free(s);
+    hdd_fe_modes_free(r);
+    return rc;
+}
