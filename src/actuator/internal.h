@@ -1,0 +1,148 @@
+/* internal.h: shared internals of the actuator module: the plan and workspace layouts, the
+ * recorder every method writes its output steps and events through, and the field with the
+ * seek position held fixed (integrators hold S constant within a step, seeks fall on step
+ * boundaries). */
+#ifndef HDDYN_ACTUATOR_INTERNAL_H
+#define HDDYN_ACTUATOR_INTERNAL_H
+
+#include <math.h>
+#include <stddef.h>
+
+#include "hddyn/actuator.h"
+
+#define HDD_TWO_PI 6.283185307179586476925286766559
+
+/* Taylor terms for the in-step event search: with rho h <= HDD_ACT_RHO_H (rho the largest
+ * eigenvalue modulus of any regime), the remainder (rho h)^K / K! is far below roundoff. */
+#define HDD_ACT_TAYLOR 28
+#define HDD_ACT_RHO_H 0.5
+
+/* Propagators of one regime over the sub-step h (exact) and output step dt (thesis). */
+typedef struct act_regime_prop {
+    hdd_actuator_regime reg;
+    double Phi[16];   /* exp(A h) */
+    double Gsc[8];    /* 4x2: harmonic response, z(h) += Gsc (sin th, cos th) at the step start */
+    double Gam[16];   /* int_0^h exp(A s) ds */
+} act_regime_prop;
+
+struct hdd_actuator_plan {
+    hdd_actuator_params p;
+    hdd_actuator_options o;
+    size_t nsteps;        /* output steps of a full run */
+    size_t steps_per_rev; /* 1 / dt */
+    size_t seek_steps;    /* output steps between seeks; 0: one seek at tau 0 */
+    size_t nseeks;
+    size_t msub;          /* exact: sub-steps per output step */
+    double h;             /* exact: sub-step, revolutions */
+    double rho;           /* largest eigenvalue modulus over the regimes, 1/rev */
+    act_regime_prop prop[3];       /* exact: index side + 1, over h */
+    act_regime_prop prop_dt[3];    /* thesis: over dt */
+    double *trig;         /* (sin, cos) of 2 pi tau + phi at every sub-step of one revolution */
+    size_t ntrig;
+    hdd_actuator_plan *ref; /* R = 0 companion for eh_amplification (or NULL) */
+};
+
+/* Recorder: metric accumulators and output storage. */
+typedef struct act_recorder act_recorder;
+struct act_recorder {
+    const hdd_actuator_plan *plan;
+    double *history; size_t nhistory, cap_history;
+    hdd_actuator_event *events; size_t nevents_stored;
+    double *samples; size_t nsamples, cap_samples;
+    double *settling; size_t nseeks;
+    double *last_exceed;  /* per seek */
+    double *ring; size_t nring; /* E_h over the last revolution */
+    size_t i_steady;      /* first output step index in the steady window */
+    double tau_steady;
+    size_t steps_total;   /* output steps of this run */
+    hdd_actuator_summary s;
+    size_t steady_steps, steady_contact, onsets_steady;
+    size_t events_this_step;
+    size_t i0;            /* global index of this run's first output step */
+    size_t cap_seeks;
+};
+
+struct hdd_actuator_work {
+    const hdd_actuator_plan *plan;
+    act_recorder rec;
+    hdd_actuator_result res;
+    hdd_actuator_work *ref;
+    void *cvode;          /* cvode method: solver state (cvode.c) */
+};
+
+/* Field with S held fixed and (sin, cos) of the runout phase given. */
+void act_field_s(const hdd_actuator_params *p, int side, double S, double sn, double cs, const double z[4],
+                 double dz[4]);
+
+/* Seek level S of the output step that starts at step index i (seeks on step boundaries). */
+static inline double act_seek_level(const hdd_actuator_plan *pl, size_t i)
+{
+    if (pl->seek_steps == 0) return pl->p.step;
+    return pl->p.step * (double)(i / pl->seek_steps + 1);
+}
+
+/* Recorder API (record.c; the per-step call is inline: it runs at every output step). */
+void act_rec_begin(act_recorder *r, size_t i0, double tau0, size_t nsteps);
+/* A contact transition. Returns 0, or HDD_ENOCONV when the per-step chattering bound is exceeded. */
+int act_rec_event(act_recorder *r, double tau, hdd_actuator_event_kind kind, int side, double v, const double z[4],
+                  hdd_error *err);
+/* Output step i (0 = initial state) at tau with state z, side, seek level S and sin(2 pi tau + phi). */
+static inline void act_rec_step(act_recorder *r, size_t i, double tau, const double z[4], int side, double S,
+                                double sn)
+{
+    const hdd_actuator_plan *pl = r->plan;
+    const double Yp = z[0] + pl->p.nd.L2 * z[2];
+    const double Eh = S + sn - (pl->p.nd.L1 * z[2] - z[0]);
+    if (r->history) {
+        double *row = r->history + (size_t)HDD_ACTUATOR_HIST_COLS * i;
+        row[0] = tau;
+        row[1] = Yp;
+        row[2] = Eh;
+        row[3] = z[0];
+        row[4] = z[1];
+        row[5] = z[2];
+        row[6] = z[3];
+        row[7] = (double)side;
+        r->nhistory = i + 1;
+    }
+    if (i >= r->i_steady) {
+        if (fabs(Yp) > r->s.max_abs_Yp) r->s.max_abs_Yp = fabs(Yp);
+        if (fabs(Eh) > r->s.max_abs_Eh) r->s.max_abs_Eh = fabs(Eh);
+        r->steady_steps++;
+        r->steady_contact += side != 0;
+    }
+    if (r->samples && i >= pl->o.sample_offset && (i - pl->o.sample_offset) % pl->o.sample_every == 0 &&
+        r->nsamples < r->cap_samples) {
+        double *row = r->samples + (size_t)HDD_ACTUATOR_SAMPLE_COLS * r->nsamples++;
+        row[0] = tau;
+        row[1] = z[0];
+        row[2] = z[1];
+        row[3] = z[2];
+        row[4] = z[3];
+        row[5] = (double)side;
+    }
+    /* settling: |E_h(tau) - E_h(tau - 1)| against the ring of the last revolution */
+    size_t k = pl->seek_steps ? (r->i0 + i) / pl->seek_steps - r->i0 / pl->seek_steps : 0;
+    if (k >= r->cap_seeks) k = r->cap_seeks - 1;
+    size_t slot = i % r->nring;
+    if (i < r->nring || fabs(Eh - r->ring[slot]) > pl->o.settle_tol) r->last_exceed[k] = tau;
+    r->ring[slot] = Eh;
+    if (r->events_this_step > r->s.max_events_in_step) r->s.max_events_in_step = r->events_this_step;
+    r->events_this_step = 0;
+}
+void act_rec_finish(act_recorder *r, double ref_max_eh);
+
+/* Methods (one file each). Each runs nsteps output steps from (tau0, z0). */
+int act_run_exact(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, double tau0, const double z0[4],
+                  size_t nsteps, const volatile int *cancel, double zf[4], hdd_error *err);
+int act_run_fixed(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, double tau0, const double z0[4],
+                  size_t nsteps, const volatile int *cancel, double zf[4], hdd_error *err);
+int act_cvode_create(const hdd_actuator_plan *pl, void **out, hdd_error *err);
+void act_cvode_free(void *cv);
+int act_run_cvode(const hdd_actuator_plan *pl, void *cv, act_recorder *r, size_t i0, double tau0,
+                  const double z0[4], size_t nsteps, const volatile int *cancel, double zf[4], hdd_error *err);
+
+/* Plan-time helpers */
+int act_largest_eig(const double A[16], double *rho, hdd_error *err);
+
+#endif

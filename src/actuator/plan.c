@@ -1,0 +1,277 @@
+/* plan.c: plan (validate, per-regime propagators by the block matrix exponential, trig
+ * table), workspace, and execute, which dispatches to one method file and the recorder.
+ * The plan is read-only after creation, so threads may share it. */
+#include <math.h>
+#include <string.h>
+
+#include "hddyn/expm.h"
+#include "internal.h"
+
+extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr,
+                   double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr, double *work,
+                   const int *lwork, int *info);
+
+int act_largest_eig(const double A[16], double *rho, hdd_error *err)
+{
+    double a[16], wr[4], wi[4], work[64], dummy[1];
+    memcpy(a, A, sizeof a);
+    int n = 4, one = 1, lwork = 64, info = 0;
+    dgeev_("N", "N", &n, a, &n, wr, wi, dummy, &one, dummy, &one, work, &lwork, &info);
+    if (info != 0) return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "actuator: dgeev failed (info %d)", info);
+    double m = 0;
+    for (int i = 0; i < 4; i++) m = fmax(m, hypot(wr[i], wi[i]));
+    *rho = m;
+    return HDD_OK;
+}
+
+static int whole(double x, double dt, size_t *n)
+{
+    double q = x / dt;
+    if (!(fabs(q - nearbyint(q)) <= 1e-9 * fmax(1.0, fabs(q)))) return 0;
+    *n = (size_t)llround(q);
+    return 1;
+}
+
+static int check_options(const hdd_actuator_params *p, const hdd_actuator_options *o, hdd_error *err)
+{
+    if (!(o->dt > 0 && o->dt <= 1))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: dt = %g rev must be in (0, 1]", o->dt);
+    size_t n;
+    if (!whole(1.0, o->dt, &n))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: 1/dt = %.10g is not a whole number", 1.0 / o->dt);
+    if (!(o->revolutions > 0) || !whole(o->revolutions, o->dt, &n) || o->revolutions / o->dt > 1e9)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                             "actuator: revolutions = %g must be positive and a whole number (<= 1e9) of steps",
+                             o->revolutions);
+    if (p->seek_interval > 0 && !whole(p->seek_interval, o->dt, &n))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                             "actuator: seek_interval = %g rev is not a whole number of output steps", p->seek_interval);
+    if (!(o->steady_revs > 0) || !(o->fundamental_max_amp > 0) || !(o->settle_tol > 0))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                             "actuator: steady_revs, fundamental_max_amp and settle_tol must be positive");
+    if (o->max_events_per_step < 1)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: max_events_per_step must be at least 1");
+    if (o->method == HDD_ACTUATOR_CVODE && !(o->rtol > 0 && o->atol > 0))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: cvode needs rtol > 0 and atol > 0");
+    if (o->method < HDD_ACTUATOR_EXACT || o->method > HDD_ACTUATOR_CVODE)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: unknown method %d", (int)o->method);
+    if (p->contact == HDD_ACTUATOR_CONTACT_HERTZ && o->method != HDD_ACTUATOR_CVODE)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: hertz contact needs the cvode method");
+    return HDD_OK;
+}
+
+/* Phi, Gsc, Gam of one regime over step h. */
+static int regime_prop(hdd_expm_work *ew, const hdd_actuator_params *p, int side, double h, act_regime_prop *rp,
+                       hdd_error *err)
+{
+    int rc = hdd_actuator_regime_get(p, side, &rp->reg, err);
+    if (rc) return rc;
+    double B[8];
+    memcpy(B, rp->reg.fsin, sizeof rp->reg.fsin);
+    memcpy(B + 4, rp->reg.fcos, sizeof rp->reg.fcos);
+    if ((rc = hdd_expm_harmonic(ew, 4, rp->reg.A, 4, B, 4, HDD_TWO_PI, h, rp->Phi, 4, rp->Gsc, 4, err))) return rc;
+    double Phi2[16];
+    if ((rc = hdd_expm_const(ew, 4, rp->reg.A, 4, h, Phi2, 4, rp->Gam, 4, err))) return rc;
+    return HDD_OK;
+}
+
+int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_options *o, hdd_actuator_plan **out,
+                             hdd_error *err)
+{
+    *out = NULL;
+    hdd_actuator_params pc = *p;
+    int rc = hdd_actuator_params_derive(&pc, HDD_ACTUATOR_FROM_DIM, err);
+    if (rc) return rc;
+    if ((rc = check_options(&pc, o, err))) return rc;
+    hdd_expm_work *ew = NULL;
+    hdd_actuator_plan *pl = hdd_calloc(1, sizeof *pl);
+    if (!pl) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory");
+    pl->p = pc;
+    pl->o = *o;
+    pl->nsteps = (size_t)llround(o->revolutions / o->dt);
+    pl->steps_per_rev = (size_t)llround(1.0 / o->dt);
+    pl->seek_steps = pc.seek_interval > 0 ? (size_t)llround(pc.seek_interval / o->dt) : 0;
+    pl->nseeks = pl->seek_steps ? (pl->nsteps + pl->seek_steps - 1) / pl->seek_steps : 1;
+    pl->msub = 1;
+    pl->h = o->dt;
+    if (pc.contact == HDD_ACTUATOR_CONTACT_LINEAR) {
+        if ((rc = hdd_expm_work_create(8, &ew, err))) goto fail;
+        double rho = 0;
+        for (int s = -1; s <= 1; s++) {
+            hdd_actuator_regime rg;
+            double r1;
+            if ((rc = hdd_actuator_regime_get(&pc, s, &rg, err)) || (rc = act_largest_eig(rg.A, &r1, err))) goto fail;
+            rho = fmax(rho, r1);
+        }
+        pl->rho = rho;
+        /* forcing frequency 2 pi per revolution bounds the sub-step too */
+        double rate = fmax(rho, HDD_TWO_PI);
+        double m = ceil(rate * o->dt / HDD_ACT_RHO_H);
+        if (m > 1e6) {
+            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                               "actuator: dt = %g rev is %g times the fastest time scale 1/%g rev: refine dt", o->dt,
+                               rate * o->dt, rate);
+            goto fail;
+        }
+        pl->msub = m < 1 ? 1 : (size_t)m;
+        pl->h = o->dt / (double)pl->msub;
+        for (int s = -1; s <= 1; s++) {
+            if ((rc = regime_prop(ew, &pc, s, pl->h, &pl->prop[s + 1], err))) goto fail;
+            if ((rc = regime_prop(ew, &pc, s, o->dt, &pl->prop_dt[s + 1], err))) goto fail;
+        }
+    }
+    pl->ntrig = pl->steps_per_rev * pl->msub;
+    pl->trig = hdd_malloc(2 * pl->ntrig * sizeof(double));
+    if (!pl->trig) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory");
+        goto fail;
+    }
+    const double phi = pc.runout_phase_deg * (HDD_TWO_PI / 360.0);
+    for (size_t j = 0; j < pl->ntrig; j++) {
+        double th = HDD_TWO_PI * (double)j / (double)pl->ntrig + phi;
+        pl->trig[2 * j] = sin(th);
+        pl->trig[2 * j + 1] = cos(th);
+    }
+    if (o->reference && pc.nd.R > 0) {
+        hdd_actuator_params pr = pc;
+        pr.dim.r = 0;
+        pr.nd.R = 0;
+        hdd_actuator_options orf = *o;
+        if (pc.contact == HDD_ACTUATOR_CONTACT_LINEAR) orf.method = HDD_ACTUATOR_EXACT;
+        orf.reference = 0;
+        orf.keep_history = 0;
+        orf.sample_every = 0;
+        orf.max_events = 0;
+        if ((rc = hdd_actuator_plan_create(&pr, &orf, &pl->ref, err))) goto fail;
+    }
+    hdd_expm_work_free(ew);
+    *out = pl;
+    return HDD_OK;
+fail:
+    hdd_expm_work_free(ew);
+    hdd_actuator_plan_free(pl);
+    return rc;
+}
+
+void hdd_actuator_plan_free(hdd_actuator_plan *pl)
+{
+    if (!pl) return;
+    hdd_actuator_plan_free(pl->ref);
+    hdd_free(pl->trig);
+    hdd_free(pl);
+}
+
+const hdd_actuator_params *hdd_actuator_plan_params(const hdd_actuator_plan *pl) { return &pl->p; }
+const hdd_actuator_options *hdd_actuator_plan_options(const hdd_actuator_plan *pl) { return &pl->o; }
+size_t hdd_actuator_plan_steps(const hdd_actuator_plan *pl) { return pl->nsteps; }
+size_t hdd_actuator_plan_steps_per_rev(const hdd_actuator_plan *pl) { return pl->steps_per_rev; }
+
+int hdd_actuator_work_create(const hdd_actuator_plan *pl, hdd_actuator_work **out, hdd_error *err)
+{
+    *out = NULL;
+    int rc = HDD_ENOMEM;
+    hdd_actuator_work *w = hdd_calloc(1, sizeof *w);
+    if (!w) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory");
+    w->plan = pl;
+    act_recorder *r = &w->rec;
+    r->plan = pl;
+    if (pl->o.keep_history) {
+        r->cap_history = pl->nsteps + 1;
+        if (!(r->history = hdd_malloc(r->cap_history * HDD_ACTUATOR_HIST_COLS * sizeof(double)))) goto nomem;
+    }
+    if (pl->o.max_events > 0 && !(r->events = hdd_malloc(pl->o.max_events * sizeof(hdd_actuator_event))))
+        goto nomem;
+    if (pl->o.sample_every > 0) {
+        r->cap_samples = pl->nsteps / pl->o.sample_every + 2;
+        if (!(r->samples = hdd_malloc(r->cap_samples * HDD_ACTUATOR_SAMPLE_COLS * sizeof(double)))) goto nomem;
+    }
+    r->cap_seeks = pl->nseeks + 2;
+    r->settling = hdd_calloc(r->cap_seeks, sizeof(double));
+    r->last_exceed = hdd_calloc(r->cap_seeks, sizeof(double));
+    r->nring = pl->steps_per_rev;
+    r->ring = hdd_calloc(r->nring, sizeof(double));
+    if (!r->settling || !r->last_exceed || !r->ring) goto nomem;
+    if (pl->o.method == HDD_ACTUATOR_CVODE && (rc = act_cvode_create(pl, &w->cvode, err))) goto fail;
+    if (pl->ref && (rc = hdd_actuator_work_create(pl->ref, &w->ref, err))) goto fail;
+    *out = w;
+    return HDD_OK;
+nomem:
+    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory for the workspace");
+fail:
+    hdd_actuator_work_free(w);
+    return rc;
+}
+
+void hdd_actuator_work_free(hdd_actuator_work *w)
+{
+    if (!w) return;
+    act_recorder *r = &w->rec;
+    hdd_free(r->history);
+    hdd_free(r->events);
+    hdd_free(r->samples);
+    hdd_free(r->settling);
+    hdd_free(r->last_exceed);
+    hdd_free(r->ring);
+    act_cvode_free(w->cvode);
+    hdd_actuator_work_free(w->ref);
+    hdd_free(w);
+}
+
+static int run_method(const hdd_actuator_plan *pl, hdd_actuator_work *w, size_t i0, double tau0, const double z0[4],
+                      const volatile int *cancel, double zf[4], hdd_error *err)
+{
+    switch (pl->o.method) {
+    case HDD_ACTUATOR_EXACT: return act_run_exact(pl, &w->rec, i0, tau0, z0, pl->nsteps, cancel, zf, err);
+    case HDD_ACTUATOR_THESIS:
+    case HDD_ACTUATOR_RKGILL: return act_run_fixed(pl, &w->rec, i0, tau0, z0, pl->nsteps, cancel, zf, err);
+    case HDD_ACTUATOR_CVODE: return act_run_cvode(pl, w->cvode, &w->rec, i0, tau0, z0, pl->nsteps, cancel, zf, err);
+    }
+    return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: unknown method");
+}
+
+int hdd_actuator_execute(const hdd_actuator_plan *pl, hdd_actuator_work *w, const hdd_actuator_start *start,
+                         const volatile int *cancel, hdd_error *err)
+{
+    if (!pl || !w || w->plan != pl)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: workspace was not created for this plan");
+    double tau0 = 0, z0[4] = {0, 0, 0, 0};
+    size_t i0 = 0;
+    if (start) {
+        if (!(start->tau0 >= 0) || !whole(start->tau0, pl->o.dt, &i0))
+            return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                                 "actuator: start tau0 = %g is not a non-negative whole number of steps", start->tau0);
+        if (!hdd_all_finite(start->z, 4))
+            return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: start state is not finite");
+        tau0 = (double)i0 * pl->o.dt;
+        memcpy(z0, start->z, sizeof z0);
+    }
+    double ref_max = NAN;
+    if (pl->ref) {
+        int rc = hdd_actuator_execute(pl->ref, w->ref, start, cancel, err);
+        if (rc) return rc;
+        ref_max = w->ref->rec.s.max_abs_Eh;
+    }
+    act_recorder *r = &w->rec;
+    act_rec_begin(r, i0, tau0, pl->nsteps);
+    double zf[4];
+    int rc = run_method(pl, w, i0, tau0, z0, cancel, zf, err);
+    if (rc) return rc;
+    if (!pl->ref && pl->p.nd.R <= 0) ref_max = r->s.max_abs_Eh; /* the run is its own R = 0 reference */
+    if (!pl->o.reference && !pl->ref) ref_max = pl->p.nd.R <= 0 ? r->s.max_abs_Eh : NAN;
+    act_rec_finish(r, ref_max);
+    hdd_actuator_result *res = &w->res;
+    res->summary = r->s;
+    res->history = r->history;
+    res->nhistory = r->nhistory;
+    res->events = r->events;
+    res->nevents = r->nevents_stored;
+    res->samples = r->samples;
+    res->nsamples = r->nsamples;
+    res->settling_rev = r->settling;
+    res->nseeks = r->nseeks;
+    memcpy(res->z_final, zf, sizeof zf);
+    res->tau_final = tau0 + (double)pl->nsteps * pl->o.dt;
+    return HDD_OK;
+}
+
+const hdd_actuator_result *hdd_actuator_work_result(const hdd_actuator_work *w) { return &w->res; }
