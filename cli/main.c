@@ -17,6 +17,8 @@ static void on_signal(int sig)
 static const hdd_cli_command commands[] = {
     {"spindle", "natural frequencies, mode shapes, critical speeds and forced response of the disk spindle (thesis ch. 4)",
      hdd_cmd_spindle, hdd_cmd_spindle_help, hdd_spindle_keys, &hdd_spindle_nkeys},
+    {"reproduce", "every table and figure of the thesis in one HTML report, beside the published values",
+     hdd_cmd_reproduce, hdd_cmd_reproduce_help, NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0] - 1;

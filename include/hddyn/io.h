@@ -103,9 +103,12 @@ typedef struct hdd_outset hdd_outset;
 
 /* Creates DIR (and parents) if needed. Nothing is written into it until a file is opened. */
 int hdd_outset_create(const char *dir, hdd_outset **out, hdd_error *err);
-/* Opens DIR/name for writing under a temporary name. The FILE belongs to the outset:
+/* Opens DIR/name for writing under a temporary name (name may hold subdirectories). The FILE belongs to the outset:
  * do not fclose it. */
 int hdd_outset_fopen(hdd_outset *os, const char *name, FILE **f, hdd_error *err);
+/* Prepends `prefix` (for example "ch4/") to every later name; subdirectories are created on
+ * demand (and removed again if the set is not committed and they are empty). */
+void hdd_outset_set_prefix(hdd_outset *os, const char *prefix);
 /* For files written by another library (PLplot): returns the temporary path to write to;
  * the string belongs to the outset. */
 int hdd_outset_path(hdd_outset *os, const char *name, const char **tmp_path, hdd_error *err);

@@ -28,7 +28,47 @@ struct hdd_outset {
     size_t n, cap;
     unsigned counter;
     int committed;
+    char prefix[256];   /* prepended to every name: "ch4/" */
+    char **made;        /* subdirectories created here, in creation order */
+    size_t nmade;
 };
+
+void hdd_outset_set_prefix(hdd_outset *os, const char *prefix)
+{
+    snprintf(os->prefix, sizeof os->prefix, "%s", prefix ? prefix : "");
+}
+
+/* Creates the subdirectories of relative path `rel` (up to its last '/') under DIR. */
+static int ensure_subdirs(hdd_outset *os, const char *rel, hdd_error *err)
+{
+    const char *last = strrchr(rel, '/');
+    if (!last) return HDD_OK;
+    size_t dl = strlen(os->dir);
+    for (const char *p = strchr(rel, '/'); p && p <= last; p = strchr(p + 1, '/')) {
+        size_t n = dl + 1 + (size_t)(p - rel);
+        char *path = hdd_malloc(n + 1);
+        if (!path) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        snprintf(path, n + 1, "%s/%.*s", os->dir, (int)(p - rel), rel);
+        if (mkdir(path, 0777) == 0) {
+            char **nm = hdd_realloc(os->made, (os->nmade + 1) * sizeof(char *));
+            if (!nm) {
+                rmdir(path);
+                hdd_free(path);
+                return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            }
+            os->made = nm;
+            os->made[os->nmade++] = path;
+        } else if (errno != EEXIST) {
+            int e = errno;
+            hdd_error_set(err, HDD_EIO, path, 0, "cannot create directory: %s", strerror(e));
+            hdd_free(path);
+            return HDD_EIO;
+        } else {
+            hdd_free(path);
+        }
+    }
+    return HDD_OK;
+}
 
 int hdd_outset_create(const char *dir, hdd_outset **out, hdd_error *err)
 {
@@ -81,16 +121,19 @@ static int ensure_dir(hdd_outset *os, hdd_error *err)
     return HDD_OK;
 }
 
-static int add_file(hdd_outset *os, const char *name, int open_stream, hdd_error *err)
+static int add_file(hdd_outset *os, const char *leaf, int open_stream, hdd_error *err)
 {
-    if (!name[0] || strchr(name, '/'))
+    char name[512];
+    snprintf(name, sizeof name, "%s%s", os->prefix, leaf);
+    if (!leaf[0] || strstr(name, "..") || name[0] == '/' || name[strlen(name) - 1] == '/')
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "internal: bad output file name '%s'", name);
-    for (size_t i = 0; i < os->n; i++) {
-        const char *base = strrchr(os->files[i].name, '/');
-        if (base && strcmp(base + 1, name) == 0)
+    size_t dlen = strlen(os->dir);
+    for (size_t i = 0; i < os->n; i++)
+        if (strcmp(os->files[i].name + dlen + 1, name) == 0)
             return hdd_error_set(err, HDD_EINVAL, NULL, 0, "internal: output file '%s' opened twice", name);
-    }
     int rc = ensure_dir(os, err);
+    if (rc) return rc;
+    rc = ensure_subdirs(os, name, err);
     if (rc) return rc;
     if (os->n == os->cap) {
         size_t nc = os->cap ? 2 * os->cap : 8;
@@ -109,7 +152,12 @@ static int add_file(hdd_outset *os, const char *name, int open_stream, hdd_error
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     snprintf(of.name, dl + nl + 2, "%s/%s", os->dir, name);
-    snprintf(of.tmp, dl + nl + 64, "%s/.%s.tmp.%ld.%u", os->dir, name, (long)getpid(), os->counter++);
+    {
+        const char *slash = strrchr(name, '/');
+        int sub = slash ? (int)(slash - name + 1) : 0;
+        snprintf(of.tmp, dl + nl + 64, "%s/%.*s.%s.tmp.%ld.%u", os->dir, sub, name, name + sub, (long)getpid(),
+                 os->counter++);
+    }
     int fd = open(of.tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) {
         int e = errno;
@@ -203,6 +251,10 @@ void hdd_outset_free(hdd_outset *os)
         }
         hdd_free(of->name);
     }
+    if (!os->committed)
+        for (size_t i = os->nmade; i-- > 0;) rmdir(os->made[i]); /* only succeeds if empty */
+    for (size_t i = 0; i < os->nmade; i++) hdd_free(os->made[i]);
+    hdd_free(os->made);
     if (!os->committed && os->created) rmdir(os->dir); /* only succeeds if empty */
     hdd_free(os->files);
     hdd_free(os->dir);

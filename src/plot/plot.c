@@ -71,7 +71,7 @@ static void data_range(const hdd_series *s, size_t ns, int useY, int logv, doubl
         *lo -= d;
         *hi += d;
     } else if (!logv || useY) {
-        double pad = (useY ? 0.05 : 0.02) * (*hi - *lo);
+        double pad = (useY ? 0.05 : 0.04) * (*hi - *lo);
         *lo -= pad;
         *hi += pad;
     }

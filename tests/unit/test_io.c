@@ -244,6 +244,25 @@ static void test_outset_atomic(void **state)
     struct stat st;
     assert_int_not_equal(stat(sub, &st), 0);
 
+    /* names under a prefix go to subdirectories, which a failed run removes again */
+    assert_int_equal(hdd_outset_create(dir, &os, NULL), HDD_OK);
+    hdd_outset_set_prefix(os, "ch4/");
+    assert_int_equal(hdd_outset_fopen(os, "f.csv", &f, NULL), HDD_OK);
+    fputs("x\n", f);
+    hdd_outset_free(os);
+    snprintf(sub, sizeof sub, "%s/ch4", dir);
+    assert_int_not_equal(stat(sub, &st), 0);
+    assert_int_equal(hdd_outset_create(dir, &os, NULL), HDD_OK);
+    hdd_outset_set_prefix(os, "ch4/");
+    assert_int_equal(hdd_outset_fopen(os, "f.csv", &f, NULL), HDD_OK);
+    fputs("x\n", f);
+    assert_int_equal(hdd_outset_fopen(os, "../evil", &f, NULL), HDD_EINVAL);
+    assert_int_equal(hdd_outset_commit(os, NULL), HDD_OK);
+    hdd_outset_free(os);
+    snprintf(sub, sizeof sub, "%s/ch4/f.csv", dir);
+    slurp(sub, buf, sizeof buf);
+    assert_string_equal(buf, "x\n");
+
     /* an output path that is a file */
     hdd_error e;
     hdd_error_clear(&e);
