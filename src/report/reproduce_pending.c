@@ -3,16 +3,6 @@
  * the analyses land. */
 #include "reproduce_internal.h"
 
-int hdd_repro_chapter2(hdd_report *r, hdd_outset *os, hdd_error *err)
-{
-    (void)os;
-    (void)err;
-    hdd_report_section(r, "ch2", "Chapter 2: rotary actuator with pivot clearance");
-    hdd_report_missing(r, "Table 2.1 with the derived nondimensional groups, Figs. 2.3-2.31 and conclusions 1-5",
-                       "the actuator analysis (issue 3) has not landed in this build");
-    return HDD_OK;
-}
-
 int hdd_repro_chapter3(hdd_report *r, hdd_outset *os, hdd_error *err)
 {
     (void)os;
@@ -28,8 +18,6 @@ int hdd_repro_beyond(hdd_report *r, hdd_outset *os, hdd_error *err)
     (void)os;
     (void)err;
     hdd_report_section(r, "beyond", "Beyond the thesis");
-    hdd_report_missing(r, "the work-precision diagram of the integrators",
-                       "the actuator integrators (issue 3) have not landed in this build");
     hdd_report_missing(r, "the bifurcation diagram against R and the servo stability map",
                        "sweeps and stability (issue 4) have not landed in this build");
     hdd_report_text(r, "The unbalance response against speed is in the Chapter 4 section.");
