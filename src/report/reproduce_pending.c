@@ -13,11 +13,10 @@ int hdd_repro_chapter3(hdd_report *r, hdd_outset *os, hdd_error *err)
     return HDD_OK;
 }
 
-int hdd_repro_beyond(hdd_report *r, hdd_outset *os, hdd_error *err)
+int hdd_repro_beyond_stability(hdd_report *r, hdd_outset *os, hdd_error *err)
 {
     (void)os;
     (void)err;
-    hdd_report_section(r, "beyond", "Beyond the thesis");
     hdd_report_missing(r, "the bifurcation diagram against R and the servo stability map",
                        "sweeps and stability (issue 4) have not landed in this build");
     hdd_report_text(r, "The unbalance response against speed is in the Chapter 4 section.");
