@@ -27,6 +27,7 @@ typedef struct hdd_plot_spec {
     int logx, logy;      /* logarithmic axes (data must be > 0) */
     int width, height;   /* pixels; 0 = 800 x 500 */
 } hdd_plot_spec;
+/* The legend goes in the corner of the plot that covers the fewest data points. */
 
 /* Line/point plot of ns series. */
 int hdd_plot_lines(const char *path, const hdd_plot_spec *spec, const hdd_series *s, size_t ns, hdd_error *err);

@@ -70,7 +70,7 @@ static void data_range(const hdd_series *s, size_t ns, int useY, int logv, doubl
         double d = fabs(*hi) > 0 ? 0.05 * fabs(*hi) : 1.0;
         *lo -= d;
         *hi += d;
-    } else if (!logv || useY) {
+    } else {
         double pad = (useY ? 0.05 : 0.04) * (*hi - *lo);
         *lo -= pad;
         *hi += pad;
@@ -154,7 +154,25 @@ int hdd_plot_lines(const char *path, const hdd_plot_spec *spec, const hdd_series
     if (nleg > 0) {
         PLFLT lw, lh;
         plcol0(1);
-        pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_TOP, 0.01,
+        static const PLINT corner[4] = {PL_POSITION_RIGHT | PL_POSITION_TOP, PL_POSITION_LEFT | PL_POSITION_TOP,
+                                        PL_POSITION_LEFT | PL_POSITION_BOTTOM, PL_POSITION_RIGHT | PL_POSITION_BOTTOM};
+        /* the corner box (40% wide, 35% high) holding the fewest points */
+        size_t cnt[4] = {0, 0, 0, 0};
+        for (size_t k = 0; k < ns; k++)
+            for (size_t i = 0; i < s[k].n; i++) {
+                double xv = s[k].x[i], yv = s[k].y[i];
+                if (!isfinite(xv) || !isfinite(yv) || (logx && xv <= 0) || (logy && yv <= 0)) continue;
+                double u = ((logx ? log10(xv) : xv) - x0) / (x1 - x0), v = ((logy ? log10(yv) : yv) - y0) / (y1 - y0);
+                int right = u > 0.6, left = u < 0.4, top = v > 0.65, bottom = v < 0.35;
+                if (right && top) cnt[0]++;
+                if (left && top) cnt[1]++;
+                if (left && bottom) cnt[2]++;
+                if (right && bottom) cnt[3]++;
+            }
+        int lp = 0;
+        for (int c = 1; c < 4; c++)
+            if (cnt[c] < cnt[lp]) lp = c;
+        pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, corner[lp], 0.01,
                  0.01, 0.06, 0, 1, 1, 0, 0, nleg, opt_array, 1.0, 0.8, 2.0, 0.0, text_colors, texts, NULL, NULL, NULL,
                  NULL, line_colors, line_styles, line_widths, sym_colors, sym_scales, sym_numbers, symbols);
     }

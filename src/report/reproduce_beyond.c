@@ -110,9 +110,12 @@ static int work_precision(hdd_report *r, hdd_outset *os, hdd_error *err)
         x[2][i] = cv[i].cpu_per_rev;
         y[2][i] = fmax(cv[i].err, 1e-16);
     }
+    /* the exact method at the reference's own step has error 0 by construction: not plotted */
+    n[3] = 0;
     for (size_t i = 0; i < 3; i++) {
-        x[3][i] = ex[i].cpu_per_rev;
-        y[3][i] = fmax(ex[i].err, 1e-16);
+        if (exdts[i] == o.dt) continue;
+        x[3][n[3]] = ex[i].cpu_per_rev;
+        y[3][n[3]++] = fmax(ex[i].err, 1e-16);
     }
     hdd_series s[4] = {{x[0], y[0], n[0], "thesis (2.30-2.33), dt 1e-2..1e-4", 2},
                        {x[1], y[1], n[1], "Runge-Kutta-Gill, dt 1e-2..1e-4", 2},
@@ -155,7 +158,7 @@ static int work_precision(hdd_report *r, hdd_outset *os, hdd_error *err)
     }
     for (size_t i = 0; i < 3; i++, row++) {
         snprintf(cells[row][0], 48, "exact");
-        snprintf(cells[row][1], 48, "dt = %g", exdts[i]);
+        snprintf(cells[row][1], 48, exdts[i] == o.dt ? "dt = %g (the reference)" : "dt = %g", exdts[i]);
         snprintf(cells[row][2], 48, "%.3g", ex[i].err);
         snprintf(cells[row][3], 48, "%.3g", ex[i].cpu_per_rev);
     }
