@@ -235,6 +235,7 @@ int hdd_plot_map(const char *path, const hdd_plot_spec *spec, const double *x, s
     PLFLT g[] = {0.00, 0.32, 0.57, 0.79, 0.91};
     PLFLT b[] = {0.33, 0.55, 0.55, 0.38, 0.14};
     plscmap1l(1, 5, pos, r, g, b, NULL);
+    pladv(0); /* plvpor needs a subpage (plenv does this in hdd_plot_lines) */
     double x0 = edge(x, nx, 0, logx), x1 = edge(x, nx, nx, logx);
     double y0 = edge(y, ny, 0, logy), y1 = edge(y, ny, ny, logy);
     plcol0(1);
