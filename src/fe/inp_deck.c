@@ -95,7 +95,8 @@ static int src_getline(src *s, hdd_error *err)
         if (s->f) {
             c = getc(s->f);
             if (c == EOF) {
-                if (ferror(s->f)) return hdd_error_set(err, HDD_EIO, s->name, s->line + 1, "read error");
+                if (ferror(s->f)) /* a directory, a device: the deck cannot be read, bad input */
+                    return hdd_error_set(err, HDD_EPARSE, s->name, s->line + 1, "read error: %s", strerror(errno));
                 break;
             }
         } else {

@@ -53,7 +53,7 @@ typedef struct hdd_inp_card {
 typedef struct hdd_inp_deck hdd_inp_deck;
 
 /* Reads path and everything it includes. *out is owned by the caller (hdd_inp_deck_free).
- * Returns 0, HDD_EIO (cannot open the top file), HDD_EPARSE (syntax, a missing include, a
+ * Returns 0, HDD_EPARSE (cannot open or read a file, syntax, a missing include, a
  * line too long; err names file:line), or HDD_ENOMEM. */
 int hdd_inp_deck_read(const char *path, hdd_inp_deck **out, hdd_error *err);
 /* Same, on text held in memory; `name` stands for the file name in messages and is the
