@@ -55,6 +55,8 @@ int hdd_cmd_spindle(int argc, char **argv);
 void hdd_cmd_spindle_help(void);
 int hdd_cmd_reproduce(int argc, char **argv);
 void hdd_cmd_reproduce_help(void);
+int hdd_cmd_modal(int argc, char **argv);
+void hdd_cmd_modal_help(void);
 
 
 

@@ -19,6 +19,8 @@ static const hdd_cli_command commands[] = {
      hdd_cmd_spindle, hdd_cmd_spindle_help, hdd_spindle_keys, &hdd_spindle_nkeys},
     {"reproduce", "every table and figure of the thesis in one HTML report, beside the published values",
      hdd_cmd_reproduce, hdd_cmd_reproduce_help, NULL, NULL},
+    {"modal", "natural frequencies and mode shapes of an arm model read from an Abaqus/CalculiX deck (thesis ch. 3)",
+     hdd_cmd_modal, hdd_cmd_modal_help, NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0] - 1;

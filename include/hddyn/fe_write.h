@@ -1,0 +1,64 @@
+/* fe_write.h: output files of a finite-element modal analysis (fe.h): frequency table with
+ * generalised and effective masses, summary JSON, mode shapes as VTK XML and CSV, and PNG
+ * plots of mode shapes. docs/modal.md describes every column and key.
+ *
+ * The FILE-level writers take an open stream and write one file; hdd_fe_write_results()
+ * writes the whole set through an hdd_outset, so that nothing is half-written. Results with
+ * a non-finite number are refused (HDD_ENUMERIC) rather than printed. The writers read the
+ * model's plain arrays only (nodes, elems, heading), never its private index. */
+#ifndef HDDYN_FE_WRITE_H
+#define HDDYN_FE_WRITE_H
+
+#include <stdio.h>
+
+#include "hddyn/core.h"
+#include "hddyn/fe.h"
+#include "hddyn/io.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct hdd_fe_write_opts {
+    const char *deck;     /* deck path, recorded in summary.json (may be NULL) */
+    unsigned dof_mask;    /* DOFs kept (recorded; 0 = all) */
+    size_t nplots;        /* plots of the first nplots modes (default 6; 0: none) */
+    double plot_scale;    /* largest drawn displacement as a fraction of the model's size
+                             (default 0.1) */
+    int plot_width, plot_height; /* pixels (default 1200 x 600) */
+} hdd_fe_write_opts;
+
+void hdd_fe_write_opts_default(hdd_fe_write_opts *o);
+
+/* frequencies.csv: mode,freq_hz,rigid,gen_mass,partic_*,eff_mass_*,cum_frac_*,residual
+ * (directions ux uy uz rx ry rz). A cumulative fraction whose total effective mass is zero
+ * (a direction removed by --dofs or fully constrained) is left empty. */
+int hdd_fe_write_frequencies_csv(FILE *f, const hdd_fe_modes *r, hdd_error *err);
+/* mode_shapes.csv: mode,freq_hz,node,ux,uy,uz,rx,ry,rz, one row per mode and node. */
+int hdd_fe_write_shapes_csv(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *r, hdd_error *err);
+/* modes.vtu: VTK XML UnstructuredGrid (ASCII): the nodes, the elements as lines (B31,
+ * SPRING2), triangles (S3), quads (S4, S4R) and vertices (MASS, ROTARYI, SPRING1); point
+ * data node_id and one 3-vector of translations per mode; cell data element_id and
+ * element_type (the hdd_fe_elem_type code); field data freq_hz. HDD_EINVAL when an element
+ * names a node the model lacks. */
+int hdd_fe_write_vtu(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *r, hdd_error *err);
+/* summary.json (jansson): model counts, total mass, centre of mass, reference point,
+ * inertia about it, rigid-body mass matrix, solver, and the frequency table. */
+int hdd_fe_write_summary_json(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *r, const hdd_fe_write_opts *o,
+                              hdd_error *err);
+/* A PNG (or SVG, by extension of `format_hint`: NULL means PNG) of mode k (0-based):
+ * deformed over undeformed mesh, in an oblique 3D view and projected on the model's main
+ * plane. path may be a temporary name (hdd_outset_path). Not reentrant with other PLplot
+ * users; calls are serialised by a mutex of this module. */
+int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_model *m, const hdd_fe_modes *r,
+                     size_t k, const hdd_fe_write_opts *o, hdd_error *err);
+
+/* Writes frequencies.csv, mode_shapes.csv, modes.vtu, summary.json and mode_K.png
+ * (K = 1 .. min(nplots, nmodes)) into os; commit is left to the caller. */
+int hdd_fe_write_results(hdd_outset *os, const hdd_fe_model *m, const hdd_fe_modes *r, const hdd_fe_write_opts *o,
+                         hdd_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
