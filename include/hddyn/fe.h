@@ -301,8 +301,8 @@ typedef struct hdd_fe_options {
     double tol;                          /* ARPACK relative tolerance (default 1e-10) */
     int maxiter;                         /* ARPACK restarts (default 1000) */
     double zero_tol;                     /* a mode is rigid (zero) when |omega2| < zero_tol * lambda_ref,
-                                            lambda_ref = max K_ii / M_ii over the free DOFs (an estimate
-                                            of the top of the spectrum); default 1e-13 */
+                                            lambda_ref = max K_ii / M_ii over the free translational
+                                            DOFs (top of the flexural/membrane spectrum); default 1e-13 */
     int has_ref;                         /* reference point for participation and inertia given */
     double ref[3];                       /* default: centroid of the constrained nodes, or the centre
                                             of mass when nothing is constrained */
@@ -326,7 +326,8 @@ typedef struct hdd_fe_modes {
                               0 at constrained or removed DOFs; scaled so the largest
                               translation component is +1 (or rotation when no translation) */
     double *gen_mass;      /* phi^T M phi for the scaled shape */
-    double *residual;      /* ||K phi - omega2 M phi|| / (||K phi|| + |omega2| ||M phi||) */
+    double *residual;      /* backward error ||K phi - omega2 M phi|| / ((||K|| + |omega2| ||M||) ||phi||)
+                              (1-norms of K, M; 2-norms of vectors) */
     double *partic;        /* 6 x nmodes: Gamma_i,d = phi^T M r_d / gen_mass, d = ux..rz
                               (rotations about ref) */
     double *eff_mass;      /* 6 x nmodes: (phi^T M r_d)^2 / gen_mass */

@@ -82,12 +82,26 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory in the factorisation");
         goto done;
     }
-    if ((c.status == CHOLMOD_NOT_POSDEF || L->minor < n) && !opt->allow_ldlt) {
+    int indefinite = (c.status == CHOLMOD_NOT_POSDEF || L->minor < n);
+    if (!indefinite && !L->is_ll && !L->is_super) {
+        /* CHOLMOD's simplicial default is LDL^T, which succeeds on indefinite matrices:
+         * K - sigma M is positive definite exactly when every pivot D_jj is positive */
+        const SuiteSparse_long *Lp = L->p;
+        const double *Lx = L->x;
+        for (size_t j = 0; j < n && !indefinite; j++)
+            indefinite = !(Lx[Lp[j]] > 0);
+        if (indefinite && info) info->ldlt = 1;
+        if (indefinite && opt->allow_ldlt)
+            indefinite = 0; /* keep this factor */
+        else if (indefinite)
+            c.status = CHOLMOD_NOT_POSDEF;
+    }
+    if (indefinite && !opt->allow_ldlt) {
         rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
                            "sparse eigensolver: K - sigma M is not positive definite (sigma = %g)", sigma);
         goto done;
     }
-    if (c.status == CHOLMOD_NOT_POSDEF || L->minor < n) {
+    if (indefinite) {
         /* shift inside the spectrum: simplicial LDL^T (no pivoting) */
         cholmod_l_free_factor(&L, &c);
         c.supernodal = CHOLMOD_SIMPLICIAL;

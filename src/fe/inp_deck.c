@@ -70,8 +70,14 @@ void hdd_inp_deck_free(hdd_inp_deck *d)
     hdd_free(d);
 }
 
-size_t hdd_inp_deck_ncards(const hdd_inp_deck *d) { return d ? d->ncards : 0; }
-hdd_inp_card *hdd_inp_deck_card(hdd_inp_deck *d, size_t i) { return i < d->ncards ? &d->cards[i] : NULL; }
+size_t hdd_inp_deck_ncards(const hdd_inp_deck *d)
+{
+    return d ? d->ncards : 0;
+}
+hdd_inp_card *hdd_inp_deck_card(hdd_inp_deck *d, size_t i)
+{
+    return i < d->ncards ? &d->cards[i] : NULL;
+}
 
 /* ---- line sources: a FILE or a string ---- */
 typedef struct src {
@@ -120,7 +126,8 @@ static int src_getline(src *s, hdd_error *err)
     }
     if (!any) return 0;
     s->line++;
-    while (n > 0 && (s->buf[n - 1] == '\r' || s->buf[n - 1] == '\n')) n--;
+    while (n > 0 && (s->buf[n - 1] == '\r' || s->buf[n - 1] == '\n'))
+        n--;
     if (!s->buf) {
         s->buf = hdd_malloc(1);
         if (!s->buf) return hdd_error_set(err, HDD_ENOMEM, s->name, s->line, "out of memory");
@@ -137,15 +144,20 @@ static int src_getline(src *s, hdd_error *err)
 /* ---- small text helpers ---- */
 static const char *skip_blank(const char *p)
 {
-    while (*p == ' ' || *p == '\t') p++;
+    while (*p == ' ' || *p == '\t')
+        p++;
     return p;
 }
 
-static int is_blank_line(const char *p) { return *skip_blank(p) == '\0'; }
+static int is_blank_line(const char *p)
+{
+    return *skip_blank(p) == '\0';
+}
 
 static size_t trimmed_len(const char *p, size_t n)
 {
-    while (n > 0 && (p[n - 1] == ' ' || p[n - 1] == '\t')) n--;
+    while (n > 0 && (p[n - 1] == ' ' || p[n - 1] == '\t'))
+        n--;
     return n;
 }
 
@@ -153,7 +165,8 @@ static size_t trimmed_len(const char *p, size_t n)
  * with runs of blanks collapsed to one space. */
 static char *clean_token(hdd_inp_deck *d, const char *p, size_t n, int upper, int collapse)
 {
-    while (n > 0 && (*p == ' ' || *p == '\t')) p++, n--;
+    while (n > 0 && (*p == ' ' || *p == '\t'))
+        p++, n--;
     n = trimmed_len(p, n);
     if (n >= 2 && p[0] == '"' && p[n - 1] == '"') p++, n -= 2;
     char *t = arena_alloc(d, n + 1);
@@ -198,7 +211,7 @@ typedef struct reader {
     hdd_inp_deck *d;
     hdd_error *err;
     int depth;
-    char *join;      /* pending data line with continuation (ELEMENT) */
+    char *join; /* pending data line with continuation (ELEMENT) */
     size_t joinlen, joincap;
     const char *join_file;
     long join_line;
@@ -318,7 +331,10 @@ static int append_join(reader *r, const char *text, const char *file, long line)
 }
 
 /* Keywords whose data lines continue when they end with a comma. */
-static int joins_data(const char *kw) { return strcmp(kw, "ELEMENT") == 0; }
+static int joins_data(const char *kw)
+{
+    return strcmp(kw, "ELEMENT") == 0;
+}
 
 static int read_source(reader *r, src *s);
 
@@ -419,7 +435,8 @@ static int keyword_line(reader *r, const char *text, const char *file, long line
     if (strcmp(kw, "INCLUDE") == 0) {
         const char *input = NULL;
         for (size_t j = 0; j < np; j++) {
-            if (strcmp(par[j].name, "INPUT") == 0) input = par[j].value;
+            if (strcmp(par[j].name, "INPUT") == 0)
+                input = par[j].value;
             else {
                 rc = hdd_error_set(r->err, HDD_EPARSE, file, line, "*INCLUDE: unknown parameter %s", par[j].name);
                 goto done;
@@ -577,9 +594,12 @@ int hdd_inp_parse_real(const char *text, double *v)
     int digits = 0;
     for (size_t i = 0; i < n; i++) {
         char c = text[i];
-        if (isdigit((unsigned char)c)) digits = 1;
-        else if (c == 'D' || c == 'd') c = 'E'; /* Fortran double-precision exponent */
-        else if (!(c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E')) return HDD_EPARSE;
+        if (isdigit((unsigned char)c))
+            digits = 1;
+        else if (c == 'D' || c == 'd')
+            c = 'E'; /* Fortran double-precision exponent */
+        else if (!(c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E'))
+            return HDD_EPARSE;
         buf[i] = c;
     }
     buf[n] = '\0';
@@ -641,8 +661,7 @@ int hdd_inp_generate(const hdd_inp_dline *l, long hi, size_t max_count, long **i
                              l->nfield);
     int rc = hdd_inp_field_long(l, 0, 1, hi, "GENERATE first id", &a, err);
     if (!rc) rc = hdd_inp_field_long(l, 1, 1, hi, "GENERATE last id", &b, err);
-    if (!rc && l->nfield == 3 && l->field[2][0])
-        rc = hdd_inp_field_long(l, 2, 1, hi, "GENERATE step", &step, err);
+    if (!rc && l->nfield == 3 && l->field[2][0]) rc = hdd_inp_field_long(l, 2, 1, hi, "GENERATE step", &step, err);
     if (rc) return rc;
     if (b < a) return hdd_error_set(err, HDD_EPARSE, l->file, l->line, "GENERATE: last id %ld < first id %ld", b, a);
     size_t count = (size_t)((b - a) / step) + 1;
@@ -651,7 +670,8 @@ int hdd_inp_generate(const hdd_inp_dline *l, long hi, size_t max_count, long **i
                              max_count);
     long *v = hdd_malloc(count * sizeof *v);
     if (!v) return hdd_error_set(err, HDD_ENOMEM, l->file, l->line, "out of memory");
-    for (size_t k = 0; k < count; k++) v[k] = a + (long)k * step;
+    for (size_t k = 0; k < count; k++)
+        v[k] = a + (long)k * step;
     *ids = v;
     *n = count;
     return 0;

@@ -21,11 +21,11 @@ typedef struct ctx {
     hdd_error *err;
     const char *last_file; /* cache for file -> source index */
     int last_index;
-    long material;         /* index of the material that *ELASTIC / *DENSITY apply to, or -1 */
+    long material; /* index of the material that *ELASTIC / *DENSITY apply to, or -1 */
     int in_step;
-    hdd_inp_card *step;    /* the open *STEP */
-    int nfrequency;        /* *FREQUENCY cards seen */
-    long *skipped;         /* ids of elements skipped (Gmsh's T3D2 edges), sorted on use */
+    hdd_inp_card *step; /* the open *STEP */
+    int nfrequency;     /* *FREQUENCY cards seen */
+    long *skipped;      /* ids of elements skipped (Gmsh's T3D2 edges), sorted on use */
     size_t nskipped, capskipped;
     int skipped_sorted;
 } ctx;
@@ -57,7 +57,8 @@ static void note(ctx *c, const char *file, long line, const char *fmt, ...)
 void hdd_fe_inp_notes_free(hdd_fe_inp_notes *notes)
 {
     if (!notes) return;
-    for (size_t i = 0; i < notes->n; i++) hdd_free(notes->text[i]);
+    for (size_t i = 0; i < notes->n; i++)
+        hdd_free(notes->text[i]);
     notes->n = 0;
     notes->dropped = 0;
 }
@@ -76,10 +77,10 @@ static int loc_of(ctx *c, const char *file, long line, hdd_fe_loc *at)
     return 0;
 }
 
-#define LOC(c, obj, at)                                                                                             \
-    do {                                                                                                            \
-        int rc_ = loc_of((c), (obj)->file, (obj)->line, &(at));                                                     \
-        if (rc_) return rc_;                                                                                        \
+#define LOC(c, obj, at)                                                                                                \
+    do {                                                                                                               \
+        int rc_ = loc_of((c), (obj)->file, (obj)->line, &(at));                                                        \
+        if (rc_) return rc_;                                                                                           \
     } while (0)
 
 static int fail(ctx *c, const char *file, long line, const char *fmt, ...)
@@ -114,8 +115,9 @@ static int no_data(ctx *c, hdd_inp_card *k)
 
 static int need_lines(ctx *c, hdd_inp_card *k, size_t lo, size_t hi)
 {
-    if (k->ndata < lo) return fail(c, k->file, k->line, "*%s needs %s%zu data line%s", k->keyword,
-                                   lo == hi ? "" : "at least ", lo, lo == 1 ? "" : "s");
+    if (k->ndata < lo)
+        return fail(c, k->file, k->line, "*%s needs %s%zu data line%s", k->keyword, lo == hi ? "" : "at least ", lo,
+                    lo == 1 ? "" : "s");
     if (k->ndata > hi)
         return fail(c, k->data[hi].file, k->data[hi].line, "*%s takes at most %zu data line%s", k->keyword, hi,
                     hi == 1 ? "" : "s");
@@ -125,7 +127,8 @@ static int need_lines(ctx *c, hdd_inp_card *k, size_t lo, size_t hi)
 static int max_fields(ctx *c, hdd_inp_card *k, const hdd_inp_dline *l, size_t n)
 {
     size_t nf = l->nfield;
-    while (nf > n && l->field[nf - 1][0] == '\0') nf--; /* trailing empty fields say nothing */
+    while (nf > n && l->field[nf - 1][0] == '\0')
+        nf--; /* trailing empty fields say nothing */
     if (nf > n)
         return fail(c, l->file, l->line, "*%s: %zu fields on this line, at most %zu expected", k->keyword, l->nfield,
                     n);
@@ -143,7 +146,8 @@ static int positive(ctx *c, const hdd_inp_dline *l, const char *what, double v)
 static int kw_heading(ctx *c, hdd_inp_card *k)
 {
     size_t len = 1;
-    for (size_t i = 0; i < k->ndata; i++) len += strlen(k->data[i].field[0]) + 1;
+    for (size_t i = 0; i < k->ndata; i++)
+        len += strlen(k->data[i].field[0]) + 1;
     char *t = hdd_malloc(len);
     if (!t) return hdd_error_set(c->err, HDD_ENOMEM, k->file, k->line, "out of memory");
     t[0] = '\0';
@@ -223,9 +227,12 @@ static int kw_element(ctx *c, hdd_inp_card *k)
     if (rc) return rc;
     hdd_fe_elem_type t = HDD_FE_B31;
     int mesh_only = 0; /* Gmsh writes its physical curves as T3D2 truss elements */
-    if (strcmp(type, "CPS3") == 0) t = HDD_FE_S3;
-    else if (strcmp(type, "CPS4") == 0) t = HDD_FE_S4;
-    else if (strcmp(type, "T3D2") == 0) mesh_only = 1;
+    if (strcmp(type, "CPS3") == 0)
+        t = HDD_FE_S3;
+    else if (strcmp(type, "CPS4") == 0)
+        t = HDD_FE_S4;
+    else if (strcmp(type, "T3D2") == 0)
+        mesh_only = 1;
     else if (hdd_fe_elem_type_parse(type, &t))
         return fail(c, k->file, k->line,
                     "*ELEMENT: unknown element type '%s' (hddyn reads B31, S3, S4, S4R, MASS, ROTARYI, SPRING1, "
@@ -233,11 +240,15 @@ static int kw_element(ctx *c, hdd_inp_card *k)
                     type);
     int nn = mesh_only ? 2 : hdd_fe_elem_nnodes(t);
     if (mesh_only)
-        note(c, k->file, k->line, "*ELEMENT, TYPE=T3D2: %zu truss elements skipped (hddyn has no truss element; "
-             "Gmsh writes its physical curves this way)", k->ndata);
+        note(c, k->file, k->line,
+             "*ELEMENT, TYPE=T3D2: %zu truss elements skipped (hddyn has no truss element; "
+             "Gmsh writes its physical curves this way)",
+             k->ndata);
     else if (strcmp(type, "CPS3") == 0 || strcmp(type, "CPS4") == 0)
-        note(c, k->file, k->line, "*ELEMENT, TYPE=%s read as %s (Gmsh's name for a linear surface element; it needs "
-             "a *SHELL SECTION)", type, hdd_fe_elem_name(t));
+        note(c, k->file, k->line,
+             "*ELEMENT, TYPE=%s read as %s (Gmsh's name for a linear surface element; it needs "
+             "a *SHELL SECTION)",
+             type, hdd_fe_elem_name(t));
     hdd_fe_loc at;
     if (elset && !mesh_only) {
         LOC(c, k, at);
@@ -248,7 +259,8 @@ static int kw_element(ctx *c, hdd_inp_card *k)
         const hdd_inp_dline *l = &k->data[i];
         long id, node[4] = {0, 0, 0, 0};
         size_t nf = l->nfield;
-        while (nf > 1 && l->field[nf - 1][0] == '\0') nf--;
+        while (nf > 1 && l->field[nf - 1][0] == '\0')
+            nf--;
         if (nf != (size_t)nn + 1)
             return fail(c, l->file, l->line, "*ELEMENT, TYPE=%s: %zu node%s given, %d expected", type, nf - 1,
                         nf == 2 ? "" : "s", nn);
@@ -317,7 +329,8 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
             long *copy = hdd_malloc((n ? n : 1) * sizeof *copy);
             if (!copy) return hdd_error_set(c->err, HDD_ENOMEM, l->file, l->line, "out of memory");
             memcpy(copy, src->ids, n * sizeof *copy); /* adding may move src->ids when src is the target */
-            for (size_t q = 0; !rc && q < n; q++) rc = hdd_fe_model_set_add(c->m, kind, name, copy[q], at, c->err);
+            for (size_t q = 0; !rc && q < n; q++)
+                rc = hdd_fe_model_set_add(c->m, kind, name, copy[q], at, c->err);
             hdd_free(copy);
             if (rc) return rc;
         }
@@ -403,16 +416,20 @@ static int kw_beam_section(ctx *c, hdd_inp_card *k)
     size_t allowed = shape == HDD_FE_CIRC ? 2 : nd;
     double dim[6] = {0};
     rc = max_fields(c, k, l, allowed);
-    for (size_t j = 0; !rc && j < nd; j++) rc = hdd_inp_field_real(l, j, 0, 0, "section dimension", &dim[j], c->err);
-    for (size_t j = 0; !rc && j < nd; j++) rc = positive(c, l, "a section dimension", dim[j]);
+    for (size_t j = 0; !rc && j < nd; j++)
+        rc = hdd_inp_field_real(l, j, 0, 0, "section dimension", &dim[j], c->err);
+    for (size_t j = 0; !rc && j < nd; j++)
+        rc = positive(c, l, "a section dimension", dim[j]);
     if (rc) return rc;
     if (shape == HDD_FE_CIRC && l->nfield >= 2 && l->field[1][0]) {
         double r2;
         rc = hdd_inp_field_real(l, 1, 0, 0, "second radius", &r2, c->err);
         if (rc) return rc;
         if (fabs(r2 - dim[0]) > 1e-12 * dim[0])
-            return fail(c, l->file, l->line, "*BEAM SECTION, SECTION=CIRC: radii %g and %g differ (elliptical "
-                        "sections are not supported)", dim[0], r2);
+            return fail(c, l->file, l->line,
+                        "*BEAM SECTION, SECTION=CIRC: radii %g and %g differ (elliptical "
+                        "sections are not supported)",
+                        dim[0], r2);
     }
     if (shape == HDD_FE_PIPE && !(dim[1] <= dim[0]))
         return fail(c, l->file, l->line, "*BEAM SECTION, SECTION=PIPE: wall %g thicker than the radius %g", dim[1],
@@ -482,7 +499,8 @@ static int kw_rotary_inertia(ctx *c, hdd_inp_card *k)
     static const char *const what[6] = {"I11", "I22", "I33", "I12", "I13", "I23"};
     double I[6];
     rc = max_fields(c, k, l, 6);
-    for (size_t j = 0; !rc && j < 6; j++) rc = hdd_inp_field_real(l, j, j >= 3, 0.0, what[j], &I[j], c->err);
+    for (size_t j = 0; !rc && j < 6; j++)
+        rc = hdd_inp_field_real(l, j, j >= 3, 0.0, what[j], &I[j], c->err);
     if (rc) return rc;
     for (size_t j = 0; j < 3; j++)
         if (I[j] < 0) return fail(c, l->file, l->line, "%s must not be negative, got %g", what[j], I[j]);
@@ -502,7 +520,8 @@ static int kw_spring(ctx *c, hdd_inp_card *k)
     long dof1, dof2 = 0;
     rc = max_fields(c, k, d, 2);
     if (!rc) rc = hdd_inp_field_long(d, 0, 1, 6, "spring DOF", &dof1, c->err);
-    if (!rc && d->nfield >= 2 && d->field[1][0]) rc = hdd_inp_field_long(d, 1, 1, 6, "second spring DOF", &dof2, c->err);
+    if (!rc && d->nfield >= 2 && d->field[1][0])
+        rc = hdd_inp_field_long(d, 1, 1, 6, "second spring DOF", &dof2, c->err);
     double kk;
     if (!rc) rc = max_fields(c, k, s, 1);
     if (!rc) rc = hdd_inp_field_real(s, 0, 0, 0, "spring stiffness", &kk, c->err);
@@ -523,14 +542,15 @@ static int kw_boundary(ctx *c, hdd_inp_card *k)
     static const struct {
         const char *name;
         const char *dofs; /* DOFs fixed, as digits */
-    } types[] = {{"ENCASTRE", "123456"}, {"PINNED", "123"},  {"XSYMM", "156"},  {"YSYMM", "246"},
+    } types[] = {{"ENCASTRE", "123456"}, {"PINNED", "123"}, {"XSYMM", "156"},  {"YSYMM", "246"},
                  {"ZSYMM", "345"},       {"XASYMM", "234"}, {"YASYMM", "135"}, {"ZASYMM", "126"}};
     for (size_t i = 0; i < k->ndata; i++) {
         const hdd_inp_dline *l = &k->data[i];
         int rc = max_fields(c, k, l, 4);
         if (rc) return rc;
         if (l->nfield < 2 || !l->field[0][0] || !l->field[1][0])
-            return fail(c, l->file, l->line, "*BOUNDARY: need 'node or set, first DOF[, last DOF]' or 'node or set, "
+            return fail(c, l->file, l->line,
+                        "*BOUNDARY: need 'node or set, first DOF[, last DOF]' or 'node or set, "
                         "ENCASTRE|PINNED|XSYMM|...'");
         const char *who = l->field[0];
         long node = 0;
@@ -546,10 +566,13 @@ static int kw_boundary(ctx *c, hdd_inp_card *k)
         const char *f1 = l->field[1];
         if (!hdd_inp_field_is_int(f1)) {
             size_t t = 0;
-            while (t < sizeof types / sizeof types[0] && strcmp(types[t].name, f1) != 0) t++;
+            while (t < sizeof types / sizeof types[0] && strcmp(types[t].name, f1) != 0)
+                t++;
             if (t == sizeof types / sizeof types[0])
-                return fail(c, l->file, l->line, "*BOUNDARY: unknown type '%s' (ENCASTRE, PINNED, XSYMM, YSYMM, "
-                            "ZSYMM, XASYMM, YASYMM, ZASYMM)", f1);
+                return fail(c, l->file, l->line,
+                            "*BOUNDARY: unknown type '%s' (ENCASTRE, PINNED, XSYMM, YSYMM, "
+                            "ZSYMM, XASYMM, YASYMM, ZASYMM)",
+                            f1);
             rc = max_fields(c, k, l, 2);
             for (const char *p = types[t].dofs; !rc && *p; p++)
                 rc = hdd_fe_model_add_boundary(c->m, nset, node, *p - '0', *p - '0', at, c->err);
@@ -559,8 +582,10 @@ static int kw_boundary(ctx *c, hdd_inp_card *k)
         long first, last;
         rc = hdd_inp_field_long(l, 1, 1, 6, "first DOF", &first, c->err);
         if (!rc) {
-            if (l->nfield >= 3 && l->field[2][0]) rc = hdd_inp_field_long(l, 2, 1, 6, "last DOF", &last, c->err);
-            else last = first;
+            if (l->nfield >= 3 && l->field[2][0])
+                rc = hdd_inp_field_long(l, 2, 1, 6, "last DOF", &last, c->err);
+            else
+                last = first;
         }
         if (rc) return rc;
         if (last < first) return fail(c, l->file, l->line, "*BOUNDARY: last DOF %ld < first DOF %ld", last, first);
@@ -569,8 +594,10 @@ static int kw_boundary(ctx *c, hdd_inp_card *k)
             rc = hdd_inp_field_real(l, 3, 0, 0, "prescribed value", &v, c->err);
             if (rc) return rc;
             if (v != 0)
-                return fail(c, l->file, l->line, "*BOUNDARY: prescribed value %g; a modal analysis takes only zero "
-                            "(fixed) conditions", v);
+                return fail(c, l->file, l->line,
+                            "*BOUNDARY: prescribed value %g; a modal analysis takes only zero "
+                            "(fixed) conditions",
+                            v);
         }
         rc = hdd_fe_model_add_boundary(c->m, nset, node, (int)first, (int)last, at, c->err);
         if (rc) return rc;
@@ -604,12 +631,14 @@ static int kw_frequency(ctx *c, hdd_inp_card *k)
     if (!c->in_step) return fail(c, k->file, k->line, "*FREQUENCY outside a *STEP");
     if (c->nfrequency++)
         return fail(c, k->file, k->line, "a second *FREQUENCY step: hddyn solves one frequency step per deck");
-    static const char *const ignored[] = {"SOLVER", "STORAGE", "EIGENSOLVER", "NORMALIZATION", "MATRIXSTORAGE",
-                                          "GLOBAL", "CYCMPC"};
+    static const char *const ignored[] = {"SOLVER",        "STORAGE", "EIGENSOLVER", "NORMALIZATION",
+                                          "MATRIXSTORAGE", "GLOBAL",  "CYCMPC"};
     for (size_t i = 0; i < sizeof ignored / sizeof ignored[0]; i++)
         if (hdd_inp_card_param(k, ignored[i]))
-            note(c, k->file, k->line, "*FREQUENCY, %s ignored (hddyn picks its own eigensolver; modes are written "
-                 "scaled to unit largest translation)", ignored[i]);
+            note(c, k->file, k->line,
+                 "*FREQUENCY, %s ignored (hddyn picks its own eigensolver; modes are written "
+                 "scaled to unit largest translation)",
+                 ignored[i]);
     int rc = need_lines(c, k, 1, 1);
     if (rc) return rc;
     const hdd_inp_dline *l = &k->data[0];
@@ -638,7 +667,8 @@ static int kw_end_step(ctx *c, hdd_inp_card *k)
 
 static int kw_output(ctx *c, hdd_inp_card *k)
 {
-    for (size_t i = 0; i < k->nparam; i++) k->param[i].used = 1;
+    for (size_t i = 0; i < k->nparam; i++)
+        k->param[i].used = 1;
     note(c, k->file, k->line, "*%s (an output request) ignored: hddyn writes its own outputs", k->keyword);
     return 0;
 }
@@ -652,8 +682,14 @@ typedef struct kw_entry {
     int material_option;
 } kw_entry;
 
-static int kw_nset(ctx *c, hdd_inp_card *k) { return kw_set(c, k, HDD_FE_NSET); }
-static int kw_elset(ctx *c, hdd_inp_card *k) { return kw_set(c, k, HDD_FE_ELSET); }
+static int kw_nset(ctx *c, hdd_inp_card *k)
+{
+    return kw_set(c, k, HDD_FE_NSET);
+}
+static int kw_elset(ctx *c, hdd_inp_card *k)
+{
+    return kw_set(c, k, HDD_FE_ELSET);
+}
 
 static const kw_entry keywords[] = {
     {"HEADING", kw_heading, 0, 0},
@@ -693,7 +729,8 @@ static int interpret(ctx *c, hdd_inp_deck *d)
         const kw_entry *e = NULL;
         for (size_t j = 0; j < nk && !e; j++)
             if (strcmp(keywords[j].name, k->keyword) == 0) e = &keywords[j];
-        if (!e) return fail(c, k->file, k->line, "unknown keyword *%s (see docs/modal.md for the subset read)", k->keyword);
+        if (!e)
+            return fail(c, k->file, k->line, "unknown keyword *%s (see docs/modal.md for the subset read)", k->keyword);
         if (!e->material_option) c->material = -1;
         if (e->where == 0 && c->in_step)
             return fail(c, k->file, k->line, "*%s inside a step (model data go before *STEP)", k->keyword);

@@ -141,7 +141,10 @@ static int choose_ref(const hdd_fe_model *m, const hdd_fe_system *s, const hdd_f
     double zero[3] = {0, 0, 0}, rb[36];
     if (rigid_mass(m, s, zero, rb) != HDD_OK) return HDD_ENOMEM;
     double mass = (rb[0] + rb[7] + rb[14]) / 3.0;
-    if (!(mass > 0)) return HDD_ENUMERIC;
+    if (!(mass > 0)) { /* only rotary inertia: no centre of mass, use the origin */
+        ref[0] = ref[1] = ref[2] = 0;
+        return HDD_OK;
+    }
     ref[0] = rb[5 * 6 + 1] / mass;
     ref[1] = rb[3 * 6 + 2] / mass;
     ref[2] = rb[4 * 6 + 0] / mass;
@@ -169,6 +172,22 @@ static double norm2(const double *v, size_t n)
     for (size_t i = 0; i < n; i++)
         s += v[i] * v[i];
     return sqrt(s);
+}
+
+/* 1-norm (max absolute column sum) of a symmetric upper-stored matrix; w: n scratch. */
+static double norm1(const hdd_fe_csc *A, double *w)
+{
+    memset(w, 0, A->n * sizeof *w);
+    for (size_t j = 0; j < A->n; j++)
+        for (size_t p = A->colptr[j]; p < A->colptr[j + 1]; p++) {
+            size_t i = A->rowind[p];
+            w[j] += fabs(A->val[p]);
+            if (i != j) w[i] += fabs(A->val[p]);
+        }
+    double mx = 0;
+    for (size_t j = 0; j < A->n; j++)
+        mx = fmax(mx, w[j]);
+    return mx;
 }
 
 /* Solves for nev modes with shift sigma; returns lambda and M-orthonormal X (n x nev). */
@@ -217,16 +236,23 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
     if (rc != HDD_OK) return rc;
     size_t n = s->ndof;
 
-    /* spectrum scale and mass rank */
-    double lam_ref = 0;
+    /* Spectrum scale lambda_ref = max K_ii / M_ii over the translational DOFs (over all
+     * DOFs when no translation has mass): rotations of thin shells carry thickness-shear
+     * ratios 12 kappa G / (rho t^2) that would make the scale, and so the shift and the
+     * zero-mode threshold, meaningless for the flexural modes. Also the mass rank. */
+    double lam_ref = 0, lam_all = 0;
     size_t nmass = 0;
-    for (size_t j = 0; j < n; j++) {
+    for (size_t i = 0; i < s->ndof_all; i++) {
+        if (s->eq[i] < 0) continue;
+        size_t j = (size_t)s->eq[i];
         double kd = diag_of(&s->K, j), md = diag_of(&s->M, j);
         if (md > 0) {
             nmass++;
-            if (kd / md > lam_ref) lam_ref = kd / md;
+            if (kd / md > lam_all) lam_all = kd / md;
+            if (i % 6 < 3 && kd / md > lam_ref) lam_ref = kd / md;
         }
     }
+    if (!(lam_ref > 0)) lam_ref = lam_all;
     if (nmass == 0) {
         rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "the free degrees of freedom carry no mass");
         goto fail;
@@ -394,22 +420,35 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
                     phi[i] -= zp / zz * z[i];
         }
     }
+    double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (size_t i = 0; i < m->nnodes; i++)
+        for (int d = 0; d < 3; d++) {
+            lo[d] = fmin(lo[d], m->nodes[i].x[d]);
+            hi[d] = fmax(hi[d], m->nodes[i].x[d]);
+        }
+    double size =
+        sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    double knorm = norm1(&s->K, tmp1), mnorm = norm1(&s->M, tmp1);
     for (size_t q = 0; q < keep; q++) {
         size_t k = sel[q];
         double *phi = X + k * n;
         double lam = lambda[k];
         int rigid = fabs(lam) < opt.zero_tol * lam_ref;
-        /* scale: largest translation component +1 (rotation if no translation) */
-        double big = 0, val = 0;
-        for (int pass = 0; pass < 2 && big == 0; pass++)
-            for (size_t i = 0; i < nd; i++) {
-                if (s->eq[i] < 0 || ((i % 6 < 3) != (pass == 0))) continue;
-                double v = phi[s->eq[i]];
-                if (fabs(v) > big) {
-                    big = fabs(v);
-                    val = v;
-                }
+        /* scale: largest translation component +1, or largest rotation when the
+         * translations are roundoff (pure torsion): |u| < 1e-8 * size * |theta| */
+        double bigt = 0, valt = 0, bigr = 0, valr = 0;
+        for (size_t i = 0; i < nd; i++) {
+            if (s->eq[i] < 0) continue;
+            double v = phi[s->eq[i]];
+            if (i % 6 < 3 && fabs(v) > bigt) {
+                bigt = fabs(v);
+                valt = v;
+            } else if (i % 6 >= 3 && fabs(v) > bigr) {
+                bigr = fabs(v);
+                valr = v;
             }
+        }
+        double val = (bigt > 1e-8 * size * bigr) ? valt : valr;
         double sc = val != 0 ? 1.0 / val : 1.0;
         for (size_t i = 0; i < n; i++)
             phi[i] *= sc;
@@ -423,9 +462,10 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
         double nk1 = norm2(tmp1, n), nm1 = norm2(tmp2, n);
         for (size_t i = 0; i < n; i++)
             tmp1[i] -= lam * tmp2[i];
-        /* rigid modes: K phi ~ 0, so measure against the top of the spectrum instead */
-        double res =
-            rigid ? norm2(tmp1, n) / (lam_ref * nm1 + 1e-300) : norm2(tmp1, n) / (nk1 + fabs(lam) * nm1 + 1e-300);
+        /* normwise backward error (Tisseur, Linear Algebra Appl. 309, 2000) */
+        double res = norm2(tmp1, n) / ((knorm + fabs(lam) * mnorm) * norm2(phi, n) + 1e-300);
+        (void)nk1;
+        (void)nm1;
         r->omega2[q] = rigid ? 0.0 : lam;
         r->freq_hz[q] = sqrt(fmax(r->omega2[q], 0)) / (2 * M_PI);
         r->rigid[q] = rigid;
