@@ -53,6 +53,8 @@ extern volatile sig_atomic_t hdd_cli_interrupted;
 /* The commands */
 int hdd_cmd_spindle(int argc, char **argv);
 void hdd_cmd_spindle_help(void);
+int hdd_cmd_actuator(int argc, char **argv);
+void hdd_cmd_actuator_help(void);
 int hdd_cmd_reproduce(int argc, char **argv);
 void hdd_cmd_reproduce_help(void);
 int hdd_cmd_modal(int argc, char **argv);

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "hddyn/actuator.h"
 #include "hddyn/rotor.h"
 
 volatile sig_atomic_t hdd_cli_interrupted = 0;
@@ -17,6 +18,8 @@ static void on_signal(int sig)
 static const hdd_cli_command commands[] = {
     {"spindle", "natural frequencies, mode shapes, critical speeds and forced response of the disk spindle (thesis ch. 4)",
      hdd_cmd_spindle, hdd_cmd_spindle_help, hdd_spindle_keys, &hdd_spindle_nkeys},
+    {"actuator", "rotary actuator with pivot clearance: bearing displacement and head positioning error (thesis ch. 2)",
+     hdd_cmd_actuator, hdd_cmd_actuator_help, hdd_actuator_key_table, &hdd_actuator_nkeys},
     {"reproduce", "every table and figure of the thesis in one HTML report, beside the published values",
      hdd_cmd_reproduce, hdd_cmd_reproduce_help, NULL, NULL},
     {"modal", "natural frequencies and mode shapes of an arm model read from an Abaqus/CalculiX deck (thesis ch. 3)",

@@ -23,6 +23,7 @@
 #define HDDYN_ACTUATOR_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "hddyn/core.h"
 #include "hddyn/io.h"
@@ -132,6 +133,9 @@ void hdd_actuator_options_default(hdd_actuator_options *o);
 /* The scenario key table of `hddyn actuator` (sections actuator, bearing, servo, track,
  * solver, metrics, output); `hddyn sweep` can bind any section.key of it. Never NULL. */
 const hdd_key_spec *hdd_actuator_keys(size_t *n);
+/* The same table as an array, for static initialisers (cli/main.c). */
+extern const hdd_key_spec hdd_actuator_key_table[];
+extern const size_t hdd_actuator_nkeys;
 
 /* Builds parameters and options from a scenario created over hdd_actuator_keys() (either
  * form of each parameter; the form given wins). Errors name the key's file:line
@@ -254,6 +258,22 @@ typedef struct hdd_actuator_result {
 
 /* The result of the last execute on w (owned by w, valid until the next execute or free). */
 const hdd_actuator_result *hdd_actuator_work_result(const hdd_actuator_work *w);
+
+/* ---- Writers ---------------------------------------------------------------------------- */
+
+/* history.csv: header `tau,Yp,Eh,z1,z2,z3,z4,contact`, one row per output step, reals with
+ * 16 significant digits (a fast formatter: a million rows take well under a second). */
+int hdd_actuator_write_history(FILE *f, const hdd_actuator_result *r, hdd_error *err);
+/* events.csv: `tau,kind,side,impact_velocity,z1,z2,z3,z4` (kind onset|separation). */
+int hdd_actuator_write_events(FILE *f, const hdd_actuator_result *r, hdd_error *err);
+/* summary.json: metrics, classification, settling per seek, method, options, and every
+ * parameter in dimensional and nondimensional form. NaN is written as null. */
+int hdd_actuator_write_summary(FILE *f, const hdd_actuator_plan *plan, const hdd_actuator_result *r, hdd_error *err);
+
+/* Writes history.csv (if history), events.csv, summary.json and (if plots) Yp.png and Eh.png
+ * (Y_p and E_h against tau, captioned with the parameters) into the output set. */
+int hdd_actuator_write_outputs(hdd_outset *os, const hdd_actuator_plan *plan, const hdd_actuator_result *r,
+                               int history, int plots, hdd_error *err);
 
 #ifdef __cplusplus
 }

@@ -10,7 +10,7 @@
 #define INF HUGE_VAL
 #define OPEN HDD_KEY_MIN_OPEN
 
-static const hdd_key_spec keys[] = {
+const hdd_key_spec hdd_actuator_key_table[] = {
     {"actuator", "M", HDD_KEY_REAL, "kg", "0.5", 0, INF, OPEN, NULL, NULL, "arm mass (Table 2.1)"},
     {"actuator", "J", HDD_KEY_REAL, "kg m^2", "1e-3", 0, INF, OPEN, NULL, NULL,
      "arm moment of inertia about its centre of mass"},
@@ -63,10 +63,12 @@ static const hdd_key_spec keys[] = {
     {"output", "plots", HDD_KEY_BOOL, "", "true", 0, 0, 0, NULL, NULL, "write Yp.png and Eh.png"},
 };
 
+const size_t hdd_actuator_nkeys = sizeof hdd_actuator_key_table / sizeof hdd_actuator_key_table[0];
+
 const hdd_key_spec *hdd_actuator_keys(size_t *n)
 {
-    if (n) *n = sizeof keys / sizeof keys[0];
-    return keys;
+    if (n) *n = hdd_actuator_nkeys;
+    return hdd_actuator_key_table;
 }
 
 static int given(const hdd_scenario *sc, const char *sec, const char *key)

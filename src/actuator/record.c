@@ -81,7 +81,7 @@ void act_rec_finish(act_recorder *r, double ref_max_eh)
             t_k = (double)g * dt;
             t_next = fmin(tau_end, (double)(g + pl->seek_steps) * dt);
         }
-        if (t_k >= tau_end - 0.5 * dt && k > 0) break;
+        if (k > 0 && (pl->seek_steps == 0 || t_k >= tau_end - 0.5 * dt)) break;
         double e = r->last_exceed[k];
         double settle = NAN;
         if (isfinite(e) && t_next - e >= 1.0 - 0.5 * dt) settle = fmax(0.0, e + dt - 1.0 - t_k);
