@@ -59,6 +59,10 @@ int hdd_cmd_reproduce(int argc, char **argv);
 void hdd_cmd_reproduce_help(void);
 int hdd_cmd_modal(int argc, char **argv);
 void hdd_cmd_modal_help(void);
+int hdd_cmd_sweep(int argc, char **argv);
+void hdd_cmd_sweep_help(void);
+int hdd_cmd_stability(int argc, char **argv);
+void hdd_cmd_stability_help(void);
 
 
 

@@ -24,6 +24,10 @@ static const hdd_cli_command commands[] = {
      hdd_cmd_reproduce, hdd_cmd_reproduce_help, NULL, NULL},
     {"modal", "natural frequencies and mode shapes of an arm model read from an Abaqus/CalculiX deck (thesis ch. 3)",
      hdd_cmd_modal, hdd_cmd_modal_help, NULL, NULL},
+    {"sweep", "parameter study of the actuator: grids and Monte Carlo on threads and MPI ranks, resumable",
+     hdd_cmd_sweep, hdd_cmd_sweep_help, NULL, NULL},
+    {"stability", "eigenvalues of the regimes, stability map, periodic orbit and Floquet multipliers, bifurcation",
+     hdd_cmd_stability, hdd_cmd_stability_help, NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0] - 1;

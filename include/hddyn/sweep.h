@@ -30,6 +30,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "hddyn/actuator.h"
 #include "hddyn/core.h"
 #include "hddyn/io.h"
 
@@ -213,6 +214,34 @@ typedef struct hdd_sweep_run_opts {
  * creation, journal I/O). */
 int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_sweep_run_opts *opts,
                   hdd_sweep_results *r, hdd_error *err);
+
+/* ---- The actuator (hddyn actuator) as a sweep model ----
+ * A point runs exactly what `hddyn actuator FILE --set <base sets> --set <point's keys>`
+ * runs (same scenario binding, parameters, options and method), without the history. */
+typedef struct hdd_sweep_actuator hdd_sweep_actuator;
+
+/* Reads the base scenario: `file` (may be NULL: the built-in base configuration) and the
+ * --set overrides (nsets of them, copied). Errors name the file:line or --set (HDD_EPARSE,
+ * HDD_EIO). */
+int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t nsets, hdd_sweep_actuator **out,
+                              hdd_error *err);
+void hdd_sweep_actuator_free(hdd_sweep_actuator *a);
+/* The model (metrics named as in `hddyn actuator`'s summary.json). Owned by a. */
+const hdd_sweep_model *hdd_sweep_actuator_model(const hdd_sweep_actuator *a);
+/* The canonical text of the base scenario (one "section.key=value" line per key). */
+const char *hdd_sweep_actuator_base(const hdd_sweep_actuator *a);
+/* Checks that every point of the plan gives valid actuator parameters and options, before
+ * anything runs. HDD_EPARSE naming the first bad point and its settings. */
+int hdd_sweep_actuator_check(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, hdd_error *err);
+/* Parameters and options of the base scenario with `n` further "section.key=value"
+ * assignments (a fresh scenario per call: thread-safe). Errors as hdd_scenario_set and
+ * hdd_actuator_params_from_scenario give them. */
+int hdd_sweep_actuator_params(const hdd_sweep_actuator *a, const char *const *assign, size_t n, hdd_actuator_params *p,
+                              hdd_actuator_options *o, hdd_error *err);
+/* The assignments of point `index` of plan p: "key=value" strings written into buf (nparams
+ * slots of HDD_SWEEP_ASSIGN_MAX chars) with ptrs[j] pointing at slot j. */
+#define HDD_SWEEP_ASSIGN_MAX (HDD_SWEEP_KEY_MAX + 64)
+void hdd_sweep_plan_assign(const hdd_sweep_plan *p, size_t index, char *buf, const char **ptrs);
 
 #ifdef __cplusplus
 }

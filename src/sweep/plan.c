@@ -455,3 +455,15 @@ void hdd_sweep_plan_text(const hdd_sweep_plan *p, size_t index, size_t j, char *
     }
     hdd_fmt_real(buf, len, hdd_sweep_plan_value(p, index, j));
 }
+
+void hdd_sweep_plan_assign(const hdd_sweep_plan *p, size_t index, char *buf, const char **ptrs)
+{
+    for (size_t j = 0; j < p->nparams; j++) {
+        char *a = buf + j * HDD_SWEEP_ASSIGN_MAX;
+        size_t lk = strlen(p->param[j].key);
+        memcpy(a, p->param[j].key, lk);
+        a[lk] = '=';
+        hdd_sweep_plan_text(p, index, j, a + lk + 1, HDD_SWEEP_ASSIGN_MAX - lk - 1);
+        ptrs[j] = a;
+    }
+}

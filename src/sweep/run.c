@@ -11,7 +11,7 @@
 
 #include "hddyn/sweep.h"
 
-#define ASSIGN_MAX (HDD_SWEEP_KEY_MAX + 64)
+#define ASSIGN_MAX HDD_SWEEP_ASSIGN_MAX
 
 static double now_s(void)
 {
@@ -73,15 +73,7 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
             halt = stop;
             if (halt || (opts->cancel && *opts->cancel)) continue;
             size_t i = list[k];
-            for (size_t j = 0; j < np; j++) {
-                char *a = mine + j * ASSIGN_MAX;
-                const char *key = hdd_sweep_plan_key(p, j);
-                size_t lk = strlen(key);
-                memcpy(a, key, lk);
-                a[lk] = '=';
-                hdd_sweep_plan_text(p, i, j, a + lk + 1, ASSIGN_MAX - lk - 1);
-                ptrs[j] = a;
-            }
+            hdd_sweep_plan_assign(p, i, mine, ptrs);
             double *row = r->metrics + i * nm;
             hdd_error_clear(&perr);
             int st = m->eval(workers[t], ptrs, np, row, &perr);

@@ -1,0 +1,299 @@
+/* floquet.c: periodic orbits of the clearance actuator by shooting, and their Floquet
+ * multipliers from the monodromy matrix with saltation matrices (see stability.h and
+ * docs/theory.md section 4).
+ *
+ * Within a regime the variational equation is d(dz)/dtau = A_s dz, so its fundamental matrix
+ * over a segment is exp(A_s dtau). At a transition where Y_p crosses +-R the vector field
+ * jumps (damping acts only in contact), and a perturbation that reaches the surface earlier
+ * or later picks up the jump: the saltation matrix S = I + (f+ - f-) n^T / (n^T f-). */
+#include <math.h>
+#include <string.h>
+
+#include "hddyn/expm.h"
+#include "hddyn/stability.h"
+
+extern void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b, const int *ldb,
+                   int *info);
+
+void hdd_floquet_opts_default(hdd_floquet_opts *o)
+{
+    o->transient_revs = 60;
+    o->max_period = 16;
+    o->tol = 1e-10;
+    o->max_iter = 30;
+}
+
+/* C = A B, 4x4 column-major. */
+static void mul4(const double *A, const double *B, double *C)
+{
+    double t[16];
+    for (int j = 0; j < 4; j++)
+        for (int i = 0; i < 4; i++) {
+            double s = 0;
+            for (int k = 0; k < 4; k++) s += A[i + 4 * k] * B[k + 4 * j];
+            t[i + 4 * j] = s;
+        }
+    memcpy(C, t, sizeof t);
+}
+
+int hdd_stability_monodromy(const hdd_actuator_params *p, double tau0, const double z0[4], double T,
+                            const hdd_actuator_event *ev, size_t nev, double M[16], hdd_error *err)
+{
+    hdd_actuator_regime reg[3];
+    for (int s = -1; s <= 1; s++) {
+        if (p->nd.R == 0 && s == 0) continue; /* no free flight without clearance */
+        int rc = hdd_actuator_regime_get(p, s, &reg[s + 1], err);
+        if (rc) return rc;
+    }
+    hdd_expm_work *w = NULL;
+    int rc = hdd_expm_work_create(4, &w, err);
+    if (rc) return rc;
+    memset(M, 0, 16 * sizeof *M);
+    for (int i = 0; i < 4; i++) M[i + 4 * i] = 1.0;
+    const double n[4] = {1.0, 0.0, p->nd.L2, 0.0}; /* grad Y_p */
+    int side = hdd_actuator_side_of(p, z0);
+    double t = tau0, E[16];
+    for (size_t k = 0; k < nev && !rc; k++) {
+        const hdd_actuator_event *e = &ev[k];
+        if (e->tau < t || e->tau > tau0 + T) {
+            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "monodromy: event %zu at tau %.17g is outside the period", k, e->tau);
+            break;
+        }
+        if ((rc = hdd_expm(w, 4, reg[side + 1].A, 4, e->tau - t, E, 4, err))) break;
+        mul4(E, M, M);
+        int next;
+        if (p->nd.R == 0) {
+            next = e->side; /* both sides are one regime: nothing jumps */
+        } else if (e->kind == HDD_ACTUATOR_ONSET) {
+            if (side != 0) {
+                rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "monodromy: onset at tau %.17g while in contact", e->tau);
+                break;
+            }
+            next = e->side;
+        } else {
+            if (side != e->side) {
+                rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "monodromy: separation at tau %.17g from the other side",
+                                   e->tau);
+                break;
+            }
+            next = 0;
+        }
+        double fm[4], fp[4], d[4];
+        hdd_actuator_field(p, side, e->tau, e->z, fm);
+        hdd_actuator_field(p, next, e->tau, e->z, fp);
+        double nf = 0, dmax = 0, fscale = 0;
+        for (int i = 0; i < 4; i++) {
+            d[i] = fp[i] - fm[i];
+            nf += n[i] * fm[i];
+            dmax = fmax(dmax, fabs(d[i]));
+            fscale = fmax(fscale, fabs(fm[i]));
+        }
+        if (dmax > 0) {
+            /* the crossing speed n^T f- is the impact velocity; at a grazing contact it vanishes
+             * and the flow is not differentiable there */
+            if (!(fabs(nf) > 1e-12 * (fscale > 0 ? fscale : 1))) {
+                rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0,
+                                   "monodromy: grazing transition at tau %.17g (crossing speed %.3g): no saltation matrix",
+                                   e->tau, nf);
+                break;
+            }
+            double S[16];
+            for (int j = 0; j < 4; j++)
+                for (int i = 0; i < 4; i++) S[i + 4 * j] = (i == j) + d[i] * n[j] / nf;
+            mul4(S, M, M);
+        }
+        side = next;
+        t = e->tau;
+    }
+    if (!rc && (rc = hdd_expm(w, 4, reg[side + 1].A, 4, tau0 + T - t, E, 4, err)) == 0) mul4(E, M, M);
+    hdd_expm_work_free(w);
+    if (!rc && !hdd_all_finite(M, 16)) rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "monodromy matrix is not finite");
+    return rc;
+}
+
+static double norm_inf(const double *v, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; i++) m = fmax(m, fabs(v[i]));
+    return m;
+}
+
+typedef struct runner {
+    hdd_actuator_plan *plan;
+    hdd_actuator_work *work;
+} runner;
+
+static void runner_free(runner *r)
+{
+    hdd_actuator_work_free(r->work);
+    hdd_actuator_plan_free(r->plan);
+    r->work = NULL;
+    r->plan = NULL;
+}
+
+static int runner_make(const hdd_actuator_params *p, const hdd_actuator_options *o, runner *r, hdd_error *err)
+{
+    r->plan = NULL;
+    r->work = NULL;
+    int rc = hdd_actuator_plan_create(p, o, &r->plan, err);
+    if (!rc) rc = hdd_actuator_work_create(r->plan, &r->work, err);
+    if (rc) runner_free(r);
+    return rc;
+}
+
+/* Newton shooting for a period-m orbit from (tau0, z). Returns 0 when converged. */
+static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base, const hdd_floquet_opts *fo, size_t m,
+                 double tau0, const double zstart[4], hdd_floquet_result *out, hdd_error *err)
+{
+    hdd_actuator_options o = *base;
+    o.revolutions = (double)m;
+    runner r;
+    int rc = runner_make(p, &o, &r, err);
+    if (rc) return rc;
+    double z[4];
+    memcpy(z, zstart, sizeof z);
+    rc = HDD_ENOCONV;
+    for (int it = 0; it <= fo->max_iter; it++) {
+        hdd_actuator_start st = {tau0, {z[0], z[1], z[2], z[3]}};
+        hdd_error e;
+        hdd_error_clear(&e);
+        int xrc = hdd_actuator_execute(r.plan, r.work, &st, NULL, &e);
+        if (xrc) {
+            rc = hdd_error_set(err, xrc, e.file, e.line, "%s", e.msg);
+            break;
+        }
+        const hdd_actuator_result *res = hdd_actuator_work_result(r.work);
+        if (res->nevents < res->summary.events) {
+            rc = hdd_error_set(err, HDD_ELIMIT, NULL, 0, "orbit: %zu transitions in %zu revolutions exceed the stored events",
+                               res->summary.events, m);
+            break;
+        }
+        double F[4];
+        for (int i = 0; i < 4; i++) F[i] = res->z_final[i] - z[i];
+        double M[16];
+        hdd_error_clear(&e);
+        int mrc = hdd_stability_monodromy(p, tau0, z, (double)m, res->events, res->nevents, M, &e);
+        if (mrc) {
+            rc = hdd_error_set(err, mrc, e.file, e.line, "%s", e.msg);
+            break;
+        }
+        double resid = norm_inf(F, 4);
+        if (resid <= fo->tol * (1.0 + norm_inf(z, 4))) {
+            out->period_rev = m;
+            out->tau0 = tau0;
+            memcpy(out->z0, z, sizeof z);
+            memcpy(out->monodromy, M, sizeof M);
+            out->transitions = res->nevents;
+            out->iterations = it;
+            out->residual = resid;
+            rc = HDD_OK;
+            break;
+        }
+        /* (M - I) dz = -F */
+        double J[16], b[4];
+        int ipiv[4], info = 0;
+        const int n = 4, one = 1;
+        memcpy(J, M, sizeof J);
+        for (int i = 0; i < 4; i++) {
+            J[i + 4 * i] -= 1.0;
+            b[i] = -F[i];
+        }
+        dgesv_(&n, &one, J, &n, ipiv, b, &n, &info);
+        if (info != 0) {
+            rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0, "orbit: M - I is singular (a multiplier equals 1)");
+            break;
+        }
+        for (int i = 0; i < 4; i++) z[i] += b[i];
+        if (!hdd_all_finite(z, 4)) {
+            rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "orbit: Newton diverged");
+            break;
+        }
+    }
+    runner_free(&r);
+    return rc;
+}
+
+int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_options *o, const hdd_floquet_opts *fo,
+                          hdd_floquet_result *out, hdd_error *err)
+{
+    memset(out, 0, sizeof *out);
+    if (p->seek_interval != 0)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                             "the periodic orbit needs a 1-periodic forcing: set track.seek_interval = 0 (one seek)");
+    if (!(fo->transient_revs >= 1) || fo->max_period < 1 || !(fo->tol > 0))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "floquet options: transient >= 1, max_period >= 1, tol > 0");
+    hdd_actuator_options oo = *o;
+    oo.method = HDD_ACTUATOR_EXACT;
+    oo.keep_history = 0;
+    oo.reference = 0;
+    double spr = floor(1.0 / oo.dt + 0.5); /* output steps per revolution */
+    size_t K = 2 * fo->max_period + 1;      /* Poincare samples after the transient */
+    double transient = floor(fo->transient_revs);
+    oo.revolutions = transient + (double)K - 1;
+    oo.sample_every = (size_t)spr;
+    oo.sample_offset = (size_t)(transient * spr);
+    runner r;
+    int rc = runner_make(p, &oo, &r, err);
+    if (rc) return rc;
+    rc = hdd_actuator_execute(r.plan, r.work, NULL, NULL, err);
+    if (rc) {
+        runner_free(&r);
+        return rc;
+    }
+    const hdd_actuator_result *res = hdd_actuator_work_result(r.work);
+    size_t ns = res->nsamples;
+    if (ns < 2) {
+        runner_free(&r);
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "orbit: too few Poincare samples (%zu)", ns);
+    }
+    const double *S = res->samples; /* rows: tau, z1..z4, contact */
+    const size_t C = HDD_ACTUATOR_SAMPLE_COLS;
+    /* smallest m with the last samples repeating after m revolutions */
+    size_t m_seen = 0;
+    for (size_t m = 1; m <= fo->max_period && m < ns && !m_seen; m++) {
+        double d = 0;
+        size_t kmin = ns > 1 + m + fo->max_period ? ns - 1 - m - fo->max_period : 0;
+        for (size_t k = kmin; k + m < ns; k++)
+            for (int i = 0; i < 4; i++) {
+                double a = S[k * C + 1 + (size_t)i], b = S[(k + m) * C + 1 + (size_t)i];
+                d = fmax(d, fabs(b - a) / (1.0 + fabs(a)));
+            }
+        if (d < 1e-6) m_seen = m;
+    }
+    double tau0 = S[(ns - 1) * C];
+    double z[4] = {S[(ns - 1) * C + 1], S[(ns - 1) * C + 2], S[(ns - 1) * C + 3], S[(ns - 1) * C + 4]};
+    tau0 = floor(tau0 + 0.5);
+    runner_free(&r);
+    hdd_error e;
+    rc = HDD_ENOCONV;
+    if (m_seen) {
+        hdd_error_clear(&e);
+        rc = shoot(p, &oo, fo, m_seen, tau0, z, out, &e);
+        if (rc == HDD_OK) out->detected = 1;
+    }
+    for (size_t m = 1; rc && m <= fo->max_period; m++) {
+        if (m == m_seen) continue;
+        hdd_error_clear(&e);
+        rc = shoot(p, &oo, fo, m, tau0, z, out, &e);
+    }
+    if (rc)
+        return hdd_error_set(err, HDD_ENOCONV, NULL, 0,
+                             "no periodic orbit of period <= %zu revolutions found after %.0f revolutions of transient",
+                             fo->max_period, transient);
+    rc = hdd_stability_eig4(out->monodromy, out->mult_re, out->mult_im, err);
+    if (rc) return rc;
+    /* by modulus, descending */
+    for (int i = 1; i < 4; i++)
+        for (int j = i; j > 0 && hypot(out->mult_re[j], out->mult_im[j]) > hypot(out->mult_re[j - 1], out->mult_im[j - 1]);
+             j--) {
+            double t = out->mult_re[j];
+            out->mult_re[j] = out->mult_re[j - 1];
+            out->mult_re[j - 1] = t;
+            t = out->mult_im[j];
+            out->mult_im[j] = out->mult_im[j - 1];
+            out->mult_im[j - 1] = t;
+        }
+    out->max_modulus = hypot(out->mult_re[0], out->mult_im[0]);
+    out->stable = out->max_modulus < 1.0;
+    return HDD_OK;
+}

@@ -1,0 +1,95 @@
+/* maps.c: stability maps (least damping ratio of a linear regime over a grid of scenario
+ * keys) and bifurcation diagrams (Poincare samples once per revolution after the transient
+ * against a swept key). Both evaluate the base scenario with each point's assignments, as
+ * hddyn sweep does, so a map's point is the same run as the same sweep point. */
+#include <math.h>
+#include <string.h>
+
+#include <omp.h>
+
+#include "hddyn/stability.h"
+
+int hdd_stability_map(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, int side, double *least, hdd_error *err)
+{
+    size_t n = hdd_sweep_plan_npoints(p), np = hdd_sweep_plan_nparams(p);
+    char buf[8 * HDD_SWEEP_ASSIGN_MAX];
+    const char *ptrs[8];
+    if (np > 8) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "stability map: at most 8 parameters");
+    for (size_t i = 0; i < n; i++) {
+        hdd_sweep_plan_assign(p, i, buf, ptrs);
+        hdd_actuator_params ap;
+        hdd_actuator_options ao;
+        hdd_stability_mode m[4];
+        int rc = hdd_sweep_actuator_params(a, ptrs, np, &ap, &ao, err);
+        if (!rc) rc = hdd_stability_modes(&ap, side, m, err);
+        if (rc) return rc;
+        least[i] = hdd_stability_least_damping(m);
+    }
+    return HDD_OK;
+}
+
+static int bif_point(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_t i, size_t transient, size_t ns,
+                     double *Yp, double *Eh, hdd_error *err)
+{
+    size_t np = hdd_sweep_plan_nparams(p);
+    char buf[8 * HDD_SWEEP_ASSIGN_MAX];
+    const char *ptrs[8];
+    hdd_sweep_plan_assign(p, i, buf, ptrs);
+    hdd_actuator_params ap;
+    hdd_actuator_options ao;
+    int rc = hdd_sweep_actuator_params(a, ptrs, np, &ap, &ao, err);
+    if (rc) return rc;
+    double spr = floor(1.0 / ao.dt + 0.5);
+    ao.keep_history = 0;
+    ao.reference = 0;
+    ao.revolutions = (double)(transient + ns - 1);
+    ao.sample_every = (size_t)spr;
+    ao.sample_offset = (size_t)((double)transient * spr);
+    hdd_actuator_plan *plan = NULL;
+    hdd_actuator_work *w = NULL;
+    rc = hdd_actuator_plan_create(&ap, &ao, &plan, err);
+    if (!rc) rc = hdd_actuator_work_create(plan, &w, err);
+    if (!rc) rc = hdd_actuator_execute(plan, w, NULL, NULL, err);
+    if (!rc) {
+        const hdd_actuator_result *res = hdd_actuator_work_result(w);
+        if (res->nsamples < ns)
+            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: %zu Poincare samples, %zu expected", res->nsamples, ns);
+        for (size_t k = 0; !rc && k < ns; k++) {
+            const double *row = res->samples + k * HDD_ACTUATOR_SAMPLE_COLS;
+            Yp[k] = hdd_actuator_Yp(&ap, row + 1);
+            Eh[k] = hdd_actuator_Eh(&ap, row[0], row + 1);
+        }
+        if (!rc && (!hdd_all_finite(Yp, ns) || !hdd_all_finite(Eh, ns)))
+            rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "bifurcation: samples are not finite");
+    }
+    hdd_actuator_work_free(w);
+    hdd_actuator_plan_free(plan);
+    return rc;
+}
+
+int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_t transient_revs,
+                              size_t nsamples, int threads, double *Yp, double *Eh, int *status, hdd_error *point_err,
+                              hdd_error *err)
+{
+    size_t n = hdd_sweep_plan_npoints(p);
+    if (hdd_sweep_plan_nparams(p) > 8) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at most 8 parameters");
+    if (nsamples < 1) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at least one sample");
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+    int have = 0;
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+    for (size_t i = 0; i < n; i++) {
+        hdd_error e;
+        hdd_error_clear(&e);
+        int rc = bif_point(a, p, i, transient_revs, nsamples, Yp + i * nsamples, Eh + i * nsamples, &e);
+        status[i] = rc;
+        if (rc) {
+            for (size_t k = 0; k < nsamples; k++) Yp[i * nsamples + k] = Eh[i * nsamples + k] = NAN;
+#pragma omp critical(hdd_bif_err)
+            if (!have) {
+                have = 1;
+                if (point_err) *point_err = e;
+            }
+        }
+    }
+    return HDD_OK;
+}

@@ -1,0 +1,69 @@
+/* modes.c: eigenvalues of the actuator's linear regimes (LAPACK dgeev), their natural
+ * frequencies and damping ratios. For an eigenvalue lambda = re + i im of dz/dtau = A z
+ * (tau in revolutions), a mode behaves as exp(lambda tau): its undamped natural frequency is
+ * |lambda| / (2 pi) per revolution and its damping ratio -re / |lambda| (for a pair of an
+ * underdamped second-order mode lambda = -zeta w_n +- i w_n sqrt(1 - zeta^2)). */
+#include <math.h>
+#include <string.h>
+
+#include "hddyn/stability.h"
+
+extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr,
+                   double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr, double *work, const int *lwork,
+                   int *info);
+
+#define HDD_TWO_PI 6.283185307179586476925286766559
+
+int hdd_stability_eig4(const double A[16], double re[4], double im[4], hdd_error *err)
+{
+    double a[16], work[64], dummy[1];
+    memcpy(a, A, sizeof a);
+    const int n = 4, lwork = 64, one = 1;
+    int info = 0;
+    dgeev_("N", "N", &n, a, &n, re, im, dummy, &one, dummy, &one, work, &lwork, &info);
+    if (info != 0)
+        return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "dgeev failed (info %d): eigenvalues did not converge", info);
+    return HDD_OK;
+}
+
+int hdd_stability_modes(const hdd_actuator_params *p, int side, hdd_stability_mode m[4], hdd_error *err)
+{
+    hdd_actuator_regime reg;
+    int rc = hdd_actuator_regime_get(p, side, &reg, err);
+    if (rc) return rc;
+    if (!hdd_all_finite(reg.A, 16)) return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "regime matrix is not finite");
+    double re[4], im[4];
+    if ((rc = hdd_stability_eig4(reg.A, re, im, err))) return rc;
+    double revs_per_s = p->dim.rpm / 60.0;
+    for (int i = 0; i < 4; i++) {
+        double mag = hypot(re[i], im[i]);
+        m[i].re = re[i];
+        m[i].im = im[i];
+        m[i].freq_hz = mag / HDD_TWO_PI * revs_per_s;
+        m[i].damped_freq_hz = fabs(im[i]) / HDD_TWO_PI * revs_per_s;
+        /* a zero eigenvalue (the rigid drift of free flight) has no damping ratio. It is a
+         * defective double eigenvalue, which rounding perturbs by O(sqrt(eps) |A|) ~ 1e-8 |A|,
+         * so "zero" means |lambda| <= 1e-6 |A|; the physical modes are far above that. */
+        double scale = 0;
+        for (int k = 0; k < 16; k++) scale = fmax(scale, fabs(reg.A[k]));
+        m[i].damping_ratio = mag > 1e-6 * scale ? -re[i] / mag : NAN;
+    }
+    /* sort: natural frequency descending, then positive imaginary part first */
+    for (int i = 1; i < 4; i++)
+        for (int j = i; j > 0; j--) {
+            const hdd_stability_mode *a = &m[j - 1], *b = &m[j];
+            if (a->freq_hz > b->freq_hz || (a->freq_hz == b->freq_hz && a->im >= b->im)) break;
+            hdd_stability_mode t = m[j - 1];
+            m[j - 1] = m[j];
+            m[j] = t;
+        }
+    return HDD_OK;
+}
+
+double hdd_stability_least_damping(const hdd_stability_mode m[4])
+{
+    double z = NAN;
+    for (int i = 0; i < 4; i++)
+        if (!isnan(m[i].damping_ratio) && (isnan(z) || m[i].damping_ratio < z)) z = m[i].damping_ratio;
+    return z;
+}

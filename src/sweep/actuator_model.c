@@ -1,0 +1,304 @@
+/* actuator_model.c: `hddyn actuator` as a sweep model. Each worker owns a scenario over the
+ * actuator's key table with the base file and --set overrides loaded once; a point applies
+ * its own keys as further --set assignments (a later --set of a key, or of another form of
+ * the same parameter, replaces the earlier one, so the scenario after a point's sets equals
+ * a fresh one with the base sets followed by the point's), then builds parameters and
+ * options exactly as the actuator command does and runs plan / work / execute. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "hddyn/actuator.h"
+#include "hddyn/sweep.h"
+
+static const char *const vib_names[] = {"sinusoidal", "fundamental_impact", "high_frequency_impact"};
+
+enum {
+    M_MAX_YP,
+    M_MAX_EH,
+    M_IMPACTS,
+    M_CONTACT,
+    M_REF_EH,
+    M_AMP,
+    M_TYPE,
+    M_SETTLING,
+    M_EVENTS,
+    M_ONSETS,
+    M_GRAZINGS,
+    M_MAXSTEP,
+    M_COUNT
+};
+
+static const hdd_sweep_metric actuator_metrics[M_COUNT] = {
+    [M_MAX_YP] = {"max_abs_Yp", HDD_METRIC_REAL, NULL, 0},
+    [M_MAX_EH] = {"max_abs_Eh", HDD_METRIC_REAL, NULL, 0},
+    [M_IMPACTS] = {"impacts_per_rev", HDD_METRIC_REAL, NULL, 0},
+    [M_CONTACT] = {"contact_fraction", HDD_METRIC_REAL, NULL, 0},
+    [M_REF_EH] = {"ref_max_abs_Eh", HDD_METRIC_REAL, NULL, 0},
+    [M_AMP] = {"eh_amplification", HDD_METRIC_REAL, NULL, 0},
+    [M_TYPE] = {"vibration_type", HDD_METRIC_CATEGORY, vib_names, 3},
+    [M_SETTLING] = {"settling_rev", HDD_METRIC_REAL, NULL, 0},
+    [M_EVENTS] = {"events", HDD_METRIC_INT, NULL, 0},
+    [M_ONSETS] = {"onsets", HDD_METRIC_INT, NULL, 0},
+    [M_GRAZINGS] = {"grazings", HDD_METRIC_INT, NULL, 0},
+    [M_MAXSTEP] = {"max_events_in_step", HDD_METRIC_INT, NULL, 0},
+};
+
+struct hdd_sweep_actuator {
+    char *file;       /* path, for error messages, or NULL */
+    char *text;       /* the file's contents, read once */
+    char **sets;
+    size_t nsets;
+    char *base;       /* canonical text */
+    hdd_sweep_model model;
+};
+
+typedef struct actuator_worker {
+    const hdd_sweep_actuator *a;
+    hdd_scenario *sc;
+} actuator_worker;
+
+static int read_file(const char *path, char **out, hdd_error *err)
+{
+    *out = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f) return hdd_error_set(err, HDD_EIO, path, 0, "cannot open: %s", strerror(errno));
+    size_t cap = 4096, len = 0;
+    char *buf = hdd_malloc(cap);
+    int rc = HDD_OK;
+    while (buf) {
+        size_t got = fread(buf + len, 1, cap - len - 1, f);
+        len += got;
+        if (len + 1 < cap) break;
+        char *nb = hdd_realloc(buf, cap * 2);
+        if (!nb) {
+            hdd_free(buf);
+            buf = NULL;
+            break;
+        }
+        buf = nb;
+        cap *= 2;
+    }
+    if (!buf) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    else if (ferror(f)) rc = hdd_error_set(err, HDD_EIO, path, 0, "read error");
+    fclose(f);
+    if (rc) {
+        hdd_free(buf);
+        return rc;
+    }
+    buf[len] = '\0';
+    *out = buf;
+    return HDD_OK;
+}
+
+/* A scenario with the base loaded: the file (from memory) and the --set overrides. */
+static int base_scenario(const hdd_sweep_actuator *a, hdd_scenario **out, hdd_error *err)
+{
+    size_t nk;
+    const hdd_key_spec *keys = hdd_actuator_keys(&nk);
+    hdd_scenario *sc = NULL;
+    int rc = hdd_scenario_create(keys, nk, &sc, err);
+    if (!rc && a->text) rc = hdd_scenario_load_string(sc, a->file, a->text, err);
+    for (size_t i = 0; !rc && i < a->nsets; i++) rc = hdd_scenario_set(sc, a->sets[i], err);
+    if (rc) {
+        hdd_scenario_free(sc);
+        return rc;
+    }
+    *out = sc;
+    return HDD_OK;
+}
+
+static int worker_create(void *ctx, void **w, hdd_error *err)
+{
+    *w = NULL;
+    actuator_worker *k = hdd_calloc(1, sizeof *k);
+    if (!k) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    k->a = ctx;
+    int rc = base_scenario(k->a, &k->sc, err);
+    if (rc) {
+        hdd_free(k);
+        return rc;
+    }
+    *w = k;
+    return HDD_OK;
+}
+
+static void worker_free(void *w)
+{
+    actuator_worker *k = w;
+    if (!k) return;
+    hdd_scenario_free(k->sc);
+    hdd_free(k);
+}
+
+/* Applies a point's assignments and builds the run's parameters and options. */
+static int point_setup(hdd_scenario *sc, const char *const *assign, size_t n, hdd_actuator_params *p,
+                       hdd_actuator_options *o, hdd_error *err)
+{
+    for (size_t i = 0; i < n; i++) {
+        int rc = hdd_scenario_set(sc, assign[i], err);
+        if (rc) return rc;
+    }
+    int rc = hdd_actuator_params_from_scenario(sc, p, o, NULL, err);
+    if (rc) return rc;
+    o->keep_history = 0; /* a sweep needs the summary only */
+    return HDD_OK;
+}
+
+static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_error *err)
+{
+    actuator_worker *k = w;
+    hdd_actuator_params p;
+    hdd_actuator_options o;
+    int rc = point_setup(k->sc, assign, n, &p, &o, err);
+    if (rc) return rc;
+    hdd_actuator_plan *plan = NULL;
+    hdd_actuator_work *work = NULL;
+    rc = hdd_actuator_plan_create(&p, &o, &plan, err);
+    if (!rc) rc = hdd_actuator_work_create(plan, &work, err);
+    if (!rc) rc = hdd_actuator_execute(plan, work, NULL, NULL, err);
+    if (!rc) {
+        const hdd_actuator_result *res = hdd_actuator_work_result(work);
+        const hdd_actuator_summary *s = &res->summary;
+        m[M_MAX_YP] = s->max_abs_Yp;
+        m[M_MAX_EH] = s->max_abs_Eh;
+        m[M_IMPACTS] = s->impacts_per_rev;
+        m[M_CONTACT] = s->contact_fraction;
+        m[M_REF_EH] = s->ref_max_abs_Eh;
+        m[M_AMP] = s->eh_amplification;
+        m[M_TYPE] = (double)s->vibration_type;
+        m[M_SETTLING] = res->nseeks > 0 ? res->settling_rev[0] : NAN;
+        m[M_EVENTS] = (double)s->events;
+        m[M_ONSETS] = (double)s->onsets;
+        m[M_GRAZINGS] = (double)s->grazings;
+        m[M_MAXSTEP] = (double)s->max_events_in_step;
+    }
+    hdd_actuator_work_free(work);
+    hdd_actuator_plan_free(plan);
+    return rc;
+}
+
+static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
+{
+    hdd_scenario *sc;
+    int rc = base_scenario(a, &sc, err);
+    if (rc) return rc;
+    /* the base must itself be a valid actuator run */
+    hdd_actuator_params p;
+    hdd_actuator_options o;
+    rc = hdd_actuator_params_from_scenario(sc, &p, &o, NULL, err);
+    size_t nk, cap = 1, len = 0;
+    const hdd_key_spec *keys = hdd_actuator_keys(&nk);
+    for (size_t i = 0; i < nk; i++) {
+        const char *t = hdd_scenario_text(sc, keys[i].section, keys[i].key);
+        cap += strlen(keys[i].section) + strlen(keys[i].key) + (t ? strlen(t) : 8) + 4;
+    }
+    if (!rc && !(a->base = hdd_malloc(cap))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    for (size_t i = 0; !rc && i < nk; i++) {
+        const char *t = hdd_scenario_text(sc, keys[i].section, keys[i].key);
+        len += (size_t)snprintf(a->base + len, cap - len, "%s.%s=%s\n", keys[i].section, keys[i].key, t ? t : "(unset)");
+    }
+    if (!rc && nk == 0) a->base[0] = '\0';
+    hdd_scenario_free(sc);
+    return rc;
+}
+
+int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t nsets, hdd_sweep_actuator **out,
+                              hdd_error *err)
+{
+    *out = NULL;
+    hdd_sweep_actuator *a = hdd_calloc(1, sizeof *a);
+    if (!a) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    int rc = HDD_OK;
+    if (file) {
+        if (!(a->file = hdd_strdup(file))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        else rc = read_file(file, &a->text, err);
+    }
+    if (!rc && nsets && !(a->sets = hdd_calloc(nsets, sizeof *a->sets)))
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    for (size_t i = 0; !rc && i < nsets; i++) {
+        if (!(a->sets[i] = hdd_strdup(sets[i]))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        else a->nsets++;
+    }
+    if (!rc) rc = build_base_text(a, err);
+    if (rc) {
+        hdd_sweep_actuator_free(a);
+        return rc;
+    }
+    a->model.name = "actuator";
+    a->model.metrics = actuator_metrics;
+    a->model.nmetrics = M_COUNT;
+    a->model.ctx = a;
+    a->model.worker_create = worker_create;
+    a->model.worker_free = worker_free;
+    a->model.eval = eval;
+    *out = a;
+    return HDD_OK;
+}
+
+void hdd_sweep_actuator_free(hdd_sweep_actuator *a)
+{
+    if (!a) return;
+    for (size_t i = 0; i < a->nsets; i++) hdd_free(a->sets[i]);
+    hdd_free(a->sets);
+    hdd_free(a->file);
+    hdd_free(a->text);
+    hdd_free(a->base);
+    hdd_free(a);
+}
+
+const hdd_sweep_model *hdd_sweep_actuator_model(const hdd_sweep_actuator *a) { return &a->model; }
+const char *hdd_sweep_actuator_base(const hdd_sweep_actuator *a) { return a->base; }
+
+int hdd_sweep_actuator_check(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, hdd_error *err)
+{
+    size_t np = hdd_sweep_plan_nparams(p), n = hdd_sweep_plan_npoints(p);
+    hdd_scenario *sc;
+    int rc = base_scenario(a, &sc, err);
+    if (rc) return rc;
+    char buf[HDD_SWEEP_KEY_MAX + 64];
+    for (size_t i = 0; !rc && i < n; i++) {
+        hdd_error e;
+        hdd_error_clear(&e);
+        int prc = HDD_OK;
+        for (size_t j = 0; !prc && j < np; j++) {
+            const char *key = hdd_sweep_plan_key(p, j);
+            size_t lk = strlen(key);
+            memcpy(buf, key, lk);
+            buf[lk] = '=';
+            hdd_sweep_plan_text(p, i, j, buf + lk + 1, sizeof buf - lk - 1);
+            prc = hdd_scenario_set(sc, buf, &e);
+        }
+        hdd_actuator_params ap;
+        hdd_actuator_options ao;
+        if (!prc) prc = hdd_actuator_params_from_scenario(sc, &ap, &ao, NULL, &e);
+        if (prc) {
+            char settings[512];
+            size_t at = 0;
+            settings[0] = '\0';
+            for (size_t j = 0; j < np && at < sizeof settings - 1; j++) {
+                hdd_sweep_plan_text(p, i, j, buf, sizeof buf);
+                at += (size_t)snprintf(settings + at, sizeof settings - at, "%s%s=%s", j ? ", " : "",
+                                       hdd_sweep_plan_key(p, j), buf);
+            }
+            char detail[HDD_ERROR_FILE_MAX + HDD_ERROR_MSG_MAX + 8];
+            hdd_error_format(&e, detail, sizeof detail);
+            rc = hdd_error_set(err, HDD_EPARSE, "--param", 0, "point %zu (%s) is not a valid actuator run: %s", i, settings,
+                               detail);
+        }
+    }
+    hdd_scenario_free(sc);
+    return rc;
+}
+
+int hdd_sweep_actuator_params(const hdd_sweep_actuator *a, const char *const *assign, size_t n, hdd_actuator_params *p,
+                              hdd_actuator_options *o, hdd_error *err)
+{
+    hdd_scenario *sc;
+    int rc = base_scenario(a, &sc, err);
+    if (rc) return rc;
+    rc = point_setup(sc, assign, n, p, o, err);
+    hdd_scenario_free(sc);
+    return rc;
+}

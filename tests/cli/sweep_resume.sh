@@ -1,0 +1,35 @@
+# sweep_resume.sh: SIGKILL in the middle of a sweep, then --resume: no point lost or
+# repeated, and results.csv byte-identical to an uninterrupted run. --resume on another
+# sweep: exit 2 and nothing touched. A fresh start over an unfinished sweep is refused.
+source "$(dirname "$0")/lib/common.bash"
+P=(--param bearing.R=log:1e-4:1e-1:40 --param servo.eta2=lin:4:7:10 --set solver.revolutions=40 --quiet)
+"$HDDYN" sweep "${P[@]}" -j 2 --out "$T/full" || fail "uninterrupted sweep"
+rec=$(( 24 + 8 * ( $(head -1 "$T/full/results.csv" | tr ',' '\n' | wc -l) - 4 ) ))
+"$HDDYN" sweep "${P[@]}" -j 2 --out "$T/k" --sync-interval 0 &
+pid=$!
+# wait until some but not all points are in the journal, then kill without warning
+for _ in $(seq 1 400); do
+  n=$(cat "$T"/k/journal.* 2>/dev/null | wc -c)
+  [ "$n" -gt $(( 32 + 40 * rec )) ] && break
+  sleep 0.01
+done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+done_before=$(( ( $(cat "$T"/k/journal.* | wc -c) - 32 ) / rec ))
+if [ -e "$T/k/results.csv" ]; then fail "killed sweep finished before the kill (make it longer)"; fi
+[ "$done_before" -gt 0 ] && [ "$done_before" -lt 400 ] && ok "killed after $done_before of 400 points" || fail "kill at $done_before"
+"$HDDYN" sweep "${P[@]}" -j 2 --out "$T/k" 2>"$T/err"; rc=$?
+if [ $rc -eq 2 ] && grep -q "unfinished sweep" "$T/err"; then ok "fresh start over an unfinished sweep refused"
+else fail "fresh start over an unfinished sweep: exit $rc, $(cat "$T/err")"; fi
+"$HDDYN" sweep "${P[@]}" -j 1 --out "$T/k" --resume || fail "resume"
+cmp -s "$T/full/results.csv" "$T/k/results.csv" && ok "resumed results.csv == uninterrupted" || fail "resumed results differ"
+total=$(( ( $(cat "$T"/k/journal.* | wc -c) - 32 ) / rec ))
+[ "$total" -eq 400 ] && ok "journal holds each of the 400 points once" || fail "journal holds $total records"
+# --resume with different settings: refused, nothing touched
+sum_before=$(cd "$T/k" && cat sweep.json results.csv journal.* | md5sum)
+err=$("$HDDYN" sweep --param bearing.R=log:1e-4:1e-1:41 --param servo.eta2=lin:4:7:10 --set solver.revolutions=40 \
+  --out "$T/k" --resume 2>&1 >/dev/null); rc=$?
+[ $rc -eq 2 ] && ok "resume of another sweep: exit 2 ($err)" || fail "resume of another sweep: exit $rc"
+case "$err" in *"different sweep"*) ok "message names it";; *) fail "message: $err";; esac
+sum_after=$(cd "$T/k" && cat sweep.json results.csv journal.* | md5sum)
+[ "$sum_before" = "$sum_after" ] && ok "nothing touched" || fail "the directory changed"
+finish

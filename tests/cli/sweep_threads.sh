@@ -1,0 +1,37 @@
+# sweep_threads.sh: results.csv has the same bytes whatever -j; a sweep point gives exactly
+# the summary of a single `hddyn actuator` run with the same settings; plots are written.
+source "$(dirname "$0")/lib/common.bash"
+P=(--param bearing.R=log:1e-4:1e-1:4 --param servo.Omega2=11.9,15.47 --set solver.revolutions=6 --set metrics.steady_revs=2)
+"$HDDYN" sweep "${P[@]}" -j 1 --out "$T/j1" --quiet || fail "sweep -j 1"
+"$HDDYN" sweep "${P[@]}" -j 2 --out "$T/j2" --quiet || fail "sweep -j 2"
+cmp -s "$T/j1/results.csv" "$T/j2/results.csv" && ok "-j 1 and -j 2: identical results.csv" || fail "-j changes results.csv"
+[ "$(wc -l <"$T/j1/results.csv")" -eq 9 ] && ok "8 points" || fail "row count $(wc -l <"$T/j1/results.csv")"
+head -1 "$T/j1/results.csv" | grep -q '^point,bearing.R,servo.Omega2,max_abs_Yp,max_abs_Eh,impacts_per_rev,.*eh_amplification,vibration_type,.*,status$' \
+  && ok "header" || fail "header: $(head -1 "$T/j1/results.csv")"
+[ -s "$T/j1/max_abs_Eh.png" ] && ok "colour map written" || fail "no max_abs_Eh.png"
+# point 5 is R = 1e-2, Omega2 = 15.47: compare with hddyn actuator
+"$HDDYN" actuator --set solver.revolutions=6 --set metrics.steady_revs=2 --set bearing.R=0.01 --set servo.Omega2=15.47 \
+  --set output.history=false --out "$T/single" >/dev/null || fail "hddyn actuator"
+python3 - "$T/j1/results.csv" "$T/single/summary.json" <<'PY' && ok "sweep point == hddyn actuator" || fail "sweep point differs from hddyn actuator"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+row = [r for r in rows if float(r["bearing.R"]) == 0.01 and float(r["servo.Omega2"]) == 15.47][0]
+j = json.load(open(sys.argv[2]))
+bad = 0
+for k in ("max_abs_Yp", "max_abs_Eh", "impacts_per_rev", "contact_fraction", "eh_amplification"):
+    if float(row[k]) != float(j[k]):
+        print("differs:", k, row[k], j[k]); bad = 1
+if row["vibration_type"] != j["vibration_type"]:
+    print("differs: vibration_type", row["vibration_type"], j["vibration_type"]); bad = 1
+sys.exit(bad)
+PY
+# one parameter: a line plot
+"$HDDYN" sweep --param bearing.R=log:1e-4:1e-2:3 --set solver.revolutions=4 --set metrics.steady_revs=2 \
+  --plot impacts_per_rev --out "$T/one" --quiet && [ -s "$T/one/impacts_per_rev.png" ] && ok "line plot" || fail "line plot"
+# Monte Carlo: the same draws whatever -j, and different ones for another seed
+M=(--param bearing.zeta=normal:0.05:0.005 --samples 6 --set solver.revolutions=4 --set metrics.steady_revs=2 --quiet)
+"$HDDYN" sweep "${M[@]}" --seed 3 -j 1 --out "$T/m1" && "$HDDYN" sweep "${M[@]}" --seed 3 -j 2 --out "$T/m2" \
+  && "$HDDYN" sweep "${M[@]}" --seed 4 -j 2 --out "$T/m3" || fail "monte carlo runs"
+cmp -s "$T/m1/results.csv" "$T/m2/results.csv" && ok "Monte Carlo: same bytes for -j 1 and -j 2" || fail "Monte Carlo -j"
+cmp -s "$T/m1/results.csv" "$T/m3/results.csv" && fail "another seed gave the same draws" || ok "another seed, other draws"
+finish
