@@ -356,7 +356,7 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
 }
 
 static int part_orbit(const stab_args *a, const hdd_actuator_params *p, const hdd_actuator_options *o, hdd_outset *os,
-                      json_t *sum, hdd_error *err)
+                      json_t *sum, int *orbit_failed, hdd_error *err)
 {
     (void)os;
     hdd_floquet_opts fo;
@@ -364,8 +364,24 @@ static int part_orbit(const stab_args *a, const hdd_actuator_params *p, const hd
     fo.transient_revs = a->orbit_transient;
     fo.max_period = (size_t)a->orbit_max_period;
     hdd_floquet_result fr;
-    int rc = hdd_stability_floquet(p, o, &fo, &fr, err);
-    if (rc) return rc;
+    hdd_error e;
+    hdd_error_clear(&e);
+    int rc = hdd_stability_floquet(p, o, &fo, &fr, &e);
+    if (rc == HDD_ENOCONV || rc == HDD_ENUMERIC || rc == HDD_ESINGULAR) {
+        /* no periodic orbit: an analysis outcome, reported; the other parts still run */
+        char buf[HDD_ERROR_FILE_MAX + HDD_ERROR_MSG_MAX + 8];
+        hdd_error_format(&e, buf, sizeof buf);
+        json_object_set_new(sum, "orbit_found", json_false());
+        json_object_set_new(sum, "orbit_error", json_string(buf));
+        json_object_set_new(sum, "floquet_multipliers", json_null());
+        json_object_set_new(sum, "orbit_period_rev", json_null());
+        json_object_set_new(sum, "stable", json_false());
+        *orbit_failed = 1;
+        fprintf(stderr, "hddyn stability: orbit: %s\n", buf);
+        return HDD_OK;
+    }
+    if (rc) return hdd_error_set(err, rc, e.file, e.line, "%s", e.msg);
+    json_object_set_new(sum, "orbit_found", json_true());
     json_t *mult = json_array(), *mods = json_array(), *z0 = json_array(), *mono = json_array();
     for (int i = 0; i < 4; i++) {
         json_array_append_new(mult, json_pack("[f,f]", fr.mult_re[i], fr.mult_im[i]));
@@ -474,7 +490,8 @@ int hdd_cmd_stability(int argc, char **argv)
         }
     }
     if (!rc && a.map) rc = part_map(&a, act, os, sum, &err);
-    if (!rc && a.orbit) rc = part_orbit(&a, &p, &o, os, sum, &err);
+    int orbit_failed = 0;
+    if (!rc && a.orbit) rc = part_orbit(&a, &p, &o, os, sum, &orbit_failed, &err);
     if (!rc && a.bif) rc = part_bif(&a, act, os, sum, &err);
     if (!rc && a.vtype) rc = part_vtype(&a, act, os, sum, &err);
     if (!rc && hdd_cli_interrupted) rc = hdd_error_set(&err, HDD_EINTR, NULL, 0, "interrupted; nothing written");
@@ -499,14 +516,14 @@ int hdd_cmd_stability(int argc, char **argv)
                mc[2].freq_hz, mc[2].damping_ratio);
         printf("free flight:    %.1f Hz (damping ratio %.4f) and a rigid drift mode\n", mf[0].freq_hz, mf[0].damping_ratio);
         json_t *pr = json_object_get(sum, "orbit_period_rev");
-        if (pr)
+        if (pr && json_is_integer(pr))
             printf("periodic orbit: %lld revolution(s), max |Floquet multiplier| %.6f: %s\n",
                    (long long)json_integer_value(pr),
                    json_real_value(json_array_get(json_object_get(sum, "floquet_moduli"), 0)),
                    json_is_true(json_object_get(sum, "stable")) ? "stable" : "unstable");
         printf("results in %s/\n", dir);
     }
-    code = 0;
+    code = orbit_failed ? 1 : 0;
 done:
     json_decref(sum);
     hdd_outset_free(os);

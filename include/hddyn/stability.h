@@ -76,8 +76,11 @@ typedef struct hdd_floquet_result {
 
 /* Finds the periodic orbit of the scenario (one seek at tau = 0, so that the forcing is
  * 1-periodic after it; seek_interval must be 0: HDD_EINVAL otherwise) and its multipliers.
- * The exact method is used whatever o->method says. Returns 0, HDD_ENOCONV (no orbit of
- * period <= max_period), HDD_ENUMERIC (grazing orbit), or the actuator's errors. */
+ * The period m is the smallest with Poincare samples (once per revolution after the
+ * transient) repeating to 1e-6; Newton then refines the orbit. When the samples do not repeat
+ * (high-frequency impact responses drift slowly across the clearance and are aperiodic),
+ * periods 1..4 are tried. The exact method is used whatever o->method says. Returns 0,
+ * HDD_ENOCONV (no orbit found), HDD_ENUMERIC (grazing orbit), or the actuator's errors. */
 int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_options *o, const hdd_floquet_opts *fo,
                           hdd_floquet_result *out, hdd_error *err);
 

@@ -141,7 +141,26 @@ static int runner_make(const hdd_actuator_params *p, const hdd_actuator_options 
     return rc;
 }
 
-/* Newton shooting for a period-m orbit from (tau0, z). Returns 0 when converged. */
+/* One run of the period map from (tau0, z): F = Phi_m(z) - z; the run's result stays in r. */
+static int period_map(runner *r, double tau0, const double z[4], double F[4], hdd_error *err)
+{
+    hdd_actuator_start st = {tau0, {z[0], z[1], z[2], z[3]}};
+    int rc = hdd_actuator_execute(r->plan, r->work, &st, NULL, err);
+    if (rc) return rc;
+    const hdd_actuator_result *res = hdd_actuator_work_result(r->work);
+    if (res->nevents < res->summary.events)
+        return hdd_error_set(err, HDD_ELIMIT, NULL, 0, "orbit: %zu transitions exceed the %zu stored events",
+                             res->summary.events, res->nevents);
+    for (int i = 0; i < 4; i++) F[i] = res->z_final[i] - z[i];
+    if (!hdd_all_finite(F, 4)) return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "orbit: the period map is not finite");
+    return HDD_OK;
+}
+
+/* Damped Newton shooting for a period-m orbit from (tau0, z): the Jacobian of F is M - I with
+ * M the monodromy matrix. The period map of an impacting orbit is piecewise smooth (the
+ * number of impacts per period changes between pieces) and strongly expanding (|M| ~ 1e3 at
+ * R = 1e-2), so a full Newton step can leave the piece it was computed on: steps are halved
+ * until |F| decreases (backtracking). Returns 0 when |F| <= tol (1 + |z|). */
 static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base, const hdd_floquet_opts *fo, size_t m,
                  double tau0, const double zstart[4], hdd_floquet_result *out, hdd_error *err)
 {
@@ -150,33 +169,13 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
     runner r;
     int rc = runner_make(p, &o, &r, err);
     if (rc) return rc;
-    double z[4];
+    double z[4], F[4];
     memcpy(z, zstart, sizeof z);
-    rc = HDD_ENOCONV;
-    for (int it = 0; it <= fo->max_iter; it++) {
-        hdd_actuator_start st = {tau0, {z[0], z[1], z[2], z[3]}};
-        hdd_error e;
-        hdd_error_clear(&e);
-        int xrc = hdd_actuator_execute(r.plan, r.work, &st, NULL, &e);
-        if (xrc) {
-            rc = hdd_error_set(err, xrc, e.file, e.line, "%s", e.msg);
-            break;
-        }
+    rc = period_map(&r, tau0, z, F, err);
+    for (int it = 0; !rc; it++) {
         const hdd_actuator_result *res = hdd_actuator_work_result(r.work);
-        if (res->nevents < res->summary.events) {
-            rc = hdd_error_set(err, HDD_ELIMIT, NULL, 0, "orbit: %zu transitions in %zu revolutions exceed the stored events",
-                               res->summary.events, m);
-            break;
-        }
-        double F[4];
-        for (int i = 0; i < 4; i++) F[i] = res->z_final[i] - z[i];
         double M[16];
-        hdd_error_clear(&e);
-        int mrc = hdd_stability_monodromy(p, tau0, z, (double)m, res->events, res->nevents, M, &e);
-        if (mrc) {
-            rc = hdd_error_set(err, mrc, e.file, e.line, "%s", e.msg);
-            break;
-        }
+        if ((rc = hdd_stability_monodromy(p, tau0, z, (double)m, res->events, res->nevents, M, err))) break;
         double resid = norm_inf(F, 4);
         if (resid <= fo->tol * (1.0 + norm_inf(z, 4))) {
             out->period_rev = m;
@@ -186,28 +185,42 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
             out->transitions = res->nevents;
             out->iterations = it;
             out->residual = resid;
-            rc = HDD_OK;
+            break;
+        }
+        if (it == fo->max_iter) {
+            rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0, "Newton: |F| = %.3g after %d iterations (period %zu)", resid, it, m);
             break;
         }
         /* (M - I) dz = -F */
-        double J[16], b[4];
+        double J[16], d[4];
         int ipiv[4], info = 0;
         const int n = 4, one = 1;
         memcpy(J, M, sizeof J);
         for (int i = 0; i < 4; i++) {
             J[i + 4 * i] -= 1.0;
-            b[i] = -F[i];
+            d[i] = -F[i];
         }
-        dgesv_(&n, &one, J, &n, ipiv, b, &n, &info);
+        dgesv_(&n, &one, J, &n, ipiv, d, &n, &info);
         if (info != 0) {
             rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0, "orbit: M - I is singular (a multiplier equals 1)");
             break;
         }
-        for (int i = 0; i < 4; i++) z[i] += b[i];
-        if (!hdd_all_finite(z, 4)) {
-            rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "orbit: Newton diverged");
-            break;
+        double lambda = 1.0, zt[4], Ft[4];
+        for (;;) {
+            for (int i = 0; i < 4; i++) zt[i] = z[i] + lambda * d[i];
+            hdd_error e;
+            hdd_error_clear(&e);
+            int trc = period_map(&r, tau0, zt, Ft, &e);
+            if (!trc && norm_inf(Ft, 4) < resid) break;
+            lambda *= 0.5;
+            if (lambda < 1e-6) {
+                rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0, "Newton: no step reduces |F| = %.3g (period %zu)", resid, m);
+                break;
+            }
         }
+        if (rc) break;
+        memcpy(z, zt, sizeof z);
+        memcpy(F, Ft, sizeof F);
     }
     runner_free(&r);
     return rc;
@@ -271,15 +284,18 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
         rc = shoot(p, &oo, fo, m_seen, tau0, z, out, &e);
         if (rc == HDD_OK) out->detected = 1;
     }
-    for (size_t m = 1; rc && m <= fo->max_period; m++) {
+    /* samples that do not repeat: try the short periods only (an impacting response that has
+     * not settled after the transient is usually aperiodic, and each try costs Newton runs) */
+    for (size_t m = 1; rc && m <= fo->max_period && m <= 4; m++) {
         if (m == m_seen) continue;
         hdd_error_clear(&e);
         rc = shoot(p, &oo, fo, m, tau0, z, out, &e);
     }
     if (rc)
         return hdd_error_set(err, HDD_ENOCONV, NULL, 0,
-                             "no periodic orbit of period <= %zu revolutions found after %.0f revolutions of transient",
-                             fo->max_period, transient);
+                             "no periodic orbit of period <= %zu revolutions found after %.0f revolutions of transient "
+                             "(Poincare samples %s; last attempt: %s)",
+                             fo->max_period, transient, m_seen ? "repeat" : "do not repeat", e.msg[0] ? e.msg : "Newton did not converge");
     rc = hdd_stability_eig4(out->monodromy, out->mult_re, out->mult_im, err);
     if (rc) return rc;
     /* by modulus, descending */

@@ -63,7 +63,7 @@ static int read_file(const char *path, char **out, hdd_error *err)
 {
     *out = NULL;
     FILE *f = fopen(path, "rb");
-    if (!f) return hdd_error_set(err, HDD_EIO, path, 0, "cannot open: %s", strerror(errno));
+    if (!f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno)); /* bad input: exit 2 */
     size_t cap = 4096, len = 0;
     char *buf = hdd_malloc(cap);
     int rc = HDD_OK;

@@ -222,7 +222,8 @@ static int parse_spec(const char *arg, char *text, sweep_param *q, hdd_error *er
             if (i == 0) v = q->a;
             else if (i == n - 1) v = q->b;
             else if (q->kind == HDD_SWEEP_LIN) v = q->a + (q->b - q->a) * t;
-            else v = copysign(exp(log(fabs(q->a)) + (log(fabs(q->b)) - log(fabs(q->a))) * t), q->a);
+            else /* in decades, so that decade points such as 1e-4 come out exact */
+                v = copysign(pow(10.0, log10(fabs(q->a)) + (log10(fabs(q->b)) - log10(fabs(q->a))) * t), q->a);
             if ((rc = check_number(arg, q->spec, v, "value", err))) return rc;
             q->value[i] = v;
         }
