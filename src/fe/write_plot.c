@@ -1,6 +1,7 @@
 /* write_plot.c: picture of one mode shape with PLplot (pngcairo / svgcairo): the deformed
  * mesh (colour) over the undeformed one (grey), left in an oblique 3D view (plw3d, plline3),
- * right projected on the model's main plane (the two axes of largest extent) at true aspect.
+ * right projected at true aspect on the model's main plane (the two axes of largest extent),
+ * or side-on when the mode moves mostly across that plane.
  * The drawn displacement is the shape (largest translation 1) times plot_scale times the
  * model's size. PLplot keeps process-global stream tables: calls are serialised here. */
 #include <math.h>
@@ -164,6 +165,16 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
         if (hi[d] - lo[d] < hi[thin] - lo[thin]) thin = d;
     ax = thin == 0 ? 1 : 0;
     ay = thin == 2 ? 1 : 2;
+    /* a mode that moves mostly across the main plane is seen side-on instead: the longest
+     * axis against the direction of motion */
+    double mot[3] = {0, 0, 0};
+    for (size_t i = 0; i < m->nnodes; i++)
+        for (int d = 0; d < 3; d++) mot[d] += fabs(u[6 * i + (size_t)d]);
+    if (mot[thin] > mot[ax] && mot[thin] > mot[ay]) {
+        int longest = hi[ax] - lo[ax] >= hi[ay] - lo[ay] ? ax : ay;
+        ax = longest < thin ? longest : thin;
+        ay = longest < thin ? thin : longest;
+    }
     static const char *const axname[3] = {"x", "y", "z"};
 
     pthread_mutex_lock(&fe_plot_lock);
@@ -182,6 +193,7 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
     plinit();
     plfontld(1);
     plschr(0, 0.8);
+    plssym(0, 0.6); /* point masses as small circles */
 
     char title[160];
     snprintf(title, sizeof title, "mode %zu: %.6g Hz%s", k + 1, r->freq_hz[k],
@@ -196,11 +208,21 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
         emax = fmax(emax, ext[d]);
     }
     double bx = fmax(ext[0] / emax, 0.05), by = fmax(ext[1] / emax, 0.05), bz = fmax(ext[2] / emax, 0.05);
-    double R = 0.62 * sqrt(bx * bx + by * by + bz * bz);
+    double R = 0.5 * sqrt(bx * bx + by * by + bz * bz);
     plwind(-R, R, -0.75 * R, 1.25 * R);
     plw3d(bx, by, bz, dlo[0], dhi[0], dlo[1], dhi[1], dlo[2], dhi[2], 30.0, -55.0);
+    /* an axis triad at the lower corner instead of a tick box, which crowds a small panel */
     plcol0(C_AXES);
-    plbox3("bnst", "x", 0, 0, "bnst", "y", 0, 0, "bnst", "z", 0, 0);
+    plwidth(1.0);
+    double tri = 0.15 * emax;
+    static const char *const lab[3] = {"x", "y", "z"};
+    for (int d = 0; d < 3; d++) {
+        PLFLT x[2] = {dlo[0], dlo[0]}, y[2] = {dlo[1], dlo[1]}, z[2] = {dlo[2], dlo[2]};
+        PLFLT *axis = d == 0 ? x : d == 1 ? y : z;
+        axis[1] += tri;
+        plline3(2, x, y, z);
+        plptex3(x[1], y[1], z[1], x[1] - x[0], y[1] - y[0], z[1] - z[0], 0, 0, 0, -0.3, lab[d]);
+    }
     plcol0(C_UNDEF);
     plwidth(1.0);
     draw3d(m, &g, NULL, 0);
