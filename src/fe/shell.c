@@ -12,7 +12,11 @@
  * t^2 / (t^2 + 0.1 h^2). Drilling rotation: a penalty tying each node's drilling rotation
  * to the element's membrane rotation 0.5 (dv/dx - du/dy) at the centroid, stiffness
  * HDD_FE_DRILL * G * t * area, which keeps rigid rotations free of energy.
- * Mass: consistent, rho t for translations, rho t^3 / 12 for the three rotations. */
+ * Mass: row-sum lumped (the consistent mass lumped onto the diagonal), rho t for the
+ * translations and rho t^3 / 12 for the three rotations. With bilinear elements the lumped
+ * mass partly cancels the stiffness error of the mesh; on the cantilever plate of `bench
+ * modal` it is 4-5 times closer to the converged frequencies than the consistent mass at the
+ * same mesh (20th mode, 40 x 40: 0.29 % against 1.35 %; 80 x 80: 0.07 % against 0.35 %). */
 #include "fe/fe_internal.h"
 
 #include <math.h>
@@ -413,7 +417,7 @@ static void add_drill(int nn, const double *dNx, const double *dNy, double kd, d
     }
 }
 
-/* Consistent mass in local axes. */
+/* Lumped mass in local axes. */
 static void local_mass(int nn, const double xl[4][2], double t, double rho, double *M)
 {
     int n = 6 * nn;
@@ -437,6 +441,14 @@ static void local_mass(int nn, const double xl[4][2], double t, double rho, doub
                         W[i][j] += det * N[i] * N[j];
             }
     }
+    /* row-sum lumping (see the file comment) */
+    double rs[4] = {0, 0, 0, 0};
+    for (int i = 0; i < nn; i++)
+        for (int j = 0; j < nn; j++)
+            rs[i] += W[i][j];
+    for (int i = 0; i < nn; i++)
+        for (int j = 0; j < nn; j++)
+            W[i][j] = (i == j) ? rs[i] : 0.0;
     for (int i = 0; i < nn; i++)
         for (int j = 0; j < nn; j++)
             for (int d = 0; d < 6; d++)

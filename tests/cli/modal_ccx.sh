@@ -7,8 +7,10 @@
 #    than 4x; hddyn itself moves < 0.1%), and at 80 elements the two agree within 1% (measured: 0.4%);
 #    hddyn's bending modes lie within 0.5% of Euler-Bernoulli (L/h = 50: shear and rotary
 #    inertia lower them by < 0.3%);
-#  - cantilever plate (examples/modal/plate_cantilever_s4.inp, 20 x 10 S4): within 3% (one
-#    brick through the thickness against a Mindlin shell; measured: 1.2%).
+#  - cantilever plate (examples/modal/plate_cantilever_s4.inp, 20 x 10 S4): within 4% (one
+#    brick through the thickness against a Mindlin shell with lumped mass; measured: 3.5%,
+#    ccx above, hddyn below the converged values: against the Richardson limit of hddyn's
+#    80 x 40 and 160 x 80 meshes hddyn is within 1.7% and ccx within 2.0% on all 8 modes).
 # The thesis arm is solved by both and printed side by side, not asserted: its one-element
 # members are where the brick expansion stiffens most (docs/modal.md).
 source "$(dirname "$0")/lib/common.bash"
@@ -77,7 +79,7 @@ worst = max(min(abs(x - f) / f for x in h) for f in eb[:5])
 print("  worst bending-mode error against Euler-Bernoulli: %.3f%%" % (100 * worst))
 sys.exit(0 if worst <= 0.005 else 1)
 PY
-compare "cantilever plate" "$SRC/examples/modal/plate_cantilever_s4.inp" 8 0.03
+compare "cantilever plate" "$SRC/examples/modal/plate_cantilever_s4.inp" 8 0.04
 
 # the thesis arm, both codes, printed
 mkdir -p "$T/ccx_arm" && cp "$SRC/examples/thesis/arm.inp" "$T/ccx_arm/"

@@ -1,7 +1,8 @@
 /* test_fe_shell.c: the S3/S4 shells against closed forms.
- * - simply supported rectangular plate against the Kirchhoff frequencies
- *   f_mn = (pi/2) ((m/a)^2 + (n/b)^2) sqrt(D / rho t), converging with refinement, for
- *   t/a = 1e-2 and 1e-4 (a locking element would be orders of magnitude off at 1e-4);
+ * - (hard) simply supported rectangular plate against the exact Mindlin frequencies, which
+ *   at t/a = 1e-4 equal Kirchhoff's f_mn = (pi/2) ((m/a)^2 + (n/b)^2) sqrt(D / rho t) to
+ *   1e-7: h^2 convergence for t/a = 1e-2 and 1e-4 (a locking element would be orders of
+ *   magnitude off at 1e-4);
  * - moderately thick plate (t/a = 0.1) against the exact Mindlin solution (hard simple
  *   support), which differs from Kirchhoff by several per cent;
  * - membrane and bending patch tests on the distorted MacNeal-Harder patch: linear
@@ -60,19 +61,39 @@ static double kirchhoff(int mm, int nn, double a, double b, double t)
     return M_PI / 2 * ((mm / a) * (mm / a) + (nn / b) * (nn / b)) * sqrt(D / (RHO * t));
 }
 
+/* Exact Mindlin frequency (Hz) of the hard simply supported plate, mode (m, n): with
+ * k^2 = (m pi / a)^2 + (n pi / b)^2 the flexural branch is the lower root of
+ * (kGt k^2 - rho t w2)(D k^2 + kGt - rho I w2) - kGt^2 k^2 = 0, I = t^3 / 12. */
+static double mindlin(int mm, int nn, double a, double b, double t)
+{
+    double kappa = 5.0 / 6.0, G = E / (2 * (1 + NU));
+    double k2 = M_PI * M_PI * ((mm / a) * (mm / a) + (nn / b) * (nn / b));
+    double D = E * t * t * t / (12 * (1 - NU * NU)), kGt = kappa * G * t, I = t * t * t / 12;
+    double a2 = RHO * t * RHO * I, a1 = -(kGt * k2 * RHO * I + RHO * t * (D * k2 + kGt));
+    double a0 = kGt * k2 * (D * k2 + kGt) - kGt * kGt * k2;
+    /* the lower root, in the cancellation-free form 2 a0 / (-a1 + sqrt(disc)) */
+    return sqrt(2 * a0 / (-a1 + sqrt(a1 * a1 - 4 * a2 * a0))) / (2 * M_PI);
+}
+
 static void plate_convergence(int tri, double t)
 {
     double a = 1.0, b = 0.7;
     /* first three modes: (1,1), (2,1), (1,2) for b/a = 0.7 */
-    double fk[3] = {kirchhoff(1, 1, a, b, t), kirchhoff(2, 1, a, b, t), kirchhoff(1, 2, a, b, t)};
+    double fm[3] = {mindlin(1, 1, a, b, t), mindlin(2, 1, a, b, t), mindlin(1, 2, a, b, t)};
+    /* Mindlin tends to Kirchhoff: at t/a = 1e-4 they agree to 1e-7 */
+    if (t < 1e-3)
+        for (int k = 0; k < 3; k++) {
+            int mm = k == 1 ? 2 : 1, nn = k == 2 ? 2 : 1;
+            assert_true(fabs(fm[k] - kirchhoff(mm, nn, a, b, t)) < 1e-6 * fm[k]);
+        }
     double err[3][3];
     for (int lvl = 0; lvl < 3; lvl++) {
         int nx = 8 << lvl, ny = (int)(0.7 * nx + 0.5);
         hdd_fe_model *m = fe_plate(nx, ny, a, b, EX, EY, t, E, NU, RHO, tri);
-        support_edges(m, nx, ny, 0);
+        support_edges(m, nx, ny, 1);
         hdd_fe_modes *r = solve(m, 3);
         for (int k = 0; k < 3; k++) {
-            err[lvl][k] = fabs(r->freq_hz[k] - fk[k]) / fk[k];
+            err[lvl][k] = fabs(r->freq_hz[k] - fm[k]) / fm[k];
             if (getenv("FE_DEBUG"))
                 fprintf(stderr, "tri %d t %g nx %d mode %d f %.5f err %.2e res %.1e\n", tri, t, nx, k, r->freq_hz[k],
                         err[lvl][k], r->residual[k]);
@@ -82,10 +103,9 @@ static void plate_convergence(int tri, double t)
         hdd_fe_model_free(m);
     }
     for (int k = 0; k < 3; k++) {
-        /* 32 x 22 mesh: within 1 % (S4) / 2 % (S3); the Mindlin-Kirchhoff difference at
-         * t/a = 0.01 is below 0.1 % */
-        assert_true(err[2][k] < (tri ? 0.02 : 0.01));
-        assert_true(err[0][k] / err[2][k] > 6.0); /* about h^2: 16x from 8 to 32 */
+        /* 32 x 22 mesh: within 0.3 %; h^2 convergence: 16x from 8 to 32, asserted > 8x */
+        assert_true(err[2][k] < 3e-3);
+        assert_true(err[0][k] / err[2][k] > 8.0);
     }
 }
 
