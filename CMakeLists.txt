@@ -37,7 +37,14 @@ find_path(CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 
 # One library, one directory per module; every .c under src/ belongs to it.
 file(GLOB_RECURSE HDD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
-add_library(hddyn STATIC ${HDD_SOURCES})
+# The thesis arm deck is built into the library, so that `hddyn reproduce` runs anywhere.
+set(HDD_ARM_DECK ${CMAKE_SOURCE_DIR}/examples/thesis/arm.inp)
+set(HDD_ARM_C ${CMAKE_BINARY_DIR}/generated/arm_deck.c)
+add_custom_command(OUTPUT ${HDD_ARM_C}
+  COMMAND ${CMAKE_COMMAND} -DIN=${HDD_ARM_DECK} -DOUT=${HDD_ARM_C} -DSYM=hdd_thesis_arm_deck
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${HDD_ARM_DECK} ${CMAKE_SOURCE_DIR}/cmake/embed.cmake)
+add_library(hddyn STATIC ${HDD_SOURCES} ${HDD_ARM_C})
 target_include_directories(hddyn PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})
 target_link_libraries(hddyn PUBLIC PkgConfig::INIH PkgConfig::JANSSON PkgConfig::PLPLOT PkgConfig::ARPACK
   ${SUNDIALS_CVODE} ${SUNDIALS_NVECSERIAL} ${CHOLMOD_LIB} ${LAPACKE_LIB} ${LAPACK_LIBRARIES} OpenMP::OpenMP_C m)

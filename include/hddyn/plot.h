@@ -17,7 +17,7 @@ typedef struct hdd_series {
     const double *x, *y;
     size_t n;
     const char *label;  /* legend text, NULL for none */
-    int style;          /* 0 line, 1 points, 2 line with points */
+    int style;          /* 0 line, 1 points (dots), 2 line with points, 3 large circles */
 } hdd_series;
 
 typedef struct hdd_plot_spec {

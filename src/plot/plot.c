@@ -133,10 +133,15 @@ int hdd_plot_lines(const char *path, const hdd_plot_spec *spec, const hdd_series
             if (m > 0) {
                 if (s[k].style == 0 || s[k].style == 2) plline(m, xb, yb);
                 if (s[k].style == 1 || s[k].style == 2) plpoin(m, xb, yb, s[k].style == 1 ? 1 : 17);
+                if (s[k].style == 3) {
+                    plschr(0, 1.6);
+                    plpoin(m, xb, yb, 4);
+                    plschr(0, 0.9);
+                }
             }
         }
         if (s[k].label && nleg < 16) {
-            opt_array[nleg] = (s[k].style == 1 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE) |
+            opt_array[nleg] = (s[k].style == 1 || s[k].style == 3 ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE) |
                               (s[k].style == 2 ? PL_LEGEND_SYMBOL : 0);
             line_colors[nleg] = col;
             line_styles[nleg] = 1;
