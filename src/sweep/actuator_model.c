@@ -25,6 +25,7 @@ enum {
     M_SETTLING,
     M_EVENTS,
     M_ONSETS,
+    M_SEPARATIONS,
     M_GRAZINGS,
     M_MAXSTEP,
     M_COUNT
@@ -41,6 +42,7 @@ static const hdd_sweep_metric actuator_metrics[M_COUNT] = {
     [M_SETTLING] = {"settling_rev", HDD_METRIC_REAL, NULL, 0},
     [M_EVENTS] = {"events", HDD_METRIC_INT, NULL, 0},
     [M_ONSETS] = {"onsets", HDD_METRIC_INT, NULL, 0},
+    [M_SEPARATIONS] = {"separations_steady", HDD_METRIC_INT, NULL, 0},
     [M_GRAZINGS] = {"grazings", HDD_METRIC_INT, NULL, 0},
     [M_MAXSTEP] = {"max_events_in_step", HDD_METRIC_INT, NULL, 0},
 };
@@ -54,9 +56,23 @@ struct hdd_sweep_actuator {
     hdd_sweep_model model;
 };
 
+/* The R = 0 reference of eh_amplification depends on every parameter but the clearance, so
+ * a sweep over R (or any other parameters that leave the rest alone) needs it once, not at
+ * every point: each worker keeps the last few references. Key: every parameter and option
+ * the reference run reads, as doubles. */
+#define REF_KEY_N 40
+#define REF_CACHE 16
+typedef struct ref_entry {
+    double key[REF_KEY_N];
+    double max_abs_Eh;
+    int used;
+} ref_entry;
+
 typedef struct actuator_worker {
     const hdd_sweep_actuator *a;
     hdd_scenario *sc;
+    ref_entry cache[REF_CACHE];
+    size_t next; /* round-robin replacement */
 } actuator_worker;
 
 static int read_file(const char *path, char **out, hdd_error *err)
@@ -146,6 +162,58 @@ static int point_setup(hdd_scenario *sc, const char *const *assign, size_t n, hd
     return HDD_OK;
 }
 
+static void ref_key(const hdd_actuator_params *p, const hdd_actuator_options *o, double *k)
+{
+    const hdd_actuator_dim *d = &p->dim;
+    const hdd_actuator_nondim *n = &p->nd;
+    double v[] = {d->M, d->J, d->l1, d->l2, d->l3, d->l, d->k, d->kh, d->c, d->K1, d->K2, d->rpm, d->a,
+                  n->Omega1, n->Omegah, n->eta1, n->zeta, n->Omega2, n->eta2, n->alpha, n->L1, n->L2, n->L3,
+                  (double)p->contact, p->step, p->seek_interval, p->runout_phase_deg,
+                  (double)o->method, o->dt, o->revolutions, o->rtol, o->atol, o->steady_revs, o->settle_tol,
+                  (double)o->max_events_per_step};
+    memset(k, 0, REF_KEY_N * sizeof *k);
+    memcpy(k, v, sizeof v);
+}
+
+/* max |E_h| of the scenario with R = 0, run as the actuator runs its reference (plan.c:
+ * exact method for linear contact, nothing recorded but the summary). */
+static int reference_eh(actuator_worker *k, const hdd_actuator_params *p, const hdd_actuator_options *o, double *out,
+                        hdd_error *err)
+{
+    hdd_actuator_params pr = *p;
+    pr.dim.r = 0;
+    pr.nd.R = 0;
+    hdd_actuator_options orf = *o;
+    if (p->contact == HDD_ACTUATOR_CONTACT_LINEAR) orf.method = HDD_ACTUATOR_EXACT;
+    orf.reference = 0;
+    orf.keep_history = 0;
+    orf.sample_every = 0;
+    orf.max_events = 0;
+    double key[REF_KEY_N];
+    ref_key(&pr, &orf, key);
+    for (size_t i = 0; i < REF_CACHE; i++)
+        if (k->cache[i].used && memcmp(k->cache[i].key, key, sizeof key) == 0) {
+            *out = k->cache[i].max_abs_Eh;
+            return HDD_OK;
+        }
+    hdd_actuator_plan *plan = NULL;
+    hdd_actuator_work *work = NULL;
+    int rc = hdd_actuator_plan_create(&pr, &orf, &plan, err);
+    if (!rc) rc = hdd_actuator_work_create(plan, &work, err);
+    if (!rc) rc = hdd_actuator_execute(plan, work, NULL, NULL, err);
+    if (!rc) {
+        *out = hdd_actuator_work_result(work)->summary.max_abs_Eh;
+        ref_entry *e = &k->cache[k->next];
+        k->next = (k->next + 1) % REF_CACHE;
+        memcpy(e->key, key, sizeof key);
+        e->max_abs_Eh = *out;
+        e->used = 1;
+    }
+    hdd_actuator_work_free(work);
+    hdd_actuator_plan_free(plan);
+    return rc;
+}
+
 static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_error *err)
 {
     actuator_worker *k = w;
@@ -153,6 +221,12 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
     hdd_actuator_options o;
     int rc = point_setup(k->sc, assign, n, &p, &o, err);
     if (rc) return rc;
+    /* the reference comes from the cache; the classification below is act_rec_finish's
+     * (record.c) with that reference, so a point equals a single hddyn actuator run */
+    int want_ref = o.reference && p.nd.R > 0;
+    double ref = NAN;
+    if (want_ref && (rc = reference_eh(k, &p, &o, &ref, err))) return rc;
+    o.reference = 0;
     hdd_actuator_plan *plan = NULL;
     hdd_actuator_work *work = NULL;
     rc = hdd_actuator_plan_create(&p, &o, &plan, err);
@@ -161,16 +235,30 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
     if (!rc) {
         const hdd_actuator_result *res = hdd_actuator_work_result(work);
         const hdd_actuator_summary *s = &res->summary;
+        double amp = s->eh_amplification;
+        int type = (int)s->vibration_type;
+        if (want_ref) {
+            amp = (isfinite(ref) && ref > 0) ? s->max_abs_Eh / ref : NAN;
+            int separated = s->separations_steady > 0 || s->contact_fraction < 1.0;
+            if (!separated) type = HDD_ACTUATOR_SINUSOIDAL;
+            else if (isfinite(amp) && amp <= o.fundamental_max_amp) type = HDD_ACTUATOR_FUNDAMENTAL_IMPACT;
+            else type = HDD_ACTUATOR_HIGH_FREQUENCY_IMPACT;
+        } else if (p.nd.R > 0) {
+            ref = NAN; /* reference = false in the scenario: as the actuator reports it */
+        } else {
+            ref = s->ref_max_abs_Eh;
+        }
         m[M_MAX_YP] = s->max_abs_Yp;
         m[M_MAX_EH] = s->max_abs_Eh;
         m[M_IMPACTS] = s->impacts_per_rev;
         m[M_CONTACT] = s->contact_fraction;
-        m[M_REF_EH] = s->ref_max_abs_Eh;
-        m[M_AMP] = s->eh_amplification;
-        m[M_TYPE] = (double)s->vibration_type;
+        m[M_REF_EH] = ref;
+        m[M_AMP] = amp;
+        m[M_TYPE] = (double)type;
         m[M_SETTLING] = res->nseeks > 0 ? res->settling_rev[0] : NAN;
         m[M_EVENTS] = (double)s->events;
         m[M_ONSETS] = (double)s->onsets;
+        m[M_SEPARATIONS] = (double)s->separations_steady;
         m[M_GRAZINGS] = (double)s->grazings;
         m[M_MAXSTEP] = (double)s->max_events_in_step;
     }

@@ -9,23 +9,30 @@ cmp -s "$T/j1/results.csv" "$T/j2/results.csv" && ok "-j 1 and -j 2: identical r
 head -1 "$T/j1/results.csv" | grep -q '^point,bearing.R,servo.Omega2,max_abs_Yp,max_abs_Eh,impacts_per_rev,.*eh_amplification,vibration_type,.*,status$' \
   && ok "header" || fail "header: $(head -1 "$T/j1/results.csv")"
 [ -s "$T/j1/max_abs_Eh.png" ] && ok "colour map written" || fail "no max_abs_Eh.png"
-# point 5 is R = 1e-2, Omega2 = 15.47: compare with hddyn actuator
+# every point with Omega2 = 15.47 against a single hddyn actuator run with the same settings
+# (sinusoidal-like, fundamental and high-frequency impact points): every metric identical
 if "$HDDYN" help actuator >/dev/null 2>&1; then
-"$HDDYN" actuator --set solver.revolutions=6 --set metrics.steady_revs=2 --set bearing.R=0.01 --set servo.Omega2=15.47 \
-  --set output.history=false --out "$T/single" >/dev/null || fail "hddyn actuator"
-python3 - "$T/j1/results.csv" "$T/single/summary.json" <<'PY' && ok "sweep point == hddyn actuator" || fail "sweep point differs from hddyn actuator"
+  for R in 0.0001 0.001 0.01 0.1; do
+    "$HDDYN" actuator --set solver.revolutions=6 --set metrics.steady_revs=2 --set bearing.R=$R --set servo.Omega2=15.47 \
+      --set output.history=false --out "$T/single$R" >/dev/null || fail "hddyn actuator R=$R"
+    python3 - "$T/j1/results.csv" "$T/single$R/summary.json" $R <<'PY' && ok "sweep point R=$R == hddyn actuator" || fail "sweep point R=$R differs from hddyn actuator"
 import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-row = [r for r in rows if float(r["bearing.R"]) == 0.01 and float(r["servo.Omega2"]) == 15.47][0]
+row = [r for r in rows if float(r["bearing.R"]) == float(sys.argv[3]) and float(r["servo.Omega2"]) == 15.47][0]
 j = json.load(open(sys.argv[2]))
 bad = 0
-for k in ("max_abs_Yp", "max_abs_Eh", "impacts_per_rev", "contact_fraction", "eh_amplification"):
-    if float(row[k]) != float(j[k]):
-        print("differs:", k, row[k], j[k]); bad = 1
+j["settling_rev"] = j["settling_rev"][0]  # results.csv holds the first seek's
+for k in ("max_abs_Yp", "max_abs_Eh", "impacts_per_rev", "contact_fraction", "ref_max_abs_Eh", "eh_amplification",
+          "settling_rev", "events", "onsets", "separations_steady", "grazings", "max_events_in_step"):
+    a, b = row[k], j[k]
+    same = (a == "" and b is None) if (a == "" or b is None) else float(a) == float(b)
+    if not same:
+        print("differs:", k, a, b); bad = 1
 if row["vibration_type"] != j["vibration_type"]:
     print("differs: vibration_type", row["vibration_type"], j["vibration_type"]); bad = 1
 sys.exit(bad)
 PY
+  done
 else
   echo "skip: hddyn actuator is not built yet: point equivalence not checked"
 fi
