@@ -1,6 +1,7 @@
 /* write_csv.c: frequencies.csv (frequency, generalised mass, participation factors,
- * effective masses and their cumulative fractions) and mode_shapes.csv. Numbers are written
- * with hdd_fmt_real (shortest text that reads back exactly). */
+ * effective masses and their cumulative fractions) and mode_shapes.csv. The frequency table
+ * is written with hdd_fmt_real (shortest text that reads back exactly); the bulk shape
+ * components with 12 significant digits (hdd_fe_fmt12), which is ten times faster. */
 #include <stdio.h>
 
 #include "fe/write_internal.h"
@@ -66,8 +67,13 @@ int hdd_fe_write_shapes_csv(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *
         for (size_t i = 0; i < m->nnodes; i++) {
             fprintf(f, "%zu,%s,%ld", k + 1, fb, m->nodes[i].id);
             const double *u = r->shape + ld * k + 6 * i;
-            for (int d = 0; d < 6; d++) put(f, u[d]);
-            fprintf(f, "\n");
+            char b[6 * 34 + 2], *p = b;
+            for (int d = 0; d < 6; d++) {
+                *p++ = ',';
+                p += hdd_fe_fmt12(p, u[d]);
+            }
+            *p++ = '\n';
+            fwrite(b, 1, (size_t)(p - b), f);
         }
     }
     return check_io(f, "mode_shapes.csv", err);

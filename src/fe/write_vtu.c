@@ -3,6 +3,7 @@
  * types), PointData (node_id and one displacement vector per mode), CellData (element_id,
  * element_type) and FieldData (freq_hz). ParaView's "Warp By Vector" animates a mode. */
 #include <stdio.h>
+#include <string.h>
 
 #include "fe/write_internal.h"
 #include "hddyn/io.h"
@@ -86,13 +87,15 @@ int hdd_fe_write_vtu(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *r, hdd_
                 k + 1);
         for (size_t i = 0; i < m->nnodes; i++) {
             const double *u = r->shape + ld * k + 6 * i;
-            fputs("          ", f);
-            num(f, u[0]);
-            fputc(' ', f);
-            num(f, u[1]);
-            fputc(' ', f);
-            num(f, u[2]);
-            fputc('\n', f);
+            char b[3 * 34 + 16], *p = b;
+            memcpy(p, "         ", 9);
+            p += 9;
+            for (int d = 0; d < 3; d++) {
+                *p++ = ' ';
+                p += hdd_fe_fmt12(p, u[d]); /* 12 digits: the bulk of the file (see write_internal.h) */
+            }
+            *p++ = '\n';
+            fwrite(b, 1, (size_t)(p - b), f);
         }
         fprintf(f, "        </DataArray>\n");
     }

@@ -14,6 +14,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "fe/write_internal.h"
 #include "hddyn/fe.h"
 #include "hddyn/fe_inp.h"
 #include "hddyn/fe_write.h"
@@ -102,6 +103,47 @@ static size_t csv_row(const char *text, size_t row, char out[][48], size_t max)
     return n + 1;
 }
 
+static void test_fmt12(void **state)
+{
+    (void)state;
+    char b[40], ref[40];
+    /* a deterministic spread of mantissas and exponents, signs, and the decade edges */
+    uint64_t x = 88172645463325252ULL;
+    for (int i = 0; i < 200000; i++) {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        double mant = 1.0 + (double)(x >> 11) / 9007199254740992.0 * 9.0;
+        int ex = (int)(x % 601) - 300;
+        double v = (x & 1 ? -1 : 1) * mant * pow(10.0, ex);
+        if (!isfinite(v) || v == 0) continue;
+        int n = hdd_fe_fmt12(b, v);
+        assert_int_equal(n, (int)strlen(b));
+        double back = strtod(b, NULL);
+        if (!(fabs(back - v) <= 5.01e-12 * fabs(v))) fprintf(stderr, "%.17g -> %s\n", v, b);
+        assert_true(fabs(back - v) <= 5.01e-12 * fabs(v));
+    }
+    static const double edge[] = {1.0, -1.0, 0.1, 1e-4, 9.9999999999995e-5, 99999999999.95, 999999999999.5,
+                                  1e12, 123456789012345.0, 0.5, 2.5e-300, 1e300};
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
+        /* as %.12g, except that a value within one rounding of a half-way point may round
+         * the other way (99999999999.95 is 99999999999.949997: %.12g rounds down, the scaled
+         * value rounds to .5 and up); both are within the bound */
+        hdd_fe_fmt12(b, edge[i]);
+        snprintf(ref, sizeof ref, "%.12g", edge[i]);
+        assert_true(fabs(strtod(b, NULL) - edge[i]) <= 5.01e-12 * fabs(edge[i]));
+        assert_true(fabs(strtod(b, NULL) - strtod(ref, NULL)) <= 1.01e-11 * fabs(edge[i]));
+    }
+    hdd_fe_fmt12(b, 0.0);
+    assert_string_equal(b, "0");
+    hdd_fe_fmt12(b, 0.25);
+    assert_string_equal(b, "0.25");
+    hdd_fe_fmt12(b, -3e-7);
+    assert_string_equal(b, "-3e-07");
+    hdd_fe_fmt12(b, 12345.0);
+    assert_string_equal(b, "12345");
+}
+
 static void test_frequencies_csv(void **state)
 {
     const fixture *fx = *state;
@@ -160,7 +202,11 @@ static void test_shapes_csv(void **state)
     size_t k = 2, i = 4;
     assert_int_equal(csv_row(t, 1 + k * nn + i, f, 16), 9);
     assert_int_equal(atol(f[2]), fx->m->nodes[i].id);
-    for (int d = 0; d < 6; d++) assert_true(strtod(f[3 + d], NULL) == fx->r->shape[6 * nn * k + 6 * i + (size_t)d]);
+    /* shapes carry 12 significant digits: relative error at most half a unit of the 12th */
+    for (int d = 0; d < 6; d++) {
+        double v = fx->r->shape[6 * nn * k + 6 * i + (size_t)d];
+        assert_true(fabs(strtod(f[3 + d], NULL) - v) <= 5.01e-12 * fabs(v));
+    }
     free(t);
 }
 
@@ -307,7 +353,8 @@ static void test_results_set_and_plot(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_frequencies_csv), cmocka_unit_test(test_shapes_csv),
+        cmocka_unit_test(test_fmt12),           cmocka_unit_test(test_frequencies_csv),
+        cmocka_unit_test(test_shapes_csv),
         cmocka_unit_test(test_vtu),             cmocka_unit_test(test_summary_json),
         cmocka_unit_test(test_nonfinite_refused), cmocka_unit_test(test_results_set_and_plot),
     };
