@@ -21,38 +21,47 @@ enum { K = HDD_ACT_TAYLOR };
 
 /* Taylor series of the state over [0, H] in the scaled variable x = s / H. */
 typedef struct series {
+    int n;              /* terms used: the plan's taylor_terms (<= K) */
     double c[K + 1][4]; /* z(x) = sum c_k x^k */
     double y[K + 1];    /* Y_p(x) = sum y_k x^k */
 } series;
 
-static void series_build(const act_regime_prop *rp, double L2, const double z0[4], double sn, double cs,
+static void series_build(const act_regime_prop *rp, int nterms, double L2, const double z0[4], double sn, double cs,
                          const double b[4], double H, series *s)
 {
-    const double *A = rp->reg.A, *fs = rp->reg.fsin, *fc = rp->reg.fcos;
-    double d[4] = {z0[0], z0[1], z0[2], z0[3]};
+    /* rows 1 and 3 of A are (0 1 0 0) and (0 0 0 1), and the forcing acts on rows 2 and 4 only
+     * (hdd_actuator_regime_get), so each term costs two dense rows */
+    const double *A = rp->reg.A;
+    const double a10 = A[1], a11 = A[5], a12 = A[9], a13 = A[13];
+    const double a30 = A[3], a31 = A[7], a32 = A[11], a33 = A[15];
+    const double s1 = rp->reg.fsin[1], s3 = rp->reg.fsin[3], c1 = rp->reg.fcos[1], c3 = rp->reg.fcos[3];
+    double d0 = z0[0], d1 = z0[1], d2 = z0[2], d3 = z0[3];
     double us = sn, uc = cs; /* k-th derivative of sin(th) and cos(th), scaled by H^k / k! */
-    memcpy(s->c[0], d, sizeof d);
-    for (int k = 0; k < K; k++) {
-        double f = H / (double)(k + 1), dn[4];
-        for (int i = 0; i < 4; i++) {
-            double v = A[i] * d[0] + A[i + 4] * d[1] + A[i + 8] * d[2] + A[i + 12] * d[3] + fs[i] * us + fc[i] * uc;
-            if (k == 0) v += b[i];
-            dn[i] = v * f;
-        }
-        double ns = HDD_TWO_PI * uc * f, nc = -HDD_TWO_PI * us * f;
+    s->n = nterms;
+    s->c[0][0] = d0, s->c[0][1] = d1, s->c[0][2] = d2, s->c[0][3] = d3;
+    s->y[0] = d0 + L2 * d2;
+    double b1 = b[1], b3 = b[3];
+    for (int k = 0; k < nterms; k++) {
+        const double f = H / (double)(k + 1);
+        const double n1 = (a10 * d0 + a11 * d1 + a12 * d2 + a13 * d3 + s1 * us + c1 * uc + b1) * f;
+        const double n3 = (a30 * d0 + a31 * d1 + a32 * d2 + a33 * d3 + s3 * us + c3 * uc + b3) * f;
+        const double n0 = d1 * f, n2 = d3 * f;
+        b1 = b3 = 0.0;
+        const double ns = HDD_TWO_PI * uc * f, nc = -HDD_TWO_PI * us * f;
         us = ns;
         uc = nc;
-        memcpy(d, dn, sizeof d);
-        memcpy(s->c[k + 1], d, sizeof d);
+        d0 = n0, d1 = n1, d2 = n2, d3 = n3;
+        double *c = s->c[k + 1];
+        c[0] = d0, c[1] = d1, c[2] = d2, c[3] = d3;
+        s->y[k + 1] = d0 + L2 * d2;
     }
-    for (int k = 0; k <= K; k++) s->y[k] = s->c[k][0] + L2 * s->c[k][2];
 }
 
 static void series_state(const series *s, double x, double z[4])
 {
     for (int i = 0; i < 4; i++) {
-        double v = s->c[K][i];
-        for (int k = K - 1; k >= 0; k--) v = v * x + s->c[k][i];
+        double v = s->c[s->n][i];
+        for (int k = s->n - 1; k >= 0; k--) v = v * x + s->c[k][i];
         z[i] = v;
     }
 }
@@ -60,15 +69,22 @@ static void series_state(const series *s, double x, double z[4])
 /* Y_p and its first and second derivatives with respect to x. */
 static void series_y(const series *s, double x, double *y, double *y1, double *y2)
 {
-    double v = s->y[K], d1 = 0, d2 = 0;
-    for (int k = K - 1; k >= 0; k--) {
-        d2 = d2 * x + 2.0 * d1;
-        d1 = d1 * x + v;
-        v = v * x + s->y[k];
+    double v = s->y[s->n], d1 = 0, d2 = 0;
+    if (y2) {
+        for (int k = s->n - 1; k >= 0; k--) {
+            d2 = d2 * x + 2.0 * d1;
+            d1 = d1 * x + v;
+            v = v * x + s->y[k];
+        }
+        *y2 = d2;
+    } else {
+        for (int k = s->n - 1; k >= 0; k--) {
+            d1 = d1 * x + v;
+            v = v * x + s->y[k];
+        }
     }
     *y = v;
     *y1 = d1;
-    if (y2) *y2 = d2;
 }
 
 /* Violation of one boundary: v = sg (Y_p - bnd) > 0 means the state left its regime. */
@@ -90,24 +106,36 @@ static void vfun(const series *s, const bound *b, int order, double x, double *v
 }
 
 /* Root of f (order 0: v, 1: v') in [lo, hi] with f(lo) <= 0 < f(hi) for `up`, or the reverse.
- * Safeguarded Newton; returns the end of the final bracket on the f > 0 side (up) so that the
- * located point is never short of the crossing. */
+ * Safeguarded Newton (bisection when a Newton step leaves the bracket) until the step is below
+ * 2 ulp; the point returned is on the f > 0 side (for `up`), so that the located event is never
+ * short of the crossing. */
 static double bracket_root(const series *s, const bound *b, int order, double lo, double hi, int up)
 {
+    const double eps = 2.220446049250313e-16;
     double x = 0.5 * (lo + hi);
-    for (int it = 0; it < 200 && hi - lo > 2.0 * 2.220446049250313e-16 * fmax(1.0, fabs(hi)); it++) {
+    for (int it = 0; it < 100; it++) {
         double f, f1;
         vfun(s, b, order, x, &f, &f1);
         if (!up) f = -f, f1 = -f1;
+        if (f == 0) return x;
         if (f > 0) hi = x;
         else lo = x;
-        if (f == 0) {
-            lo = hi = x;
-            break;
-        }
         double xn = (f1 != 0) ? x - f / f1 : 0.5 * (lo + hi);
         if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
+        if (fabs(xn - x) <= 2.0 * eps * fmax(1.0, fabs(x)) || hi - lo <= 2.0 * eps * fmax(1.0, fabs(hi))) {
+            x = xn;
+            break;
+        }
         x = xn;
+    }
+    /* step onto the f > 0 side within a few ulp, else the bracket end */
+    for (int k = 0; k < 8; k++) {
+        double f, f1;
+        vfun(s, b, order, x, &f, &f1);
+        if (!up) f = -f;
+        if (f >= 0) return x;
+        x = nextafter(x, 2.0);
+        if (x > hi) break;
     }
     return hi;
 }
@@ -206,7 +234,7 @@ static int substep_events(exact_state *es, double tau_a, double *z, int *side, c
         const double H = h - t_off;
         const double th = HDD_TWO_PI * (tau_a + t_off) + phi;
         const int q = *side + 1;
-        series_build(&pl->prop[q], L2, zc, sin(th), cos(th), es->b[q], H, &s);
+        series_build(&pl->prop[q], pl->taylor_terms, L2, zc, sin(th), cos(th), es->b[q], H, &s);
         bound b[2];
         int nb = bounds_of(*side, R, b), jb = -1;
         double xbest = 2.0;
@@ -265,14 +293,16 @@ int act_run_exact(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, doubl
     int side = hdd_actuator_side_of(&pl->p, z);
     double S = act_seek_level(pl, i0);
     set_seek(&es, S);
-    act_rec_step(r, 0, tau0, z, side, S, trig[2 * ((i0 % spr) * msub)]);
+    size_t jstep = i0 % spr; /* step index within the revolution (counters, not divisions) */
+    size_t to_seek = pl->seek_steps ? pl->seek_steps - i0 % pl->seek_steps : (size_t)-1;
+    act_rec_step(r, 0, tau0, z, side, S, trig[2 * (jstep * msub)]);
     for (size_t i = 1; i <= nsteps; i++) {
-        const size_t g = i0 + i - 1; /* global index of this step's start */
-        if (pl->seek_steps && g % pl->seek_steps == 0 && g > i0) {
-            S = act_seek_level(pl, g);
+        if (to_seek == 0) { /* a seek at the start of this step */
+            S = act_seek_level(pl, i0 + i - 1);
             set_seek(&es, S);
+            to_seek = pl->seek_steps;
         }
-        const size_t jrow = (g % spr) * msub;
+        const size_t jrow = jstep * msub;
         for (size_t sub = 0; sub < msub; sub++) {
             const double sn = trig[2 * (jrow + sub)], cs = trig[2 * (jrow + sub) + 1];
             const int q = r0 ? 2 : side + 1;
@@ -291,10 +321,11 @@ int act_run_exact(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, doubl
                 memcpy(z, zn, sizeof z);
             }
         }
+        jstep = jstep + 1 == spr ? 0 : jstep + 1;
+        to_seek--;
         if (r0) side = (z[0] + L2 * z[2]) >= 0 ? 1 : -1;
-        const size_t gn = g + 1;
-        const double Sn = act_seek_level(pl, gn);
-        act_rec_step(r, i, tau0 + (double)i * dt, z, side, Sn, trig[2 * ((gn % spr) * msub)]);
+        const double Sn = to_seek == 0 ? act_seek_level(pl, i0 + i) : S; /* the row carries the next step's level */
+        act_rec_step(r, i, tau0 + (double)i * dt, z, side, Sn, trig[2 * (jstep * msub)]);
         if ((i & 4095u) == 0) {
             if (!hdd_all_finite(z, 4))
                 return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "actuator: state not finite at tau = %g",

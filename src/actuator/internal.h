@@ -35,6 +35,7 @@ struct hdd_actuator_plan {
     size_t msub;          /* exact: sub-steps per output step */
     double h;             /* exact: sub-step, revolutions */
     double rho;           /* largest eigenvalue modulus over the regimes, 1/rev */
+    int taylor_terms;     /* exact: Taylor terms with remainder (rate h)^n / n! <= 1e-22 */
     act_regime_prop prop[3];       /* exact: index side + 1, over h */
     act_regime_prop prop_dt[3];    /* thesis: over dt */
     double *trig;         /* (sin, cos) of 2 pi tau + phi at every sub-step of one revolution */
@@ -60,6 +61,7 @@ struct act_recorder {
     size_t events_this_step;
     size_t i0;            /* global index of this run's first output step */
     size_t cap_seeks;
+    size_t k_seek, next_seek_i, slot; /* settling counters */
 };
 
 struct hdd_actuator_work {
@@ -122,11 +124,15 @@ static inline void act_rec_step(act_recorder *r, size_t i, double tau, const dou
         row[5] = (double)side;
     }
     /* settling: |E_h(tau) - E_h(tau - 1)| against the ring of the last revolution */
-    size_t k = pl->seek_steps ? (r->i0 + i) / pl->seek_steps - r->i0 / pl->seek_steps : 0;
-    if (k >= r->cap_seeks) k = r->cap_seeks - 1;
-    size_t slot = i % r->nring;
-    if (i < r->nring || fabs(Eh - r->ring[slot]) > pl->o.settle_tol) r->last_exceed[k] = tau;
+    /* counters instead of divisions: this runs at every output step */
+    if (i == r->next_seek_i) {
+        if (i > 0 && r->k_seek + 1 < r->cap_seeks) r->k_seek++;
+        r->next_seek_i = pl->seek_steps ? i + pl->seek_steps : (size_t)-1;
+    }
+    const size_t slot = r->slot;
+    if (i < r->nring || fabs(Eh - r->ring[slot]) > pl->o.settle_tol) r->last_exceed[r->k_seek] = tau;
     r->ring[slot] = Eh;
+    r->slot = slot + 1 == r->nring ? 0 : slot + 1;
     if (r->events_this_step > r->s.max_events_in_step) r->s.max_events_in_step = r->events_this_step;
     r->events_this_step = 0;
 }

@@ -115,6 +115,12 @@ int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_op
         }
         pl->msub = m < 1 ? 1 : (size_t)m;
         pl->h = o->dt / (double)pl->msub;
+        /* Taylor terms: remainder (rate h)^n / n! below 1e-22 (roundoff with a margin of 1e6 for
+         * the non-normal growth of the scaled terms), at most HDD_ACT_TAYLOR */
+        double x = rate * pl->h, term = 1.0;
+        int nt = 0;
+        while (nt < HDD_ACT_TAYLOR && term > 1e-22) term *= x / (double)(++nt);
+        pl->taylor_terms = nt < 4 ? 4 : nt;
         for (int s = -1; s <= 1; s++) {
             if ((rc = regime_prop(ew, &pc, s, pl->h, &pl->prop[s + 1], err))) goto fail;
             if ((rc = regime_prop(ew, &pc, s, o->dt, &pl->prop_dt[s + 1], err))) goto fail;

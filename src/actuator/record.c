@@ -23,6 +23,15 @@ void act_rec_begin(act_recorder *r, size_t i0, double tau0, size_t nsteps)
     r->steady_steps = r->steady_contact = r->onsets_steady = 0;
     r->events_this_step = 0;
     for (size_t k = 0; k < r->cap_seeks; k++) r->last_exceed[k] = NAN;
+    /* the first output step whose row belongs to the next seek: global index multiple of seek_steps */
+    r->k_seek = 0;
+    r->slot = 0;
+    if (pl->seek_steps) {
+        size_t g_next = (i0 / pl->seek_steps + 1) * pl->seek_steps;
+        r->next_seek_i = g_next - i0;
+    } else {
+        r->next_seek_i = (size_t)-1;
+    }
 }
 
 int act_rec_event(act_recorder *r, double tau, hdd_actuator_event_kind kind, int side, double v, const double z[4],
