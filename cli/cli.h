@@ -55,6 +55,8 @@ int hdd_cmd_spindle(int argc, char **argv);
 void hdd_cmd_spindle_help(void);
 int hdd_cmd_actuator(int argc, char **argv);
 void hdd_cmd_actuator_help(void);
+int hdd_cmd_bench(int argc, char **argv);
+void hdd_cmd_bench_help(void);
 int hdd_cmd_reproduce(int argc, char **argv);
 void hdd_cmd_reproduce_help(void);
 int hdd_cmd_modal(int argc, char **argv);

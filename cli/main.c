@@ -28,6 +28,8 @@ static const hdd_cli_command commands[] = {
      hdd_cmd_sweep, hdd_cmd_sweep_help, NULL, NULL},
     {"stability", "eigenvalues of the regimes, stability map, periodic orbit and Floquet multipliers, bifurcation",
      hdd_cmd_stability, hdd_cmd_stability_help, NULL, NULL},
+    {"bench", "benchmarks: timings and work-precision diagrams (hddyn help bench)", hdd_cmd_bench, hdd_cmd_bench_help,
+     NULL, NULL},
     {NULL, NULL, NULL, NULL, NULL, NULL},
 };
 static const size_t ncommands = sizeof commands / sizeof commands[0] - 1;

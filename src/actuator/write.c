@@ -46,12 +46,14 @@ static int fmt16(char *buf, double v)
         *p++ = '-';
         v = -v;
     }
-    int e = (int)floor(log10(v));
+    /* decimal exponent from the binary one (may be one too low), then exact scaling */
+    int e = (int)floor((double)ilogb(v) * 0.30102999566398120);
     double s = scale10(v, 15 - e);
-    if (s >= 1e16) { /* log10 rounded up */
+    while (s >= 1e16) {
         e++;
         s = scale10(v, 15 - e);
-    } else if (s < 1e15) {
+    }
+    while (s < 1e15) {
         e--;
         s = scale10(v, 15 - e);
     }
@@ -101,10 +103,17 @@ int hdd_actuator_write_history(FILE *f, const hdd_actuator_result *r, hdd_error 
 {
     if (fputs("tau,Yp,Eh,z1,z2,z3,z4,contact\n", f) == EOF)
         return hdd_error_set(err, HDD_EIO, NULL, 0, "history.csv: write failed");
-    char line[8 * 32 + 8];
+    /* rows are formatted into a 64 KiB block and written a block at a time */
+    enum { BLOCK = 1 << 16, ROWMAX = 8 * 32 + 8 };
+    char block[BLOCK];
+    size_t used = 0;
     for (size_t i = 0; i < r->nhistory; i++) {
         const double *row = r->history + (size_t)HDD_ACTUATOR_HIST_COLS * i;
-        char *p = line;
+        if (used + ROWMAX > BLOCK) {
+            if (fwrite(block, 1, used, f) != used) return hdd_error_set(err, HDD_EIO, NULL, 0, "history.csv: write failed");
+            used = 0;
+        }
+        char *p = block + used;
         for (int c = 0; c < 7; c++) {
             p += fmt16(p, row[c]);
             *p++ = ',';
@@ -113,9 +122,10 @@ int hdd_actuator_write_history(FILE *f, const hdd_actuator_result *r, hdd_error 
         if (side < 0) *p++ = '-';
         *p++ = (char)('0' + (side < 0 ? -side : side));
         *p++ = '\n';
-        if (fwrite(line, 1, (size_t)(p - line), f) != (size_t)(p - line))
-            return hdd_error_set(err, HDD_EIO, NULL, 0, "history.csv: write failed");
+        used = (size_t)(p - block);
     }
+    if (used && fwrite(block, 1, used, f) != used)
+        return hdd_error_set(err, HDD_EIO, NULL, 0, "history.csv: write failed");
     return HDD_OK;
 }
 

@@ -10,6 +10,8 @@
 #include <cmocka.h>
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "hddyn/actuator.h"
@@ -247,12 +249,60 @@ static void test_scenario(void **state)
     hdd_scenario_free(sc);
 }
 
+/* history.csv's formatter: 16 significant digits, so a value reads back within half a unit
+ * of the 16th digit (5e-16 relative) plus one rounding of the exact power-of-ten scaling. */
+static void test_history_format(void **state)
+{
+    (void)state;
+    enum { N = 4000 };
+    static double h[N * 8];
+    unsigned seed = 7u;
+    for (int i = 0; i < N * 8; i++) {
+        seed = seed * 1664525u + 1013904223u;
+        double u = (double)(seed >> 8) / (double)(1u << 24);
+        double mag = pow(10.0, (double)((int)(seed % 61u) - 30));
+        h[i] = (i % 8 == 7) ? (double)((int)(seed % 3u) - 1) : (u - 0.5) * mag;
+    }
+    h[0] = 0.0;
+    h[1] = 1e-300;
+    h[2] = -2.5e250;
+    h[3] = 0.001;
+    h[4] = 123456789.0;
+    h[5] = 9.9999999999999999e15;
+    hdd_actuator_result r;
+    memset(&r, 0, sizeof r);
+    r.history = h;
+    r.nhistory = N;
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    assert_int_equal(hdd_actuator_write_history(f, &r, NULL), 0);
+    rewind(f);
+    char line[1024];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "tau,Yp,Eh,z1,z2,z3,z4,contact\n");
+    for (int i = 0; i < N; i++) {
+        assert_non_null(fgets(line, sizeof line, f));
+        char *p = line;
+        for (int c = 0; c < 8; c++) {
+            char *end;
+            double v = strtod(p, &end);
+            assert_true(end != p);
+            double want = h[8 * i + c];
+            assert_true(fabs(v - want) <= 8e-16 * fabs(want));
+            p = end + 1;
+        }
+    }
+    fclose(f);
+    assert_true(strcmp(line, "") != 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_2_1),       cmocka_unit_test(test_field_vs_dimensional),
         cmocka_unit_test(test_regime_vs_field), cmocka_unit_test(test_eigenfrequencies),
         cmocka_unit_test(test_bad_params),      cmocka_unit_test(test_scenario),
+        cmocka_unit_test(test_history_format),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,446 @@
+/* cmd_bench.c: `hddyn bench [NAME] [--out DIR] [--quick]`: benchmarks (timings, never tests).
+ * Each benchmark is one entry of the table below; add a line to add one (`bench modal` ...).
+ *
+ * bench actuator (issue 3): for the base case (Table 2.1) at R = 1e-2, measured in one run:
+ *  - `exact` output steps per second in memory (one thread, CPU time, best of 3);
+ *  - a work-precision diagram (max |dY_p|, |dE_h| at common output times over 10 revolutions
+ *    against CPU seconds per simulated revolution) of exact, thesis, rkgill, cvode and a scipy
+ *    solve_ivp DOP853 peer (bench/actuator_peer.py, Debian's /usr/bin/python3), with the
+ *    reference = exact at dt = 1e-4;
+ *  - the time to write one million history rows. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "hddyn/actuator.h"
+#include "hddyn/plot.h"
+
+typedef struct bench_opts {
+    const char *out_dir;
+    int quick;
+} bench_opts;
+
+typedef struct bench_entry {
+    const char *name;
+    const char *summary;
+    int (*run)(const bench_opts *o); /* returns an exit code */
+} bench_entry;
+
+static int bench_actuator(const bench_opts *o);
+
+static const bench_entry benches[] = {
+    {"actuator", "exact steps/s, work-precision of exact/thesis/rkgill/cvode/scipy, 1e6 history rows",
+     bench_actuator},
+};
+static const size_t nbenches = sizeof benches / sizeof benches[0];
+
+void hdd_cmd_bench_help(void)
+{
+    printf("usage: hddyn bench [NAME ...] [--out DIR] [--quick]\n\n"
+           "Runs benchmarks (all when no NAME is given) and writes their results into DIR\n"
+           "(default out/bench). Timings are CPU time of this process (peers: of theirs).\n"
+           "--quick runs reduced sizes (a smoke test; the figures are not the benchmark's).\n\nbenchmarks:\n");
+    for (size_t i = 0; i < nbenches; i++) printf("  %-10s %s\n", benches[i].name, benches[i].summary);
+}
+
+int hdd_cmd_bench(int argc, char **argv)
+{
+    static const char *const flags[] = {"--quick", NULL};
+    hdd_cli_opts co;
+    /* benchmark names are positional: let the parser take the first as "file" */
+    int code = hdd_cli_parse(argc, argv, NULL, flags, &co);
+    if (code) {
+        hdd_cli_opts_free(&co);
+        return code;
+    }
+    bench_opts o = {co.out_dir ? co.out_dir : "out/bench", hdd_cli_flag(&co, "--quick")};
+    if (co.nsets) {
+        fprintf(stderr, "hddyn bench: --set is not used by benchmarks\n");
+        hdd_cli_opts_free(&co);
+        return 2;
+    }
+    const char *want = co.file;
+    int ran = 0;
+    code = 0;
+    for (size_t i = 0; i < nbenches && code == 0; i++) {
+        if (want && strcmp(want, benches[i].name) != 0) continue;
+        code = benches[i].run(&o);
+        ran++;
+    }
+    if (!ran) {
+        fprintf(stderr, "hddyn bench: unknown benchmark '%s' (try: hddyn help bench)\n", want);
+        code = 2;
+    }
+    hdd_cli_opts_free(&co);
+    return code;
+}
+
+/* ---- bench actuator ----------------------------------------------------------------------- */
+
+static double cpu_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double wall_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+typedef struct act_run {
+    hdd_actuator_plan *pl;
+    hdd_actuator_work *w;
+    double cpu; /* seconds, best of nrep */
+} act_run;
+
+static int act_make(act_run *x, hdd_actuator_method m, double dt, double revs, double rtol, int keep, int reps,
+                    hdd_error *err)
+{
+    hdd_actuator_params p;
+    hdd_actuator_options op;
+    hdd_actuator_params_default(&p);
+    hdd_actuator_options_default(&op);
+    op.method = m;
+    op.dt = dt;
+    op.revolutions = revs;
+    op.rtol = rtol;
+    op.atol = rtol * 1e-2;
+    op.keep_history = keep;
+    op.reference = 0;
+    op.max_events = 1u << 20;
+    memset(x, 0, sizeof *x);
+    int rc = hdd_actuator_plan_create(&p, &op, &x->pl, err);
+    if (!rc) rc = hdd_actuator_work_create(x->pl, &x->w, err);
+    x->cpu = HUGE_VAL;
+    for (int k = 0; k < reps && !rc; k++) {
+        double t0 = cpu_now();
+        rc = hdd_actuator_execute(x->pl, x->w, NULL, NULL, err);
+        double t = cpu_now() - t0;
+        if (t < x->cpu) x->cpu = t;
+    }
+    return rc;
+}
+
+static void act_free(act_run *x)
+{
+    hdd_actuator_work_free(x->w);
+    hdd_actuator_plan_free(x->pl);
+}
+
+/* max |dYp|, |dEh| at the times tau = k * cmp_dt common to both histories */
+static double hist_err(const hdd_actuator_result *ref, double ref_dt, const double *tau, const double *yp,
+                       const double *eh, size_t n, double dt, double cmp_dt)
+{
+    size_t sa = (size_t)llround(cmp_dt / ref_dt), sb = (size_t)llround(cmp_dt / dt);
+    double m = 0;
+    for (size_t k = 0; k * sb < n && k * sa < ref->nhistory; k++) {
+        const double *r = ref->history + 8 * k * sa;
+        if (fabs(r[0] - tau[k * sb]) > 1e-9) return NAN;
+        m = fmax(m, fmax(fabs(r[1] - yp[k * sb]), fabs(r[2] - eh[k * sb])));
+    }
+    return m;
+}
+
+static double result_err(const hdd_actuator_result *ref, double ref_dt, const hdd_actuator_result *r, double dt,
+                         double cmp_dt)
+{
+    /* strided views of the history columns */
+    size_t n = r->nhistory;
+    double *t = malloc(n * sizeof *t), *y = malloc(n * sizeof *y), *e = malloc(n * sizeof *e);
+    if (!t || !y || !e) {
+        free(t), free(y), free(e);
+        return NAN;
+    }
+    for (size_t i = 0; i < n; i++) {
+        t[i] = r->history[8 * i];
+        y[i] = r->history[8 * i + 1];
+        e[i] = r->history[8 * i + 2];
+    }
+    double m = hist_err(ref, ref_dt, t, y, e, n, dt, cmp_dt);
+    free(t), free(y), free(e);
+    return m;
+}
+
+typedef struct wp_point {
+    const char *method;
+    double param;     /* dt or rtol */
+    double cpu_rev;   /* CPU seconds per simulated revolution */
+    double err;
+} wp_point;
+
+enum { WP_MAX = 64 };
+
+static const char *peer_script(char *buf, size_t len)
+{
+    const char *env = getenv("HDDYN_PEER");
+    if (env && access(env, R_OK) == 0) return env;
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) return NULL;
+    exe[n] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (!slash) return NULL;
+    *slash = '\0';
+    if ((size_t)snprintf(buf, len, "%s/../bench/actuator_peer.py", exe) >= len) return NULL;
+    return access(buf, R_OK) == 0 ? buf : NULL;
+}
+
+/* Runs the scipy peer at rtol; returns its CPU seconds and fills err against ref. */
+static int run_peer(const char *script, const char *summary, const char *csv, double rtol,
+                    const hdd_actuator_result *ref, double ref_dt, double dt, double cmp_dt, double *cpu, double *err)
+{
+    char cmd[16384];
+    if ((size_t)snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s' --rtol %g --atol %g", script, summary, csv,
+                         rtol, rtol * 1e-2) >= sizeof cmd)
+        return -1;
+    FILE *p = popen(cmd, "r");
+    if (!p) return -1;
+    double c = NAN;
+    long nev = 0;
+    int got = fscanf(p, "%lf %ld", &c, &nev);
+    int st = pclose(p);
+    if (got != 2 || st != 0) return -1;
+    FILE *f = fopen(csv, "r");
+    if (!f) return -1;
+    size_t cap = ref->nhistory * 2 + 16, n = 0;
+    double *t = malloc(cap * sizeof *t), *y = malloc(cap * sizeof *y), *e = malloc(cap * sizeof *e);
+    char line[512];
+    if (!t || !y || !e || !fgets(line, sizeof line, f)) {
+        free(t), free(y), free(e);
+        fclose(f);
+        return -1;
+    }
+    while (n < cap && fscanf(f, "%lf,%lf,%lf", &t[n], &y[n], &e[n]) == 3) n++;
+    fclose(f);
+    *err = hist_err(ref, ref_dt, t, y, e, n, dt, cmp_dt);
+    *cpu = c;
+    free(t), free(y), free(e);
+    return 0;
+}
+
+static int bench_actuator(const bench_opts *o)
+{
+    hdd_error err;
+    hdd_error_clear(&err);
+    hdd_outset *os = NULL;
+    int code = 1;
+    const int q = o->quick;
+    act_run big[3], ref;
+    memset(big, 0, sizeof big);
+    memset(&ref, 0, sizeof ref);
+    char dirbuf[4096], tmpdir[4096], tmp_hist[4200], tmp_sum[4200], tmp_csv[4200];
+    snprintf(dirbuf, sizeof dirbuf, "%s/actuator", o->out_dir);
+    /* intermediates (the 1e6-row file, the peer's input and output) go to a private temp dir */
+    const char *td = getenv("TMPDIR");
+    snprintf(tmpdir, sizeof tmpdir, "%s/hddyn-bench-XXXXXX", td && td[0] ? td : "/tmp");
+    if (!mkdtemp(tmpdir)) {
+        fprintf(stderr, "hddyn bench: cannot create a temporary directory\n");
+        return 1;
+    }
+    snprintf(tmp_hist, sizeof tmp_hist, "%s/history.csv", tmpdir);
+    snprintf(tmp_sum, sizeof tmp_sum, "%s/summary.json", tmpdir);
+    snprintf(tmp_csv, sizeof tmp_csv, "%s/peer.csv", tmpdir);
+    if (hdd_outset_create(dirbuf, &os, &err)) {
+        rmdir(tmpdir);
+        return hdd_cli_report("bench", &err);
+    }
+    printf("hddyn bench actuator: base case (Table 2.1), R = 1e-2%s\n", q ? " (--quick: reduced sizes)" : "");
+
+    /* 1. exact throughput in memory */
+    const double revs_big = q ? 20 : 1000;
+    const struct {
+        double R;
+        int keep;
+        const char *what;
+    } tp[3] = {{1e-2, 1, "R = 1e-2, history in memory"}, {1e-2, 0, "R = 1e-2, no history"},
+               {0.0, 1, "R = 0 (no transitions), history in memory"}};
+    double sps[3];
+    for (int k = 0; k < 3; k++) {
+        hdd_actuator_params p;
+        hdd_actuator_options op;
+        hdd_actuator_params_default(&p);
+        hdd_actuator_options_default(&op);
+        p.nd.R = tp[k].R;
+        hdd_actuator_params_derive(&p, HDD_ACTUATOR_FROM_NONDIM, NULL);
+        op.revolutions = revs_big;
+        op.keep_history = tp[k].keep;
+        op.reference = 0;
+        op.max_events = 1024;
+        if (hdd_actuator_plan_create(&p, &op, &big[k].pl, &err) || hdd_actuator_work_create(big[k].pl, &big[k].w, &err))
+            goto fail;
+        double best = HUGE_VAL;
+        for (int r = 0; r < 3; r++) {
+            double t0 = cpu_now();
+            if (hdd_actuator_execute(big[k].pl, big[k].w, NULL, NULL, &err)) goto fail;
+            best = fmin(best, cpu_now() - t0);
+        }
+        sps[k] = (double)hdd_actuator_plan_steps(big[k].pl) / best;
+        printf("  exact, %-42s %8.2f M output steps/s (%zu steps, %zu transitions, %.3f s CPU)\n", tp[k].what,
+               sps[k] * 1e-6, hdd_actuator_plan_steps(big[k].pl), hdd_actuator_work_result(big[k].w)->summary.events,
+               best);
+    }
+
+    /* 3. one million history rows (from the first throughput run) */
+    const hdd_actuator_result *rbig = hdd_actuator_work_result(big[0].w);
+    double t_write = NAN, w_write = NAN;
+    {
+        const char *tmp = tmp_hist;
+        FILE *f = fopen(tmp, "w");
+        if (!f) {
+            hdd_error_set(&err, HDD_EIO, tmp, 0, "cannot open for writing");
+            goto fail;
+        }
+        double c0 = cpu_now(), w0 = wall_now();
+        int rc = hdd_actuator_write_history(f, rbig, &err);
+        rc |= fclose(f);
+        t_write = cpu_now() - c0;
+        w_write = wall_now() - w0;
+        if (rc) goto fail;
+        unlink(tmp); /* the file itself is not a result */
+        printf("  writing %zu history rows: %.3f s CPU, %.3f s wall\n", rbig->nhistory, t_write, w_write);
+    }
+
+    /* 2. work-precision */
+    const double revs = q ? 2 : 10, cmp_dt = 1e-2;
+    if (act_make(&ref, HDD_ACTUATOR_EXACT, 1e-4, revs, 1e-10, 1, 1, &err)) goto fail;
+    const hdd_actuator_result *rr = hdd_actuator_work_result(ref.w);
+    wp_point pts[WP_MAX];
+    size_t np = 0;
+    const double exact_dts[] = {1e-2, 5e-3, 1e-3};
+    for (size_t k = 0; k < 3; k++) {
+        act_run x;
+        if (act_make(&x, HDD_ACTUATOR_EXACT, exact_dts[k], revs, 1e-10, 1, 3, &err)) goto fail;
+        pts[np++] = (wp_point){"exact", exact_dts[k], x.cpu / revs,
+                               result_err(rr, 1e-4, hdd_actuator_work_result(x.w), exact_dts[k], cmp_dt)};
+        act_free(&x);
+    }
+    const double fixed_dts[] = {1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5};
+    for (int mth = 0; mth < 2; mth++) {
+        hdd_actuator_method m = mth ? HDD_ACTUATOR_RKGILL : HDD_ACTUATOR_THESIS;
+        for (size_t k = 0; k < (q ? 2u : 5u); k++) {
+            act_run x;
+            if (act_make(&x, m, fixed_dts[k], revs, 1e-10, 1, q ? 1 : 2, &err)) goto fail;
+            pts[np++] = (wp_point){hdd_actuator_method_name(m), fixed_dts[k], x.cpu / revs,
+                                   result_err(rr, 1e-4, hdd_actuator_work_result(x.w), fixed_dts[k], cmp_dt)};
+            act_free(&x);
+        }
+    }
+    const double rtols[] = {1e-6, 1e-8, 1e-10, 1e-12, 1e-13};
+    for (size_t k = 0; k < (q ? 2u : 5u); k++) {
+        act_run x;
+        if (act_make(&x, HDD_ACTUATOR_CVODE, 1e-3, revs, rtols[k], 1, q ? 1 : 2, &err)) goto fail;
+        pts[np++] = (wp_point){"cvode", rtols[k], x.cpu / revs,
+                               result_err(rr, 1e-4, hdd_actuator_work_result(x.w), 1e-3, cmp_dt)};
+        act_free(&x);
+    }
+    /* scipy peer */
+    char sbuf[4096];
+    const char *script = peer_script(sbuf, sizeof sbuf);
+    int have_peer = script && system("/usr/bin/python3 -c 'import numpy, scipy' 2>/dev/null") == 0;
+    if (have_peer) {
+        act_run x;
+        if (act_make(&x, HDD_ACTUATOR_EXACT, 1e-3, revs, 1e-10, 1, 1, &err)) goto fail;
+        const char *sum = tmp_sum, *csv = tmp_csv;
+        FILE *f = fopen(sum, "w");
+        int rc = f ? hdd_actuator_write_summary(f, x.pl, hdd_actuator_work_result(x.w), &err) : HDD_EIO;
+        if (f && fclose(f)) rc = HDD_EIO;
+        act_free(&x);
+        if (rc) {
+            hdd_error_set(&err, HDD_EIO, sum, 0, "cannot write the peer's input");
+            goto fail;
+        }
+        for (size_t k = 0; k < (q ? 1u : 5u); k++) {
+            double c, e;
+            if (run_peer(script, sum, csv, rtols[q ? 3 : k], rr, 1e-4, 1e-3, cmp_dt, &c, &e) == 0)
+                pts[np++] = (wp_point){"scipy-DOP853", rtols[q ? 3 : k], c / revs, e};
+            else
+                printf("  scipy peer at rtol %g failed\n", rtols[q ? 3 : k]);
+        }
+        unlink(csv);
+        unlink(sum);
+    } else {
+        printf("  scipy peer skipped (no bench/actuator_peer.py beside the binary, or no numpy/scipy)\n");
+    }
+
+    /* table, CSV, speedups, plot */
+    FILE *f;
+    if (hdd_outset_fopen(os, "work_precision.csv", &f, &err)) goto fail;
+    fprintf(f, "method,dt_or_rtol,cpu_s_per_rev,max_abs_error\n");
+    printf("\n  %-13s %-10s %-16s %s\n", "method", "dt/rtol", "CPU s per rev", "max |dYp|,|dEh| (vs exact dt=1e-4)");
+    for (size_t k = 0; k < np; k++) {
+        fprintf(f, "%s,%.6g,%.6e,%.6e\n", pts[k].method, pts[k].param, pts[k].cpu_rev, pts[k].err);
+        printf("  %-13s %-10.3g %-16.4e %.3e\n", pts[k].method, pts[k].param, pts[k].cpu_rev, pts[k].err);
+    }
+    /* exact at dt = 1e-3 against each peer at its most accurate setting with error <= exact's,
+     * or else its most accurate setting (then exact is both faster and more accurate) */
+    const wp_point *ex = &pts[2];
+    double speed_cvode = NAN, speed_scipy = NAN;
+    for (int which = 0; which < 2; which++) {
+        const char *name = which ? "scipy-DOP853" : "cvode";
+        const wp_point *best = NULL, *cheapest_ok = NULL;
+        for (size_t k = 0; k < np; k++) {
+            if (strcmp(pts[k].method, name) || !isfinite(pts[k].err)) continue;
+            if (!best || pts[k].err < best->err) best = &pts[k];
+            if (pts[k].err <= ex->err && (!cheapest_ok || pts[k].cpu_rev < cheapest_ok->cpu_rev)) cheapest_ok = &pts[k];
+        }
+        const wp_point *cmp = cheapest_ok ? cheapest_ok : best;
+        if (!cmp) continue;
+        double s = cmp->cpu_rev / ex->cpu_rev;
+        if (which) speed_scipy = s;
+        else speed_cvode = s;
+        printf("  exact (dt 1e-3, error %.2e) is %.0fx faster per revolution than %s at %s (%.3g, error %.2e)\n",
+               ex->err, s, name, cheapest_ok ? "the cheapest setting as accurate" : "its most accurate setting",
+               cmp->param, cmp->err);
+    }
+    /* plot: one series per method */
+    {
+        const char *names[5] = {"exact", "thesis", "rkgill", "cvode", "scipy-DOP853"};
+        double xs[5][WP_MAX], ys[5][WP_MAX];
+        hdd_series s[5];
+        size_t ns = 0;
+        for (int m = 0; m < 5; m++) {
+            size_t n = 0;
+            for (size_t k = 0; k < np; k++)
+                if (!strcmp(pts[k].method, names[m]) && pts[k].err > 0 && pts[k].cpu_rev > 0) {
+                    xs[m][n] = pts[k].cpu_rev;
+                    ys[m][n++] = pts[k].err;
+                }
+            if (n) s[ns++] = (hdd_series){xs[m], ys[m], n, names[m], 2};
+        }
+        const char *png;
+        hdd_plot_spec spec = {"work-precision: actuator base case, R = 1e-2, 10 revolutions",
+                              "CPU seconds per simulated revolution", "max |#gDY#dp#u|, |#gDE#dh#u| (units of a)", 1,
+                              1, 900, 600};
+        if (hdd_outset_path(os, "work_precision.png", &png, &err) || hdd_plot_lines(png, &spec, s, ns, &err)) goto fail;
+    }
+    if (hdd_outset_fopen(os, "bench_actuator.json", &f, &err)) goto fail;
+    fprintf(f,
+            "{\n  \"exact_steps_per_s_history\": %.6e,\n  \"exact_steps_per_s_no_history\": %.6e,\n"
+            "  \"exact_steps_per_s_R0\": %.6e,\n  \"write_1e6_rows_cpu_s\": %.6f,\n  \"write_rows\": %zu,\n"
+            "  \"write_wall_s\": %.6f,\n  \"speedup_vs_cvode\": %.6g,\n  \"speedup_vs_scipy\": %.6g,\n  \"quick\": %s\n}\n",
+            sps[0], sps[1], sps[2], t_write, rbig->nhistory, w_write, isfinite(speed_cvode) ? speed_cvode : -1,
+            isfinite(speed_scipy) ? speed_scipy : -1, q ? "true" : "false");
+    if (hdd_outset_commit(os, &err)) goto fail;
+    printf("  results in %s/ (work_precision.png, work_precision.csv, bench_actuator.json)\n", dirbuf);
+    code = 0;
+    goto done;
+fail:
+    code = hdd_cli_report("bench", &err);
+done:
+    act_free(&ref);
+    for (int k = 0; k < 3; k++) act_free(&big[k]);
+    hdd_outset_free(os);
+    unlink(tmp_hist);
+    unlink(tmp_sum);
+    unlink(tmp_csv);
+    rmdir(tmpdir);
+    return code;
+}
