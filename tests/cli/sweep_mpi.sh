@@ -3,6 +3,9 @@
 source "$(dirname "$0")/lib/common.bash"
 command -v mpirun >/dev/null || { echo "mpirun not installed"; exit 77; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+# Open MPI keeps allocations until exit that LeakSanitizer reports from unknown modules; the
+# sweep's own memory handling is leak-checked by the serial tests.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 P=(--param bearing.R=log:1e-4:1e-1:7 --param servo.Omega2=lin:9:15:3 --set solver.revolutions=5 --set metrics.steady_revs=2 --quiet)
 "$HDDYN" sweep "${P[@]}" -j 1 --out "$T/serial" || fail "serial"
 mpirun --oversubscribe -n 2 "$HDDYN" sweep "${P[@]}" -j 1 --out "$T/mpi" || fail "mpirun -n 2"

@@ -32,4 +32,25 @@ err=$("$HDDYN" sweep --param bearing.R=log:1e-4:1e-1:41 --param servo.eta2=lin:4
 case "$err" in *"different sweep"*) ok "message names it";; *) fail "message: $err";; esac
 sum_after=$(cd "$T/k" && cat sweep.json results.csv journal.* | md5sum)
 [ "$sum_before" = "$sum_after" ] && ok "nothing touched" || fail "the directory changed"
+# Ctrl-C (SIGINT): the points in flight finish, exit 1 with a hint, and --resume completes
+"$HDDYN" sweep "${P[@]}" -j 2 --out "$T/int" 2>"$T/int.err" &
+pid=$!
+for _ in $(seq 1 400); do
+  n=$(cat "$T"/int/journal.* 2>/dev/null | wc -c)
+  [ "$n" -gt $(( 32 + 20 * rec )) ] && break
+  sleep 0.01
+done
+kill -INT $pid; wait $pid; rc=$?
+[ $rc -eq 1 ] && grep -q "interrupted.*--resume" "$T/int.err" && ok "SIGINT: exit 1 with a hint to resume" \
+  || fail "SIGINT: exit $rc, $(cat "$T/int.err")"
+[ ! -e "$T/int/results.csv" ] && ok "no results.csv from an interrupted sweep" || fail "interrupted sweep wrote results.csv"
+"$HDDYN" sweep "${P[@]}" -j 2 --out "$T/int" --resume && cmp -s "$T/full/results.csv" "$T/int/results.csv" \
+  && ok "resumed after SIGINT == uninterrupted" || fail "resume after SIGINT"
+# progress on a terminal (script(1) provides one): points done of the total, rate, time left
+if command -v script >/dev/null; then
+  script -qec "$HDDYN sweep --param bearing.R=log:1e-4:1e-1:30 --set solver.revolutions=40 -j 1 --out $T/tty" /dev/null >"$T/tty.out" 2>&1
+  grep -q "of 30 points.*points/s.*left" "$T/tty.out" && ok "progress shown on a terminal" || fail "no progress on a terminal: $(cat "$T/tty.out")"
+  "$HDDYN" sweep --param bearing.R=log:1e-4:1e-1:30 --set solver.revolutions=40 -j 1 --out "$T/notty" 2>"$T/notty.err" >/dev/null
+  [ ! -s "$T/notty.err" ] && ok "silent when stderr is not a terminal" || fail "stderr not empty: $(cat "$T/notty.err")"
+fi
 finish
