@@ -9,6 +9,8 @@ bad() { # name, needle, deck text
   printf '%b' "$3" > "$T/bad.inp"
   expect_bad "$1" "$2" -- "$HDDYN" modal "$T/bad.inp" --out "$T/out_bad"
 }
+"$HDDYN" help | grep -q "modal" && ok "help lists modal" || fail "help lacks modal"
+"$HDDYN" help modal | grep -q -- "--dofs LIST" && ok "help modal" || fail "help modal"
 printf '%b' "$NODES$ELEMS$MAT$SEC$BC" > "$T/good.inp"
 "$HDDYN" modal "$T/good.inp" --modes 3 --plots 0 --out "$T/good" >/dev/null 2>&1 && ok "base deck solves" || fail "base deck"
 bad "missing node" "bad.inp:7:" "$NODES*ELEMENT, TYPE=B31, ELSET=B\n1, 1, 2\n2, 2, 9\n$MAT$SEC$BC"
