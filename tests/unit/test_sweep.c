@@ -461,6 +461,58 @@ static void test_cancel(void **state)
     hdd_sweep_plan_free(p);
 }
 
+
+/* The actuator model computes the R = 0 reference once per distinct reference and classifies
+ * itself (act_rec_finish's rule); every metric must equal a direct run of the actuator with
+ * its own reference, bit for bit, including R = 0, reference = false and a cache hit. */
+static void test_actuator_model_matches_actuator(void **state)
+{
+    (void)state;
+    hdd_error err;
+    hdd_error_clear(&err);
+    const char *sets[] = {"solver.revolutions=6", "metrics.steady_revs=2"};
+    hdd_sweep_actuator *a;
+    assert_int_equal(hdd_sweep_actuator_create(NULL, sets, 2, &a, &err), 0);
+    const hdd_sweep_model *m = hdd_sweep_actuator_model(a);
+    void *w = NULL;
+    /* a worker is reused along a sweep, whose points all set the same keys: two sweeps here */
+    const char *cases[][2] = {{"bearing.R=0", "servo.Omega2=11.9"},      {"bearing.R=1e-4", "servo.Omega2=11.9"},
+                              {"bearing.R=1e-3", "servo.Omega2=11.9"},   {"bearing.R=1e-2", "servo.Omega2=11.9"},
+                              {"bearing.R=1e-1", "servo.Omega2=11.9"},   {"bearing.R=1e-2", "servo.Omega2=15.47"},
+                              {"bearing.R=1e-3", "servo.Omega2=11.9"},   {"bearing.R=1e-2", "solver.method=rkgill"},
+                              {"bearing.R=1e-3", "solver.method=exact"}, {"bearing.R=1e-2", "solver.method=exact"}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        if (c == 0 || c == 7) {
+            if (w) m->worker_free(w);
+            assert_int_equal(m->worker_create(m->ctx, &w, &err), 0);
+        }
+        double got[32];
+        assert_true(m->nmetrics <= 32);
+        assert_int_equal(m->eval(w, cases[c], 2, got, &err), 0);
+        hdd_actuator_params p;
+        hdd_actuator_options o;
+        assert_int_equal(hdd_sweep_actuator_params(a, cases[c], 2, &p, &o, &err), 0);
+        o.reference = 1;
+        hdd_actuator_plan *pl;
+        hdd_actuator_work *wk;
+        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &err), 0);
+        assert_int_equal(hdd_actuator_work_create(pl, &wk, &err), 0);
+        assert_int_equal(hdd_actuator_execute(pl, wk, NULL, NULL, &err), 0);
+        const hdd_actuator_summary *s = &hdd_actuator_work_result(wk)->summary;
+        const double want[] = {s->max_abs_Yp, s->max_abs_Eh, s->impacts_per_rev, s->contact_fraction,
+                               s->ref_max_abs_Eh, s->eh_amplification, (double)s->vibration_type};
+        for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
+            if (!(got[k] == want[k])) fprintf(stderr, "%s %s: %s = %.17g, actuator %.17g\n", cases[c][0], cases[c][1],
+                                              m->metrics[k].name, got[k], want[k]);
+            assert_true(got[k] == want[k]);
+        }
+        hdd_actuator_work_free(wk);
+        hdd_actuator_plan_free(pl);
+    }
+    m->worker_free(w);
+    hdd_sweep_actuator_free(a);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -468,7 +520,7 @@ int main(void)
         cmocka_unit_test(test_grid_product),     cmocka_unit_test(test_monte_carlo),
         cmocka_unit_test(test_bad_specs),        cmocka_unit_test(test_run_threads_deterministic),
         cmocka_unit_test(test_journal_resume),   cmocka_unit_test(test_manifest),
-        cmocka_unit_test(test_cancel),
+        cmocka_unit_test(test_cancel),           cmocka_unit_test(test_actuator_model_matches_actuator),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
