@@ -109,10 +109,17 @@ static void vfun(const series *s, const bound *b, int order, double x, double *v
  * Safeguarded Newton (bisection when a Newton step leaves the bracket) until the step is below
  * 2 ulp; the point returned is on the f > 0 side (for `up`), so that the located event is never
  * short of the crossing. */
-static double bracket_root(const series *s, const bound *b, int order, double lo, double hi, int up)
+static double bracket_root(const series *s, const bound *b, int order, double lo, double hi, int up, double flo,
+                           double fhi)
 {
     const double eps = 2.220446049250313e-16;
+    /* start at the secant point of the bracket when its end values are known (most crossings
+     * are transversal: Newton then needs two or three steps) */
     double x = 0.5 * (lo + hi);
+    if (isfinite(flo) && isfinite(fhi) && flo != fhi) {
+        double xs = lo + (hi - lo) * flo / (flo - fhi);
+        if (xs > lo && xs < hi) x = xs;
+    }
     for (int it = 0; it < 100; it++) {
         double f, f1;
         vfun(s, b, order, x, &f, &f1);
@@ -149,25 +156,25 @@ static double first_violation(const series *s, const bound *b)
     vfun(s, b, 0, 1.0, &vb, &db);
     double xm = -1, vm = 0, dm;
     if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
-        xm = bracket_root(s, b, 1, 0.0, 1.0, da < 0); /* root of v' */
+        xm = bracket_root(s, b, 1, 0.0, 1.0, da < 0, da, db); /* root of v' */
         vfun(s, b, 0, xm, &vm, &dm);
     }
     if (xm >= 0 && da > 0) { /* maximum inside */
-        if (vm > 0) return va <= 0 ? bracket_root(s, b, 0, 0.0, xm, 1) : 0.0;
+        if (vm > 0) return va <= 0 ? bracket_root(s, b, 0, 0.0, xm, 1, va, vm) : 0.0;
         return -1;
     }
     if (vb <= 0) return -1;
     if (xm >= 0) { /* minimum inside, violated at the end */
-        if (vm <= 0) return bracket_root(s, b, 0, xm, 1.0, 1);
+        if (vm <= 0) return bracket_root(s, b, 0, xm, 1.0, 1, vm, vb);
         return 0.0;
     }
-    if (va <= 0) return bracket_root(s, b, 0, 0.0, 1.0, 1);
+    if (va <= 0) return bracket_root(s, b, 0, 0.0, 1.0, 1, va, vb);
     /* outside at the start but moving in (rounding at the boundary) and outside at the end:
      * look for the dip inside by sampling */
     for (int j = 1; j < 64; j++) {
         double x = j / 64.0, v, d;
         vfun(s, b, 0, x, &v, &d);
-        if (v <= 0) return bracket_root(s, b, 0, x, 1.0, 1);
+        if (v <= 0) return bracket_root(s, b, 0, x, 1.0, 1, v, vb);
     }
     return 0.0;
 }

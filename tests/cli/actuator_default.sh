@@ -29,7 +29,7 @@ for pair in 0:sinusoidal 1e-4:fundamental_impact 1e-3:fundamental_impact 1e-2:hi
 done
 # every method runs and agrees on the classification; r in metres equals R a
 for m in thesis rkgill cvode; do
-  "$HDDYN" actuator --method $m --set solver.dt=1e-4 --set output.plots=false --out "$T/m$m" --quiet || fail "$m"
+  "$HDDYN" actuator --method $m --set solver.dt=2e-4 --set output.plots=false --set output.history=false --out "$T/m$m" --quiet || fail "$m"
   [ "$(json_get "$T/m$m/summary.json" "j['method'] + ' ' + j['vibration_type']")" = "$m high_frequency_impact" ] \
     && ok "$m: high_frequency_impact" || fail "$m classification"
 done
@@ -39,4 +39,16 @@ printf '[bearing]\nr = 1e-8\n[track]\na = 1e-6\n' > "$T/r.ini"
 # successive seeks: one settling entry per seek
 "$HDDYN" actuator --set track.seek_interval=2.5 --set output.plots=false --out "$T/seeks" --quiet || fail "seeks"
 [ "$(json_get "$T/seeks/summary.json" "len(j['settling_rev'])")" = 4 ] && ok "4 seeks, 4 settling entries" || fail "settling entries"
+# Hertz contact (cvode only): runs, reports the contact law, impacts the bearing; a stiffer Hertz
+# law gives a smaller maximum penetration max|Yp| - R
+for kh in 1e10 1e12; do
+  "$HDDYN" actuator "$SRC/examples/actuator/hertz.ini" --set bearing.kh=$kh --set output.plots=false --out "$T/h$kh" --quiet \
+    || fail "hertz kh=$kh"
+done
+[ "$(json_get "$T/h1e10/summary.json" "j['model']['contact'] == 'hertz' and j['method'] == 'cvode' and j['events'] > 0")" = True ] \
+  && ok "hertz run" || fail "hertz summary"
+p10=$(json_get "$T/h1e10/summary.json" "j['max_abs_Yp'] - j['nondimensional']['R']")
+p12=$(json_get "$T/h1e12/summary.json" "j['max_abs_Yp'] - j['nondimensional']['R']")
+python3 -c "import sys; sys.exit(0 if 0 < $p12 < $p10 else 1)" && ok "hertz penetration $p10 (kh 1e10) > $p12 (kh 1e12)" \
+  || fail "hertz penetration $p10, $p12"
 finish
