@@ -291,10 +291,34 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
     int generate = hdd_inp_card_param(k, "GENERATE") != NULL;
     hdd_inp_card_param(k, "UNSORTED"); /* order is kept anyway */
     hdd_inp_card_param(k, "INTERNAL"); /* only hides the set from Abaqus/CAE */
+    const char *of_elset = kind == HDD_FE_NSET ? hdd_inp_card_value(k, "ELSET") : NULL;
     hdd_fe_loc at;
     LOC(c, k, at);
     rc = hdd_fe_model_set_declare(c->m, kind, name, at, c->err);
     if (rc) return rc;
+    if (of_elset) { /* *NSET, NSET=n, ELSET=e: the nodes of the elements of e, defined above */
+        if (k->ndata) return fail(c, k->data[0].file, k->data[0].line, "*NSET with ELSET= takes no data lines");
+        const hdd_fe_set *es = hdd_fe_model_find_set(c->m, HDD_FE_ELSET, of_elset);
+        if (!es) return fail(c, k->file, k->line, "*NSET: element set %s is not defined above", of_elset);
+        long *ids = hdd_malloc((4 * es->n + 1) * sizeof *ids);
+        if (!ids) return hdd_error_set(c->err, HDD_ENOMEM, k->file, k->line, "out of memory");
+        size_t n = 0;
+        for (size_t q = 0; q < es->n; q++) {
+            long ei = hdd_fe_model_elem_index(c->m, es->ids[q]);
+            if (ei < 0) {
+                hdd_free(ids);
+                return fail(c, k->file, k->line, "*NSET: element %ld of set %s is not defined above", es->ids[q],
+                            of_elset);
+            }
+            for (int j = 0; j < c->m->elems[ei].nnode; j++) ids[n++] = c->m->elems[ei].node[j];
+        }
+        qsort(ids, n, sizeof *ids, cmp_long); /* each node once, in id order */
+        for (size_t q = 0; !rc && q < n; q++)
+            if (q == 0 || ids[q] != ids[q - 1]) rc = hdd_fe_model_set_add(c->m, HDD_FE_NSET, name, ids[q], at, c->err);
+        hdd_free(ids);
+        if (rc) return rc;
+        return 0;
+    }
     for (size_t i = 0; i < k->ndata; i++) {
         const hdd_inp_dline *l = &k->data[i];
         LOC(c, l, at);

@@ -41,6 +41,20 @@ paste -d' ' <(printf '%s\n' 597 805 911 1217 1457) <($CHECK col "$T/all/frequenc
   <(printf '%s\n' 1559 1968 3887 4650 6934) <($CHECK col "$T/inplane/frequencies.csv" freq_hz | head -5) |
   awk 'BEGIN{print "  thesis_6dof hddyn_6dof thesis_inplane hddyn_inplane"} {printf "  %11d %10.1f %14d %13.1f\n", $1, $2, $3, $4}'
 
+# docs/modal.md quotes these frequencies: keep it true (0.1 Hz is its rounding)
+python3 - "$SRC/docs/modal.md" "$T/all/frequencies.csv" "$T/inplane/frequencies.csv" <<'PY' && ok "docs/modal.md table matches" || fail "docs/modal.md table is stale"
+import csv, re, sys
+rows = [l for l in open(sys.argv[1]) if re.match(r"\| [1-5] \| \d+ \| [\d.]+ \|", l)]
+doc = [(float(r.split("|")[3]), float(r.split("|")[6])) for r in rows]
+a = [float(r["freq_hz"]) for r in csv.DictReader(open(sys.argv[2]))][:5]
+b = [float(r["freq_hz"]) for r in csv.DictReader(open(sys.argv[3]))][:5]
+assert len(doc) == 5, doc
+bad = [(k + 1, d, x, y) for k, (d, x, y) in enumerate(zip(doc, a, b)) if abs(d[0] - x) > 0.051 or abs(d[1] - y) > 0.051]
+if bad:
+    print("  docs/modal.md (mode, documented, computed 6 DOF, computed in-plane):", bad)
+sys.exit(1 if bad else 0)
+PY
+
 # a failing run into the same directory leaves the earlier results intact
 cp "$T/all/frequencies.csv" "$T/before.csv"
 printf '*NODE\n1, 0, 0, 0\n*ELEMENT, TYPE=B31\n1, 1, 2\n' > "$T/broken.inp"

@@ -386,6 +386,20 @@ static void test_bad_syntax(void **state)
     expect_error(BASE "*INCLUDE, INPUT=/nonexistent/dir/mesh.inp\n", 17, "mesh.inp");
 }
 
+static void test_nset_of_elset(void **state)
+{
+    (void)state;
+    hdd_fe_model *m = read_ok(BASE "*NSET, NSET=BNODES, ELSET=B\n", NULL);
+    const hdd_fe_set *ns = set_of(m, HDD_FE_NSET, "BNODES");
+    assert_int_equal(ns->n, 3); /* nodes 1 2 3, the shared node 2 once */
+    assert_int_equal(ns->ids[0], 1);
+    assert_int_equal(ns->ids[1], 2);
+    assert_int_equal(ns->ids[2], 3);
+    hdd_fe_model_free(m);
+    expect_error(BASE "*NSET, NSET=X, ELSET=NOPE\n", 17, "NOPE");
+    expect_error(BASE "*NSET, NSET=X, ELSET=B\n1, 2\n", 18, "no data lines");
+}
+
 static void test_gmsh_types(void **state)
 {
     (void)state;
@@ -450,7 +464,7 @@ int main(void)
         cmocka_unit_test(test_every_keyword),    cmocka_unit_test(test_beam_shapes),
         cmocka_unit_test(test_base_deck_reads),  cmocka_unit_test(test_bad_model_references),
         cmocka_unit_test(test_bad_values),       cmocka_unit_test(test_bad_syntax),
-        cmocka_unit_test(test_gmsh_types),       cmocka_unit_test(test_read_file_and_missing_file),
+        cmocka_unit_test(test_nset_of_elset),    cmocka_unit_test(test_gmsh_types),       cmocka_unit_test(test_read_file_and_missing_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
