@@ -103,8 +103,10 @@ int main(int argc, char **argv)
         if (run_mem(spec, 1, &m1, &np) || run_mem(spec, 2, &m2, &np)) return 1;
         printf("%-42s %10zu %14.0f %14.0f %10.2f\n", what[k], np, (double)np / m1.cpu, (double)np / m2.wall,
                m1.wall / m2.wall);
-        printf("%-42s %10s %14s %14s   (1 thread: %.3f s wall, %.3f s CPU; 2 threads: %.3f s wall)\n", "", "", "", "",
-               m1.wall, m1.cpu, m2.wall);
+        printf("    1 thread: %.3f s wall, %.3f s CPU; 2 threads: %.3f s wall, %.3f s CPU (CPU-time efficiency %.0f%%:\n"
+               "    2 threads spent %.3f x the CPU time of 1 thread; on an idle machine the 2-thread speed-up is\n"
+               "    2 x this efficiency, as the dynamic schedule leaves at most one point's imbalance)\n",
+               m1.wall, m1.cpu, m2.wall, m2.cpu, 100.0 * m1.cpu / m2.cpu, m2.cpu / m1.cpu);
     }
     if (!hddyn) {
         printf("\n(hddyn binary not found: CLI and MPI figures skipped)\n");
