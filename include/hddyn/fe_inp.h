@@ -2,7 +2,7 @@
  *
  * The subset read is documented keyword by keyword in docs/modal.md: *HEADING, *NODE,
  * *ELEMENT (B31, S3, S4, S4R, MASS, ROTARYI, SPRING1, SPRING2; Gmsh's CPS3/CPS4 read as
- * S3/S4 and its T3D2 edge elements skipped), *NSET, *ELSET (GENERATE), *MATERIAL, *ELASTIC,
+ * S3/S4 and its T3D2 edge elements skipped), *NSET (GENERATE, ELSET=), *ELSET (GENERATE), *MATERIAL, *ELASTIC,
  * *DENSITY, *BEAM SECTION (RECT, CIRC, PIPE, BOX, orientation line), *SHELL SECTION, *MASS,
  * *ROTARY INERTIA, *SPRING, *BOUNDARY (node or set, DOF range, ENCASTRE, PINNED, XSYMM...),
  * *STEP, *FREQUENCY, *END STEP, *INCLUDE. Output requests (*NODE FILE, *EL FILE, *NODE PRINT,
