@@ -124,6 +124,9 @@ typedef struct hdd_actuator_options {
     size_t sample_every; /* > 0: store the state every sample_every output steps (Poincare */
     size_t sample_offset;/*   samples: sample_every = steps per revolution), first at offset */
     int reference;       /* 1 (default): also run R = 0 (exact) for eh_amplification */
+    double reference_max_abs_Eh; /* > 0: max |E_h| of the R = 0 reference, known to the caller
+                                    (a sweep over R): used instead of running it; 0 (default):
+                                    not given */
 } hdd_actuator_options;
 
 void hdd_actuator_options_default(hdd_actuator_options *o);
@@ -255,6 +258,12 @@ typedef struct hdd_actuator_result {
     double z_final[4];      /* state at the end of the run */
     double tau_final;
 } hdd_actuator_result;
+
+/* Classification (docs/theory.md 3.5) from a summary's steady-window fields
+ * (separations_steady, contact_fraction, max_abs_Eh) and the R = 0 reference's max |E_h|
+ * (NAN or <= 0: unknown): sets s->ref_max_abs_Eh, s->eh_amplification and s->vibration_type
+ * exactly as execute does. */
+void hdd_actuator_classify(const hdd_actuator_options *o, double ref_max_abs_Eh, hdd_actuator_summary *s);
 
 /* The result of the last execute on w (owned by w, valid until the next execute or free). */
 const hdd_actuator_result *hdd_actuator_work_result(const hdd_actuator_work *w);

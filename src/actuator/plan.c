@@ -138,7 +138,11 @@ int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_op
         pl->trig[2 * j] = sin(th);
         pl->trig[2 * j + 1] = cos(th);
     }
-    if (o->reference && pc.nd.R > 0) {
+    if (o->reference_max_abs_Eh < 0 || !isfinite(o->reference_max_abs_Eh)) {
+        rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: reference_max_abs_Eh must be finite and >= 0");
+        goto fail;
+    }
+    if (o->reference && pc.nd.R > 0 && !(o->reference_max_abs_Eh > 0)) {
         hdd_actuator_params pr = pc;
         pr.dim.r = 0;
         pr.nd.R = 0;
@@ -264,6 +268,7 @@ int hdd_actuator_execute(const hdd_actuator_plan *pl, hdd_actuator_work *w, cons
     if (rc) return rc;
     if (!pl->ref && pl->p.nd.R <= 0) ref_max = r->s.max_abs_Eh; /* the run is its own R = 0 reference */
     if (!pl->o.reference && !pl->ref) ref_max = pl->p.nd.R <= 0 ? r->s.max_abs_Eh : NAN;
+    if (pl->o.reference_max_abs_Eh > 0 && pl->p.nd.R > 0) ref_max = pl->o.reference_max_abs_Eh;
     act_rec_finish(r, ref_max);
     hdd_actuator_result *res = &w->res;
     res->summary = r->s;

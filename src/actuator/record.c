@@ -60,6 +60,19 @@ int act_rec_event(act_recorder *r, double tau, hdd_actuator_event_kind kind, int
     return HDD_OK;
 }
 
+void hdd_actuator_classify(const hdd_actuator_options *o, double ref_max_eh, hdd_actuator_summary *s)
+{
+    if (!(isfinite(ref_max_eh) && ref_max_eh > 0)) ref_max_eh = NAN;
+    s->ref_max_abs_Eh = ref_max_eh;
+    s->eh_amplification = isfinite(ref_max_eh) ? s->max_abs_Eh / ref_max_eh : NAN;
+    /* separated: a separation in the steady window, or an output step out of contact there */
+    const int separated = s->separations_steady > 0 || s->contact_fraction < 1.0;
+    if (!separated) s->vibration_type = HDD_ACTUATOR_SINUSOIDAL;
+    else if (isfinite(s->eh_amplification) && s->eh_amplification <= o->fundamental_max_amp)
+        s->vibration_type = HDD_ACTUATOR_FUNDAMENTAL_IMPACT;
+    else s->vibration_type = HDD_ACTUATOR_HIGH_FREQUENCY_IMPACT;
+}
+
 void act_rec_finish(act_recorder *r, double ref_max_eh)
 {
     const hdd_actuator_plan *pl = r->plan;
@@ -68,13 +81,7 @@ void act_rec_finish(act_recorder *r, double ref_max_eh)
     const double window = (double)(r->steps_total - r->i_steady) * dt;
     s->impacts_per_rev = window > 0 ? (double)r->onsets_steady / window : 0.0;
     s->contact_fraction = r->steady_steps ? (double)r->steady_contact / (double)r->steady_steps : 0.0;
-    s->ref_max_abs_Eh = ref_max_eh;
-    s->eh_amplification = (isfinite(ref_max_eh) && ref_max_eh > 0) ? s->max_abs_Eh / ref_max_eh : NAN;
-    const int separated = s->separations_steady > 0 || r->steady_contact < r->steady_steps;
-    if (!separated) s->vibration_type = HDD_ACTUATOR_SINUSOIDAL;
-    else if (isfinite(s->eh_amplification) && s->eh_amplification <= pl->o.fundamental_max_amp)
-        s->vibration_type = HDD_ACTUATOR_FUNDAMENTAL_IMPACT;
-    else s->vibration_type = HDD_ACTUATOR_HIGH_FREQUENCY_IMPACT;
+    hdd_actuator_classify(&pl->o, ref_max_eh, s);
     /* settling per seek: settled from last_exceed + dt - 1 on, provided that at least one
      * whole revolution without exceedance follows before the next seek or the run's end */
     const double tau0 = pl->o.dt * (double)r->i0;

@@ -483,6 +483,29 @@ static void test_classification(void **state)
                hdd_actuator_vibration_name(s->vibration_type), s->eh_amplification, s->impacts_per_rev,
                s->contact_fraction);
         assert_int_equal(s->vibration_type, want[k]);
+        /* the public classifier on the summary gives the same, and a caller-given reference
+         * (a sweep over R) replaces the R = 0 run with identical results */
+        hdd_actuator_summary c = *s;
+        c.vibration_type = (hdd_actuator_vibration)-1;
+        hdd_actuator_classify(hdd_actuator_plan_options(x.pl), s->ref_max_abs_Eh, &c);
+        assert_int_equal(c.vibration_type, want[k]);
+        assert_true(c.eh_amplification == s->eh_amplification);
+        if (Rs[k] > 0) {
+            hdd_actuator_options o = *hdd_actuator_plan_options(x.pl);
+            o.reference_max_abs_Eh = s->ref_max_abs_Eh;
+            hdd_actuator_plan *pl;
+            hdd_actuator_work *w;
+            assert_int_equal(hdd_actuator_plan_create(hdd_actuator_plan_params(x.pl), &o, &pl, NULL), 0);
+            assert_int_equal(hdd_actuator_work_create(pl, &w, NULL), 0);
+            assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, NULL), 0);
+            const hdd_actuator_summary *g = &hdd_actuator_work_result(w)->summary;
+            assert_true(g->eh_amplification == s->eh_amplification && g->vibration_type == s->vibration_type);
+            assert_true(g->ref_max_abs_Eh == s->ref_max_abs_Eh && g->max_abs_Eh == s->max_abs_Eh);
+            hdd_actuator_work_free(w);
+            hdd_actuator_plan_free(pl);
+            o.reference_max_abs_Eh = -1;
+            assert_int_equal(hdd_actuator_plan_create(hdd_actuator_plan_params(x.pl), &o, &pl, NULL), HDD_EINVAL);
+        }
         run_free(&x);
     }
 }
