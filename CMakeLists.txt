@@ -19,6 +19,16 @@ if(HDD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer harnesses (fuzz/, docs/hardening.md): configure a separate tree with clang, e.g.
+#   CC=clang cmake -S . -B build-fuzz -DHDD_FUZZ=ON -DHDD_WERROR=OFF && cmake --build build-fuzz --target fuzzers
+option(HDD_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; instruments the library)" OFF)
+if(HDD_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HDD_FUZZ needs clang (CC=clang): libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_compile_definitions(_XOPEN_SOURCE=700)
 
 find_package(PkgConfig REQUIRED)
@@ -64,3 +74,6 @@ endforeach()
 
 enable_testing()
 add_subdirectory(tests)
+if(HDD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -11,14 +11,22 @@ foreach(src ${HDD_UNIT_TESTS})
   target_link_libraries(${name} PRIVATE hddyn PkgConfig::CMOCKA)
   target_compile_definitions(${name} PRIVATE HDD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME unit/${name} COMMAND ${name})
-  set_tests_properties(unit/${name} PROPERTIES ENVIRONMENT "HDD_SOURCE_DIR=${CMAKE_SOURCE_DIR}" TIMEOUT 600)
+  set_tests_properties(unit/${name} PROPERTIES ENVIRONMENT "HDD_SOURCE_DIR=${CMAKE_SOURCE_DIR}" LABELS unit TIMEOUT 600)
 endforeach()
 
 file(GLOB HDD_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(src ${HDD_CLI_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  add_test(NAME cli/${name} COMMAND bash ${src})
+  # through run-cli-test.sh: with HDD_MEMCHECK=1 it runs the script with HDDYN under valgrind
+  # (scripts/test); scripts marked "# hardening: no-valgrind" get the label no-valgrind.
+  add_test(NAME cli/${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run-cli-test.sh ${src})
+  set(labels cli)
+  file(STRINGS ${src} novg REGEX "^# hardening: no-valgrind")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
+  if(novg)
+    list(APPEND labels no-valgrind)
+  endif()
   set_tests_properties(cli/${name} PROPERTIES
     ENVIRONMENT "HDDYN=$<TARGET_FILE:hddyn_cli>;SRC=${CMAKE_SOURCE_DIR};TMPDIR_BASE=${CMAKE_CURRENT_BINARY_DIR}/tmp"
-    SKIP_RETURN_CODE 77 TIMEOUT 900)
+    LABELS "${labels}" SKIP_RETURN_CODE 77 TIMEOUT 900)
 endforeach()
