@@ -124,6 +124,7 @@ int hdd_cmd_modal(int argc, char **argv)
     }
 
     if (hdd_fe_inp_read(o.file, &m, &notes, &err)) {
+        if (!err.file[0]) snprintf(err.file, sizeof err.file, "%s", o.file); /* a fault of the whole deck */
         code = hdd_cli_report("modal", &err);
         goto done;
     }
@@ -132,6 +133,7 @@ int hdd_cmd_modal(int argc, char **argv)
         if (notes.dropped) fprintf(stderr, "hddyn modal: note: %zu more notes not shown\n", notes.dropped);
     }
     if (hdd_fe_modal(m, &opt, &r, &err)) {
+        if (!err.file[0]) snprintf(err.file, sizeof err.file, "%s", o.file);
         code = hdd_cli_report("modal", &err);
         goto done;
     }

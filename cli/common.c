@@ -2,8 +2,34 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
+
+/* --out DIR whose parent is a file cannot be created: bad usage, said before any analysis
+ * runs (hdd_outset_create would find it only when the results are written). */
+static int out_dir_ok(const char *cmd, const char *dir)
+{
+    if (!dir[0]) {
+        fprintf(stderr, "hddyn %s: --out needs a directory\n", cmd);
+        return 0;
+    }
+    size_t n = strlen(dir);
+    for (size_t i = 1; i <= n; i++) {
+        if (dir[i] != '/' && dir[i] != '\0') continue;
+        char p[4096];
+        if (i >= sizeof p) return 1;
+        memcpy(p, dir, i);
+        p[i] = '\0';
+        struct stat st;
+        if (stat(p, &st) == 0 && !S_ISDIR(st.st_mode)) {
+            if (i == n) fprintf(stderr, "hddyn %s: %s: output path exists and is not a directory\n", cmd, dir);
+            else fprintf(stderr, "hddyn %s: %s: cannot create the output directory: %s is not a directory\n", cmd, dir, p);
+            return 0;
+        }
+    }
+    return 1;
+}
 
 static int in_list(const char *const *list, const char *s)
 {
@@ -79,6 +105,7 @@ int hdd_cli_parse(int argc, char **argv, const char *const *valued, const char *
             return 2;
         }
     }
+    if (opts->out_dir && !out_dir_ok(cmd, opts->out_dir)) return 2;
     return 0;
 }
 

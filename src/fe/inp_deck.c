@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* ---- arena: every string and small array of a deck lives in a few big blocks ---- */
 typedef struct arena_block {
@@ -105,6 +106,8 @@ static int src_getline(src *s, hdd_error *err)
                     return hdd_error_set(err, HDD_EPARSE, s->name, s->line + 1, "read error: %s", strerror(errno));
                 break;
             }
+            if (c == '\0') /* the rest of the line would be lost silently: not a text deck */
+                return hdd_error_set(err, HDD_EPARSE, s->name, s->line + 1, "file contains a NUL byte (not a text file?)");
         } else {
             c = (unsigned char)s->text[s->pos];
             if (c == '\0') break;
@@ -358,6 +361,9 @@ static int do_include(reader *r, const char *file, long line, const char *input)
                              HDD_INP_MAX_INCLUDE_DEPTH);
     char *path = dir_join(r->d, file, input);
     if (!path) return hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) /* a device or FIFO could block or never end */
+        return hdd_error_set(r->err, HDD_EPARSE, file, line, "*INCLUDE: '%s' is not a regular file", path);
     FILE *f = fopen(path, "r");
     if (!f)
         return hdd_error_set(r->err, HDD_EPARSE, file, line, "*INCLUDE: cannot open '%s': %s", path, strerror(errno));

@@ -86,6 +86,20 @@ int hdd_outset_create(const char *dir, hdd_outset **out, hdd_error *err)
         hdd_outset_free(os);
         return hdd_error_set(err, HDD_EUSAGE, dir, 0, "output path exists and is not a directory");
     }
+    /* a parent that is a file: bad usage, found now rather than after the analysis */
+    for (char *p = os->dir + 1; *p; p++) {
+        if (*p != '/') continue;
+        *p = '\0';
+        int notdir = stat(os->dir, &st) == 0 && !S_ISDIR(st.st_mode);
+        *p = '/';
+        if (notdir) {
+            char parent[HDD_ERROR_FILE_MAX];
+            snprintf(parent, sizeof parent, "%.*s", (int)(p - os->dir), os->dir);
+            hdd_outset_free(os);
+            return hdd_error_set(err, HDD_EUSAGE, dir, 0, "cannot create the output directory: %s is not a directory",
+                                 parent);
+        }
+    }
     *out = os;
     return HDD_OK;
 }

@@ -1,0 +1,83 @@
+# hardening_bad_inputs.sh: the bad-input catalogue (tests/bad/catalogue.txt; docs/hardening.md).
+# Every case runs against an output directory that already holds earlier results (files and a
+# subdirectory, byte contents recorded beforehand): bad input must exit 2 with exactly one
+# message line that names file:line where there is one, and leave the directory byte-identical;
+# a numerical fault must exit 1 with its reason. Absurd sizes run under a 1 GiB address-space
+# limit, so they pass only if they are refused before any large allocation.
+source "$(dirname "$0")/lib/common.bash"
+cat="$SRC/tests/bad/catalogue.txt"
+out="$T/earlier"
+touch "$T/afile"
+
+populate() {
+  rm -rf "$out"
+  mkdir -p "$out/ch4"
+  local f
+  for f in frequencies.csv summary.json history.csv events.csv results.csv sweep.json journal.0 \
+           modes.vtu mode_shapes.csv index.html Yp.png ch4/table.csv; do
+    printf 'earlier result %s\n' "$f" > "$out/$f"
+  done
+  touch -d '2020-01-01 00:00:00' "$out"/* "$out"/ch4/*
+}
+snapshot() { # names, sizes, modes, times and contents of everything in the directory, hidden files too
+  (cd "$out" && find . -printf '%p %y %s %m %T@\n' | sort && find . -type f -exec sha256sum {} + | sort)
+}
+temporaries() { (cd "$out" && find . -name '*.tmp.*' | sort); }
+
+# a 1 GiB address-space limit works only on an uninstrumented binary (ASan and valgrind reserve more)
+memlimit=0
+if (ulimit -v 1048576 && "$HDDYN" --version) >/dev/null 2>&1; then memlimit=1; fi
+limit_s=${HDD_BAD_TIMEOUT:-120}
+[ -n "${HDD_MEMCHECK_BIN:-}" ] && limit_s=900
+
+populate
+before=$(snapshot)
+ncase=0
+while IFS='|' read -r name want limit needle args; do
+  name=$(echo "$name" | xargs)
+  case "$name" in ''|'#'*) continue;; esac
+  want=$(echo "$want" | xargs); limit=$(echo "$limit" | xargs)
+  needle=$(echo "$needle" | sed 's/^ *//; s/ *$//')
+  ncase=$((ncase + 1))
+  argv=()
+  has_out=0
+  for w in $args; do
+    case "$w" in
+      @*) w="$SRC/tests/bad/${w#@}";;
+      %FILE*) w="$T/afile${w#%FILE}";;
+      --out) has_out=1;;
+    esac
+    argv+=("$w")
+  done
+  [ $has_out -eq 1 ] || argv+=(--out "$out")
+  if [ "$limit" = mem ] && [ $memlimit -eq 1 ]; then
+    (ulimit -v 1048576; exec timeout "$limit_s" "$HDDYN" "${argv[@]}") >"$T/stdout" 2>"$T/stderr"
+  else
+    timeout "$limit_s" "$HDDYN" "${argv[@]}" >"$T/stdout" 2>"$T/stderr"
+  fi
+  rc=$?
+  err=$(cat "$T/stderr")
+  nlines=$(grep -c '' "$T/stderr")
+  bad=""
+  [ "$rc" -eq "${want%w}" ] || bad="exit $rc, want ${want%w}"
+  case "$err" in *"$needle"*) ;; *) bad="${bad:+$bad; }message lacks '$needle'";; esac
+  case "$err" in "hddyn "*) ;; *) bad="${bad:+$bad; }message does not start with 'hddyn <command>:'";; esac
+  if [ "$want" = 2 ] && [ "$nlines" -ne 1 ]; then bad="${bad:+$bad; }$nlines lines on stderr, want exactly one"; fi
+  tmp=$(temporaries)
+  [ -z "$tmp" ] || bad="${bad:+$bad; }temporaries left: $tmp"
+  if [ "$want" = 1w ]; then
+    # the directory may hold new results, but every earlier file is whole (old or new)
+    for f in $(cd "$out" && find . -type f); do
+      [ -s "$out/$f" ] || bad="${bad:+$bad; }empty file $f"
+    done
+    populate
+  elif [ "$(snapshot)" != "$before" ]; then
+    bad="${bad:+$bad; }the output directory changed: $(diff <(echo "$before") <(snapshot) | head -5 | tr '\n' ' ')"
+    populate
+  fi
+  [ -e "$T/afile/sub" ] && bad="${bad:+$bad; }created a directory under a file"
+  if [ -n "$bad" ]; then fail "$name: $bad [$err]"; else ok "$name -> $err"; fi
+done < "$cat"
+[ $ncase -ge 40 ] && ok "$ncase cases in the catalogue" || fail "only $ncase cases in the catalogue"
+[ $memlimit -eq 1 ] && ok "absurd sizes ran under a 1 GiB address-space limit" || echo "note: no address-space limit (instrumented binary)"
+finish
