@@ -29,6 +29,11 @@ typedef struct hdd_plot_spec {
 } hdd_plot_spec;
 /* The legend goes in the corner of the plot that covers the fewest data points. */
 
+/* The lock that serialises every PLplot user of the library (PLplot's stream tables are
+ * process-global). Modules that call PLplot directly take it around their drawing. */
+void hdd_plot_lock(void);
+void hdd_plot_unlock(void);
+
 /* Line/point plot of ns series. */
 int hdd_plot_lines(const char *path, const hdd_plot_spec *spec, const hdd_series *s, size_t ns, hdd_error *err);
 

@@ -6,13 +6,13 @@
  * model's size. PLplot keeps process-global stream tables: calls are serialised here. */
 #include <math.h>
 #include <plplot/plplot.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "hddyn/plot.h"
+
 #include "fe/write_internal.h"
 
-static pthread_mutex_t fe_plot_lock = PTHREAD_MUTEX_INITIALIZER;
 
 /* cmap0 entries used */
 enum { C_BG = 0, C_AXES = 1, C_UNDEF = 2, C_DEF = 3, C_MASS = 4, NCOL = 5 };
@@ -177,11 +177,11 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
     }
     static const char *const axname[3] = {"x", "y", "z"};
 
-    pthread_mutex_lock(&fe_plot_lock);
+    hdd_plot_lock();
     PLINT strm;
     plmkstrm(&strm);
     if (strm < 0) {
-        pthread_mutex_unlock(&fe_plot_lock);
+        hdd_plot_unlock();
         geom_free(&g);
         return hdd_error_set(err, HDD_EIO, path, 0, "PLplot: no free stream");
     }
@@ -252,7 +252,7 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
     plwidth(2.0);
     draw2d(m, &g, u, s, ax, ay);
     plend1();
-    pthread_mutex_unlock(&fe_plot_lock);
+    hdd_plot_unlock();
     geom_free(&g);
     FILE *chk = fopen(path, "rb");
     if (!chk) return hdd_error_set(err, HDD_EIO, path, 0, "PLplot wrote no file");

@@ -12,6 +12,9 @@
 
 static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
 
+void hdd_plot_lock(void) { pthread_mutex_lock(&plot_lock); }
+void hdd_plot_unlock(void) { pthread_mutex_unlock(&plot_lock); }
+
 /* cmap0: 0 background white, 1 axes black, then series colours (colour-blind safe set). */
 static const PLINT c0r[] = {255, 0, 0, 213, 0, 230, 86, 204, 240, 120};
 static const PLINT c0g[] = {255, 0, 114, 94, 158, 159, 180, 121, 228, 120};
