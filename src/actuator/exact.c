@@ -24,6 +24,8 @@ typedef struct series {
     int n;              /* terms used: the plan's taylor_terms (<= K) */
     double c[K + 1][4]; /* z(x) = sum c_k x^k */
     double y[K + 1];    /* Y_p(x) = sum y_k x^k */
+    double y_end[3];    /* Y_p and its first two x-derivatives at x = 1 */
+    double z_end[4];    /* z(1) */
 } series;
 
 static void series_build(const act_regime_prop *rp, int nterms, double L2, const double z0[4], double sn, double cs,
@@ -41,6 +43,7 @@ static void series_build(const act_regime_prop *rp, int nterms, double L2, const
     s->c[0][0] = d0, s->c[0][1] = d1, s->c[0][2] = d2, s->c[0][3] = d3;
     s->y[0] = d0 + L2 * d2;
     double b1 = b[1], b3 = b[3];
+    double e0 = d0, e1 = d1, e2 = d2, e3 = d3, Y0 = s->y[0], Y1 = 0, Y2 = 0;
     for (int k = 0; k < nterms; k++) {
         const double f = H / (double)(k + 1);
         const double n1 = (a10 * d0 + a11 * d1 + a12 * d2 + a13 * d3 + s1 * us + c1 * uc + b1) * f;
@@ -53,12 +56,23 @@ static void series_build(const act_regime_prop *rp, int nterms, double L2, const
         d0 = n0, d1 = n1, d2 = n2, d3 = n3;
         double *c = s->c[k + 1];
         c[0] = d0, c[1] = d1, c[2] = d2, c[3] = d3;
-        s->y[k + 1] = d0 + L2 * d2;
+        const double yk = d0 + L2 * d2, kk = (double)(k + 1);
+        s->y[k + 1] = yk;
+        e0 += d0, e1 += d1, e2 += d2, e3 += d3;
+        Y0 += yk;
+        Y1 += kk * yk;
+        Y2 += kk * (kk - 1.0) * yk;
     }
+    s->z_end[0] = e0, s->z_end[1] = e1, s->z_end[2] = e2, s->z_end[3] = e3;
+    s->y_end[0] = Y0, s->y_end[1] = Y1, s->y_end[2] = Y2;
 }
 
 static void series_state(const series *s, double x, double z[4])
 {
+    if (x == 1.0) {
+        memcpy(z, s->z_end, sizeof s->z_end);
+        return;
+    }
     for (int i = 0; i < 4; i++) {
         double v = s->c[s->n][i];
         for (int k = s->n - 1; k >= 0; k--) v = v * x + s->c[k][i];
@@ -69,6 +83,18 @@ static void series_state(const series *s, double x, double z[4])
 /* Y_p and its first and second derivatives with respect to x. */
 static void series_y(const series *s, double x, double *y, double *y1, double *y2)
 {
+    if (x == 0.0) { /* the ends are cheap: the coefficients, and their sums (built in) */
+        *y = s->y[0];
+        *y1 = s->y[1];
+        if (y2) *y2 = 2.0 * s->y[2];
+        return;
+    }
+    if (x == 1.0) {
+        *y = s->y_end[0];
+        *y1 = s->y_end[1];
+        if (y2) *y2 = s->y_end[2];
+        return;
+    }
     double v = s->y[s->n], d1 = 0, d2 = 0;
     if (y2) {
         for (int k = s->n - 1; k >= 0; k--) {

@@ -89,8 +89,8 @@ void act_rec_begin(act_recorder *r, size_t i0, double tau0, size_t nsteps);
 int act_rec_event(act_recorder *r, double tau, hdd_actuator_event_kind kind, int side, double v, const double z[4],
                   hdd_error *err);
 /* Output step i (0 = initial state) at tau with state z, side, seek level S and sin(2 pi tau + phi). */
-static inline void act_rec_step(act_recorder *r, size_t i, double tau, const double z[4], int side, double S,
-                                double sn)
+__attribute__((always_inline)) static inline void act_rec_step(act_recorder *r, size_t i, double tau,
+                                                               const double z[4], int side, double S, double sn)
 {
     const hdd_actuator_plan *pl = r->plan;
     const double Yp = z[0] + pl->p.nd.L2 * z[2];
