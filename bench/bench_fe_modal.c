@@ -6,9 +6,9 @@
  * process whose wall time and peak resident memory (wait4's ru_maxrss) are measured the
  * same way. Accuracy: both are compared with converged values, the Richardson extrapolation
  * f_N + (f_N - f_{N/2}) / 3 of hddyn's own N and N/2 meshes (MITC4 converges as h^2; the
- * extrapolation is checked against Leissa's cantilever-plate values for the first five
- * modes, lambda = omega a^2 sqrt(rho t / D) = 3.492, 8.525, 21.43, 27.33, 31.11 for nu = 0.3,
- * Leissa, Vibration of Plates, NASA SP-160, 1969, table 4.60).
+ * extrapolation lies just below Leissa's Ritz values, which are upper bounds, for the first
+ * five modes: lambda = omega a^2 sqrt(rho t / D) = 3.492, 8.525, 21.43, 27.33, 31.11 for
+ * nu = 0.3; Leissa, Vibration of Plates, NASA SP-160, 1969).
  *
  * usage: bench_fe_modal [--n N] [--modes K] [--hddyn PATH] [--ccx PATH|none] [--dir DIR]
  * Prints a table and the figures as key = value lines. Exit 0 when both runs succeed.
@@ -57,6 +57,7 @@ static int write_deck(const char *path, int n, int modes)
 
 typedef struct run {
     double wall_s;
+    double cpu_s; /* user + system of the child */
     double maxrss_mb;
     int status;
 } run;
@@ -64,7 +65,7 @@ typedef struct run {
 /* Runs argv in directory dir with stdout/stderr to log; measures wall time and peak RSS. */
 static run spawn(char *const argv[], const char *dir, const char *log)
 {
-    run r = {0, 0, -1};
+    run r = {0, 0, 0, -1};
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     fflush(stdout);
@@ -84,6 +85,8 @@ static run spawn(char *const argv[], const char *dir, const char *log)
     clock_gettime(CLOCK_MONOTONIC, &t1);
     r.wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     r.maxrss_mb = (double)ru.ru_maxrss / 1024.0;
+    r.cpu_s = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+              1e-6 * (double)ru.ru_stime.tv_usec;
     r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
     return r;
 }
@@ -234,7 +237,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "bench_fe_modal: hddyn (N/2) failed, see %s/hddyn_half.log\n", dir);
         return 1;
     }
-    run rc = {0, 0, -1};
+    run rc = {0, 0, 0, -1};
     int have_ccx = strcmp(ccx, "none") != 0 && on_path(ccx);
     if (have_ccx) {
         char logp[4200], datp[4200];
@@ -247,7 +250,8 @@ int main(int argc, char **argv)
     }
     double D = E * T * T * T / (12 * (1 - NU * NU)), scale = sqrt(D / (RHO * T)) / (2 * M_PI * A * A);
     const double leissa[5] = {3.492, 8.525, 21.43, 27.33, 31.11};
-    printf("\n mode   converged_hz   hddyn_hz  err_%%   %s   leissa_hz\n", have_ccx ? "  ccx_hz  err_%" : "");
+    printf("\n mode   converged_hz   hddyn_hz  err_%%   %s   leissa_ritz_hz (upper bounds)\n",
+           have_ccx ? "  ccx_hz  err_%" : "");
     double eh = 0, ec = 0;
     for (int k = 0; k < modes; k++) {
         double ref = fh[k] + (fh[k] - fhalf[k]) / 3.0;
@@ -262,12 +266,20 @@ int main(int argc, char **argv)
         if (k < 5) printf("   %9.4f", leissa[k] * scale);
         printf("\n");
     }
-    printf("\nhddyn_wall_s = %.2f\nhddyn_peak_rss_mb = %.1f\nhddyn_max_err_pct = %.4f\n", rh.wall_s, rh.maxrss_mb, eh);
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) < 1) load[0] = -1;
+    printf("\nload_average_1min = %.2f (wall times are only comparable on an idle machine; CPU times less "
+           "affected)\n",
+           load[0]);
+    printf("hddyn_wall_s = %.2f\nhddyn_cpu_s = %.2f\nhddyn_peak_rss_mb = %.1f\nhddyn_max_err_pct = %.4f\n", rh.wall_s,
+           rh.cpu_s, rh.maxrss_mb, eh);
     printf("hddyn_half_wall_s = %.2f\n", rhalf.wall_s);
     if (nc >= modes) {
-        printf("ccx_wall_s = %.2f\nccx_peak_rss_mb = %.1f\nccx_max_err_pct = %.4f\n", rc.wall_s, rc.maxrss_mb, ec);
-        printf("time_ratio_hddyn_over_ccx = %.3f\nmemory_ratio_hddyn_over_ccx = %.3f\n", rh.wall_s / rc.wall_s,
-               rh.maxrss_mb / rc.maxrss_mb);
+        printf("ccx_wall_s = %.2f\nccx_cpu_s = %.2f\nccx_peak_rss_mb = %.1f\nccx_max_err_pct = %.4f\n", rc.wall_s,
+               rc.cpu_s, rc.maxrss_mb, ec);
+        printf(
+            "wall_ratio_hddyn_over_ccx = %.3f\ncpu_ratio_hddyn_over_ccx = %.3f\nmemory_ratio_hddyn_over_ccx = %.3f\n",
+            rh.wall_s / rc.wall_s, rh.cpu_s / rc.cpu_s, rh.maxrss_mb / rc.maxrss_mb);
     } else {
         printf("ccx = %s\n", have_ccx ? "failed" : "not installed");
     }

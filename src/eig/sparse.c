@@ -58,6 +58,8 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     cholmod_dense *B = NULL, *Xs = NULL, *Ys = NULL, *Es = NULL;
     double *resid = NULL, *V = NULL, *workd = NULL, *workl = NULL, *d = NULL, *Z = NULL;
     a_int *select = NULL;
+    size_t *mcp = NULL, *mri = NULL;
+    double *mvz = NULL;
     size_t nnz = colptr[n];
 
     A = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &c);
@@ -130,13 +132,47 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory for the Lanczos basis");
         goto done;
     }
+    /* M without its explicit zeros (a lumped mass shares K's pattern but is nearly
+     * diagonal): every Lanczos step multiplies by it */
+    {
+        size_t mnz = 0;
+        for (size_t p = 0; p < nnz; p++)
+            mnz += Mval[p] != 0;
+        mcp = hdd_malloc((n + 1) * sizeof *mcp);
+        mri = hdd_malloc((mnz + 1) * sizeof *mri);
+        mvz = hdd_malloc((mnz + 1) * sizeof *mvz);
+        if (!mcp || !mri || !mvz) {
+            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory");
+            goto done;
+        }
+        size_t q = 0;
+        for (size_t j = 0; j < n; j++) {
+            mcp[j] = q;
+            for (size_t p = colptr[j]; p < colptr[j + 1]; p++)
+                if (Mval[p] != 0) {
+                    mri[q] = rowind[p];
+                    mvz[q++] = Mval[p];
+                }
+        }
+        mcp[n] = q;
+    }
     /* one solve outside the loop so that CHOLMOD allocates its workspace here */
     memset(B->x, 0, n * sizeof(double));
     if (!cholmod_l_solve2(CHOLMOD_A, L, B, NULL, &Xs, NULL, &Ys, &Es, &c)) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: solve workspace");
         goto done;
     }
-    a_int iparam[11] = {0}, ipntr[14] = {0}, ido = 0, ainfo = 0;
+    /* Deterministic pseudo-random start (ARPACK's own random start depends on earlier
+     * calls in the process); random rather than smooth, so that no mode is orthogonal to
+     * it by symmetry. */
+    {
+        unsigned long long st = 0x9E3779B97F4A7C15ull;
+        for (size_t i = 0; i < n; i++) {
+            st = st * 6364136223846793005ull + 1442695040888963407ull;
+            resid[i] = (double)(st >> 11) / 9007199254740992.0 - 0.5;
+        }
+    }
+    a_int iparam[11] = {0}, ipntr[14] = {0}, ido = 0, ainfo = 1;
     iparam[0] = 1;
     iparam[2] = opt->maxiter;
     iparam[6] = 3;
@@ -162,7 +198,7 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
             memcpy(yout, Xs->x, n * sizeof *yout);
             nop++;
         } else if (ido == 2) {
-            symv(n, colptr, rowind, Mval, xin, yout);
+            symv(n, mcp, mri, mvz, xin, yout);
         } else {
             break;
         }
@@ -208,6 +244,9 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     }
     if (!hdd_all_finite(lambda, nev)) rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "sparse eigensolver: NaN");
 done:
+    hdd_free(mcp);
+    hdd_free(mri);
+    hdd_free(mvz);
     hdd_free(resid);
     hdd_free(V);
     hdd_free(workd);
