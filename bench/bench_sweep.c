@@ -82,8 +82,10 @@ int main(int argc, char **argv)
     const char *hddyn = getenv("HDDYN");
     char beside[4096];
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--points") == 0 && i + 1 < argc) n = (size_t)strtoul(argv[++i], NULL, 10);
-        else hddyn = argv[i];
+        if (strcmp(argv[i], "--points") == 0 && i + 1 < argc)
+            n = (size_t)strtoul(argv[++i], NULL, 10);
+        else
+            hddyn = argv[i];
     }
     if (!hddyn) {
         char self[4096];
@@ -103,10 +105,11 @@ int main(int argc, char **argv)
         if (run_mem(spec, 1, &m1, &np) || run_mem(spec, 2, &m2, &np)) return 1;
         printf("%-42s %10zu %14.0f %14.0f %10.2f\n", what[k], np, (double)np / m1.cpu, (double)np / m2.wall,
                m1.wall / m2.wall);
-        printf("    1 thread: %.3f s wall, %.3f s CPU; 2 threads: %.3f s wall, %.3f s CPU (CPU-time efficiency %.0f%%:\n"
-               "    2 threads spent %.3f x the CPU time of 1 thread; on an idle machine the 2-thread speed-up is\n"
-               "    2 x this efficiency, as the dynamic schedule leaves at most one point's imbalance)\n",
-               m1.wall, m1.cpu, m2.wall, m2.cpu, 100.0 * m1.cpu / m2.cpu, m2.cpu / m1.cpu);
+        printf(
+            "    1 thread: %.3f s wall, %.3f s CPU; 2 threads: %.3f s wall, %.3f s CPU (CPU-time efficiency %.0f%%:\n"
+            "    2 threads spent %.3f x the CPU time of 1 thread; on an idle machine the 2-thread speed-up is\n"
+            "    2 x this efficiency, as the dynamic schedule leaves at most one point's imbalance)\n",
+            m1.wall, m1.cpu, m2.wall, m2.cpu, 100.0 * m1.cpu / m2.cpu, m2.cpu / m1.cpu);
     }
     if (!hddyn) {
         printf("\n(hddyn binary not found: CLI and MPI figures skipped)\n");
@@ -119,19 +122,23 @@ int main(int argc, char **argv)
     const char *run[3] = {"", "", "mpirun --oversubscribe --allow-run-as-root -n 2 "};
     const int j[3] = {1, 2, 1};
     for (int q = 0; q < 3; q++) {
-        snprintf(cmd, sizeof cmd,
-                 "%s%s sweep --param bearing.R=log:1e-5:1e-1:%zu -j %d --plot none --quiet --out %s/r%d >/dev/null 2>&1",
-                 run[q], hddyn, n, j[q], dir, q);
+        snprintf(
+            cmd, sizeof cmd,
+            "%s%s sweep --param bearing.R=log:1e-5:1e-1:%zu -j %d --plot none --quiet --out %s/r%d >/dev/null 2>&1",
+            run[q], hddyn, n, j[q], dir, q);
         t[q] = run_cli(cmd);
     }
     snprintf(cmd, sizeof cmd, "cmp -s %s/r0/results.csv %s/r2/results.csv", dir, dir);
     int same = t[0] > 0 && t[2] > 0 && system(cmd) == 0;
     printf("\nCLI with the journal (wall clock), sweep of bearing.R, %zu points:\n", n);
     printf("  hddyn sweep -j 1              %8.3f s  %8.0f points/s\n", t[0], (double)n / t[0]);
-    if (t[1] > 0) printf("  hddyn sweep -j 2              %8.3f s  %8.0f points/s  speed-up %.2f\n", t[1], (double)n / t[1], t[0] / t[1]);
+    if (t[1] > 0)
+        printf("  hddyn sweep -j 2              %8.3f s  %8.0f points/s  speed-up %.2f\n", t[1], (double)n / t[1],
+               t[0] / t[1]);
     if (t[2] > 0)
-        printf("  mpirun -n 2 hddyn sweep -j 1  %8.3f s  %8.0f points/s  speed-up %.2f  (results.csv %s the serial one)\n",
-               t[2], (double)n / t[2], t[0] / t[2], same ? "identical to" : "DIFFERS from");
+        printf(
+            "  mpirun -n 2 hddyn sweep -j 1  %8.3f s  %8.0f points/s  speed-up %.2f  (results.csv %s the serial one)\n",
+            t[2], (double)n / t[2], t[0] / t[2], same ? "identical to" : "DIFFERS from");
     snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
     if (system(cmd) != 0) return 1;
     return 0;

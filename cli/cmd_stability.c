@@ -60,18 +60,26 @@ static int parse_parts(const char *s, stab_args *a, hdd_error *err)
     while (*c) {
         const char *e = strchr(c, ',');
         size_t l = e ? (size_t)(e - c) : strlen(c);
-        if (l == 5 && !strncmp(c, "modes", l)) a->modes = 1;
-        else if (l == 3 && !strncmp(c, "map", l)) a->map = 1;
-        else if (l == 5 && !strncmp(c, "orbit", l)) a->orbit = 1;
-        else if (l == 11 && !strncmp(c, "bifurcation", l)) a->bif = 1;
-        else if (l == 5 && !strncmp(c, "vtype", l)) a->vtype = 1;
-        else return hdd_error_set(err, HDD_EUSAGE, "--parts", 0, "unknown part '%.*s' (modes,map,orbit,bifurcation,vtype)", (int)l, c);
+        if (l == 5 && !strncmp(c, "modes", l))
+            a->modes = 1;
+        else if (l == 3 && !strncmp(c, "map", l))
+            a->map = 1;
+        else if (l == 5 && !strncmp(c, "orbit", l))
+            a->orbit = 1;
+        else if (l == 11 && !strncmp(c, "bifurcation", l))
+            a->bif = 1;
+        else if (l == 5 && !strncmp(c, "vtype", l))
+            a->vtype = 1;
+        else
+            return hdd_error_set(err, HDD_EUSAGE, "--parts", 0,
+                                 "unknown part '%.*s' (modes,map,orbit,bifurcation,vtype)", (int)l, c);
         c = e ? e + 1 : c + l;
     }
     return HDD_OK;
 }
 
-static int opt_count(const stab_args *a, const char *name, double def, double min, double max, double *out, hdd_error *err)
+static int opt_count(const stab_args *a, const char *name, double def, double min, double max, double *out,
+                     hdd_error *err)
 {
     const char *v = hdd_cli_opt(&a->o, name);
     *out = def;
@@ -87,11 +95,13 @@ static int make_plan(const char *const *specs, size_t n, hdd_sweep_plan **out, h
     size_t nk;
     const hdd_key_spec *keys = hdd_actuator_keys(&nk);
     int rc = hdd_sweep_plan_create(keys, nk, out, err);
-    for (size_t i = 0; !rc && i < n; i++) rc = hdd_sweep_plan_add(*out, specs[i], err);
+    for (size_t i = 0; !rc && i < n; i++)
+        rc = hdd_sweep_plan_add(*out, specs[i], err);
     if (!rc) rc = hdd_sweep_plan_finish(*out, err);
     for (size_t j = 0; !rc && j < hdd_sweep_plan_nparams(*out); j++)
         if (hdd_sweep_plan_grid_n(*out, j) == 0 || isnan(hdd_sweep_plan_grid_value(*out, j, 0)))
-            rc = hdd_error_set(err, HDD_EUSAGE, "--param", 0, "%s: maps need a numeric grid (lin:, log: or a list of numbers)",
+            rc = hdd_error_set(err, HDD_EUSAGE, "--param", 0,
+                               "%s: maps need a numeric grid (lin:, log: or a list of numbers)",
                                hdd_sweep_plan_key(*out, j));
     return rc;
 }
@@ -105,7 +115,8 @@ static json_t *modes_json(const hdd_stability_mode *m)
         json_object_set_new(o, "im_per_rev", json_real(m[i].im));
         json_object_set_new(o, "freq_hz", json_real(m[i].freq_hz));
         json_object_set_new(o, "damped_freq_hz", json_real(m[i].damped_freq_hz));
-        json_object_set_new(o, "damping_ratio", isnan(m[i].damping_ratio) ? json_null() : json_real(m[i].damping_ratio));
+        json_object_set_new(o, "damping_ratio",
+                            isnan(m[i].damping_ratio) ? json_null() : json_real(m[i].damping_ratio));
         json_array_append_new(arr, o);
     }
     return arr;
@@ -114,8 +125,10 @@ static json_t *modes_json(const hdd_stability_mode *m)
 static void csv_real(FILE *f, double v, const char *sep)
 {
     char b[40];
-    if (isfinite(v)) hdd_fmt_real(b, sizeof b, v);
-    else b[0] = '\0';
+    if (isfinite(v))
+        hdd_fmt_real(b, sizeof b, v);
+    else
+        b[0] = '\0';
     fprintf(f, "%s%s", b, sep);
 }
 
@@ -123,9 +136,12 @@ static void csv_real(FILE *f, double v, const char *sep)
 static void grid_of(const hdd_sweep_plan *p, const double *v, double *x, double *y, double *z)
 {
     size_t nx = hdd_sweep_plan_grid_n(p, 0), ny = hdd_sweep_plan_grid_n(p, 1);
-    for (size_t i = 0; i < nx; i++) x[i] = hdd_sweep_plan_grid_value(p, 0, i);
-    for (size_t j = 0; j < ny; j++) y[j] = hdd_sweep_plan_grid_value(p, 1, j);
-    for (size_t k = 0; k < nx * ny; k++) z[hdd_sweep_plan_grid_index(p, k, 0) + nx * hdd_sweep_plan_grid_index(p, k, 1)] = v[k];
+    for (size_t i = 0; i < nx; i++)
+        x[i] = hdd_sweep_plan_grid_value(p, 0, i);
+    for (size_t j = 0; j < ny; j++)
+        y[j] = hdd_sweep_plan_grid_value(p, 1, j);
+    for (size_t k = 0; k < nx * ny; k++)
+        z[hdd_sweep_plan_grid_index(p, k, 0) + nx * hdd_sweep_plan_grid_index(p, k, 1)] = v[k];
 }
 
 static int plot_grid(hdd_outset *os, const char *name, const hdd_sweep_plan *p, const double *v, const char *title,
@@ -214,8 +230,7 @@ static int part_bif(const stab_args *a, const hdd_sweep_actuator *act, hdd_outse
     }
     hdd_error perr;
     hdd_error_clear(&perr);
-    if (!rc)
-        rc = hdd_stability_bifurcation(act, p, (size_t)a->bif_transient, ns, a->threads, Yp, Eh, st, &perr, err);
+    if (!rc) rc = hdd_stability_bifurcation(act, p, (size_t)a->bif_transient, ns, a->threads, Yp, Eh, st, &perr, err);
     size_t failed = 0;
     FILE *f;
     if (!rc) rc = hdd_outset_fopen(os, "bifurcation.csv", &f, err);
@@ -235,7 +250,8 @@ static int part_bif(const stab_args *a, const hdd_sweep_actuator *act, hdd_outse
         if (failed) {
             char buf[HDD_ERROR_FILE_MAX + HDD_ERROR_MSG_MAX + 8];
             hdd_error_format(&perr, buf, sizeof buf);
-            fprintf(stderr, "hddyn stability: bifurcation: %zu of %zu points failed (empty cells); first: %s\n", failed, n, buf);
+            fprintf(stderr, "hddyn stability: bifurcation: %zu of %zu points failed (empty cells); first: %s\n", failed,
+                    n, buf);
         }
     }
     for (int q = 0; !rc && q < 2; q++) {
@@ -263,7 +279,8 @@ static int part_bif(const stab_args *a, const hdd_sweep_actuator *act, hdd_outse
         rc = hdd_plot_lines(path, &s, &ser, 1, err);
         /* restore x for the second plot */
         for (size_t i = 0; i < n; i++)
-            for (size_t kk = 0; kk < ns; kk++) x[i * ns + kk] = hdd_sweep_plan_value(p, i, 0);
+            for (size_t kk = 0; kk < ns; kk++)
+                x[i * ns + kk] = hdd_sweep_plan_value(p, i, 0);
     }
     if (!rc) {
         json_t *b = json_object();
@@ -304,7 +321,8 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
         rc = hdd_sweep_run(p, m, &o, &r, err);
     }
     size_t k = 0;
-    while (k < m->nmetrics && strcmp(m->metrics[k].name, "vibration_type") != 0) k++;
+    while (k < m->nmetrics && strcmp(m->metrics[k].name, "vibration_type") != 0)
+        k++;
     size_t n = r.npoints, counts[3] = {0, 0, 0}, failed = 0;
     double *v = NULL;
     if (!rc && !(v = malloc(n * sizeof *v))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -313,7 +331,8 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
     if (!rc) {
         fprintf(f, "%s,%s,vibration_type,eh_amplification\n", hdd_sweep_plan_key(p, 0), hdd_sweep_plan_key(p, 1));
         size_t kamp = 0;
-        while (kamp < m->nmetrics && strcmp(m->metrics[kamp].name, "eh_amplification") != 0) kamp++;
+        while (kamp < m->nmetrics && strcmp(m->metrics[kamp].name, "eh_amplification") != 0)
+            kamp++;
         char b[64];
         for (size_t i = 0; i < n; i++) {
             v[i] = r.status[i] ? NAN : r.metrics[i * m->nmetrics + k];
@@ -331,8 +350,8 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
             csv_real(f, r.metrics[i * m->nmetrics + kamp], "\n");
         }
         rc = plot_grid(os, "vibration_map.png", p, v,
-                       "vibration type: 0 sinusoidal, 1 fundamental impact, 2 high-frequency impact", "vibration type", 0,
-                       err);
+                       "vibration type: 0 sinusoidal, 1 fundamental impact, 2 high-frequency impact", "vibration type",
+                       0, err);
     }
     if (!rc) {
         json_t *o = json_object();
@@ -390,7 +409,8 @@ static int part_orbit(const stab_args *a, const hdd_actuator_params *p, const hd
     }
     for (int i = 0; i < 4; i++) {
         json_t *row = json_array();
-        for (int j = 0; j < 4; j++) json_array_append_new(row, json_real(fr.monodromy[i + 4 * j]));
+        for (int j = 0; j < 4; j++)
+            json_array_append_new(row, json_real(fr.monodromy[i + 4 * j]));
         json_array_append_new(mono, row);
     }
     json_object_set_new(sum, "floquet_multipliers", mult);
@@ -417,8 +437,18 @@ static int write_json(FILE *f, json_t *o, hdd_error *err)
 
 int hdd_cmd_stability(int argc, char **argv)
 {
-    static const char *const valued[] = {"--parts", "--map-x", "--map-y", "--bif", "--bif-transient", "--bif-samples",
-                                         "--vmap-x", "--vmap-y", "--orbit-transient", "--orbit-max-period", "-j", NULL};
+    static const char *const valued[] = {"--parts",
+                                         "--map-x",
+                                         "--map-y",
+                                         "--bif",
+                                         "--bif-transient",
+                                         "--bif-samples",
+                                         "--vmap-x",
+                                         "--vmap-y",
+                                         "--orbit-transient",
+                                         "--orbit-max-period",
+                                         "-j",
+                                         NULL};
     stab_args a;
     memset(&a, 0, sizeof a);
     int code = hdd_cli_parse(argc, argv, valued, NULL, &a.o);
@@ -449,8 +479,8 @@ int hdd_cmd_stability(int argc, char **argv)
         goto done;
     }
     /* every map spec is checked before anything is written */
-    const char *checks[][2] = {{"--map-x", DEF_MAP_X}, {"--map-y", DEF_MAP_Y}, {"--bif", DEF_BIF},
-                               {"--vmap-x", DEF_VX},   {"--vmap-y", DEF_VY}};
+    const char *checks[][2] = {
+        {"--map-x", DEF_MAP_X}, {"--map-y", DEF_MAP_Y}, {"--bif", DEF_BIF}, {"--vmap-x", DEF_VX}, {"--vmap-y", DEF_VY}};
     for (size_t c = 0; !rc && c < sizeof checks / sizeof checks[0]; c++) {
         const char *spec = hdd_cli_opt(&a.o, checks[c][0]);
         hdd_sweep_plan *pl = NULL;
@@ -514,7 +544,8 @@ int hdd_cmd_stability(int argc, char **argv)
     if (!a.o.quiet) {
         printf("contact regime: %.1f Hz (damping ratio %.4f), %.1f Hz (%.4f)\n", mc[0].freq_hz, mc[0].damping_ratio,
                mc[2].freq_hz, mc[2].damping_ratio);
-        printf("free flight:    %.1f Hz (damping ratio %.4f) and a rigid drift mode\n", mf[0].freq_hz, mf[0].damping_ratio);
+        printf("free flight:    %.1f Hz (damping ratio %.4f) and a rigid drift mode\n", mf[0].freq_hz,
+               mf[0].damping_ratio);
         json_t *pr = json_object_get(sum, "orbit_period_rev");
         if (pr && json_is_integer(pr))
             printf("periodic orbit: %lld revolution(s), max |Floquet multiplier| %.6f: %s\n",

@@ -118,7 +118,8 @@ static int plot_list(const char *arg, const hdd_sweep_model *m, int *idx, size_t
         memcpy(name, c, l);
         name[l] = '\0';
         int k = metric_index(m, name);
-        if (k < 0) return hdd_error_set(err, HDD_EUSAGE, "--plot", 0, "unknown metric '%s' (see results.csv's columns)", name);
+        if (k < 0)
+            return hdd_error_set(err, HDD_EUSAGE, "--plot", 0, "unknown metric '%s' (see results.csv's columns)", name);
         if (*n < 16) idx[(*n)++] = k;
         c = e ? e + 1 : c + l;
     }
@@ -131,12 +132,14 @@ static int write_plots(hdd_outset *os, const hdd_sweep_plan *p, const hdd_sweep_
     size_t np = hdd_sweep_plan_nparams(p), grid[2], ng = 0;
     for (size_t j = 0; j < np; j++) {
         if (hdd_sweep_plan_grid_n(p, j) == 0) {
-            if (!quiet && nplot) fprintf(stderr, "hddyn sweep: no plots for a Monte Carlo sweep (results.csv has the samples)\n");
+            if (!quiet && nplot)
+                fprintf(stderr, "hddyn sweep: no plots for a Monte Carlo sweep (results.csv has the samples)\n");
             return HDD_OK;
         }
         if (hdd_sweep_plan_grid_n(p, j) > 1) {
             if (ng == 2) {
-                if (!quiet && nplot) fprintf(stderr, "hddyn sweep: plots need one or two varying parameters; none written\n");
+                if (!quiet && nplot)
+                    fprintf(stderr, "hddyn sweep: plots need one or two varying parameters; none written\n");
                 return HDD_OK;
             }
             grid[ng++] = j;
@@ -179,8 +182,10 @@ static int write_plots(hdd_outset *os, const hdd_sweep_plan *p, const hdd_sweep_
         } else {
             size_t nx = hdd_sweep_plan_grid_n(p, grid[0]), ny = hdd_sweep_plan_grid_n(p, grid[1]);
             double *gx = x, *gy = x + nx;
-            for (size_t i = 0; i < nx; i++) gx[i] = hdd_sweep_plan_grid_value(p, grid[0], i);
-            for (size_t j = 0; j < ny; j++) gy[j] = hdd_sweep_plan_grid_value(p, grid[1], j);
+            for (size_t i = 0; i < nx; i++)
+                gx[i] = hdd_sweep_plan_grid_value(p, grid[0], i);
+            for (size_t j = 0; j < ny; j++)
+                gy[j] = hdd_sweep_plan_grid_value(p, grid[1], j);
             for (size_t i = 0; i < n; i++) {
                 size_t a = hdd_sweep_plan_grid_index(p, i, grid[0]), b = hdd_sweep_plan_grid_index(p, i, grid[1]);
                 y[a + nx * b] = r->status[i] == 0 ? r->metrics[i * r->nmetrics + (size_t)idx[q]] : NAN;
@@ -263,7 +268,8 @@ static int parse_uint(const char *opt, const char *v, unsigned long long max, un
 {
     if (!v || !*v) return hdd_error_set(err, HDD_EUSAGE, opt, 0, "needs a value");
     for (const char *c = v; *c; c++)
-        if (*c < '0' || *c > '9') return hdd_error_set(err, HDD_EUSAGE, opt, 0, "'%s' is not a non-negative integer", v);
+        if (*c < '0' || *c > '9')
+            return hdd_error_set(err, HDD_EUSAGE, opt, 0, "'%s' is not a non-negative integer", v);
     errno = 0;
     unsigned long long x = strtoull(v, NULL, 10);
     if (errno || x > max) return hdd_error_set(err, HDD_EUSAGE, opt, 0, "'%s' is too large (at most %llu)", v, max);
@@ -273,7 +279,8 @@ static int parse_uint(const char *opt, const char *v, unsigned long long max, un
 
 static int parse_args(int argc, char **argv, sweep_args *a, hdd_error *err)
 {
-    static const char *const valued[] = {"--param", "--samples", "--seed", "-j", "--jobs", "--plot", "--sync-interval", NULL};
+    static const char *const valued[] = {"--param", "--samples", "--seed",          "-j",
+                                         "--jobs",  "--plot",    "--sync-interval", NULL};
     static const char *const flags[] = {"--resume", NULL};
     memset(a, 0, sizeof *a);
     int code = hdd_cli_parse(argc, argv, valued, flags, &a->o);
@@ -281,8 +288,10 @@ static int parse_args(int argc, char **argv, sweep_args *a, hdd_error *err)
     a->params = calloc(a->o.nrest + 1, sizeof *a->params);
     if (!a->params) return 1;
     for (size_t i = 0; i + 1 < a->o.nrest; i++) {
-        if (strcmp(a->o.rest[i], "--param") == 0) a->params[a->nparams++] = a->o.rest[++i];
-        else if (strcmp(a->o.rest[i], "--resume") != 0) i++;
+        if (strcmp(a->o.rest[i], "--param") == 0)
+            a->params[a->nparams++] = a->o.rest[++i];
+        else if (strcmp(a->o.rest[i], "--resume") != 0)
+            i++;
     }
     unsigned long long v;
     const char *s = hdd_cli_opt(&a->o, "--samples");
@@ -323,7 +332,8 @@ static void args_free(sweep_args *a)
 static int gather_results(const mpi_ctx *m, const int *owner, hdd_sweep_results *r, hdd_error *err)
 {
     size_t nm = r->nmetrics, mine = 0;
-    for (size_t i = 0; i < r->npoints; i++) mine += owner[i] == m->rank;
+    for (size_t i = 0; i < r->npoints; i++)
+        mine += owner[i] == m->rank;
     unsigned long long *ix = malloc((mine ? mine : 1) * sizeof *ix);
     int *st = malloc((mine ? mine : 1) * sizeof *st);
     double *met = malloc((mine ? mine : 1) * nm * sizeof *met);
@@ -413,7 +423,8 @@ static int run_sweep(const sweep_args *a, const mpi_ctx *m)
     const hdd_key_spec *keys = hdd_actuator_keys(&nk);
     rc = hdd_sweep_actuator_create(a->o.file, a->o.sets, a->o.nsets, &act, &err);
     if (!rc) rc = hdd_sweep_plan_create(keys, nk, &plan, &err);
-    for (size_t i = 0; !rc && i < a->nparams; i++) rc = hdd_sweep_plan_add(plan, a->params[i], &err);
+    for (size_t i = 0; !rc && i < a->nparams; i++)
+        rc = hdd_sweep_plan_add(plan, a->params[i], &err);
     if (!rc) {
         hdd_sweep_plan_set_samples(plan, a->samples, (uint64_t)a->seed);
         rc = hdd_sweep_plan_finish(plan, &err);
@@ -458,7 +469,8 @@ static int run_sweep(const sweep_args *a, const mpi_ctx *m)
     /* rank 0 writes the manifest first; a rank on a host that does not share DIR writes its own */
     if (!rc && lead) rc = hdd_sweep_manifest_write(a->dir, identity, npoints, &err);
     if (m->on) MPI_Barrier(MPI_COMM_WORLD);
-    if (!rc && !lead && !file_exists(a->dir, "sweep.json")) rc = hdd_sweep_manifest_write(a->dir, identity, npoints, &err);
+    if (!rc && !lead && !file_exists(a->dir, "sweep.json"))
+        rc = hdd_sweep_manifest_write(a->dir, identity, npoints, &err);
     if (!rc) rc = hdd_sweep_results_init(&res, npoints, model->nmetrics, &err);
     size_t loaded = 0;
     if (!rc && !fresh) rc = hdd_sweep_journal_load_dir(a->dir, fp, &res, &loaded, &err);
@@ -477,7 +489,8 @@ static int run_sweep(const sweep_args *a, const mpi_ctx *m)
         code = 1;
         goto done;
     }
-    for (size_t i = 0; i < npoints; i++) owner[i] = res.done[i] ? m->rank : INT_MAX;
+    for (size_t i = 0; i < npoints; i++)
+        owner[i] = res.done[i] ? m->rank : INT_MAX;
     if (m->on) MPI_Allreduce(MPI_IN_PLACE, owner, (int)npoints, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     size_t ntodo = 0, pending = 0, already = 0;
     for (size_t i = 0; i < npoints; i++) {
@@ -520,7 +533,8 @@ static int run_sweep(const sweep_args *a, const mpi_ctx *m)
     if (any) {
         if (rc == HDD_EINTR || any == HDD_EINTR) {
             if (lead)
-                fprintf(stderr, "hddyn sweep: interrupted; finished points are in %s/journal.*: continue with --resume\n",
+                fprintf(stderr,
+                        "hddyn sweep: interrupted; finished points are in %s/journal.*: continue with --resume\n",
                         a->dir);
             code = 1;
         } else {
@@ -552,15 +566,17 @@ static int run_sweep(const sweep_args *a, const mpi_ctx *m)
             goto done;
         }
         size_t failed = 0;
-        for (size_t i = 0; i < npoints; i++) failed += res.status[i] != 0;
+        for (size_t i = 0; i < npoints; i++)
+            failed += res.status[i] != 0;
         if (failed) {
             char buf[HDD_ERROR_FILE_MAX + HDD_ERROR_MSG_MAX + 8];
             hdd_error_format(&perr, buf, sizeof buf);
-            fprintf(stderr, "hddyn sweep: %zu of %zu points failed (status column of results.csv)%s%s\n", failed, npoints,
-                    perr.code ? "; first: " : "", perr.code ? buf : "");
+            fprintf(stderr, "hddyn sweep: %zu of %zu points failed (status column of results.csv)%s%s\n", failed,
+                    npoints, perr.code ? "; first: " : "", perr.code ? buf : "");
             code = 1;
         }
-        if (!a->o.quiet) printf("hddyn sweep: %zu points, %zu failed; results in %s/results.csv\n", npoints, failed, a->dir);
+        if (!a->o.quiet)
+            printf("hddyn sweep: %zu points, %zu failed; results in %s/results.csv\n", npoints, failed, a->dir);
     }
     if (m->on) MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
 done:

@@ -28,10 +28,10 @@ extern "C" {
 #endif
 
 typedef struct hdd_stability_mode {
-    double re, im;          /* eigenvalue of A_s, 1/rev */
-    double freq_hz;         /* undamped natural frequency |lambda| / (2 pi) * rev/s */
-    double damped_freq_hz;  /* |im| / (2 pi) * rev/s */
-    double damping_ratio;   /* -re / |lambda|; NAN for lambda = 0 (the free-flight drift mode) */
+    double re, im;         /* eigenvalue of A_s, 1/rev */
+    double freq_hz;        /* undamped natural frequency |lambda| / (2 pi) * rev/s */
+    double damped_freq_hz; /* |im| / (2 pi) * rev/s */
+    double damping_ratio;  /* -re / |lambda|; NAN for lambda = 0 (the free-flight drift mode) */
 } hdd_stability_mode;
 
 /* Eigenvalues of a real 4x4 column-major matrix (LAPACK dgeev). 0 or HDD_ELAPACK. */
@@ -62,16 +62,16 @@ typedef struct hdd_floquet_opts {
 void hdd_floquet_opts_default(hdd_floquet_opts *o);
 
 typedef struct hdd_floquet_result {
-    size_t period_rev;       /* m */
-    int detected;            /* 1 when the period was seen in the Poincare samples before Newton */
-    double tau0, z0[4];      /* a point of the orbit (tau0 a whole revolution) */
+    size_t period_rev;  /* m */
+    int detected;       /* 1 when the period was seen in the Poincare samples before Newton */
+    double tau0, z0[4]; /* a point of the orbit (tau0 a whole revolution) */
     double monodromy[16];
     double mult_re[4], mult_im[4]; /* Floquet multipliers, by modulus, descending */
     double max_modulus;
-    int stable;              /* max_modulus < 1 */
-    size_t transitions;      /* contact transitions per period */
-    int iterations;          /* Newton iterations */
-    double residual;         /* |Phi_m(z0) - z0| at the end */
+    int stable;         /* max_modulus < 1 */
+    size_t transitions; /* contact transitions per period */
+    int iterations;     /* Newton iterations */
+    double residual;    /* |Phi_m(z0) - z0| at the end */
 } hdd_floquet_result;
 
 /* Finds the periodic orbit of the scenario (one seek at tau = 0, so that the forcing is

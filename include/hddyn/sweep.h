@@ -81,7 +81,7 @@ int hdd_sweep_plan_finish(hdd_sweep_plan *p, hdd_error *err);
 
 size_t hdd_sweep_plan_npoints(const hdd_sweep_plan *p);
 size_t hdd_sweep_plan_nparams(const hdd_sweep_plan *p);
-const char *hdd_sweep_plan_key(const hdd_sweep_plan *p, size_t j);          /* "bearing.R" */
+const char *hdd_sweep_plan_key(const hdd_sweep_plan *p, size_t j); /* "bearing.R" */
 hdd_sweep_kind hdd_sweep_plan_kind(const hdd_sweep_plan *p, size_t j);
 /* Grid parameter j: number of values and value i (NAN for a word of a list). Monte Carlo
  * parameters have no grid values (0). */
@@ -101,9 +101,9 @@ const char *hdd_sweep_plan_describe(const hdd_sweep_plan *p);
 /* ---- Model: what one point computes ---- */
 
 typedef enum hdd_sweep_metric_kind {
-    HDD_METRIC_REAL = 0,   /* written in shortest round-trip form */
-    HDD_METRIC_INT,        /* an integer held in a double */
-    HDD_METRIC_CATEGORY    /* index into `categories`, written as the word */
+    HDD_METRIC_REAL = 0, /* written in shortest round-trip form */
+    HDD_METRIC_INT,      /* an integer held in a double */
+    HDD_METRIC_CATEGORY  /* index into `categories`, written as the word */
 } hdd_sweep_metric_kind;
 
 typedef struct hdd_sweep_metric {
@@ -131,9 +131,9 @@ typedef struct hdd_sweep_model {
 
 typedef struct hdd_sweep_results {
     size_t npoints, nmetrics;
-    double *metrics;        /* npoints x nmetrics, row-major: metrics[i * nmetrics + k] */
-    int *status;            /* per point: 0 ok, negative: the point failed */
-    unsigned char *done;    /* per point: 1 when evaluated (or loaded from the journal) */
+    double *metrics;     /* npoints x nmetrics, row-major: metrics[i * nmetrics + k] */
+    int *status;         /* per point: 0 ok, negative: the point failed */
+    unsigned char *done; /* per point: 1 when evaluated (or loaded from the journal) */
 } hdd_sweep_results;
 
 int hdd_sweep_results_init(hdd_sweep_results *r, size_t npoints, size_t nmetrics, hdd_error *err);
@@ -186,8 +186,7 @@ int hdd_sweep_journal_remove_all(const char *dir, hdd_error *err);
 /* Builds the identity text: "hddyn-sweep 1\nmodel <name>\nmetrics ...\n<plan>\nbase:\n<base>".
  * `base` is the canonical text of the base scenario (every key=value). Caller frees with
  * hdd_free. */
-int hdd_sweep_identity(const hdd_sweep_plan *p, const hdd_sweep_model *m, const char *base, char **out,
-                       hdd_error *err);
+int hdd_sweep_identity(const hdd_sweep_plan *p, const hdd_sweep_model *m, const char *base, char **out, hdd_error *err);
 int hdd_sweep_manifest_write(const char *dir, const char *identity, size_t npoints, hdd_error *err);
 /* *present = 0 when DIR/sweep.json does not exist. When it exists and records another
  * identity: HDD_EPARSE ("DIR holds a different sweep"). */
@@ -196,16 +195,16 @@ int hdd_sweep_manifest_check(const char *dir, const char *identity, int *present
 /* ---- Execution ---- */
 
 typedef struct hdd_sweep_run_opts {
-    int threads;                 /* OpenMP threads; 0 = the OpenMP default */
-    const size_t *points;        /* indices to evaluate; NULL: every point not yet done */
+    int threads;          /* OpenMP threads; 0 = the OpenMP default */
+    const size_t *points; /* indices to evaluate; NULL: every point not yet done */
     size_t npoints;
-    hdd_sweep_journal *journal;  /* NULL: keep results in memory only */
+    hdd_sweep_journal *journal; /* NULL: keep results in memory only */
     /* Called from one thread at a time, at most every `progress_interval` s (and at the end). */
     void (*progress)(void *ud, size_t done, size_t total, double elapsed_s);
     void *progress_ud;
     double progress_interval;
     const volatile sig_atomic_t *cancel; /* when *cancel != 0, stops after the points in flight */
-    hdd_error *point_error;      /* receives the message of the first failed point (may be NULL) */
+    hdd_error *point_error;              /* receives the message of the first failed point (may be NULL) */
 } hdd_sweep_run_opts;
 
 /* Evaluates the points into r (already initialised for the plan and model) and journals them.

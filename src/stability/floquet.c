@@ -30,7 +30,8 @@ static void mul4(const double *A, const double *B, double *C)
     for (int j = 0; j < 4; j++)
         for (int i = 0; i < 4; i++) {
             double s = 0;
-            for (int k = 0; k < 4; k++) s += A[i + 4 * k] * B[k + 4 * j];
+            for (int k = 0; k < 4; k++)
+                s += A[i + 4 * k] * B[k + 4 * j];
             t[i + 4 * j] = s;
         }
     memcpy(C, t, sizeof t);
@@ -49,14 +50,16 @@ int hdd_stability_monodromy(const hdd_actuator_params *p, double tau0, const dou
     int rc = hdd_expm_work_create(4, &w, err);
     if (rc) return rc;
     memset(M, 0, 16 * sizeof *M);
-    for (int i = 0; i < 4; i++) M[i + 4 * i] = 1.0;
+    for (int i = 0; i < 4; i++)
+        M[i + 4 * i] = 1.0;
     const double n[4] = {1.0, 0.0, p->nd.L2, 0.0}; /* grad Y_p */
     int side = hdd_actuator_side_of(p, z0);
     double t = tau0, E[16];
     for (size_t k = 0; k < nev && !rc; k++) {
         const hdd_actuator_event *e = &ev[k];
         if (e->tau < t || e->tau > tau0 + T) {
-            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "monodromy: event %zu at tau %.17g is outside the period", k, e->tau);
+            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "monodromy: event %zu at tau %.17g is outside the period", k,
+                               e->tau);
             break;
         }
         if ((rc = hdd_expm(w, 4, reg[side + 1].A, 4, e->tau - t, E, 4, err))) break;
@@ -66,7 +69,8 @@ int hdd_stability_monodromy(const hdd_actuator_params *p, double tau0, const dou
             next = e->side; /* both sides are one regime: nothing jumps */
         } else if (e->kind == HDD_ACTUATOR_ONSET) {
             if (side != 0) {
-                rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "monodromy: onset at tau %.17g while in contact", e->tau);
+                rc =
+                    hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "monodromy: onset at tau %.17g while in contact", e->tau);
                 break;
             }
             next = e->side;
@@ -92,14 +96,16 @@ int hdd_stability_monodromy(const hdd_actuator_params *p, double tau0, const dou
             /* the crossing speed n^T f- is the impact velocity; at a grazing contact it vanishes
              * and the flow is not differentiable there */
             if (!(fabs(nf) > 1e-12 * (fscale > 0 ? fscale : 1))) {
-                rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0,
-                                   "monodromy: grazing transition at tau %.17g (crossing speed %.3g): no saltation matrix",
-                                   e->tau, nf);
+                rc = hdd_error_set(
+                    err, HDD_ENUMERIC, NULL, 0,
+                    "monodromy: grazing transition at tau %.17g (crossing speed %.3g): no saltation matrix", e->tau,
+                    nf);
                 break;
             }
             double S[16];
             for (int j = 0; j < 4; j++)
-                for (int i = 0; i < 4; i++) S[i + 4 * j] = (i == j) + d[i] * n[j] / nf;
+                for (int i = 0; i < 4; i++)
+                    S[i + 4 * j] = (i == j) + d[i] * n[j] / nf;
             mul4(S, M, M);
         }
         side = next;
@@ -114,7 +120,8 @@ int hdd_stability_monodromy(const hdd_actuator_params *p, double tau0, const dou
 static double norm_inf(const double *v, int n)
 {
     double m = 0;
-    for (int i = 0; i < n; i++) m = fmax(m, fabs(v[i]));
+    for (int i = 0; i < n; i++)
+        m = fmax(m, fabs(v[i]));
     return m;
 }
 
@@ -151,7 +158,8 @@ static int period_map(runner *r, double tau0, const double z[4], double F[4], hd
     if (res->nevents < res->summary.events)
         return hdd_error_set(err, HDD_ELIMIT, NULL, 0, "orbit: %zu transitions exceed the %zu stored events",
                              res->summary.events, res->nevents);
-    for (int i = 0; i < 4; i++) F[i] = res->z_final[i] - z[i];
+    for (int i = 0; i < 4; i++)
+        F[i] = res->z_final[i] - z[i];
     if (!hdd_all_finite(F, 4)) return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "orbit: the period map is not finite");
     return HDD_OK;
 }
@@ -188,7 +196,8 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
             break;
         }
         if (it == fo->max_iter) {
-            rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0, "Newton: |F| = %.3g after %d iterations (period %zu)", resid, it, m);
+            rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0, "Newton: |F| = %.3g after %d iterations (period %zu)", resid,
+                               it, m);
             break;
         }
         /* (M - I) dz = -F */
@@ -207,14 +216,16 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
         }
         double lambda = 1.0, zt[4], Ft[4];
         for (;;) {
-            for (int i = 0; i < 4; i++) zt[i] = z[i] + lambda * d[i];
+            for (int i = 0; i < 4; i++)
+                zt[i] = z[i] + lambda * d[i];
             hdd_error e;
             hdd_error_clear(&e);
             int trc = period_map(&r, tau0, zt, Ft, &e);
             if (!trc && norm_inf(Ft, 4) < resid) break;
             lambda *= 0.5;
             if (lambda < 1e-6) {
-                rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0, "Newton: no step reduces |F| = %.3g (period %zu)", resid, m);
+                rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0, "Newton: no step reduces |F| = %.3g (period %zu)", resid,
+                                   m);
                 break;
             }
         }
@@ -240,7 +251,7 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
     oo.keep_history = 0;
     oo.reference = 0;
     double spr = floor(1.0 / oo.dt + 0.5); /* output steps per revolution */
-    size_t K = 2 * fo->max_period + 1;      /* Poincare samples after the transient */
+    size_t K = 2 * fo->max_period + 1;     /* Poincare samples after the transient */
     double transient = floor(fo->transient_revs);
     oo.revolutions = transient + (double)K - 1;
     oo.sample_every = (size_t)spr;
@@ -295,13 +306,14 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
         return hdd_error_set(err, HDD_ENOCONV, NULL, 0,
                              "no periodic orbit of period <= %zu revolutions found after %.0f revolutions of transient "
                              "(Poincare samples %s; last attempt: %s)",
-                             fo->max_period, transient, m_seen ? "repeat" : "do not repeat", e.msg[0] ? e.msg : "Newton did not converge");
+                             fo->max_period, transient, m_seen ? "repeat" : "do not repeat",
+                             e.msg[0] ? e.msg : "Newton did not converge");
     rc = hdd_stability_eig4(out->monodromy, out->mult_re, out->mult_im, err);
     if (rc) return rc;
     /* by modulus, descending */
     for (int i = 1; i < 4; i++)
-        for (int j = i; j > 0 && hypot(out->mult_re[j], out->mult_im[j]) > hypot(out->mult_re[j - 1], out->mult_im[j - 1]);
-             j--) {
+        for (int j = i;
+             j > 0 && hypot(out->mult_re[j], out->mult_im[j]) > hypot(out->mult_re[j - 1], out->mult_im[j - 1]); j--) {
             double t = out->mult_re[j];
             out->mult_re[j] = out->mult_re[j - 1];
             out->mult_re[j - 1] = t;

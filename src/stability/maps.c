@@ -53,7 +53,8 @@ static int bif_point(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_
     if (!rc) {
         const hdd_actuator_result *res = hdd_actuator_work_result(w);
         if (res->nsamples < ns)
-            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: %zu Poincare samples, %zu expected", res->nsamples, ns);
+            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: %zu Poincare samples, %zu expected",
+                               res->nsamples, ns);
         for (size_t k = 0; !rc && k < ns; k++) {
             const double *row = res->samples + k * HDD_ACTUATOR_SAMPLE_COLS;
             Yp[k] = hdd_actuator_Yp(&ap, row + 1);
@@ -72,7 +73,8 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
                               hdd_error *err)
 {
     size_t n = hdd_sweep_plan_npoints(p);
-    if (hdd_sweep_plan_nparams(p) > 8) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at most 8 parameters");
+    if (hdd_sweep_plan_nparams(p) > 8)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at most 8 parameters");
     if (nsamples < 1) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at least one sample");
     int nt = threads > 0 ? threads : omp_get_max_threads();
     int have = 0;
@@ -83,7 +85,8 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
         int rc = bif_point(a, p, i, transient_revs, nsamples, Yp + i * nsamples, Eh + i * nsamples, &e);
         status[i] = rc;
         if (rc) {
-            for (size_t k = 0; k < nsamples; k++) Yp[i * nsamples + k] = Eh[i * nsamples + k] = NAN;
+            for (size_t k = 0; k < nsamples; k++)
+                Yp[i * nsamples + k] = Eh[i * nsamples + k] = NAN;
 #pragma omp critical(hdd_bif_err)
             if (!have) {
                 have = 1;

@@ -45,7 +45,8 @@ int hdd_stability_modes(const hdd_actuator_params *p, int side, hdd_stability_mo
          * defective double eigenvalue, which rounding perturbs by O(sqrt(eps) |A|) ~ 1e-8 |A|,
          * so "zero" means |lambda| <= 1e-6 |A|; the physical modes are far above that. */
         double scale = 0;
-        for (int k = 0; k < 16; k++) scale = fmax(scale, fabs(reg.A[k]));
+        for (int k = 0; k < 16; k++)
+            scale = fmax(scale, fabs(reg.A[k]));
         m[i].damping_ratio = mag > 1e-6 * scale ? -re[i] / mag : NAN;
     }
     /* sort: natural frequency descending, then positive imaginary part first */

@@ -48,11 +48,11 @@ static const hdd_sweep_metric actuator_metrics[M_COUNT] = {
 };
 
 struct hdd_sweep_actuator {
-    char *file;       /* path, for error messages, or NULL */
-    char *text;       /* the file's contents, read once */
+    char *file; /* path, for error messages, or NULL */
+    char *text; /* the file's contents, read once */
     char **sets;
     size_t nsets;
-    char *base;       /* canonical text */
+    char *base; /* canonical text */
     hdd_sweep_model model;
 };
 
@@ -96,8 +96,10 @@ static int read_file(const char *path, char **out, hdd_error *err)
         buf = nb;
         cap *= 2;
     }
-    if (!buf) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    else if (ferror(f)) rc = hdd_error_set(err, HDD_EIO, path, 0, "read error");
+    if (!buf)
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    else if (ferror(f))
+        rc = hdd_error_set(err, HDD_EIO, path, 0, "read error");
     fclose(f);
     if (rc) {
         hdd_free(buf);
@@ -116,7 +118,8 @@ static int base_scenario(const hdd_sweep_actuator *a, hdd_scenario **out, hdd_er
     hdd_scenario *sc = NULL;
     int rc = hdd_scenario_create(keys, nk, &sc, err);
     if (!rc && a->text) rc = hdd_scenario_load_string(sc, a->file, a->text, err);
-    for (size_t i = 0; !rc && i < a->nsets; i++) rc = hdd_scenario_set(sc, a->sets[i], err);
+    for (size_t i = 0; !rc && i < a->nsets; i++)
+        rc = hdd_scenario_set(sc, a->sets[i], err);
     if (rc) {
         hdd_scenario_free(sc);
         return rc;
@@ -166,10 +169,40 @@ static void ref_key(const hdd_actuator_params *p, const hdd_actuator_options *o,
 {
     const hdd_actuator_dim *d = &p->dim;
     const hdd_actuator_nondim *n = &p->nd;
-    double v[] = {d->M, d->J, d->l1, d->l2, d->l3, d->l, d->k, d->kh, d->c, d->K1, d->K2, d->rpm, d->a,
-                  n->Omega1, n->Omegah, n->eta1, n->zeta, n->Omega2, n->eta2, n->alpha, n->L1, n->L2, n->L3,
-                  (double)p->contact, p->step, p->seek_interval, p->runout_phase_deg,
-                  (double)o->method, o->dt, o->revolutions, o->rtol, o->atol, o->steady_revs, o->settle_tol,
+    double v[] = {d->M,
+                  d->J,
+                  d->l1,
+                  d->l2,
+                  d->l3,
+                  d->l,
+                  d->k,
+                  d->kh,
+                  d->c,
+                  d->K1,
+                  d->K2,
+                  d->rpm,
+                  d->a,
+                  n->Omega1,
+                  n->Omegah,
+                  n->eta1,
+                  n->zeta,
+                  n->Omega2,
+                  n->eta2,
+                  n->alpha,
+                  n->L1,
+                  n->L2,
+                  n->L3,
+                  (double)p->contact,
+                  p->step,
+                  p->seek_interval,
+                  p->runout_phase_deg,
+                  (double)o->method,
+                  o->dt,
+                  o->revolutions,
+                  o->rtol,
+                  o->atol,
+                  o->steady_revs,
+                  o->settle_tol,
                   (double)o->max_events_per_step};
     memset(k, 0, REF_KEY_N * sizeof *k);
     memcpy(k, v, sizeof v);
@@ -240,9 +273,12 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
         if (want_ref) {
             amp = (isfinite(ref) && ref > 0) ? s->max_abs_Eh / ref : NAN;
             int separated = s->separations_steady > 0 || s->contact_fraction < 1.0;
-            if (!separated) type = HDD_ACTUATOR_SINUSOIDAL;
-            else if (isfinite(amp) && amp <= o.fundamental_max_amp) type = HDD_ACTUATOR_FUNDAMENTAL_IMPACT;
-            else type = HDD_ACTUATOR_HIGH_FREQUENCY_IMPACT;
+            if (!separated)
+                type = HDD_ACTUATOR_SINUSOIDAL;
+            else if (isfinite(amp) && amp <= o.fundamental_max_amp)
+                type = HDD_ACTUATOR_FUNDAMENTAL_IMPACT;
+            else
+                type = HDD_ACTUATOR_HIGH_FREQUENCY_IMPACT;
         } else if (p.nd.R > 0) {
             ref = NAN; /* reference = false in the scenario: as the actuator reports it */
         } else {
@@ -285,7 +321,8 @@ static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
     if (!rc && !(a->base = hdd_malloc(cap))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; !rc && i < nk; i++) {
         const char *t = hdd_scenario_text(sc, keys[i].section, keys[i].key);
-        len += (size_t)snprintf(a->base + len, cap - len, "%s.%s=%s\n", keys[i].section, keys[i].key, t ? t : "(unset)");
+        len +=
+            (size_t)snprintf(a->base + len, cap - len, "%s.%s=%s\n", keys[i].section, keys[i].key, t ? t : "(unset)");
     }
     if (!rc && nk == 0) a->base[0] = '\0';
     hdd_scenario_free(sc);
@@ -300,14 +337,18 @@ int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t 
     if (!a) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     int rc = HDD_OK;
     if (file) {
-        if (!(a->file = hdd_strdup(file))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        else rc = read_file(file, &a->text, err);
+        if (!(a->file = hdd_strdup(file)))
+            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        else
+            rc = read_file(file, &a->text, err);
     }
     if (!rc && nsets && !(a->sets = hdd_calloc(nsets, sizeof *a->sets)))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; !rc && i < nsets; i++) {
-        if (!(a->sets[i] = hdd_strdup(sets[i]))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        else a->nsets++;
+        if (!(a->sets[i] = hdd_strdup(sets[i])))
+            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        else
+            a->nsets++;
     }
     if (!rc) rc = build_base_text(a, err);
     if (rc) {
@@ -328,7 +369,8 @@ int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t 
 void hdd_sweep_actuator_free(hdd_sweep_actuator *a)
 {
     if (!a) return;
-    for (size_t i = 0; i < a->nsets; i++) hdd_free(a->sets[i]);
+    for (size_t i = 0; i < a->nsets; i++)
+        hdd_free(a->sets[i]);
     hdd_free(a->sets);
     hdd_free(a->file);
     hdd_free(a->text);
@@ -336,8 +378,14 @@ void hdd_sweep_actuator_free(hdd_sweep_actuator *a)
     hdd_free(a);
 }
 
-const hdd_sweep_model *hdd_sweep_actuator_model(const hdd_sweep_actuator *a) { return &a->model; }
-const char *hdd_sweep_actuator_base(const hdd_sweep_actuator *a) { return a->base; }
+const hdd_sweep_model *hdd_sweep_actuator_model(const hdd_sweep_actuator *a)
+{
+    return &a->model;
+}
+const char *hdd_sweep_actuator_base(const hdd_sweep_actuator *a)
+{
+    return a->base;
+}
 
 int hdd_sweep_actuator_check(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, hdd_error *err)
 {
@@ -372,8 +420,8 @@ int hdd_sweep_actuator_check(const hdd_sweep_actuator *a, const hdd_sweep_plan *
             }
             char detail[HDD_ERROR_FILE_MAX + HDD_ERROR_MSG_MAX + 8];
             hdd_error_format(&e, detail, sizeof detail);
-            rc = hdd_error_set(err, HDD_EPARSE, "--param", 0, "point %zu (%s) is not a valid actuator run: %s", i, settings,
-                               detail);
+            rc = hdd_error_set(err, HDD_EPARSE, "--param", 0, "point %zu (%s) is not a valid actuator run: %s", i,
+                               settings, detail);
         }
     }
     hdd_scenario_free(sc);

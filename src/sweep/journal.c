@@ -39,7 +39,7 @@ struct hdd_sweep_journal {
     int mu_ok;
     double sync_interval, last_sync;
     int dirty;
-    int failed;          /* first error code */
+    int failed; /* first error code */
     char failmsg[256];
 };
 
@@ -50,7 +50,10 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-static size_t record_size(size_t nmetrics) { return 24 + 8 * nmetrics; }
+static size_t record_size(size_t nmetrics)
+{
+    return 24 + 8 * nmetrics;
+}
 
 static void make_header(unsigned char h[JHEADER], uint64_t fp, size_t nmetrics)
 {
@@ -120,8 +123,8 @@ static int check_header(int fd, const char *path, uint64_t fp, size_t nmetrics, 
 
 /* Scans records from the current position; calls fn for each valid one; returns the number
  * of valid records before the first invalid or short one. */
-static long scan_records(int fd, size_t recsize, unsigned char *buf,
-                         void (*fn)(const unsigned char *rec, void *ud), void *ud, int *io_error)
+static long scan_records(int fd, size_t recsize, unsigned char *buf, void (*fn)(const unsigned char *rec, void *ud),
+                         void *ud, int *io_error)
 {
     long n = 0;
     *io_error = 0;
@@ -295,7 +298,10 @@ static void load_one(const unsigned char *rec, void *ud)
     c->loaded++;
 }
 
-static int is_journal_name(const char *name) { return strncmp(name, JPREFIX, strlen(JPREFIX)) == 0 && name[strlen(JPREFIX)]; }
+static int is_journal_name(const char *name)
+{
+    return strncmp(name, JPREFIX, strlen(JPREFIX)) == 0 && name[strlen(JPREFIX)];
+}
 
 int hdd_sweep_journal_load_dir(const char *dir, uint64_t fingerprint, hdd_sweep_results *r, size_t *loaded,
                                hdd_error *err)
@@ -329,11 +335,13 @@ int hdd_sweep_journal_load_dir(const char *dir, uint64_t fingerprint, hdd_sweep_
             rc = hdd_error_set(err, HDD_EIO, path, 0, "cannot open: %s", strerror(errno));
         } else {
             int h = check_header(fd, path, fingerprint, r->nmetrics, err);
-            if (h < 0) rc = h;
+            if (h < 0)
+                rc = h;
             else if (h > 0) {
                 int ioe;
                 scan_records(fd, recsize, buf, load_one, &c, &ioe);
-                if (ioe) rc = hdd_error_set(err, HDD_EIO, path, 0, "cannot read: %s", strerror(ioe));
+                if (ioe)
+                    rc = hdd_error_set(err, HDD_EIO, path, 0, "cannot read: %s", strerror(ioe));
                 else if (c.out_of_range)
                     rc = hdd_error_set(err, HDD_EPARSE, path, 0, "record for point %zu, beyond the sweep's %zu points",
                                        c.bad_index, r->npoints);

@@ -12,12 +12,12 @@
 
 #define MANIFEST "sweep.json"
 
-int hdd_sweep_identity(const hdd_sweep_plan *p, const hdd_sweep_model *m, const char *base, char **out,
-                       hdd_error *err)
+int hdd_sweep_identity(const hdd_sweep_plan *p, const hdd_sweep_model *m, const char *base, char **out, hdd_error *err)
 {
     *out = NULL;
     size_t len = 64 + strlen(m->name) + strlen(hdd_sweep_plan_describe(p)) + strlen(base);
-    for (size_t k = 0; k < m->nmetrics; k++) len += strlen(m->metrics[k].name) + 1;
+    for (size_t k = 0; k < m->nmetrics; k++)
+        len += strlen(m->metrics[k].name) + 1;
     char *s = hdd_malloc(len);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     size_t at = (size_t)snprintf(s, len, "hddyn-sweep 1\nmodel %s\nmetrics ", m->name);
@@ -77,13 +77,16 @@ int hdd_sweep_manifest_check(const char *dir, const char *identity, int *present
     else if (strcmp(id, identity) != 0) {
         /* name the first line that differs, to tell the user what changed */
         const char *a = id, *b = identity;
-        while (*a && *a == *b) a++, b++;
-        while (a > id && a[-1] != '\n') a--;
+        while (*a && *a == *b)
+            a++, b++;
+        while (a > id && a[-1] != '\n')
+            a--;
         const char *ea = strchr(a, '\n');
         int la = ea ? (int)(ea - a) : (int)strlen(a);
-        rc = hdd_error_set(err, HDD_EPARSE, path, 0,
-                           "%s holds a different sweep (it has \"%.*s\"): resume it with its own settings, or use another --out",
-                           dir, la, a);
+        rc = hdd_error_set(
+            err, HDD_EPARSE, path, 0,
+            "%s holds a different sweep (it has \"%.*s\"): resume it with its own settings, or use another --out", dir,
+            la, a);
     }
     json_decref(o);
     return rc;

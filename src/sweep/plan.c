@@ -14,11 +14,11 @@ typedef struct sweep_param {
     char key[HDD_SWEEP_KEY_MAX];
     const hdd_key_spec *spec;
     hdd_sweep_kind kind;
-    double a, b;       /* lin/log/uniform range; normal mean (a) and sd (b) */
-    size_t n;          /* grid values */
-    double *value;     /* grid: n values (NAN for words) */
-    char **word;       /* list: n words (NULL for numbers) */
-    size_t stride;     /* grid: points between successive values of this parameter */
+    double a, b;   /* lin/log/uniform range; normal mean (a) and sd (b) */
+    size_t n;      /* grid values */
+    double *value; /* grid: n values (NAN for words) */
+    char **word;   /* list: n words (NULL for numbers) */
+    size_t stride; /* grid: points between successive values of this parameter */
 } sweep_param;
 
 struct hdd_sweep_plan {
@@ -47,7 +47,8 @@ int hdd_sweep_plan_create(const hdd_key_spec *specs, size_t n, hdd_sweep_plan **
 static void param_free(sweep_param *q)
 {
     if (q->word)
-        for (size_t i = 0; i < q->n; i++) hdd_free(q->word[i]);
+        for (size_t i = 0; i < q->n; i++)
+            hdd_free(q->word[i]);
     hdd_free(q->word);
     hdd_free(q->value);
 }
@@ -55,7 +56,8 @@ static void param_free(sweep_param *q)
 void hdd_sweep_plan_free(hdd_sweep_plan *p)
 {
     if (!p) return;
-    for (size_t j = 0; j < p->nparams; j++) param_free(&p->param[j]);
+    for (size_t j = 0; j < p->nparams; j++)
+        param_free(&p->param[j]);
     hdd_free(p->param);
     hdd_free(p->describe);
     hdd_free(p);
@@ -82,8 +84,9 @@ static int check_number(const char *arg, const hdd_key_spec *s, double v, const 
     int lo_bad = (s->flags & HDD_KEY_MIN_OPEN) ? !(v > s->min) : !(v >= s->min);
     int hi_bad = (s->flags & HDD_KEY_MAX_OPEN) ? !(v < s->max) : !(v <= s->max);
     if (lo_bad || hi_bad)
-        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: %s %.17g is outside the range of %s.%s: %s%.17g, %.17g%s", arg,
-                             what, v, s->section, s->key, (s->flags & HDD_KEY_MIN_OPEN) ? "(" : "[", s->min, s->max,
+        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0,
+                             "%s: %s %.17g is outside the range of %s.%s: %s%.17g, %.17g%s", arg, what, v, s->section,
+                             s->key, (s->flags & HDD_KEY_MIN_OPEN) ? "(" : "[", s->min, s->max,
                              (s->flags & HDD_KEY_MAX_OPEN) ? ")" : "]");
     return HDD_OK;
 }
@@ -146,8 +149,8 @@ static int parse_count(const char *arg, const char *text, size_t *n, hdd_error *
     if (errno || v < 1)
         return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: the count n must be at least 1 (got %s)", arg, text);
     if ((unsigned long long)v > HDD_SWEEP_MAX_POINTS)
-        return hdd_error_set(err, HDD_ELIMIT, PARAM_ERR, 0, "%s: the count n %s exceeds the limit of %zu points", arg, text,
-                             HDD_SWEEP_MAX_POINTS);
+        return hdd_error_set(err, HDD_ELIMIT, PARAM_ERR, 0, "%s: the count n %s exceeds the limit of %zu points", arg,
+                             text, HDD_SWEEP_MAX_POINTS);
     *n = (size_t)v;
     return HDD_OK;
 }
@@ -164,7 +167,8 @@ static int alloc_grid(sweep_param *q, size_t n, int words, hdd_error *err)
 static int parse_list(const char *arg, const char *text, sweep_param *q, hdd_error *err)
 {
     size_t n = 1;
-    for (const char *c = text; *c; c++) n += *c == ',';
+    for (const char *c = text; *c; c++)
+        n += *c == ',';
     int numeric = q->spec->type == HDD_KEY_REAL || q->spec->type == HDD_KEY_INT;
     int rc = alloc_grid(q, n, !numeric, err);
     if (rc) return rc;
@@ -174,7 +178,8 @@ static int parse_list(const char *arg, const char *text, sweep_param *q, hdd_err
         size_t len = e ? (size_t)(e - c) : strlen(c);
         char item[128];
         if (len == 0) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: list item %zu is empty", arg, i + 1);
-        if (len >= sizeof item) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: list item %zu is too long", arg, i + 1);
+        if (len >= sizeof item)
+            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: list item %zu is too long", arg, i + 1);
         memcpy(item, c, len);
         item[len] = '\0';
         if (numeric) {
@@ -214,14 +219,18 @@ static int parse_spec(const char *arg, char *text, sweep_param *q, hdd_error *er
             return rc;
         if (q->kind == HDD_SWEEP_LOG && (q->a == 0.0 || q->b == 0.0 || (q->a < 0.0) != (q->b < 0.0)))
             return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0,
-                                 "%s: a log range must not include or cross zero (a = %.17g, b = %.17g)", arg, q->a, q->b);
+                                 "%s: a log range must not include or cross zero (a = %.17g, b = %.17g)", arg, q->a,
+                                 q->b);
         if ((rc = alloc_grid(q, n, 0, err))) return rc;
         for (size_t i = 0; i < n; i++) {
             double t = n > 1 ? (double)i / (double)(n - 1) : 0.0;
             double v;
-            if (i == 0) v = q->a;
-            else if (i == n - 1) v = q->b;
-            else if (q->kind == HDD_SWEEP_LIN) v = q->a + (q->b - q->a) * t;
+            if (i == 0)
+                v = q->a;
+            else if (i == n - 1)
+                v = q->b;
+            else if (q->kind == HDD_SWEEP_LIN)
+                v = q->a + (q->b - q->a) * t;
             else /* in decades, so that decade points such as 1e-4 come out exact */
                 v = copysign(pow(10.0, log10(fabs(q->a)) + (log10(fabs(q->b)) - log10(fabs(q->a))) * t), q->a);
             if ((rc = check_number(arg, q->spec, v, "value", err))) return rc;
@@ -238,24 +247,30 @@ static int parse_spec(const char *arg, char *text, sweep_param *q, hdd_error *er
             (rc = parse_num(arg, f[2], q->kind == HDD_SWEEP_NORMAL ? "sd" : "b", &q->b, err)))
             return rc;
         if (q->kind == HDD_SWEEP_NORMAL && q->b < 0.0)
-            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: the standard deviation must be >= 0 (got %.17g)", arg, q->b);
+            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: the standard deviation must be >= 0 (got %.17g)",
+                                 arg, q->b);
         if (q->kind == HDD_SWEEP_UNIFORM && !(q->a < q->b))
-            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: uniform:a:b needs a < b (got %.17g, %.17g)", arg, q->a, q->b);
+            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: uniform:a:b needs a < b (got %.17g, %.17g)", arg,
+                                 q->a, q->b);
         if (q->spec->type == HDD_KEY_INT)
-            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: %s.%s is an integer key: random draws need a real key", arg,
-                                 q->spec->section, q->spec->key);
+            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0,
+                                 "%s: %s.%s is an integer key: random draws need a real key", arg, q->spec->section,
+                                 q->spec->key);
         return HDD_OK;
     }
-    return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0,
-                         "%s: unknown spec kind '%s' (expected v1,v2,..., lin:a:b:n, log:a:b:n, normal:mean:sd or uniform:a:b)",
-                         arg, kind);
+    return hdd_error_set(
+        err, HDD_EPARSE, PARAM_ERR, 0,
+        "%s: unknown spec kind '%s' (expected v1,v2,..., lin:a:b:n, log:a:b:n, normal:mean:sd or uniform:a:b)", arg,
+        kind);
 }
 
 int hdd_sweep_plan_add(hdd_sweep_plan *p, const char *arg, hdd_error *err)
 {
     p->finished = 0;
     const char *eq = strchr(arg, '=');
-    if (!eq) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "'%s': expected KEY=SPEC, e.g. bearing.R=log:1e-5:1e-1:9", arg);
+    if (!eq)
+        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "'%s': expected KEY=SPEC, e.g. bearing.R=log:1e-5:1e-1:9",
+                             arg);
     size_t lk = (size_t)(eq - arg);
     if (lk == 0) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "'%s': the key is missing before '='", arg);
     if (lk >= HDD_SWEEP_KEY_MAX) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "'%s': the key is too long", arg);
@@ -266,15 +281,19 @@ int hdd_sweep_plan_add(hdd_sweep_plan *p, const char *arg, hdd_error *err)
     q.key[lk] = '\0';
     q.spec = find_key(p, q.key);
     if (!q.spec)
-        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: unknown scenario key '%s' (see hddyn help sweep)", arg, q.key);
+        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: unknown scenario key '%s' (see hddyn help sweep)", arg,
+                             q.key);
     if (q.spec->type == HDD_KEY_REAL_LIST)
-        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: %s is a list-valued key and cannot be swept", arg, q.key);
+        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: %s is a list-valued key and cannot be swept", arg,
+                             q.key);
     for (size_t j = 0; j < p->nparams; j++) {
         const hdd_key_spec *o = p->param[j].spec;
         if (o == q.spec) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: %s is swept twice", arg, q.key);
-        if (o->group && q.spec->group && strcmp(o->group, q.spec->group) == 0 && strcmp(o->section, q.spec->section) == 0)
-            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: %s and %s are two forms of one parameter: sweep one of them",
-                                 arg, p->param[j].key, q.key);
+        if (o->group && q.spec->group && strcmp(o->group, q.spec->group) == 0 &&
+            strcmp(o->section, q.spec->section) == 0)
+            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0,
+                                 "%s: %s and %s are two forms of one parameter: sweep one of them", arg,
+                                 p->param[j].key, q.key);
     }
     char *text = hdd_strdup(eq + 1);
     if (!text) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -305,7 +324,10 @@ void hdd_sweep_plan_set_samples(hdd_sweep_plan *p, size_t samples, uint64_t seed
     p->finished = 0;
 }
 
-static int is_random(hdd_sweep_kind k) { return k == HDD_SWEEP_NORMAL || k == HDD_SWEEP_UNIFORM; }
+static int is_random(hdd_sweep_kind k)
+{
+    return k == HDD_SWEEP_NORMAL || k == HDD_SWEEP_UNIFORM;
+}
 
 /* Appends to a growing string. */
 static int sappend(char **s, size_t *len, size_t *cap, const char *t)
@@ -313,7 +335,8 @@ static int sappend(char **s, size_t *len, size_t *cap, const char *t)
     size_t lt = strlen(t);
     if (*len + lt + 1 > *cap) {
         size_t nc = (*cap ? *cap * 2 : 256);
-        while (nc < *len + lt + 1) nc *= 2;
+        while (nc < *len + lt + 1)
+            nc *= 2;
         char *n = hdd_realloc(*s, nc);
         if (!n) return HDD_ENOMEM;
         *s = n;
@@ -340,17 +363,27 @@ static int build_describe(hdd_sweep_plan *p)
             rc = sappend(&s, &len, &cap, line);
             for (size_t i = 0; i < q->n && !rc; i++) {
                 char v[40];
-                if (q->word) snprintf(v, sizeof v, "%s", q->word[i]);
-                else hdd_fmt_real(v, sizeof v, q->value[i]);
+                if (q->word)
+                    snprintf(v, sizeof v, "%s", q->word[i]);
+                else
+                    hdd_fmt_real(v, sizeof v, q->value[i]);
                 rc = sappend(&s, &len, &cap, i ? "," : "");
                 if (!rc) rc = sappend(&s, &len, &cap, v);
             }
             if (!rc) rc = sappend(&s, &len, &cap, "\n");
             continue;
-        case HDD_SWEEP_LIN: snprintf(line, sizeof line, "param %s=lin:%s:%s:%zu\n", q->key, a, b, q->n); break;
-        case HDD_SWEEP_LOG: snprintf(line, sizeof line, "param %s=log:%s:%s:%zu\n", q->key, a, b, q->n); break;
-        case HDD_SWEEP_NORMAL: snprintf(line, sizeof line, "param %s=normal:%s:%s\n", q->key, a, b); break;
-        case HDD_SWEEP_UNIFORM: snprintf(line, sizeof line, "param %s=uniform:%s:%s\n", q->key, a, b); break;
+        case HDD_SWEEP_LIN:
+            snprintf(line, sizeof line, "param %s=lin:%s:%s:%zu\n", q->key, a, b, q->n);
+            break;
+        case HDD_SWEEP_LOG:
+            snprintf(line, sizeof line, "param %s=log:%s:%s:%zu\n", q->key, a, b, q->n);
+            break;
+        case HDD_SWEEP_NORMAL:
+            snprintf(line, sizeof line, "param %s=normal:%s:%s\n", q->key, a, b);
+            break;
+        case HDD_SWEEP_UNIFORM:
+            snprintf(line, sizeof line, "param %s=uniform:%s:%s\n", q->key, a, b);
+            break;
         }
         rc = sappend(&s, &len, &cap, line);
     }
@@ -369,7 +402,8 @@ static int build_describe(hdd_sweep_plan *p)
 
 int hdd_sweep_plan_finish(hdd_sweep_plan *p, hdd_error *err)
 {
-    if (p->nparams == 0) return hdd_error_set(err, HDD_EUSAGE, PARAM_ERR, 0, "a sweep needs at least one --param KEY=SPEC");
+    if (p->nparams == 0)
+        return hdd_error_set(err, HDD_EUSAGE, PARAM_ERR, 0, "a sweep needs at least one --param KEY=SPEC");
     size_t nrandom = 0, grid = 1;
     for (size_t j = 0; j < p->nparams; j++) {
         if (is_random(p->param[j].kind)) {
@@ -377,11 +411,13 @@ int hdd_sweep_plan_finish(hdd_sweep_plan *p, hdd_error *err)
             continue;
         }
         if (grid > HDD_SWEEP_MAX_POINTS / p->param[j].n)
-            return hdd_error_set(err, HDD_ELIMIT, PARAM_ERR, 0, "the sweep has more than %zu points", HDD_SWEEP_MAX_POINTS);
+            return hdd_error_set(err, HDD_ELIMIT, PARAM_ERR, 0, "the sweep has more than %zu points",
+                                 HDD_SWEEP_MAX_POINTS);
         grid *= p->param[j].n;
     }
     if (nrandom && p->samples == 0)
-        return hdd_error_set(err, HDD_EUSAGE, "--samples", 0, "normal: and uniform: parameters need --samples N (N >= 1)");
+        return hdd_error_set(err, HDD_EUSAGE, "--samples", 0,
+                             "normal: and uniform: parameters need --samples N (N >= 1)");
     if (!nrandom && p->samples > 0)
         return hdd_error_set(err, HDD_EUSAGE, "--samples", 0, "--samples needs a normal: or uniform: parameter");
     size_t s = nrandom ? p->samples : 1;
@@ -420,13 +456,34 @@ int hdd_sweep_plan_finish(hdd_sweep_plan *p, hdd_error *err)
     return HDD_OK;
 }
 
-size_t hdd_sweep_plan_npoints(const hdd_sweep_plan *p) { return p->finished ? p->npoints : 0; }
-size_t hdd_sweep_plan_nparams(const hdd_sweep_plan *p) { return p->nparams; }
-const char *hdd_sweep_plan_key(const hdd_sweep_plan *p, size_t j) { return p->param[j].key; }
-hdd_sweep_kind hdd_sweep_plan_kind(const hdd_sweep_plan *p, size_t j) { return p->param[j].kind; }
-size_t hdd_sweep_plan_grid_n(const hdd_sweep_plan *p, size_t j) { return is_random(p->param[j].kind) ? 0 : p->param[j].n; }
-double hdd_sweep_plan_grid_value(const hdd_sweep_plan *p, size_t j, size_t i) { return p->param[j].value[i]; }
-const char *hdd_sweep_plan_describe(const hdd_sweep_plan *p) { return p->describe ? p->describe : ""; }
+size_t hdd_sweep_plan_npoints(const hdd_sweep_plan *p)
+{
+    return p->finished ? p->npoints : 0;
+}
+size_t hdd_sweep_plan_nparams(const hdd_sweep_plan *p)
+{
+    return p->nparams;
+}
+const char *hdd_sweep_plan_key(const hdd_sweep_plan *p, size_t j)
+{
+    return p->param[j].key;
+}
+hdd_sweep_kind hdd_sweep_plan_kind(const hdd_sweep_plan *p, size_t j)
+{
+    return p->param[j].kind;
+}
+size_t hdd_sweep_plan_grid_n(const hdd_sweep_plan *p, size_t j)
+{
+    return is_random(p->param[j].kind) ? 0 : p->param[j].n;
+}
+double hdd_sweep_plan_grid_value(const hdd_sweep_plan *p, size_t j, size_t i)
+{
+    return p->param[j].value[i];
+}
+const char *hdd_sweep_plan_describe(const hdd_sweep_plan *p)
+{
+    return p->describe ? p->describe : "";
+}
 
 size_t hdd_sweep_plan_grid_index(const hdd_sweep_plan *p, size_t index, size_t j)
 {

@@ -18,7 +18,8 @@ int hdd_sweep_results_init(hdd_sweep_results *r, size_t npoints, size_t nmetrics
         hdd_sweep_results_free(r);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sweep results: out of memory (%zu points)", npoints);
     }
-    for (size_t i = 0; i < npoints * nmetrics; i++) r->metrics[i] = NAN;
+    for (size_t i = 0; i < npoints * nmetrics; i++)
+        r->metrics[i] = NAN;
     return HDD_OK;
 }
 
@@ -34,7 +35,8 @@ void hdd_sweep_results_free(hdd_sweep_results *r)
 size_t hdd_sweep_results_count_done(const hdd_sweep_results *r)
 {
     size_t n = 0;
-    for (size_t i = 0; i < r->npoints; i++) n += r->done[i] != 0;
+    for (size_t i = 0; i < r->npoints; i++)
+        n += r->done[i] != 0;
     return n;
 }
 
@@ -43,8 +45,12 @@ static void fmt_metric(const hdd_sweep_metric *m, double v, char *buf, size_t le
     buf[0] = '\0';
     if (!isfinite(v)) return; /* never print a non-number as a number: leave the cell empty */
     switch (m->kind) {
-    case HDD_METRIC_REAL: hdd_fmt_real(buf, len, v); break;
-    case HDD_METRIC_INT: snprintf(buf, len, "%.0f", v); break;
+    case HDD_METRIC_REAL:
+        hdd_fmt_real(buf, len, v);
+        break;
+    case HDD_METRIC_INT:
+        snprintf(buf, len, "%.0f", v);
+        break;
     case HDD_METRIC_CATEGORY:
         if (v >= 0 && v < (double)m->ncategories && v == floor(v)) snprintf(buf, len, "%s", m->categories[(size_t)v]);
         break;
@@ -60,8 +66,10 @@ int hdd_sweep_write_csv(FILE *f, const hdd_sweep_plan *p, const hdd_sweep_model 
     for (size_t i = 0; i < r->npoints; i++)
         if (!r->done[i]) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "sweep point %zu has not been evaluated", i);
     fputs("point", f);
-    for (size_t j = 0; j < np; j++) fprintf(f, ",%s", hdd_sweep_plan_key(p, j));
-    for (size_t k = 0; k < m->nmetrics; k++) fprintf(f, ",%s", m->metrics[k].name);
+    for (size_t j = 0; j < np; j++)
+        fprintf(f, ",%s", hdd_sweep_plan_key(p, j));
+    for (size_t k = 0; k < m->nmetrics; k++)
+        fprintf(f, ",%s", m->metrics[k].name);
     fputs(",status\n", f);
     char buf[64];
     for (size_t i = 0; i < r->npoints; i++) {
@@ -72,8 +80,10 @@ int hdd_sweep_write_csv(FILE *f, const hdd_sweep_plan *p, const hdd_sweep_model 
         }
         const double *row = r->metrics + i * r->nmetrics;
         for (size_t k = 0; k < m->nmetrics; k++) {
-            if (r->status[i] == 0) fmt_metric(&m->metrics[k], row[k], buf, sizeof buf);
-            else buf[0] = '\0';
+            if (r->status[i] == 0)
+                fmt_metric(&m->metrics[k], row[k], buf, sizeof buf);
+            else
+                buf[0] = '\0';
             fprintf(f, ",%s", buf);
         }
         fprintf(f, ",%s\n", r->status[i] == 0 ? "ok" : hdd_strerror(r->status[i]));

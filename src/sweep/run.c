@@ -52,7 +52,8 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
     }
-    for (int t = 0; t < nt && !rc; t++) rc = m->worker_create(m->ctx, &workers[t], err);
+    for (int t = 0; t < nt && !rc; t++)
+        rc = m->worker_create(m->ctx, &workers[t], err);
     if (rc) goto done;
 
     size_t ndone = 0;
@@ -78,7 +79,8 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
             hdd_error_clear(&perr);
             int st = m->eval(workers[t], ptrs, np, row, &perr);
             if (st) {
-                for (size_t k2 = 0; k2 < nm; k2++) row[k2] = NAN;
+                for (size_t k2 = 0; k2 < nm; k2++)
+                    row[k2] = NAN;
                 if (opts->point_error) {
 #pragma omp critical(hdd_sweep_point_error)
                     if (!have_point_err) {
@@ -118,8 +120,10 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
         }
     }
     if (opts->progress) opts->progress(opts->progress_ud, ndone, ntodo, now_s() - t0);
-    if (machine_rc) rc = machine_rc;
-    else if (ndone < ntodo) rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted after %zu of %zu points", ndone, ntodo);
+    if (machine_rc)
+        rc = machine_rc;
+    else if (ndone < ntodo)
+        rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted after %zu of %zu points", ndone, ntodo);
 done:
     if (workers)
         for (int t = 0; t < nt; t++)

@@ -32,8 +32,10 @@ static void test_eig4(void **state)
     (void)state;
     double A[16] = {0};
     const double c[4] = {-10, 1, 5, 3}; /* x^4 = -(c0 + c1 x + c2 x^2 + c3 x^3) */
-    for (int i = 0; i < 3; i++) A[(i + 1) + 4 * i] = 1.0;
-    for (int i = 0; i < 4; i++) A[i + 4 * 3] = -c[i];
+    for (int i = 0; i < 3; i++)
+        A[(i + 1) + 4 * i] = 1.0;
+    for (int i = 0; i < 4; i++)
+        A[i + 4 * 3] = -c[i];
     double re[4], im[4];
     hdd_error err;
     hdd_error_clear(&err);
@@ -41,7 +43,8 @@ static void test_eig4(void **state)
     const double want_re[4] = {1, -2, -1, -1}, want_im[4] = {0, 0, 2, -2};
     for (int k = 0; k < 4; k++) {
         int found = 0;
-        for (int i = 0; i < 4; i++) found |= fabs(re[i] - want_re[k]) < 1e-12 && fabs(im[i] - want_im[k]) < 1e-12;
+        for (int i = 0; i < 4; i++)
+            found |= fabs(re[i] - want_re[k]) < 1e-12 && fabs(im[i] - want_im[k]) < 1e-12;
         assert_true(found);
     }
 }
@@ -113,8 +116,8 @@ static void flow(const hdd_actuator_plan *pl, hdd_actuator_work *w, double tau0,
  * least 30 from h = 1e-6 to 1e-7 (relative to 1 + |z_j|), and |D(1e-7) - M| <= 1e-5 max |M|;
  * when the truncation error is already below the rounding floor (~1e-8 max |M| at h = 1e-7:
  * eps |Phi| / h amplified by the flow), the fall is not visible and the floor is asserted. */
-static double fd_error(const hdd_actuator_plan *pl, hdd_actuator_work *w, double tau0, const double *z0, const double *M,
-                       double hrel)
+static double fd_error(const hdd_actuator_plan *pl, hdd_actuator_work *w, double tau0, const double *z0,
+                       const double *M, double hrel)
 {
     double maxd = 0;
     for (int j = 0; j < 4; j++) {
@@ -125,7 +128,8 @@ static double fd_error(const hdd_actuator_plan *pl, hdd_actuator_work *w, double
         zm[j] -= h;
         flow(pl, w, tau0, zp, fp);
         flow(pl, w, tau0, zm, fm);
-        for (int i = 0; i < 4; i++) maxd = fmax(maxd, fabs((fp[i] - fm[i]) / (2 * h) - M[i + 4 * j]));
+        for (int i = 0; i < 4; i++)
+            maxd = fmax(maxd, fabs((fp[i] - fm[i]) / (2 * h) - M[i + 4 * j]));
     }
     return maxd;
 }
@@ -160,7 +164,8 @@ static void check_monodromy(double R, double T)
     double M[16];
     assert_int_equal(hdd_stability_monodromy(&p, tau0, z0, T, res->events, res->nevents, M, &err), 0);
     double maxm = 0;
-    for (int i = 0; i < 16; i++) maxm = fmax(maxm, fabs(M[i]));
+    for (int i = 0; i < 16; i++)
+        maxm = fmax(maxm, fabs(M[i]));
     double e6 = fd_error(pl, w, tau0, z0, M, 1e-6), e7 = fd_error(pl, w, tau0, z0, M, 1e-7);
     if (!(e7 * 30 <= e6 && e7 <= 1e-5 * maxm))
         fprintf(stderr, "R %g T %g: |D - M| = %g (h 1e-6), %g (h 1e-7), |M| = %g\n", R, T, e6, e7, maxm);
@@ -202,7 +207,8 @@ static void test_floquet_R0(void **state)
     for (int i = 0; i < 4; i++) {
         double er = exp(m[i].re * T) * cos(m[i].im * T), ei = exp(m[i].re * T) * sin(m[i].im * T);
         int found = 0;
-        for (int q = 0; q < 4; q++) found |= hypot(fr.mult_re[q] - er, fr.mult_im[q] - ei) <= 1e-12 + 1e-9 * hypot(er, ei);
+        for (int q = 0; q < 4; q++)
+            found |= hypot(fr.mult_re[q] - er, fr.mult_im[q] - ei) <= 1e-12 + 1e-9 * hypot(er, ei);
         if (!found) fprintf(stderr, "exp(lambda T) = %g%+gi not among the multipliers\n", er, ei);
         assert_true(found);
     }
@@ -238,7 +244,8 @@ static void test_floquet_impacting(void **state)
     assert_int_equal(hdd_actuator_work_create(pl, &w, &err), 0);
     double z[4], zs[4], tau = fr.tau0;
     flow(pl, w, tau, fr.z0, zs);
-    for (int i = 0; i < 4; i++) assert_true(fabs(zs[i] - fr.z0[i]) <= 1e-9 * (1 + fabs(fr.z0[i])));
+    for (int i = 0; i < 4; i++)
+        assert_true(fabs(zs[i] - fr.z0[i]) <= 1e-9 * (1 + fabs(fr.z0[i])));
     /* a perturbation in z2 (velocity), small enough to keep the impact sequence */
     memcpy(z, fr.z0, sizeof z);
     z[1] += 1e-6;
@@ -248,7 +255,8 @@ static void test_floquet_impacting(void **state)
         flow(pl, w, tau + k, z, zn);
         memcpy(z, zn, sizeof z);
         double d = 0;
-        for (int i = 0; i < 4; i++) d = fmax(d, fabs(z[i] - fr.z0[i]));
+        for (int i = 0; i < 4; i++)
+            d = fmax(d, fabs(z[i] - fr.z0[i]));
         if (k == 1) d0 = d;
         if (k == 7) dk = d;
     }
@@ -283,8 +291,8 @@ static void test_stability_map(void **state)
     assert_int_equal(hdd_sweep_plan_finish(p, &err), 0);
     double least[4];
     assert_int_equal(hdd_stability_map(a, p, 1, least, &err), 0);
-    assert_true(least[1] > 0);                  /* base gains */
-    assert_true(least[2] < 0);                  /* Omega2 = 40, eta2 = 0 */
+    assert_true(least[1] > 0);                            /* base gains */
+    assert_true(least[2] < 0);                            /* Omega2 = 40, eta2 = 0 */
     assert_true(least[3] > 0 && least[3] < least[1] + 1); /* Omega2 = 40, base eta2 */
     hdd_sweep_plan_free(p);
     hdd_sweep_actuator_free(a);
@@ -293,8 +301,12 @@ static void test_stability_map(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_eig4),       cmocka_unit_test(test_modes_dimensional), cmocka_unit_test(test_monodromy_fd),
-        cmocka_unit_test(test_floquet_R0), cmocka_unit_test(test_floquet_impacting), cmocka_unit_test(test_stability_map),
+        cmocka_unit_test(test_eig4),
+        cmocka_unit_test(test_modes_dimensional),
+        cmocka_unit_test(test_monodromy_fd),
+        cmocka_unit_test(test_floquet_R0),
+        cmocka_unit_test(test_floquet_impacting),
+        cmocka_unit_test(test_stability_map),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

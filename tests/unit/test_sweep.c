@@ -59,7 +59,8 @@ static void test_philox_kat(void **state)
     for (int t = 0; t < 3; t++) {
         uint32_t out[4];
         hdd_philox4x32_10(kat[t], kat[t] + 4, out);
-        for (int k = 0; k < 4; k++) assert_int_equal(out[k], kat[t][6 + k]);
+        for (int k = 0; k < 4; k++)
+            assert_int_equal(out[k], kat[t][6 + k]);
     }
 }
 
@@ -122,7 +123,8 @@ static void test_grid_product(void **state)
     }
     for (int a = 0; a < 5; a++)
         for (int b = 0; b < 3; b++)
-            for (int c = 0; c < 2; c++) assert_int_equal(seen[a][b][c], 1);
+            for (int c = 0; c < 2; c++)
+                assert_int_equal(seen[a][b][c], 1);
     char buf[64];
     hdd_sweep_plan_text(p, 1, 2, buf, sizeof buf);
     assert_string_equal(buf, "rkgill");
@@ -159,7 +161,8 @@ static void test_monte_carlo(void **state)
     assert_true(fabs(sqrt(s2 / 1000 - m * m) - 0.005) < 0.2 * 0.005);
     /* depends on the seed only: another plan with the same seed draws the same numbers */
     hdd_sweep_plan *q = plan_of(args, 3, 10, 7);
-    for (size_t i = 0; i < 10; i++) assert_true(hdd_sweep_plan_value(p, i, 1) == hdd_sweep_plan_value(q, i, 1));
+    for (size_t i = 0; i < 10; i++)
+        assert_true(hdd_sweep_plan_value(p, i, 1) == hdd_sweep_plan_value(q, i, 1));
     hdd_sweep_plan_free(q);
     hdd_sweep_plan_free(p);
 }
@@ -259,7 +262,10 @@ static int toy_create(void *ctx, void **w, hdd_error *err)
     *w = calloc(1, sizeof(toy_worker));
     return *w ? 0 : HDD_ENOMEM;
 }
-static void toy_free(void *w) { free(w); }
+static void toy_free(void *w)
+{
+    free(w);
+}
 static int toy_eval(void *w, const char *const *assign, size_t n, double *m, hdd_error *err)
 {
     ((toy_worker *)w)->evals++;
@@ -309,8 +315,10 @@ static void test_run_threads_deterministic(void **state)
         /* points with Omega2 = 2000 fail and are recorded as failed, not as numbers */
         for (size_t i = 0; i < 123; i++) {
             double s = hdd_sweep_plan_value(p, i, 0) + hdd_sweep_plan_value(p, i, 1);
-            if (hdd_sweep_plan_grid_index(p, i, 1) == 2) assert_int_equal(r.status[i], HDD_ENOCONV);
-            else assert_true(r.metrics[i * 3] == s);
+            if (hdd_sweep_plan_grid_index(p, i, 1) == 2)
+                assert_int_equal(r.status[i], HDD_ENOCONV);
+            else
+                assert_true(r.metrics[i * 3] == s);
         }
         assert_int_equal(perr.code, HDD_ENOCONV);
         csv[t - 1] = csv_of(p, &r);
@@ -320,7 +328,8 @@ static void test_run_threads_deterministic(void **state)
     assert_string_equal(csv[0], csv[2]);
     assert_non_null(strstr(csv[0], "point,bearing.R,servo.Omega2,sum,count,level,status\n0,0,1,1,2,low,ok\n"));
     assert_non_null(strstr(csv[0], "\n2,0,2000,,,,no convergence\n"));
-    for (int t = 0; t < 3; t++) free(csv[t]);
+    for (int t = 0; t < 3; t++)
+        free(csv[t]);
     hdd_sweep_plan_free(p);
 }
 
@@ -461,7 +470,6 @@ static void test_cancel(void **state)
     hdd_sweep_plan_free(p);
 }
 
-
 /* The actuator model computes the R = 0 reference once per distinct reference and classifies
  * itself (act_rec_finish's rule); every metric must equal a direct run of the actuator with
  * its own reference, bit for bit, including R = 0, reference = false and a cache hit. */
@@ -499,11 +507,12 @@ static void test_actuator_model_matches_actuator(void **state)
         assert_int_equal(hdd_actuator_work_create(pl, &wk, &err), 0);
         assert_int_equal(hdd_actuator_execute(pl, wk, NULL, NULL, &err), 0);
         const hdd_actuator_summary *s = &hdd_actuator_work_result(wk)->summary;
-        const double want[] = {s->max_abs_Yp, s->max_abs_Eh, s->impacts_per_rev, s->contact_fraction,
+        const double want[] = {s->max_abs_Yp,     s->max_abs_Eh,       s->impacts_per_rev,       s->contact_fraction,
                                s->ref_max_abs_Eh, s->eh_amplification, (double)s->vibration_type};
         for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
-            if (!(got[k] == want[k])) fprintf(stderr, "%s %s: %s = %.17g, actuator %.17g\n", cases[c][0], cases[c][1],
-                                              m->metrics[k].name, got[k], want[k]);
+            if (!(got[k] == want[k]))
+                fprintf(stderr, "%s %s: %s = %.17g, actuator %.17g\n", cases[c][0], cases[c][1], m->metrics[k].name,
+                        got[k], want[k]);
             assert_true(got[k] == want[k]);
         }
         hdd_actuator_work_free(wk);
@@ -516,11 +525,11 @@ static void test_actuator_model_matches_actuator(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_philox_kat),       cmocka_unit_test(test_rng_moments),
-        cmocka_unit_test(test_grid_product),     cmocka_unit_test(test_monte_carlo),
-        cmocka_unit_test(test_bad_specs),        cmocka_unit_test(test_run_threads_deterministic),
-        cmocka_unit_test(test_journal_resume),   cmocka_unit_test(test_manifest),
-        cmocka_unit_test(test_cancel),           cmocka_unit_test(test_actuator_model_matches_actuator),
+        cmocka_unit_test(test_philox_kat),     cmocka_unit_test(test_rng_moments),
+        cmocka_unit_test(test_grid_product),   cmocka_unit_test(test_monte_carlo),
+        cmocka_unit_test(test_bad_specs),      cmocka_unit_test(test_run_threads_deterministic),
+        cmocka_unit_test(test_journal_resume), cmocka_unit_test(test_manifest),
+        cmocka_unit_test(test_cancel),         cmocka_unit_test(test_actuator_model_matches_actuator),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
