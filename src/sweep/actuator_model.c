@@ -254,12 +254,13 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
     hdd_actuator_options o;
     int rc = point_setup(k->sc, assign, n, &p, &o, err);
     if (rc) return rc;
-    /* the reference comes from the cache; the classification below is act_rec_finish's
-     * (record.c) with that reference, so a point equals a single hddyn actuator run */
-    int want_ref = o.reference && p.nd.R > 0;
+    /* the reference comes from the cache and is handed to the run, which classifies with it
+     * exactly as it would with its own reference run */
     double ref = NAN;
-    if (want_ref && (rc = reference_eh(k, &p, &o, &ref, err))) return rc;
-    o.reference = 0;
+    if (o.reference && p.nd.R > 0) {
+        if ((rc = reference_eh(k, &p, &o, &ref, err))) return rc;
+        if (ref > 0) o.reference_max_abs_Eh = ref;
+    }
     hdd_actuator_plan *plan = NULL;
     hdd_actuator_work *work = NULL;
     rc = hdd_actuator_plan_create(&p, &o, &plan, err);
@@ -268,29 +269,13 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
     if (!rc) {
         const hdd_actuator_result *res = hdd_actuator_work_result(work);
         const hdd_actuator_summary *s = &res->summary;
-        double amp = s->eh_amplification;
-        int type = (int)s->vibration_type;
-        if (want_ref) {
-            amp = (isfinite(ref) && ref > 0) ? s->max_abs_Eh / ref : NAN;
-            int separated = s->separations_steady > 0 || s->contact_fraction < 1.0;
-            if (!separated)
-                type = HDD_ACTUATOR_SINUSOIDAL;
-            else if (isfinite(amp) && amp <= o.fundamental_max_amp)
-                type = HDD_ACTUATOR_FUNDAMENTAL_IMPACT;
-            else
-                type = HDD_ACTUATOR_HIGH_FREQUENCY_IMPACT;
-        } else if (p.nd.R > 0) {
-            ref = NAN; /* reference = false in the scenario: as the actuator reports it */
-        } else {
-            ref = s->ref_max_abs_Eh;
-        }
         m[M_MAX_YP] = s->max_abs_Yp;
         m[M_MAX_EH] = s->max_abs_Eh;
         m[M_IMPACTS] = s->impacts_per_rev;
         m[M_CONTACT] = s->contact_fraction;
-        m[M_REF_EH] = ref;
-        m[M_AMP] = amp;
-        m[M_TYPE] = (double)type;
+        m[M_REF_EH] = s->ref_max_abs_Eh;
+        m[M_AMP] = s->eh_amplification;
+        m[M_TYPE] = (double)s->vibration_type;
         m[M_SETTLING] = res->nseeks > 0 ? res->settling_rev[0] : NAN;
         m[M_EVENTS] = (double)s->events;
         m[M_ONSETS] = (double)s->onsets;
