@@ -57,6 +57,8 @@ int hdd_cmd_actuator(int argc, char **argv);
 void hdd_cmd_actuator_help(void);
 int hdd_cmd_bench(int argc, char **argv);
 void hdd_cmd_bench_help(void);
+/* `hddyn bench modal` (cli/bench_modal.c): results in out_dir/modal; returns an exit code. */
+int hdd_bench_modal(const char *out_dir, int quick);
 int hdd_cmd_reproduce(int argc, char **argv);
 void hdd_cmd_reproduce_help(void);
 int hdd_cmd_modal(int argc, char **argv);

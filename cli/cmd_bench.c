@@ -31,10 +31,14 @@ typedef struct bench_entry {
 } bench_entry;
 
 static int bench_actuator(const bench_opts *o);
+static int bench_modal(const bench_opts *o)
+{
+    return hdd_bench_modal(o->out_dir, o->quick);
+}
 
 static const bench_entry benches[] = {
-    {"actuator", "exact steps/s, work-precision of exact/thesis/rkgill/cvode/scipy, 1e6 history rows",
-     bench_actuator},
+    {"actuator", "exact steps/s, work-precision of exact/thesis/rkgill/cvode/scipy, 1e6 history rows", bench_actuator},
+    {"modal", "120x120 S4 cantilever plate, 20 modes: hddyn vs ccx time, memory, error (bench_modal.c)", bench_modal},
 };
 static const size_t nbenches = sizeof benches / sizeof benches[0];
 
@@ -44,7 +48,8 @@ void hdd_cmd_bench_help(void)
            "Runs benchmarks (all when no NAME is given) and writes their results into DIR\n"
            "(default out/bench). Timings are CPU time of this process (peers: of theirs).\n"
            "--quick runs reduced sizes (a smoke test; the figures are not the benchmark's).\n\nbenchmarks:\n");
-    for (size_t i = 0; i < nbenches; i++) printf("  %-10s %s\n", benches[i].name, benches[i].summary);
+    for (size_t i = 0; i < nbenches; i++)
+        printf("  %-10s %s\n", benches[i].name, benches[i].summary);
 }
 
 int hdd_cmd_bench(int argc, char **argv)
@@ -171,8 +176,8 @@ static double result_err(const hdd_actuator_result *ref, double ref_dt, const hd
 
 typedef struct wp_point {
     const char *method;
-    double param;     /* dt or rtol */
-    double cpu_rev;   /* CPU seconds per simulated revolution */
+    double param;   /* dt or rtol */
+    double cpu_rev; /* CPU seconds per simulated revolution */
     double err;
 } wp_point;
 
@@ -218,7 +223,8 @@ static int run_peer(const char *script, const char *summary, const char *csv, do
         fclose(f);
         return -1;
     }
-    while (n < cap && fscanf(f, "%lf,%lf,%lf", &t[n], &y[n], &e[n]) == 3) n++;
+    while (n < cap && fscanf(f, "%lf,%lf,%lf", &t[n], &y[n], &e[n]) == 3)
+        n++;
     fclose(f);
     *err = hist_err(ref, ref_dt, t, y, e, n, dt, cmp_dt);
     *cpu = c;
@@ -260,7 +266,8 @@ static int bench_actuator(const bench_opts *o)
         double R;
         int keep;
         const char *what;
-    } tp[3] = {{1e-2, 1, "R = 1e-2, history in memory"}, {1e-2, 0, "R = 1e-2, no history"},
+    } tp[3] = {{1e-2, 1, "R = 1e-2, history in memory"},
+               {1e-2, 0, "R = 1e-2, no history"},
                {0.0, 1, "R = 0 (no transitions), history in memory"}};
     double sps[3];
     for (int k = 0; k < 3; k++) {
@@ -394,8 +401,10 @@ static int bench_actuator(const bench_opts *o)
         const wp_point *cmp = cheapest_ok ? cheapest_ok : best;
         if (!cmp) continue;
         double s = cmp->cpu_rev / ex->cpu_rev;
-        if (which) speed_scipy = s;
-        else speed_cvode = s;
+        if (which)
+            speed_scipy = s;
+        else
+            speed_cvode = s;
         printf("  exact (dt 1e-3, error %.2e) is %.0fx faster per revolution than %s at %s (%.3g, error %.2e)\n",
                ex->err, s, name, cheapest_ok ? "the cheapest setting as accurate" : "its most accurate setting",
                cmp->param, cmp->err);
@@ -417,17 +426,22 @@ static int bench_actuator(const bench_opts *o)
         }
         const char *png;
         hdd_plot_spec spec = {"work-precision: actuator base case, R = 1e-2, 10 revolutions",
-                              "CPU seconds per simulated revolution", "max |#gDY#dp#u|, |#gDE#dh#u| (units of a)", 1,
-                              1, 900, 600};
+                              "CPU seconds per simulated revolution",
+                              "max |#gDY#dp#u|, |#gDE#dh#u| (units of a)",
+                              1,
+                              1,
+                              900,
+                              600};
         if (hdd_outset_path(os, "work_precision.png", &png, &err) || hdd_plot_lines(png, &spec, s, ns, &err)) goto fail;
     }
     if (hdd_outset_fopen(os, "bench_actuator.json", &f, &err)) goto fail;
-    fprintf(f,
-            "{\n  \"exact_steps_per_s_history\": %.6e,\n  \"exact_steps_per_s_no_history\": %.6e,\n"
-            "  \"exact_steps_per_s_R0\": %.6e,\n  \"write_1e6_rows_cpu_s\": %.6f,\n  \"write_rows\": %zu,\n"
-            "  \"write_wall_s\": %.6f,\n  \"speedup_vs_cvode\": %.6g,\n  \"speedup_vs_scipy\": %.6g,\n  \"quick\": %s\n}\n",
-            sps[0], sps[1], sps[2], t_write, rbig->nhistory, w_write, isfinite(speed_cvode) ? speed_cvode : -1,
-            isfinite(speed_scipy) ? speed_scipy : -1, q ? "true" : "false");
+    fprintf(
+        f,
+        "{\n  \"exact_steps_per_s_history\": %.6e,\n  \"exact_steps_per_s_no_history\": %.6e,\n"
+        "  \"exact_steps_per_s_R0\": %.6e,\n  \"write_1e6_rows_cpu_s\": %.6f,\n  \"write_rows\": %zu,\n"
+        "  \"write_wall_s\": %.6f,\n  \"speedup_vs_cvode\": %.6g,\n  \"speedup_vs_scipy\": %.6g,\n  \"quick\": %s\n}\n",
+        sps[0], sps[1], sps[2], t_write, rbig->nhistory, w_write, isfinite(speed_cvode) ? speed_cvode : -1,
+        isfinite(speed_scipy) ? speed_scipy : -1, q ? "true" : "false");
     if (hdd_outset_commit(os, &err)) goto fail;
     printf("  results in %s/ (work_precision.png, work_precision.csv, bench_actuator.json)\n", dirbuf);
     code = 0;
@@ -436,7 +450,8 @@ fail:
     code = hdd_cli_report("bench", &err);
 done:
     act_free(&ref);
-    for (int k = 0; k < 3; k++) act_free(&big[k]);
+    for (int k = 0; k < 3; k++)
+        act_free(&big[k]);
     hdd_outset_free(os);
     unlink(tmp_hist);
     unlink(tmp_sum);

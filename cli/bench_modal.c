@@ -1,19 +1,19 @@
-/* bench_fe_modal.c: `bench modal`, the modal benchmark of issue 5.
+/* bench_modal.c: `hddyn bench modal`, the modal benchmark of issue 5.
  *
  * A square steel plate, 1 m x 1 m x 10 mm, clamped along x = 0, meshed with N x N S4
- * shells (default N = 120: 14,641 nodes, 87,120 free DOFs), 20 modes. The same deck is
- * solved by `hddyn modal` and, when it is installed, by CalculiX (`ccx`), each as a child
- * process whose wall time and peak resident memory (wait4's ru_maxrss) are measured the
- * same way. Accuracy: both are compared with converged values, the Richardson extrapolation
- * f_N + (f_N - f_{N/2}) / 3 of hddyn's own N and N/2 meshes (MITC4 converges as h^2; the
- * extrapolation lies just below Leissa's Ritz values, which are upper bounds, for the first
- * five modes: lambda = omega a^2 sqrt(rho t / D) = 3.492, 8.525, 21.43, 27.33, 31.11 for
- * nu = 0.3; Leissa, Vibration of Plates, NASA SP-160, 1969).
- *
- * usage: bench_fe_modal [--n N] [--modes K] [--hddyn PATH] [--ccx PATH|none] [--dir DIR]
- * Prints a table and the figures as key = value lines. Exit 0 when both runs succeed.
+ * shells (N = 120: 14,641 nodes, 87,120 free DOFs; --quick: N = 20), 20 modes. The same
+ * deck is solved by `hddyn modal` (this executable, as a child) and, when it is installed,
+ * by CalculiX (`ccx`); both as child processes whose wall time, CPU time and peak resident
+ * memory (wait4's ru_maxrss) are measured the same way. Accuracy: both against converged
+ * values, the Richardson extrapolation f_N + (f_N - f_{N/2}) / 3 of hddyn's own N and N/2
+ * meshes (MITC4 converges as h^2); for the first five modes it lies just below Leissa's
+ * Ritz values (upper bounds), lambda = omega a^2 sqrt(rho t / D) = 3.492, 8.525, 21.43,
+ * 27.33, 31.11 for nu = 0.3 (Leissa, Vibration of Plates, NASA SP-160, 1969).
+ * Results in OUT/modal: the decks, both solvers' outputs, bench_modal.csv, bench_modal.json.
  */
 #define _DEFAULT_SOURCE
+#include "cli.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -167,78 +167,48 @@ static run run_hddyn(const char *hddyn, const char *dir, const char *deck, int m
     return r;
 }
 
-int main(int argc, char **argv)
+int hdd_bench_modal(const char *out_dir, int quick)
 {
-    int n = 120, modes = 20;
-    const char *hddyn = NULL, *ccx = "ccx", *dir = NULL;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--n") && i + 1 < argc)
-            n = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "--modes") && i + 1 < argc)
-            modes = atoi(argv[++i]);
-        else if (!strcmp(argv[i], "--hddyn") && i + 1 < argc)
-            hddyn = argv[++i];
-        else if (!strcmp(argv[i], "--ccx") && i + 1 < argc)
-            ccx = argv[++i];
-        else if (!strcmp(argv[i], "--dir") && i + 1 < argc)
-            dir = argv[++i];
-        else {
-            fprintf(stderr, "usage: %s [--n N] [--modes K] [--hddyn PATH] [--ccx PATH|none] [--dir DIR]\n", argv[0]);
-            return 2;
-        }
-    }
-    if (n < 4 || n > 1000 || n % 2 || modes < 5 || modes > MAXM) {
-        fprintf(stderr, "bench_fe_modal: need an even N in 4..1000 and 5..%d modes\n", MAXM);
-        return 2;
-    }
-    /* hddyn next to this program (build/bench_fe_modal -> build/hddyn) unless given */
-    static char selfdir[4096], hpath[4200];
-    if (!hddyn) {
-        ssize_t len = readlink("/proc/self/exe", selfdir, sizeof selfdir - 1);
-        if (len > 0) {
-            selfdir[len] = '\0';
-            char *slash = strrchr(selfdir, '/');
-            if (slash) *slash = '\0';
-            snprintf(hpath, sizeof hpath, "%s/hddyn", selfdir);
-            hddyn = hpath;
-        } else
-            hddyn = "hddyn";
-    }
-    static char tmpl[] = "/tmp/hddyn_bench_modal_XXXXXX";
-    if (!dir) {
-        dir = mkdtemp(tmpl);
-        if (!dir) {
-            perror("mkdtemp");
-            return 1;
-        }
-    } else if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        perror(dir);
+    int n = quick ? 20 : 120, modes = quick ? 10 : 20;
+    const char *ccx = "ccx";
+    static char hddyn[4096];
+    ssize_t len = readlink("/proc/self/exe", hddyn, sizeof hddyn - 1);
+    if (len <= 0) {
+        fprintf(stderr, "hddyn bench modal: cannot find the hddyn executable\n");
         return 1;
     }
-    char deck[4096], half[4096];
+    hddyn[len] = '\0';
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/modal", out_dir);
+    if ((mkdir(out_dir, 0777) != 0 && errno != EEXIST) || (mkdir(dir, 0777) != 0 && errno != EEXIST)) {
+        fprintf(stderr, "hddyn bench modal: cannot create %s: %s\n", dir, strerror(errno));
+        return 2;
+    }
+    char deck[4200], half[4200];
     snprintf(deck, sizeof deck, "%s/plate.inp", dir);
     snprintf(half, sizeof half, "%s/plate_half.inp", dir);
     if (write_deck(deck, n, modes) != 0 || write_deck(half, n / 2, modes) != 0) {
-        fprintf(stderr, "bench_fe_modal: cannot write decks in %s\n", dir);
+        fprintf(stderr, "hddyn bench modal: cannot write decks in %s\n", dir);
         return 1;
     }
     long ndof = 6L * (n + 1) * n;
-    printf("bench modal: cantilever plate %d x %d S4 (%ld free DOFs), %d modes, decks in %s\n", n, n, ndof, modes, dir);
+    printf("bench modal: cantilever plate %d x %d S4 (%ld free DOFs), %d modes%s, in %s\n", n, n, ndof, modes,
+           quick ? " (--quick: not the benchmark's size)" : "", dir);
 
     double fh[MAXM], fhalf[MAXM], fc[MAXM];
     int nh = 0, nhalf = 0, nc = -1;
     run rh = run_hddyn(hddyn, dir, "plate.inp", modes, "hddyn", fh, &nh);
     if (rh.status != 0 || nh < modes) {
-        fprintf(stderr, "bench_fe_modal: hddyn failed (exit %d), see %s/hddyn.log\n", rh.status, dir);
+        fprintf(stderr, "hddyn bench modal: hddyn modal failed (exit %d), see %s/hddyn.log\n", rh.status, dir);
         return 1;
     }
     run rhalf = run_hddyn(hddyn, dir, "plate_half.inp", modes, "hddyn_half", fhalf, &nhalf);
     if (rhalf.status != 0 || nhalf < modes) {
-        fprintf(stderr, "bench_fe_modal: hddyn (N/2) failed, see %s/hddyn_half.log\n", dir);
+        fprintf(stderr, "hddyn bench modal: hddyn modal (N/2) failed, see %s/hddyn_half.log\n", dir);
         return 1;
     }
     run rc = {0, 0, 0, -1};
-    int have_ccx = strcmp(ccx, "none") != 0 && on_path(ccx);
+    int have_ccx = on_path(ccx);
     if (have_ccx) {
         char logp[4200], datp[4200];
         snprintf(logp, sizeof logp, "%s/ccx.log", dir);
@@ -246,42 +216,70 @@ int main(int argc, char **argv)
         rc = spawn(cargv, dir, logp);
         snprintf(datp, sizeof datp, "%s/plate.dat", dir);
         nc = rc.status == 0 ? read_ccx(datp, fc, MAXM) : -1;
-        if (nc < modes) fprintf(stderr, "bench_fe_modal: ccx failed (exit %d), see %s\n", rc.status, logp);
+        if (nc < modes) fprintf(stderr, "hddyn bench modal: ccx failed (exit %d), see %s\n", rc.status, logp);
     }
     double D = E * T * T * T / (12 * (1 - NU * NU)), scale = sqrt(D / (RHO * T)) / (2 * M_PI * A * A);
     const double leissa[5] = {3.492, 8.525, 21.43, 27.33, 31.11};
+    char csvp[4200];
+    snprintf(csvp, sizeof csvp, "%s/bench_modal.csv", dir);
+    FILE *csv = fopen(csvp, "w");
+    if (!csv) {
+        fprintf(stderr, "hddyn bench modal: cannot write %s\n", csvp);
+        return 1;
+    }
+    fprintf(csv, "mode,converged_hz,hddyn_hz,hddyn_err_pct,ccx_hz,ccx_err_pct\n");
     printf("\n mode   converged_hz   hddyn_hz  err_%%   %s   leissa_ritz_hz (upper bounds)\n",
-           have_ccx ? "  ccx_hz  err_%" : "");
+           nc >= modes ? "  ccx_hz  err_%" : "");
     double eh = 0, ec = 0;
     for (int k = 0; k < modes; k++) {
         double ref = fh[k] + (fh[k] - fhalf[k]) / 3.0;
         double e1 = 100 * (fh[k] - ref) / ref;
         eh = fmax(eh, fabs(e1));
         printf(" %4d %13.5f %10.5f %+7.3f", k + 1, ref, fh[k], e1);
+        fprintf(csv, "%d,%.10g,%.10g,%.6g", k + 1, ref, fh[k], e1);
         if (nc >= modes) {
             double e2 = 100 * (fc[k] - ref) / ref;
             ec = fmax(ec, fabs(e2));
             printf("  %10.5f %+7.3f", fc[k], e2);
+            fprintf(csv, ",%.10g,%.6g\n", fc[k], e2);
+        } else {
+            fprintf(csv, ",,\n");
         }
         if (k < 5) printf("   %9.4f", leissa[k] * scale);
         printf("\n");
     }
+    fclose(csv);
     double load[3] = {0, 0, 0};
     if (getloadavg(load, 3) < 1) load[0] = -1;
-    printf("\nload_average_1min = %.2f (wall times are only comparable on an idle machine; CPU times less "
-           "affected)\n",
-           load[0]);
-    printf("hddyn_wall_s = %.2f\nhddyn_cpu_s = %.2f\nhddyn_peak_rss_mb = %.1f\nhddyn_max_err_pct = %.4f\n", rh.wall_s,
-           rh.cpu_s, rh.maxrss_mb, eh);
-    printf("hddyn_half_wall_s = %.2f\n", rhalf.wall_s);
+    char jsp[4200];
+    snprintf(jsp, sizeof jsp, "%s/bench_modal.json", dir);
+    FILE *js = fopen(jsp, "w");
+    if (!js) {
+        fprintf(stderr, "hddyn bench modal: cannot write %s\n", jsp);
+        return 1;
+    }
+    fprintf(js, "{\n  \"n\": %d,\n  \"free_dofs\": %ld,\n  \"modes\": %d,\n  \"quick\": %s,\n", n, ndof, modes,
+            quick ? "true" : "false");
+    fprintf(js, "  \"load_average_1min\": %.2f,\n", load[0]);
+    fprintf(js, "  \"hddyn\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"peak_rss_mb\": %.1f, \"max_err_pct\": %.5f}",
+            rh.wall_s, rh.cpu_s, rh.maxrss_mb, eh);
+    if (nc >= modes)
+        fprintf(js,
+                ",\n  \"ccx\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"peak_rss_mb\": %.1f, \"max_err_pct\": %.5f}\n}\n",
+                rc.wall_s, rc.cpu_s, rc.maxrss_mb, ec);
+    else
+        fprintf(js, ",\n  \"ccx\": null\n}\n");
+    fclose(js);
+    printf("\nload average %.2f (wall times compare only on an idle machine; CPU times are less affected)\n", load[0]);
+    printf("hddyn: wall %.2f s, CPU %.2f s, peak RSS %.1f MB, max error %.4f %%\n", rh.wall_s, rh.cpu_s, rh.maxrss_mb,
+           eh);
     if (nc >= modes) {
-        printf("ccx_wall_s = %.2f\nccx_cpu_s = %.2f\nccx_peak_rss_mb = %.1f\nccx_max_err_pct = %.4f\n", rc.wall_s,
-               rc.cpu_s, rc.maxrss_mb, ec);
-        printf(
-            "wall_ratio_hddyn_over_ccx = %.3f\ncpu_ratio_hddyn_over_ccx = %.3f\nmemory_ratio_hddyn_over_ccx = %.3f\n",
-            rh.wall_s / rc.wall_s, rh.cpu_s / rc.cpu_s, rh.maxrss_mb / rc.maxrss_mb);
+        printf("ccx:   wall %.2f s, CPU %.2f s, peak RSS %.1f MB, max error %.4f %%\n", rc.wall_s, rc.cpu_s,
+               rc.maxrss_mb, ec);
+        printf("hddyn / ccx: wall %.3f, CPU %.3f, memory %.3f\n", rh.wall_s / rc.wall_s, rh.cpu_s / rc.cpu_s,
+               rh.maxrss_mb / rc.maxrss_mb);
     } else {
-        printf("ccx = %s\n", have_ccx ? "failed" : "not installed");
+        printf("ccx: %s\n", have_ccx ? "failed" : "not installed (scripts/install-deps --test)");
     }
     return (have_ccx && nc < modes) ? 1 : 0;
 }
