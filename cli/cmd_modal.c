@@ -24,7 +24,7 @@ void hdd_cmd_modal_help(void)
            "  --modes N        modes wanted (default: the deck's *FREQUENCY, else 10)\n"
            "  --dofs LIST      DOFs kept at every node, e.g. ux,uy (the thesis's in-plane case) or 1,2,6;\n"
            "                   default all six (ux,uy,uz,rx,ry,rz)\n"
-           "  --solver S       auto (default: dense LAPACK up to 2000 free DOFs, else ARPACK shift-invert\n"
+           "  --solver S       auto (default: dense LAPACK up to 500 free DOFs, else ARPACK shift-invert\n"
            "                   on CHOLMOD), dense or sparse\n"
            "  --plots N        mode-shape plots of the first N modes (default 6; 0 for none)\n"
            "  --out DIR        output directory (default out/modal)\n\n"
