@@ -68,7 +68,14 @@ int hdd_cmd_actuator(int argc, char **argv)
     }
     const int plots = hdd_scenario_bool(sc, "output", "plots") == 1;
     opt.keep_history = history || plots;
-    if (hdd_actuator_plan_create(&p, &opt, &plan, &err) || hdd_actuator_work_create(plan, &work, &err) ||
+    if (hdd_actuator_plan_create(&p, &opt, &plan, &err) == HDD_ELIMIT) { /* a size the run's keys asked for */
+        hdd_error e2;
+        hdd_error_clear(&e2);
+        hdd_scenario_fail(sc, "solver", "revolutions", &e2, "%s", err.msg);
+        code = hdd_cli_report("actuator", &e2);
+        goto done;
+    }
+    if (err.code || hdd_actuator_work_create(plan, &work, &err) ||
         hdd_actuator_execute(plan, work, NULL, (const volatile int *)&hdd_cli_interrupted, &err)) {
         code = hdd_cli_report("actuator", &err);
         goto done;

@@ -9,9 +9,17 @@
 
 volatile sig_atomic_t hdd_cli_interrupted = 0;
 
+/* First SIGINT/SIGTERM: ask the analysis to stop (it polls hdd_cli_interrupted, writes
+ * nothing and exits 1). A second one, for a stage that does not poll, ends the process at
+ * once with the default action: its temporaries stay behind, hidden and never taken for
+ * results (docs/hardening.md). */
 static void on_signal(int sig)
 {
-    (void)sig;
+    if (hdd_cli_interrupted) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
+    }
     hdd_cli_interrupted = 1;
 }
 

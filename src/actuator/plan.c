@@ -7,6 +7,9 @@
 #include "hddyn/expm.h"
 #include "internal.h"
 
+/* memory a run may hold for its history or samples */
+#define ACT_MAX_WORK_BYTES (1024.0 * 1024.0 * 1024.0)
+
 extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr,
                    double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr, double *work,
                    const int *lwork, int *info);
@@ -57,6 +60,22 @@ static int check_options(const hdd_actuator_params *p, const hdd_actuator_option
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: unknown method %d", (int)o->method);
     if (p->contact == HDD_ACTUATOR_CONTACT_HERTZ && o->method != HDD_ACTUATOR_CVODE)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: hertz contact needs the cvode method");
+    /* hdd_actuator_work_create allocates the history (and samples) of the whole run at once:
+     * refuse absurd sizes here, before any allocation (found by fuzz_scenario: dt = 2e-7 asked
+     * for 3.2 GB; revolutions = 1e6 at the default dt for 64 GB) */
+    const double rows = o->revolutions / o->dt + 1, limit = ACT_MAX_WORK_BYTES;
+    if (o->keep_history && rows * HDD_ACTUATOR_HIST_COLS * (double)sizeof(double) > limit)
+        return hdd_error_set(err, HDD_ELIMIT, NULL, 0,
+                             "actuator: the history of %.4g steps needs %.3g GiB of memory, more than the limit of "
+                             "%.3g GiB: use fewer revolutions, a larger dt, or output.history = false and "
+                             "output.plots = false",
+                             rows, rows * HDD_ACTUATOR_HIST_COLS * (double)sizeof(double) / 1073741824.0,
+                             limit / 1073741824.0);
+    if (o->sample_every > 0 &&
+        (rows / (double)o->sample_every + 2) * HDD_ACTUATOR_SAMPLE_COLS * (double)sizeof(double) > limit)
+        return hdd_error_set(err, HDD_ELIMIT, NULL, 0,
+                             "actuator: %.4g samples need more than %.3g GiB of memory: sample less often",
+                             rows / (double)o->sample_every, limit / 1073741824.0);
     return HDD_OK;
 }
 

@@ -352,7 +352,7 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
             size_t n = src->n;
             long *copy = hdd_malloc((n ? n : 1) * sizeof *copy);
             if (!copy) return hdd_error_set(c->err, HDD_ENOMEM, l->file, l->line, "out of memory");
-            memcpy(copy, src->ids, n * sizeof *copy); /* adding may move src->ids when src is the target */
+            if (n) memcpy(copy, src->ids, n * sizeof *copy); /* adding may move src->ids when src is the target */
             for (size_t q = 0; !rc && q < n; q++)
                 rc = hdd_fe_model_set_add(c->m, kind, name, copy[q], at, c->err);
             hdd_free(copy);

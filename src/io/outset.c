@@ -5,7 +5,9 @@
  * is empty). */
 #include "hddyn/io.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <signal.h>
 #include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
@@ -222,6 +224,40 @@ static int sync_path(const char *path)
     return rc;
 }
 
+/* Removes temporaries ".NAME.tmp.PID.N" that a killed run (SIGKILL, power loss) left in DIR:
+ * those of processes that no longer exist. They are hidden and never read as results; this
+ * only keeps them from piling up. */
+static void remove_stale(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) return;
+    struct dirent *de;
+    size_t dl = strlen(dir);
+    while ((de = readdir(d)) != NULL) {
+        const char *n = de->d_name;
+        if (n[0] != '.') continue;
+        const char *t = strstr(n, ".tmp.");
+        if (!t) continue;
+        const char *p = t + 5;
+        char *end;
+        errno = 0;
+        long pid = strtol(p, &end, 10);
+        if (errno || end == p || *end != '.' || pid <= 0) continue;
+        p = end + 1;
+        if (*p < '0' || *p > '9') continue;
+        strtoul(p, &end, 10);
+        if (*end != '\0') continue;
+        if (pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
+        size_t len = dl + strlen(n) + 2;
+        char *path = hdd_malloc(len);
+        if (!path) break;
+        snprintf(path, len, "%s/%s", dir, n);
+        unlink(path);
+        hdd_free(path);
+    }
+    closedir(d);
+}
+
 int hdd_outset_commit(hdd_outset *os, hdd_error *err)
 {
     /* First make every file durable and check it; rename only if all are good. */
@@ -250,6 +286,7 @@ int hdd_outset_commit(hdd_outset *os, hdd_error *err)
     }
     if (os->dir_ready) sync_path(os->dir);
     os->committed = 1;
+    if (os->dir_ready) remove_stale(os->dir);
     return HDD_OK;
 }
 

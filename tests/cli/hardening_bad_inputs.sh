@@ -19,10 +19,10 @@ populate() {
   done
   touch -d '2020-01-01 00:00:00' "$out"/* "$out"/ch4/*
 }
-snapshot() { # names, sizes, modes, times and contents of everything in the directory, hidden files too
-  (cd "$out" && find . -printf '%p %y %s %m %T@\n' | sort && find . -type f -exec sha256sum {} + | sort)
-}
-temporaries() { (cd "$out" && find . -name '*.tmp.*' | sort); }
+# Everything in the directory, hidden files too: names, types, sizes, modes, times, inodes and
+# the bytes of every file (one find and one cat: the test runs ~80 cases on a loaded machine).
+snapshot() { (cd "$out" && find . -printf '%p %y %s %m %T@ %i\n' -type f -exec cat {} +); }
+trim() { local s=$1; s=${s#"${s%%[![:space:]]*}"}; REPLY=${s%"${s##*[![:space:]]}"}; }
 
 # a 1 GiB address-space limit works only on an uninstrumented binary (ASan and valgrind reserve more)
 memlimit=0
@@ -34,10 +34,9 @@ populate
 before=$(snapshot)
 ncase=0
 while IFS='|' read -r name want limit needle args; do
-  name=$(echo "$name" | xargs)
+  trim "$name"; name=$REPLY
   case "$name" in ''|'#'*) continue;; esac
-  want=$(echo "$want" | xargs); limit=$(echo "$limit" | xargs)
-  needle=$(echo "$needle" | sed 's/^ *//; s/ *$//')
+  trim "$want"; want=$REPLY; trim "$limit"; limit=$REPLY; trim "$needle"; needle=$REPLY
   ncase=$((ncase + 1))
   argv=()
   has_out=0
@@ -56,28 +55,31 @@ while IFS='|' read -r name want limit needle args; do
     timeout "$limit_s" "$HDDYN" "${argv[@]}" >"$T/stdout" 2>"$T/stderr"
   fi
   rc=$?
-  err=$(cat "$T/stderr")
-  nlines=$(grep -c '' "$T/stderr")
+  mapfile -t lines < "$T/stderr"
+  nlines=${#lines[@]}
+  printf -v err '%s ' "${lines[@]}"
   bad=""
   [ "$rc" -eq "${want%w}" ] || bad="exit $rc, want ${want%w}"
   case "$err" in *"$needle"*) ;; *) bad="${bad:+$bad; }message lacks '$needle'";; esac
   case "$err" in "hddyn "*) ;; *) bad="${bad:+$bad; }message does not start with 'hddyn <command>:'";; esac
   if [ "$want" = 2 ] && [ "$nlines" -ne 1 ]; then bad="${bad:+$bad; }$nlines lines on stderr, want exactly one"; fi
-  tmp=$(temporaries)
-  [ -z "$tmp" ] || bad="${bad:+$bad; }temporaries left: $tmp"
   if [ "$want" = 1w ]; then
-    # the directory may hold new results, but every earlier file is whole (old or new)
-    for f in $(cd "$out" && find . -type f); do
-      [ -s "$out/$f" ] || bad="${bad:+$bad; }empty file $f"
-    done
+    # the directory may hold new results, but no temporaries and no empty (half-written) file
+    tmp=$(cd "$out" && find . -name '*.tmp.*' -o -type f -empty)
+    [ -z "$tmp" ] || bad="${bad:+$bad; }temporaries or empty files left: $tmp"
     populate
+    before=$(snapshot)
   elif [ "$(snapshot)" != "$before" ]; then
     bad="${bad:+$bad; }the output directory changed: $(diff <(echo "$before") <(snapshot) | head -5 | tr '\n' ' ')"
     populate
+    before=$(snapshot)
   fi
   [ -e "$T/afile/sub" ] && bad="${bad:+$bad; }created a directory under a file"
   if [ -n "$bad" ]; then fail "$name: $bad [$err]"; else ok "$name -> $err"; fi
 done < "$cat"
+# the comparison can fail: a good run into the same directory is seen as a change
+"$HDDYN" spindle --set output.plots=none --quiet --out "$out" >/dev/null 2>&1 && [ "$(snapshot)" != "$before" ] \
+  && ok "a good run into the directory is detected as a change" || fail "the snapshot does not see a good run"
 [ $ncase -ge 40 ] && ok "$ncase cases in the catalogue" || fail "only $ncase cases in the catalogue"
 [ $memlimit -eq 1 ] && ok "absurd sizes ran under a 1 GiB address-space limit" || echo "note: no address-space limit (instrumented binary)"
 finish
