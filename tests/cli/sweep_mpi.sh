@@ -1,5 +1,7 @@
 # sweep_mpi.sh: mpirun -n 2 splits the points across two ranks and gathers one results.csv
 # identical to the serial run; a sweep killed under one process is finished under MPI.
+# hardening: no-valgrind (Open MPI itself is not memcheck-clean; the sweep code run by the ranks is
+#   memchecked serially by sweep_threads.sh)
 source "$(dirname "$0")/lib/common.bash"
 command -v mpirun >/dev/null || { echo "mpirun not installed"; exit 77; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1

@@ -1,6 +1,8 @@
 # sweep_resume.sh: SIGKILL in the middle of a sweep, then --resume: no point lost or
 # repeated, and results.csv byte-identical to an uninterrupted run. --resume on another
 # sweep: exit 2 and nothing touched. A fresh start over an unfinished sweep is refused.
+# hardening: no-valgrind (400 points x 40 revolutions, run five times, with kills timed against the journal:
+#   tens of minutes under memcheck; the journal and resume code are memchecked by the unit tests under ASan)
 source "$(dirname "$0")/lib/common.bash"
 P=(--param bearing.R=log:1e-4:1e-1:40 --param servo.eta2=lin:4:7:10 --set solver.revolutions=40 --quiet)
 "$HDDYN" sweep "${P[@]}" -j 2 --out "$T/full" || fail "uninterrupted sweep"
