@@ -14,6 +14,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size > 16384) return 0;
     char *text = fuzz_text(data, size);
+    /* A grid of up to HDD_SWEEP_MAX_POINTS (1e8) values is legal and takes seconds to build
+     * under ASan (the long run's only "timeout", lin:0.01:0.2:70155552, was such a grid):
+     * inputs asking for more than 1e6 values in one lin/log spec are skipped. */
+    for (const char *q = text; *q; q++) {
+        if (strncmp(q, "lin:", 4) != 0 && strncmp(q, "log:", 4) != 0) continue;
+        const char *c = NULL;
+        for (const char *r = q; *r && *r != '\n'; r++)
+            if (*r == ':') c = r;
+        if (c && strtod(c + 1, NULL) > 1e6) {
+            free(text);
+            return 0;
+        }
+    }
     size_t nk;
     const hdd_key_spec *keys = hdd_actuator_keys(&nk);
     hdd_error err;

@@ -1,5 +1,6 @@
 # actuator_default.sh: `hddyn actuator` on Table 2.1: output files and columns, summary keys,
 # the thesis's vibration types for its clearances (section 2.4.1), methods, history=false.
+# hardening: no-valgrind (long integrations of Table 2.1: about 6 minutes under memcheck)
 source "$(dirname "$0")/lib/common.bash"
 O="$T/out"
 "$HDDYN" actuator --out "$O" --quiet || fail "default run"
