@@ -145,6 +145,18 @@ int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_op
             if ((rc = regime_prop(ew, &pc, s, o->dt, &pl->prop_dt[s + 1], err))) goto fail;
         }
     }
+    /* the sine/cosine table holds every sub-step of one revolution: with very stiff or very
+     * damped parameters that is billions of entries whatever dt is (found by fuzz_scenario:
+     * bearing.zeta = 9030 asked for 1.2 GB, fuzz/regress/scenario/actuator-stiff-trig-table.ini) */
+    if ((double)pl->steps_per_rev * (double)pl->msub * 2.0 * (double)sizeof(double) > ACT_MAX_WORK_BYTES / 4) {
+        rc = hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                           "actuator: the model's fastest time scale needs %g sub-steps per revolution (more than "
+                           "%g): the parameters are too stiff or too damped for an explicit time grid (check the "
+                           "damping and stiffness keys)",
+                           (double)pl->steps_per_rev * (double)pl->msub,
+                           ACT_MAX_WORK_BYTES / 4 / (2.0 * (double)sizeof(double)));
+        goto fail;
+    }
     pl->ntrig = pl->steps_per_rev * pl->msub;
     pl->trig = hdd_malloc(2 * pl->ntrig * sizeof(double));
     if (!pl->trig) {
