@@ -1,6 +1,5 @@
 # sweep_threads.sh: results.csv has the same bytes whatever -j; a sweep point gives exactly
 # the summary of a single `hddyn actuator` run with the same settings; plots are written.
-# hardening: no-valgrind (OpenMP sweeps at several -j, minutes under memcheck)
 source "$(dirname "$0")/lib/common.bash"
 P=(--param bearing.R=log:1e-4:1e-1:4 --param servo.Omega2=11.9,15.47 --set solver.revolutions=6 --set metrics.steady_revs=2)
 "$HDDYN" sweep "${P[@]}" -j 1 --out "$T/j1" --quiet || fail "sweep -j 1"
