@@ -26,7 +26,11 @@ trim() { local s=$1; s=${s#"${s%%[![:space:]]*}"}; REPLY=${s%"${s##*[![:space:]]
 
 # a 1 GiB address-space limit works only on an uninstrumented binary (ASan and valgrind reserve more)
 memlimit=0
-if (ulimit -v 1048576 && "$HDDYN" --version) >/dev/null 2>&1; then memlimit=1; fi
+# (the probe's own ASan start-up failure must not land in the asan stage's report directory:
+# a later log_path in ASAN_OPTIONS wins)
+if (ulimit -v 1048576 && ASAN_OPTIONS="${ASAN_OPTIONS:-}:log_path=stderr" "$HDDYN" --version) >/dev/null 2>&1; then
+  memlimit=1
+fi
 limit_s=${HDD_BAD_TIMEOUT:-120}
 [ -n "${HDD_MEMCHECK_BIN:-}" ] && limit_s=900
 
