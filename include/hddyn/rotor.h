@@ -103,7 +103,9 @@ void hdd_rotor_plan_free(hdd_rotor_plan *p);
 const hdd_rotor_modes *hdd_rotor_plan_modes(const hdd_rotor_plan *p, hdd_rotor_chain chain);
 
 /* Response at speed_rpm by modal superposition (eqs. 4.36-4.40). xw_re/xw_im: whirl
- * displacement (m), xt_re/xt_im: torsion angle (rad), n values each (caller-owned). */
+ * displacement (m), xt_re/xt_im: torsion angle (rad), n values each (caller-owned).
+ * HDD_ESINGULAR at an undamped resonance: a modal denominator |w_k^2 - w^2 + 2i zeta_k w_k w|
+ * no larger than the uncertainty of the computed w_k^2 (64 n max(residual, eps) w_max^2). */
 int hdd_rotor_response_modal(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
                              double *xt_im);
 /* The same response by a direct complex solve of (K - w^2 M + i w C) X = F, with C built

@@ -288,6 +288,15 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
             sigma *= 1e3; /* roundoff made K - sigma M indefinite: move further down */
             continue;
         }
+        if (rc == HDD_ESINGULAR && auto_shift) {
+            /* K - sigma M stays indefinite however far sigma moves down: a motion with neither
+             * stiffness nor mass (massless parts free to move) makes the pencil singular */
+            hdd_error_set(err, rc, NULL, 0,
+                          "%s: the stiffness is singular where there is no mass (a mechanism: massless parts "
+                          "free to move); support them or give them mass",
+                          e2.msg);
+            goto fail;
+        }
         if (rc != HDD_OK) {
             hdd_error_set(err, e2.code, e2.file[0] ? e2.file : NULL, e2.line, "%s", e2.msg);
             goto fail;

@@ -257,8 +257,13 @@ int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err)
         rc = hdd_rotor_response_modal(job->plan, s, r, r + n, r + 2 * n, r + 3 * n);
         if (rc) {
             hdd_free(d);
-            return hdd_error_set(err, rc, NULL, 0, "response at %g rpm: %s (undamped resonance?)", s,
-                                 hdd_strerror(rc));
+            if (rc == HDD_ESINGULAR)
+                return hdd_error_set(err, rc, NULL, 0,
+                                     "response at %.10g rpm: singular dynamic stiffness: a forcing frequency is a "
+                                     "natural frequency of an undamped mode (undamped resonance; give that mode a "
+                                     "damping ratio above 0 or move the speed)",
+                                     s);
+            return hdd_error_set(err, rc, NULL, 0, "response at %g rpm: %s", s, hdd_strerror(rc));
         }
         /* check against the direct solve */
         rc = hdd_rotor_response_direct(job->plan, s, d, d + n, d + 2 * n, d + 3 * n);

@@ -7,6 +7,7 @@
  *     P_k = (Phi^T F)_k / (w_k^2 - w^2 + 2 i zeta_k w_k w),   X = Phi P      (4.40, 4.35)
  * and the equivalent physical damping C = M Phi diag(2 zeta_k w_k) Phi^T M. */
 #include <complex.h>
+#include <float.h>
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
@@ -152,12 +153,19 @@ int hdd_rotor_response_modal(hdd_rotor_plan *p, double speed_rpm, double *xw_re,
     for (int c = 0; c < 2; c++) {
         chain_plan *ch = &p->ch[c];
         const double *Phi = ch->modes.shapes;
+        /* Undamped resonance. The computed w_k^2 are uncertain by about residual * w_max^2
+         * (the residual is relative to |K|, and |K| / |M| ~ w_max^2 here); a denominator
+         * below that bound (x 64 n for the accumulation in the eigensolver) is zero to the
+         * accuracy of the modes: the response is then rounding noise (1e10 m at the critical
+         * speed of an undamped spindle) and the dynamic stiffness is singular. */
+        double wmax = ch->modes.omega[n - 1];
+        double den_floor = 64.0 * (double)n * fmax(ch->modes.residual, DBL_EPSILON) * wmax * wmax;
         for (size_t k = 0; k < n; k++) {
             double complex sigma = 0;
             for (size_t i = 0; i < n; i++) sigma += Phi[i + n * k] * ch->F0[i];
             double wk = ch->modes.omega[k];
             double complex den = wk * wk - wf[c] * wf[c] + 2.0 * I * ch->zeta[k] * wk * wf[c];
-            if (cabs(den) == 0) return HDD_ESINGULAR;
+            if (!(cabs(den) > den_floor)) return HDD_ESINGULAR;
             ch->P[k] = scale[c] * sigma / den;
         }
         for (size_t i = 0; i < n; i++) {

@@ -1,4 +1,5 @@
 # hardening_bad_inputs.sh: the bad-input catalogue (tests/bad/catalogue.txt; docs/hardening.md).
+# Nothing may appear on stdout for exit 2 or exit 1 (no number printed for a failed analysis).
 # Every case runs against an output directory that already holds earlier results (files and a
 # subdirectory, byte contents recorded beforehand): bad input must exit 2 with exactly one
 # message line that names file:line where there is one, and leave the directory byte-identical;
@@ -67,6 +68,8 @@ while IFS='|' read -r name want limit needle args; do
   case "$err" in *"$needle"*) ;; *) bad="${bad:+$bad; }message lacks '$needle'";; esac
   case "$err" in "hddyn "*) ;; *) bad="${bad:+$bad; }message does not start with 'hddyn <command>:'";; esac
   if [ "$want" = 2 ] && [ "$nlines" -ne 1 ]; then bad="${bad:+$bad; }$nlines lines on stderr, want exactly one"; fi
+  # a refused input or a failed analysis prints no result (no number) on stdout
+  if [ "$want" != 1w ] && [ -s "$T/stdout" ]; then bad="${bad:+$bad; }printed on stdout: $(head -c 200 "$T/stdout")"; fi
   if [ "$want" = 1w ]; then
     # the directory may hold new results, but no temporaries and no empty (half-written) file
     tmp=$(cd "$out" && find . -name '*.tmp.*' -o -type f -empty)

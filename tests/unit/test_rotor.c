@@ -139,6 +139,41 @@ static void test_single_station_analytic(void **state)
     hdd_rotor_model_free(m);
 }
 
+/* Undamped resonance: driven exactly at a natural frequency with zeta = 0, the dynamic
+ * stiffness is singular to the accuracy of the modes and the response is refused; 1e-6
+ * away it is finite and matches the single-mode closed form (the other modes add < 1e-3 of it). */
+static void test_undamped_resonance(void **state)
+{
+    (void)state;
+    hdd_rotor_model *m = thesis_model();
+    double me[8], ph[8], z0[8];
+    for (int i = 0; i < 8; i++) {
+        me[i] = 1e-6;
+        ph[i] = 0;
+        z0[i] = 0;
+    }
+    hdd_rotor_excitation ex = {me, ph, z0, z0, 0.05, 1.0, 0};
+    hdd_rotor_plan *p;
+    assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
+    const hdd_rotor_modes *w = hdd_rotor_plan_modes(p, HDD_ROTOR_WHIRL);
+    const hdd_rotor_modes *t = hdd_rotor_plan_modes(p, HDD_ROTOR_TORSION);
+    double a[4][8];
+    /* whirl mode 1 as the user reads it (rpm = 60 f, rounded) and torsion mode 2 (order 1) */
+    assert_int_equal(hdd_rotor_response_modal(p, 60 * w->freq_hz[0], a[0], a[1], a[2], a[3]), HDD_ESINGULAR);
+    assert_int_equal(hdd_rotor_response_modal(p, 60 * t->freq_hz[1], a[0], a[1], a[2], a[3]), HDD_ESINGULAR);
+    /* 1e-6 above whirl mode 1: P_1 = Phi_1^T F / (w1^2 - w^2), X = Phi_1 P_1 dominates */
+    double rpm = 60 * w->freq_hz[0] * (1 + 1e-6), wf = 2 * M_PI * rpm / 60, w1 = w->omega[0];
+    assert_int_equal(hdd_rotor_response_modal(p, rpm, a[0], a[1], a[2], a[3]), HDD_OK);
+    double s1 = 0;
+    for (int i = 0; i < 8; i++) s1 += w->shapes[i] * me[i];
+    for (int i = 0; i < 8; i++) {
+        double x1 = w->shapes[i] * wf * wf * s1 / (w1 * w1 - wf * wf);
+        assert_true(isfinite(a[0][i]) && fabs(a[0][i] - x1) <= 1e-3 * fabs(x1));
+    }
+    hdd_rotor_plan_free(p);
+    hdd_rotor_model_free(m);
+}
+
 static void test_bad_models(void **state)
 {
     (void)state;
@@ -168,7 +203,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_4_2),           cmocka_unit_test(test_uniform_chain_closed_form),
         cmocka_unit_test(test_modal_equals_direct), cmocka_unit_test(test_single_station_analytic),
-        cmocka_unit_test(test_bad_models),
+        cmocka_unit_test(test_bad_models),          cmocka_unit_test(test_undamped_resonance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
