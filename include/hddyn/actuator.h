@@ -186,6 +186,12 @@ typedef struct hdd_actuator_work hdd_actuator_work;
  * HDD_ENOMEM, or a numerical failure code. */
 int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_options *o, hdd_actuator_plan **out,
                              hdd_error *err);
+/* The same plan (bit for bit), copying from `like` (may be NULL; any plan, only read during
+ * the call) whatever does not depend on what differs: the sine table when dt, the sub-step
+ * and the runout phase agree, and each regime's propagators when its matrices agree (a sweep
+ * of bearing.R or of the servo gains recomputes only what the swept key changes). */
+int hdd_actuator_plan_create_like(const hdd_actuator_params *p, const hdd_actuator_options *o,
+                                  const hdd_actuator_plan *like, hdd_actuator_plan **out, hdd_error *err);
 void hdd_actuator_plan_free(hdd_actuator_plan *plan);
 const hdd_actuator_params *hdd_actuator_plan_params(const hdd_actuator_plan *plan);
 const hdd_actuator_options *hdd_actuator_plan_options(const hdd_actuator_plan *plan);

@@ -35,9 +35,13 @@ struct hdd_actuator_plan {
     size_t msub;          /* exact: sub-steps per output step */
     double h;             /* exact: sub-step, revolutions */
     double rho;           /* largest eigenvalue modulus over the regimes, 1/rev */
+    double rho_s[3];      /* linear contact: that of each regime (index side + 1) */
     int taylor_terms;     /* exact: Taylor terms with remainder (rate h)^n / n! <= 1e-22 */
     act_regime_prop prop[3];       /* exact: index side + 1, over h */
-    act_regime_prop prop_dt[3];    /* thesis: over dt */
+    act_regime_prop prop_dt[3];    /* thesis only: over dt */
+    act_regime_prop jump; /* R = 0 reference (exact): contact regime over jump_T = jump_steps dt */
+    size_t jump_steps;    /* 0: no jump (every step is taken) */
+    double jump_T;
     double *trig;         /* (sin, cos) of 2 pi tau + phi at every sub-step of one revolution */
     size_t ntrig;
     hdd_actuator_plan *ref; /* R = 0 companion for eh_amplification (or NULL) */
@@ -147,6 +151,12 @@ int act_cvode_create(const hdd_actuator_plan *pl, void **out, hdd_error *err);
 void act_cvode_free(void *cv);
 int act_run_cvode(const hdd_actuator_plan *pl, void *cv, act_recorder *r, size_t i0, double tau0,
                   const double z0[4], size_t nsteps, const volatile int *cancel, double zf[4], hdd_error *err);
+
+/* The R = 0 reference run of a plan with jump_steps > 0 (reference.c): the rows before the
+ * steady window in one jump, then the window stepped by act_run_exact. Only the recorder's
+ * steady-window maxima are meaningful afterwards. */
+int act_run_reference(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, double tau0, const double z0[4],
+                      const volatile int *cancel, hdd_error *err);
 
 /* Plan-time helpers */
 int act_largest_eig(const double A[16], double *rho, hdd_error *err);

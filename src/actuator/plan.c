@@ -79,12 +79,29 @@ static int check_options(const hdd_actuator_params *p, const hdd_actuator_option
     return HDD_OK;
 }
 
-/* Phi, Gsc, Gam of one regime over step h. */
-static int regime_prop(hdd_expm_work *ew, const hdd_actuator_params *p, int side, double h, act_regime_prop *rp,
+/* Phi, Gsc, Gam of one regime over step h. They depend on A, fsin, fcos and h only, so a
+ * propagator of `cands` (ncands, each planned over cand_h[i]) with the same regime matrices
+ * bit for bit and the same step is copied instead of recomputed: the result is the same bits
+ * (the exponential is deterministic), at the cost of a memcmp. */
+static int same_regime(const hdd_actuator_regime *a, const hdd_actuator_regime *b)
+{
+    return memcmp(a->A, b->A, sizeof a->A) == 0 && memcmp(a->fsin, b->fsin, sizeof a->fsin) == 0 &&
+           memcmp(a->fcos, b->fcos, sizeof a->fcos) == 0;
+}
+
+static int regime_prop(hdd_expm_work *ew, const hdd_actuator_params *p, int side, double h,
+                       const act_regime_prop *const *cands, const double *cand_h, int ncands, act_regime_prop *rp,
                        hdd_error *err)
 {
     int rc = hdd_actuator_regime_get(p, side, &rp->reg, err);
     if (rc) return rc;
+    for (int i = 0; i < ncands; i++)
+        if (cands[i] && cand_h[i] == h && same_regime(&cands[i]->reg, &rp->reg)) {
+            memcpy(rp->Phi, cands[i]->Phi, sizeof rp->Phi);
+            memcpy(rp->Gsc, cands[i]->Gsc, sizeof rp->Gsc);
+            memcpy(rp->Gam, cands[i]->Gam, sizeof rp->Gam);
+            return HDD_OK;
+        }
     double B[8];
     memcpy(B, rp->reg.fsin, sizeof rp->reg.fsin);
     memcpy(B + 4, rp->reg.fcos, sizeof rp->reg.fcos);
@@ -94,8 +111,71 @@ static int regime_prop(hdd_expm_work *ew, const hdd_actuator_params *p, int side
     return HDD_OK;
 }
 
-int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_options *o, hdd_actuator_plan **out,
-                             hdd_error *err)
+/* The propagators a plan needs, reusing those of the plans in `likes` (may be NULL) and of
+ * the sides already done: the sub-step ones (exact, cvode), the output-step ones (thesis only)
+ * and, for an R = 0 reference plan, the one over the transient before the steady window
+ * (docs/theory.md 3.7). */
+static int plan_props(hdd_expm_work *ew, hdd_actuator_plan *pl, const hdd_actuator_plan *const likes[2],
+                      int is_ref, hdd_error *err)
+{
+    const act_regime_prop *c[10];
+    double ch[10];
+    int rc;
+    for (int s = -1; s <= 1; s++) {
+        int n = 0;
+        for (int q = 0; q < s + 1; q++) c[n] = &pl->prop[q], ch[n++] = pl->h;
+        for (int l = 0; l < 2; l++)
+            if (likes[l]) c[n] = &likes[l]->prop[s + 1], ch[n++] = likes[l]->h;
+        if ((rc = regime_prop(ew, &pl->p, s, pl->h, c, ch, n, &pl->prop[s + 1], err))) return rc;
+    }
+    if (pl->o.method == HDD_ACTUATOR_THESIS)
+        for (int s = -1; s <= 1; s++) {
+            int n = 0;
+            for (int q = 0; q < 3; q++) c[n] = &pl->prop[q], ch[n++] = pl->h;
+            for (int q = 0; q < s + 1; q++) c[n] = &pl->prop_dt[q], ch[n++] = pl->o.dt;
+            if ((rc = regime_prop(ew, &pl->p, s, pl->o.dt, c, ch, n, &pl->prop_dt[s + 1], err))) return rc;
+        }
+    /* reference: one jump over the rows before the steady window (or before the first seek
+     * after tau 0, whichever comes first), exact for the linear system of R = 0 */
+    const size_t nsteady = (size_t)llround(pl->o.steady_revs / pl->o.dt);
+    size_t L = nsteady < pl->nsteps ? pl->nsteps - nsteady : 0;
+    if (pl->seek_steps && pl->seek_steps < L) L = pl->seek_steps;
+    if (is_ref && pl->o.method == HDD_ACTUATOR_EXACT && pl->p.nd.R <= 0 && L > 0) {
+        pl->jump_steps = L;
+        pl->jump_T = (double)L * pl->o.dt;
+        int n = 0;
+        for (int l = 0; l < 2; l++)
+            if (likes[l] && likes[l]->jump_steps) c[n] = &likes[l]->jump, ch[n++] = likes[l]->jump_T;
+        if ((rc = regime_prop(ew, &pl->p, 1, pl->jump_T, c, ch, n, &pl->jump, err))) return rc;
+    }
+    return HDD_OK;
+}
+
+/* Largest eigenvalue modulus of regime s, reusing an equal matrix's. */
+static int regime_rho(const hdd_actuator_params *p, int s, const hdd_actuator_plan *pl,
+                      const hdd_actuator_plan *const likes[2], double *rho, hdd_error *err)
+{
+    hdd_actuator_regime rg, o;
+    int rc = hdd_actuator_regime_get(p, s, &rg, err);
+    if (rc) return rc;
+    for (int q = -1; q < s; q++) {
+        if ((rc = hdd_actuator_regime_get(p, q, &o, err))) return rc;
+        if (memcmp(o.A, rg.A, sizeof o.A) == 0) {
+            *rho = pl->rho_s[q + 1];
+            return HDD_OK;
+        }
+    }
+    for (int l = 0; l < 2; l++)
+        if (likes[l] && likes[l]->p.contact == HDD_ACTUATOR_CONTACT_LINEAR &&
+            memcmp(likes[l]->prop[s + 1].reg.A, rg.A, sizeof rg.A) == 0) {
+            *rho = likes[l]->rho_s[s + 1];
+            return HDD_OK;
+        }
+    return act_largest_eig(rg.A, rho, err);
+}
+
+static int plan_build(const hdd_actuator_params *p, const hdd_actuator_options *o,
+                      const hdd_actuator_plan *const likes[2], int is_ref, hdd_actuator_plan **out, hdd_error *err)
 {
     *out = NULL;
     hdd_actuator_params pc = *p;
@@ -117,10 +197,8 @@ int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_op
         if ((rc = hdd_expm_work_create(8, &ew, err))) goto fail;
         double rho = 0;
         for (int s = -1; s <= 1; s++) {
-            hdd_actuator_regime rg;
-            double r1;
-            if ((rc = hdd_actuator_regime_get(&pc, s, &rg, err)) || (rc = act_largest_eig(rg.A, &r1, err))) goto fail;
-            rho = fmax(rho, r1);
+            if ((rc = regime_rho(&pc, s, pl, likes, &pl->rho_s[s + 1], err))) goto fail;
+            rho = fmax(rho, pl->rho_s[s + 1]);
         }
         pl->rho = rho;
         /* forcing frequency 2 pi per revolution bounds the sub-step too */
@@ -140,10 +218,7 @@ int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_op
         int nt = 0;
         while (nt < HDD_ACT_TAYLOR && term > 1e-22) term *= x / (double)(++nt);
         pl->taylor_terms = nt < 4 ? 4 : nt;
-        for (int s = -1; s <= 1; s++) {
-            if ((rc = regime_prop(ew, &pc, s, pl->h, &pl->prop[s + 1], err))) goto fail;
-            if ((rc = regime_prop(ew, &pc, s, o->dt, &pl->prop_dt[s + 1], err))) goto fail;
-        }
+        if ((rc = plan_props(ew, pl, likes, is_ref, err))) goto fail;
     }
     /* the sine/cosine table holds every sub-step of one revolution: with very stiff or very
      * damped parameters that is billions of entries whatever dt is (found by fuzz_scenario:
@@ -163,8 +238,14 @@ int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_op
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory");
         goto fail;
     }
+    /* the table depends on its length and the phase only: copied from a plan that has it */
+    const hdd_actuator_plan *tl = NULL;
+    for (int l = 0; l < 2; l++)
+        if (likes[l] && likes[l]->ntrig == pl->ntrig && likes[l]->p.runout_phase_deg == pc.runout_phase_deg)
+            tl = likes[l];
     const double phi = pc.runout_phase_deg * (HDD_TWO_PI / 360.0);
-    for (size_t j = 0; j < pl->ntrig; j++) {
+    if (tl) memcpy(pl->trig, tl->trig, 2 * pl->ntrig * sizeof(double));
+    for (size_t j = 0; !tl && j < pl->ntrig; j++) {
         double th = HDD_TWO_PI * (double)j / (double)pl->ntrig + phi;
         pl->trig[2 * j] = sin(th);
         pl->trig[2 * j + 1] = cos(th);
@@ -183,7 +264,8 @@ int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_op
         orf.keep_history = 0;
         orf.sample_every = 0;
         orf.max_events = 0;
-        if ((rc = hdd_actuator_plan_create(&pr, &orf, &pl->ref, err))) goto fail;
+        const hdd_actuator_plan *rl[2] = {pl, likes[0] ? likes[0]->ref : NULL};
+        if ((rc = plan_build(&pr, &orf, rl, 1, &pl->ref, err))) goto fail;
     }
     hdd_expm_work_free(ew);
     *out = pl;
@@ -192,6 +274,19 @@ fail:
     hdd_expm_work_free(ew);
     hdd_actuator_plan_free(pl);
     return rc;
+}
+
+int hdd_actuator_plan_create_like(const hdd_actuator_params *p, const hdd_actuator_options *o,
+                                  const hdd_actuator_plan *like, hdd_actuator_plan **out, hdd_error *err)
+{
+    const hdd_actuator_plan *likes[2] = {like, NULL};
+    return plan_build(p, o, likes, 0, out, err);
+}
+
+int hdd_actuator_plan_create(const hdd_actuator_params *p, const hdd_actuator_options *o, hdd_actuator_plan **out,
+                             hdd_error *err)
+{
+    return hdd_actuator_plan_create_like(p, o, NULL, out, err);
 }
 
 void hdd_actuator_plan_free(hdd_actuator_plan *pl)
@@ -288,7 +383,8 @@ int hdd_actuator_execute(const hdd_actuator_plan *pl, hdd_actuator_work *w, cons
     }
     double ref_max = NAN;
     if (pl->ref) {
-        int rc = hdd_actuator_execute(pl->ref, w->ref, start, cancel, err);
+        int rc = pl->ref->jump_steps ? act_run_reference(pl->ref, &w->ref->rec, i0, tau0, z0, cancel, err)
+                                     : hdd_actuator_execute(pl->ref, w->ref, start, cancel, err);
         if (rc) return rc;
         ref_max = w->ref->rec.s.max_abs_Eh;
     }

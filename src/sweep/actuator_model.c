@@ -73,6 +73,7 @@ typedef struct actuator_worker {
     hdd_scenario *sc;
     ref_entry cache[REF_CACHE];
     size_t next; /* round-robin replacement */
+    hdd_actuator_plan *last; /* the last point's plan: what the next one may copy */
 } actuator_worker;
 
 static int read_file(const char *path, char **out, hdd_error *err)
@@ -148,6 +149,7 @@ static void worker_free(void *w)
     actuator_worker *k = w;
     if (!k) return;
     hdd_scenario_free(k->sc);
+    hdd_actuator_plan_free(k->last);
     hdd_free(k);
 }
 
@@ -208,43 +210,23 @@ static void ref_key(const hdd_actuator_params *p, const hdd_actuator_options *o,
     memcpy(k, v, sizeof v);
 }
 
-/* max |E_h| of the scenario with R = 0, run as the actuator runs its reference (plan.c:
- * exact method for linear contact, nothing recorded but the summary). */
-static int reference_eh(actuator_worker *k, const hdd_actuator_params *p, const hdd_actuator_options *o, double *out,
-                        hdd_error *err)
+static int cache_find(const actuator_worker *k, const double *key, double *out)
 {
-    hdd_actuator_params pr = *p;
-    pr.dim.r = 0;
-    pr.nd.R = 0;
-    hdd_actuator_options orf = *o;
-    if (p->contact == HDD_ACTUATOR_CONTACT_LINEAR) orf.method = HDD_ACTUATOR_EXACT;
-    orf.reference = 0;
-    orf.keep_history = 0;
-    orf.sample_every = 0;
-    orf.max_events = 0;
-    double key[REF_KEY_N];
-    ref_key(&pr, &orf, key);
     for (size_t i = 0; i < REF_CACHE; i++)
-        if (k->cache[i].used && memcmp(k->cache[i].key, key, sizeof key) == 0) {
+        if (k->cache[i].used && memcmp(k->cache[i].key, key, REF_KEY_N * sizeof *key) == 0) {
             *out = k->cache[i].max_abs_Eh;
-            return HDD_OK;
+            return 1;
         }
-    hdd_actuator_plan *plan = NULL;
-    hdd_actuator_work *work = NULL;
-    int rc = hdd_actuator_plan_create(&pr, &orf, &plan, err);
-    if (!rc) rc = hdd_actuator_work_create(plan, &work, err);
-    if (!rc) rc = hdd_actuator_execute(plan, work, NULL, NULL, err);
-    if (!rc) {
-        *out = hdd_actuator_work_result(work)->summary.max_abs_Eh;
-        ref_entry *e = &k->cache[k->next];
-        k->next = (k->next + 1) % REF_CACHE;
-        memcpy(e->key, key, sizeof key);
-        e->max_abs_Eh = *out;
-        e->used = 1;
-    }
-    hdd_actuator_work_free(work);
-    hdd_actuator_plan_free(plan);
-    return rc;
+    return 0;
+}
+
+static void cache_put(actuator_worker *k, const double *key, double v)
+{
+    ref_entry *e = &k->cache[k->next];
+    k->next = (k->next + 1) % REF_CACHE;
+    memcpy(e->key, key, REF_KEY_N * sizeof *key);
+    e->max_abs_Eh = v;
+    e->used = 1;
 }
 
 static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_error *err)
@@ -254,21 +236,33 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
     hdd_actuator_options o;
     int rc = point_setup(k->sc, assign, n, &p, &o, err);
     if (rc) return rc;
-    /* the reference comes from the cache and is handed to the run, which classifies with it
-     * exactly as it would with its own reference run */
-    double ref = NAN;
-    if (o.reference && p.nd.R > 0) {
-        if ((rc = reference_eh(k, &p, &o, &ref, err))) return rc;
-        if (ref > 0) o.reference_max_abs_Eh = ref;
+    o.max_events = 0; /* the metrics count events whether they are stored or not */
+    /* The R = 0 reference: a cached one is handed to the run, which classifies with it exactly
+     * as with its own reference run; otherwise the plan runs its own (the routine of `hddyn
+     * actuator`, plan.c and reference.c) and the value is cached. Key: the reference run's
+     * parameters and options (plan.c: R = 0, exact method for linear contact). */
+    double key[REF_KEY_N], ref = NAN;
+    int want = o.reference && p.nd.R > 0 && !(o.reference_max_abs_Eh > 0), hit = 0;
+    if (want) {
+        hdd_actuator_params pr = p;
+        pr.dim.r = 0;
+        pr.nd.R = 0;
+        hdd_actuator_options orf = o;
+        if (p.contact == HDD_ACTUATOR_CONTACT_LINEAR) orf.method = HDD_ACTUATOR_EXACT;
+        ref_key(&pr, &orf, key);
+        hit = cache_find(k, key, &ref);
+        if (hit && ref > 0) o.reference_max_abs_Eh = ref;
     }
+    /* tables and propagators that the point's keys leave unchanged come from the last plan */
     hdd_actuator_plan *plan = NULL;
     hdd_actuator_work *work = NULL;
-    rc = hdd_actuator_plan_create(&p, &o, &plan, err);
+    rc = hdd_actuator_plan_create_like(&p, &o, k->last, &plan, err);
     if (!rc) rc = hdd_actuator_work_create(plan, &work, err);
     if (!rc) rc = hdd_actuator_execute(plan, work, NULL, NULL, err);
     if (!rc) {
         const hdd_actuator_result *res = hdd_actuator_work_result(work);
         const hdd_actuator_summary *s = &res->summary;
+        if (want && !hit) cache_put(k, key, s->ref_max_abs_Eh);
         m[M_MAX_YP] = s->max_abs_Yp;
         m[M_MAX_EH] = s->max_abs_Eh;
         m[M_IMPACTS] = s->impacts_per_rev;
@@ -284,8 +278,13 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
         m[M_MAXSTEP] = (double)s->max_events_in_step;
     }
     hdd_actuator_work_free(work);
-    hdd_actuator_plan_free(plan);
-    return rc;
+    if (rc) {
+        hdd_actuator_plan_free(plan);
+        return rc;
+    }
+    hdd_actuator_plan_free(k->last);
+    k->last = plan;
+    return HDD_OK;
 }
 
 static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
