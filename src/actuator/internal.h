@@ -40,6 +40,7 @@ struct hdd_actuator_plan {
     act_regime_prop prop[3];       /* exact: index side + 1, over h */
     act_regime_prop prop_dt[3];    /* thesis only: over dt */
     act_regime_prop jump; /* R = 0 reference (exact): contact regime over jump_T = jump_steps dt */
+    int reference_run;    /* the R = 0 reference of a plan, exact method: reference.c runs it */
     size_t jump_steps;    /* 0: no jump (every step is taken) */
     double jump_T;
     double *trig;         /* (sin, cos) of 2 pi tau + phi at every sub-step of one revolution */
@@ -152,9 +153,9 @@ void act_cvode_free(void *cv);
 int act_run_cvode(const hdd_actuator_plan *pl, void *cv, act_recorder *r, size_t i0, double tau0,
                   const double z0[4], size_t nsteps, const volatile int *cancel, double zf[4], hdd_error *err);
 
-/* The R = 0 reference run of a plan with jump_steps > 0 (reference.c): the rows before the
- * steady window in one jump, then the window stepped by act_run_exact. Only the recorder's
- * steady-window maxima are meaningful afterwards. */
+/* The R = 0 reference run of a plan with reference_run set (reference.c): the rows before
+ * the steady window in one jump (jump_steps), then the rest stepped. Sets r->s.max_abs_Eh
+ * (steady window) only: nothing else of the recorder is meaningful afterwards. */
 int act_run_reference(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, double tau0, const double z0[4],
                       const volatile int *cancel, hdd_error *err);
 

@@ -140,7 +140,8 @@ static int plan_props(hdd_expm_work *ew, hdd_actuator_plan *pl, const hdd_actuat
     const size_t nsteady = (size_t)llround(pl->o.steady_revs / pl->o.dt);
     size_t L = nsteady < pl->nsteps ? pl->nsteps - nsteady : 0;
     if (pl->seek_steps && pl->seek_steps < L) L = pl->seek_steps;
-    if (is_ref && pl->o.method == HDD_ACTUATOR_EXACT && pl->p.nd.R <= 0 && L > 0) {
+    pl->reference_run = is_ref && pl->o.method == HDD_ACTUATOR_EXACT && pl->p.nd.R <= 0;
+    if (pl->reference_run && L > 0) {
         pl->jump_steps = L;
         pl->jump_T = (double)L * pl->o.dt;
         int n = 0;
@@ -383,7 +384,7 @@ int hdd_actuator_execute(const hdd_actuator_plan *pl, hdd_actuator_work *w, cons
     }
     double ref_max = NAN;
     if (pl->ref) {
-        int rc = pl->ref->jump_steps ? act_run_reference(pl->ref, &w->ref->rec, i0, tau0, z0, cancel, err)
+        int rc = pl->ref->reference_run ? act_run_reference(pl->ref, &w->ref->rec, i0, tau0, z0, cancel, err)
                                      : hdd_actuator_execute(pl->ref, w->ref, start, cancel, err);
         if (rc) return rc;
         ref_max = w->ref->rec.s.max_abs_Eh;

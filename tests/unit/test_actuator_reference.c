@@ -5,9 +5,10 @@
  *    steps every row, within 1e-11 relative: both are exact up to roundoff (the jump's
  *    exponential over ~6 revolutions is the block Pade exponential with ~8 squarings; observed
  *    differences are below 1e-13). Cases: the base design, light damping (slow transient), a
- *    seek every 3 revolutions (jump to the first seek), a start state, a runout phase; a start
- *    off a seek boundary and a steady window covering the whole run take every step, so they
- *    must agree bit for bit.
+ *    seek every 3 revolutions (jump to the first seek), a start state, a runout phase, dt = 1e-2
+ *    (several sub-steps per output step); a start off a seek boundary and a steady window
+ *    covering the whole run take every step (the reference's own loop against act_run_exact),
+ *    so they must agree bit for bit.
  *  - hdd_actuator_plan_create_like gives the plan of hdd_actuator_plan_create bit for bit
  *    (summary and history), whatever differs between the two parameter sets: R, zeta, the
  *    servo gains, dt, the phase, the method, the contact model. */
@@ -83,6 +84,8 @@ static void test_reference_jump(void **state)
         {"dt 5e-4", 1e-2, 0.1, 0, 0, 0, 5e-4, 0, 0, 0},
         {"start off a seek boundary", 1e-2, 0, 0, 3.0, 0, 0, 0, 0, 2},
         {"window is the whole run", 1e-2, 0, 0, 0, 0, 0, 4, 4, 0},
+        {"dt 1e-2 (sub-steps)", 1e-2, 0, 0, 0, 0, 1e-2, 0, 0, 0},
+        {"dt 1e-2, off a seek boundary", 1e-2, 0, 0, 3.0, 0, 1e-2, 0, 0, 2},
     };
     for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++) {
         const variant *v = &vs[i];
