@@ -59,6 +59,8 @@ int hdd_cmd_bench(int argc, char **argv);
 void hdd_cmd_bench_help(void);
 /* `hddyn bench modal` (cli/bench_modal.c): results in out_dir/modal; returns an exit code. */
 int hdd_bench_modal(const char *out_dir, int quick);
+/* `hddyn bench sweep` (cli/bench_sweep.c): results in out_dir/sweep; returns an exit code. */
+int hdd_bench_sweep(const char *out_dir, int quick);
 int hdd_cmd_reproduce(int argc, char **argv);
 void hdd_cmd_reproduce_help(void);
 int hdd_cmd_modal(int argc, char **argv);

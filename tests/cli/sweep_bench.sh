@@ -1,0 +1,18 @@
+# sweep_bench.sh: `hddyn bench sweep --quick` runs and writes its figures (a smoke test:
+# benchmarks report timings, tests never assert them). Checks that every figure is there and
+# positive, and that the 2-rank MPI sweep gave the serial results.csv when mpirun exists.
+# hardening: no-valgrind (a benchmark: timings of many runs, meaningless under memcheck)
+source "$(dirname "$0")/lib/common.bash"
+"$HDDYN" bench sweep --quick --out "$T/b" > "$T/log" 2>&1 || { cat "$T/log"; fail "bench run"; finish; }
+J="$T/b/sweep/bench_sweep.json"
+[ -s "$J" ] && ok "wrote bench_sweep.json" || { fail "missing bench_sweep.json"; finish; }
+[ "$(json_get "$J" "j['quick'] and j['points'] == 40 and all(j[k][f] > 0 for k in ('R_sweep', 'zeta_sweep') for f in ('points_per_s_per_core', 'speedup_2_threads', 'efficiency_2_threads'))")" = True ] \
+  && ok "per-core rates, speed-ups and efficiencies" || fail "figures in bench_sweep.json"
+[ "$(json_get "$J" "j['cli_zeta_sweep_s']['j1'] > 0 and j['cli_zeta_sweep_s']['j2'] > 0")" = True ] \
+  && ok "CLI timings" || fail "CLI timings"
+if [ "$(json_get "$J" "j['mpi']")" = True ]; then
+  [ "$(json_get "$J" "j['cli_zeta_sweep_s']['mpi_results_identical'] and j['cli_zeta_sweep_s']['mpi_speedup_vs_n1'] > 0")" = True ] \
+    && ok "mpirun -n 2: results.csv identical to -j 1" || fail "MPI figures"
+fi
+grep -q "points/s" "$T/log" && ok "table printed" || fail "no table on stdout"
+finish
