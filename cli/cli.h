@@ -47,6 +47,34 @@ int hdd_cli_load_scenario(hdd_scenario *sc, const hdd_cli_opts *opts, const char
 /* Prints "hddyn <cmd>: <formatted error>" to stderr and returns the exit code of err->code. */
 int hdd_cli_report(const char *cmd, const hdd_error *err);
 
+/* The skeleton of an analysis command that computes first and then writes one output set:
+ * parse argv, create the scenario and load FILE and --set into it, run, write every file
+ * under DIR atomically, print the summary, map the outcome to an exit code. A command keeps
+ * only what is its own in the callbacks; all of them get `ud`, which the command owns. */
+typedef struct hdd_cli_job {
+    const char *cmd;                      /* "actuator": messages read "hddyn <cmd>: ..." */
+    const char *out_default;              /* DIR when --out is not given */
+    const char *const *valued, *const *flags; /* command-specific options, as for hdd_cli_parse */
+    const hdd_key_spec *keys;             /* scenario key table; NULL: the command has no scenario */
+    size_t nkeys;
+    void *ud;
+    /* Usage checks and scenario loading (sc is NULL without keys). Returns an exit code,
+     * having printed the reason. NULL: hdd_cli_load_scenario. */
+    int (*setup)(void *ud, const hdd_cli_opts *o, hdd_scenario *sc);
+    /* The analysis. Returns a status with the detail in err (reported by the skeleton). */
+    int (*run)(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_error *err);
+    /* Writes the results into os (the skeleton commits). Returns a status. */
+    int (*write)(void *ud, hdd_outset *os, hdd_error *err);
+    /* The summary on stdout, unless --quiet; the skeleton adds "  results in DIR/". May be NULL. */
+    void (*print)(void *ud, const hdd_cli_opts *o);
+    /* Frees what run made; called on every path once parsing succeeded. May be NULL. */
+    void (*cleanup)(void *ud);
+} hdd_cli_job;
+
+/* Runs job on argv (argv[0] is the command name). Returns the exit code: 0 ok, 1 the analysis
+ * failed or was interrupted (nothing written), 2 bad usage or input. */
+int hdd_cli_run_job(const hdd_cli_job *job, int argc, char **argv);
+
 /* Set by SIGINT/SIGTERM (installed by main); analyses poll it through their cancel pointer. */
 extern volatile sig_atomic_t hdd_cli_interrupted;
 

@@ -18,49 +18,41 @@ void hdd_cmd_spindle_help(void)
     hdd_scenario_write_doc(hdd_spindle_keys, hdd_spindle_nkeys, stdout, 0);
 }
 
+static int spindle_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_error *err)
+{
+    (void)o;
+    hdd_spindle_job **job = ud;
+    int rc = hdd_spindle_job_create(sc, job, err);
+    return rc ? rc : hdd_spindle_job_run(*job, err);
+}
+
+static int spindle_write(void *ud, hdd_outset *os, hdd_error *err)
+{
+    return hdd_spindle_job_write(*(hdd_spindle_job **)ud, os, err);
+}
+
+static void spindle_print(void *ud, const hdd_cli_opts *o)
+{
+    (void)o;
+    hdd_spindle_job_print(*(hdd_spindle_job **)ud, stdout);
+}
+
+static void spindle_cleanup(void *ud)
+{
+    hdd_spindle_job_free(*(hdd_spindle_job **)ud);
+}
+
 int hdd_cmd_spindle(int argc, char **argv)
 {
-    hdd_cli_opts o;
-    int code = hdd_cli_parse(argc, argv, NULL, NULL, &o);
-    if (code) {
-        hdd_cli_opts_free(&o);
-        return code;
-    }
-    hdd_error err;
-    hdd_error_clear(&err);
-    hdd_scenario *sc = NULL;
     hdd_spindle_job *job = NULL;
-    hdd_outset *os = NULL;
-    if (hdd_scenario_create(hdd_spindle_keys, hdd_spindle_nkeys, &sc, &err)) {
-        code = hdd_cli_report("spindle", &err);
-        goto done;
-    }
-    if ((code = hdd_cli_load_scenario(sc, &o, "spindle"))) goto done;
-    if (hdd_spindle_job_create(sc, &job, &err) || hdd_spindle_job_run(job, &err)) {
-        code = hdd_cli_report("spindle", &err);
-        goto done;
-    }
-    if (hdd_cli_interrupted) {
-        fprintf(stderr, "hddyn spindle: interrupted; nothing written\n");
-        code = 1;
-        goto done;
-    }
-    const char *dir = o.out_dir ? o.out_dir : "out/spindle";
-    if (hdd_outset_create(dir, &os, &err) || hdd_spindle_job_write(job, os, &err) ||
-        (hdd_cli_interrupted ? hdd_error_set(&err, HDD_EINTR, NULL, 0, "interrupted; nothing written") : 0) ||
-        hdd_outset_commit(os, &err)) {
-        code = hdd_cli_report("spindle", &err);
-        goto done;
-    }
-    if (!o.quiet) {
-        hdd_spindle_job_print(job, stdout);
-        printf("  results in %s/\n", dir);
-    }
-    code = 0;
-done:
-    hdd_outset_free(os);
-    hdd_spindle_job_free(job);
-    hdd_scenario_free(sc);
-    hdd_cli_opts_free(&o);
-    return code;
+    const hdd_cli_job cj = {.cmd = "spindle",
+                            .out_default = "out/spindle",
+                            .keys = hdd_spindle_keys,
+                            .nkeys = hdd_spindle_nkeys,
+                            .ud = &job,
+                            .run = spindle_run,
+                            .write = spindle_write,
+                            .print = spindle_print,
+                            .cleanup = spindle_cleanup};
+    return hdd_cli_run_job(&cj, argc, argv);
 }
