@@ -22,90 +22,100 @@ void hdd_cmd_actuator_help(void)
     hdd_scenario_write_doc(hdd_actuator_key_table, hdd_actuator_nkeys, stdout, 0);
 }
 
+typedef struct actuator_job {
+    hdd_actuator_params p;
+    hdd_actuator_options opt;
+    int history, plots;
+    hdd_actuator_plan *plan;
+    hdd_actuator_work *work;
+} actuator_job;
+
+/* --method overrides solver.method; an unknown one is refused before the scenario is read. */
+static int actuator_setup(void *ud, const hdd_cli_opts *o, hdd_scenario *sc)
+{
+    (void)ud;
+    const char *method = hdd_cli_opt(o, "--method");
+    if (!method) return hdd_cli_load_scenario(sc, o, "actuator");
+    char set[64];
+    snprintf(set, sizeof set, "solver.method=%s", method);
+    hdd_actuator_method m;
+    if (hdd_actuator_method_parse(method, &m)) {
+        fprintf(stderr, "hddyn actuator: --method %s: unknown method (exact, thesis, rkgill, cvode)\n", method);
+        return 2;
+    }
+    int code = hdd_cli_load_scenario(sc, o, "actuator");
+    if (code) return code;
+    hdd_error err;
+    hdd_error_clear(&err);
+    return hdd_scenario_set(sc, set, &err) ? hdd_cli_report("actuator", &err) : 0;
+}
+
+static int actuator_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_error *err)
+{
+    (void)o;
+    actuator_job *j = ud;
+    j->history = 1;
+    int rc = hdd_actuator_params_from_scenario(sc, &j->p, &j->opt, &j->history, err);
+    if (rc) return rc;
+    j->plots = hdd_scenario_bool(sc, "output", "plots") == 1;
+    j->opt.keep_history = j->history || j->plots;
+    if (hdd_actuator_plan_create(&j->p, &j->opt, &j->plan, err) == HDD_ELIMIT) { /* a size the run's keys asked for */
+        hdd_error e2;
+        hdd_error_clear(&e2);
+        hdd_scenario_fail(sc, "solver", "revolutions", &e2, "%s", err->msg);
+        *err = e2;
+        return e2.code ? e2.code : HDD_ELIMIT;
+    }
+    if (err->code) return err->code;
+    rc = hdd_actuator_work_create(j->plan, &j->work, err);
+    return rc ? rc : hdd_actuator_execute(j->plan, j->work, NULL, (const volatile int *)&hdd_cli_interrupted, err);
+}
+
+static int actuator_write(void *ud, hdd_outset *os, hdd_error *err)
+{
+    const actuator_job *j = ud;
+    return hdd_actuator_write_outputs(os, j->plan, hdd_actuator_work_result(j->work), j->history, j->plots, err);
+}
+
+static void actuator_print(void *ud, const hdd_cli_opts *o)
+{
+    (void)o;
+    const actuator_job *j = ud;
+    const hdd_actuator_options *opt = &j->opt;
+    const hdd_actuator_nondim *nd = &j->p.nd;
+    const hdd_actuator_summary *s = &hdd_actuator_work_result(j->work)->summary;
+    printf("hddyn actuator (%s): R = %g, Omega1 = %.5g, Omega2 = %.4g, zeta = %.3g, eta2 = %.3g\n",
+           hdd_actuator_method_name(opt->method), nd->R, nd->Omega1, nd->Omega2, nd->zeta, nd->eta2);
+    printf("  steady window (last %g rev): max|Yp| = %.6g, max|Eh| = %.6g, impacts/rev = %.4g, contact "
+           "fraction = %.4f\n",
+           opt->steady_revs < opt->revolutions ? opt->steady_revs : opt->revolutions, s->max_abs_Yp, s->max_abs_Eh,
+           s->impacts_per_rev, s->contact_fraction);
+    printf("  eh_amplification = %.6g -> %s; %zu transitions (%zu grazing pairs)\n", s->eh_amplification,
+           hdd_actuator_vibration_name(s->vibration_type), s->events, s->grazings);
+}
+
+static void actuator_cleanup(void *ud)
+{
+    actuator_job *j = ud;
+    hdd_actuator_work_free(j->work);
+    hdd_actuator_plan_free(j->plan);
+}
+
 int hdd_cmd_actuator(int argc, char **argv)
 {
     static const char *const valued[] = {"--method", NULL};
-    hdd_cli_opts o;
-    int code = hdd_cli_parse(argc, argv, valued, NULL, &o);
-    if (code) {
-        hdd_cli_opts_free(&o);
-        return code;
-    }
-    hdd_error err;
-    hdd_error_clear(&err);
-    hdd_scenario *sc = NULL;
-    hdd_actuator_plan *plan = NULL;
-    hdd_actuator_work *work = NULL;
-    hdd_outset *os = NULL;
-    if (hdd_scenario_create(hdd_actuator_key_table, hdd_actuator_nkeys, &sc, &err)) {
-        code = hdd_cli_report("actuator", &err);
-        goto done;
-    }
-    const char *method = hdd_cli_opt(&o, "--method");
-    if (method) {
-        char set[64];
-        snprintf(set, sizeof set, "solver.method=%s", method);
-        hdd_actuator_method m;
-        if (hdd_actuator_method_parse(method, &m)) {
-            fprintf(stderr, "hddyn actuator: --method %s: unknown method (exact, thesis, rkgill, cvode)\n", method);
-            code = 2;
-            goto done;
-        }
-        if ((code = hdd_cli_load_scenario(sc, &o, "actuator"))) goto done;
-        if (hdd_scenario_set(sc, set, &err)) {
-            code = hdd_cli_report("actuator", &err);
-            goto done;
-        }
-    } else if ((code = hdd_cli_load_scenario(sc, &o, "actuator"))) {
-        goto done;
-    }
-    hdd_actuator_params p;
-    hdd_actuator_options opt;
-    int history = 1;
-    if (hdd_actuator_params_from_scenario(sc, &p, &opt, &history, &err)) {
-        code = hdd_cli_report("actuator", &err);
-        goto done;
-    }
-    const int plots = hdd_scenario_bool(sc, "output", "plots") == 1;
-    opt.keep_history = history || plots;
-    if (hdd_actuator_plan_create(&p, &opt, &plan, &err) == HDD_ELIMIT) { /* a size the run's keys asked for */
-        hdd_error e2;
-        hdd_error_clear(&e2);
-        hdd_scenario_fail(sc, "solver", "revolutions", &e2, "%s", err.msg);
-        code = hdd_cli_report("actuator", &e2);
-        goto done;
-    }
-    if (err.code || hdd_actuator_work_create(plan, &work, &err) ||
-        hdd_actuator_execute(plan, work, NULL, (const volatile int *)&hdd_cli_interrupted, &err)) {
-        code = hdd_cli_report("actuator", &err);
-        goto done;
-    }
-    const hdd_actuator_result *r = hdd_actuator_work_result(work);
-    const char *dir = o.out_dir ? o.out_dir : "out/actuator";
-    if (hdd_outset_create(dir, &os, &err) || hdd_actuator_write_outputs(os, plan, r, history, plots, &err) ||
-        (hdd_cli_interrupted ? hdd_error_set(&err, HDD_EINTR, NULL, 0, "interrupted; nothing written") : 0) ||
-        hdd_outset_commit(os, &err)) {
-        code = hdd_cli_report("actuator", &err);
-        goto done;
-    }
-    if (!o.quiet) {
-        const hdd_actuator_summary *s = &r->summary;
-        printf("hddyn actuator (%s): R = %g, Omega1 = %.5g, Omega2 = %.4g, zeta = %.3g, eta2 = %.3g\n",
-               hdd_actuator_method_name(opt.method), p.nd.R, p.nd.Omega1, p.nd.Omega2, p.nd.zeta, p.nd.eta2);
-        printf("  steady window (last %g rev): max|Yp| = %.6g, max|Eh| = %.6g, impacts/rev = %.4g, contact "
-               "fraction = %.4f\n",
-               opt.steady_revs < opt.revolutions ? opt.steady_revs : opt.revolutions, s->max_abs_Yp, s->max_abs_Eh,
-               s->impacts_per_rev, s->contact_fraction);
-        printf("  eh_amplification = %.6g -> %s; %zu transitions (%zu grazing pairs)\n", s->eh_amplification,
-               hdd_actuator_vibration_name(s->vibration_type), s->events, s->grazings);
-        printf("  results in %s/\n", dir);
-    }
-    code = 0;
-done:
-    hdd_outset_free(os);
-    hdd_actuator_work_free(work);
-    hdd_actuator_plan_free(plan);
-    hdd_scenario_free(sc);
-    hdd_cli_opts_free(&o);
-    return code;
+    actuator_job j;
+    memset(&j, 0, sizeof j);
+    const hdd_cli_job cj = {.cmd = "actuator",
+                            .out_default = "out/actuator",
+                            .valued = valued,
+                            .keys = hdd_actuator_key_table,
+                            .nkeys = hdd_actuator_nkeys,
+                            .ud = &j,
+                            .setup = actuator_setup,
+                            .run = actuator_run,
+                            .write = actuator_write,
+                            .print = actuator_print,
+                            .cleanup = actuator_cleanup};
+    return hdd_cli_run_job(&cj, argc, argv);
 }
