@@ -68,97 +68,111 @@ static void print_table(const hdd_fe_model *m, const hdd_fe_modes *r, const char
     }
 }
 
+typedef struct modal_job {
+    hdd_fe_options opt;
+    hdd_fe_write_opts wo;
+    hdd_fe_model *m;
+    hdd_fe_modes *r;
+    hdd_fe_inp_notes notes;
+    const char *deck;
+} modal_job;
+
+/* The deck and the options, checked before the deck is read. */
+static int modal_setup(void *ud, const hdd_cli_opts *o, hdd_scenario *sc)
+{
+    (void)sc;
+    modal_job *j = ud;
+    if (!o->file) {
+        fprintf(stderr, "hddyn modal: no deck given (usage: hddyn modal DECK.inp [options]; hddyn help modal)\n");
+        return 2;
+    }
+    if (o->nsets) {
+        fprintf(stderr, "hddyn modal: --set does not apply to a deck; edit the .inp file instead\n");
+        return 2;
+    }
+    j->deck = o->file;
+    hdd_fe_options_default(&j->opt);
+    j->opt.cancel = &hdd_cli_interrupted;
+    hdd_fe_write_opts_default(&j->wo);
+    j->wo.deck = o->file;
+    const char *v;
+    long n;
+    int code;
+    if ((v = hdd_cli_opt(o, "--modes"))) {
+        if ((code = parse_count("modal", "--modes", v, 1, 100000, &n))) return code;
+        j->opt.nmodes = (int)n;
+    }
+    if ((v = hdd_cli_opt(o, "--plots"))) {
+        if ((code = parse_count("modal", "--plots", v, 0, 1000, &n))) return code;
+        j->wo.nplots = (size_t)n;
+    }
+    hdd_error err;
+    hdd_error_clear(&err);
+    if ((v = hdd_cli_opt(o, "--dofs")) && hdd_fe_dofs_parse(v, &j->opt.dof_mask, &err))
+        return hdd_cli_report("modal", &err);
+    j->wo.dof_mask = j->opt.dof_mask;
+    if ((v = hdd_cli_opt(o, "--solver"))) {
+        if (strcmp(v, "auto") == 0) j->opt.solver = HDD_FE_SOLVER_AUTO;
+        else if (strcmp(v, "dense") == 0) j->opt.solver = HDD_FE_SOLVER_DENSE;
+        else if (strcmp(v, "sparse") == 0) j->opt.solver = HDD_FE_SOLVER_SPARSE;
+        else {
+            fprintf(stderr, "hddyn modal: --solver wants auto, dense or sparse, got '%s'\n", v);
+            return 2;
+        }
+    }
+    return 0;
+}
+
+static int modal_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_error *err)
+{
+    (void)sc;
+    modal_job *j = ud;
+    int rc = hdd_fe_inp_read(j->deck, &j->m, &j->notes, err);
+    if (!rc) {
+        if (!o->quiet) {
+            for (size_t i = 0; i < j->notes.n; i++) fprintf(stderr, "hddyn modal: note: %s\n", j->notes.text[i]);
+            if (j->notes.dropped) fprintf(stderr, "hddyn modal: note: %zu more notes not shown\n", j->notes.dropped);
+        }
+        rc = hdd_fe_modal(j->m, &j->opt, &j->r, err);
+    }
+    if (rc && !err->file[0]) snprintf(err->file, sizeof err->file, "%s", j->deck); /* a fault of the whole deck */
+    return rc;
+}
+
+static int modal_write(void *ud, hdd_outset *os, hdd_error *err)
+{
+    const modal_job *j = ud;
+    return hdd_fe_write_results(os, j->m, j->r, &j->wo, err);
+}
+
+static void modal_print(void *ud, const hdd_cli_opts *o)
+{
+    (void)o;
+    const modal_job *j = ud;
+    print_table(j->m, j->r, j->deck);
+}
+
+static void modal_cleanup(void *ud)
+{
+    modal_job *j = ud;
+    hdd_fe_modes_free(j->r);
+    hdd_fe_model_free(j->m);
+    hdd_fe_inp_notes_free(&j->notes);
+}
+
 int hdd_cmd_modal(int argc, char **argv)
 {
     static const char *const valued[] = {"--modes", "--dofs", "--solver", "--plots", NULL};
-    hdd_cli_opts o;
-    int code = hdd_cli_parse(argc, argv, valued, NULL, &o);
-    hdd_fe_model *m = NULL;
-    hdd_fe_modes *r = NULL;
-    hdd_outset *os = NULL;
-    hdd_fe_inp_notes notes;
-    memset(&notes, 0, sizeof notes);
-    hdd_error err;
-    hdd_error_clear(&err);
-    if (code) goto done;
-    if (!o.file) {
-        fprintf(stderr, "hddyn modal: no deck given (usage: hddyn modal DECK.inp [options]; hddyn help modal)\n");
-        code = 2;
-        goto done;
-    }
-    if (o.nsets) {
-        fprintf(stderr, "hddyn modal: --set does not apply to a deck; edit the .inp file instead\n");
-        code = 2;
-        goto done;
-    }
-    hdd_fe_options opt;
-    hdd_fe_options_default(&opt);
-    opt.cancel = &hdd_cli_interrupted;
-    hdd_fe_write_opts wo;
-    hdd_fe_write_opts_default(&wo);
-    wo.deck = o.file;
-    const char *v;
-    long n;
-    if ((v = hdd_cli_opt(&o, "--modes"))) {
-        if ((code = parse_count("modal", "--modes", v, 1, 100000, &n))) goto done;
-        opt.nmodes = (int)n;
-    }
-    if ((v = hdd_cli_opt(&o, "--plots"))) {
-        if ((code = parse_count("modal", "--plots", v, 0, 1000, &n))) goto done;
-        wo.nplots = (size_t)n;
-    }
-    if ((v = hdd_cli_opt(&o, "--dofs")) && hdd_fe_dofs_parse(v, &opt.dof_mask, &err)) {
-        code = hdd_cli_report("modal", &err);
-        goto done;
-    }
-    wo.dof_mask = opt.dof_mask;
-    if ((v = hdd_cli_opt(&o, "--solver"))) {
-        if (strcmp(v, "auto") == 0) opt.solver = HDD_FE_SOLVER_AUTO;
-        else if (strcmp(v, "dense") == 0) opt.solver = HDD_FE_SOLVER_DENSE;
-        else if (strcmp(v, "sparse") == 0) opt.solver = HDD_FE_SOLVER_SPARSE;
-        else {
-            fprintf(stderr, "hddyn modal: --solver wants auto, dense or sparse, got '%s'\n", v);
-            code = 2;
-            goto done;
-        }
-    }
-
-    if (hdd_fe_inp_read(o.file, &m, &notes, &err)) {
-        if (!err.file[0]) snprintf(err.file, sizeof err.file, "%s", o.file); /* a fault of the whole deck */
-        code = hdd_cli_report("modal", &err);
-        goto done;
-    }
-    if (!o.quiet) {
-        for (size_t i = 0; i < notes.n; i++) fprintf(stderr, "hddyn modal: note: %s\n", notes.text[i]);
-        if (notes.dropped) fprintf(stderr, "hddyn modal: note: %zu more notes not shown\n", notes.dropped);
-    }
-    if (hdd_fe_modal(m, &opt, &r, &err)) {
-        if (!err.file[0]) snprintf(err.file, sizeof err.file, "%s", o.file);
-        code = hdd_cli_report("modal", &err);
-        goto done;
-    }
-    if (hdd_cli_interrupted) {
-        fprintf(stderr, "hddyn modal: interrupted; nothing written\n");
-        code = 1;
-        goto done;
-    }
-    const char *dir = o.out_dir ? o.out_dir : "out/modal";
-    if (hdd_outset_create(dir, &os, &err) || hdd_fe_write_results(os, m, r, &wo, &err) ||
-        (hdd_cli_interrupted ? hdd_error_set(&err, HDD_EINTR, NULL, 0, "interrupted; nothing written") : 0) ||
-        hdd_outset_commit(os, &err)) {
-        code = hdd_cli_report("modal", &err);
-        goto done;
-    }
-    if (!o.quiet) {
-        print_table(m, r, o.file);
-        printf("  results in %s/\n", dir);
-    }
-    code = 0;
-done:
-    hdd_outset_free(os);
-    hdd_fe_modes_free(r);
-    hdd_fe_model_free(m);
-    hdd_fe_inp_notes_free(&notes);
-    hdd_cli_opts_free(&o);
-    return code;
+    modal_job j;
+    memset(&j, 0, sizeof j);
+    const hdd_cli_job cj = {.cmd = "modal",
+                            .out_default = "out/modal",
+                            .valued = valued,
+                            .ud = &j,
+                            .setup = modal_setup,
+                            .run = modal_run,
+                            .write = modal_write,
+                            .print = modal_print,
+                            .cleanup = modal_cleanup};
+    return hdd_cli_run_job(&cj, argc, argv);
 }
