@@ -3,6 +3,10 @@
 # positive, and that the 2-rank MPI sweep gave the serial results.csv when mpirun exists.
 # hardening: no-valgrind (a benchmark: timings of many runs, meaningless under memcheck)
 source "$(dirname "$0")/lib/common.bash"
+# as in sweep_mpi.sh: the benchmark runs mpirun when it is installed; Open MPI keeps allocations
+# until exit that LeakSanitizer reports from unknown modules
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 "$HDDYN" bench sweep --quick --out "$T/b" > "$T/log" 2>&1 || { cat "$T/log"; fail "bench run"; finish; }
 J="$T/b/sweep/bench_sweep.json"
 [ -s "$J" ] && ok "wrote bench_sweep.json" || { fail "missing bench_sweep.json"; finish; }
