@@ -2,7 +2,7 @@
  *
  * Base scenario (Table 2.1), 10 revolutions a point at dt = 1e-3 rev, exact method, N = 3000
  * points (--quick: 40), each measurement repeated 3 times (--quick: once) and the median
- * reported:
+ * reported (and, for the rate per core, the best run: other load only ever slows a run):
  *  - in memory (hdd_sweep_run, no journal), for a sweep of bearing.R (the R = 0 reference is
  *    shared by all points) and of bearing.zeta (a reference run at every point): points per
  *    second per core (points / CPU seconds on 1 thread), and the 2-thread wall-clock speed-up
@@ -10,8 +10,9 @@
  *    change of load hits both;
  *  - through the CLI with the journal (this executable as a child), zeta sweep: `hddyn sweep
  *    -j 1`, `-j 2`, `mpirun -n 1` and `mpirun -n 2` (wall clock), the 2-rank speed-up against
- *    -j 1 (launcher start-up included) and against mpirun -n 1 (start-up excluded), and
- *    whether the MPI results.csv is byte-identical to the serial one.
+ *    -j 1 and against mpirun -n 1 (both include the launcher's start-up), the start-up itself
+ *    (a one-point sweep under mpirun -n 1 and -n 2) and the speed-up without it, and whether
+ *    the MPI results.csv is byte-identical to the serial one.
  * The load average before and after is reported: wall-clock figures need an idle machine.
  * Results in OUT/sweep/bench_sweep.json. */
 #define _DEFAULT_SOURCE
@@ -97,7 +98,7 @@ static double run_cmd(const char *cmd)
 }
 
 typedef struct mem_fig {
-    double per_core, speedup, eff, cpu_ratio;
+    double per_core, per_core_best, speedup, eff, cpu_ratio;
 } mem_fig;
 
 static int bench_mem(const char *spec, int reps, mem_fig *f)
@@ -114,6 +115,7 @@ static int bench_mem(const char *spec, int reps, mem_fig *f)
         cr[k] = c2 / c1;
     }
     f->per_core = median(pc, reps);
+    f->per_core_best = pc[reps - 1]; /* median() sorted pc ascending */
     f->speedup = median(su, reps);
     f->eff = f->speedup / 2.0;
     f->cpu_ratio = median(cr, reps);
@@ -151,12 +153,12 @@ int hdd_bench_sweep(const char *out_dir, int quick)
     snprintf(spec[1], sizeof spec[1], "bearing.zeta=lin:0.02:0.3:%zu", n);
     const char *what[2] = {"bearing.R (R = 0 reference shared)", "bearing.zeta (a reference per point)"};
     mem_fig mf[2];
-    printf("%-38s %12s %14s %12s %16s\n", "in memory, sweep of", "pts/s/core", "2-thr speed-up", "efficiency",
-           "CPU 2 thr / 1");
+    printf("%-38s %11s %9s %14s %11s %14s\n", "in memory, sweep of", "pts/s/core", "(best)", "2-thr speed-up",
+           "efficiency", "CPU 2 thr / 1");
     for (int k = 0; k < 2; k++) {
         if (bench_mem(spec[k], reps, &mf[k])) return 1;
-        printf("%-38s %12.0f %14.2f %11.0f%% %16.3f\n", what[k], mf[k].per_core, mf[k].speedup, 100.0 * mf[k].eff,
-               mf[k].cpu_ratio);
+        printf("%-38s %11.0f %9.0f %14.2f %10.0f%% %14.3f\n", what[k], mf[k].per_core, mf[k].per_core_best,
+               mf[k].speedup, 100.0 * mf[k].eff, mf[k].cpu_ratio);
     }
     /* the CLI, with the journal; MPI when mpirun is installed */
     const int mpi = have_mpirun();
@@ -177,6 +179,20 @@ int hdd_bench_sweep(const char *out_dir, int quick)
         }
         t[q] = median(v, reps);
     }
+    /* the launcher's own cost: a one-point sweep under mpirun -n 1 and -n 2 */
+    double t0[2] = {-1, -1};
+    for (int q = 0; mpi && q < 2; q++) {
+        double v[MAXREP];
+        for (int k = 0; k < reps; k++) {
+            char cmd[20480];
+            snprintf(cmd, sizeof cmd, "rm -rf '%s/mpi0' && %s -n %d '%s' sweep --param bearing.zeta=0.1 -j 1 --plot none "
+                     "--quiet --out '%s/mpi0' >/dev/null 2>&1",
+                     dir, mpirun, q + 1, self, dir);
+            if ((v[k] = run_cmd(cmd)) < 0) return 1;
+        }
+        t0[q] = median(v, reps);
+    }
+    const double net = mpi && t[3] > t0[1] ? (t[2] - t0[0]) / (t[3] - t0[1]) : -1;
     if (mpi) {
         char cmd[9000];
         snprintf(cmd, sizeof cmd, "cmp -s '%s/cli0/results.csv' '%s/cli3/results.csv'", dir, dir);
@@ -191,8 +207,10 @@ int hdd_bench_sweep(const char *out_dir, int quick)
         printf("  %-30s %8.3f s %8.0f points/s", lbl[q], t[q], (double)n / t[q]);
         if (q == 1) printf("  speed-up %.2f", t[0] / t[1]);
         if (q == 3)
-            printf("  speed-up %.2f (vs -j 1), %.2f (vs mpirun -n 1); results.csv %s", t[0] / t[3], t[2] / t[3],
-                   same ? "identical to -j 1's" : "DIFFERS from -j 1's");
+            printf("  speed-up %.2f (vs -j 1), %.2f (vs mpirun -n 1)\n  %30s results.csv %s; launcher start-up "
+                   "(a 1-point sweep) %.3f s at -n 1, %.3f s at -n 2;\n  %30s speed-up without it %.2f",
+                   t[0] / t[3], t[2] / t[3], "", same ? "identical to -j 1's" : "DIFFERS from -j 1's", t0[0], t0[1], "",
+                   net);
         printf("\n");
     }
     getloadavg(load1, 3);
@@ -210,14 +228,15 @@ int hdd_bench_sweep(const char *out_dir, int quick)
     const char *key[2] = {"R_sweep", "zeta_sweep"};
     for (int k = 0; k < 2; k++)
         fprintf(js,
-                "  \"%s\": {\"points_per_s_per_core\": %.1f, \"speedup_2_threads\": %.3f, "
-                "\"efficiency_2_threads\": %.3f, \"cpu_ratio_2_threads\": %.3f},\n",
-                key[k], mf[k].per_core, mf[k].speedup, mf[k].eff, mf[k].cpu_ratio);
+                "  \"%s\": {\"points_per_s_per_core\": %.1f, \"points_per_s_per_core_best\": %.1f, "
+                "\"speedup_2_threads\": %.3f, \"efficiency_2_threads\": %.3f, \"cpu_ratio_2_threads\": %.3f},\n",
+                key[k], mf[k].per_core, mf[k].per_core_best, mf[k].speedup, mf[k].eff, mf[k].cpu_ratio);
     fprintf(js, "  \"cli_zeta_sweep_s\": {\"j1\": %.4f, \"j2\": %.4f", t[0], t[1]);
     if (mpi)
         fprintf(js, ", \"mpirun_n1\": %.4f, \"mpirun_n2\": %.4f, \"mpi_speedup_vs_j1\": %.3f, "
-                "\"mpi_speedup_vs_n1\": %.3f, \"mpi_results_identical\": %s",
-                t[2], t[3], t[0] / t[3], t[2] / t[3], same ? "true" : "false");
+                "\"mpi_speedup_vs_n1\": %.3f, \"mpirun_startup_n1\": %.4f, \"mpirun_startup_n2\": %.4f, "
+                "\"mpi_speedup_without_startup\": %.3f, \"mpi_results_identical\": %s",
+                t[2], t[3], t[0] / t[3], t[2] / t[3], t0[0], t0[1], net, same ? "true" : "false");
     fprintf(js, "},\n  \"mpi\": %s\n}\n", mpi ? "true" : "false");
     if (fclose(js) != 0) return 1;
     printf("\nwrote %s\n", jp);
