@@ -42,6 +42,7 @@ find_package(MPI REQUIRED COMPONENTS C)
 find_library(SUNDIALS_CVODE sundials_cvode REQUIRED)
 find_library(SUNDIALS_NVECSERIAL sundials_nvecserial REQUIRED)
 find_library(CHOLMOD_LIB cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIB suitesparseconfig REQUIRED) # SuiteSparse_config (src/eig/sparse.c)
 find_library(LAPACKE_LIB lapacke REQUIRED)
 find_path(CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 
@@ -57,7 +58,7 @@ add_custom_command(OUTPUT ${HDD_ARM_C}
 add_library(hddyn STATIC ${HDD_SOURCES} ${HDD_ARM_C})
 target_include_directories(hddyn PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src ${CHOLMOD_INCLUDE})
 target_link_libraries(hddyn PUBLIC PkgConfig::INIH PkgConfig::JANSSON PkgConfig::PLPLOT PkgConfig::ARPACK
-  ${SUNDIALS_CVODE} ${SUNDIALS_NVECSERIAL} ${CHOLMOD_LIB} ${LAPACKE_LIB} ${LAPACK_LIBRARIES} OpenMP::OpenMP_C m)
+  ${SUNDIALS_CVODE} ${SUNDIALS_NVECSERIAL} ${CHOLMOD_LIB} ${SUITESPARSECONFIG_LIB} ${LAPACKE_LIB} ${LAPACK_LIBRARIES} OpenMP::OpenMP_C m)
 target_compile_definitions(hddyn PRIVATE HDD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 file(GLOB HDD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)

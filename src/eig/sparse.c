@@ -3,12 +3,15 @@
  * and Yang, ARPACK Users' Guide, 1998, sec. 3.2.5), with the solves done by a CHOLMOD
  * factorisation of K - sigma M (Chen, Davis, Hager, Rajamanickam, ACM TOMS 35, 2008).
  * All memory, including CHOLMOD's solve workspace (cholmod_l_solve2), is allocated before
- * the Lanczos iteration. */
+ * the Lanczos iteration. CHOLMOD allocates through the library's allocator hook (core.h):
+ * SuiteSparse_config, CHOLMOD's process-wide allocator table, is pointed at hdd_malloc and
+ * friends once (pthread_once), so the factor also gets the hook's huge-page advice. */
 #include "hddyn/eig.h"
 
 #include <arpack/arpack.h>
 #include <cholmod.h>
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
 
 void hdd_eig_sparse_opts_default(hdd_eig_sparse_opts *o)
@@ -17,6 +20,27 @@ void hdd_eig_sparse_opts_default(hdd_eig_sparse_opts *o)
     o->tol = 1e-10;
     o->maxiter = 1000;
     o->allow_ldlt = 1;
+}
+
+static void route_suitesparse_allocator(void)
+{
+    SuiteSparse_config.malloc_func = hdd_malloc;
+    SuiteSparse_config.calloc_func = hdd_calloc;
+    SuiteSparse_config.realloc_func = hdd_realloc;
+    SuiteSparse_config.free_func = hdd_free;
+}
+
+/* cholmod_l_solve2 with a simplicial factor (CHOLMOD 3, real, one right-hand side) allocates
+ * its workspace Y as 4 x n but leaves it reshaped to 1 x n (cholmod_solve.c, ptrans), so the
+ * next call would free and allocate it again: an allocation per Lanczos step, which
+ * test_eig's counting allocator sees. Give Y back the shape it was allocated with (its
+ * nzmax covers it); a CHOLMOD that does not reshape finds nothing to change. */
+static void keep_solve_workspace(const cholmod_factor *L, cholmod_dense *Y)
+{
+    if (Y && !L->is_super && Y->ncol == L->n && Y->nzmax >= 4 * L->n && Y->nrow < 4) {
+        Y->nrow = 4;
+        Y->d = 4;
+    }
 }
 
 static void symv(size_t n, const size_t *cp, const size_t *ri, const double *v, const double *x, double *y)
@@ -31,6 +55,119 @@ static void symv(size_t n, const size_t *cp, const size_t *ri, const double *v, 
         }
         y[j] += s;
     }
+}
+
+/* Fill-reducing ordering on the compressed graph. A finite-element matrix has one block of
+ * columns per node (its free DOFs), all with the same pattern: supervariables. Consecutive
+ * columns j, j+1 are merged when pattern(j+1) = pattern(j) + {j+1} in the upper triangle
+ * and rows j and j+1 occur together in every later column. AMD, METIS and CHOLMOD's nested
+ * dissection (NESDIS) then order the graph of the groups, which is block-size^2 times
+ * smaller; CHOLMOD keeps the best of the three by its symbolic analysis, and the groups
+ * are expanded back to their columns in order. Any grouping gives a valid permutation (a
+ * wrong one could only cost fill). Returns an n-permutation (hdd_malloc) or NULL, in which
+ * case CHOLMOD orders A itself. */
+static SuiteSparse_long *block_ordering(cholmod_sparse *A, cholmod_common *c, size_t *ngroups)
+{
+    size_t n = A->nrow;
+    const SuiteSparse_long *Ap = A->p, *Ai = A->i;
+    SuiteSparse_long *gid = hdd_malloc(n * sizeof *gid), *gstart = hdd_malloc((n + 1) * sizeof *gstart),
+                     *P = NULL;
+    unsigned char *cand = hdd_calloc(n, 1);
+    cholmod_sparse *G = NULL;
+    cholmod_factor *LG = NULL;
+    if (!gid || !gstart || !cand) goto out;
+    for (size_t j = 0; j + 1 < n; j++) {
+        SuiteSparse_long a = Ap[j], c0 = Ap[j + 1] - Ap[j], c1 = Ap[j + 2] - Ap[j + 1];
+        cand[j] = c0 > 0 && c1 == c0 + 1 && Ai[a + c0 - 1] == (SuiteSparse_long)j &&
+                  Ai[Ap[j + 2] - 1] == (SuiteSparse_long)(j + 1) &&
+                  memcmp(Ai + a, Ai + Ap[j + 1], (size_t)c0 * sizeof *Ai) == 0;
+    }
+    for (size_t k = 0; k < n; k++)
+        for (SuiteSparse_long p = Ap[k]; p < Ap[k + 1]; p++) {
+            SuiteSparse_long i = Ai[p];
+            if (i < 0 || (size_t)i >= k) continue;
+            if ((size_t)i + 1 < k && cand[i] && (p + 1 >= Ap[k + 1] || Ai[p + 1] != i + 1)) cand[i] = 0;
+            if (i > 0 && cand[i - 1] && (p == Ap[k] || Ai[p - 1] != i - 1)) cand[i - 1] = 0;
+        }
+    size_t ng = 0;
+    for (size_t j = 0; j < n; j++) {
+        if (j == 0 || !cand[j - 1]) gstart[ng++] = (SuiteSparse_long)j;
+        gid[j] = (SuiteSparse_long)ng - 1;
+    }
+    gstart[ng] = (SuiteSparse_long)n;
+    *ngroups = ng;
+    /* the last column of a group holds the rows of the whole group */
+    size_t gnz = 0;
+    for (size_t g = 0; g < ng; g++) {
+        size_t j = (size_t)gstart[g + 1] - 1;
+        SuiteSparse_long last = -1;
+        for (SuiteSparse_long p = Ap[j]; p < Ap[j + 1]; p++)
+            if (gid[Ai[p]] != last) {
+                last = gid[Ai[p]];
+                gnz++;
+            }
+    }
+    G = cholmod_l_allocate_sparse(ng, ng, gnz, 1, 1, 1, CHOLMOD_PATTERN, c);
+    if (!G) goto out;
+    {
+        SuiteSparse_long *Gp = G->p, *Gi = G->i, q = 0;
+        for (size_t g = 0; g < ng; g++) {
+            size_t j = (size_t)gstart[g + 1] - 1;
+            SuiteSparse_long last = -1;
+            Gp[g] = q;
+            for (SuiteSparse_long p = Ap[j]; p < Ap[j + 1]; p++)
+                if (gid[Ai[p]] != last) Gi[q++] = last = gid[Ai[p]];
+        }
+        Gp[ng] = q;
+    }
+    {
+        static const int methods[3] = {CHOLMOD_AMD, CHOLMOD_METIS, CHOLMOD_NESDIS};
+        int nm = c->nmethods, ord[3], sup = c->supernodal;
+        c->nmethods = 3;
+        for (int k = 0; k < 3; k++) {
+            ord[k] = c->method[k].ordering;
+            c->method[k].ordering = methods[k];
+        }
+        c->supernodal = CHOLMOD_SIMPLICIAL;
+        LG = cholmod_l_analyze(G, c);
+        c->nmethods = nm;
+        for (int k = 0; k < 3; k++)
+            c->method[k].ordering = ord[k];
+        c->supernodal = sup;
+    }
+    if (!LG || c->status < CHOLMOD_OK) goto out;
+    P = hdd_malloc(n * sizeof *P);
+    if (!P) goto out;
+    {
+        const SuiteSparse_long *gp = LG->Perm;
+        size_t q = 0;
+        for (size_t k = 0; k < ng; k++)
+            for (SuiteSparse_long j = gstart[gp[k]]; j < gstart[gp[k] + 1]; j++)
+                P[q++] = j;
+    }
+out:
+    c->status = CHOLMOD_OK;
+    cholmod_l_free_factor(&LG, c);
+    cholmod_l_free_sparse(&G, c);
+    hdd_free(gid);
+    hdd_free(gstart);
+    hdd_free(cand);
+    return P;
+}
+
+/* Symbolic analysis with the given permutation (CHOLMOD postorders it), or CHOLMOD's own
+ * ordering when perm is NULL. */
+static cholmod_factor *analyze(cholmod_sparse *A, SuiteSparse_long *perm, cholmod_common *c)
+{
+    if (!perm) return cholmod_l_analyze(A, c);
+    int nm = c->nmethods, ord0 = c->method[0].ordering;
+    c->nmethods = 1;
+    c->method[0].ordering = CHOLMOD_GIVEN;
+    c->postorder = 1;
+    cholmod_factor *L = cholmod_l_analyze_p(A, perm, NULL, 0, c);
+    c->nmethods = nm;
+    c->method[0].ordering = ord0;
+    return L;
 }
 
 int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const double *Kval, const double *Mval,
@@ -49,6 +186,8 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     if (ncv > n) ncv = n;
     if (ncv <= nev) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "sparse eigensolver: ncv must exceed nev");
     int rc = HDD_OK;
+    static pthread_once_t route_once = PTHREAD_ONCE_INIT;
+    pthread_once(&route_once, route_suitesparse_allocator);
     cholmod_common c;
     cholmod_l_start(&c);
     c.print = 0;
@@ -58,6 +197,7 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     cholmod_dense *B = NULL, *Xs = NULL, *Ys = NULL, *Es = NULL;
     double *resid = NULL, *V = NULL, *workd = NULL, *workl = NULL, *d = NULL, *Z = NULL;
     a_int *select = NULL;
+    SuiteSparse_long *perm = NULL;
     size_t *mcp = NULL, *mri = NULL;
     double *mvz = NULL;
     size_t nnz = colptr[n];
@@ -78,7 +218,9 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
             Ax[p] = Kval[p] - sigma * Mval[p];
         }
     }
-    L = cholmod_l_analyze(A, &c);
+    size_t ngroups = 0;
+    perm = block_ordering(A, &c, &ngroups);
+    L = analyze(A, perm, &c);
     if (L) cholmod_l_factorize(A, L, &c);
     if (!L || c.status == CHOLMOD_OUT_OF_MEMORY) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory in the factorisation");
@@ -109,7 +251,7 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
         c.supernodal = CHOLMOD_SIMPLICIAL;
         c.final_ll = 0;
         c.status = CHOLMOD_OK;
-        L = cholmod_l_analyze(A, &c);
+        L = analyze(A, perm, &c);
         if (L) cholmod_l_factorize(A, L, &c);
         if (!L || L->minor < n || c.status < CHOLMOD_OK) {
             rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
@@ -162,6 +304,7 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: solve workspace");
         goto done;
     }
+    keep_solve_workspace(L, Ys);
     /* Deterministic pseudo-random start (ARPACK's own random start depends on earlier
      * calls in the process); random rather than smooth, so that no mode is orthogonal to
      * it by symmetry. */
@@ -195,6 +338,7 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
                 rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "sparse eigensolver: CHOLMOD solve failed");
                 goto done;
             }
+            keep_solve_workspace(L, Ys);
             memcpy(yout, Xs->x, n * sizeof *yout);
             nop++;
         } else if (ido == 2) {
@@ -244,6 +388,7 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     }
     if (!hdd_all_finite(lambda, nev)) rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "sparse eigensolver: NaN");
 done:
+    hdd_free(perm);
     hdd_free(mcp);
     hdd_free(mri);
     hdd_free(mvz);
