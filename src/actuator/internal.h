@@ -16,6 +16,8 @@
  * eigenvalue modulus of any regime), the remainder (rho h)^K / K! is far below roundoff. */
 #define HDD_ACT_TAYLOR 28
 #define HDD_ACT_RHO_H 0.5
+/* length of the series coefficient arrays of exact.c: a multiple of 4 >= HDD_ACT_TAYLOR + 2 */
+#define HDD_ACT_NP ((HDD_ACT_TAYLOR + 5) / 4 * 4)
 
 /* Propagators of one regime over the sub-step h (exact) and output step dt (thesis). */
 typedef struct act_regime_prop {
@@ -39,6 +41,14 @@ struct hdd_actuator_plan {
     int taylor_terms;     /* exact: Taylor terms with remainder (rate h)^n / n! <= 1e-22 */
     act_regime_prop prop[3];       /* exact: index side + 1, over h */
     act_regime_prop prop_dt[3];    /* thesis only: over dt */
+    /* exact with R > 0 (act_exact_prepare, exact.c): the velocities over the sub-step from rows
+     * of the augmented system: with w = (z, sin th, cos th, 1, S) and M its matrix in regime
+     * q = side + 1, (z[1], z[3])(t + x h) = sum_k x^k (rv[q][k][.][0] w, rv[q][k][.][1] w),
+     * rv[q][k] = (e2, e4)^T (M h)^k / k!, k <= nq[q] (the terms for rho_s[q]: <= taylor_terms) */
+    double rv[3][HDD_ACT_TAYLOR + 1][8][2];
+    int nq[3];
+    double hk[HDD_ACT_NP];         /* h / k (0 at k = 0) */
+    double cosc[HDD_ACT_NP], sinc[HDD_ACT_NP]; /* cos, sin of 2 pi h x as coefficients of x^k */
     act_regime_prop jump; /* R = 0 reference (exact): contact regime over jump_T = jump_steps dt */
     int reference_run;    /* the R = 0 reference of a plan, exact method: reference.c runs it */
     size_t jump_steps;    /* 0: no jump (every step is taken) */
@@ -160,6 +170,8 @@ int act_run_reference(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, d
                       const volatile int *cancel, hdd_error *err);
 
 /* Plan-time helpers */
+/* exact: the series data of the sub-step (rv, nq, hk, cosc, sinc) from prop[].reg, h, rho_s */
+void act_exact_prepare(hdd_actuator_plan *pl);
 int act_largest_eig(const double A[16], double *rho, hdd_error *err);
 
 #endif

@@ -220,6 +220,7 @@ static int plan_build(const hdd_actuator_params *p, const hdd_actuator_options *
         while (nt < HDD_ACT_TAYLOR && term > 1e-22) term *= x / (double)(++nt);
         pl->taylor_terms = nt < 4 ? 4 : nt;
         if ((rc = plan_props(ew, pl, likes, is_ref, err))) goto fail;
+        if (pl->o.method == HDD_ACTUATOR_EXACT && pc.nd.R > 0) act_exact_prepare(pl);
     }
     /* the sine/cosine table holds every sub-step of one revolution: with very stiff or very
      * damped parameters that is billions of entries whatever dt is (found by fuzz_scenario:

@@ -55,9 +55,9 @@ static int window_max_eh(const hdd_actuator_plan *pl, size_t ia, size_t n, size_
         for (size_t sub = 0; sub < msub; sub++) {
             const double sn = trig[2 * (jrow + sub)], cs = trig[2 * (jrow + sub) + 1];
             double zn[4];
-            for (int k = 0; k < 4; k++)
-                zn[k] = P[k] * z[0] + P[k + 4] * z[1] + P[k + 8] * z[2] + P[k + 12] * z[3] + G[k] * sn +
-                        G[k + 4] * cs + gb[k];
+            for (int k = 0; k < 4; k++) /* exact.c's association (it runs on pairs) */
+                zn[k] = ((P[k] * z[0] + P[k + 4] * z[1]) + (P[k + 8] * z[2] + P[k + 12] * z[3])) +
+                        ((G[k] * sn + G[k + 4] * cs) + gb[k]);
             memcpy(z, zn, sizeof z);
         }
         jstep = jstep + 1 == spr ? 0 : jstep + 1;
