@@ -11,8 +11,8 @@
  * Contact transitions |Y_p| = R are located inside a sub-step to machine precision on the
  * Taylor series of the augmented system w = (state, sin, cos, 1, S) about the sub-step start:
  * the plan chooses h so that rho h <= 1/2 (rho the largest eigenvalue modulus of any regime),
- * so the series truncated where (max(rho_q, 2 pi) H)^n / n! <= 1e-22 (rho_q of the regime, H
- * the length of the series) is exact to roundoff. Its coefficients are independent dot
+ * so the series truncated where (max(rho_q, 2 pi) h)^n / n! <= 1e-22 (rho_q of the regime) is
+ * exact to roundoff. Its coefficients are independent dot
  * products with rows r_k = (e2, e4)^T (M h)^k / k! of the augmented matrix M, planned per
  * regime (act_exact_prepare): the velocity coefficients come from the rows in pairs, the
  * positions and Y_p by integration term by term; Y_p and its derivative are evaluated in
@@ -25,8 +25,8 @@
  * of dY_p/dtau, whose root is located first. Roots are refined by safeguarded Newton to 2 ulp
  * of the scaled time, on the far side of the crossing. Then the rest of the sub-step is
  * propagated in the new regime by its own series (the rows of that regime applied to the
- * event state, rescaled to the remaining length), which is searched again (several
- * transitions per step are allowed up to max_events_per_step: the chattering bound). */
+ * event state, in x = (t - t_event) / h on [0, 1 - t_event / h]), which is searched again
+ * (several transitions per step are allowed up to max_events_per_step: the chattering bound). */
 #include <math.h>
 #include <string.h>
 
@@ -95,19 +95,20 @@ ACT_INLINE v2d ld2(const double *p)
 
 ACT_INLINE v2d bc2(double x) { return (v2d){x, x}; }
 
-/* Taylor series of the state over [0, H] in the scaled variable x = s / H, H = g h. Arrays are
- * zero beyond their degree up to np (a multiple of 4), so they are evaluated in blocks of 4;
- * 4 spare entries take the unconditional zero tail of series_build. */
+/* Taylor series of the state from the series start t0 in x = (t - t0) / h, over [0, xe]
+ * (xe = 1 for a whole sub-step, less for its rest after an event). Arrays are zero beyond their
+ * degree up to np (a multiple of 4), so they are evaluated in blocks of 4; 4 spare entries take
+ * the unconditional zero tail of series_build. */
 typedef struct series {
     int n;              /* velocity terms 0..n; positions and Y_p 0..n+1 */
     int np;             /* evaluated length */
-    double g;           /* H / h */
+    double xe;          /* end of the series */
     double sn, cs;      /* sin th, cos th at x = 0 */
     v2d v13[NP + 4];    /* (z1, z3)(x) = sum v13[k] x^k */
     v2d v02[NP + 4];    /* (z0, z2)(x) = sum v02[k] x^k */
     double y[NP + 4];   /* Y_p(x) = sum y[k] x^k */
     double d[NP + 4];   /* dY_p/dx */
-    double y_end[2];    /* Y_p and dY_p/dx at x = 1 */
+    double y_end[2];    /* Y_p and dY_p/dx at x = xe */
 } series;
 
 ACT_INLINE void st2(double *p, v2d v) { memcpy(p, &v, sizeof v); }
@@ -118,80 +119,6 @@ ACT_INLINE v2d row_apply(const double *r, const double *rbk, v2d W0, v2d W1, v2d
 {
     return ((ld2(r) * W0 + ld2(r + 2) * W1) + (ld2(r + 4) * W2 + ld2(r + 6) * W3)) +
            ((ld2(r + 8) * W4 + ld2(r + 10) * W5) + ld2(rbk));
-}
-
-/* The series of regime q about w = (z, sin th, cos th) over g h, nq[q] terms (fixed per
- * regime: its loops run the same way every time). `scaled` = (g != 1), a compile-time
- * constant at each call. */
-ACT_INLINE void series_build_(const hdd_actuator_plan *pl, const double (*rb)[2], int q, const double w[6], double g,
-                              int scaled, series *s)
-{
-    const int n = pl->nq[q], np = (n + 5) / 4 * 4;
-    const double L2 = pl->p.nd.L2, H = g * pl->h;
-    const double(*rv)[8][2] = pl->rv[q];
-    const v2d W0 = bc2(w[0]), W1 = bc2(w[1]), W2 = bc2(w[2]), W3 = bc2(w[3]), W4 = bc2(w[4]), W5 = bc2(w[5]);
-    const v2d l2 = bc2(L2), hv = bc2(H), gv = bc2(g), g2 = bc2(g * g);
-    s->n = n;
-    s->np = np;
-    s->g = g;
-    s->sn = w[4];
-    s->cs = w[5];
-    s->v02[0] = (v2d){w[0], w[2]};
-    const double y0 = w[0] + L2 * w[2];
-    s->y[0] = y0;
-    v2d gk = {1.0, g}, sy = {0.0, 0.0}, sd = {0.0, 0.0};
-    int k = 0;
-    for (; k < n; k += 2) { /* terms k, k + 1 */
-        v2d ab0 = row_apply(&rv[k][0][0], rb[k], W0, W1, W2, W3, W4, W5);
-        v2d ab1 = row_apply(&rv[k + 1][0][0], rb[k + 1], W0, W1, W2, W3, W4, W5);
-        v2d hk = ld2(pl->hk + k + 1); /* (h/(k+1), h/(k+2)) */
-        if (scaled) {
-            ab0 *= bc2(gk[0]);
-            ab1 *= bc2(gk[1]);
-            gk *= g2;
-            hk *= gv;
-        }
-        s->v13[k] = ab0;
-        s->v13[k + 1] = ab1;
-        s->v02[k + 1] = ab0 * bc2(hk[0]);
-        s->v02[k + 2] = ab1 * bc2(hk[1]);
-        /* (dY_p/dtau coefficients k, k+1) = (z1 + L2 z3 coefficients k, k+1) */
-        const v2d v = (v2d){ab0[0], ab1[0]} + l2 * (v2d){ab0[1], ab1[1]};
-        const v2d yk = v * hk, dk = v * hv;
-        st2(s->y + k + 1, yk);
-        st2(s->d + k, dk);
-        sy += yk;
-        sd += dk;
-    }
-    if (k == n) { /* n even: the last term alone */
-        v2d ab0 = row_apply(&rv[k][0][0], rb[k], W0, W1, W2, W3, W4, W5);
-        double hk = pl->hk[k + 1];
-        if (scaled) {
-            ab0 *= bc2(gk[0]);
-            hk *= g;
-        }
-        s->v13[k] = ab0;
-        s->v02[k + 1] = ab0 * bc2(hk);
-        const double v = ab0[0] + L2 * ab0[1];
-        s->y[k + 1] = v * hk;
-        s->d[k] = v * H;
-        sy[0] += s->y[k + 1];
-        sd[0] += s->d[k];
-    }
-    const v2d zero = {0.0, 0.0};
-    for (int j = 0; j < 4; j++) { /* zero up to np (<= n + 5) */
-        s->v13[n + 1 + j] = zero, s->d[n + 1 + j] = 0.0;
-        s->v02[n + 2 + j] = zero, s->y[n + 2 + j] = 0.0;
-    }
-    s->y_end[0] = y0 + (sy[0] + sy[1]);
-    s->y_end[1] = sd[0] + sd[1];
-}
-
-static void series_build(const hdd_actuator_plan *pl, const double (*rb)[2], int q, const double w[6], double g,
-                         series *s)
-{
-    if (g == 1.0) series_build_(pl, rb, q, w, 1.0, 0, s);
-    else series_build_(pl, rb, q, w, g, 1, s);
 }
 
 /* sum_k (a[k], b[k]) x^k over k < np (np a multiple of 4): powers of x in pairs advanced by
@@ -210,40 +137,108 @@ ACT_INLINE v2d poly2(const double *a, const double *b, double x, int np)
     return (v2d){sa[0] + sa[1], sb[0] + sb[1]};
 }
 
-/* State at the end of the series, x = 1. */
-static void series_end(const series *s, double z[4])
+/* The series of regime q about w = (z, sin th, cos th) over [0, xe], nq[q] terms (fixed per
+ * regime: its loops run the same way every time). The coefficients are those of a whole
+ * sub-step whatever xe is. */
+static void series_build(const hdd_actuator_plan *pl, const double (*rb)[2], int q, const double w[6], double xe,
+                         series *s)
 {
-    v2d a02 = {0, 0}, a13 = {0, 0}, b02 = {0, 0}, b13 = {0, 0};
-    for (int k = 0; k < s->np; k += 2) {
-        a02 += s->v02[k], a13 += s->v13[k];
-        b02 += s->v02[k + 1], b13 += s->v13[k + 1];
+    const int n = pl->nq[q], np = (n + 5) / 4 * 4;
+    const double L2 = pl->p.nd.L2, h = pl->h;
+    const double(*rv)[8][2] = pl->rv[q];
+    const v2d W0 = bc2(w[0]), W1 = bc2(w[1]), W2 = bc2(w[2]), W3 = bc2(w[3]), W4 = bc2(w[4]), W5 = bc2(w[5]);
+    const v2d l2 = bc2(L2), hv = bc2(h);
+    s->n = n;
+    s->np = np;
+    s->xe = xe;
+    s->sn = w[4];
+    s->cs = w[5];
+    s->v02[0] = (v2d){w[0], w[2]};
+    const double y0 = w[0] + L2 * w[2];
+    s->y[0] = y0;
+    v2d sy = {0.0, 0.0}, sd = {0.0, 0.0};
+    int k = 0;
+    for (; k < n; k += 2) { /* terms k, k + 1 */
+        const v2d ab0 = row_apply(&rv[k][0][0], rb[k], W0, W1, W2, W3, W4, W5);
+        const v2d ab1 = row_apply(&rv[k + 1][0][0], rb[k + 1], W0, W1, W2, W3, W4, W5);
+        const v2d hk = ld2(pl->hk + k + 1); /* (h/(k+1), h/(k+2)) */
+        s->v13[k] = ab0;
+        s->v13[k + 1] = ab1;
+        s->v02[k + 1] = ab0 * bc2(hk[0]);
+        s->v02[k + 2] = ab1 * bc2(hk[1]);
+        /* (dY_p/dtau coefficients k, k+1) = (z1 + L2 z3 coefficients k, k+1) */
+        const v2d v = (v2d){ab0[0], ab1[0]} + l2 * (v2d){ab0[1], ab1[1]};
+        const v2d yk = v * hk, dk = v * hv;
+        st2(s->y + k + 1, yk);
+        st2(s->d + k, dk);
+        sy += yk;
+        sd += dk;
     }
-    a02 += b02;
-    a13 += b13;
-    z[0] = a02[0], z[1] = a13[0], z[2] = a02[1], z[3] = a13[1];
+    if (k == n) { /* n even: the last term alone */
+        const v2d ab0 = row_apply(&rv[k][0][0], rb[k], W0, W1, W2, W3, W4, W5);
+        const double hk = pl->hk[k + 1], v = ab0[0] + L2 * ab0[1];
+        s->v13[k] = ab0;
+        s->v02[k + 1] = ab0 * bc2(hk);
+        s->y[k + 1] = v * hk;
+        s->d[k] = v * h;
+        sy[0] += s->y[k + 1];
+        sd[0] += s->d[k];
+    }
+    const v2d zero = {0.0, 0.0};
+    for (int j = 0; j < 4; j++) { /* zero up to np (<= n + 5) */
+        s->v13[n + 1 + j] = zero, s->d[n + 1 + j] = 0.0;
+        s->v02[n + 2 + j] = zero, s->y[n + 2 + j] = 0.0;
+    }
+    if (xe == 1.0) {
+        s->y_end[0] = y0 + (sy[0] + sy[1]);
+        s->y_end[1] = sd[0] + sd[1];
+    } else {
+        const v2d e = poly2(s->y, s->d, xe, np);
+        s->y_end[0] = e[0];
+        s->y_end[1] = e[1];
+    }
 }
 
-/* State and (sin th, cos th) at x in [0, 1): w = (z, sin, cos). Horner in x^2 on the even and
- * odd coefficient pairs. */
-static void series_at(const hdd_actuator_plan *pl, const series *s, double x, double w[6])
+/* State at x (Horner in x^2 on the even and odd coefficient pairs); the plain sums at x = 1. */
+static void series_state(const series *s, double x, double z[4])
 {
     const int np = s->np;
-    const v2d X2 = bc2(x * x);
-    v2d e02 = s->v02[np - 2], o02 = s->v02[np - 1], e13 = s->v13[np - 2], o13 = s->v13[np - 1];
-    for (int k = np - 4; k >= 0; k -= 2) {
-        e02 = e02 * X2 + s->v02[k], o02 = o02 * X2 + s->v02[k + 1];
-        e13 = e13 * X2 + s->v13[k], o13 = o13 * X2 + s->v13[k + 1];
+    v2d z02, z13;
+    if (x == 1.0) {
+        v2d a02 = {0, 0}, a13 = {0, 0}, b02 = {0, 0}, b13 = {0, 0};
+        for (int k = 0; k < np; k += 2) {
+            a02 += s->v02[k], a13 += s->v13[k];
+            b02 += s->v02[k + 1], b13 += s->v13[k + 1];
+        }
+        z02 = a02 + b02;
+        z13 = a13 + b13;
+    } else {
+        const v2d X2 = bc2(x * x);
+        v2d e02 = s->v02[np - 2], o02 = s->v02[np - 1], e13 = s->v13[np - 2], o13 = s->v13[np - 1];
+        for (int k = np - 4; k >= 0; k -= 2) {
+            e02 = e02 * X2 + s->v02[k], o02 = o02 * X2 + s->v02[k + 1];
+            e13 = e13 * X2 + s->v13[k], o13 = o13 * X2 + s->v13[k + 1];
+        }
+        const v2d X = bc2(x);
+        z02 = e02 + o02 * X;
+        z13 = e13 + o13 * X;
     }
-    const v2d X = bc2(x), z02 = e02 + o02 * X, z13 = e13 + o13 * X;
-    w[0] = z02[0], w[1] = z13[0], w[2] = z02[1], w[3] = z13[1];
-    /* rotation by u = 2 pi H x from the start of the series: (cos u, sin u / u') in u'^2, u' = g x */
-    const double u = s->g * x, u2 = u * u;
+    z[0] = z02[0], z[1] = z13[0], z[2] = z02[1], z[3] = z13[1];
+}
+
+/* State and (sin th, cos th) at x: w = (z, sin, cos). */
+static void series_at(const hdd_actuator_plan *pl, const series *s, double x, double w[6])
+{
+    series_state(s, x, w);
+    /* rotation by u = 2 pi h x from the start of the series: (cos u, sin u / x) in x^2 */
+    const int np = s->np;
+    const double x2 = x * x;
     double c = pl->cosc[np - 2], sg = pl->sinc[np - 1];
     for (int k = np - 4; k >= 0; k -= 2) {
-        c = c * u2 + pl->cosc[k];
-        sg = sg * u2 + pl->sinc[k + 1];
+        c = c * x2 + pl->cosc[k];
+        sg = sg * x2 + pl->sinc[k + 1];
     }
-    sg *= u;
+    sg *= x;
     w[4] = s->sn * c + s->cs * sg;
     w[5] = s->cs * c - s->sn * sg;
 }
@@ -256,7 +251,7 @@ ACT_INLINE void series_y(const series *s, int order, double x, double *y, double
         *y1 = order ? s->d[1] : s->d[0];
         return;
     }
-    if (x == 1.0 && order == 0) {
+    if (x == s->xe && order == 0) {
         *y = s->y_end[0];
         *y1 = s->y_end[1];
         return;
@@ -317,7 +312,7 @@ ACT_INLINE double bracket_root(const series *s, const bound *b, int order, doubl
         else lo = x;
         double xn = (f1 != 0) ? x - f / f1 : 0.5 * (lo + hi);
         if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
-        if (fabs(xn - x) <= 2.0 * eps || hi - lo <= 2.0 * eps) { /* x in [0, 1]: absolute ulp */
+        if (fabs(xn - x) <= 2.0 * eps || hi - lo <= 2.0 * eps) { /* x in [0, 1]: 2 ulp of 1 */
             if (f > 0) return x; /* converged, and already beyond the crossing */
             x = xn;
             break;
@@ -336,16 +331,17 @@ ACT_INLINE double bracket_root(const series *s, const bound *b, int order, doubl
     return hi;
 }
 
-/* First x in [0, 1] at which boundary b is violated, or -1. */
+/* First x in [0, xe] at which boundary b is violated, or -1. */
 static double first_violation(const series *s, const bound *b)
 {
+    const double xe = s->xe;
     double va, da, vb, db;
     vfun(s, b, 0, 0.0, &va, &da);
     if (va > 0 && da >= 0) return 0.0; /* already outside and not coming back: switch now */
-    vfun(s, b, 0, 1.0, &vb, &db);
+    vfun(s, b, 0, xe, &vb, &db);
     double xm = -1, vm = 0, dm;
     if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
-        xm = bracket_root(s, b, 1, 0.0, 1.0, da < 0, da, db); /* root of v' */
+        xm = bracket_root(s, b, 1, 0.0, xe, da < 0, da, db); /* root of v' */
         vfun(s, b, 0, xm, &vm, &dm);
     }
     if (xm >= 0 && da > 0) { /* maximum inside */
@@ -354,16 +350,16 @@ static double first_violation(const series *s, const bound *b)
     }
     if (vb <= 0) return -1;
     if (xm >= 0) { /* minimum inside, violated at the end */
-        if (vm <= 0) return bracket_root(s, b, 0, xm, 1.0, 1, vm, vb);
+        if (vm <= 0) return bracket_root(s, b, 0, xm, xe, 1, vm, vb);
         return 0.0;
     }
-    if (va <= 0) return bracket_root(s, b, 0, 0.0, 1.0, 1, va, vb);
+    if (va <= 0) return bracket_root(s, b, 0, 0.0, xe, 1, va, vb);
     /* outside at the start but moving in (rounding at the boundary) and outside at the end:
      * look for the dip inside by sampling */
     for (int j = 1; j < 64; j++) {
-        double x = j / 64.0, v, d;
+        double x = j / 64.0 * xe, v, d;
         vfun(s, b, 0, x, &v, &d);
-        if (v <= 0) return bracket_root(s, b, 0, x, 1.0, 1, v, vb);
+        if (v <= 0) return bracket_root(s, b, 0, x, xe, 1, v, vb);
     }
     return 0.0;
 }
@@ -429,12 +425,12 @@ static int substep_events(exact_state *es, double tau_a, double sn, double cs, d
 {
     const hdd_actuator_plan *pl = es->pl;
     const double L2 = pl->p.nd.L2, R = pl->p.nd.R, h = pl->h;
-    double t_off = 0.0, g = 1.0, w[6] = {z[0], z[1], z[2], z[3], sn, cs};
+    double t_off = 0.0, xe = 1.0, w[6] = {z[0], z[1], z[2], z[3], sn, cs};
     int side0 = *side, nev = 0;
     series s;
     for (;;) {
         const int q = *side + 1;
-        series_build(pl, es->rb[q], q, w, g, &s);
+        series_build(pl, es->rb[q], q, w, xe, &s);
         bound b[2];
         int nb = bounds_of(*side, R, b), jb = -1;
         double xbest = 2.0;
@@ -447,12 +443,12 @@ static int substep_events(exact_state *es, double tau_a, double sn, double cs, d
         }
         if (jb < 0) {
             if (t_off == 0.0) memcpy(z, z_end, 4 * sizeof *z);
-            else series_end(&s, z);
+            else series_state(&s, xe, z);
             break;
         }
-        if (xbest < 1.0) series_at(pl, &s, xbest, w);
-        else series_end(&s, w); /* (sin, cos) unused: the sub-step ends here */
-        const double t_ev = t_off + xbest * g * h;
+        if (xbest < xe) series_at(pl, &s, xbest, w);
+        else series_state(&s, xe, w); /* (sin, cos) unused: the sub-step ends here */
+        const double t_ev = t_off + xbest * h;
         const double v = w[1] + L2 * w[3];
         int new_side;
         hdd_actuator_event_kind kind;
@@ -475,7 +471,7 @@ static int substep_events(exact_state *es, double tau_a, double sn, double cs, d
             memcpy(z, w, 4 * sizeof *z);
             break;
         }
-        g = (h - t_off) / h;
+        xe = (h - t_off) / h;
     }
     if (nev >= 2 && *side == side0) es->grazings += (size_t)nev / 2;
     return HDD_OK;
