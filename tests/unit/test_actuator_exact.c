@@ -1,7 +1,8 @@
 /* test_actuator_exact.c: the propagators of the clearance actuator.
  *  - R = 0 against the closed-form solution of the linear system (eigendecomposition by
  *    LAPACK dgeev, complex arithmetic: independent of the matrix exponential);
- *  - exact does not depend on dt (1e-3 against 1e-4, 1e-10 at common times) at R = 1e-2;
+ *  - exact does not depend on dt (1e-3 against 1e-4 and 1e-2 with sub-steps, 1e-10 at common
+ *    times) at R = 1e-2, and locates every transition on its boundary to roundoff;
  *  - thesis and rkgill converge to exact with their orders (1 and 4 at R = 0); cvode agrees
  *    with exact within its tolerance;
  *  - a constructed grazing (Y_p touches R and turns back inside one step) is found;
@@ -191,6 +192,28 @@ static void test_dt_independence(void **state)
     /* event times are as well determined as Y_p / |dY_p/dtau| allows */
     for (size_t k = 0; k < a.r->nevents; k++)
         assert_true(fabs(a.r->events[k].tau - b.r->events[k].tau) * fabs(a.r->events[k].impact_velocity) < 1e-10);
+    /* every transition is located on its boundary to roundoff: Y_p = +-R with |z| ~ 10 (the
+     * seek), so 1e-14 is ~50 ulp of the state; a located time off by dtau would miss by
+     * |dY_p/dtau| dtau, ~1e-13 for dtau = 1e-13 */
+    const hdd_actuator_params *p = hdd_actuator_plan_params(a.pl);
+    double miss = 0;
+    for (size_t k = 0; k < a.r->nevents; k++) {
+        const hdd_actuator_event *e = &a.r->events[k];
+        miss = fmax(miss, fabs(hdd_actuator_Yp(p, e->z) - e->side * p->nd.R));
+        /* onsets move into contact, separations out of it */
+        assert_true(e->side * e->impact_velocity * (e->kind == HDD_ACTUATOR_ONSET ? 1 : -1) > 0);
+    }
+    printf("largest |Y_p - s R| at the %zu located transitions: %.3g\n", a.r->nevents, miss);
+    assert_true(miss < 1e-14);
+    /* dt = 1e-2 takes four sub-steps per output step (ceil(rho dt / 0.5) = 4): the same solution at
+     * the common times, the same transitions */
+    run c;
+    assert_int_equal(run_case(&c, 1e-2, HDD_ACTUATOR_EXACT, 1e-2, 10.0, NULL), 0);
+    double dc = hist_diff(c.r, a.r);
+    printf("exact dt 1e-2 (4 sub-steps) vs 1e-3 at R = 1e-2: %.3g\n", dc);
+    assert_true(dc < 1e-10);
+    assert_int_equal(c.r->summary.events, a.r->summary.events);
+    run_free(&c);
     run_free(&a);
     run_free(&b);
 }
