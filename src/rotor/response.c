@@ -143,63 +143,77 @@ static void forcing(const hdd_rotor_plan *p, double w, double *wf, double *scale
     scale[1] = p->torque_amp;
 }
 
-int hdd_rotor_response_modal(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
-                             double *xt_im)
+/* X = Phi P with P_k of eq. (4.40), one chain at forcing frequency wf (rad/s). */
+static int chain_modal(chain_plan *ch, size_t n, double wf, double scale, double *re, double *im)
 {
-    size_t n = p->n;
+    const double *Phi = ch->modes.shapes;
+    /* Undamped resonance. The computed w_k^2 are uncertain by about residual * w_max^2
+     * (the residual is relative to |K|, and |K| / |M| ~ w_max^2 here); a denominator
+     * below that bound (x 64 n for the accumulation in the eigensolver) is zero to the
+     * accuracy of the modes: the response is then rounding noise (1e10 m at the critical
+     * speed of an undamped spindle) and the dynamic stiffness is singular. */
+    double wmax = ch->modes.omega[n - 1];
+    double den_floor = 64.0 * (double)n * fmax(ch->modes.residual, DBL_EPSILON) * wmax * wmax;
+    for (size_t k = 0; k < n; k++) {
+        double complex sigma = 0;
+        for (size_t i = 0; i < n; i++) sigma += Phi[i + n * k] * ch->F0[i];
+        double wk = ch->modes.omega[k];
+        double complex den = wk * wk - wf * wf + 2.0 * I * ch->zeta[k] * wk * wf;
+        if (!(cabs(den) > den_floor)) return HDD_ESINGULAR;
+        ch->P[k] = scale * sigma / den;
+    }
+    for (size_t i = 0; i < n; i++) {
+        double complex x = 0;
+        for (size_t k = 0; k < n; k++) x += Phi[i + n * k] * ch->P[k];
+        if (!isfinite(creal(x)) || !isfinite(cimag(x))) return HDD_ENUMERIC;
+        re[i] = creal(x);
+        im[i] = cimag(x);
+    }
+    return HDD_OK;
+}
+
+/* (K - wf^2 M + i wf C) X = scale F0 by LU, one chain. */
+static int chain_direct(chain_plan *ch, size_t n, double wf, double scale, double *re, double *im)
+{
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = 0; i < n; i++)
+            ch->D[i + n * j] = ch->K[i + n * j] - wf * wf * ch->M[i + n * j] + I * wf * ch->C[i + n * j];
+    for (size_t i = 0; i < n; i++) ch->P[i] = scale * ch->F0[i];
+    lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, (lapack_complex_double *)ch->D,
+                                    (lapack_int)n, ch->ipiv, (lapack_complex_double *)ch->P, (lapack_int)n);
+    if (info > 0) return HDD_ESINGULAR;
+    if (info < 0) return HDD_ELAPACK;
+    for (size_t i = 0; i < n; i++) {
+        re[i] = creal(ch->P[i]);
+        im[i] = cimag(ch->P[i]);
+    }
+    return HDD_OK;
+}
+
+typedef int (*chain_solver)(chain_plan *ch, size_t n, double wf, double scale, double *re, double *im);
+
+/* Both chains at running speed speed_rpm, each by solve. */
+static int respond(hdd_rotor_plan *p, double speed_rpm, chain_solver solve, double *xw_re, double *xw_im,
+                   double *xt_re, double *xt_im)
+{
     double w = 2.0 * acos(-1.0) * speed_rpm / 60.0, wf[2], scale[2];
     forcing(p, w, wf, scale);
     double *re[2] = {xw_re, xt_re}, *im[2] = {xw_im, xt_im};
     for (int c = 0; c < 2; c++) {
-        chain_plan *ch = &p->ch[c];
-        const double *Phi = ch->modes.shapes;
-        /* Undamped resonance. The computed w_k^2 are uncertain by about residual * w_max^2
-         * (the residual is relative to |K|, and |K| / |M| ~ w_max^2 here); a denominator
-         * below that bound (x 64 n for the accumulation in the eigensolver) is zero to the
-         * accuracy of the modes: the response is then rounding noise (1e10 m at the critical
-         * speed of an undamped spindle) and the dynamic stiffness is singular. */
-        double wmax = ch->modes.omega[n - 1];
-        double den_floor = 64.0 * (double)n * fmax(ch->modes.residual, DBL_EPSILON) * wmax * wmax;
-        for (size_t k = 0; k < n; k++) {
-            double complex sigma = 0;
-            for (size_t i = 0; i < n; i++) sigma += Phi[i + n * k] * ch->F0[i];
-            double wk = ch->modes.omega[k];
-            double complex den = wk * wk - wf[c] * wf[c] + 2.0 * I * ch->zeta[k] * wk * wf[c];
-            if (!(cabs(den) > den_floor)) return HDD_ESINGULAR;
-            ch->P[k] = scale[c] * sigma / den;
-        }
-        for (size_t i = 0; i < n; i++) {
-            double complex x = 0;
-            for (size_t k = 0; k < n; k++) x += Phi[i + n * k] * ch->P[k];
-            if (!isfinite(creal(x)) || !isfinite(cimag(x))) return HDD_ENUMERIC;
-            re[c][i] = creal(x);
-            im[c][i] = cimag(x);
-        }
+        int rc = solve(&p->ch[c], p->n, wf[c], scale[c], re[c], im[c]);
+        if (rc) return rc;
     }
     return HDD_OK;
+}
+
+int hdd_rotor_response_modal(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
+                             double *xt_im)
+{
+    return respond(p, speed_rpm, chain_modal, xw_re, xw_im, xt_re, xt_im);
 }
 
 int hdd_rotor_response_direct(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
                               double *xt_im)
 {
-    size_t n = p->n;
-    double w = 2.0 * acos(-1.0) * speed_rpm / 60.0, wf[2], scale[2];
-    forcing(p, w, wf, scale);
-    double *re[2] = {xw_re, xt_re}, *im[2] = {xw_im, xt_im};
-    for (int c = 0; c < 2; c++) {
-        chain_plan *ch = &p->ch[c];
-        for (size_t j = 0; j < n; j++)
-            for (size_t i = 0; i < n; i++)
-                ch->D[i + n * j] = ch->K[i + n * j] - wf[c] * wf[c] * ch->M[i + n * j] + I * wf[c] * ch->C[i + n * j];
-        for (size_t i = 0; i < n; i++) ch->P[i] = scale[c] * ch->F0[i];
-        lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, (lapack_complex_double *)ch->D,
-                                        (lapack_int)n, ch->ipiv, (lapack_complex_double *)ch->P, (lapack_int)n);
-        if (info > 0) return HDD_ESINGULAR;
-        if (info < 0) return HDD_ELAPACK;
-        for (size_t i = 0; i < n; i++) {
-            re[c][i] = creal(ch->P[i]);
-            im[c][i] = cimag(ch->P[i]);
-        }
-    }
-    return HDD_OK;
+    return respond(p, speed_rpm, chain_direct, xw_re, xw_im, xt_re, xt_im);
 }
