@@ -94,6 +94,16 @@ static void describe_range(const hdd_key_spec *s, char *buf, size_t len)
     else snprintf(buf, len, "any finite number");
 }
 
+/* Makes x the entry's one value. Returns 0, or -1 when out of memory. */
+static int store_one(entry *out, double x)
+{
+    out->vals = hdd_malloc(sizeof(double));
+    if (!out->vals) return -1;
+    out->vals[0] = x;
+    out->n = 1;
+    return 0;
+}
+
 /* Parses `value` for spec s into a fresh entry. On failure writes the reason into why. */
 static int parse_value(const hdd_key_spec *s, const char *value, entry *out, char *why, size_t whylen)
 {
@@ -124,10 +134,7 @@ static int parse_value(const hdd_key_spec *s, const char *value, entry *out, cha
             snprintf(why, whylen, "%s is out of range (must be %s)", buf, r);
             goto fail;
         }
-        out->vals = hdd_malloc(sizeof(double));
-        if (!out->vals) goto nomem;
-        out->vals[0] = x;
-        out->n = 1;
+        if (store_one(out, x)) goto nomem;
         return HDD_OK;
     }
     case HDD_KEY_REAL_LIST: {
@@ -172,10 +179,7 @@ static int parse_value(const hdd_key_spec *s, const char *value, entry *out, cha
             snprintf(why, whylen, "'%s' is not a boolean (true/false)", buf);
             goto fail;
         }
-        out->vals = hdd_malloc(sizeof(double));
-        if (!out->vals) goto nomem;
-        out->vals[0] = x;
-        out->n = 1;
+        if (store_one(out, x)) goto nomem;
         return HDD_OK;
     }
     case HDD_KEY_ENUM: {
@@ -186,10 +190,7 @@ static int parse_value(const hdd_key_spec *s, const char *value, entry *out, cha
             const char *bar = strchr(c, '|');
             size_t wl = bar ? (size_t)(bar - c) : strlen(c);
             if (wl == len && strncmp(c, buf, len) == 0) {
-                out->vals = hdd_malloc(sizeof(double));
-                if (!out->vals) goto nomem;
-                out->vals[0] = idx;
-                out->n = 1;
+                if (store_one(out, idx)) goto nomem;
                 return HDD_OK;
             }
             idx++;
