@@ -140,6 +140,21 @@ static int plot_fig(hdd_outset *os, const hdd_actuator_result *res, int fig, int
     return HDD_OK;
 }
 
+/* Conclusions 3 and 5 (K1): a contact mode's frequency (servo: the servo mode, else the bearing
+ * mode) rises as one parameter is stepped up through runs lo, mid, hi. The evidence, by fmt
+ * (three frequencies, then three impact counts per revolution), states the values. */
+static void check_freq_rises(hdd_report *r, const figrun *lo, const figrun *mid, const figrun *hi, int servo,
+                             const char *fmt, const char *statement)
+{
+    const figrun *run[3] = {lo, mid, hi};
+    double f[3];
+    for (int i = 0; i < 3; i++) f[i] = servo ? run[i]->f_servo_hz : run[i]->f_bearing_hz;
+    char ev[768];
+    snprintf(ev, sizeof ev, fmt, f[0], f[1], f[2], lo->s.impacts_per_rev, mid->s.impacts_per_rev,
+             hi->s.impacts_per_rev);
+    hdd_report_check(r, f[0] < f[1] && f[1] < f[2], statement, ev);
+}
+
 static void table21(hdd_report *r, const hdd_actuator_params *p)
 {
     char v[16][48];
@@ -250,26 +265,20 @@ int hdd_repro_chapter2(hdd_report *r, hdd_outset *os, hdd_error *err)
                             runs[1].s.max_abs_Yp <= runs[2].s.max_abs_Yp,
                      "Conclusion 2: the vibration amplitude falls as the radial clearance is decreased.", ev);
     /* conclusion 3: frequency rises with bearing stiffness */
-    snprintf(ev, sizeof ev,
-             "contact bearing-mode frequency %.0f Hz (Omega1 104.95), %.0f Hz (149.93), %.0f Hz (224.90); impacts/rev "
-             "%.2f, %.2f, %.2f",
-             runs[9].f_bearing_hz, runs[7].f_bearing_hz, runs[10].f_bearing_hz, runs[9].s.impacts_per_rev,
-             runs[7].s.impacts_per_rev, runs[10].s.impacts_per_rev);
-    hdd_report_check(r, runs[9].f_bearing_hz < runs[7].f_bearing_hz && runs[7].f_bearing_hz < runs[10].f_bearing_hz,
-                     "Conclusion 3: the frequency of the arm's response increases with the (bearing) stiffness.", ev);
+    check_freq_rises(r, &runs[9], &runs[7], &runs[10], 0,
+                     "contact bearing-mode frequency %.0f Hz (Omega1 104.95), %.0f Hz (149.93), %.0f Hz (224.90); "
+                     "impacts/rev %.2f, %.2f, %.2f",
+                     "Conclusion 3: the frequency of the arm's response increases with the (bearing) stiffness.");
     /* conclusion 4: damping reduces amplitude (R = 1e-3, successive seeks, zeta 0.049 vs 0.1) */
     snprintf(ev, sizeof ev, "max |Y_p| at R = 1e-3 with successive seeks: %.4g (zeta %.3g), %.4g (zeta 0.1); max |E_h| %.4g, %.4g",
              runs[8].s.max_abs_Yp, runs[8].zeta, runs[11].s.max_abs_Yp, runs[8].s.max_abs_Eh, runs[11].s.max_abs_Eh);
     hdd_report_check(r, runs[11].s.max_abs_Yp < runs[8].s.max_abs_Yp,
                      "Conclusion 4: the damping reduces the vibration amplitude.", ev);
     /* conclusion 5: frequency rises with the servo constants */
-    snprintf(ev, sizeof ev,
-             "contact servo-mode natural frequency %.1f / %.1f / %.1f Hz for Omega2 = 8.33 / 11.90 / 15.47; impacts per "
-             "revolution %.2f / %.2f / %.2f",
-             runs[12].f_servo_hz, runs[7].f_servo_hz, runs[13].f_servo_hz, runs[12].s.impacts_per_rev,
-             runs[7].s.impacts_per_rev, runs[13].s.impacts_per_rev);
-    hdd_report_check(r, runs[12].f_servo_hz < runs[7].f_servo_hz && runs[7].f_servo_hz < runs[13].f_servo_hz,
-                     "Conclusion 5 (K1): the frequency of the response goes up as the position gain K1 increases.", ev);
+    check_freq_rises(r, &runs[12], &runs[7], &runs[13], 1,
+                     "contact servo-mode natural frequency %.1f / %.1f / %.1f Hz for Omega2 = 8.33 / 11.90 / 15.47; "
+                     "impacts per revolution %.2f / %.2f / %.2f",
+                     "Conclusion 5 (K1): the frequency of the response goes up as the position gain K1 increases.");
     snprintf(ev, sizeof ev,
              "contact servo-mode natural frequency %.1f / %.1f / %.1f Hz for eta2 = 3.95 / 5.64 / 7.33 (K2 is a "
              "damping term: it barely moves the natural frequency); impacts per revolution %.2f / %.2f / %.2f; "
