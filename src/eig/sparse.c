@@ -11,6 +11,7 @@
 #include <arpack/arpack.h>
 #include <cholmod.h>
 #include <math.h>
+#include <omp.h>
 #include <pthread.h>
 #include <string.h>
 
@@ -188,6 +189,12 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     int rc = HDD_OK;
     static pthread_once_t route_once = PTHREAD_ONCE_INIT;
     pthread_once(&route_once, route_suitesparse_allocator);
+    /* CHOLMOD 3 runs small loops of its supernodal factorisation on a fixed 4 OpenMP threads
+     * (CHOLMOD_OMP_NUM_THREADS, cholmod_core.h), whatever the machine; with dynamic
+     * adjustment the OpenMP runtime fits that team to the free CPUs. This thread's setting
+     * only, restored on return. */
+    int omp_dynamic = omp_get_dynamic();
+    omp_set_dynamic(1);
     cholmod_common c;
     cholmod_l_start(&c);
     c.print = 0;
@@ -406,5 +413,6 @@ done:
     cholmod_l_free_factor(&L, &c);
     cholmod_l_free_sparse(&A, &c);
     cholmod_l_finish(&c);
+    omp_set_dynamic(omp_dynamic);
     return rc;
 }
