@@ -73,9 +73,10 @@ static run spawn(char *const argv[], const char *dir, const char *log)
     pid_t pid = fork();
     if (pid < 0) return r;
     if (pid == 0) {
-        if (dir && chdir(dir) != 0) _exit(127);
+        /* the log path is relative to the caller's directory: open it before changing to dir */
         FILE *lf = freopen(log, "w", stdout);
         if (!lf || dup2(fileno(stdout), 2) < 0) _exit(127);
+        if (dir && chdir(dir) != 0) _exit(127);
         execvp(argv[0], argv);
         _exit(127);
     }

@@ -6,7 +6,8 @@
 # fails when any log is non-empty, whatever the script itself concluded. A script that holds
 # the marker line
 #     # hardening: no-valgrind (reason)
-# is skipped (exit 77) under memcheck: mpirun, large sweeps, the browser, benchmarks.
+# is skipped (exit 77) under memcheck; no test carries it now (tests shrink their runs under
+# memcheck instead: docs/hardening.md).
 set -u
 script=$1
 : "${HDDYN:?HDDYN not set}" "${SRC:?SRC not set}" "${TMPDIR_BASE:?TMPDIR_BASE not set}"

@@ -1,7 +1,6 @@
 # actuator_bench.sh: `hddyn bench actuator --quick` runs and writes its results (a smoke test:
 # benchmarks report timings, tests never assert them). Checks the accuracy columns only:
 # exact is within 1e-10 of the reference, the fixed-step methods are not.
-# hardening: no-valgrind (a benchmark: timings of many runs, meaningless under memcheck)
 source "$(dirname "$0")/lib/common.bash"
 "$HDDYN" bench actuator --quick --out "$T/b" > "$T/log" || { cat "$T/log"; fail "bench run"; finish; }
 for f in work_precision.png work_precision.csv bench_actuator.json; do

@@ -1,6 +1,7 @@
 # actuator_default.sh: `hddyn actuator` on Table 2.1: output files and columns, summary keys,
 # the thesis's vibration types for its clearances (section 2.4.1), methods, history=false.
-# hardening: no-valgrind (long integrations of Table 2.1: about 6 minutes under memcheck)
+# Under memcheck the Hertz runs stop after 2 revolutions (CVODE on the stiff Hertz law is the
+# slowest part under valgrind); the largest penetration comes in the first seek, within 2.
 source "$(dirname "$0")/lib/common.bash"
 O="$T/out"
 "$HDDYN" actuator --out "$O" --quiet || fail "default run"
@@ -42,8 +43,9 @@ printf '[bearing]\nr = 1e-8\n[track]\na = 1e-6\n' > "$T/r.ini"
 [ "$(json_get "$T/seeks/summary.json" "len(j['settling_rev'])")" = 4 ] && ok "4 seeks, 4 settling entries" || fail "settling entries"
 # Hertz contact (cvode only): runs, reports the contact law, impacts the bearing; a stiffer Hertz
 # law gives a smaller maximum penetration max|Yp| - R
+HREVS=(); memcheck && HREVS=(--set solver.revolutions=2)
 for kh in 1e10 1e12; do
-  "$HDDYN" actuator "$SRC/examples/actuator/hertz.ini" --set bearing.kh=$kh --set output.plots=false --out "$T/h$kh" --quiet \
+  "$HDDYN" actuator "$SRC/examples/actuator/hertz.ini" --set bearing.kh=$kh "${HREVS[@]}" --set output.plots=false --out "$T/h$kh" --quiet \
     || fail "hertz kh=$kh"
 done
 [ "$(json_get "$T/h1e10/summary.json" "j['model']['contact'] == 'hertz' and j['method'] == 'cvode' and j['events'] > 0")" = True ] \

@@ -2,7 +2,6 @@
 # DOP853, rtol 1e-13, terminal events and restarts; bench/actuator_peer.py writes its own
 # field from the nondimensional equations): Y_p and E_h within 1e-9 over 10 revolutions at
 # R = 1e-2 (issue 3's target). Skips when Debian's python3 lacks numpy/scipy.
-# hardening: no-valgrind (many runs against scipy at tight tolerances: minutes under memcheck)
 source "$(dirname "$0")/lib/common.bash"
 PY=/usr/bin/python3
 $PY -c "import numpy, scipy" 2>/dev/null || { echo "skip: no numpy/scipy"; exit 77; }

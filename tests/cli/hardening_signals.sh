@@ -2,27 +2,44 @@
 # SIGKILL while writing) leave the earlier results in the output directory byte-identical.
 # SIGINT/SIGTERM: exit 1, "interrupted", no temporaries left. SIGKILL: the only leftovers are
 # hidden temporaries .NAME.tmp.PID.N (never a result name), and the next run removes them.
-# hardening: no-valgrind (waits for runs that take minutes under memcheck to reach a state)
+# Each kill waits for a state, not for a time: the run's SIGINT handler installed (SigCgt in
+# /proc/PID/status; valgrind shows the client's handlers there), a temporary in the directory,
+# the report's second stage. Under memcheck the waits may take longer (up to 900 s instead of
+# 120) and the written history is shorter (valgrind writes it 50x slower, so the kill still
+# lands while writing).
 source "$(dirname "$0")/lib/common.bash"
+WAIT_S=120 WREVS=3000
+if memcheck; then WAIT_S=900 WREVS=600; fi
+# waits (at most WAIT_S) until pid has installed its SIGINT handler (bit 1 of SigCgt)
+wait_handler() {
+  local i m
+  for i in $(seq 1 $((WAIT_S * 100))); do
+    m=$(awk '/^SigCgt:/ {print $2}' "/proc/$1/status" 2>/dev/null) || return 1
+    [ -n "$m" ] || return 1
+    (( (16#$m >> 1) & 1 )) && return 0
+    sleep 0.01
+  done
+  return 1
+}
 out="$T/out"
 # every entry (hidden ones too) and, for files, size, mode, time, inode and bytes; a directory's
 # own time is left out (making and removing a temporary changes it)
 snap() { (cd "$out" && find . \( -type d -printf '%p/\n' \) -o \( -printf '%p %s %m %T@ %i\n' -type f -exec cat {} + \)); }
 visible() { (cd "$out" && find . -type f ! -name '.*' -printf '%p %s %T@ %i\n' -exec cat {} +); }
-# waits (at most 120 s) for a command to start writing its results: a temporary in the directory
+# waits (at most WAIT_S) for a command to start writing its results: a temporary in the directory
 wait_tmp() {
   local i
-  for i in $(seq 1 12000); do
+  for i in $(seq 1 $((WAIT_S * 100))); do
     compgen -G "$out/.*.tmp.*" >/dev/null && return 0
     kill -0 "$1" 2>/dev/null || return 1
     sleep 0.01
   done
   return 1
 }
-# waits (at most 120 s) for pid to end; sets rc
+# waits (at most WAIT_S) for pid to end; sets rc
 wait_end() {
   local i
-  for i in $(seq 1 1200); do
+  for i in $(seq 1 $((WAIT_S * 10))); do
     kill -0 "$1" 2>/dev/null || { wait "$1"; rc=$?; return 0; }
     sleep 0.1
   done
@@ -39,7 +56,8 @@ for sig in INT TERM; do
   # while computing: 10^6 revolutions would take minutes
   "$HDDYN" "${A[@]}" --set solver.revolutions=1000000 --set output.history=false --out "$out" 2>"$T/err" &
   pid=$!
-  sleep 1
+  wait_handler $pid || fail "SIG$sig while computing: the run never installed its handler"
+  sleep 0.5
   kill -$sig $pid
   if wait_end $pid && [ $rc -eq 1 ] && grep -q interrupted "$T/err"; then
     ok "SIG$sig while computing: exit 1, $(cat "$T/err")"
@@ -50,7 +68,7 @@ for sig in INT TERM; do
     || fail "SIG$sig while computing: output directory changed: $(ls -A "$out")"
 
   # while writing: a long history is being written under temporary names
-  "$HDDYN" "${A[@]}" --set solver.revolutions=3000 --set solver.dt=0.01 --out "$out" 2>"$T/err" &
+  "$HDDYN" "${A[@]}" --set solver.revolutions=$WREVS --set solver.dt=0.01 --out "$out" 2>"$T/err" &
   pid=$!
   if wait_tmp $pid; then
     kill -$sig $pid
@@ -68,7 +86,7 @@ done
 
 # SIGKILL while writing: nothing can clean up, yet the visible results are the earlier ones
 vis_before=$(visible)
-"$HDDYN" "${A[@]}" --set solver.revolutions=3000 --set solver.dt=0.01 --out "$out" 2>"$T/err" &
+"$HDDYN" "${A[@]}" --set solver.revolutions=$WREVS --set solver.dt=0.01 --out "$out" 2>"$T/err" &
 pid=$!
 if wait_tmp $pid; then
   kill -KILL $pid
@@ -94,7 +112,7 @@ echo "earlier report" > "$out/index.html"; echo "earlier table" > "$out/ch4/tabl
 before=$(snap)
 "$HDDYN" reproduce --out "$out" 2>"$T/err" &
 pid=$!
-for i in $(seq 1 1200); do grep -q '^\[2/' "$T/err" 2>/dev/null && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done
+for i in $(seq 1 $((WAIT_S * 10))); do grep -q '^\[2/' "$T/err" 2>/dev/null && break; kill -0 $pid 2>/dev/null || break; sleep 0.1; done
 kill -TERM $pid
 if wait_end $pid && [ $rc -eq 1 ] && grep -q interrupted "$T/err"; then ok "reproduce SIGTERM: exit 1, $(tail -1 "$T/err")"
 else fail "reproduce SIGTERM: exit $rc, $(tail -2 "$T/err")"; fi

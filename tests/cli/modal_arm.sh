@@ -2,7 +2,6 @@
 # thesis Table 3.1: every output file is there and consistent (frequency table, summary mass
 # against an independent sum over the deck, VTK XML structure, PNG plots), the in-plane case
 # has no out-of-plane motion, and a failing run leaves earlier results intact.
-# hardening: no-valgrind (the thesis arm in both DOF cases: about 4 minutes under memcheck)
 source "$(dirname "$0")/lib/common.bash"
 CHECK="python3 $SRC/tests/cli/modal_check.py"
 DECK="$SRC/examples/thesis/arm.inp"

@@ -2,9 +2,10 @@
 # benchmarks report timings, tests never assert them). Checks the accuracy column only:
 # on the 20 x 20 plate hddyn's first ten frequencies lie within 2 % of the Richardson limit
 # of its 20 x 20 and 10 x 10 meshes (measured: 1.4 %), and ccx's (when installed) within 5 % (1.9 %).
-# hardening: no-valgrind (a benchmark: timings of many runs, meaningless under memcheck)
+# Under memcheck only the bench process itself runs under valgrind (its hddyn and ccx children do not).
 source "$(dirname "$0")/lib/common.bash"
-"$HDDYN" bench modal --quick --out "$T/b" > "$T/log" 2>&1 || { cat "$T/log"; fail "bench run"; finish; }
+# a relative --out (ccx runs in the output directory; its log path once resolved from there)
+(cd "$T" && "$HDDYN" bench modal --quick --out b > "$T/log" 2>&1) || { cat "$T/log"; fail "bench run"; finish; }
 for f in plate.inp bench_modal.csv bench_modal.json hddyn/frequencies.csv; do
   [ -s "$T/b/modal/$f" ] && ok "wrote $f" || fail "missing $f"
 done

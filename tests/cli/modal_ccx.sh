@@ -13,7 +13,6 @@
 #    80 x 40 and 160 x 80 meshes hddyn is within 1.7% and ccx within 2.0% on all 8 modes).
 # The thesis arm is solved by both and printed side by side, not asserted: its one-element
 # members are where the brick expansion stiffens most (docs/modal.md).
-# hardening: no-valgrind (a peer code CalculiX on refined decks; hddyn's own deck runs are covered by modal_bad_input)
 source "$(dirname "$0")/lib/common.bash"
 command -v ccx >/dev/null || { echo "ccx not installed (scripts/install-deps --test)"; exit 77; }
 CHECK="python3 $SRC/tests/cli/modal_check.py"

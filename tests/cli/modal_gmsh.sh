@@ -5,7 +5,6 @@
 # Vibration of Plates, 1969) within 2% for the first four modes: on a 24 x 16 mesh a 4-node
 # shell's discretisation error stays under 1% for these modes, and h/a = 1/150 makes shear
 # negligible (measured: within 0.35%).
-# hardening: no-valgrind (a peer code Gmsh meshes the plate)
 source "$(dirname "$0")/lib/common.bash"
 command -v gmsh >/dev/null || { echo "gmsh not installed (scripts/install-deps --test)"; exit 77; }
 cat > "$T/plate.geo" <<'GEO'

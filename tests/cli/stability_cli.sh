@@ -1,6 +1,5 @@
 # stability_cli.sh: hddyn stability on small grids: modes, map, orbit, bifurcation and
 # vibration map written; summary.json keys; bad input exits 2 with nothing written.
-# hardening: no-valgrind (maps and shooting over many integrations: about 4 minutes under memcheck)
 source "$(dirname "$0")/lib/common.bash"
 "$HDDYN" stability --set bearing.R=1e-3 --map-x servo.Omega2=lin:2:40:8 --map-y servo.eta2=lin:0:30:7 --bif bearing.R=log:1e-5:1e-1:5 \
   --bif-transient 20 --bif-samples 4 --vmap-x bearing.R=log:1e-4:1e-1:4 --vmap-y bearing.zeta=0.05,0.2 \

@@ -1,9 +1,15 @@
 # sweep_mpi.sh: mpirun -n 2 splits the points across two ranks and gathers one results.csv
 # identical to the serial run; a sweep killed under one process is finished under MPI.
-# hardening: no-valgrind (Open MPI itself is not memcheck-clean; the sweep code run by the ranks is
-#   memchecked serially by sweep_threads.sh)
+# Under memcheck every rank runs under valgrind (mpirun itself does not); Open MPI's runtime is
+# not memcheck-clean, so its own allocations and messages are suppressed (tests/valgrind-mpi.supp
+# and Debian's openmpi-valgrind.supp), never hddyn's.
 source "$(dirname "$0")/lib/common.bash"
 command -v mpirun >/dev/null || { echo "mpirun not installed"; exit 77; }
+if memcheck; then
+  HDD_MEMCHECK_SUPP="$SRC/tests/valgrind-mpi.supp"
+  [ -f /usr/share/openmpi/openmpi-valgrind.supp ] && HDD_MEMCHECK_SUPP+=" /usr/share/openmpi/openmpi-valgrind.supp"
+  export HDD_MEMCHECK_SUPP
+fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 # Open MPI keeps allocations until exit that LeakSanitizer reports from unknown modules; the
 # sweep's own memory handling is leak-checked by the serial tests.

@@ -23,5 +23,10 @@ expect_bad() {
   ok "$name -> $err"
 }
 
+# memcheck: true when $HDDYN runs under valgrind memcheck (scripts/test's memcheck stage,
+# tests/run-cli-test.sh). A test then runs smaller cases where a full one would take minutes
+# under valgrind, still asserting what it checks (docs/hardening.md lists what each reduces).
+memcheck() { [ -n "${HDD_MEMCHECK_BIN:-}" ]; }
+
 # json_get FILE EXPR: evaluates a python expression on the parsed JSON `j`.
 json_get() { python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"; }
