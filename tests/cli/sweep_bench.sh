@@ -1,7 +1,8 @@
 # sweep_bench.sh: `hddyn bench sweep --quick` runs and writes its figures (a smoke test:
 # benchmarks report timings, tests never assert them). Checks that every figure is there and
 # positive, and that the 2-rank MPI sweep gave the serial results.csv when mpirun exists.
-# hardening: no-valgrind (a benchmark: timings of many runs, meaningless under memcheck)
+# Under memcheck the bench process runs under valgrind and its children (hddyn sweeps, mpirun)
+# natively: the timings then mean nothing, the checks below still hold.
 source "$(dirname "$0")/lib/common.bash"
 # as in sweep_mpi.sh: the benchmark runs mpirun when it is installed; Open MPI keeps allocations
 # until exit that LeakSanitizer reports from unknown modules
