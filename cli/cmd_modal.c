@@ -17,7 +17,7 @@
 void hdd_cmd_modal_help(void)
 {
     printf("usage: hddyn modal DECK.inp [--modes N] [--dofs LIST] [--solver auto|dense|sparse] [--plots N]\n"
-           "                   [--out DIR] [--quiet]\n\n"
+           "                   [--maxiter N] [--out DIR] [--quiet]\n\n"
            "Natural frequencies and mode shapes, (K - w^2 M) x = 0 (thesis eq. 3.3), of a model of B31 beams,\n"
            "S3/S4/S4R shells, point masses, rotary inertias and springs read from an Abaqus/CalculiX input\n"
            "deck (the subset is listed in docs/modal.md; Gmsh's .inp export reads too).\n\n"
@@ -26,6 +26,8 @@ void hdd_cmd_modal_help(void)
            "                   default all six (ux,uy,uz,rx,ry,rz)\n"
            "  --solver S       auto (default: dense LAPACK up to 500 free DOFs, else ARPACK shift-invert\n"
            "                   on CHOLMOD), dense or sparse\n"
+           "  --maxiter N      ARPACK restarts before the sparse solver gives up (default 1000; exit 1\n"
+           "                   with the number of converged modes)\n"
            "  --plots N        mode-shape plots of the first N modes (default 6; 0 for none)\n"
            "  --out DIR        output directory (default out/modal)\n\n"
            "outputs in DIR: frequencies.csv (mode,freq_hz,rigid,gen_mass, participation factors, effective\n"
@@ -106,6 +108,10 @@ static int modal_setup(void *ud, const hdd_cli_opts *o, hdd_scenario *sc)
         if ((code = parse_count("modal", "--plots", v, 0, 1000, &n))) return code;
         j->wo.nplots = (size_t)n;
     }
+    if ((v = hdd_cli_opt(o, "--maxiter"))) {
+        if ((code = parse_count("modal", "--maxiter", v, 1, 1000000, &n))) return code;
+        j->opt.maxiter = (int)n;
+    }
     hdd_error err;
     hdd_error_clear(&err);
     if ((v = hdd_cli_opt(o, "--dofs")) && hdd_fe_dofs_parse(v, &j->opt.dof_mask, &err))
@@ -162,7 +168,7 @@ static void modal_cleanup(void *ud)
 
 int hdd_cmd_modal(int argc, char **argv)
 {
-    static const char *const valued[] = {"--modes", "--dofs", "--solver", "--plots", NULL};
+    static const char *const valued[] = {"--modes", "--dofs", "--solver", "--plots", "--maxiter", NULL};
     modal_job j;
     memset(&j, 0, sizeof j);
     const hdd_cli_job cj = {.cmd = "modal",
