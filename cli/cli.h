@@ -52,10 +52,10 @@ int hdd_cli_report(const char *cmd, const hdd_error *err);
  * under DIR atomically, print the summary, map the outcome to an exit code. A command keeps
  * only what is its own in the callbacks; all of them get `ud`, which the command owns. */
 typedef struct hdd_cli_job {
-    const char *cmd;                      /* "actuator": messages read "hddyn <cmd>: ..." */
-    const char *out_default;              /* DIR when --out is not given */
+    const char *cmd;                          /* "actuator": messages read "hddyn <cmd>: ..." */
+    const char *out_default;                  /* DIR when --out is not given */
     const char *const *valued, *const *flags; /* command-specific options, as for hdd_cli_parse */
-    const hdd_key_spec *keys;             /* scenario key table; NULL: the command has no scenario */
+    const hdd_key_spec *keys;                 /* scenario key table; NULL: the command has no scenario */
     size_t nkeys;
     void *ud;
     /* Usage checks and scenario loading (sc is NULL without keys). Returns an exit code,

@@ -179,8 +179,8 @@ static int chain_direct(chain_plan *ch, size_t n, double wf, double scale, doubl
         for (size_t i = 0; i < n; i++)
             ch->D[i + n * j] = ch->K[i + n * j] - wf * wf * ch->M[i + n * j] + I * wf * ch->C[i + n * j];
     for (size_t i = 0; i < n; i++) ch->P[i] = scale * ch->F0[i];
-    lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, (lapack_complex_double *)ch->D,
-                                    (lapack_int)n, ch->ipiv, (lapack_complex_double *)ch->P, (lapack_int)n);
+    lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, (lapack_complex_double *)ch->D, (lapack_int)n,
+                                    ch->ipiv, (lapack_complex_double *)ch->P, (lapack_int)n);
     if (info > 0) return HDD_ESINGULAR;
     if (info < 0) return HDD_ELAPACK;
     for (size_t i = 0; i < n; i++) {
@@ -193,8 +193,8 @@ static int chain_direct(chain_plan *ch, size_t n, double wf, double scale, doubl
 typedef int (*chain_solver)(chain_plan *ch, size_t n, double wf, double scale, double *re, double *im);
 
 /* Both chains at running speed speed_rpm, each by solve. */
-static int respond(hdd_rotor_plan *p, double speed_rpm, chain_solver solve, double *xw_re, double *xw_im,
-                   double *xt_re, double *xt_im)
+static int respond(hdd_rotor_plan *p, double speed_rpm, chain_solver solve, double *xw_re, double *xw_im, double *xt_re,
+                   double *xt_im)
 {
     double w = 2.0 * acos(-1.0) * speed_rpm / 60.0, wf[2], scale[2];
     forcing(p, w, wf, scale);
