@@ -59,35 +59,55 @@ void hdd_cmd_bench_help(void)
         printf("  %-10s %s\n", benches[i].name, benches[i].summary);
 }
 
+static int bench_index(const char *name)
+{
+    for (size_t i = 0; i < nbenches; i++)
+        if (strcmp(name, benches[i].name) == 0) return (int)i;
+    return -1;
+}
+
 int hdd_cmd_bench(int argc, char **argv)
 {
     static const char *const flags[] = {"--quick", NULL};
+    /* benchmark names are positional and may repeat the table's names in any number: take
+     * them out of argv (not the value of an option), leave the rest to the shared parser,
+     * which reports an unknown positional as the "file" */
+    int want[sizeof benches / sizeof benches[0]] = {0}, nwant = 0, nrest = 0;
+    char **rest = hdd_malloc((size_t)(argc + 1) * sizeof *rest);
+    if (!rest) {
+        fprintf(stderr, "hddyn bench: out of memory\n");
+        return 1;
+    }
+    for (int i = 0; i < argc; i++) {
+        const int is_value = i > 0 && (strcmp(argv[i - 1], "--out") == 0 || strcmp(argv[i - 1], "--set") == 0);
+        const int k = (i > 0 && !is_value && argv[i][0] != '-') ? bench_index(argv[i]) : -1;
+        if (k >= 0) {
+            if (!want[k]) nwant++;
+            want[k] = 1;
+        } else {
+            rest[nrest++] = argv[i];
+        }
+    }
+    rest[nrest] = NULL;
     hdd_cli_opts co;
-    /* benchmark names are positional: let the parser take the first as "file" */
-    int code = hdd_cli_parse(argc, argv, NULL, flags, &co);
+    int code = hdd_cli_parse(nrest, rest, NULL, flags, &co);
     if (code) {
         hdd_cli_opts_free(&co);
+        hdd_free(rest);
         return code;
     }
-    bench_opts o = {co.out_dir ? co.out_dir : "out/bench", hdd_cli_flag(&co, "--quick")};
-    if (co.nsets) {
+    if (co.file) {
+        fprintf(stderr, "hddyn bench: unknown benchmark '%s' (try: hddyn help bench)\n", co.file);
+        code = 2;
+    } else if (co.nsets) {
         fprintf(stderr, "hddyn bench: --set is not used by benchmarks\n");
-        hdd_cli_opts_free(&co);
-        return 2;
-    }
-    const char *want = co.file;
-    int ran = 0;
-    code = 0;
-    for (size_t i = 0; i < nbenches && code == 0; i++) {
-        if (want && strcmp(want, benches[i].name) != 0) continue;
-        code = benches[i].run(&o);
-        ran++;
-    }
-    if (!ran) {
-        fprintf(stderr, "hddyn bench: unknown benchmark '%s' (try: hddyn help bench)\n", want);
         code = 2;
     }
+    bench_opts o = {co.out_dir ? co.out_dir : "out/bench", hdd_cli_flag(&co, "--quick")};
+    for (size_t i = 0; i < nbenches && code == 0; i++)
+        if (!nwant || want[i]) code = benches[i].run(&o);
     hdd_cli_opts_free(&co);
+    hdd_free(rest);
     return code;
 }
 

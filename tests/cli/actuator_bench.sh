@@ -13,4 +13,7 @@ awk -F, '$1=="thesis" && $4+0 < 1e-6 {bad=1} END {exit bad}' "$T/b/actuator/work
 [ "$(json_get "$T/b/actuator/bench_actuator.json" "j['exact_steps_per_s_history'] > 0 and j['quick']")" = True ] \
   && ok "bench_actuator.json" || fail "bench json"
 expect_bad "unknown bench" "unknown benchmark 'nope'" -- "$HDDYN" bench nope --out "$T/out_bad"
+# several names: an unknown one among known ones is refused before any benchmark runs
+expect_bad "unknown among known" "unknown benchmark 'nope'" -- "$HDDYN" bench actuator nope --quick --out "$T/out_bad2"
+[ ! -e "$T/out_bad2" ] && ok "nothing ran" || fail "a benchmark ran before the unknown name was refused"
 finish
