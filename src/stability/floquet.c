@@ -12,8 +12,17 @@
 #include "hddyn/expm.h"
 #include "hddyn/stability.h"
 
-extern void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b, const int *ldb,
-                   int *info);
+extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
+extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
+                    const int *ipiv, double *b, const int *ldb, int *info, size_t);
+extern void dgecon_(const char *norm, const int *n, const double *a, const int *lda, const double *anorm,
+                    double *rcond, double *work, int *iwork, int *info, size_t);
+
+/* M - I with a reciprocal condition number below this is singular to the accuracy of M: the
+ * monodromy matrix from expm over a period carries errors of 1e-13 to 1e-12 (measured: at an
+ * undamped resonance with the runout, a multiplier that is exactly 1 came out 3.7e-13 from 1),
+ * and the Newton step is then made of those errors (an "orbit" of 6e12 runout amplitudes). */
+#define HDD_ORBIT_RCOND_MIN 1e-11
 
 void hdd_floquet_opts_default(hdd_floquet_opts *o)
 {
@@ -201,19 +210,30 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
             break;
         }
         /* (M - I) dz = -F */
-        double J[16], d[4];
-        int ipiv[4], info = 0;
+        double J[16], d[4], work[16], anorm = 0, rcond = 0;
+        int ipiv[4], iwork[4], info = 0;
         const int n = 4, one = 1;
         memcpy(J, M, sizeof J);
         for (int i = 0; i < 4; i++) {
             J[i + 4 * i] -= 1.0;
             d[i] = -F[i];
         }
-        dgesv_(&n, &one, J, &n, ipiv, d, &n, &info);
-        if (info != 0) {
-            rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0, "orbit: M - I is singular (a multiplier equals 1)");
+        for (int j = 0; j < 4; j++) { /* 1-norm */
+            double c = 0;
+            for (int i = 0; i < 4; i++)
+                c += fabs(J[i + 4 * j]);
+            anorm = fmax(anorm, c);
+        }
+        dgetrf_(&n, &n, J, &n, ipiv, &info);
+        if (info == 0) dgecon_("1", &n, J, &n, &anorm, &rcond, work, iwork, &info, 1);
+        if (info != 0 || !(rcond > HDD_ORBIT_RCOND_MIN)) {
+            rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
+                               "orbit: M - I is singular (reciprocal condition %.2g): a Floquet multiplier equals 1, "
+                               "as for an undamped mode in resonance with the runout (period %zu)",
+                               rcond, m);
             break;
         }
+        dgetrs_("N", &n, &one, J, &n, ipiv, d, &n, &info, 1);
         double lambda = 1.0, zt[4], Ft[4];
         for (;;) {
             for (int i = 0; i < 4; i++)
