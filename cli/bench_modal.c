@@ -221,13 +221,12 @@ int hdd_bench_modal(const char *out_dir, int quick)
     }
     double D = E * T * T * T / (12 * (1 - NU * NU)), scale = sqrt(D / (RHO * T)) / (2 * M_PI * A * A);
     const double leissa[5] = {3.492, 8.525, 21.43, 27.33, 31.11};
-    char csvp[4200];
-    snprintf(csvp, sizeof csvp, "%s/bench_modal.csv", dir);
-    FILE *csv = fopen(csvp, "w");
-    if (!csv) {
-        fprintf(stderr, "hddyn bench modal: cannot write %s\n", csvp);
-        return 1;
-    }
+    /* the two result files are written atomically (hdd_outset), as every command's are */
+    hdd_error err;
+    hdd_error_clear(&err);
+    hdd_outset *os = NULL;
+    FILE *csv = NULL, *js = NULL;
+    if (hdd_outset_create(dir, &os, &err) || hdd_outset_fopen(os, "bench_modal.csv", &csv, &err)) goto fail;
     fprintf(csv, "mode,converged_hz,hddyn_hz,hddyn_err_pct,ccx_hz,ccx_err_pct\n");
     printf("\n mode   converged_hz   hddyn_hz  err_%%   %s   leissa_ritz_hz (upper bounds)\n",
            nc >= modes ? "  ccx_hz  err_%" : "");
@@ -249,16 +248,9 @@ int hdd_bench_modal(const char *out_dir, int quick)
         if (k < 5) printf("   %9.4f", leissa[k] * scale);
         printf("\n");
     }
-    fclose(csv);
     double load[3] = {0, 0, 0};
     if (getloadavg(load, 3) < 1) load[0] = -1;
-    char jsp[4200];
-    snprintf(jsp, sizeof jsp, "%s/bench_modal.json", dir);
-    FILE *js = fopen(jsp, "w");
-    if (!js) {
-        fprintf(stderr, "hddyn bench modal: cannot write %s\n", jsp);
-        return 1;
-    }
+    if (hdd_outset_fopen(os, "bench_modal.json", &js, &err)) goto fail;
     fprintf(js, "{\n  \"n\": %d,\n  \"free_dofs\": %ld,\n  \"modes\": %d,\n  \"quick\": %s,\n", n, ndof, modes,
             quick ? "true" : "false");
     fprintf(js, "  \"load_average_1min\": %.2f,\n", load[0]);
@@ -270,7 +262,8 @@ int hdd_bench_modal(const char *out_dir, int quick)
                 rc.wall_s, rc.cpu_s, rc.maxrss_mb, ec);
     else
         fprintf(js, ",\n  \"ccx\": null\n}\n");
-    fclose(js);
+    if (hdd_outset_commit(os, &err)) goto fail;
+    hdd_outset_free(os);
     printf("\nload average %.2f (wall times compare only on an idle machine; CPU times are less affected)\n", load[0]);
     printf("hddyn: wall %.2f s, CPU %.2f s, peak RSS %.1f MB, max error %.4f %%\n", rh.wall_s, rh.cpu_s, rh.maxrss_mb,
            eh);
@@ -283,4 +276,7 @@ int hdd_bench_modal(const char *out_dir, int quick)
         printf("ccx: %s\n", have_ccx ? "failed" : "not installed (scripts/install-deps --test)");
     }
     return (have_ccx && nc < modes) ? 1 : 0;
+fail:
+    hdd_outset_free(os);
+    return hdd_cli_report("bench modal", &err);
 }
