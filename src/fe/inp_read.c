@@ -300,7 +300,8 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
         if (k->ndata) return fail(c, k->data[0].file, k->data[0].line, "*NSET with ELSET= takes no data lines");
         const hdd_fe_set *es = hdd_fe_model_find_set(c->m, HDD_FE_ELSET, of_elset);
         if (!es) return fail(c, k->file, k->line, "*NSET: element set %s is not defined above", of_elset);
-        long *ids = hdd_malloc((4 * es->n + 1) * sizeof *ids);
+        const size_t maxnode = sizeof c->m->elems[0].node / sizeof c->m->elems[0].node[0];
+        long *ids = hdd_malloc((maxnode * es->n + 1) * sizeof *ids);
         if (!ids) return hdd_error_set(c->err, HDD_ENOMEM, k->file, k->line, "out of memory");
         size_t n = 0;
         for (size_t q = 0; q < es->n; q++) {
@@ -316,8 +317,7 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
         for (size_t q = 0; !rc && q < n; q++)
             if (q == 0 || ids[q] != ids[q - 1]) rc = hdd_fe_model_set_add(c->m, HDD_FE_NSET, name, ids[q], at, c->err);
         hdd_free(ids);
-        if (rc) return rc;
-        return 0;
+        return rc;
     }
     for (size_t i = 0; i < k->ndata; i++) {
         const hdd_inp_dline *l = &k->data[i];
