@@ -2,33 +2,23 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli.h"
 
-/* --out DIR whose parent is a file cannot be created: bad usage, said before any analysis
- * runs (hdd_outset_create would find it only when the results are written). */
-static int out_dir_ok(const char *cmd, const char *dir)
+/* --out DIR that cannot be a directory (it or a parent is a file): bad usage (2), said before
+ * any analysis runs. hdd_outset_create makes these checks without touching the file system. */
+static int out_dir_check(const char *cmd, const char *dir)
 {
     if (!dir[0]) {
         fprintf(stderr, "hddyn %s: --out needs a directory\n", cmd);
-        return 0;
+        return 2;
     }
-    size_t n = strlen(dir);
-    for (size_t i = 1; i <= n; i++) {
-        if (dir[i] != '/' && dir[i] != '\0') continue;
-        char p[4096];
-        if (i >= sizeof p) return 1;
-        memcpy(p, dir, i);
-        p[i] = '\0';
-        struct stat st;
-        if (stat(p, &st) == 0 && !S_ISDIR(st.st_mode)) {
-            if (i == n) fprintf(stderr, "hddyn %s: %s: output path exists and is not a directory\n", cmd, dir);
-            else fprintf(stderr, "hddyn %s: %s: cannot create the output directory: %s is not a directory\n", cmd, dir, p);
-            return 0;
-        }
-    }
-    return 1;
+    hdd_error err;
+    hdd_error_clear(&err);
+    hdd_outset *os = NULL;
+    if (hdd_outset_create(dir, &os, &err)) return hdd_cli_report(cmd, &err);
+    hdd_outset_free(os);
+    return 0;
 }
 
 static int in_list(const char *const *list, const char *s)
@@ -105,8 +95,7 @@ int hdd_cli_parse(int argc, char **argv, const char *const *valued, const char *
             return 2;
         }
     }
-    if (opts->out_dir && !out_dir_ok(cmd, opts->out_dir)) return 2;
-    return 0;
+    return opts->out_dir ? out_dir_check(cmd, opts->out_dir) : 0;
 }
 
 void hdd_cli_opts_free(hdd_cli_opts *opts)
