@@ -45,6 +45,17 @@ wait_end() {
   done
   kill -9 "$1"; wait "$1"; rc=-1; return 1
 }
+# expect_interrupted SIG PID WHAT UNCHANGED: sends SIG to PID and asserts exit 1 with "interrupted"
+# on stderr ($T/err) and the output directory as it was ($before)
+expect_interrupted() {
+  kill -$1 $2
+  if wait_end $2 && [ $rc -eq 1 ] && grep -q interrupted "$T/err"; then
+    ok "$3: exit 1, $(cat "$T/err")"
+  else
+    fail "$3: exit $rc, $(cat "$T/err")"
+  fi
+  [ "$(snap)" = "$before" ] && ok "$3: $4" || fail "$3: output directory changed: $(ls -A "$out")"
+}
 A=(actuator --set output.plots=false --quiet)
 
 # earlier results: a short real run
@@ -58,27 +69,13 @@ for sig in INT TERM; do
   pid=$!
   wait_handler $pid || fail "SIG$sig while computing: the run never installed its handler"
   sleep 0.5
-  kill -$sig $pid
-  if wait_end $pid && [ $rc -eq 1 ] && grep -q interrupted "$T/err"; then
-    ok "SIG$sig while computing: exit 1, $(cat "$T/err")"
-  else
-    fail "SIG$sig while computing: exit $rc, $(cat "$T/err")"
-  fi
-  [ "$(snap)" = "$before" ] && ok "SIG$sig while computing: earlier results byte-identical, no temporaries" \
-    || fail "SIG$sig while computing: output directory changed: $(ls -A "$out")"
+  expect_interrupted $sig $pid "SIG$sig while computing" "earlier results byte-identical, no temporaries"
 
   # while writing: a long history is being written under temporary names
   "$HDDYN" "${A[@]}" --set solver.revolutions=$WREVS --set solver.dt=0.01 --out "$out" 2>"$T/err" &
   pid=$!
   if wait_tmp $pid; then
-    kill -$sig $pid
-    if wait_end $pid && [ $rc -eq 1 ] && grep -q interrupted "$T/err"; then
-      ok "SIG$sig while writing: exit 1, $(cat "$T/err")"
-    else
-      fail "SIG$sig while writing: exit $rc, $(cat "$T/err")"
-    fi
-    [ "$(snap)" = "$before" ] && ok "SIG$sig while writing: earlier results byte-identical, temporaries removed" \
-      || fail "SIG$sig while writing: output directory changed: $(ls -A "$out")"
+    expect_interrupted $sig $pid "SIG$sig while writing" "earlier results byte-identical, temporaries removed"
   else
     wait $pid; fail "SIG$sig while writing: the run never wrote a temporary"
   fi
