@@ -15,6 +15,8 @@
 extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
 extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
                     const int *ipiv, double *b, const int *ldb, int *info, size_t);
+extern double dlange_(const char *norm, const int *m, const int *n, const double *a, const int *lda, double *work,
+                      size_t);
 extern void dgecon_(const char *norm, const int *n, const double *a, const int *lda, const double *anorm,
                     double *rcond, double *work, int *iwork, int *info, size_t);
 
@@ -210,7 +212,7 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
             break;
         }
         /* (M - I) dz = -F */
-        double J[16], d[4], work[16], anorm = 0, rcond = 0;
+        double J[16], d[4], work[16], anorm, rcond = 0;
         int ipiv[4], iwork[4], info = 0;
         const int n = 4, one = 1;
         memcpy(J, M, sizeof J);
@@ -218,12 +220,7 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
             J[i + 4 * i] -= 1.0;
             d[i] = -F[i];
         }
-        for (int j = 0; j < 4; j++) { /* 1-norm */
-            double c = 0;
-            for (int i = 0; i < 4; i++)
-                c += fabs(J[i + 4 * j]);
-            anorm = fmax(anorm, c);
-        }
+        anorm = dlange_("1", &n, &n, J, &n, work, 1);
         dgetrf_(&n, &n, J, &n, ipiv, &info);
         if (info == 0) dgecon_("1", &n, J, &n, &anorm, &rcond, work, iwork, &info, 1);
         if (info != 0 || !(rcond > HDD_ORBIT_RCOND_MIN)) {
