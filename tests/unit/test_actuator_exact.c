@@ -77,6 +77,15 @@ static double hist_diff(const hdd_actuator_result *a, const hdd_actuator_result 
     return m;
 }
 
+/* hist_diff(x, y) below tol (each caller states why), with the same number of transitions */
+static void assert_same_history(const run *x, const run *y, double tol, const char *what)
+{
+    double d = hist_diff(x->r, y->r);
+    printf("%s: max |dYp|, |dEh| = %.3g over %zu events\n", what, d, x->r->summary.events);
+    assert_true(d < tol);
+    assert_int_equal(x->r->summary.events, y->r->summary.events);
+}
+
 /* Closed form at R = 0: z(t) = V exp(L t) V^-1 (z0 - zp(0)) + zp(t), with the particular
  * solution zp = -A^-1 fs S + P (sin, cos), P from A P - P Srot = -[fsin fcos]. */
 static void test_closed_form_R0(void **state)
@@ -185,10 +194,7 @@ static void test_dt_independence(void **state)
     run a, b;
     assert_int_equal(run_case(&a, 1e-2, HDD_ACTUATOR_EXACT, 1e-3, 10.0, NULL), 0);
     assert_int_equal(run_case(&b, 1e-2, HDD_ACTUATOR_EXACT, 1e-4, 10.0, NULL), 0);
-    double d = hist_diff(a.r, b.r);
-    printf("exact dt 1e-3 vs 1e-4 at R = 1e-2: max |dYp|, |dEh| = %.3g over %zu events\n", d, a.r->summary.events);
-    assert_true(d < 1e-10);
-    assert_int_equal(a.r->summary.events, b.r->summary.events);
+    assert_same_history(&a, &b, 1e-10, "exact dt 1e-3 vs 1e-4 at R = 1e-2");
     /* event times are as well determined as Y_p / |dY_p/dtau| allows */
     for (size_t k = 0; k < a.r->nevents; k++)
         assert_true(fabs(a.r->events[k].tau - b.r->events[k].tau) * fabs(a.r->events[k].impact_velocity) < 1e-10);
@@ -209,10 +215,7 @@ static void test_dt_independence(void **state)
      * the common times, the same transitions */
     run c;
     assert_int_equal(run_case(&c, 1e-2, HDD_ACTUATOR_EXACT, 1e-2, 10.0, NULL), 0);
-    double dc = hist_diff(c.r, a.r);
-    printf("exact dt 1e-2 (4 sub-steps) vs 1e-3 at R = 1e-2: %.3g\n", dc);
-    assert_true(dc < 1e-10);
-    assert_int_equal(c.r->summary.events, a.r->summary.events);
+    assert_same_history(&c, &a, 1e-10, "exact dt 1e-2 (4 sub-steps) vs 1e-3 at R = 1e-2");
     run_free(&c);
     run_free(&a);
     run_free(&b);
@@ -259,12 +262,9 @@ static void test_cvode_agrees(void **state)
     run a, b;
     assert_int_equal(run_case(&a, 1e-2, HDD_ACTUATOR_EXACT, 1e-3, 10.0, NULL), 0);
     assert_int_equal(run_case(&b, 1e-2, HDD_ACTUATOR_CVODE, 1e-3, 10.0, NULL), 0);
-    double d = hist_diff(a.r, b.r);
-    printf("cvode (rtol 1e-12) vs exact at R = 1e-2: %.3g\n", d);
     /* CVODE's global error over ~540 re-initialisations at rtol 1e-12 measured 6e-10; 1e-8 allows
      * the growth of local errors without hiding a wrong model (those differ by >1e-4) */
-    assert_true(d < 1e-8);
-    assert_int_equal(a.r->summary.events, b.r->summary.events);
+    assert_same_history(&a, &b, 1e-8, "cvode (rtol 1e-12) vs exact at R = 1e-2");
     run_free(&a);
     run_free(&b);
 }
