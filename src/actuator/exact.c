@@ -405,14 +405,7 @@ static void set_seek(exact_state *es, double S)
 {
     const hdd_actuator_plan *pl = es->pl;
     for (int q = 0; q < 3; q++) {
-        const act_regime_prop *rp = &pl->prop[q];
-        double b[4];
-        for (int i = 0; i < 4; i++) b[i] = rp->reg.f0[i] + S * rp->reg.fs[i];
-        for (int i = 0; i < 4; i++) {
-            double v = 0;
-            for (int k = 0; k < 4; k++) v += rp->Gam[i + 4 * k] * b[k];
-            es->gb[q][i] = v;
-        }
+        act_gamma_b(&pl->prop[q], S, es->gb[q]);
         for (int k = 0; k <= pl->nq[q]; k++)
             for (int c = 0; c < 2; c++) es->rb[q][k][c] = pl->rv[q][k][6][c] + S * pl->rv[q][k][7][c];
     }

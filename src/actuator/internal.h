@@ -98,6 +98,19 @@ static inline double act_seek_level(const hdd_actuator_plan *pl, size_t i)
     return pl->p.step * (double)(i / pl->seek_steps + 1);
 }
 
+/* Gam (f0 + S fs) of a regime over its step: the constant-forcing term of the exact step at
+ * seek level S (exact.c's set_seek, reference.c). */
+static inline void act_gamma_b(const act_regime_prop *rp, double S, double gb[4])
+{
+    double b[4];
+    for (int i = 0; i < 4; i++) b[i] = rp->reg.f0[i] + S * rp->reg.fs[i];
+    for (int i = 0; i < 4; i++) {
+        double v = 0;
+        for (int k = 0; k < 4; k++) v += rp->Gam[i + 4 * k] * b[k];
+        gb[i] = v;
+    }
+}
+
 /* Recorder API (record.c; the per-step call is inline: it runs at every output step). */
 void act_rec_begin(act_recorder *r, size_t i0, double tau0, size_t nsteps);
 /* A contact transition. Returns 0, or HDD_ENOCONV when the per-step chattering bound is exceeded. */

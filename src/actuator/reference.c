@@ -16,18 +16,6 @@
 
 #include "internal.h"
 
-/* Gam (f0 + S fs) of the contact regime, as exact.c's set_seek forms it. */
-static void gamma_b(const act_regime_prop *rp, double S, double gb[4])
-{
-    double b[4];
-    for (int i = 0; i < 4; i++) b[i] = rp->reg.f0[i] + S * rp->reg.fs[i];
-    for (int i = 0; i < 4; i++) {
-        double v = 0;
-        for (int k = 0; k < 4; k++) v += rp->Gam[i + 4 * k] * b[k];
-        gb[i] = v;
-    }
-}
-
 /* max |E_h| over rows from..n of a run from global row ia with state z: the R = 0 path of
  * act_run_exact (the same operations in the same order, so the same bits) without what the
  * reference does not need (contact sides, events, history, settling). */
@@ -40,7 +28,7 @@ static int window_max_eh(const hdd_actuator_plan *pl, size_t ia, size_t n, size_
     const double *P = rp->Phi, *G = rp->Gsc;
     double z[4] = {z0[0], z0[1], z0[2], z0[3]}, gb[4];
     double S = act_seek_level(pl, ia);
-    gamma_b(rp, S, gb);
+    act_gamma_b(rp, S, gb);
     size_t jstep = ia % spr;
     size_t to_seek = pl->seek_steps ? pl->seek_steps - ia % pl->seek_steps : (size_t)-1;
     double m = 0.0, e = S + trig[2 * (jstep * msub)] - (L1 * z[2] - z[0]);
@@ -48,7 +36,7 @@ static int window_max_eh(const hdd_actuator_plan *pl, size_t ia, size_t n, size_
     for (size_t i = 1; i <= n; i++) {
         if (to_seek == 0) {
             S = act_seek_level(pl, ia + i - 1);
-            gamma_b(rp, S, gb);
+            act_gamma_b(rp, S, gb);
             to_seek = pl->seek_steps;
         }
         const size_t jrow = jstep * msub;
