@@ -39,12 +39,8 @@ void act_exact_prepare(hdd_actuator_plan *pl)
     const double h = pl->h, w = HDD_TWO_PI;
     memset(pl->rv, 0, sizeof pl->rv);
     for (int q = 0; q < 3; q++) {
-        /* terms: the plan's criterion with this regime's rate, (max(rho_q, 2 pi) h)^n / n! <= 1e-22 */
-        const double x = fmax(pl->rho_s[q], HDD_TWO_PI) * h;
-        double term = 1.0;
-        int n = 0;
-        while (n < pl->taylor_terms && term > 1e-22) term *= x / (double)(++n);
-        pl->nq[q] = n < 4 ? 4 : n;
+        /* terms: the plan's criterion with this regime's rate max(rho_q, 2 pi) */
+        pl->nq[q] = act_taylor_terms(fmax(pl->rho_s[q], HDD_TWO_PI) * h, pl->taylor_terms);
         /* rows r_{k+1} = r_k M h / (k + 1) of the augmented matrix over w = (z, sin, cos, 1, S):
          * rows 0 and 2 of M are e1 and e3, rows 1 and 3 are (A, fsin, fcos, f0, fs), rows 4
          * and 5 rotate (sin, cos), rows 6 and 7 are zero */

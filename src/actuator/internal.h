@@ -19,6 +19,17 @@
 /* length of the series coefficient arrays of exact.c: a multiple of 4 >= HDD_ACT_TAYLOR + 2 */
 #define HDD_ACT_NP ((HDD_ACT_TAYLOR + 5) / 4 * 4)
 
+/* Taylor terms n (4 <= n <= cap) for the remainder (rate h)^n / n! to fall below 1e-22
+ * (roundoff with a margin of 1e6 for the non-normal growth of the scaled terms), x = rate h:
+ * the criterion of the plan (all regimes) and of act_exact_prepare (each regime). */
+static inline int act_taylor_terms(double x, int cap)
+{
+    double term = 1.0;
+    int n = 0;
+    while (n < cap && term > 1e-22) term *= x / (double)(++n);
+    return n < 4 ? 4 : n;
+}
+
 /* Propagators of one regime over the sub-step h (exact) and output step dt (thesis). */
 typedef struct act_regime_prop {
     hdd_actuator_regime reg;

@@ -213,12 +213,7 @@ static int plan_build(const hdd_actuator_params *p, const hdd_actuator_options *
         }
         pl->msub = m < 1 ? 1 : (size_t)m;
         pl->h = o->dt / (double)pl->msub;
-        /* Taylor terms: remainder (rate h)^n / n! below 1e-22 (roundoff with a margin of 1e6 for
-         * the non-normal growth of the scaled terms), at most HDD_ACT_TAYLOR */
-        double x = rate * pl->h, term = 1.0;
-        int nt = 0;
-        while (nt < HDD_ACT_TAYLOR && term > 1e-22) term *= x / (double)(++nt);
-        pl->taylor_terms = nt < 4 ? 4 : nt;
+        pl->taylor_terms = act_taylor_terms(rate * pl->h, HDD_ACT_TAYLOR);
         if ((rc = plan_props(ew, pl, likes, is_ref, err))) goto fail;
         if (pl->o.method == HDD_ACTUATOR_EXACT && pc.nd.R > 0) act_exact_prepare(pl);
     }
