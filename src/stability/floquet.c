@@ -149,11 +149,15 @@ static void runner_free(runner *r)
     r->plan = NULL;
 }
 
-static int runner_make(const hdd_actuator_params *p, const hdd_actuator_options *o, runner *r, hdd_error *err)
+/* A plan and workspace for (p, o); the plan is made like `like` (may be NULL): the shooting
+ * runs differ from the transient run only in their length and sampling, so their
+ * propagators and sine table are copied from it (the same bits, docs/theory.md 4.6). */
+static int runner_make(const hdd_actuator_params *p, const hdd_actuator_options *o, const hdd_actuator_plan *like,
+                       runner *r, hdd_error *err)
 {
     r->plan = NULL;
     r->work = NULL;
-    int rc = hdd_actuator_plan_create(p, o, &r->plan, err);
+    int rc = hdd_actuator_plan_create_like(p, o, like, &r->plan, err);
     if (!rc) rc = hdd_actuator_work_create(r->plan, &r->work, err);
     if (rc) runner_free(r);
     return rc;
@@ -180,13 +184,14 @@ static int period_map(runner *r, double tau0, const double z[4], double F[4], hd
  * number of impacts per period changes between pieces) and strongly expanding (|M| ~ 1e3 at
  * R = 1e-2), so a full Newton step can leave the piece it was computed on: steps are halved
  * until |F| decreases (backtracking). Returns 0 when |F| <= tol (1 + |z|). */
-static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base, const hdd_floquet_opts *fo, size_t m,
-                 double tau0, const double zstart[4], hdd_floquet_result *out, hdd_error *err)
+static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base, const hdd_actuator_plan *like,
+                 const hdd_floquet_opts *fo, size_t m, double tau0, const double zstart[4], hdd_floquet_result *out,
+                 hdd_error *err)
 {
     hdd_actuator_options o = *base;
     o.revolutions = (double)m;
     runner r;
-    int rc = runner_make(p, &o, &r, err);
+    int rc = runner_make(p, &o, like, &r, err);
     if (rc) return rc;
     double z[4], F[4];
     memcpy(z, zstart, sizeof z);
@@ -274,7 +279,7 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
     oo.sample_every = (size_t)spr;
     oo.sample_offset = (size_t)(transient * spr);
     runner r;
-    int rc = runner_make(p, &oo, &r, err);
+    int rc = runner_make(p, &oo, NULL, &r, err);
     if (rc) return rc;
     rc = hdd_actuator_execute(r.plan, r.work, NULL, NULL, err);
     if (rc) {
@@ -304,12 +309,14 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
     double tau0 = S[(ns - 1) * C];
     double z[4] = {S[(ns - 1) * C + 1], S[(ns - 1) * C + 2], S[(ns - 1) * C + 3], S[(ns - 1) * C + 4]};
     tau0 = floor(tau0 + 0.5);
-    runner_free(&r);
+    /* the transient's plan stays: the shooting plans are made like it */
+    hdd_actuator_plan *like = r.plan;
+    hdd_actuator_work_free(r.work);
     hdd_error e;
     rc = HDD_ENOCONV;
     if (m_seen) {
         hdd_error_clear(&e);
-        rc = shoot(p, &oo, fo, m_seen, tau0, z, out, &e);
+        rc = shoot(p, &oo, like, fo, m_seen, tau0, z, out, &e);
         if (rc == HDD_OK) out->detected = 1;
     }
     /* samples that do not repeat: try the short periods only (an impacting response that has
@@ -317,8 +324,9 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
     for (size_t m = 1; rc && m <= fo->max_period && m <= 4; m++) {
         if (m == m_seen) continue;
         hdd_error_clear(&e);
-        rc = shoot(p, &oo, fo, m, tau0, z, out, &e);
+        rc = shoot(p, &oo, like, fo, m, tau0, z, out, &e);
     }
+    hdd_actuator_plan_free(like);
     if (rc)
         return hdd_error_set(err, HDD_ENOCONV, NULL, 0,
                              "no periodic orbit of period <= %zu revolutions found after %.0f revolutions of transient "

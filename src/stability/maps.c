@@ -1,7 +1,10 @@
 /* maps.c: stability maps (least damping ratio of a linear regime over a grid of scenario
  * keys) and bifurcation diagrams (Poincare samples once per revolution after the transient
  * against a swept key). Both evaluate the base scenario with each point's assignments, as
- * hddyn sweep does, so a map's point is the same run as the same sweep point. */
+ * hddyn sweep does, so a map's point is the same run as the same sweep point. As in a sweep
+ * (docs/theory.md 4.6), each thread makes a point's actuator plan like its previous point's
+ * plan (hdd_actuator_plan_create_like: what the point's keys leave unchanged is copied, the
+ * plan is the same bits), so a diagram over bearing.R computes its propagators once. */
 #include <math.h>
 #include <string.h>
 
@@ -28,8 +31,10 @@ int hdd_stability_map(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, int 
     return HDD_OK;
 }
 
+/* Point i of the diagram; *last (this thread's previous plan, or NULL) is what the point's
+ * plan is made like, and receives the point's plan once it is made. */
 static int bif_point(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_t i, size_t transient, size_t ns,
-                     double *Yp, double *Eh, hdd_error *err)
+                     hdd_actuator_plan **last, double *Yp, double *Eh, hdd_error *err)
 {
     size_t np = hdd_sweep_plan_nparams(p);
     char buf[8 * HDD_SWEEP_ASSIGN_MAX];
@@ -47,7 +52,11 @@ static int bif_point(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_
     ao.sample_offset = (size_t)((double)transient * spr);
     hdd_actuator_plan *plan = NULL;
     hdd_actuator_work *w = NULL;
-    rc = hdd_actuator_plan_create(&ap, &ao, &plan, err);
+    rc = hdd_actuator_plan_create_like(&ap, &ao, *last, &plan, err);
+    if (!rc) {
+        hdd_actuator_plan_free(*last);
+        *last = plan;
+    }
     if (!rc) rc = hdd_actuator_work_create(plan, &w, err);
     if (!rc) rc = hdd_actuator_execute(plan, w, NULL, NULL, err);
     if (!rc) {
@@ -64,7 +73,6 @@ static int bif_point(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_
             rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "bifurcation: samples are not finite");
     }
     hdd_actuator_work_free(w);
-    hdd_actuator_plan_free(plan);
     return rc;
 }
 
@@ -78,21 +86,26 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
     if (nsamples < 1) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at least one sample");
     int nt = threads > 0 ? threads : omp_get_max_threads();
     int have = 0;
-#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
-    for (size_t i = 0; i < n; i++) {
-        hdd_error e;
-        hdd_error_clear(&e);
-        int rc = bif_point(a, p, i, transient_revs, nsamples, Yp + i * nsamples, Eh + i * nsamples, &e);
-        status[i] = rc;
-        if (rc) {
-            for (size_t k = 0; k < nsamples; k++)
-                Yp[i * nsamples + k] = Eh[i * nsamples + k] = NAN;
+#pragma omp parallel num_threads(nt)
+    {
+        hdd_actuator_plan *last = NULL; /* this thread's previous plan */
+#pragma omp for schedule(dynamic, 1)
+        for (size_t i = 0; i < n; i++) {
+            hdd_error e;
+            hdd_error_clear(&e);
+            int rc = bif_point(a, p, i, transient_revs, nsamples, &last, Yp + i * nsamples, Eh + i * nsamples, &e);
+            status[i] = rc;
+            if (rc) {
+                for (size_t k = 0; k < nsamples; k++)
+                    Yp[i * nsamples + k] = Eh[i * nsamples + k] = NAN;
 #pragma omp critical(hdd_bif_err)
-            if (!have) {
-                have = 1;
-                if (point_err) *point_err = e;
+                if (!have) {
+                    have = 1;
+                    if (point_err) *point_err = e;
+                }
             }
         }
+        hdd_actuator_plan_free(last);
     }
     return HDD_OK;
 }

@@ -1,6 +1,7 @@
 /* test_stability.c: eigenvalues of the regimes against the dimensional equations, the
  * monodromy matrix with saltation matrices against finite differences of the flow, Floquet
- * multipliers at R = 0 against exp(lambda_i T), and the stability map. */
+ * multipliers at R = 0 against exp(lambda_i T), the stability map, and plans made like the
+ * previous one (bifurcation diagram, shooting) against fresh plans bit for bit. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -298,6 +299,104 @@ static void test_stability_map(void **state)
     hdd_sweep_actuator_free(a);
 }
 
+/* Plans made like the previous point's (maps.c, floquet.c) give the results of fresh plans
+ * bit for bit: a bifurcation diagram over R x zeta (in R only the offsets change, so every
+ * propagator is copied; a zeta step recomputes the contact ones), on one thread and on two
+ * (another order of points and so other "like" plans), against each point run here with a
+ * fresh plan by the contract of stability.h (transient, then one sample per revolution);
+ * and the Floquet orbit: a fresh plan's period map from the orbit's point gives the residual,
+ * the transition count and the monodromy matrix that floquet.c reports, to the bit. */
+static void test_plan_reuse_bitwise(void **state)
+{
+    (void)state;
+    hdd_sweep_actuator *a;
+    hdd_error err;
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_sweep_actuator_create(NULL, NULL, 0, &a, &err), 0);
+    size_t nk;
+    const hdd_key_spec *keys = hdd_actuator_keys(&nk);
+    hdd_sweep_plan *sp;
+    assert_int_equal(hdd_sweep_plan_create(keys, nk, &sp, &err), 0);
+    assert_int_equal(hdd_sweep_plan_add(sp, "bearing.R=0,1e-4,1e-3,1e-2,1e-1", &err), 0);
+    assert_int_equal(hdd_sweep_plan_add(sp, "bearing.zeta=0.05,0.2", &err), 0);
+    assert_int_equal(hdd_sweep_plan_finish(sp, &err), 0);
+    enum { NPT = 10, NS = 3, TRANS = 6 };
+    assert_int_equal(hdd_sweep_plan_npoints(sp), NPT);
+    double Yp[2][NPT * NS], Eh[2][NPT * NS], fYp[NPT * NS], fEh[NPT * NS];
+    int st[NPT];
+    for (int t = 0; t < 2; t++) {
+        assert_int_equal(hdd_stability_bifurcation(a, sp, TRANS, NS, t + 1, Yp[t], Eh[t], st, NULL, &err), 0);
+        for (size_t i = 0; i < NPT; i++)
+            assert_int_equal(st[i], 0);
+    }
+    for (size_t i = 0; i < NPT; i++) {
+        char buf[8 * HDD_SWEEP_ASSIGN_MAX];
+        const char *ptrs[8];
+        hdd_sweep_plan_assign(sp, i, buf, ptrs);
+        hdd_actuator_params p;
+        hdd_actuator_options o;
+        assert_int_equal(hdd_sweep_actuator_params(a, ptrs, 2, &p, &o, &err), 0);
+        const size_t spr = (size_t)floor(1.0 / o.dt + 0.5);
+        o.keep_history = 0;
+        o.reference = 0;
+        o.revolutions = TRANS + NS - 1;
+        o.sample_every = spr;
+        o.sample_offset = TRANS * spr;
+        hdd_actuator_plan *pl;
+        hdd_actuator_work *w;
+        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &err), 0);
+        assert_int_equal(hdd_actuator_work_create(pl, &w, &err), 0);
+        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &err), 0);
+        const hdd_actuator_result *res = hdd_actuator_work_result(w);
+        assert_true(res->nsamples >= NS);
+        for (size_t k = 0; k < NS; k++) {
+            const double *row = res->samples + k * HDD_ACTUATOR_SAMPLE_COLS;
+            assert_true(row[0] == (double)(TRANS + k));
+            fYp[i * NS + k] = hdd_actuator_Yp(&p, row + 1);
+            fEh[i * NS + k] = hdd_actuator_Eh(&p, row[0], row + 1);
+        }
+        hdd_actuator_work_free(w);
+        hdd_actuator_plan_free(pl);
+    }
+    for (int t = 0; t < 2; t++) {
+        assert_memory_equal(Yp[t], fYp, sizeof fYp);
+        assert_memory_equal(Eh[t], fEh, sizeof fEh);
+    }
+    hdd_sweep_plan_free(sp);
+    hdd_sweep_actuator_free(a);
+
+    /* Floquet at R = 1e-3: transient plan, then the shooting plans made like it */
+    hdd_actuator_params p;
+    hdd_actuator_options o;
+    base(&p, &o, 1e-3);
+    hdd_floquet_opts fo;
+    hdd_floquet_opts_default(&fo);
+    fo.transient_revs = 20;
+    hdd_floquet_result fr;
+    assert_int_equal(hdd_stability_floquet(&p, &o, &fo, &fr, &err), 0);
+    o.method = HDD_ACTUATOR_EXACT;
+    o.keep_history = 0;
+    o.reference = 0;
+    o.revolutions = (double)fr.period_rev;
+    hdd_actuator_plan *pl;
+    hdd_actuator_work *w;
+    assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &err), 0);
+    assert_int_equal(hdd_actuator_work_create(pl, &w, &err), 0);
+    hdd_actuator_start start = {fr.tau0, {fr.z0[0], fr.z0[1], fr.z0[2], fr.z0[3]}};
+    assert_int_equal(hdd_actuator_execute(pl, w, &start, NULL, &err), 0);
+    const hdd_actuator_result *res = hdd_actuator_work_result(w);
+    double resid = 0, M[16];
+    for (int i = 0; i < 4; i++)
+        resid = fmax(resid, fabs(res->z_final[i] - fr.z0[i]));
+    assert_true(resid == fr.residual);
+    assert_int_equal(res->nevents, fr.transitions);
+    const double T = (double)fr.period_rev;
+    assert_int_equal(hdd_stability_monodromy(&p, fr.tau0, fr.z0, T, res->events, res->nevents, M, &err), 0);
+    assert_memory_equal(M, fr.monodromy, sizeof M);
+    hdd_actuator_work_free(w);
+    hdd_actuator_plan_free(pl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -307,6 +406,7 @@ int main(void)
         cmocka_unit_test(test_floquet_R0),
         cmocka_unit_test(test_floquet_impacting),
         cmocka_unit_test(test_stability_map),
+        cmocka_unit_test(test_plan_reuse_bitwise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
