@@ -252,15 +252,9 @@ static int plan_build(const hdd_actuator_params *p, const hdd_actuator_options *
         goto fail;
     }
     if (o->reference && pc.nd.R > 0 && !(o->reference_max_abs_Eh > 0)) {
-        hdd_actuator_params pr = pc;
-        pr.dim.r = 0;
-        pr.nd.R = 0;
-        hdd_actuator_options orf = *o;
-        if (pc.contact == HDD_ACTUATOR_CONTACT_LINEAR) orf.method = HDD_ACTUATOR_EXACT;
-        orf.reference = 0;
-        orf.keep_history = 0;
-        orf.sample_every = 0;
-        orf.max_events = 0;
+        hdd_actuator_params pr;
+        hdd_actuator_options orf;
+        hdd_actuator_reference_settings(&pc, o, &pr, &orf);
         const hdd_actuator_plan *rl[2] = {pl, likes[0] ? likes[0]->ref : NULL};
         if ((rc = plan_build(&pr, &orf, rl, 1, &pl->ref, err))) goto fail;
     }

@@ -10,11 +10,27 @@
  * same block matrix exponential). Only max |E_h| over the steady window is wanted, so only
  * the rest is stepped, by the R = 0 path of act_run_exact without its bookkeeping. The jump
  * covers rows up to the first seek after the start (S is constant over it); a start off a
- * seek boundary steps everything. */
+ * seek boundary steps everything. The reference's parameters and options come from
+ * hdd_actuator_reference_settings (the one statement of that rule: plan.c plans the companion
+ * from it, the sweep keys its cache on it). */
 #include <math.h>
 #include <string.h>
 
 #include "internal.h"
+
+void hdd_actuator_reference_settings(const hdd_actuator_params *p, const hdd_actuator_options *o,
+                                     hdd_actuator_params *pr, hdd_actuator_options *orf)
+{
+    *pr = *p;
+    pr->dim.r = 0;
+    pr->nd.R = 0;
+    *orf = *o;
+    if (p->contact == HDD_ACTUATOR_CONTACT_LINEAR) orf->method = HDD_ACTUATOR_EXACT;
+    orf->reference = 0;
+    orf->keep_history = 0;
+    orf->sample_every = 0;
+    orf->max_events = 0;
+}
 
 /* max |E_h| over rows from..n of a run from global row ia with state z: the R = 0 path of
  * act_run_exact (the same operations in the same order, so the same bits) without what the
