@@ -14,6 +14,8 @@
 #define _DEFAULT_SOURCE
 #include "cli.h"
 
+#include <jansson.h>
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -254,6 +256,13 @@ int hdd_bench_modal(const char *out_dir, int quick)
     fprintf(js, "{\n  \"n\": %d,\n  \"free_dofs\": %ld,\n  \"modes\": %d,\n  \"quick\": %s,\n", n, ndof, modes,
             quick ? "true" : "false");
     fprintf(js, "  \"load_average_1min\": %.2f,\n", load[0]);
+    char blas[512];
+    hdd_blas_describe(blas, sizeof blas);
+    json_t *bs = json_string(blas); /* JSON-escaped by jansson */
+    char *bstr = bs ? json_dumps(bs, JSON_ENCODE_ANY) : NULL;
+    fprintf(js, "  \"blas\": %s,\n", bstr ? bstr : "null");
+    free(bstr);
+    json_decref(bs);
     fprintf(js, "  \"hddyn\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"peak_rss_mb\": %.1f, \"max_err_pct\": %.5f}",
             rh.wall_s, rh.cpu_s, rh.maxrss_mb, eh);
     if (nc >= modes)
@@ -265,6 +274,7 @@ int hdd_bench_modal(const char *out_dir, int quick)
     if (hdd_outset_commit(os, &err)) goto fail;
     hdd_outset_free(os);
     printf("\nload average %.2f (wall times compare only on an idle machine; CPU times are less affected)\n", load[0]);
+    printf("BLAS (hddyn and ccx): %s\n", blas);
     printf("hddyn: wall %.2f s, CPU %.2f s, peak RSS %.1f MB, max error %.4f %%\n", rh.wall_s, rh.cpu_s, rh.maxrss_mb,
            eh);
     if (nc >= modes) {

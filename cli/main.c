@@ -1,5 +1,6 @@
 /* main.c: hddyn's entry point: --version, help, and dispatch to the subcommands. */
 #include <signal.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -67,13 +68,19 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
 
+    /* one BLAS thread unless the user chose (hdd_blas_set_threads, docs/modal.md) */
+    const char *bt = getenv("OPENBLAS_NUM_THREADS");
+    if (!bt || !*bt) hdd_blas_set_threads(1);
+
     if (argc < 2) {
         usage(stderr);
         return 2;
     }
     const char *cmd = argv[1];
     if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
-        printf("hddyn %s\n", HDD_VERSION_STRING);
+        char blas[512];
+        hdd_blas_describe(blas, sizeof blas);
+        printf("hddyn %s\nBLAS: %s\n", HDD_VERSION_STRING, blas);
         return 0;
     }
     if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {

@@ -86,6 +86,18 @@ void *hdd_realloc(void *ptr, size_t size);
 void hdd_free(void *ptr);
 char *hdd_strdup(const char *s);
 
+/* Writes into buf (at most len bytes, always terminated) which BLAS implementation this
+ * process runs with: the file that provides dgemm_ (symlinks resolved, e.g. Debian's
+ * alternatives) and, for OpenBLAS, its build configuration and the kernel chosen for this CPU. */
+void hdd_blas_describe(char *buf, size_t len);
+
+/* Asks a threaded BLAS (OpenBLAS's pthread build) to use n threads in every later call; 1 if
+ * the BLAS has such a setting, 0 if not (reference BLAS, serial builds: nothing to do). It
+ * changes the whole process's BLAS, so only an application calls it, once at start-up: the
+ * CLI asks for 1 thread (hddyn parallelises sweeps itself, and the FE solves are faster on
+ * one BLAS thread; docs/modal.md) unless OPENBLAS_NUM_THREADS says otherwise. */
+int hdd_blas_set_threads(int n);
+
 /* 1 if every one of the n values is finite. */
 int hdd_all_finite(const double *v, size_t n);
 

@@ -87,6 +87,9 @@ int hdd_fe_write_summary_json(FILE *f, const hdd_fe_model *m, const hdd_fe_modes
     json_t *sol = json_object();
     json_object_set_new(sol, "name", json_string(r->solver));
     json_object_set_new(sol, "shift_rad2_per_s2", json_real(r->shift));
+    char blas[512];
+    hdd_blas_describe(blas, sizeof blas);
+    json_object_set_new(sol, "blas", json_string(blas));
     json_object_set_new(root, "solver", sol);
     json_object_set_new(root, "modes_found", json_integer((json_int_t)r->nmodes));
     json_object_set_new(root, "rigid_modes", json_integer((json_int_t)r->nrigid));

@@ -1,6 +1,9 @@
 # basics.sh: --version, help, unknown commands and options.
 source "$(dirname "$0")/lib/common.bash"
-v=$("$HDDYN" --version) && [[ "$v" =~ ^hddyn\ [0-9]+\.[0-9]+\.[0-9]+$ ]] && ok "--version: $v" || fail "--version: '$v'"
+v=$("$HDDYN" --version) && [[ "$(head -1 <<<"$v")" =~ ^hddyn\ [0-9]+\.[0-9]+\.[0-9]+$ ]] && ok "--version: $(head -1 <<<"$v")" || fail "--version: '$v'"
+# the second line names the BLAS library file that provides dgemm_ (an existing file)
+b=$(sed -n 's/^BLAS: //p' <<<"$v"); f=$(grep -o '/[^ ()]*\.so[.0-9]*' <<<"$b" | tail -1)
+[ -n "$f" ] && [ -e "$f" ] && ok "--version names the BLAS: $b" || fail "--version BLAS line: '$b'"
 "$HDDYN" help | grep -q "spindle" && ok "help lists spindle" || fail "help"
 "$HDDYN" help spindle | grep -q "rpm_min" && ok "help spindle lists keys" || fail "help spindle"
 expect_bad "no command" "usage" -- "$HDDYN"

@@ -2,13 +2,19 @@
  * like another.
  *  - The reference (one exact jump over the rows before the steady window, then the window
  *    stepped: reference.c, docs/theory.md 3.6) equals max |E_h| of a separate R = 0 run that
- *    steps every row, within 1e-11 relative: both are exact up to roundoff (the jump's
- *    exponential over ~6 revolutions is the block Pade exponential with ~8 squarings; observed
- *    differences are below 1e-13). Cases: the base design, light damping (slow transient), a
- *    seek every 3 revolutions (jump to the first seek), a start state, a runout phase, dt = 1e-2
- *    (several sub-steps per output step); a start off a seek boundary and a steady window
- *    covering the whole run take every step (the reference's own loop against act_run_exact),
- *    so they must agree bit for bit.
+ *    steps every row, within 1e-10 * max(1, max |E_h|): both are exact up to roundoff. E_h
+ *    (2.35) is a difference of terms of the order of the runout amplitude, 1 in these units
+ *    (and of the seek S), so roundoff is measured against that scale, not against max |E_h|
+ *    itself, which can be a small difference. The jump's exponential over ~6 revolutions is
+ *    the block Pade exponential with ~8 squarings, whose rounding is of order
+ *    eps ||A T|| 2^s ~ 1.4e-11 (docs/theory.md 3.7); its last digits depend on the BLAS's
+ *    summation order. Observed |difference| / max(1, max |E_h|) at most 5e-14 (reference
+ *    BLAS), 6.2e-12 (OpenBLAS 0.3.21 and BLIS 0.9, both "phase 30 deg, gains"); the stepped
+ *    runs agree with each other to 4e-13 across the three. Cases: the base design, light
+ *    damping (slow transient), a seek every 3 revolutions (jump to the first seek), a start
+ *    state, a runout phase, dt = 1e-2 (several sub-steps per output step); a start off a seek
+ *    boundary and a steady window covering the whole run take every step (the reference's own
+ *    loop against act_run_exact), so they must agree bit for bit.
  *  - hdd_actuator_plan_create_like gives the plan of hdd_actuator_plan_create bit for bit
  *    (summary and history), whatever differs between the two parameter sets: R, zeta, the
  *    servo gains, dt, the phase, the method, the contact model. */
@@ -101,13 +107,14 @@ static void test_reference_jump(void **state)
         hdd_actuator_options o0 = o;
         o0.reference = 0;
         const double stepped = run_max_eh(&p0, &o0, sp, 0);
-        const double rel = fabs(ref - stepped) / stepped;
-        printf("%-28s reference %.17g, every step %.17g, relative difference %.2e\n", v->name, ref, stepped, rel);
+        const double rel = fabs(ref - stepped) / fmax(1.0, stepped);
+        printf("%-28s reference %.17g, every step %.17g, difference / max(1, |E_h|) %.2e\n", v->name, ref, stepped,
+               rel);
         assert_true(isfinite(ref) && ref > 0);
         if (v->start == 2 || v->steady >= (v->revs > 0 ? v->revs : 10))
             assert_true(ref == stepped); /* no jump: the same steps */
         else
-            assert_true(rel <= 1e-11);
+            assert_true(rel <= 1e-10);
     }
 }
 

@@ -1,10 +1,14 @@
-/* test_core.c: status names, exit-code classes and the error context. */
+/* test_core.c: status names, exit-code classes, the error context, and the BLAS report. */
+#define _GNU_SOURCE
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <dlfcn.h>
+#include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "hddyn/core.h"
 
@@ -38,11 +42,47 @@ static void test_error_first_wins_and_format(void **state)
     assert_int_equal(hdd_error_set(NULL, HDD_EIO, NULL, 0, "x"), HDD_EIO);
 }
 
+/* hdd_blas_describe names an existing file as the provider of dgemm_, and a short buffer
+ * still gets a terminated prefix; hdd_blas_set_threads reports 1 exactly when the loaded BLAS
+ * is threaded OpenBLAS, which then runs on the requested number of threads. */
+static void test_blas_report(void **state)
+{
+    (void)state;
+    char full[512], shortbuf[8];
+    hdd_blas_describe(full, sizeof full);
+    const char *open = strrchr(full, '(');
+    const char *path = open ? open + 1 : full;
+    char file[512];
+    snprintf(file, sizeof file, "%s", path);
+    char *close = strrchr(file, ')');
+    if (close) *close = 0;
+    assert_true(file[0] == '/');
+    assert_int_equal(access(file, R_OK), 0);
+    memset(shortbuf, 'x', sizeof shortbuf);
+    hdd_blas_describe(shortbuf, sizeof shortbuf);
+    assert_int_equal(shortbuf[sizeof shortbuf - 1], 0);
+    assert_int_equal(strncmp(shortbuf, full, sizeof shortbuf - 1), 0);
+
+    union {
+        void *obj;
+        int (*fn)(void);
+    } get;
+    get.obj = dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
+    int has = dlsym(RTLD_DEFAULT, "openblas_set_num_threads") != NULL;
+    assert_int_equal(hdd_blas_set_threads(1), has);
+    if (has) {
+        assert_non_null(get.obj);
+        assert_int_equal(get.fn(), 1);
+        assert_non_null(strstr(full, "OpenBLAS"));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_strerror_and_exit_codes),
         cmocka_unit_test(test_error_first_wins_and_format),
+        cmocka_unit_test(test_blas_report),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,69 @@
+/* blas.c: which BLAS the process runs with (see core.h, hdd_blas_describe).
+ *
+ * hddyn links the reference names (libblas.so.3, liblapack.so.3); on Debian these resolve
+ * through update-alternatives to whichever implementation is installed and selected
+ * (reference BLAS, OpenBLAS serial/pthread, BLIS, ...). The FE solver's speed depends on it
+ * by a factor of two or more, so results that carry timings say which one was used. The
+ * library that provides dgemm_ is found with dladdr; OpenBLAS also describes its build and
+ * the kernel it chose for this CPU. */
+#define _GNU_SOURCE
+#include "hddyn/core.h"
+
+#include <dlfcn.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k, const double *alpha,
+            const double *a, const int *lda, const double *b, const int *ldb, const double *beta, double *c,
+            const int *ldc);
+
+typedef char *(*openblas_str_fn)(void);
+
+void hdd_blas_describe(char *buf, size_t len)
+{
+    if (!buf || len == 0) return;
+    Dl_info info;
+    memset(&info, 0, sizeof info);
+    /* the function pointer is converted through a union: ISO C has no object <-> function
+     * pointer conversion, POSIX dladdr takes the address as void * */
+    union {
+        void (*fn)(void);
+        void *obj;
+    } addr;
+    addr.fn = (void (*)(void))dgemm_;
+    const char *path = dladdr(addr.obj, &info) && info.dli_fname ? info.dli_fname : "unknown library";
+    /* the loader names the library by the path it opened (libblas.so.3, an alternatives
+     * symlink); its target names the implementation */
+    char real[PATH_MAX];
+    if (path[0] == '/' && realpath(path, real)) path = real;
+    union {
+        void *obj;
+        openblas_str_fn fn;
+    } cfg, core;
+    cfg.obj = dlsym(RTLD_DEFAULT, "openblas_get_config");
+    core.obj = dlsym(RTLD_DEFAULT, "openblas_get_corename");
+    if (cfg.obj) {
+        const char *c = cfg.fn();
+        const char *k = core.obj ? core.fn() : NULL;
+        snprintf(buf, len, "%s%s%s (%s)", c ? c : "OpenBLAS", k ? ", kernel " : "", k ? k : "", path);
+    } else {
+        snprintf(buf, len, "%s", path);
+    }
+}
+
+int hdd_blas_set_threads(int n)
+{
+    if (n < 1) n = 1;
+    union {
+        void *obj;
+        void (*fn)(int);
+    } set;
+    set.obj = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (set.obj) {
+        set.fn(n);
+        return 1;
+    }
+    return 0;
+}
