@@ -46,6 +46,9 @@ int hdd_cli_load_scenario(hdd_scenario *sc, const hdd_cli_opts *opts, const char
 
 /* Prints "hddyn <cmd>: <formatted error>" to stderr and returns the exit code of err->code. */
 int hdd_cli_report(const char *cmd, const hdd_error *err);
+/* A note on stderr when -j asks for more than one thread (threads != 1; 0 is "all cores")
+ * but the BLAS is not thread-safe, so the run uses one (hdd_blas_thread_safe). */
+void hdd_cli_note_blas_threads(const char *cmd, int threads);
 
 /* The skeleton of an analysis command that computes first and then writes one output set:
  * parse argv, create the scenario and load FILE and --set into it, run, write every file

@@ -113,10 +113,14 @@ int hdd_cmd_bench(int argc, char **argv)
 
 /* ---- bench actuator ----------------------------------------------------------------------- */
 
+/* CPU time of the calling thread: every actuator run measured here is single-threaded and
+ * runs in it. The process's CPU time would also count other threads' start-up, such as
+ * OpenBLAS's pthread pool spinning for ~0.1 s after it is created at load time, which lowered
+ * the first (0.05 s) throughput figure by up to a third. */
 static double cpu_now(void)
 {
     struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 

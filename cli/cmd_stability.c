@@ -230,6 +230,7 @@ static int part_bif(const stab_args *a, const hdd_sweep_actuator *act, hdd_outse
     }
     hdd_error perr;
     hdd_error_clear(&perr);
+    if (!rc) hdd_cli_note_blas_threads("stability", a->threads);
     if (!rc) rc = hdd_stability_bifurcation(act, p, (size_t)a->bif_transient, ns, a->threads, Yp, Eh, st, &perr, err);
     size_t failed = 0;
     FILE *f;
@@ -316,6 +317,7 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
         hdd_sweep_run_opts o;
         memset(&o, 0, sizeof o);
         o.threads = a->threads;
+        hdd_cli_note_blas_threads("stability", a->threads);
         o.cancel = &hdd_cli_interrupted;
         o.point_error = &perr;
         rc = hdd_sweep_run(p, m, &o, &r, err);

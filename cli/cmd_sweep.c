@@ -515,6 +515,7 @@ static int run_sweep(const sweep_args *a, const mpi_ctx *m)
         hdd_sweep_run_opts ro;
         memset(&ro, 0, sizeof ro);
         ro.threads = a->threads;
+        hdd_cli_note_blas_threads("sweep", a->threads);
         ro.points = todo;
         ro.npoints = ntodo;
         ro.journal = journal;

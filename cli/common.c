@@ -120,6 +120,18 @@ int hdd_cli_flag(const hdd_cli_opts *opts, const char *name)
     return 0;
 }
 
+void hdd_cli_note_blas_threads(const char *cmd, int threads)
+{
+    if (threads == 1 || hdd_blas_thread_safe()) return;
+    char blas[512];
+    hdd_blas_describe(blas, sizeof blas);
+    fprintf(stderr,
+            "hddyn %s: note: the BLAS is OpenBLAS's sequential build, which is not safe to call from several "
+            "threads (%s); running on 1 thread. A threaded build is safe: apt-get install libopenblas0-pthread, or "
+            "update-alternatives --config libblas.so.3-x86_64-linux-gnu\n",
+            cmd, blas);
+}
+
 int hdd_cli_report(const char *cmd, const hdd_error *err)
 {
     char buf[HDD_ERROR_FILE_MAX + HDD_ERROR_MSG_MAX + 64];

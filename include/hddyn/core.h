@@ -98,6 +98,11 @@ void hdd_blas_describe(char *buf, size_t len);
  * one BLAS thread; docs/modal.md) unless OPENBLAS_NUM_THREADS says otherwise. */
 int hdd_blas_set_threads(int n);
 
+/* 1 if several threads may call the BLAS/LAPACK at once; 0 for OpenBLAS's sequential build
+ * (openblas_get_parallel() == 0), which has no locks. Sweeps and stability maps run on one
+ * thread when it returns 0 (hdd_sweep_run, hdd_stability_bifurcation). */
+int hdd_blas_thread_safe(void);
+
 /* 1 if every one of the n values is finite. */
 int hdd_all_finite(const double *v, size_t n);
 

@@ -93,7 +93,8 @@ int hdd_stability_map(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, int 
 /* Bifurcation diagram: at every point of p, run transient_revs revolutions from rest, then
  * take nsamples Poincare samples, one per revolution at whole revolutions, of Y_p and E_h:
  * Yp[i * nsamples + k], Eh[...]. status[i] is 0 or the point's failure (its samples NAN); the
- * first failure's message goes to point_err (may be NULL). OpenMP threads (0: default). */
+ * first failure's message goes to point_err (may be NULL). OpenMP threads (0: default; 1 when
+ * the BLAS is not thread-safe, hdd_blas_thread_safe). */
 int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_t transient_revs,
                               size_t nsamples, int threads, double *Yp, double *Eh, int *status, hdd_error *point_err,
                               hdd_error *err);

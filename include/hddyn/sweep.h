@@ -195,7 +195,8 @@ int hdd_sweep_manifest_check(const char *dir, const char *identity, int *present
 /* ---- Execution ---- */
 
 typedef struct hdd_sweep_run_opts {
-    int threads;          /* OpenMP threads; 0 = the OpenMP default */
+    int threads;          /* OpenMP threads; 0 = the OpenMP default; 1 whatever is asked when the
+                           * BLAS is not thread-safe (hdd_blas_thread_safe) */
     const size_t *points; /* indices to evaluate; NULL: every point not yet done */
     size_t npoints;
     hdd_sweep_journal *journal; /* NULL: keep results in memory only */

@@ -67,3 +67,17 @@ int hdd_blas_set_threads(int n)
     }
     return 0;
 }
+
+int hdd_blas_thread_safe(void)
+{
+    /* openblas_get_parallel: 0 sequential build, 1 pthreads, 2 OpenMP. Debian's sequential
+     * build (libopenblas0-serial) has no locks: concurrent calls share its buffers, and a
+     * 2-thread sweep on it returned NaN (docs/modal.md). The threaded builds lock. Reference
+     * BLAS/LAPACK keep no state between calls. */
+    union {
+        void *obj;
+        int (*fn)(void);
+    } par;
+    par.obj = dlsym(RTLD_DEFAULT, "openblas_get_parallel");
+    return !(par.obj && par.fn() == 0);
+}

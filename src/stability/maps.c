@@ -85,6 +85,7 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at most 8 parameters");
     if (nsamples < 1) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at least one sample");
     int nt = threads > 0 ? threads : omp_get_max_threads();
+    if (!hdd_blas_thread_safe()) nt = 1; /* every point builds a plan with LAPACK */
     int have = 0;
 #pragma omp parallel num_threads(nt)
     {

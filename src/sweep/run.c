@@ -43,6 +43,7 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
     const size_t *list = opts->points ? opts->points : todo;
 
     int nt = opts->threads > 0 ? opts->threads : omp_get_max_threads();
+    if (!hdd_blas_thread_safe()) nt = 1; /* its points call LAPACK (plans: expm, eigenvalues) */
     if ((size_t)nt > ntodo) nt = ntodo ? (int)ntodo : 1;
     void **workers = hdd_calloc((size_t)nt, sizeof *workers);
     char *abuf = hdd_malloc((size_t)nt * (np ? np : 1) * ASSIGN_MAX);

@@ -45,4 +45,18 @@ M=(--param bearing.zeta=normal:0.05:0.005 --samples 6 --set solver.revolutions=4
   && "$HDDYN" sweep "${M[@]}" --seed 4 -j 2 --out "$T/m3" || fail "monte carlo runs"
 cmp -s "$T/m1/results.csv" "$T/m2/results.csv" && ok "Monte Carlo: same bytes for -j 1 and -j 2" || fail "Monte Carlo -j"
 cmp -s "$T/m1/results.csv" "$T/m3/results.csv" && fail "another seed gave the same draws" || ok "another seed, other draws"
+# OpenBLAS's sequential build has no locks (a 2-thread sweep on it once returned NaN): a sweep
+# asked for 2 threads runs on 1, says so, and gives the same results.csv as -j 1
+SER=/usr/lib/x86_64-linux-gnu/openblas-serial
+if [ -e "$SER/libblas.so.3" ] && [ -e "$SER/liblapack.so.3" ]; then
+  LD_LIBRARY_PATH=$SER "$HDDYN" sweep "${P[@]}" -j 2 --out "$T/serial" --quiet 2>"$T/serial.err" || fail "sweep on serial OpenBLAS"
+  grep -q "not safe to call from several threads.*running on 1 thread" "$T/serial.err" \
+    && ok "serial OpenBLAS: note, one thread" || fail "serial OpenBLAS: no note: $(cat "$T/serial.err")"
+  cmp -s "$T/j1/results.csv" "$T/serial/results.csv" && ok "serial OpenBLAS: results.csv as -j 1's" \
+    || fail "serial OpenBLAS: results differ from -j 1's"
+  "$HDDYN" sweep "${P[@]}" -j 2 --out "$T/j2b" --quiet 2>"$T/j2.err"
+  grep -q "not safe" "$T/j2.err" && fail "note on a thread-safe BLAS" || ok "no note on the system BLAS"
+else
+  echo "skip: $SER not installed (scripts/install-deps --test): the serial-BLAS fallback is not checked"
+fi
 finish

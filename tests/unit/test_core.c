@@ -70,6 +70,13 @@ static void test_blas_report(void **state)
     get.obj = dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
     int has = dlsym(RTLD_DEFAULT, "openblas_set_num_threads") != NULL;
     assert_int_equal(hdd_blas_set_threads(1), has);
+    /* thread-safe unless the loaded BLAS is OpenBLAS's sequential build */
+    union {
+        void *obj;
+        int (*fn)(void);
+    } par;
+    par.obj = dlsym(RTLD_DEFAULT, "openblas_get_parallel");
+    assert_int_equal(hdd_blas_thread_safe(), !(par.obj && par.fn() == 0));
     if (has) {
         assert_non_null(get.obj);
         assert_int_equal(get.fn(), 1);
