@@ -91,8 +91,9 @@ char *hdd_strdup(const char *s);
  * alternatives) and, for OpenBLAS, its build configuration and the kernel chosen for this CPU. */
 void hdd_blas_describe(char *buf, size_t len);
 
-/* Asks a threaded BLAS (OpenBLAS's pthread build) to use n threads in every later call; 1 if
- * the BLAS has such a setting, 0 if not (reference BLAS, serial builds: nothing to do). It
+/* Asks OpenBLAS's pthread build to use n threads in every later call; 1 if it did, 0 for any
+ * other BLAS (reference, sequential: nothing to do; OpenBLAS's OpenMP build follows OpenMP's
+ * thread count and is left alone, see hdd_blas_openmp). It
  * changes the whole process's BLAS, so only an application calls it, once at start-up: the
  * CLI asks for 1 thread (hddyn parallelises sweeps itself, and the FE solves are faster on
  * one BLAS thread; docs/modal.md) unless OPENBLAS_NUM_THREADS says otherwise. */
@@ -102,6 +103,11 @@ int hdd_blas_set_threads(int n);
  * (openblas_get_parallel() == 0), which has no locks. Sweeps and stability maps run on one
  * thread when it returns 0 (hdd_sweep_run, hdd_stability_bifurcation). */
 int hdd_blas_thread_safe(void);
+
+/* 1 if the BLAS runs its threads through OpenMP (OpenBLAS's OpenMP build). Its threaded
+ * kernels wait for every member of the team they ask for, so they must not run where OpenMP
+ * may give fewer (dynamic adjustment): the sparse eigensolver then leaves it off. */
+int hdd_blas_openmp(void);
 
 /* 1 if every one of the n values is finite. */
 int hdd_all_finite(const double *v, size_t n);

@@ -53,19 +53,36 @@ void hdd_blas_describe(char *buf, size_t len)
     }
 }
 
+/* openblas_get_parallel(): 0 sequential build, 1 pthreads, 2 OpenMP; -1 not OpenBLAS */
+static int openblas_parallel(void)
+{
+    union {
+        void *obj;
+        int (*fn)(void);
+    } par;
+    par.obj = dlsym(RTLD_DEFAULT, "openblas_get_parallel");
+    return par.obj ? par.fn() : -1;
+}
+
 int hdd_blas_set_threads(int n)
 {
     if (n < 1) n = 1;
+    /* only the pthread build: in the OpenMP build openblas_set_num_threads is
+     * omp_set_num_threads, which would also shrink hddyn's own OpenMP default */
+    if (openblas_parallel() != 1) return 0;
     union {
         void *obj;
         void (*fn)(int);
     } set;
     set.obj = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set.obj) {
-        set.fn(n);
-        return 1;
-    }
-    return 0;
+    if (!set.obj) return 0;
+    set.fn(n);
+    return 1;
+}
+
+int hdd_blas_openmp(void)
+{
+    return openblas_parallel() == 2;
 }
 
 int hdd_blas_thread_safe(void)
@@ -74,10 +91,5 @@ int hdd_blas_thread_safe(void)
      * build (libopenblas0-serial) has no locks: concurrent calls share its buffers, and a
      * 2-thread sweep on it returned NaN (docs/modal.md). The threaded builds lock. Reference
      * BLAS/LAPACK keep no state between calls. */
-    union {
-        void *obj;
-        int (*fn)(void);
-    } par;
-    par.obj = dlsym(RTLD_DEFAULT, "openblas_get_parallel");
-    return !(par.obj && par.fn() == 0);
+    return openblas_parallel() != 0;
 }

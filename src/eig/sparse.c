@@ -192,9 +192,10 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     /* CHOLMOD 3 runs small loops of its supernodal factorisation on a fixed 4 OpenMP threads
      * (CHOLMOD_OMP_NUM_THREADS, cholmod_core.h), whatever the machine; with dynamic
      * adjustment the OpenMP runtime fits that team to the free CPUs. This thread's setting
-     * only, restored on return. */
+     * only, restored on return. Not with OpenBLAS's OpenMP build: its kernels spin until
+     * every thread of their team arrives, and a team cut short never completes (a run hung). */
     int omp_dynamic = omp_get_dynamic();
-    omp_set_dynamic(1);
+    if (!hdd_blas_openmp()) omp_set_dynamic(1);
     cholmod_common c;
     cholmod_l_start(&c);
     c.print = 0;

@@ -68,20 +68,23 @@ static void test_blas_report(void **state)
         int (*fn)(void);
     } get;
     get.obj = dlsym(RTLD_DEFAULT, "openblas_get_num_threads");
-    int has = dlsym(RTLD_DEFAULT, "openblas_set_num_threads") != NULL;
-    assert_int_equal(hdd_blas_set_threads(1), has);
-    /* thread-safe unless the loaded BLAS is OpenBLAS's sequential build */
     union {
         void *obj;
         int (*fn)(void);
     } par;
     par.obj = dlsym(RTLD_DEFAULT, "openblas_get_parallel");
-    assert_int_equal(hdd_blas_thread_safe(), !(par.obj && par.fn() == 0));
+    const int parallel = par.obj ? par.fn() : -1; /* 0 sequential, 1 pthreads, 2 OpenMP */
+    /* only OpenBLAS's pthread build is told a thread count */
+    int has = parallel == 1 && dlsym(RTLD_DEFAULT, "openblas_set_num_threads") != NULL;
+    assert_int_equal(hdd_blas_set_threads(1), has);
+    assert_int_equal(hdd_blas_openmp(), parallel == 2);
+    /* thread-safe unless the loaded BLAS is OpenBLAS's sequential build */
+    assert_int_equal(hdd_blas_thread_safe(), parallel != 0);
     if (has) {
         assert_non_null(get.obj);
         assert_int_equal(get.fn(), 1);
-        assert_non_null(strstr(full, "OpenBLAS"));
     }
+    if (parallel >= 0) assert_non_null(strstr(full, "OpenBLAS"));
 }
 
 int main(void)
