@@ -175,12 +175,10 @@ int hdd_bench_modal(const char *out_dir, int quick)
     int n = quick ? 20 : 120, modes = quick ? 10 : 20;
     const char *ccx = "ccx";
     static char hddyn[4096];
-    ssize_t len = readlink("/proc/self/exe", hddyn, sizeof hddyn - 1);
-    if (len <= 0) {
+    if (hdd_cli_self_exe(hddyn, sizeof hddyn)) {
         fprintf(stderr, "hddyn bench modal: cannot find the hddyn executable\n");
         return 1;
     }
-    hddyn[len] = '\0';
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/modal", out_dir);
     if ((mkdir(out_dir, 0777) != 0 && errno != EEXIST) || (mkdir(dir, 0777) != 0 && errno != EEXIST)) {

@@ -137,12 +137,10 @@ int hdd_bench_sweep(const char *out_dir, int quick)
         fprintf(stderr, "hddyn bench sweep: cannot create %s: %s\n", dir, strerror(errno));
         return 1;
     }
-    ssize_t ls = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (ls <= 0) {
+    if (hdd_cli_self_exe(self, sizeof self)) {
         fprintf(stderr, "hddyn bench sweep: cannot find this executable\n");
         return 1;
     }
-    self[ls] = '\0';
     double load0[3] = {0, 0, 0}, load1[3] = {0, 0, 0};
     getloadavg(load0, 3);
     printf("hddyn bench sweep: base scenario (Table 2.1), 10 revolutions a point, dt = 1e-3 rev, exact method,\n"

@@ -49,6 +49,9 @@ int hdd_cli_report(const char *cmd, const hdd_error *err);
 /* A note on stderr when -j asks for more than one thread (threads != 1; 0 is "all cores")
  * but the BLAS is not thread-safe, so the run uses one (hdd_blas_thread_safe). */
 void hdd_cli_note_blas_threads(const char *cmd, int threads);
+/* The absolute path of the running executable (Linux /proc/self/exe) into buf; 0, or -1 when
+ * it cannot be read or does not fit. The benchmarks start it (or find files beside it). */
+int hdd_cli_self_exe(char *buf, size_t len);
 
 /* The skeleton of an analysis command that computes first and then writes one output set:
  * parse argv, create the scenario and load FILE and --set into it, run, write every file

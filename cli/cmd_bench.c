@@ -219,9 +219,7 @@ static const char *peer_script(char *buf, size_t len)
     const char *env = getenv("HDDYN_PEER");
     if (env && access(env, R_OK) == 0) return env;
     char exe[4096];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0) return NULL;
-    exe[n] = '\0';
+    if (hdd_cli_self_exe(exe, sizeof exe)) return NULL;
     char *slash = strrchr(exe, '/');
     if (!slash) return NULL;
     *slash = '\0';

@@ -1,7 +1,9 @@
 /* common.c: argument handling shared by the subcommands (see cli.h). */
+#define _DEFAULT_SOURCE /* readlink */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -117,6 +119,15 @@ int hdd_cli_flag(const hdd_cli_opts *opts, const char *name)
 {
     for (size_t i = 0; i < opts->nrest; i++)
         if (strcmp(opts->rest[i], name) == 0) return 1;
+    return 0;
+}
+
+int hdd_cli_self_exe(char *buf, size_t len)
+{
+    if (!buf || len < 2) return -1;
+    ssize_t n = readlink("/proc/self/exe", buf, len - 1);
+    if (n <= 0 || (size_t)n >= len - 1) return -1; /* error, or possibly truncated */
+    buf[n] = '\0';
     return 0;
 }
 
