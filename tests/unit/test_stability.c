@@ -27,6 +27,17 @@ static void base(hdd_actuator_params *p, hdd_actuator_options *o, double R)
     assert_int_equal(hdd_actuator_params_derive(p, HDD_ACTUATOR_FROM_DIM, &err), 0);
 }
 
+/* A fresh plan and work area for (p, o); with run, one execution from the plan's own start. */
+static void fresh(const hdd_actuator_params *p, const hdd_actuator_options *o, int run, hdd_actuator_plan **pl,
+                  hdd_actuator_work **w)
+{
+    hdd_error err;
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_actuator_plan_create(p, o, pl, &err), 0);
+    assert_int_equal(hdd_actuator_work_create(*pl, w, &err), 0);
+    if (run) assert_int_equal(hdd_actuator_execute(*pl, *w, NULL, NULL, &err), 0);
+}
+
 /* Companion matrix of (x - 1)(x + 2)(x^2 + 2x + 5) = x^4 + 3x^3 + 5x^2 + x - 10: roots 1, -2, -1 +- 2i. */
 static void test_eig4(void **state)
 {
@@ -147,17 +158,14 @@ static void check_monodromy(double R, double T)
     hdd_error_clear(&err);
     hdd_actuator_plan *pl;
     hdd_actuator_work *w;
-    assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &err), 0);
-    assert_int_equal(hdd_actuator_work_create(pl, &w, &err), 0);
-    assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &err), 0);
+    fresh(&p, &o, 1, &pl, &w);
     const hdd_actuator_result *res = hdd_actuator_work_result(w);
     double z0[4], tau0 = res->tau_final;
     memcpy(z0, res->z_final, sizeof z0);
     hdd_actuator_work_free(w);
     hdd_actuator_plan_free(pl);
     o.revolutions = T;
-    assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &err), 0);
-    assert_int_equal(hdd_actuator_work_create(pl, &w, &err), 0);
+    fresh(&p, &o, 0, &pl, &w);
     double zf[4];
     flow(pl, w, tau0, z0, zf);
     res = hdd_actuator_work_result(w);
@@ -241,8 +249,7 @@ static void test_floquet_impacting(void **state)
     o.revolutions = 1;
     hdd_actuator_plan *pl;
     hdd_actuator_work *w;
-    assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &err), 0);
-    assert_int_equal(hdd_actuator_work_create(pl, &w, &err), 0);
+    fresh(&p, &o, 0, &pl, &w);
     double z[4], zs[4], tau = fr.tau0;
     flow(pl, w, tau, fr.z0, zs);
     for (int i = 0; i < 4; i++)
@@ -276,20 +283,28 @@ static void test_floquet_impacting(void **state)
 /* The contact regime loses stability without velocity feedback (eta2 = 0) at large Omega2:
  * the non-collocated servo (force at l3, sensor at the head l1) then feeds energy into the
  * servo mode; with the base gains it is stable. */
+/* The sweep model on the base scenario and a two-parameter grid over it. */
+static void grid_of(const char *param1, const char *param2, hdd_sweep_actuator **a, hdd_sweep_plan **p)
+{
+    hdd_error err;
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_sweep_actuator_create(NULL, NULL, 0, a, &err), 0);
+    size_t nk;
+    const hdd_key_spec *keys = hdd_actuator_keys(&nk);
+    assert_int_equal(hdd_sweep_plan_create(keys, nk, p, &err), 0);
+    assert_int_equal(hdd_sweep_plan_add(*p, param1, &err), 0);
+    assert_int_equal(hdd_sweep_plan_add(*p, param2, &err), 0);
+    assert_int_equal(hdd_sweep_plan_finish(*p, &err), 0);
+}
+
 static void test_stability_map(void **state)
 {
     (void)state;
     hdd_sweep_actuator *a;
+    hdd_sweep_plan *p;
     hdd_error err;
     hdd_error_clear(&err);
-    assert_int_equal(hdd_sweep_actuator_create(NULL, NULL, 0, &a, &err), 0);
-    size_t nk;
-    const hdd_key_spec *keys = hdd_actuator_keys(&nk);
-    hdd_sweep_plan *p;
-    assert_int_equal(hdd_sweep_plan_create(keys, nk, &p, &err), 0);
-    assert_int_equal(hdd_sweep_plan_add(p, "servo.Omega2=11.9,40", &err), 0);
-    assert_int_equal(hdd_sweep_plan_add(p, "servo.eta2=0,5.64", &err), 0);
-    assert_int_equal(hdd_sweep_plan_finish(p, &err), 0);
+    grid_of("servo.Omega2=11.9,40", "servo.eta2=0,5.64", &a, &p);
     double least[4];
     assert_int_equal(hdd_stability_map(a, p, 1, least, &err), 0);
     assert_true(least[1] > 0);                            /* base gains */
@@ -310,16 +325,10 @@ static void test_plan_reuse_bitwise(void **state)
 {
     (void)state;
     hdd_sweep_actuator *a;
+    hdd_sweep_plan *sp;
     hdd_error err;
     hdd_error_clear(&err);
-    assert_int_equal(hdd_sweep_actuator_create(NULL, NULL, 0, &a, &err), 0);
-    size_t nk;
-    const hdd_key_spec *keys = hdd_actuator_keys(&nk);
-    hdd_sweep_plan *sp;
-    assert_int_equal(hdd_sweep_plan_create(keys, nk, &sp, &err), 0);
-    assert_int_equal(hdd_sweep_plan_add(sp, "bearing.R=0,1e-4,1e-3,1e-2,1e-1", &err), 0);
-    assert_int_equal(hdd_sweep_plan_add(sp, "bearing.zeta=0.05,0.2", &err), 0);
-    assert_int_equal(hdd_sweep_plan_finish(sp, &err), 0);
+    grid_of("bearing.R=0,1e-4,1e-3,1e-2,1e-1", "bearing.zeta=0.05,0.2", &a, &sp);
     enum { NPT = 10, NS = 3, TRANS = 6 };
     assert_int_equal(hdd_sweep_plan_npoints(sp), NPT);
     double Yp[2][NPT * NS], Eh[2][NPT * NS], fYp[NPT * NS], fEh[NPT * NS];
@@ -344,9 +353,7 @@ static void test_plan_reuse_bitwise(void **state)
         o.sample_offset = TRANS * spr;
         hdd_actuator_plan *pl;
         hdd_actuator_work *w;
-        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &err), 0);
-        assert_int_equal(hdd_actuator_work_create(pl, &w, &err), 0);
-        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &err), 0);
+        fresh(&p, &o, 1, &pl, &w);
         const hdd_actuator_result *res = hdd_actuator_work_result(w);
         assert_true(res->nsamples >= NS);
         for (size_t k = 0; k < NS; k++) {
@@ -380,8 +387,7 @@ static void test_plan_reuse_bitwise(void **state)
     o.revolutions = (double)fr.period_rev;
     hdd_actuator_plan *pl;
     hdd_actuator_work *w;
-    assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &err), 0);
-    assert_int_equal(hdd_actuator_work_create(pl, &w, &err), 0);
+    fresh(&p, &o, 0, &pl, &w);
     hdd_actuator_start start = {fr.tau0, {fr.z0[0], fr.z0[1], fr.z0[2], fr.z0[3]}};
     assert_int_equal(hdd_actuator_execute(pl, w, &start, NULL, &err), 0);
     const hdd_actuator_result *res = hdd_actuator_work_result(w);
