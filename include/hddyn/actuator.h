@@ -131,13 +131,14 @@ typedef struct hdd_actuator_options {
 
 void hdd_actuator_options_default(hdd_actuator_options *o);
 
-/* The settings of the R = 0 reference run behind eh_amplification of a run with (p, o)
- * (docs/theory.md 3.7): *pr = *p without the clearance (dim.r = nd.R = 0), *orf = *o with the
- * exact method for linear contact (o's method for hertz contact), no reference of its own, no
- * history, samples or stored events. A plan's reference companion is planned from these, and
- * a sweep keys its cache of references on them. */
-void hdd_actuator_reference_settings(const hdd_actuator_params *p, const hdd_actuator_options *o,
-                                     hdd_actuator_params *pr, hdd_actuator_options *orf);
+/* Whether a run with (p, o) makes its own R = 0 reference run for eh_amplification (1: o asks
+ * for a reference, there is clearance, and o.reference_max_abs_Eh does not give the value),
+ * and that run's settings (docs/theory.md 3.7): *pr = *p without the clearance
+ * (dim.r = nd.R = 0), *orf = *o with the exact method for linear contact (o's method for hertz
+ * contact), no reference of its own, no history, samples or stored events. A plan's reference
+ * companion is planned from these, and a sweep keys its cache of references on them. */
+int hdd_actuator_reference_settings(const hdd_actuator_params *p, const hdd_actuator_options *o,
+                                    hdd_actuator_params *pr, hdd_actuator_options *orf);
 
 /* ---- Scenario binding ------------------------------------------------------------------ */
 

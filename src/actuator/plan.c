@@ -251,10 +251,9 @@ static int plan_build(const hdd_actuator_params *p, const hdd_actuator_options *
         rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: reference_max_abs_Eh must be finite and >= 0");
         goto fail;
     }
-    if (o->reference && pc.nd.R > 0 && !(o->reference_max_abs_Eh > 0)) {
-        hdd_actuator_params pr;
-        hdd_actuator_options orf;
-        hdd_actuator_reference_settings(&pc, o, &pr, &orf);
+    hdd_actuator_params pr;
+    hdd_actuator_options orf;
+    if (hdd_actuator_reference_settings(&pc, o, &pr, &orf)) {
         const hdd_actuator_plan *rl[2] = {pl, likes[0] ? likes[0]->ref : NULL};
         if ((rc = plan_build(&pr, &orf, rl, 1, &pl->ref, err))) goto fail;
     }

@@ -18,8 +18,8 @@
 
 #include "internal.h"
 
-void hdd_actuator_reference_settings(const hdd_actuator_params *p, const hdd_actuator_options *o,
-                                     hdd_actuator_params *pr, hdd_actuator_options *orf)
+int hdd_actuator_reference_settings(const hdd_actuator_params *p, const hdd_actuator_options *o,
+                                    hdd_actuator_params *pr, hdd_actuator_options *orf)
 {
     *pr = *p;
     pr->dim.r = 0;
@@ -30,6 +30,7 @@ void hdd_actuator_reference_settings(const hdd_actuator_params *p, const hdd_act
     orf->keep_history = 0;
     orf->sample_every = 0;
     orf->max_events = 0;
+    return o->reference && p->nd.R > 0 && !(o->reference_max_abs_Eh > 0);
 }
 
 /* max |E_h| over rows from..n of a run from global row ia with state z: the R = 0 path of

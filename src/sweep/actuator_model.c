@@ -242,11 +242,10 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
      * actuator`, plan.c and reference.c) and the value is cached. Key: the reference run's
      * parameters and options, from the rule the plan uses (hdd_actuator_reference_settings). */
     double key[REF_KEY_N], ref = NAN;
-    int want = o.reference && p.nd.R > 0 && !(o.reference_max_abs_Eh > 0), hit = 0;
+    hdd_actuator_params pr;
+    hdd_actuator_options orf;
+    int want = hdd_actuator_reference_settings(&p, &o, &pr, &orf), hit = 0;
     if (want) {
-        hdd_actuator_params pr;
-        hdd_actuator_options orf;
-        hdd_actuator_reference_settings(&p, &o, &pr, &orf);
         ref_key(&pr, &orf, key);
         hit = cache_find(k, key, &ref);
         if (hit && ref > 0) o.reference_max_abs_Eh = ref;
