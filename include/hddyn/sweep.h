@@ -194,6 +194,12 @@ int hdd_sweep_manifest_check(const char *dir, const char *identity, int *present
 
 /* ---- Execution ---- */
 
+/* The number of OpenMP threads a sweep over points runs on when `requested` are asked for
+ * (0: the OpenMP default): 1 whatever is asked when the BLAS is not thread-safe
+ * (hdd_blas_thread_safe), since every point calls LAPACK. hdd_sweep_run and the stability
+ * maps use it. */
+int hdd_sweep_threads(int requested);
+
 typedef struct hdd_sweep_run_opts {
     int threads;          /* OpenMP threads; 0 = the OpenMP default; 1 whatever is asked when the
                            * BLAS is not thread-safe (hdd_blas_thread_safe) */

@@ -84,8 +84,7 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
     if (hdd_sweep_plan_nparams(p) > 8)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at most 8 parameters");
     if (nsamples < 1) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at least one sample");
-    int nt = threads > 0 ? threads : omp_get_max_threads();
-    if (!hdd_blas_thread_safe()) nt = 1; /* every point builds a plan with LAPACK */
+    int nt = hdd_sweep_threads(threads);
     int have = 0;
 #pragma omp parallel num_threads(nt)
     {

@@ -20,6 +20,12 @@ static double now_s(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+int hdd_sweep_threads(int requested)
+{
+    if (!hdd_blas_thread_safe()) return 1; /* points call LAPACK (plans: expm, eigenvalues) */
+    return requested > 0 ? requested : omp_get_max_threads();
+}
+
 int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_sweep_run_opts *opts,
                   hdd_sweep_results *r, hdd_error *err)
 {
@@ -42,8 +48,7 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
     }
     const size_t *list = opts->points ? opts->points : todo;
 
-    int nt = opts->threads > 0 ? opts->threads : omp_get_max_threads();
-    if (!hdd_blas_thread_safe()) nt = 1; /* its points call LAPACK (plans: expm, eigenvalues) */
+    int nt = hdd_sweep_threads(opts->threads);
     if ((size_t)nt > ntodo) nt = ntodo ? (int)ntodo : 1;
     void **workers = hdd_calloc((size_t)nt, sizeof *workers);
     char *abuf = hdd_malloc((size_t)nt * (np ? np : 1) * ASSIGN_MAX);
