@@ -25,8 +25,11 @@ void hdd_cmd_servo_help(void)
            "  --models nominal   case 1 of the family only (default)\n"
            "  --models all       every case (loop gains x dF x dZ x dG rows): the benchmark's 30\n"
            "  -j N               threads over the cases (default: OpenMP's)\n\n"
-           "outputs in DIR (default out/servo): pes.csv, budget.csv, margins.csv, rpe.csv, spectrum.csv,\n"
-           "summary.json, pes_trace.png, rpe.png, pes_spectrum.png\n\n"
+           "outputs in DIR (default out/servo): pes.csv, budget.csv, margins.csv, rpe.csv, spectrum.csv (the\n"
+           "NRPE's Welch PSD and the PSD predicted from the disturbance spectra and the closed loop),\n"
+           "freqresp.csv, crossovers.csv, summary.json, pes_trace.png, rpe.png, pes_spectrum.png (simulated\n"
+           "and predicted), bode.png, nyquist.png, sensitivity.png, margins.png. servo.nrpe_spectral_points\n"
+           "sets the spectral cross-check of the predicted NRPE (N = 8192; 0 skips it: faster with many cases)\n\n"
            "scenario keys (INI sections and keys; --set section.key=value overrides):\n");
     hdd_scenario_write_doc(hdd_servo_keys, hdd_servo_nkeys, stdout, 0);
 }

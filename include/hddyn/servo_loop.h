@@ -48,10 +48,16 @@ int hdd_servo_loop_pivot_plant(const struct hdd_servo_pivot_params *p, hdd_dlti 
  * drive (z = x_c (M_f p)_1 - (M_f p)_2, z'' = 0) is removed, n - 2 states (docs/theory.md 7.8). */
 int hdd_servo_loop_pivot_free_plant(const struct hdd_servo_pivot_params *p, hdd_dlti **out, hdd_error *err);
 
+/* Default number of intervals of the spectral NRPE cross-check (hdd_servo_loop_opts.nspectral). */
+#define HDD_SERVO_LOOP_NSPECTRAL 8192
+
 typedef struct hdd_servo_loop_opts {
     double fmin_hz;         /* first frequency of the response grid; 0 = 10 Hz */
     size_t nfreq;           /* log-spaced points from fmin_hz to the PES Nyquist frequency; 0 = 1000 */
-    size_t nspectral;       /* uniform points on [0, pi] of the spectral NRPE integral; 0 = 8192 */
+    size_t nspectral;       /* intervals on [0, pi] of the spectral NRPE integral (N + 1 points, at least
+                               16); 0 = HDD_SERVO_LOOP_NSPECTRAL */
+    int no_spectral;        /* 1: skip the spectral cross-check (nrpe3_spec* are NAN); the Lyapunov
+                               prediction is always computed */
     hdd_margin_opts margin; /* crossover search (dlti.h); zeros = defaults */
 } hdd_servo_loop_opts;
 
@@ -77,7 +83,7 @@ typedef struct hdd_servo_loop {
     /* NRPE 3 sigma predicted per source (index hdd_servo_source; RRO is deterministic: 0) and
      * in total (the sources are independent), in position units, by the Lyapunov equation
      * (SLICOT SB03MD) and by the spectral integral (1/pi) int_0^pi sum_j |H_j|^2 W_j dtheta
-     * (trapezoid on nspectral points). Zero when the loop is unstable. */
+     * (trapezoid on nspectral intervals; NAN when opts.no_spectral). Zero when the loop is unstable. */
     double nrpe3_lyap[HDD_SERVO_NSRC], nrpe3_spec[HDD_SERVO_NSRC];
     double nrpe3_lyap_total, nrpe3_spec_total;
 } hdd_servo_loop;
@@ -92,6 +98,16 @@ int hdd_servo_loop_create(const hdd_dlti *plant_c, double delay_s, double loopga
                           const hdd_servo_timing *t, const hdd_servo_dist *d, const hdd_servo_loop_opts *opts,
                           hdd_servo_loop **out, hdd_error *err);
 void hdd_servo_loop_free(hdd_servo_loop *l);
+
+/* The predicted NRPE's one-sided power spectral density at n frequencies freq_hz (each in
+ * [0, 1 / (2 Ts)]): psd[k] = 2 Ts sum_j |H_j(e^{j 2 pi f_k Ts})|^2 W_j over the closed loop's
+ * random inputs j (position units^2 / Hz), so that int_0^{1/(2 Ts)} psd df is the predicted
+ * NRPE variance (nrpe3_*_total / 3 squared); psd_src (may be NULL; n x HDD_SERVO_NSRC, row k
+ * at psd_src[k HDD_SERVO_NSRC]) receives each source's part. Allocates a workspace; does not
+ * modify l. Returns 0, HDD_EINVAL (an unstable loop, a frequency outside the band),
+ * HDD_ENOMEM, HDD_ESINGULAR. */
+int hdd_servo_loop_nrpe_psd(const hdd_servo_loop *l, const double *freq_hz, size_t n, double *psd, double *psd_src,
+                            hdd_error *err);
 
 /* The responses on the log grid of the options: nf points (*nf set), arrays owned by the
  * object (free with hdd_servo_loop_fr_free). plant: the lifted plant; controller: slow(z) x

@@ -578,6 +578,16 @@ int hdd_servo_job_create(const hdd_scenario *sc, hdd_servo_models models, hdd_se
                                job->pes_case + 1);
         goto fail;
     }
+    {
+        double np = hdd_scenario_real(sc, "servo", "nrpe_spectral_points");
+        if (np > 0 && np < 16) {
+            rc = hdd_scenario_fail(sc, "servo", "nrpe_spectral_points", err,
+                                   "%g intervals: the spectral cross-check needs at least 16 (or 0: skip it)", np);
+            goto fail;
+        }
+        job->loop_opts.nspectral = (size_t)np;
+        job->loop_opts.no_spectral = np == 0;
+    }
     const char *plots = hdd_scenario_text(sc, "output", "plots");
     job->plot_png = strcmp(plots, "png") == 0 || strcmp(plots, "both") == 0;
     job->plot_svg = strcmp(plots, "svg") == 0 || strcmp(plots, "both") == 0;

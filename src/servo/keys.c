@@ -43,6 +43,9 @@ const hdd_key_spec hdd_servo_keys[] = {
      "unit of the plant output and of every position input (RRO, flutter, noise)", 0, 0},
     {"servo", "pes_case", HDD_KEY_INT, "1", "1", 1, 1e9, 0, NULL, NULL,
      "case (1-based, in family order) whose PES is written to pes.csv and plotted", 0, 0},
+    {"servo", "nrpe_spectral_points", HDD_KEY_INT, "1", "8192", 0, 1e7, 0, NULL, NULL,
+     "N: intervals of the spectral cross-check of every case's predicted NRPE (the closed loop's squared "
+     "response integrated on N + 1 frequencies; at least 16; 0: skip it, keep the Lyapunov prediction)", 0, 0},
     {"plant", "kind", HDD_KEY_ENUM, "", "modal", 0, 0, 0, "modal|pivot", NULL,
      "plant kind: modal (the table below) or pivot (the arm on the pivot with clearance, [pivot])", 0, 0},
     {"plant", "freq_hz", HDD_KEY_REAL_LIST, "Hz", NULL, 0, INF, 0, NULL, NULL,

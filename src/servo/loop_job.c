@@ -22,8 +22,8 @@ static int pivot_loop(const hdd_servo_job *job, const hdd_servo_case *cs, int fr
     int rc = free_regime ? hdd_servo_loop_pivot_free_plant(&job->pivot.params, &pc, err)
                          : hdd_servo_loop_pivot_plant(&job->pivot.params, &pc, err);
     if (rc) return rc;
-    rc = hdd_servo_loop_create(pc, job->plant.modal.delay_s, cs->loopgain, &job->ctrl, &job->timing, &job->dist, NULL,
-                               out, err);
+    rc = hdd_servo_loop_create(pc, job->plant.modal.delay_s, cs->loopgain, &job->ctrl, &job->timing, &job->dist,
+                               &job->loop_opts, out, err);
     hdd_dlti_free(pc);
     return rc;
 }
@@ -41,8 +41,8 @@ int hdd_servo_job_loop_case(const hdd_servo_job *job, size_t c, servo_case_resul
     double lg;
     int rc = hdd_servo_loop_modal_plant(&job->plant.modal, c, &pc, &lg, err);
     if (rc) return rc;
-    rc = hdd_servo_loop_create(pc, job->plant.modal.delay_s, lg, &job->ctrl, &job->timing, &job->dist, NULL, &r->loop,
-                               err);
+    rc = hdd_servo_loop_create(pc, job->plant.modal.delay_s, lg, &job->ctrl, &job->timing, &job->dist,
+                               &job->loop_opts, &r->loop, err);
     hdd_dlti_free(pc);
     return rc;
 }
@@ -136,8 +136,9 @@ void hdd_servo_job_loop_json(const hdd_servo_job *job, int free_regime, FILE *f)
             "\"closed_loop_pole_modulus\": %.12g,\n",
             mg->peak_s_db, mg->peak_s_w / (2 * M_PI), l->stable ? "true" : "false", l->pole_radius);
     /* predicted NRPE 3 sigma in % of the track pitch (pitch_units: position units per pitch) */
-    fprintf(f, "    \"nrpe_3sigma_pred_pct\": {\"lyapunov\": %.9g, \"spectral\": %.9g",
-            100 * l->nrpe3_lyap_total / pitch_units, 100 * l->nrpe3_spec_total / pitch_units);
+    fprintf(f, "    \"nrpe_3sigma_pred_pct\": {\"lyapunov\": %.9g, \"spectral\": ", 100 * l->nrpe3_lyap_total / pitch_units);
+    if (isnan(l->nrpe3_spec_total)) fprintf(f, "null"); /* servo.nrpe_spectral_points = 0 */
+    else fprintf(f, "%.9g", 100 * l->nrpe3_spec_total / pitch_units);
     for (int s = 1; s < HDD_SERVO_NSRC; s++)
         fprintf(f, ", \"%s\": %.9g", hdd_servo_source_name((hdd_servo_source)s), 100 * l->nrpe3_lyap[s] / pitch_units);
     fprintf(f, "}}");
@@ -160,6 +161,18 @@ static void print_loop(const char *what, const hdd_servo_loop *l, FILE *f)
             mg->peak_s_w / (2 * M_PI), l->stable ? "stable" : "UNSTABLE", l->pole_radius);
 }
 
+/* The NRPE predicted from the disturbance spectra beside the simulated one (PES case). */
+static void print_prediction(const hdd_servo_job *job, const servo_case_result *r, FILE *f)
+{
+    const hdd_servo_loop *l = r->loop;
+    if (!l || !l->stable || !(l->nrpe3_lyap_total > 0)) return;
+    double to_pct = 100 * job->unit_m / job->pitch;
+    fprintf(f, "  NRPE 3 sigma predicted from the disturbance spectra and |S|^2%s: %.4f %%TP (Lyapunov)",
+            job->plant.linear ? "" : " (loop in contact)", to_pct * l->nrpe3_lyap_total);
+    if (!isnan(l->nrpe3_spec_total)) fprintf(f, ", %.4f %%TP (spectral)", to_pct * l->nrpe3_spec_total);
+    fprintf(f, "; simulated %.4f %%TP\n", to_pct * r->total.nrpe_3sigma);
+}
+
 void hdd_servo_job_loop_print(const hdd_servo_job *job, FILE *f)
 {
     const servo_case_result *r = &job->res[job->pes_index];
@@ -168,4 +181,5 @@ void hdd_servo_job_loop_print(const hdd_servo_job *job, FILE *f)
         print_loop(pivot && job->pivot.params.r > 0 ? " in contact (the bearing's linear regime, the plant of r = 0)" : "",
                    r->loop, f);
     if (r->loop_free) print_loop(" in free flight (|y_p| < r, no bearing force)", r->loop_free, f);
+    print_prediction(job, r, f);
 }

@@ -1,5 +1,5 @@
 /* loop_nrpe.c: the NRPE predicted from the disturbance spectra through the closed loop
- * (docs/theory.md section 8.9). The closed loop's inputs are independent white sequences at
+ * (docs/theory.md section 8.10). The closed loop's inputs are independent white sequences at
  * Ts: the force per Tu phase (variance force_asd^2 / (2 Tu) each: white per Tu sample, kept
  * per phase by the lifting), the sensor noise (noise_sigma^2) and one unit-PSD input per flutter
  * mode (1 / (2 Ts): white of one-sided PSD 1/Hz held over a sample). The PES variance of each
@@ -8,6 +8,9 @@
  *   - spectral: var_s = (1/pi) int_0^pi sum_{j in s} |H_j(e^{j theta})|^2 W_j d theta, the
  *     trapezoid rule on a uniform grid (the integrand is smooth and 2 pi-periodic, so the rule
  *     converges geometrically once the grid resolves the lightest-damped closed-loop pole).
+ * The integrand times 2 Ts is the one-sided PSD of the predicted NRPE (per Hz, f = theta /
+ * (2 pi Ts)): hdd_servo_loop_nrpe_psd evaluates it at any frequencies, for the overlay on the
+ * simulated NRPE's Welch spectrum.
  * In the time domain the same number is the NRPE 3 sigma that the budget estimates from a long
  * run (Astrom and Wittenmark, Computer-Controlled Systems, section 10.4). */
 #include <complex.h>
@@ -16,40 +19,86 @@
 
 #include "loop_internal.h"
 
+/* The closed loop's random inputs: source and per-sample variance of input j (src -1: the
+ * reference input, no disturbance). */
+typedef struct nrpe_inputs {
+    size_t M;
+    int *src;
+    double *Wd;
+    double complex *H;
+    hdd_dlti_fr *fr;
+} nrpe_inputs;
+
+static void inputs_free(nrpe_inputs *in)
+{
+    hdd_dlti_fr_free(in->fr);
+    hdd_free(in->src);
+    hdd_free(in->Wd);
+    hdd_free(in->H);
+}
+
+static int inputs_create(const hdd_servo_loop *l, nrpe_inputs *in, hdd_error *err)
+{
+    memset(in, 0, sizeof *in);
+    size_t M = l->closed->m, m = l->m;
+    in->M = M;
+    in->Wd = hdd_calloc(M, sizeof(double));
+    in->src = hdd_calloc(M, sizeof(int));
+    in->H = hdd_calloc(M, sizeof(double complex));
+    if (!in->Wd || !in->src || !in->H) {
+        inputs_free(in);
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
+    }
+    for (size_t j = 0; j < M; j++) {
+        in->src[j] = -1;
+        if (j >= 1 && j <= m) {
+            in->src[j] = HDD_SERVO_SRC_FORCE;
+            in->Wd[j] = l->w_force;
+        } else if (j == m + 1) {
+            in->src[j] = HDD_SERVO_SRC_NOISE;
+            in->Wd[j] = l->w_noise;
+        } else if (j > m + 1) {
+            in->src[j] = HDD_SERVO_SRC_FLUTTER;
+            in->Wd[j] = l->w_flutter;
+        }
+    }
+    int rc = hdd_dlti_fr_create(l->closed, &in->fr, err);
+    if (rc) inputs_free(in);
+    return rc;
+}
+
+/* sum_j |H_j(e^{j theta})|^2 W_j per source into v[HDD_SERVO_NSRC] (added, weight wt) */
+static int integrand(nrpe_inputs *in, double theta, double ts, double wt, double *v, hdd_error *err)
+{
+    if (hdd_dlti_fr_eval(in->fr, theta / ts, in->H) != HDD_OK)
+        return hdd_error_set(err, HDD_ESINGULAR, NULL, 0, "servo loop: closed-loop pole on the unit circle");
+    for (size_t j = 0; j < in->M; j++)
+        if (in->src[j] >= 0) {
+            double a = cabs(in->H[j]);
+            v[in->src[j]] += wt * a * a * in->Wd[j];
+        }
+    return HDD_OK;
+}
+
 int hdd_servo_loop_nrpe(hdd_servo_loop *l, const hdd_servo_loop_opts *opts, hdd_error *err)
 {
     const hdd_dlti *cl = l->closed;
-    size_t M = cl->m, m = l->m;
-    /* input j's source and variance: 0 = r (none), 1..m force, m+1 noise, then flutter */
-    double *W = hdd_calloc(M * M, sizeof(double)), *Wd = hdd_calloc(M, sizeof(double));
-    int *src = hdd_calloc(M, sizeof(int));
-    double complex *H = hdd_calloc(M, sizeof(double complex));
-    hdd_dlti_fr *fr = NULL;
-    int rc = HDD_OK;
-    if (!W || !Wd || !src || !H) {
+    size_t M = cl->m;
+    nrpe_inputs in;
+    int rc = inputs_create(l, &in, err);
+    if (rc) return rc;
+    double *W = hdd_calloc(M * M, sizeof(double));
+    if (!W) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
         goto done;
-    }
-    for (size_t j = 0; j < M; j++) {
-        src[j] = -1;
-        if (j >= 1 && j <= m) {
-            src[j] = HDD_SERVO_SRC_FORCE;
-            Wd[j] = l->w_force;
-        } else if (j == m + 1) {
-            src[j] = HDD_SERVO_SRC_NOISE;
-            Wd[j] = l->w_noise;
-        } else if (j > m + 1) {
-            src[j] = HDD_SERVO_SRC_FLUTTER;
-            Wd[j] = l->w_flutter;
-        }
     }
     double vl[HDD_SERVO_NSRC] = {0}, vs[HDD_SERVO_NSRC] = {0};
     for (int s = 0; s < HDD_SERVO_NSRC; s++) {
         int any = 0;
         memset(W, 0, M * M * sizeof(double));
         for (size_t j = 0; j < M; j++)
-            if (src[j] == s && Wd[j] > 0) {
-                W[j + M * j] = Wd[j];
+            if (in.src[j] == s && in.Wd[j] > 0) {
+                W[j + M * j] = in.Wd[j];
                 any = 1;
             }
         if (!any) continue;
@@ -57,39 +106,65 @@ int hdd_servo_loop_nrpe(hdd_servo_loop *l, const hdd_servo_loop_opts *opts, hdd_
         if ((rc = hdd_dlti_covariance(cl, W, &Y, NULL, NULL, err))) goto done;
         vl[s] = Y;
     }
-    /* spectral integral */
-    size_t N = opts && opts->nspectral ? opts->nspectral : 8192;
-    if (N < 16) N = 16;
-    if ((rc = hdd_dlti_fr_create(cl, &fr, err))) goto done;
-    for (size_t k = 0; k <= N; k++) {
-        double th = M_PI * (double)k / (double)N, wt = (k == 0 || k == N) ? 0.5 : 1.0;
-        if (hdd_dlti_fr_eval(fr, th / l->ts, H) != HDD_OK) {
-            rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0, "servo loop: closed-loop pole on the unit circle");
-            goto done;
-        }
-        for (size_t j = 0; j < M; j++)
-            if (src[j] >= 0) {
-                double a = cabs(H[j]);
-                vs[src[j]] += wt * a * a * Wd[j];
-            }
-    }
-    double tl = 0, tsp = 0;
+    double tl = 0;
     for (int s = 0; s < HDD_SERVO_NSRC; s++) {
-        vs[s] /= (double)N; /* (1/pi) sum wt |H|^2 W dtheta, dtheta = pi / N */
         l->nrpe3_lyap[s] = 3 * sqrt(vl[s] > 0 ? vl[s] : 0);
-        l->nrpe3_spec[s] = 3 * sqrt(vs[s]);
         tl += vl[s] > 0 ? vl[s] : 0;
-        tsp += vs[s];
     }
     l->nrpe3_lyap_total = 3 * sqrt(tl);
-    l->nrpe3_spec_total = 3 * sqrt(tsp);
-    if (!isfinite(l->nrpe3_lyap_total) || !isfinite(l->nrpe3_spec_total))
+    /* the spectral cross-check (trapezoid on N + 1 points of [0, pi]), unless switched off */
+    if (opts && opts->no_spectral) {
+        for (int s = 0; s < HDD_SERVO_NSRC; s++) l->nrpe3_spec[s] = NAN;
+        l->nrpe3_spec_total = NAN;
+    } else {
+        size_t N = opts && opts->nspectral ? opts->nspectral : HDD_SERVO_LOOP_NSPECTRAL;
+        if (N < 16) N = 16;
+        for (size_t k = 0; k <= N && !rc; k++)
+            rc = integrand(&in, M_PI * (double)k / (double)N, l->ts, (k == 0 || k == N) ? 0.5 : 1.0, vs, err);
+        if (rc) goto done;
+        double tsp = 0;
+        for (int s = 0; s < HDD_SERVO_NSRC; s++) {
+            vs[s] /= (double)N; /* (1/pi) sum wt |H|^2 W dtheta, dtheta = pi / N */
+            l->nrpe3_spec[s] = 3 * sqrt(vs[s]);
+            tsp += vs[s];
+        }
+        l->nrpe3_spec_total = 3 * sqrt(tsp);
+        if (!isfinite(l->nrpe3_spec_total))
+            rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "servo loop: the NRPE prediction is not finite");
+    }
+    if (!rc && !isfinite(l->nrpe3_lyap_total))
         rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "servo loop: the NRPE prediction is not finite");
 done:
-    hdd_dlti_fr_free(fr);
     hdd_free(W);
-    hdd_free(Wd);
-    hdd_free(src);
-    hdd_free(H);
+    inputs_free(&in);
+    return rc;
+}
+
+int hdd_servo_loop_nrpe_psd(const hdd_servo_loop *l, const double *freq_hz, size_t n, double *psd, double *psd_src,
+                            hdd_error *err)
+{
+    if (!l->stable || !l->closed)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "servo loop: no NRPE spectrum of an unstable loop");
+    nrpe_inputs in;
+    int rc = inputs_create(l, &in, err);
+    if (rc) return rc;
+    const double nyq = 0.5 / l->ts;
+    for (size_t k = 0; k < n && !rc; k++) {
+        if (!(freq_hz[k] >= 0 && freq_hz[k] <= nyq * (1 + 1e-12))) {
+            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "servo loop: %g Hz is outside [0, %g] Hz (the PES band)",
+                               freq_hz[k], nyq);
+            break;
+        }
+        double v[HDD_SERVO_NSRC] = {0};
+        /* one-sided PSD per Hz: var = int_0^{1/(2 Ts)} 2 Ts sum |H|^2 W df */
+        rc = integrand(&in, 2 * M_PI * freq_hz[k] * l->ts, l->ts, 2 * l->ts, v, err);
+        double t = 0;
+        for (int s = 0; s < HDD_SERVO_NSRC; s++) {
+            t += v[s];
+            if (psd_src) psd_src[k * HDD_SERVO_NSRC + (size_t)s] = v[s];
+        }
+        psd[k] = t;
+    }
+    inputs_free(&in);
     return rc;
 }

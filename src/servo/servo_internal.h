@@ -4,6 +4,7 @@
 
 #include "hddyn/rotor.h"
 #include "hddyn/servo.h"
+#include "hddyn/servo_loop.h"
 #include "hddyn/servo_pivot.h"
 
 /* Result of one case of the family. */
@@ -32,6 +33,7 @@ struct hdd_servo_job {
     size_t skip;            /* samples dropped */
     size_t pes_case;        /* index into the family */
     int pes_csv, plot_png, plot_svg;
+    struct hdd_servo_loop_opts loop_opts; /* the frequency-domain options (servo.nrpe_spectral_points) */
     hdd_servo_models models;
     char source[512];       /* scenario file or "defaults" */
     double whirl_amp, whirl_phase; /* the whirl harmonic added (position units, rad), amp 0: none */

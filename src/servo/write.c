@@ -139,45 +139,68 @@ static int write_rpe(const hdd_servo_job *job, hdd_outset *os, hdd_error *err)
     return HDD_OK;
 }
 
-/* NRPE of the PES case (PES minus its RPE, after the transient), its Welch PSD */
-static int spectrum(const hdd_servo_job *job, double **fr, double **psd, size_t *nb, hdd_error *err)
+/* The PES case's NRPE (PES minus its RPE, after the transient): its Welch PSD, and the PSD the
+ * closed loop predicts from the disturbance spectra on the same bins (pred; NULL when the case has
+ * no stable linear loop to predict from, or no random source), in (%TP)^2/Hz. */
+typedef struct nrpe_spectrum {
+    size_t nb;
+    double *fr, *psd, *pred;
+} nrpe_spectrum;
+
+static void spectrum_free(nrpe_spectrum *sp)
+{
+    hdd_free(sp->fr);
+    hdd_free(sp->psd);
+    hdd_free(sp->pred);
+    memset(sp, 0, sizeof *sp);
+}
+
+static int spectrum(const hdd_servo_job *job, nrpe_spectrum *sp, hdd_error *err)
 {
     size_t ns = job->timing.sectors, n = job->seq->n - job->skip;
     n -= n % ns;
-    *fr = *psd = NULL;
-    *nb = 0;
+    memset(sp, 0, sizeof *sp);
     if (n < NFFT) return HDD_OK;
+    const hdd_servo_loop *l = job->res[job->pes_index].loop;
+    int want_pred = l && l->stable && l->nrpe3_lyap_total > 0;
     double *x = hdd_malloc(n * sizeof(double)), *w = hdd_malloc(2 * NFFT * sizeof(double));
-    *psd = hdd_malloc((NFFT / 2 + 1) * sizeof(double));
-    *fr = hdd_malloc((NFFT / 2 + 1) * sizeof(double));
-    if (!x || !w || !*psd || !*fr) {
-        hdd_free(x);
-        hdd_free(w);
-        hdd_free(*psd);
-        hdd_free(*fr);
-        *fr = *psd = NULL;
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    sp->psd = hdd_malloc((NFFT / 2 + 1) * sizeof(double));
+    sp->fr = hdd_malloc((NFFT / 2 + 1) * sizeof(double));
+    if (want_pred) sp->pred = hdd_malloc((NFFT / 2 + 1) * sizeof(double));
+    int rc = HDD_OK;
+    if (!x || !w || !sp->psd || !sp->fr || (want_pred && !sp->pred)) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        goto done;
     }
+    const double to_pct = 100.0 * job->unit_m / job->pitch;
     for (size_t i = 0; i < n; i++)
-        x[i] = (job->pes[job->skip + i] - rpe_at_sample(job, job->skip + i)) * 100.0 * job->unit_m / job->pitch;
+        x[i] = (job->pes[job->skip + i] - rpe_at_sample(job, job->skip + i)) * to_pct;
     double ts = hdd_servo_ts(&job->timing);
-    hdd_servo_welch(x, n, ts, NFFT, *psd, w);
-    for (size_t k = 0; k <= NFFT / 2; k++) (*fr)[k] = (double)k / (NFFT * ts);
-    *nb = NFFT / 2 + 1;
+    hdd_servo_welch(x, n, ts, NFFT, sp->psd, w);
+    for (size_t k = 0; k <= NFFT / 2; k++) sp->fr[k] = (double)k / (NFFT * ts);
+    sp->nb = NFFT / 2 + 1;
+    if (want_pred) {
+        rc = hdd_servo_loop_nrpe_psd(l, sp->fr, sp->nb, sp->pred, NULL, err);
+        for (size_t k = 0; !rc && k < sp->nb; k++) sp->pred[k] *= to_pct * to_pct;
+    }
+done:
     hdd_free(x);
     hdd_free(w);
-    return HDD_OK;
+    if (rc) spectrum_free(sp);
+    return rc;
 }
 
-static int write_spectrum(const double *fr, const double *psd, size_t nb, hdd_outset *os, hdd_error *err)
+static int write_spectrum(const nrpe_spectrum *sp, hdd_outset *os, hdd_error *err)
 {
     FILE *f;
     int rc = hdd_outset_fopen(os, "spectrum.csv", &f, err);
     if (rc) return rc;
-    fprintf(f, "freq_hz,nrpe_psd_pct2_per_hz\n");
-    for (size_t k = 1; k < nb; k++) {
-        put(f, fr[k], ",");
-        put(f, psd[k], "\n");
+    fprintf(f, "freq_hz,nrpe_psd_pct2_per_hz,nrpe_psd_pred_pct2_per_hz\n");
+    for (size_t k = 1; k < sp->nb; k++) {
+        put(f, sp->fr[k], ",");
+        put(f, sp->psd[k], ",");
+        if (sp->pred) put(f, sp->pred[k], "\n");
+        else fputc('\n', f);
     }
     return HDD_OK;
 }
@@ -267,8 +290,7 @@ static int plot_one(const hdd_servo_job *job, hdd_outset *os, const char *stem, 
     return hdd_plot_lines_formats(os, stem, job->plot_png, job->plot_svg, spec, s, ns, err);
 }
 
-static int write_plots(const hdd_servo_job *job, const double *fr, const double *psd, size_t nb, hdd_outset *os,
-                       hdd_error *err)
+static int write_plots(const hdd_servo_job *job, const nrpe_spectrum *sp, hdd_outset *os, hdd_error *err)
 {
     if (!job->plot_png && !job->plot_svg) return HDD_OK;
     size_t ns = job->timing.sectors, n = job->seq->n;
@@ -288,9 +310,9 @@ static int write_plots(const hdd_servo_job *job, const double *fr, const double 
     const servo_case_result *r = &job->res[job->pes_index];
     snprintf(title, sizeof title, "PES, case %zu (model %zu, loop gain %g): RPE p-p %.3g %%TP, NRPE 3 sigma %.3g %%TP",
              r->cs.index + 1, r->cs.model, r->cs.loopgain, pct(job, r->total.rpe_pp), pct(job, r->total.nrpe_3sigma));
-    hdd_plot_spec sp = {title, "time [ms]", "PES [% of track pitch]", 0, 0, 0, 0};
+    hdd_plot_spec st = {title, "time [ms]", "PES [% of track pitch]", 0, 0, 0, 0};
     hdd_series s[2] = {{tx, py, len, "PES", 0}, {tx, ry, len, "RPE", 0}};
-    int rc = plot_one(job, os, "pes_trace", &sp, s, 2, err);
+    int rc = plot_one(job, os, "pes_trace", &st, s, 2, err);
     if (!rc) {
         double sec[4096];
         size_t m = ns < 4096 ? ns : 4096;
@@ -303,11 +325,17 @@ static int write_plots(const hdd_servo_job *job, const double *fr, const double 
         hdd_series a = {sec, rp, m, NULL, 2};
         rc = plot_one(job, os, "rpe", &s2, &a, 1, err);
     }
-    if (!rc && nb > 2) {
-        hdd_plot_spec s3 = {"NRPE power spectral density (Welch, Hann, 16384 points)", "frequency [Hz]",
-                            "PSD [(%TP)^2/Hz]", 1, 1, 0, 0};
-        hdd_series a = {fr + 1, psd + 1, nb - 1, NULL, 0};
-        rc = plot_one(job, os, "pes_spectrum", &s3, &a, 1, err);
+    if (!rc && sp->nb > 2) {
+        hdd_plot_spec s3 = {sp->pred ? "NRPE power spectral density: simulated and predicted"
+                                     : "NRPE power spectral density (Welch, Hann, 16384 points)",
+                            "frequency [Hz]", "PSD [(%TP)^2/Hz]", 1, 1, 0, 0};
+        hdd_series a[2] = {{sp->fr + 1, sp->psd + 1, sp->nb - 1, "simulated (Welch, Hann, 16384 points)", 0},
+                           {sp->fr + 1, sp->pred ? sp->pred + 1 : NULL, sp->nb - 1,
+                            job->plant.linear ? "predicted: disturbance spectra through the closed loop"
+                                              : "predicted: the loop in contact, disturbance spectra",
+                            0}};
+        if (!sp->pred) a[0].label = NULL;
+        rc = plot_one(job, os, "pes_spectrum", &s3, a, sp->pred ? 2 : 1, err);
     }
     hdd_free(buf);
     return rc;
@@ -316,16 +344,15 @@ static int write_plots(const hdd_servo_job *job, const double *fr, const double 
 int hdd_servo_job_write(const hdd_servo_job *job, hdd_outset *os, hdd_error *err)
 {
     if (!job->res) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "the servo job has not run");
-    double *fr = NULL, *psd = NULL;
-    size_t nb = 0;
+    nrpe_spectrum sp;
+    memset(&sp, 0, sizeof sp);
     int rc = HDD_OK;
     if ((job->pes_csv && (rc = write_pes(job, os, err))) || (rc = write_budget(job, os, err)) ||
-        (rc = write_margins(job, os, err)) || (rc = hdd_servo_job_loop_write(job, os, err)) || (rc = write_rpe(job, os, err)) || (rc = write_summary(job, os, err)) ||
-        (rc = spectrum(job, &fr, &psd, &nb, err)) || (nb && (rc = write_spectrum(fr, psd, nb, os, err))) ||
-        (rc = write_plots(job, fr, psd, nb, os, err))) {
+        (rc = write_margins(job, os, err)) || (rc = hdd_servo_job_loop_write(job, os, err)) ||
+        (rc = write_rpe(job, os, err)) || (rc = write_summary(job, os, err)) || (rc = spectrum(job, &sp, err)) ||
+        (sp.nb && (rc = write_spectrum(&sp, os, err))) || (rc = write_plots(job, &sp, os, err))) {
     }
-    hdd_free(fr);
-    hdd_free(psd);
+    spectrum_free(&sp);
     return rc;
 }
 

@@ -9,6 +9,8 @@
  *     on all 30 cases: L to 1e-6 relative, every crossover, margins to 0.01 deg / 0.01 dB;
  *   - the NRPE prediction: Lyapunov against the spectral integral (1e-6), and against the
  *     simulated NRPE 3 sigma of a long run (force, flutter and noise; no RRO) within 3 %;
+ *   - the predicted NRPE's PSD integrates (Simpson on its own grid) to each source's Lyapunov
+ *     variance to 1e-9, its parts add up, bad frequencies and an unstable loop are refused;
  *   - an unstable loop (loop gain x 40) reported as unstable with no prediction. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -170,6 +172,61 @@ static void test_nrpe_prediction(void **state)
     free(pes);
     hdd_servo_sim_free(sim);
     hdd_servo_dseq_free(seq);
+    hdd_servo_loop_free(l);
+    hdd_servo_job_free(job);
+}
+
+/* The predicted NRPE's PSD (hdd_servo_loop_nrpe_psd): on a grid of its own (Simpson, 3 x 20000
+ * intervals in frequency, not the cross-check's grid) it integrates to the Lyapunov variance of
+ * each source and of the total; the sources' parts add up to the total at every frequency; a
+ * frequency outside [0, 1/(2 Ts)] and an unstable loop are refused. */
+static void test_nrpe_psd(void **state)
+{
+    (void)state;
+    hdd_servo_job *job = load_job(HDD_SERVO_MODELS_NOMINAL);
+    hdd_servo_loop *l = loop_of(job, 0, 1.0);
+    const size_t N = 60000;
+    double *f = malloc((N + 1) * sizeof(double)), *p = malloc((N + 1) * sizeof(double)),
+           *ps = malloc((N + 1) * HDD_SERVO_NSRC * sizeof(double));
+    assert_true(f && p && ps);
+    double nyq = 0.5 / l->ts;
+    for (size_t k = 0; k <= N; k++) f[k] = nyq * (double)k / (double)N;
+    assert_int_equal(hdd_servo_loop_nrpe_psd(l, f, N + 1, p, ps, NULL), 0);
+    double tot[HDD_SERVO_NSRC + 1] = {0}, h = nyq / (double)N;
+    for (size_t k = 0; k <= N; k++) {
+        double wk = (k == 0 || k == N) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+        double sum = 0;
+        for (int s = 0; s < HDD_SERVO_NSRC; s++) {
+            tot[s] += wk * ps[k * HDD_SERVO_NSRC + (size_t)s];
+            sum += ps[k * HDD_SERVO_NSRC + (size_t)s];
+        }
+        tot[HDD_SERVO_NSRC] += wk * p[k];
+        assert_true(fabs(sum - p[k]) <= 1e-14 * p[k]);
+    }
+    for (int s = 0; s <= HDD_SERVO_NSRC; s++) {
+        double v = tot[s] * h / 3.0;
+        double ref = s < HDD_SERVO_NSRC ? l->nrpe3_lyap[s] : l->nrpe3_lyap_total;
+        ref = ref * ref / 9.0;
+        print_message("NRPE variance from the PSD, %s: %.12g, Lyapunov %.12g track^2\n",
+                      s < HDD_SERVO_NSRC ? hdd_servo_source_name((hdd_servo_source)s) : "total", v, ref);
+        if (ref == 0) assert_true(v == 0);
+        else assert_true(fabs(v / ref - 1) < 1e-9);
+    }
+    hdd_error e;
+    hdd_error_clear(&e);
+    double bad = 1.01 * nyq;
+    assert_int_equal(hdd_servo_loop_nrpe_psd(l, &bad, 1, p, NULL, &e), HDD_EINVAL);
+    assert_non_null(strstr(e.msg, "outside"));
+    bad = -1;
+    assert_int_equal(hdd_servo_loop_nrpe_psd(l, &bad, 1, p, NULL, &e), HDD_EINVAL);
+    hdd_servo_loop *u = loop_of(job, 0, 40.0);
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_servo_loop_nrpe_psd(u, f, 1, p, NULL, &e), HDD_EINVAL);
+    assert_non_null(strstr(e.msg, "unstable"));
+    hdd_servo_loop_free(u);
+    free(f);
+    free(p);
+    free(ps);
     hdd_servo_loop_free(l);
     hdd_servo_job_free(job);
 }
@@ -353,6 +410,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_nominal_crossovers),
         cmocka_unit_test(test_nrpe_prediction),
+        cmocka_unit_test(test_nrpe_psd),
         cmocka_unit_test(test_unstable),
         cmocka_unit_test(test_octave_peer),
         cmocka_unit_test(test_pivot_free_plant),
