@@ -322,6 +322,26 @@ const hdd_rd_critical *hdd_rotordyn_job_criticals(const hdd_rotordyn_job *job, s
 int hdd_rotordyn_job_onset(const hdd_rotordyn_job *job, double *omega);
 void hdd_rotordyn_job_free(hdd_rotordyn_job *job);
 
+/* What else the job computed, as a view (pointers owned by the job, valid until it is freed):
+ * for programs that read the results without the files. */
+typedef struct hdd_rd_results {
+    size_t refine;              /* mesh nodes per input-node interval: input node i is mesh node i refine */
+    double operating;           /* rotor.operating_rpm in rad/s (0: not given) */
+    double zeta_tol;            /* the stability threshold on the damping ratio */
+    int unstable;               /* 1 when a branch goes unstable in the range: */
+    double onset;               /*   its onset speed, rad/s */
+    size_t onset_branch;        /*   and that branch (0-based) */
+    double max_residual;        /* largest eigen-residual over the speeds */
+    size_t nresp, ndof;         /* unbalance response: speeds (0 without unbalance), DOFs (4 nnodes) */
+    const double *resp_speeds;  /* nresp, rad/s */
+    const double *resp_re, *resp_im; /* complex amplitudes, [k ndof + d] for speed k and DOF d, m and rad */
+    int torsion;                /* rotor.torsion: the torsional and axial chains were solved: */
+    const double *chain_hz[2];  /*   their frequencies (index hdd_rd_chain), nchain values each */
+    size_t nchain[2];
+} hdd_rd_results;
+/* HDD_EINVAL before hdd_rotordyn_job_run succeeded. */
+int hdd_rotordyn_job_results(const hdd_rotordyn_job *job, hdd_rd_results *out);
+
 #ifdef __cplusplus
 }
 #endif

@@ -319,6 +319,8 @@ void hdd_servo_sim_free(hdd_servo_sim *s);
  * (a diverging loop), or the plant step's status. Allocates nothing. */
 int hdd_servo_sim_run(hdd_servo_sim *s, const hdd_servo_dseq *seq, unsigned mask, double *pes, double *u, double *y,
                       hdd_error *err);
+/* Polls *cancel (may be NULL: never) once per revolution of a run: nonzero stops it with HDD_EINTR. */
+void hdd_servo_sim_set_cancel(hdd_servo_sim *s, const volatile hdd_cancel_flag *cancel);
 
 /* Closed-loop poles of a linear case at the PES rate: the eigenvalues of the one-sample transition
  * matrix of the whole loop (plant, delay ring, controller), formed column by column by stepping basis
@@ -385,6 +387,47 @@ size_t hdd_servo_job_ncases(const hdd_servo_job *job);      /* cases run */
 size_t hdd_servo_job_skip(const hdd_servo_job *job);        /* samples dropped before the budget */
 /* Budget of the i-th case run (position units) and its case; HDD_EINVAL out of range or before run. */
 int hdd_servo_job_budget(const hdd_servo_job *job, size_t i, hdd_servo_case *cs, hdd_servo_budget *b);
+
+/* Polls *cancel (caller-owned, may be NULL: never) once per simulated revolution and between
+ * cases: nonzero stops hdd_servo_job_run with HDD_EINTR and no result. Set before run. */
+void hdd_servo_job_set_cancel(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel);
+
+/* Everything the job computed for one case (a view: the pointers belong to the job and live
+ * until hdd_servo_job_free). */
+struct hdd_servo_loop;    /* servo_loop.h */
+struct hdd_servo_loop_fr; /* servo_loop.h */
+typedef struct hdd_servo_case_view {
+    hdd_servo_case cs;
+    int stable;                   /* 1 stable, 0 unstable, -1 not determined (nonlinear plant) */
+    double rho, pole_re, pole_im; /* the largest closed-loop pole at Ts (stable >= 0) */
+    hdd_servo_budget total;       /* all sources, position units */
+    int have_parts;               /* 1: part[] holds each source alone (linear plants) */
+    hdd_servo_budget part[HDD_SERVO_NSRC];
+    const struct hdd_servo_loop *loop;      /* the frequency-domain analysis (servo_loop.h), NULL if none;
+                                               the pivot plant: its linear regime in contact */
+    const struct hdd_servo_loop *loop_free; /* the pivot plant with clearance: its free regime, else NULL */
+} hdd_servo_case_view;
+/* Case i of those run (0 .. ncases-1). HDD_EINVAL out of range or before run. */
+int hdd_servo_job_case(const hdd_servo_job *job, size_t i, hdd_servo_case_view *out);
+
+/* The time history of the PES case (servo.pes_case), as pes.csv holds it (a view, owned by the job). */
+typedef struct hdd_servo_pes_view {
+    size_t index;                      /* the PES case's position among the cases run */
+    size_t n, nu;                      /* PES samples at Ts; plant-input samples at Tu = Ts / m */
+    const double *pes;                 /* n, position units */
+    const double *u;                   /* nu, the plant input after the loop gain */
+    const double *y;                   /* n, the plant output at the PES instants, position units */
+    const double *rpe;                 /* sectors values: RPE of sector k counted from the first kept sample */
+    const double *src[HDD_SERVO_NSRC]; /* the disturbances (hdd_servo_dseq: force nu values, the others n) */
+    double unit_m;                     /* metres per position unit */
+} hdd_servo_pes_view;
+/* HDD_EINVAL before run. */
+int hdd_servo_job_pes(const hdd_servo_job *job, hdd_servo_pes_view *out);
+/* The responses of case i's loop (free_regime 1: the pivot's free regime) on the grid freqresp.csv
+ * uses; free *out with hdd_servo_loop_fr_free (servo_loop.h). HDD_EINVAL when the case has no such
+ * loop or before run; the codes of hdd_servo_loop_freqresp. */
+int hdd_servo_job_freqresp(const hdd_servo_job *job, size_t i, int free_regime, struct hdd_servo_loop_fr **out,
+                           hdd_error *err);
 
 #ifdef __cplusplus
 }

@@ -19,6 +19,10 @@ PREAMBLE = r"""
 #include <hddyn/fe.h>
 #include <hddyn/fe_inp.h>
 #include <hddyn/rotor.h>
+#include <hddyn/rotordyn.h>
+#include <hddyn/servo.h>
+#include <hddyn/servo_loop.h>
+#include <hddyn/servo_pivot.h>
 
 /* small accessors the Python side needs (fields of public structs) */
 static size_t hdd_py_fe_model_nnodes(const hdd_fe_model *m) { return m->nnodes; }

@@ -112,8 +112,8 @@ def test_ctrl_c_stops_a_long_run():
     # a run of 2e5 revolutions takes minutes; SIGINT after 0.3 s must stop it promptly
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
-    t0 = __import__("time").monotonic()
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt) as e:
         hddyn.actuator(set={"solver.revolutions": 200000}, history=False)
     timer.cancel()
-    assert __import__("time").monotonic() - t0 < 60  # stopped, not run to the end
+    cause = e.value.__cause__  # stopped by the library's cancel flag, not run to the end
+    assert isinstance(cause, hddyn.HddynError) and cause.exit_code == 1

@@ -608,8 +608,10 @@ fail:
 static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *pes, int keep, hdd_error *err)
 {
     hdd_servo_sim *s = NULL;
+    if (job->cancel && *job->cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "case %zu: interrupted", c + 1);
     int rc = hdd_servo_sim_create(&job->plant, c, &job->ctrl, &job->timing, &s, err);
     if (rc) return rc;
+    hdd_servo_sim_set_cancel(s, job->cancel);
     hdd_servo_family_case(&job->plant.modal, c, &r->cs, NULL);
     r->stable = -1;
     r->regime = "";

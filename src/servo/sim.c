@@ -27,6 +27,7 @@ struct hdd_servo_sim {
     size_t sectors;
     double y;           /* plant output at the current PES instant */
     double *M, *wr, *wi; /* poles workspace (linear kinds) */
+    const volatile hdd_cancel_flag *cancel; /* polled once per revolution (NULL: never) */
 };
 
 size_t hdd_servo_sim_nstate(const hdd_servo_sim *s)
@@ -179,6 +180,8 @@ int hdd_servo_sim_run(hdd_servo_sim *s, const hdd_servo_dseq *seq, unsigned mask
         pes[n] = p;
         int rc = sim_period(s, p, fo ? fo + n * s->m : NULL, u ? u + n * s->m : NULL, err);
         if (rc) return rc;
+        if (n % s->sectors == 0 && s->cancel && *s->cancel)
+            return hdd_error_set(err, HDD_EINTR, NULL, 0, "case %zu: interrupted after %zu samples", s->cs.index + 1, n);
         if (n % s->sectors == 0 && !isfinite(s->y))
             return hdd_error_set(err, HDD_ENUMERIC, NULL, 0,
                                  "case %zu (model %zu, loop gain %g): the response is no longer finite after %zu "
@@ -189,6 +192,8 @@ int hdd_servo_sim_run(hdd_servo_sim *s, const hdd_servo_dseq *seq, unsigned mask
         return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "case %zu: the response is not finite", s->cs.index + 1);
     return HDD_OK;
 }
+
+void hdd_servo_sim_set_cancel(hdd_servo_sim *s, const volatile hdd_cancel_flag *cancel) { s->cancel = cancel; }
 
 /* The full state as one vector: plant, delay history, controller. */
 static void state_get(hdd_servo_sim *s, double *v)

@@ -1,0 +1,54 @@
+"""Shared helpers of the package's tests: the source tree, and the `hddyn` program of the
+same build (env HDDYN, as ctest sets it; else the one on PATH) to compare against."""
+import csv
+import json
+import os
+import shutil
+import subprocess
+
+import pytest
+
+SRC = os.environ.get("HDD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def src(*parts):
+    return os.path.join(SRC, *parts)
+
+
+@pytest.fixture
+def cli(tmp_path):
+    """cli(args..., out="name") runs `hddyn ARGS --out DIR --quiet` (one BLAS thread, as the
+    package uses) and returns DIR; skips when no program is found."""
+    exe = os.environ.get("HDDYN") or shutil.which("hddyn")
+    if not exe or not os.access(exe, os.X_OK):
+        pytest.skip("no hddyn program to compare with")
+
+    def run(*args, out="out"):
+        d = tmp_path / out
+        env = dict(os.environ)
+        env.pop("OPENBLAS_NUM_THREADS", None)
+        subprocess.run([exe, *map(str, args), "--out", str(d), "--quiet"], check=True, env=env)
+        return d
+
+    return run
+
+
+def read_csv(path):
+    """A CSV file as {column: [text, ...]}."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return {h: [r[i] for r in rows[1:]] for i, h in enumerate(rows[0])}
+
+
+def floats(col):
+    return [float(x) if x != "" else float("nan") for x in col]
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def g9(x):
+    """A number as summary.json's %.9g prints it, read back."""
+    return float(f"{x:.9g}")
