@@ -9,13 +9,16 @@
 
 void hdd_cmd_reproduce_help(void)
 {
-    printf("usage: hddyn reproduce [--out DIR] [--quiet]\n\n"
+    printf("usage: hddyn reproduce [--out DIR] [--quick] [--quiet]\n\n"
            "Runs every analysis of the thesis on its built-in default and writes DIR/index.html (default\n"
            "out/report) with its figures beside it: Table 2.1 and Figs. 2.3-2.31 (actuator), Table 3.1 and\n"
            "Figs. 3.4-3.7 (arm), Table 4.2 and Figs. 4.4-4.19 (spindle), each beside the published values,\n"
-           "the thesis's conclusions checked against computed numbers, and the analyses that go past it.\n"
+           "the thesis's conclusions checked against computed numbers, and the analyses that go past it\n"
+           "(among them the rebuilt arm updated to Table 3.1's frequencies: hddyn update, docs/ema.md).\n"
            "Parts whose analysis is not available are listed as missing. The directory can be zipped and\n"
-           "opened anywhere (no network).\n");
+           "opened anywhere (no network).\n\n"
+           "  --quick   a smoke run: sections that offer a smaller run take it and say so in the report\n"
+           "            (the model updating stops at update.ftol = 0.01); for tests under valgrind\n");
 }
 
 typedef struct progress_state {
@@ -36,7 +39,8 @@ static void progress(void *ud, int stage, int nstages, const char *name)
 int hdd_cmd_reproduce(int argc, char **argv)
 {
     hdd_cli_opts o;
-    int code = hdd_cli_parse(argc, argv, NULL, NULL, &o);
+    static const char *const flags[] = {"--quick", NULL};
+    int code = hdd_cli_parse(argc, argv, NULL, flags, &o);
     if (code) {
         hdd_cli_opts_free(&o);
         return code;
@@ -48,10 +52,11 @@ int hdd_cmd_reproduce(int argc, char **argv)
     }
     const char *dir = o.out_dir ? o.out_dir : "out/report";
     char cmdline[1024];
-    snprintf(cmdline, sizeof cmdline, "hddyn reproduce --out %s", dir);
+    int quick = hdd_cli_flag(&o, "--quick");
+    snprintf(cmdline, sizeof cmdline, "hddyn reproduce --out %s%s", dir, quick ? " --quick" : "");
     progress_state ps = {{0, 0}, o.quiet};
     clock_gettime(CLOCK_MONOTONIC, &ps.t0);
-    hdd_reproduce_options ro = {cmdline, progress, &ps, &hdd_cli_interrupted};
+    hdd_reproduce_options ro = {cmdline, progress, &ps, &hdd_cli_interrupted, quick};
     hdd_error err;
     hdd_error_clear(&err);
     hdd_outset *os = NULL;

@@ -48,6 +48,10 @@ void hdd_report_check(hdd_report *r, int passed, const char *statement, const ch
 /* A part that could not be produced, and why. Never a fake result. */
 void hdd_report_missing(hdd_report *r, const char *what, const char *why);
 void hdd_report_code(hdd_report *r, const char *text);
+/* A quick report (hddyn reproduce --quick, the memcheck stage's smoke run): sections that offer a
+ * smaller run take it and say so in their text. Default 0. */
+void hdd_report_set_quick(hdd_report *r, int quick);
+int hdd_report_quick(const hdd_report *r);
 /* Nonzero if any builder call ran out of memory (the document is then incomplete). */
 int hdd_report_failed(const hdd_report *r);
 /* Writes the whole document. */
@@ -61,6 +65,7 @@ typedef struct hdd_reproduce_options {
     hdd_reproduce_progress progress;
     void *progress_ud;
     const volatile hdd_cancel_flag *cancel; /* polled between stages (may be NULL) */
+    int quick; /* 1: sections with a smaller run take it (hdd_report_set_quick) */
 } hdd_reproduce_options;
 
 /* Runs every analysis and writes index.html with its figures into os (the caller commits). */

@@ -16,6 +16,7 @@ struct hdd_report {
     size_t toc_len, toc_cap;
     char **strs; /* hdd_report_strf's strings */
     size_t nstrs, cap_strs;
+    int quick;
 };
 
 static void put_to(char **buf, size_t *len, size_t *cap, int *oom, const char *s, size_t n)
@@ -106,6 +107,10 @@ const char *hdd_report_strf(hdd_report *r, const char *fmt, ...)
 }
 
 int hdd_report_failed(const hdd_report *r) { return r->oom; }
+
+void hdd_report_set_quick(hdd_report *r, int quick) { r->quick = quick != 0; }
+
+int hdd_report_quick(const hdd_report *r) { return r->quick; }
 
 void hdd_report_section(hdd_report *r, const char *id, const char *title)
 {

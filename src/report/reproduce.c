@@ -114,12 +114,14 @@ int hdd_reproduce_run(hdd_outset *os, const hdd_reproduce_options *opt, hdd_erro
         {"Chapter 3: finite-element arm", hdd_repro_chapter3},
         {"Chapter 4: spindle", hdd_repro_chapter4},
         {"Beyond the thesis: the spindle as an FE rotor", hdd_repro_rotor},
+        {"Beyond the thesis: the arm updated to Table 3.1", hdd_repro_ema},
         {"Beyond the thesis", hdd_repro_beyond},
     };
     const int nst = (int)(sizeof stages / sizeof stages[0]);
     hdd_report *r;
     int rc = hdd_report_create("hddyn: the thesis reproduced", &r, err);
     if (rc) return rc;
+    hdd_report_set_quick(r, opt && opt->quick);
     time_t now = time(NULL);
     char when[64];
     strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", gmtime(&now));

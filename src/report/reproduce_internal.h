@@ -10,6 +10,7 @@ int hdd_repro_chapter3(hdd_report *r, hdd_outset *os, hdd_error *err);
 int hdd_repro_chapter4(hdd_report *r, hdd_outset *os, hdd_error *err);
 int hdd_repro_beyond(hdd_report *r, hdd_outset *os, hdd_error *err);
 int hdd_repro_rotor(hdd_report *r, hdd_outset *os, hdd_error *err);
+int hdd_repro_ema(hdd_report *r, hdd_outset *os, hdd_error *err);
 int hdd_repro_beyond_stability(hdd_report *r, hdd_outset *os, hdd_error *err);
 
 #endif

@@ -46,7 +46,7 @@ int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *e
     const hdd_update_result *r = job->res;
     if (!r) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "internal: job was not run");
     FILE *f;
-    char a[40], b[40], c[40], d[40], e[40], g[40];
+    char a[40], b[40], c[40], d[40], e[40], g[40], h[40];
     int rc = hdd_outset_fopen(os, "updated.inp", &f, err);
     if (rc) return rc;
     if ((rc = hdd_update_write_deck(f, job->deck, job->m, job->p, job->np, err))) return rc;
@@ -77,7 +77,7 @@ int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *e
                 r->start.fe_mode[i] + 1, num(b, sizeof b, r->start.f_fe[i]),
                 num(c, sizeof c, 100 * (r->start.f_fe[i] - ft) / ft), num(d, sizeof d, r->start.mac[i]),
                 r->final.fe_mode[i] + 1, num(e, sizeof e, r->final.f_fe[i]),
-                num(g, sizeof g, 100 * (r->final.f_fe[i] - ft) / ft), num(a, sizeof a, r->final.mac[i]));
+                num(g, sizeof g, 100 * (r->final.f_fe[i] - ft) / ft), num(h, sizeof h, r->final.mac[i]));
     }
     if ((rc = hdd_outset_fopen(os, "history.csv", &f, err))) return rc;
     fprintf(f, "iteration,cost");

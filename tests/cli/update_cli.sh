@@ -58,6 +58,23 @@ assert j['pairs'] == 8 and j['pairing'] == 'MAC', j
 assert j['start']['freq_rms_pct'] > 5 and j['final']['freq_rms_pct'] < 1e-6
 assert all(p['mac'] > 0.999999 for p in j['final']['pairs'])
 " && ok "summary.json: 8 pairs by MAC, residual 13.8% -> < 1e-6%, final MAC 1" || fail "summary.json"
+# pairs.csv says what summary.json says, column by column (its mac_final once held the target frequency)
+python3 - "$T/up_lm" "$T/truth/frequencies.csv" <<'PY' && ok "pairs.csv: target frequencies, FE frequencies and MACs as in summary.json" || fail "pairs.csv"
+import csv, json, sys
+d = sys.argv[1]
+j = json.load(open(d + "/summary.json"))
+truth = [float(r["freq_hz"]) for r in csv.DictReader(open(sys.argv[2]))]
+rows = list(csv.DictReader(open(d + "/pairs.csv")))
+assert len(rows) == j["pairs"], (len(rows), j["pairs"])
+for r, s0, s1 in zip(rows, j["start"]["pairs"], j["final"]["pairs"]):
+    t = int(r["target_mode"])
+    assert abs(float(r["target_freq_hz"]) / truth[t - 1] - 1) < 1e-12, (r, truth[t - 1])
+    for when, s in (("start", s0), ("final", s1)):
+        assert int(r["fe_mode_" + when]) == s["fe_mode"], (r, s)
+        assert float(r["fe_freq_%s_hz" % when]) == s["fe_freq_hz"], (r, s)
+        assert abs(float(r["mac_" + when]) - s["mac"]) < 1e-15 and 0 <= float(r["mac_" + when]) <= 1 + 1e-12, (r, s)
+print(len(rows), "pairs agree")
+PY
 if command -v ccx >/dev/null && ! memcheck; then
   for d in true up; do mkdir -p "$T/ccx_$d"; done
   cp "$T/true.inp" "$T/ccx_true/c.inp"; cp "$T/up_lm/updated.inp" "$T/ccx_up/c.inp"
