@@ -57,6 +57,9 @@ find_path(CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 
 # One library, one directory per module; every .c under src/ belongs to it.
 file(GLOB_RECURSE HDD_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.c)
+# ... except src/sweep_mpi: the sweep's MPI communicator is the separate libhddyn_mpi (below),
+# so that libhddyn does not link MPI (include/hddyn/sweep_mpi.h)
+list(FILTER HDD_SOURCES EXCLUDE REGEX "/src/sweep_mpi/")
 # The thesis arm deck is built into the library, so that `hddyn reproduce` runs anywhere.
 set(HDD_ARM_DECK ${CMAKE_SOURCE_DIR}/examples/thesis/arm.inp)
 set(HDD_ARM_C ${CMAKE_BINARY_DIR}/generated/arm_deck.c)
@@ -99,10 +102,17 @@ target_include_directories(hddyn_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_
 target_link_libraries(hddyn_shared PRIVATE ${HDD_PRIVATE_DEPS})
 add_library(hddyn::hddyn ALIAS hddyn_shared)
 
+# libhddyn_mpi: the sweep job's MPI communicator (hdd_sweep_mpi_init), static, over libhddyn
+file(GLOB HDD_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/sweep_mpi/*.c)
+add_library(hddyn_mpi STATIC ${HDD_MPI_SOURCES})
+target_include_directories(hddyn_mpi PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(hddyn_mpi PUBLIC hddyn MPI::MPI_C)
+
 file(GLOB HDD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(hddyn_cli ${HDD_CLI_SOURCES})
 set_target_properties(hddyn_cli PROPERTIES OUTPUT_NAME hddyn)
-target_link_libraries(hddyn_cli PRIVATE hddyn MPI::MPI_C)
+target_link_libraries(hddyn_cli PRIVATE hddyn_mpi hddyn)
 
 file(GLOB HDD_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)
 foreach(src ${HDD_BENCH_SOURCES})

@@ -57,8 +57,7 @@ static int run_mem(const char *spec, int threads, double *wall, double *cpu)
     hdd_error_clear(&err);
     hdd_sweep_actuator *a = NULL;
     hdd_sweep_plan *p = NULL;
-    hdd_sweep_results r;
-    memset(&r, 0, sizeof r);
+    hdd_sweep_results *r = NULL;
     size_t nk;
     const hdd_key_spec *keys = hdd_actuator_keys(&nk);
     int rc = hdd_sweep_actuator_create(NULL, NULL, 0, &a, &err);
@@ -66,20 +65,20 @@ static int run_mem(const char *spec, int threads, double *wall, double *cpu)
     if (!rc) rc = hdd_sweep_plan_add(p, spec, &err);
     if (!rc) rc = hdd_sweep_plan_finish(p, &err);
     const hdd_sweep_model *model = a ? hdd_sweep_actuator_model(a) : NULL;
-    if (!rc) rc = hdd_sweep_results_init(&r, hdd_sweep_plan_npoints(p), model->nmetrics, &err);
+    if (!rc) rc = hdd_sweep_results_create(hdd_sweep_plan_npoints(p), model->nmetrics, &r, &err);
     if (!rc) {
         hdd_sweep_run_opts o;
         memset(&o, 0, sizeof o);
         o.threads = threads;
         double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-        rc = hdd_sweep_run(p, model, &o, &r, &err);
+        rc = hdd_sweep_run(p, model, &o, r, &err);
         *wall = clock_s(CLOCK_MONOTONIC) - w0;
         *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
-        for (size_t i = 0; !rc && i < r.npoints; i++)
-            if (r.status[i]) rc = r.status[i];
+        for (size_t i = 0; !rc && i < r->npoints; i++)
+            if (r->status[i]) rc = r->status[i];
     }
     if (rc) fprintf(stderr, "hddyn bench sweep: %s\n", err.msg);
-    hdd_sweep_results_free(&r);
+    hdd_sweep_results_free(r);
     hdd_sweep_plan_free(p);
     hdd_sweep_actuator_free(a);
     return rc;

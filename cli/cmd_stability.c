@@ -313,10 +313,9 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
     hdd_sweep_plan *p = NULL;
     int rc = make_plan(specs, 2, &p, err);
     const hdd_sweep_model *m = hdd_sweep_actuator_model(act);
-    hdd_sweep_results r;
-    memset(&r, 0, sizeof r);
+    hdd_sweep_results *r = NULL;
     if (!rc) rc = hdd_sweep_actuator_check(act, p, err);
-    if (!rc) rc = hdd_sweep_results_init(&r, hdd_sweep_plan_npoints(p), m->nmetrics, err);
+    if (!rc) rc = hdd_sweep_results_create(hdd_sweep_plan_npoints(p), m->nmetrics, &r, err);
     hdd_error perr;
     hdd_error_clear(&perr);
     if (!rc) {
@@ -326,12 +325,12 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
         hdd_cli_note_blas_threads("stability", a->threads);
         o.cancel = &hdd_cli_interrupted;
         o.point_error = &perr;
-        rc = hdd_sweep_run(p, m, &o, &r, err);
+        rc = hdd_sweep_run(p, m, &o, r, err);
     }
     size_t k = 0;
     while (k < m->nmetrics && strcmp(m->metrics[k].name, "vibration_type") != 0)
         k++;
-    size_t n = r.npoints, counts[HDD_ACTUATOR_NVIBRATION] = {0}, failed = 0;
+    size_t n = r ? r->npoints : 0, counts[HDD_ACTUATOR_NVIBRATION] = {0}, failed = 0;
     double *v = NULL;
     if (!rc && !(v = malloc(n * sizeof *v))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     FILE *f;
@@ -343,7 +342,7 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
             kamp++;
         char b[64];
         for (size_t i = 0; i < n; i++) {
-            v[i] = r.status[i] ? NAN : r.metrics[i * m->nmetrics + k];
+            v[i] = r->status[i] ? NAN : r->metrics[i * m->nmetrics + k];
             for (size_t j = 0; j < 2; j++) {
                 hdd_sweep_plan_text(p, i, j, b, sizeof b);
                 fprintf(f, "%s,", b);
@@ -355,7 +354,7 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
             }
             counts[(size_t)v[i]]++;
             fprintf(f, "%s,", m->metrics[k].categories[(size_t)v[i]]);
-            csv_real(f, r.metrics[i * m->nmetrics + kamp], "\n");
+            csv_real(f, r->metrics[i * m->nmetrics + kamp], "\n");
         }
         rc = plot_grid(os, "vibration_map.png", p, v, "vibration type", "vibration type", 0, m->metrics[k].categories,
                        m->metrics[k].ncategories, err);
@@ -377,7 +376,7 @@ static int part_vtype(const stab_args *a, const hdd_sweep_actuator *act, hdd_out
         }
     }
     free(v);
-    hdd_sweep_results_free(&r);
+    hdd_sweep_results_free(r);
     hdd_sweep_plan_free(p);
     return rc;
 }

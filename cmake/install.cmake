@@ -17,6 +17,8 @@ install(TARGETS hddyn_shared EXPORT hddynTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS hddyn EXPORT hddynTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 set_target_properties(hddyn PROPERTIES EXPORT_NAME hddyn_static)
+# libhddyn_mpi.a (sweep_mpi.h): link it with MPI (mpicc) after libhddyn
+install(TARGETS hddyn_mpi ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev)
 install(TARGETS hddyn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/hddyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
   FILES_MATCHING PATTERN "*.h")

@@ -20,7 +20,11 @@
  * finished point is appended to the journal. Results are stored by point index, so output
  * files written from the table do not depend on the order points finished in.
  *
- * The library knows nothing of MPI: the CLI splits points across ranks and gathers rows.
+ * The sweep job (hdd_sweep_job, the `hddyn sweep` command) puts these together: plan, model,
+ * the resume policy of an output directory (manifest and journals), the points' distribution
+ * over OpenMP threads and, through a communicator (hdd_sweep_comm), over processes, then
+ * results.csv and the plots. This library does not link MPI: an MPI communicator comes from
+ * the separate libhddyn_mpi (include/hddyn/sweep_mpi.h), or from the caller.
  */
 #ifndef HDDYN_SWEEP_H
 #define HDDYN_SWEEP_H
@@ -129,6 +133,9 @@ typedef struct hdd_sweep_model {
 
 /* ---- Results table ---- */
 
+/* A results object: created with hdd_sweep_results_create, freed as a whole (the struct and
+ * its arrays) with hdd_sweep_results_free. The fields may be read (and are written by
+ * hdd_sweep_run and hdd_sweep_journal_load_dir); the arrays are the object's. */
 typedef struct hdd_sweep_results {
     size_t npoints, nmetrics;
     double *metrics;     /* npoints x nmetrics, row-major: metrics[i * nmetrics + k] */
@@ -136,7 +143,10 @@ typedef struct hdd_sweep_results {
     unsigned char *done; /* per point: 1 when evaluated (or loaded from the journal) */
 } hdd_sweep_results;
 
-int hdd_sweep_results_init(hdd_sweep_results *r, size_t npoints, size_t nmetrics, hdd_error *err);
+/* A table of npoints rows of nmetrics metrics, every point not done (metrics NAN, status 0).
+ * Returns 0 or HDD_ENOMEM (*out NULL). */
+int hdd_sweep_results_create(size_t npoints, size_t nmetrics, hdd_sweep_results **out, hdd_error *err);
+/* Frees the object and its arrays; NULL is allowed. */
 void hdd_sweep_results_free(hdd_sweep_results *r);
 size_t hdd_sweep_results_count_done(const hdd_sweep_results *r);
 
@@ -214,7 +224,7 @@ typedef struct hdd_sweep_run_opts {
     hdd_error *point_error;              /* receives the message of the first failed point (may be NULL) */
 } hdd_sweep_run_opts;
 
-/* Evaluates the points into r (already initialised for the plan and model) and journals them.
+/* Evaluates the points into r (created for the plan's points and the model's metrics) and journals them.
  * Returns 0 when every requested point was evaluated (some may have failed: see r->status),
  * HDD_EINTR when cancelled, or a negative status for a failure of the machinery (worker
  * creation, journal I/O). */
@@ -251,6 +261,130 @@ int hdd_sweep_actuator_params(const hdd_sweep_actuator *a, const char *const *as
  * slots of HDD_SWEEP_ASSIGN_MAX chars) with ptrs[j] pointing at slot j. */
 #define HDD_SWEEP_ASSIGN_MAX (HDD_SWEEP_KEY_MAX + 64)
 void hdd_sweep_plan_assign(const hdd_sweep_plan *p, size_t index, char *buf, const char **ptrs);
+
+
+/* ---- What a sweep job drives: a model and its scenario ----
+ * A target is the model (what one point computes) together with what the job needs to know of
+ * the scenario behind it. Everything it points at is the caller's and must outlive the job.
+ * hdd_sweep_actuator_target gives the actuator's (the default of hdd_sweep_job_create); any
+ * other model (a servo loop, ...) plugs in through hdd_sweep_job_create_target. */
+typedef struct hdd_sweep_target {
+    const hdd_sweep_model *model;
+    const hdd_key_spec *keys; /* the key table the plan's KEY=SPEC refer to (nkeys entries) */
+    size_t nkeys;
+    const char *base;          /* canonical text of the base scenario: part of the sweep identity */
+    const char *default_plots; /* metrics plotted when the job's opts.plots is NULL ("a,b"); NULL: none */
+    /* Checks that every point of the finished plan is a valid run, before anything runs; NULL:
+     * no check. Returns 0 or a status (HDD_EPARSE naming the point). */
+    int (*check)(const void *ctx, const hdd_sweep_plan *p, hdd_error *err);
+    const void *check_ctx;
+    const char *const *warnings; /* the base scenario's plausibility warnings (nwarnings) */
+    size_t nwarnings;
+} hdd_sweep_target;
+
+/* The actuator's target: model, hdd_actuator_keys, base text, default plots
+ * "max_abs_Eh,max_abs_Yp", hdd_sweep_actuator_check, warnings; all owned by a. */
+void hdd_sweep_actuator_target(const hdd_sweep_actuator *a, hdd_sweep_target *t);
+
+/* ---- Distribution over processes ----
+ * A communicator joins the processes (ranks) that run one sweep together: every rank makes
+ * the same job, the points are dealt round-robin over the ranks, each rank journals its own
+ * points (DIR/journal.<rank>), and rank 0 collects every point and writes the results. The
+ * functions are collective: every rank calls them in the same order. libhddyn_mpi's
+ * hdd_sweep_comm_mpi (sweep_mpi.h) is the MPI one. */
+typedef struct hdd_sweep_comm {
+    int rank, size; /* this process's rank in [0, size) and the number of ranks */
+    void *ctx;      /* the communicator's own, passed to every function */
+    /* v[0..n) := the elementwise minimum over the ranks. Returns 0 or a negative status. */
+    int (*min_int)(void *ctx, int *v, size_t n);
+    /* v[0..n) := rank 0's v[0..n). Returns 0 or a negative status. */
+    int (*bcast_int)(void *ctx, int *v, size_t n);
+    /* Waits until every rank has called it. */
+    void (*barrier)(void *ctx);
+    /* Sends every point i with owner[i] == rank (its metrics and status) to rank 0, which
+     * stores them in r and marks them done. Returns the same status on every rank. */
+    int (*gather)(void *ctx, const int *owner, hdd_sweep_results *r, hdd_error *err);
+} hdd_sweep_comm;
+
+/* ---- The sweep job (`hddyn sweep`): plan + target -> points run, resumable -> results.csv
+ * and plots ---- */
+typedef struct hdd_sweep_job hdd_sweep_job;
+
+typedef struct hdd_sweep_job_opts {
+    const char *const *params; /* "KEY=SPEC" (hdd_sweep_plan_add), nparams of them (at least one) */
+    size_t nparams;
+    size_t samples;        /* Monte Carlo samples per grid point (0: no Monte Carlo parameter) */
+    uint64_t seed;         /* of the Monte Carlo draws (default 1) */
+    int threads;           /* OpenMP threads per rank (0: the OpenMP default; hdd_sweep_threads) */
+    const char *plots;     /* metrics to plot, "a,b" (at most 16), "none"; NULL: the target's default */
+    /* The directory of the resume policy: DIR/sweep.json (the sweep's identity) and
+     * DIR/journal.* (every finished point, committed as it finishes). NULL: the sweep runs in
+     * memory (no manifest, no journal, no resume). A fresh start removes DIR's old journals and
+     * results.csv, and is refused (HDD_EUSAGE) when DIR holds an unfinished sweep (a manifest
+     * and no results.csv), so that a forgotten resume cannot throw work away. */
+    const char *dir;
+    int resume;            /* continue the sweep in dir: it must be the same sweep (HDD_EPARSE otherwise) */
+    double sync_interval;  /* seconds between fdatasync of the journal (default 0.1; 0: every point) */
+    const hdd_sweep_comm *comm; /* NULL: one process. Copied; comm->ctx must outlive the job */
+} hdd_sweep_job_opts;
+
+/* The defaults: no parameters, seed 1, sync_interval 0.1, everything else 0 / NULL. */
+void hdd_sweep_job_opts_default(hdd_sweep_job_opts *o);
+
+/* Progress of a run: `done` of the sweep's `total` points are finished (those found in the
+ * journal included; under several ranks, an estimate: rank 0's count times the rank count).
+ * Called on the calling thread or one worker thread at a time: once before the first point
+ * runs, then at most every 0.2 s, and at the end. */
+typedef void (*hdd_sweep_progress_fn)(void *ud, size_t done, size_t total);
+
+/* Makes the job of `hddyn sweep FILE --set ... --param ...` over the actuator: reads the base
+ * scenario (file may be NULL: the built-in base; nsets --set overrides, copied), builds and
+ * checks the plan (every point a valid actuator run), the plot list and the identity. Touches
+ * no file. Errors: HDD_EPARSE (file:line, --set, --param, a bad point), HDD_EUSAGE (--plot: an
+ * unknown or repeated metric), HDD_ELIMIT (too many points), HDD_EIO, HDD_ENOMEM. */
+int hdd_sweep_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_sweep_job_opts *o,
+                         hdd_sweep_job **out, hdd_error *err);
+/* The same over any target (borrowed: it and what it points at must outlive the job). */
+int hdd_sweep_job_create_target(const hdd_sweep_target *t, const hdd_sweep_job_opts *o, hdd_sweep_job **out,
+                                hdd_error *err);
+/* Runs the sweep: the resume policy of opts.dir (above), the journal of what is already done,
+ * the remaining points on opts.threads threads (and the ranks), every finished point
+ * journaled, and rank 0 collects them. cancel (may be NULL; a signal handler may set it) is
+ * polled: when it is set before the run, nothing is touched; during the run the points in
+ * flight finish and are journaled. progress may be NULL. Returns 0 when every point ran (some
+ * may have failed: hdd_sweep_job_nfailed), HDD_EINTR when cancelled (resume it), the resume
+ * policy's errors (HDD_EUSAGE, HDD_EPARSE: nothing touched), HDD_EIO, HDD_ENOMEM; under several
+ * ranks, the worst status of any rank on every rank (err holds this rank's message, if any). */
+int hdd_sweep_job_run(hdd_sweep_job *job, const volatile hdd_cancel_flag *cancel, hdd_sweep_progress_fn progress,
+                      void *progress_ud, hdd_error *err);
+/* Writes results.csv (hdd_sweep_write_csv) and a plot <metric>.png per plotted metric (against
+ * the one varying grid parameter, or a colour map over two) into os, which the caller commits.
+ * A Monte Carlo sweep, more than two varying parameters or a parameter of words get no plots
+ * (hdd_sweep_job_notes says so). On ranks other than 0 it writes nothing. After a run that
+ * returned 0; HDD_EINVAL otherwise. */
+int hdd_sweep_job_write(const hdd_sweep_job *job, hdd_outset *os, hdd_error *err);
+
+/* Results and what the caller reports. Owned by the job. */
+const hdd_sweep_plan *hdd_sweep_job_plan(const hdd_sweep_job *job);
+const hdd_sweep_model *hdd_sweep_job_model(const hdd_sweep_job *job);
+/* The table (complete on rank 0 after a run that returned 0; partial before). */
+const hdd_sweep_results *hdd_sweep_job_results(const hdd_sweep_job *job);
+size_t hdd_sweep_job_npoints(const hdd_sweep_job *job);
+/* Points found done in the journal when the run started (a resume). */
+size_t hdd_sweep_job_resumed(const hdd_sweep_job *job);
+/* Points whose evaluation failed (status column), on every rank after a run that returned 0. */
+size_t hdd_sweep_job_nfailed(const hdd_sweep_job *job);
+/* The message of this rank's first failed point (code 0 when none failed here). */
+const hdd_error *hdd_sweep_job_point_error(const hdd_sweep_job *job);
+/* Why plots asked for are not drawn (a Monte Carlo sweep, ...): *notes receives the sentences
+ * (without the program's name); returns their number (0 or 1). */
+size_t hdd_sweep_job_notes(const hdd_sweep_job *job, const char *const **notes);
+/* The base scenario's plausibility warnings (the target's). */
+size_t hdd_sweep_job_warnings(const hdd_sweep_job *job, const char *const **w);
+/* The identity text recorded in sweep.json (hdd_sweep_identity). */
+const char *hdd_sweep_job_identity(const hdd_sweep_job *job);
+/* Frees the job and everything it owns; NULL is allowed. */
+void hdd_sweep_job_free(hdd_sweep_job *job);
 
 #ifdef __cplusplus
 }

@@ -446,3 +446,23 @@ int hdd_sweep_actuator_params(const hdd_sweep_actuator *a, const char *const *as
     hdd_scenario_free(sc);
     return rc;
 }
+
+static int target_check(const void *ctx, const hdd_sweep_plan *p, hdd_error *err)
+{
+    return hdd_sweep_actuator_check(ctx, p, err);
+}
+
+void hdd_sweep_actuator_target(const hdd_sweep_actuator *a, hdd_sweep_target *t)
+{
+    size_t nk;
+    memset(t, 0, sizeof *t);
+    t->model = &a->model;
+    t->keys = hdd_actuator_keys(&nk);
+    t->nkeys = nk;
+    t->base = a->base;
+    t->default_plots = "max_abs_Eh,max_abs_Yp";
+    t->check = target_check;
+    t->check_ctx = a;
+    t->warnings = (const char *const *)a->warnings;
+    t->nwarnings = a->nwarnings;
+}

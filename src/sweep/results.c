@@ -1,4 +1,5 @@
-/* results.c: the sweep's results table (one row of metrics per point, by point index) and
+/* results.c: the sweep's results table (one row of metrics per point, by point index; an object
+ * created and freed as a whole) and
  * its CSV writer. Rows are written in point order from the table, so the file's bytes do not
  * depend on the order in which points finished, on the thread count or on the MPI ranks. */
 #include <math.h>
@@ -6,9 +7,11 @@
 
 #include "hddyn/sweep.h"
 
-int hdd_sweep_results_init(hdd_sweep_results *r, size_t npoints, size_t nmetrics, hdd_error *err)
+int hdd_sweep_results_create(size_t npoints, size_t nmetrics, hdd_sweep_results **out, hdd_error *err)
 {
-    memset(r, 0, sizeof *r);
+    *out = NULL;
+    hdd_sweep_results *r = hdd_calloc(1, sizeof *r);
+    if (!r) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sweep results: out of memory (%zu points)", npoints);
     r->npoints = npoints;
     r->nmetrics = nmetrics;
     r->metrics = hdd_malloc((npoints * nmetrics > 0 ? npoints * nmetrics : 1) * sizeof *r->metrics);
@@ -20,6 +23,7 @@ int hdd_sweep_results_init(hdd_sweep_results *r, size_t npoints, size_t nmetrics
     }
     for (size_t i = 0; i < npoints * nmetrics; i++)
         r->metrics[i] = NAN;
+    *out = r;
     return HDD_OK;
 }
 
@@ -29,7 +33,7 @@ void hdd_sweep_results_free(hdd_sweep_results *r)
     hdd_free(r->metrics);
     hdd_free(r->status);
     hdd_free(r->done);
-    memset(r, 0, sizeof *r);
+    hdd_free(r);
 }
 
 size_t hdd_sweep_results_count_done(const hdd_sweep_results *r)

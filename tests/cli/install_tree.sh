@@ -1,5 +1,5 @@
 # install_tree.sh: `cmake --install` into a temporary prefix gives a tree a user can build
-# against: the C examples (examples/c) built by pkg-config (shared and --static) and by
+# against: the C examples (examples/c: actuator_run, spindle_modes, sweep_run) built by pkg-config (shared and --static) and by
 # CMake's find_package(hddyn) (hddyn::hddyn and hddyn::hddyn_static) run and print the
 # thesis's numbers; the installed program and man page work; the shared library exports only
 # hdd_* names and carries its SONAME.
@@ -56,11 +56,26 @@ cc "$ex/spindle_modes.c" -static-libgcc $(pkg-config --cflags hddyn) -o "$T/sp_s
   "$libdir/libhddyn.a" $(pkg-config --static --libs-only-other --libs-only-l hddyn | sed 's/-lhddyn//') 2>"$T/cc2.log" \
   && "$T/sp_static" >"$T/sp_static.out" && check_spindle "$T/sp_static.out" && ok "pkg-config --static: spindle_modes" \
   || { cat "$T/cc2.log"; fail "pkg-config static build/run"; }
+check_sweep() { # output: the sweep job gives the actuator example's clearances their types
+  python3 - "$1" <<'PY'
+import sys
+rows = [l.split() for l in open(sys.argv[1]).read().splitlines()[1:]]
+assert len(rows) == 3, rows
+assert rows[0][0] == "0" and rows[0][-1] == "sinusoidal", rows[0]
+assert rows[2][-1] == "high_frequency_impact" and float(rows[2][1]) > float(rows[0][1]), rows[2]
+PY
+}
+cc "$ex/sweep_run.c" $(pkg-config --cflags --libs hddyn) -Wl,-rpath,"$libdir" -o "$T/sw_pc" 2>"$T/cc3.log" \
+  && "$T/sw_pc" "$T/sw_out" >"$T/sw_pc.out" 2>/dev/null && check_sweep "$T/sw_pc.out" && [ -s "$T/sw_out/results.csv" ] \
+  && [ -s "$T/sw_out/sweep.json" ] && ok "pkg-config, shared: sweep_run (job, results.csv, manifest)" \
+  || { cat "$T/cc3.log" "$T/sw_pc.out"; fail "pkg-config sweep_run build/run"; }
 cmake -S "$ex" -B "$T/exb" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_RPATH="$libdir" >"$T/cm.log" 2>&1 \
   && cmake --build "$T/exb" >>"$T/cm.log" 2>&1 && ok "CMake find_package(hddyn) build" || { tail -30 "$T/cm.log"; fail "cmake build"; finish; }
 "$T/exb/actuator_run" >"$T/a1.out" && check_actuator "$T/a1.out" && ok "CMake hddyn::hddyn: actuator_run" || fail "cmake shared run"
 "$T/exb/actuator_run_static" >"$T/a2.out" && check_actuator "$T/a2.out" && ok "CMake hddyn::hddyn_static: actuator_run" || fail "cmake static run"
 "$T/exb/spindle_modes" >"$T/s1.out" && check_spindle "$T/s1.out" && ok "CMake: spindle_modes" || fail "cmake spindle"
+"$T/exb/sweep_run" >"$T/sw1.out" 2>/dev/null && check_sweep "$T/sw1.out" && cmp -s "$T/sw1.out" "$T/sw_pc.out" \
+  && ok "CMake: sweep_run, in memory, as by pkg-config" || fail "cmake sweep_run"
 cmp -s "$T/a1.out" "$T/a2.out" && ok "shared and static give the same numbers" || fail "shared/static differ"
 "$T/exb/spindle_modes" /nonexistent.ini 2>"$T/e.err"; rc=$?
 [ $rc -eq 2 ] && grep -q nonexistent "$T/e.err" && ok "example reports a bad file (exit 2)" || fail "bad file rc=$rc"

@@ -301,28 +301,28 @@ static void test_run_threads_deterministic(void **state)
     hdd_sweep_plan *p = plan_of(args, 2, 0, 0);
     char *csv[3];
     for (int t = 1; t <= 3; t++) {
-        hdd_sweep_results r;
+        hdd_sweep_results *r = NULL;
         hdd_error err, perr;
         hdd_error_clear(&err);
         hdd_error_clear(&perr);
-        assert_int_equal(hdd_sweep_results_init(&r, hdd_sweep_plan_npoints(p), 3, &err), 0);
+        assert_int_equal(hdd_sweep_results_create(hdd_sweep_plan_npoints(p), 3, &r, &err), 0);
         hdd_sweep_run_opts o;
         memset(&o, 0, sizeof o);
         o.threads = t;
         o.point_error = &perr;
-        assert_int_equal(hdd_sweep_run(p, &toy, &o, &r, &err), 0);
-        assert_int_equal(hdd_sweep_results_count_done(&r), 123);
+        assert_int_equal(hdd_sweep_run(p, &toy, &o, r, &err), 0);
+        assert_int_equal(hdd_sweep_results_count_done(r), 123);
         /* points with Omega2 = 2000 fail and are recorded as failed, not as numbers */
         for (size_t i = 0; i < 123; i++) {
             double s = hdd_sweep_plan_value(p, i, 0) + hdd_sweep_plan_value(p, i, 1);
             if (hdd_sweep_plan_grid_index(p, i, 1) == 2)
-                assert_int_equal(r.status[i], HDD_ENOCONV);
+                assert_int_equal(r->status[i], HDD_ENOCONV);
             else
-                assert_true(r.metrics[i * 3] == s);
+                assert_true(r->metrics[i * 3] == s);
         }
         assert_int_equal(perr.code, HDD_ENOCONV);
-        csv[t - 1] = csv_of(p, &r);
-        hdd_sweep_results_free(&r);
+        csv[t - 1] = csv_of(p, r);
+        hdd_sweep_results_free(r);
     }
     assert_string_equal(csv[0], csv[1]);
     assert_string_equal(csv[0], csv[2]);
@@ -356,8 +356,8 @@ static void test_journal_resume(void **state)
     /* run points 0..5 into the journal, then tear the last record */
     hdd_sweep_journal *j;
     assert_int_equal(hdd_sweep_journal_open(dir, "0", fp, 3, 1, 0.0, &j, &err), 0);
-    hdd_sweep_results r;
-    assert_int_equal(hdd_sweep_results_init(&r, 10, 3, &err), 0);
+    hdd_sweep_results *r = NULL;
+    assert_int_equal(hdd_sweep_results_create(10, 3, &r, &err), 0);
     size_t first[] = {0, 1, 2, 3, 4, 5};
     hdd_sweep_run_opts o;
     memset(&o, 0, sizeof o);
@@ -365,9 +365,9 @@ static void test_journal_resume(void **state)
     o.points = first;
     o.npoints = 6;
     o.journal = j;
-    assert_int_equal(hdd_sweep_run(p, &toy, &o, &r, &err), 0);
+    assert_int_equal(hdd_sweep_run(p, &toy, &o, r, &err), 0);
     assert_int_equal(hdd_sweep_journal_close(j, &err), 0);
-    hdd_sweep_results_free(&r);
+    hdd_sweep_results_free(r);
     char path[600];
     snprintf(path, sizeof path, "%s/journal.0", dir);
     struct stat st;
@@ -377,37 +377,37 @@ static void test_journal_resume(void **state)
     assert_int_equal(truncate(path, (off_t)(32 + 5 * rec + 7)), 0); /* killed mid-write */
 
     /* reload: five points survive, the torn one is dropped */
-    assert_int_equal(hdd_sweep_results_init(&r, 10, 3, &err), 0);
+    assert_int_equal(hdd_sweep_results_create(10, 3, &r, &err), 0);
     size_t loaded;
-    assert_int_equal(hdd_sweep_journal_load_dir(dir, fp, &r, &loaded, &err), 0);
+    assert_int_equal(hdd_sweep_journal_load_dir(dir, fp, r, &loaded, &err), 0);
     assert_int_equal(loaded, 5);
-    assert_int_equal(hdd_sweep_results_count_done(&r), 5); /* the torn record's point is not done */
+    assert_int_equal(hdd_sweep_results_count_done(r), 5); /* the torn record's point is not done */
     /* another sweep's fingerprint is refused */
-    hdd_sweep_results r2;
-    assert_int_equal(hdd_sweep_results_init(&r2, 10, 3, &err), 0);
-    assert_int_equal(hdd_sweep_journal_load_dir(dir, fp + 1, &r2, NULL, &err), HDD_EPARSE);
-    hdd_sweep_results_free(&r2);
+    hdd_sweep_results *r2 = NULL;
+    assert_int_equal(hdd_sweep_results_create(10, 3, &r2, &err), 0);
+    assert_int_equal(hdd_sweep_journal_load_dir(dir, fp + 1, r2, NULL, &err), HDD_EPARSE);
+    hdd_sweep_results_free(r2);
     hdd_error_clear(&err);
     /* resume: reopen (cuts the torn tail), run the rest, compare with an uninterrupted run */
     assert_int_equal(hdd_sweep_journal_open(dir, "0", fp, 3, 0, 0.0, &j, &err), 0);
     memset(&o, 0, sizeof o);
     o.threads = 2;
     o.journal = j;
-    assert_int_equal(hdd_sweep_run(p, &toy, &o, &r, &err), 0);
+    assert_int_equal(hdd_sweep_run(p, &toy, &o, r, &err), 0);
     assert_int_equal(hdd_sweep_journal_close(j, &err), 0);
     assert_int_equal(stat(path, &st), 0);
     assert_int_equal((size_t)st.st_size, 32 + 10 * rec); /* no point repeated */
-    char *resumed = csv_of(p, &r);
-    hdd_sweep_results_free(&r);
+    char *resumed = csv_of(p, r);
+    hdd_sweep_results_free(r);
 
-    assert_int_equal(hdd_sweep_results_init(&r, 10, 3, &err), 0);
+    assert_int_equal(hdd_sweep_results_create(10, 3, &r, &err), 0);
     memset(&o, 0, sizeof o);
-    assert_int_equal(hdd_sweep_run(p, &toy, &o, &r, &err), 0);
-    char *whole = csv_of(p, &r);
+    assert_int_equal(hdd_sweep_run(p, &toy, &o, r, &err), 0);
+    char *whole = csv_of(p, r);
     assert_string_equal(resumed, whole);
     free(resumed);
     free(whole);
-    hdd_sweep_results_free(&r);
+    hdd_sweep_results_free(r);
 
     /* a journal of another sweep is not appended to */
     assert_int_equal(hdd_sweep_journal_open(dir, "0", fp + 1, 3, 0, 0.0, &j, &err), HDD_EPARSE);
@@ -453,20 +453,20 @@ static void test_cancel(void **state)
     hdd_sweep_plan *p = plan_of(args, 1, 0, 0);
     hdd_error err;
     hdd_error_clear(&err);
-    hdd_sweep_results r;
-    assert_int_equal(hdd_sweep_results_init(&r, 10, 3, &err), 0);
+    hdd_sweep_results *r = NULL;
+    assert_int_equal(hdd_sweep_results_create(10, 3, &r, &err), 0);
     volatile sig_atomic_t cancel = 1;
     hdd_sweep_run_opts o;
     memset(&o, 0, sizeof o);
     o.cancel = &cancel;
-    assert_int_equal(hdd_sweep_run(p, &toy, &o, &r, &err), HDD_EINTR);
-    assert_int_equal(hdd_sweep_results_count_done(&r), 0);
+    assert_int_equal(hdd_sweep_run(p, &toy, &o, r, &err), HDD_EINTR);
+    assert_int_equal(hdd_sweep_results_count_done(r), 0);
     /* an incomplete table is not written */
     FILE *f = fopen("/dev/null", "w");
     hdd_error_clear(&err);
-    assert_int_equal(hdd_sweep_write_csv(f, p, &toy, &r, &err), HDD_EINVAL);
+    assert_int_equal(hdd_sweep_write_csv(f, p, &toy, r, &err), HDD_EINVAL);
     fclose(f);
-    hdd_sweep_results_free(&r);
+    hdd_sweep_results_free(r);
     hdd_sweep_plan_free(p);
 }
 
