@@ -106,7 +106,7 @@ char *hdd_strdupf(const char *fmt, ...)
 char *hdd_vstrdupf(const char *fmt, va_list ap);
 
 /* Writes into buf (at most len bytes, always terminated) which BLAS implementation this
- * process runs with: the file that provides dgemm_ (symlinks resolved, e.g. Debian's
+ * process runs with: the file that provides cblas_dgemm (symlinks resolved, e.g. Debian's
  * alternatives) and, for OpenBLAS, its build configuration and the kernel chosen for this CPU. */
 void hdd_blas_describe(char *buf, size_t len);
 

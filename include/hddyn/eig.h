@@ -6,7 +6,10 @@
  * structures) is handled by the shift. Sparse: ARPACK dsaupd/dseupd in shift-invert mode
  * (mode 3, B = M) on a CHOLMOD factorisation of K - sigma M (supernodal LL^T; simplicial
  * LDL^T when K - sigma M is not positive definite, i.e. a shift inside the spectrum).
- * Eigenvectors come back M-orthonormal (X^T M X = I). */
+ * Eigenvectors come back M-orthonormal (X^T M X = I).
+ *
+ * Beside them, the eigenvalues of a small real general matrix (hdd_eig_values, LAPACK dgeev):
+ * the one wrapper the regime, Floquet and plant analyses share. */
 #ifndef HDDYN_EIG_H
 #define HDDYN_EIG_H
 
@@ -53,6 +56,15 @@ typedef struct hdd_eig_sparse_info {
 int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const double *Kval, const double *Mval,
                    double sigma, size_t nev, const hdd_eig_sparse_opts *opt, double *lambda, double *X, size_t ldx,
                    hdd_eig_sparse_info *info, hdd_error *err);
+
+/* Largest order hdd_eig_values accepts (its copy of A and its workspace are on the stack). */
+#define HDD_EIG_VALUES_STACK 64
+
+/* Eigenvalues wr[k] + i wi[k] (k < n) of the real n x n matrix A (column-major, leading
+ * dimension n; A is read only) by LAPACK dgeev without eigenvectors, in dgeev's order (a
+ * complex pair adjacent, positive imaginary part first). Allocates nothing. Codes: HDD_EINVAL
+ * (n is 0 or above HDD_EIG_VALUES_STACK), HDD_ELAPACK (the QR iteration did not converge). */
+int hdd_eig_values(size_t n, const double *A, double *wr, double *wi, hdd_error *err);
 
 #ifdef __cplusplus
 }

@@ -34,9 +34,6 @@ typedef struct hdd_stability_mode {
     double damping_ratio;  /* -re / |lambda|; NAN for lambda = 0 (the free-flight drift mode) */
 } hdd_stability_mode;
 
-/* Eigenvalues of a real 4x4 column-major matrix (LAPACK dgeev). 0 or HDD_ELAPACK. */
-int hdd_stability_eig4(const double A[16], double re[4], double im[4], hdd_error *err);
-
 /* The four modes of regime `side` (-1, 0, +1), sorted by natural frequency, descending.
  * Returns 0 or the error of hdd_actuator_regime_get / dgeev. */
 int hdd_stability_modes(const hdd_actuator_params *p, int side, hdd_stability_mode m[4], hdd_error *err);

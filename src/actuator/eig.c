@@ -12,30 +12,14 @@
 #include <math.h>
 #include <string.h>
 
+#include "hddyn/eig.h"
 #include "internal.h"
-
-extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr,
-                   double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr, double *work, const int *lwork,
-                   int *info);
-
-/* Eigenvalues of a real 4x4 column-major matrix. */
-static int eig4(const double A[16], double wr[4], double wi[4], hdd_error *err)
-{
-    double a[16], work[64], dummy[1];
-    memcpy(a, A, sizeof a);
-    int n = 4, one = 1, lwork = 64, info = 0;
-    dgeev_("N", "N", &n, a, &n, wr, wi, dummy, &one, dummy, &one, work, &lwork, &info);
-    if (info != 0)
-        return hdd_error_set(err, HDD_ELAPACK, NULL, 0,
-                             "actuator: dgeev failed (info %d): eigenvalues did not converge", info);
-    return HDD_OK;
-}
 
 int act_regime_eig_A(const double A[16], double rpm, act_regime_eig *out, hdd_error *err)
 {
     if (!hdd_all_finite(A, 16))
         return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "actuator: regime matrix is not finite");
-    int rc = eig4(A, out->re, out->im, err);
+    int rc = hdd_eig_values(4, A, out->re, out->im, err);
     if (rc) return rc;
     double scale = 0;
     for (int k = 0; k < 16; k++)

@@ -4,20 +4,17 @@
  * through update-alternatives to whichever implementation is installed and selected
  * (reference BLAS, OpenBLAS serial/pthread, BLIS, ...). The FE solver's speed depends on it
  * by a factor of two or more, so results that carry timings say which one was used. The
- * library that provides dgemm_ is found with dladdr; OpenBLAS also describes its build and
- * the kernel it chose for this CPU. */
+ * library that provides the BLAS (cblas_dgemm) is found with dladdr; OpenBLAS also describes
+ * its build and the kernel it chose for this CPU. */
 #define _GNU_SOURCE
 #include "hddyn/core.h"
 
+#include <cblas.h>
 #include <dlfcn.h>
 #include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k, const double *alpha,
-            const double *a, const int *lda, const double *b, const int *ldb, const double *beta, double *c,
-            const int *ldc);
 
 typedef char *(*openblas_str_fn)(void);
 
@@ -26,13 +23,14 @@ void hdd_blas_describe(char *buf, size_t len)
     if (!buf || len == 0) return;
     Dl_info info;
     memset(&info, 0, sizeof info);
-    /* the function pointer is converted through a union: ISO C has no object <-> function
-     * pointer conversion, POSIX dladdr takes the address as void * */
+    /* cblas_dgemm: every libblas.so.3 of Debian's alternatives provides the CBLAS names beside
+     * the Fortran ones. The function pointer is converted through a union: ISO C has no object
+     * <-> function pointer conversion, POSIX dladdr takes the address as void * */
     union {
         void (*fn)(void);
         void *obj;
     } addr;
-    addr.fn = (void (*)(void))dgemm_;
+    addr.fn = (void (*)(void))cblas_dgemm;
     const char *path = dladdr(addr.obj, &info) && info.dli_fname ? info.dli_fname : "unknown library";
     /* the loader names the library by the path it opened (libblas.so.3, an alternatives
      * symlink); its target names the implementation */

@@ -11,15 +11,10 @@
  */
 #include "hddyn/expm.h"
 
+#include <cblas.h>
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
-
-/* BLAS / LAPACK (Fortran interface, 32-bit integers as in Debian's reference builds). */
-extern void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k, const double *alpha,
-                   const double *a, const int *lda, const double *b, const int *ldb, const double *beta, double *c,
-                   const int *ldc);
-extern void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b, const int *ldb,
-                   int *info);
 
 enum { NMAT = 9 };
 
@@ -27,7 +22,7 @@ struct hdd_expm_work {
     size_t nmax;
     double *m[NMAT]; /* nmax*nmax each: scaled A, A2, A4, A6, U, V, T1, T2, augmented input */
     double *aug_out;
-    int *ipiv;
+    lapack_int *ipiv;
 };
 
 int hdd_expm_work_create(size_t nmax, hdd_expm_work **out, hdd_error *err)
@@ -42,7 +37,7 @@ int hdd_expm_work_create(size_t nmax, hdd_expm_work **out, hdd_error *err)
         if (!w->m[i]) goto fail;
     }
     w->aug_out = hdd_calloc(nmax * nmax, sizeof(double));
-    w->ipiv = hdd_calloc(nmax, sizeof(int));
+    w->ipiv = hdd_calloc(nmax, sizeof(lapack_int));
     if (!w->aug_out || !w->ipiv) goto fail;
     *out = w;
     return HDD_OK;
@@ -63,8 +58,7 @@ void hdd_expm_work_free(hdd_expm_work *w)
 /* C = A B, all n x n with leading dimension n. */
 static void mul(int n, const double *A, const double *B, double *C)
 {
-    const double one = 1.0, zero = 0.0;
-    dgemm_("N", "N", &n, &n, &n, &one, A, &n, B, &n, &zero, C, &n);
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, n, n, n, 1.0, A, n, B, n, 0.0, C, n);
 }
 
 static double norm1(size_t n, const double *A)
@@ -155,8 +149,8 @@ static int expm_dense(hdd_expm_work *w, int n, const double *X, double *E, hdd_e
         T1[i] = V[i] - U[i];
         E[i] = V[i] + U[i];
     }
-    int info = 0;
-    dgesv_(&n, &n, T1, &n, w->ipiv, E, &n, &info);
+    /* the _work interface neither allocates nor scans the input for NaN */
+    lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, n, T1, n, w->ipiv, E, n);
     if (info > 0) return hdd_error_set(err, HDD_ESINGULAR, NULL, 0, "expm: Pade denominator is singular");
     if (info < 0) return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "expm: dgesv argument %d", -info);
     for (int k = 0; k < s; k++) {
@@ -216,10 +210,10 @@ int hdd_expm_const(hdd_expm_work *w, size_t n, const double *A, size_t lda, doub
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "expm: workspace too small for the constant-forcing form");
     /* B = I, held in scratch matrix m[7]: hdd_expm_block copies it into the augmented
      * matrix before expm_dense reuses m[7]. */
-    double *I = w->m[7];
-    memset(I, 0, n * n * sizeof *I);
-    for (size_t i = 0; i < n; i++) I[i + n * i] = 1.0;
-    return hdd_expm_block(w, n, n, A, lda, I, n, NULL, n, t, Phi, ldphi, Gamma, ldg, err);
+    double *Id = w->m[7];
+    memset(Id, 0, n * n * sizeof *Id);
+    for (size_t i = 0; i < n; i++) Id[i + n * i] = 1.0;
+    return hdd_expm_block(w, n, n, A, lda, Id, n, NULL, n, t, Phi, ldphi, Gamma, ldg, err);
 }
 
 int hdd_expm_harmonic(hdd_expm_work *w, size_t n, const double *A, size_t lda, const double *B, size_t ldb,

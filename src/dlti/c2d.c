@@ -12,15 +12,12 @@
  * augmented [[A, B], [0, 0]] t (Van Loan 1978, expm.h). */
 #include "hddyn/dlti.h"
 
+#include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
 #include "hddyn/expm.h"
-
-extern void dgemm_(const char *ta, const char *tb, const int *m, const int *n, const int *k, const double *alpha,
-                   const double *a, const int *lda, const double *b, const int *ldb, const double *beta, double *c,
-                   const int *ldc);
 
 int hdd_dlti_c2d_zoh(const hdd_dlti *gc, double ts, double delay, hdd_dlti **out, hdd_error *err)
 {
@@ -96,9 +93,8 @@ int hdd_dlti_c2d_zoh(const hdd_dlti *gc, double ts, double delay, hdd_dlti **out
                         dst_g[c][i + n * j] = E[i + M * (n + j)] * sc[i] / sc[n + j];
         }
         if (f > 0) {
-            int in = (int)n, im = (int)m;
-            const double one = 1.0, zero = 0.0;
-            dgemm_("N", "N", &in, &im, &in, &one, Eh, &in, Gf, &in, &zero, G1, &in);
+            const int in = (int)n, im = (int)m;
+            cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, in, im, in, 1.0, Eh, in, Gf, in, 0.0, G1, in);
         }
         for (size_t j = 0; j < n; j++)
             for (size_t i = 0; i < n; i++)

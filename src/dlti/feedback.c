@@ -9,13 +9,11 @@
  * and the states x = [xg; xk] follow xg+ = Ag xg + Bu u + Bw w, xk+ = Ak xk + Bk y. */
 #include "hddyn/dlti.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
 #include "internal.h"
-
-extern void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b, const int *ldb,
-                   int *info);
 
 int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_error *err)
 {
@@ -34,7 +32,7 @@ int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_
     double *Mw = hdd_calloc(ny * ny + 1, sizeof(double));
     double *Cyc = hdd_calloc(ny * N + 1, sizeof(double)), *Dyc = hdd_calloc(ny * m + 1, sizeof(double));
     double *Cu = hdd_calloc(nu * N + 1, sizeof(double)), *Du = hdd_calloc(nu * m + 1, sizeof(double));
-    int *ipiv = hdd_calloc(ny + 1, sizeof(int));
+    lapack_int *ipiv = hdd_calloc(ny + 1, sizeof(lapack_int));
     int rc;
     if (!Mw || !Cyc || !Dyc || !Cu || !Du || !ipiv) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dlti: out of memory");
@@ -53,20 +51,18 @@ int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_
         for (size_t i = 0; i < ny; i++)
             Dyc[i + ny * j] = g->D[i + gp * j];
     if (ny > 0) {
-        int in = (int)ny, nrhs, info, ld = (int)ny;
+        const lapack_int in = (lapack_int)ny;
+        lapack_int info = 0;
         double *Mc = hdd_calloc(ny * ny, sizeof(double));
         if (!Mc) {
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dlti: out of memory");
             goto done;
         }
         memcpy(Mc, Mw, ny * ny * sizeof(double));
-        nrhs = (int)N;
-        info = 0;
-        if (N > 0) dgesv_(&in, &nrhs, Mc, &ld, ipiv, Cyc, &ld, &info);
+        if (N > 0) info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, in, (lapack_int)N, Mc, in, ipiv, Cyc, in);
         if (info == 0) {
             memcpy(Mc, Mw, ny * ny * sizeof(double));
-            nrhs = (int)m;
-            dgesv_(&in, &nrhs, Mc, &ld, ipiv, Dyc, &ld, &info);
+            info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, in, (lapack_int)m, Mc, in, ipiv, Dyc, in);
         }
         hdd_free(Mc);
         if (info != 0) {

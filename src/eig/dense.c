@@ -6,14 +6,9 @@
  * M-normalised. dsygvx computes only the wanted eigenvectors (RANGE = 'I'). */
 #include "hddyn/eig.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
-
-extern void dsygvx_(const int *itype, const char *jobz, const char *range, const char *uplo, const int *n, double *a,
-                    const int *lda, double *b, const int *ldb, const double *vl, const double *vu, const int *il,
-                    const int *iu, const double *abstol, int *m, double *w, double *z, const int *ldz, double *work,
-                    const int *lwork, int *iwork, int *ifail, int *info, size_t, size_t, size_t);
-extern double dlamch_(const char *cmach, size_t);
 
 int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double sigma, size_t nev, double *lambda,
                   double *X, size_t ldx, hdd_error *err)
@@ -21,10 +16,10 @@ int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double 
     if (n == 0 || nev == 0 || nev > n || ld < n || ldx < n || n > 46000)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "dense eigensolver: bad sizes (n %zu, nev %zu)", n, nev);
     int rc = HDD_OK;
-    int N = (int)n, one = 1, il = (int)(n - nev + 1), iu = (int)n, mfound = 0, info = 0, lwork = -1;
+    lapack_int N = (lapack_int)n, il = (lapack_int)(n - nev + 1), iu = (lapack_int)n, mfound = 0, info = 0, lwork = -1;
     double *A = hdd_malloc(n * n * sizeof *A), *B = hdd_malloc(n * n * sizeof *B);
     double *W = hdd_malloc(n * sizeof *W), *Z = hdd_malloc(n * nev * sizeof *Z), *work = NULL;
-    int *iwork = hdd_malloc(5 * n * sizeof *iwork), *ifail = hdd_malloc(n * sizeof *ifail);
+    lapack_int *iwork = hdd_malloc(5 * n * sizeof *iwork), *ifail = hdd_malloc(n * sizeof *ifail);
     if (!A || !B || !W || !Z || !iwork || !ifail) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dense eigensolver: out of memory (n = %zu)", n);
         goto done;
@@ -34,18 +29,19 @@ int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double 
             A[j * n + i] = M[j * ld + i];
             B[j * n + i] = K[j * ld + i] - sigma * M[j * ld + i];
         }
-    double vl = 0, vu = 0, abstol = 2 * dlamch_("S", 1), wq = 0;
-    dsygvx_(&one, "V", "I", "U", &N, A, &N, B, &N, &vl, &vu, &il, &iu, &abstol, &mfound, W, Z, &N, &wq, &lwork, iwork,
-            ifail, &info, 1, 1, 1);
-    lwork = (int)wq;
+    /* the _work interface: the workspace is ours (hdd_malloc), LAPACKE allocates nothing */
+    double vl = 0, vu = 0, abstol = 2 * LAPACKE_dlamch('S'), wq = 0;
+    info = LAPACKE_dsygvx_work(LAPACK_COL_MAJOR, 1, 'V', 'I', 'U', N, A, N, B, N, vl, vu, il, iu, abstol, &mfound, W,
+                               Z, N, &wq, lwork, iwork, ifail);
+    lwork = (lapack_int)wq;
     if (lwork < 8 * N) lwork = 8 * N;
     work = hdd_malloc((size_t)lwork * sizeof *work);
     if (!work) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dense eigensolver: out of memory");
         goto done;
     }
-    dsygvx_(&one, "V", "I", "U", &N, A, &N, B, &N, &vl, &vu, &il, &iu, &abstol, &mfound, W, Z, &N, work, &lwork, iwork,
-            ifail, &info, 1, 1, 1);
+    info = LAPACKE_dsygvx_work(LAPACK_COL_MAJOR, 1, 'V', 'I', 'U', N, A, N, B, N, vl, vu, il, iu, abstol, &mfound, W,
+                               Z, N, work, lwork, iwork, ifail);
     if (info > N) {
         rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
                            "dense eigensolver: K - sigma M is not positive definite (sigma = %g, minor %d)", sigma,

@@ -2,12 +2,12 @@
  * beside printed, Figs. 2.3-2.31 regenerated with the exact (event-located matrix-exponential)
  * method, and conclusions 1-5 checked against computed numbers. Each figure's run is exactly
  * `hddyn actuator --set ...` with the settings shown in its caption. */
-#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "hddyn/actuator.h"
+#include "hddyn/eig.h"
 #include "hddyn/plot.h"
 #include "reproduce_internal.h"
 
@@ -50,10 +50,9 @@ static int contact_freqs(const hdd_actuator_params *p, double *fhi, double *flo,
     hdd_actuator_regime g;
     int rc = hdd_actuator_regime_get(p, +1, &g, err);
     if (rc) return rc;
-    double A[16], wr[4], wi[4];
-    memcpy(A, g.A, sizeof A);
-    lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', 4, A, 4, wr, wi, NULL, 1, NULL, 1);
-    if (info != 0) return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "dgeev failed (info %d)", (int)info);
+    double wr[4], wi[4];
+    rc = hdd_eig_values(4, g.A, wr, wi, err);
+    if (rc) return rc;
     /* |lambda| per revolution -> Hz: undamped natural frequency of each complex pair */
     double f[4];
     for (int i = 0; i < 4; i++) f[i] = hypot(wr[i], wi[i]) / (2 * M_PI) * p->dim.rpm / 60.0;

@@ -8,14 +8,17 @@
 #include <math.h>
 #include <string.h>
 
+/* LAPACKE's complex types named here, so that its header does not include complex.h, whose
+ * macro I clashes with fe.h's field names */
+#define LAPACK_COMPLEX_CUSTOM
+#define lapack_complex_float float _Complex
+#define lapack_complex_double double _Complex
+#include <lapacke.h>
+
 #include "pivot_internal.h"
 
 #define TWO_PI 6.283185307179586476925286766559
 
-/* LAPACK (Fortran interface: LAPACKE's header brings complex.h, whose macro I clashes with
- * fe.h's field names) */
-extern void dposv_(const char *uplo, const int *n, const int *nrhs, double *a, const int *lda, double *b,
-                   const int *ldb, int *info);
 
 void hdd_servo_pivot_params_default(hdd_servo_pivot_params *p)
 {
@@ -130,9 +133,8 @@ int hdd_servo_pivot_regime(const hdd_servo_pivot_params *p, int side, double *A,
     Q[1] = g.xc;
     for (size_t i = 0; i < p->nmodes; i++) Q[2 + i] = p->modes[i].phi_in;
     Q0[0] = dl * p->k * (double)side * p->r;
-    const int di = (int)d, nri = (int)nr;
-    int info = 0;
-    dposv_("L", &di, &nri, Mf, &di, R, &di, &info);
+    const lapack_int di = (lapack_int)d;
+    lapack_int info = LAPACKE_dposv_work(LAPACK_COL_MAJOR, 'L', di, (lapack_int)nr, Mf, di, R, di);
     if (info != 0)
         return hdd_error_set(err, HDD_ESINGULAR, NULL, 0, "pivot plant: mass matrix not positive definite (info %d)",
                              (int)info);

@@ -14,12 +14,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "hddyn/eig.h"
 #include "hddyn/expm.h"
 #include "pivot_internal.h"
-
-extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr,
-                   double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr, double *work,
-                   const int *lwork, int *info);
 
 void hdd_servo_pivot_options_default(hdd_servo_pivot_options *o)
 {
@@ -42,12 +39,9 @@ void hdd_servo_pivot_plan_free(hdd_servo_pivot_plan *pl)
 /* Largest eigenvalue modulus of A (n x n; A is copied). */
 static int largest_eig(const double *A, size_t n, double *rho, hdd_error *err)
 {
-    double a[52 * 52], wr[52], wi[52], work[52 * 8], dummy[1];
-    memcpy(a, A, n * n * sizeof *a);
-    const int ni = (int)n, one = 1, lwork = 52 * 8;
-    int info = 0;
-    dgeev_("N", "N", &ni, a, &ni, wr, wi, dummy, &one, dummy, &one, work, &lwork, &info);
-    if (info != 0) return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "pivot plant: dgeev failed (info %d)", (int)info);
+    double wr[HDD_EIG_VALUES_STACK], wi[HDD_EIG_VALUES_STACK];
+    int rc = hdd_eig_values(n, A, wr, wi, err);
+    if (rc) return rc;
     double r = 0.0;
     for (size_t i = 0; i < n; i++) r = fmax(r, hypot(wr[i], wi[i]));
     *rho = r;

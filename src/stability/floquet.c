@@ -6,19 +6,14 @@
  * over a segment is exp(A_s dtau). At a transition where Y_p crosses +-R the vector field
  * jumps (damping acts only in contact), and a perturbation that reaches the surface earlier
  * or later picks up the jump: the saltation matrix S = I + (f+ - f-) n^T / (n^T f-). */
+#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
+#include "hddyn/eig.h"
 #include "hddyn/expm.h"
 #include "hddyn/stability.h"
 
-extern void dgetrf_(const int *m, const int *n, double *a, const int *lda, int *ipiv, int *info);
-extern void dgetrs_(const char *trans, const int *n, const int *nrhs, const double *a, const int *lda,
-                    const int *ipiv, double *b, const int *ldb, int *info, size_t);
-extern double dlange_(const char *norm, const int *m, const int *n, const double *a, const int *lda, double *work,
-                      size_t);
-extern void dgecon_(const char *norm, const int *n, const double *a, const int *lda, const double *anorm,
-                    double *rcond, double *work, int *iwork, int *info, size_t);
 
 /* M - I with a reciprocal condition number below this is singular to the accuracy of M: the
  * monodromy matrix from expm over a period carries errors of 1e-13 to 1e-12 (measured: at an
@@ -219,16 +214,15 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
         }
         /* (M - I) dz = -F */
         double J[16], d[4], work[16], anorm, rcond = 0;
-        int ipiv[4], iwork[4], info = 0;
-        const int n = 4, one = 1;
+        lapack_int ipiv[4], iwork[4], info = 0;
         memcpy(J, M, sizeof J);
         for (int i = 0; i < 4; i++) {
             J[i + 4 * i] -= 1.0;
             d[i] = -F[i];
         }
-        anorm = dlange_("1", &n, &n, J, &n, work, 1);
-        dgetrf_(&n, &n, J, &n, ipiv, &info);
-        if (info == 0) dgecon_("1", &n, J, &n, &anorm, &rcond, work, iwork, &info, 1);
+        anorm = LAPACKE_dlange_work(LAPACK_COL_MAJOR, '1', 4, 4, J, 4, work);
+        info = LAPACKE_dgetrf_work(LAPACK_COL_MAJOR, 4, 4, J, 4, ipiv);
+        if (info == 0) info = LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', 4, J, 4, anorm, &rcond, work, iwork);
         if (info != 0 || !(rcond > HDD_ORBIT_RCOND_MIN)) {
             rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
                                "orbit: M - I is singular (reciprocal condition %.2g): a Floquet multiplier equals 1, "
@@ -236,7 +230,7 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
                                rcond, m);
             break;
         }
-        dgetrs_("N", &n, &one, J, &n, ipiv, d, &n, &info, 1);
+        info = LAPACKE_dgetrs_work(LAPACK_COL_MAJOR, 'N', 4, 1, J, 4, ipiv, d, 4);
         double lambda = 1.0, zt[4], Ft[4];
         for (;;) {
             for (int i = 0; i < 4; i++)
@@ -343,7 +337,7 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
                              fo->max_period, transient, m_seen ? "repeat" : "do not repeat", tried,
                              e.msg[0] ? e.msg : "Newton did not converge");
     }
-    rc = hdd_stability_eig4(out->monodromy, out->mult_re, out->mult_im, err);
+    rc = hdd_eig_values(4, out->monodromy, out->mult_re, out->mult_im, err);
     if (rc) return rc;
     /* by modulus, descending */
     for (int i = 1; i < 4; i++)

@@ -8,23 +8,7 @@
 
 #include "hddyn/stability.h"
 
-extern void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda, double *wr,
-                   double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr, double *work, const int *lwork,
-                   int *info);
-
 #define HDD_TWO_PI 6.283185307179586476925286766559
-
-int hdd_stability_eig4(const double A[16], double re[4], double im[4], hdd_error *err)
-{
-    double a[16], work[64], dummy[1];
-    memcpy(a, A, sizeof a);
-    const int n = 4, lwork = 64, one = 1;
-    int info = 0;
-    dgeev_("N", "N", &n, a, &n, re, im, dummy, &one, dummy, &one, work, &lwork, &info);
-    if (info != 0)
-        return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "dgeev failed (info %d): eigenvalues did not converge", info);
-    return HDD_OK;
-}
 
 int hdd_stability_modes(const hdd_actuator_params *p, int side, hdd_stability_mode m[4], hdd_error *err)
 {

@@ -13,6 +13,7 @@
 
 #include <cmocka.h>
 
+#include "hddyn/eig.h"
 #include "hddyn/stability.h"
 
 #define TWO_PI 6.283185307179586476925286766559
@@ -53,7 +54,7 @@ static void test_eig4(void **state)
     double re[4], im[4];
     hdd_error err;
     hdd_error_clear(&err);
-    assert_int_equal(hdd_stability_eig4(A, re, im, &err), 0);
+    assert_int_equal(hdd_eig_values(4, A, re, im, &err), 0);
     const double want_re[4] = {1, -2, -1, -1}, want_im[4] = {0, 0, 2, -2};
     for (int k = 0; k < 4; k++) {
         int found = 0;
@@ -87,7 +88,7 @@ static void test_modes_dimensional(void **state)
             A[3 + 4 * j] = (d->l2 * F[j] + d->l3 * Fm[j]) / d->J;
         }
         double re[4], im[4];
-        assert_int_equal(hdd_stability_eig4(A, re, im, &err), 0);
+        assert_int_equal(hdd_eig_values(4, A, re, im, &err), 0);
         hdd_stability_mode m[4];
         assert_int_equal(hdd_stability_modes(&p, contact, m, &err), 0);
         double rev_per_s = d->rpm / 60.0;
