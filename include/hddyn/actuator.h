@@ -334,6 +334,37 @@ int hdd_actuator_write_summary(FILE *f, const hdd_actuator_plan *plan, const hdd
 int hdd_actuator_write_outputs(hdd_outset *os, const hdd_actuator_plan *plan, const hdd_actuator_result *r,
                                int history, int plots, const char *const *warnings, size_t nwarnings, hdd_error *err);
 
+
+/* ---- The actuator job (`hddyn actuator`): scenario -> parameters, options, plan -> the run
+ * -> history.csv, events.csv, summary.json, plots ---- */
+typedef struct hdd_actuator_job hdd_actuator_job;
+
+/* Builds parameters and options from the scenario (the keys of hdd_actuator_key_table;
+ * output.history and output.plots say what write writes), records its plausibility warnings
+ * (for summary.json), and makes the plan and workspace. Errors name the key's file and line
+ * (HDD_EPARSE, also for a run larger than the plan's limits, named at solver.revolutions),
+ * HDD_ENOMEM. Computes nothing yet; sc may be freed afterwards. */
+int hdd_actuator_job_create(const hdd_scenario *sc, hdd_actuator_job **out, hdd_error *err);
+/* Runs the propagation (hdd_actuator_execute). cancel (may be NULL) is polled: HDD_EINTR.
+ * Returns 0 or the execute's failure (HDD_EUNSTABLE, HDD_ENUMERIC, ...). */
+int hdd_actuator_job_run(hdd_actuator_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
+/* Writes history.csv (output.history), events.csv, summary.json (with the warnings) and
+ * Yp.png, Eh.png (output.plots) into os, which the caller commits. After a run that returned 0;
+ * HDD_EINVAL otherwise. */
+int hdd_actuator_job_write(const hdd_actuator_job *job, hdd_outset *os, hdd_error *err);
+/* The human summary (method, parameters, steady-window metrics, classification) to f. */
+void hdd_actuator_job_print(const hdd_actuator_job *job, FILE *f);
+/* What the run found that the user must know (an unbounded R = 0 reference, events.csv holding
+ * fewer transitions than the run had): *notes receives the sentences; returns their number. */
+size_t hdd_actuator_job_notes(const hdd_actuator_job *job, const char *const **notes);
+/* The inputs and the result, owned by the job (the result after a run that returned 0, else NULL). */
+const hdd_actuator_params *hdd_actuator_job_params(const hdd_actuator_job *job);
+const hdd_actuator_options *hdd_actuator_job_options(const hdd_actuator_job *job);
+const hdd_actuator_plan *hdd_actuator_job_plan(const hdd_actuator_job *job);
+const hdd_actuator_result *hdd_actuator_job_result(const hdd_actuator_job *job);
+/* Frees the job and everything it owns; NULL is allowed. */
+void hdd_actuator_job_free(hdd_actuator_job *job);
+
 #ifdef __cplusplus
 }
 #endif

@@ -18,6 +18,7 @@
 #define HDDYN_STABILITY_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "hddyn/actuator.h"
 #include "hddyn/core.h"
@@ -95,6 +96,79 @@ int hdd_stability_map(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, int 
 int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_t transient_revs,
                               size_t nsamples, int threads, double *Yp, double *Eh, int *status, hdd_error *point_err,
                               hdd_error *err);
+
+
+/* ---- The stability job (`hddyn stability`): scenario -> modes of both regimes, and the parts
+ * asked for: a stability map, the periodic orbit and its Floquet multipliers, a bifurcation
+ * diagram, a vibration-type map -> summary.json, CSV files and plots ---- */
+
+typedef enum hdd_stability_part {
+    HDD_STABILITY_MODES = 1, /* eigenvalues of both regimes (always computed: the others refer to them) */
+    HDD_STABILITY_MAP = 2,   /* least damping ratio of the contact regime over two keys */
+    HDD_STABILITY_ORBIT = 4, /* the periodic orbit under runout and its Floquet multipliers */
+    HDD_STABILITY_BIFURCATION = 8, /* Poincare samples against one key */
+    HDD_STABILITY_VTYPE = 16       /* vibration type over two keys (a sweep of the actuator) */
+} hdd_stability_part;
+#define HDD_STABILITY_ALL 31u
+
+/* The default grids (hddyn sweep's KEY=SPEC). */
+#define HDD_STABILITY_DEF_MAP_X "servo.Omega2=lin:1:40:79"
+#define HDD_STABILITY_DEF_MAP_Y "servo.eta2=lin:0:30:61"
+#define HDD_STABILITY_DEF_BIF "bearing.R=log:1e-5:1e-1:81"
+#define HDD_STABILITY_DEF_VMAP_X "bearing.R=log:1e-5:1e-1:17"
+#define HDD_STABILITY_DEF_VMAP_Y "bearing.zeta=lin:0.02:0.3:8"
+
+typedef struct hdd_stability_job_opts {
+    unsigned parts; /* hdd_stability_part bits (default HDD_STABILITY_ALL) */
+    /* the grids, "KEY=SPEC" with numeric values (lin:, log:, a list of numbers); NULL: the defaults above */
+    const char *map_x, *map_y, *bif, *vmap_x, *vmap_y;
+    double bif_transient_revs;   /* whole revolutions before the Poincare samples, [0, 1e6] (default 60) */
+    size_t bif_samples;          /* samples per point, [1, 1e5] (default 16) */
+    double orbit_transient_revs; /* whole revolutions before the orbit search, [1, 1e6] (default 60) */
+    size_t orbit_max_period;     /* longest period tried, [1, 256] revolutions (default 16) */
+    int threads;                 /* OpenMP threads of the bifurcation and vibration maps (0: default) */
+} hdd_stability_job_opts;
+
+void hdd_stability_job_opts_default(hdd_stability_job_opts *o);
+/* Parses "modes,map,orbit,bifurcation,vtype" (any of them) into hdd_stability_part bits.
+ * HDD_EUSAGE (error file "--parts") for an unknown part. */
+int hdd_stability_parts_parse(const char *list, unsigned *parts, hdd_error *err);
+
+typedef struct hdd_stability_job hdd_stability_job;
+
+/* Reads the actuator scenario (file may be NULL: the built-in base; nsets --set overrides) and
+ * checks the options and every grid (whether its part is asked for or not) before anything
+ * runs. Errors: HDD_EPARSE (file:line, --set, a bad grid), HDD_EUSAGE (a grid that is not
+ * numeric), HDD_EINVAL (an option out of its range), HDD_EIO, HDD_ENOMEM. */
+int hdd_stability_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_stability_job_opts *o,
+                             hdd_stability_job **out, hdd_error *err);
+/* Computes the modes and the parts asked for. No periodic orbit (HDD_ENOCONV, HDD_ENUMERIC,
+ * HDD_ESINGULAR, HDD_EUNSTABLE of hdd_stability_floquet) is an outcome, not a failure: the
+ * summary says so (orbit_found false, stable null, or false when the motion grows without
+ * bound), hdd_stability_job_orbit returns NULL and the run goes on. Points of a map that fail
+ * are recorded (empty cells) and counted in the notes. cancel (may be NULL) is polled:
+ * HDD_EINTR. Returns 0 or the status of a failure. */
+int hdd_stability_job_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
+/* Writes modes.csv, summary.json and each part's files (stability_map.csv/.png,
+ * bifurcation.csv, bifurcation_Yp.png, bifurcation_Eh.png, vibration_map.csv/.png) into os,
+ * which the caller commits. After a run that returned 0; HDD_EINVAL otherwise. */
+int hdd_stability_job_write(const hdd_stability_job *job, hdd_outset *os, hdd_error *err);
+/* The human summary (regime frequencies and damping, the orbit) to f. */
+void hdd_stability_job_print(const hdd_stability_job *job, FILE *f);
+
+/* Results, owned by the job. The modes of regime `side` (1 contact, 0 free flight), four. */
+const hdd_stability_mode *hdd_stability_job_modes(const hdd_stability_job *job, int side);
+/* The orbit and its multipliers, or NULL when none was found or the part was not asked for. */
+const hdd_floquet_result *hdd_stability_job_orbit(const hdd_stability_job *job);
+/* 1 when the orbit part was asked for and found no periodic orbit (the command's exit 1). */
+int hdd_stability_job_orbit_failed(const hdd_stability_job *job);
+/* What the caller should report from the run (no orbit and why, failed map points), in
+ * order: *notes receives the sentences; returns their number. */
+size_t hdd_stability_job_notes(const hdd_stability_job *job, const char *const **notes);
+/* The scenario's plausibility warnings. */
+size_t hdd_stability_job_warnings(const hdd_stability_job *job, const char *const **w);
+/* Frees the job and everything it owns; NULL is allowed. */
+void hdd_stability_job_free(hdd_stability_job *job);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,267 @@
+/* job.c: the stability job (`hddyn stability`, stability.h): its options, its lifecycle, the
+ * order of the parts and the human summary. The parts are computed by run in a fixed order
+ * (modes, map, orbit, bifurcation, vibration map), each adding its entry to summary.json in
+ * that order, and written by write; the part's own steps are in job_modes.c, job_grid.c and
+ * job_bif.c (docs/theory.md section 4). */
+#include <math.h>
+#include <stdarg.h>
+#include <string.h>
+
+#include "job_internal.h"
+
+void hdd_stability_job_opts_default(hdd_stability_job_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->parts = HDD_STABILITY_ALL;
+    o->bif_transient_revs = 60;
+    o->bif_samples = 16;
+    o->orbit_transient_revs = 60;
+    o->orbit_max_period = 16;
+}
+
+int hdd_stability_parts_parse(const char *s, unsigned *parts, hdd_error *err)
+{
+    static const char *const names[] = {"modes", "map", "orbit", "bifurcation", "vtype"};
+    *parts = 0;
+    const char *c = s;
+    while (*c) {
+        const char *e = strchr(c, ',');
+        size_t l = e ? (size_t)(e - c) : strlen(c);
+        size_t k = 0;
+        while (k < 5 && !(strlen(names[k]) == l && !strncmp(c, names[k], l)))
+            k++;
+        if (k == 5)
+            return hdd_error_set(err, HDD_EUSAGE, "--parts", 0,
+                                 "unknown part '%.*s' (modes,map,orbit,bifurcation,vtype)", (int)l, c);
+        *parts |= 1u << k;
+        c = e ? e + 1 : c + l;
+    }
+    return HDD_OK;
+}
+
+int stj_note(hdd_stability_job *job, hdd_error *err, const char *fmt, ...)
+{
+    char **n = hdd_realloc(job->notes, (job->nnotes + 1) * sizeof *n);
+    if (!n) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->notes = n;
+    va_list ap;
+    va_start(ap, fmt);
+    n[job->nnotes] = hdd_vstrdupf(fmt, ap);
+    va_end(ap);
+    if (!n[job->nnotes]) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->nnotes++;
+    return HDD_OK;
+}
+
+void stj_csv_real(FILE *f, double v, const char *sep)
+{
+    char b[40];
+    if (isfinite(v))
+        hdd_fmt_real(b, sizeof b, v);
+    else
+        b[0] = '\0';
+    fprintf(f, "%s%s", b, sep);
+}
+
+int stj_make_plan(const char *const *specs, size_t n, hdd_sweep_plan **out, hdd_error *err)
+{
+    size_t nk;
+    const hdd_key_spec *keys = hdd_actuator_keys(&nk);
+    int rc = hdd_sweep_plan_create(keys, nk, out, err);
+    for (size_t i = 0; !rc && i < n; i++)
+        rc = hdd_sweep_plan_add(*out, specs[i], err);
+    if (!rc) rc = hdd_sweep_plan_finish(*out, err);
+    for (size_t j = 0; !rc && j < hdd_sweep_plan_nparams(*out); j++)
+        if (hdd_sweep_plan_grid_n(*out, j) == 0 || isnan(hdd_sweep_plan_grid_value(*out, j, 0)))
+            rc = hdd_error_set(err, HDD_EUSAGE, "--param", 0,
+                               "%s: maps need a numeric grid (lin:, log: or a list of numbers)",
+                               hdd_sweep_plan_key(*out, j));
+    return rc;
+}
+
+/* the parts' results of a previous run */
+static void clear_results(hdd_stability_job *job)
+{
+    json_decref(job->sum);
+    job->sum = NULL;
+    hdd_sweep_plan_free(job->map_plan);
+    hdd_sweep_plan_free(job->bif_plan);
+    hdd_sweep_plan_free(job->vt_plan);
+    job->map_plan = job->bif_plan = job->vt_plan = NULL;
+    hdd_free(job->least);
+    hdd_free(job->Yp);
+    hdd_free(job->Eh);
+    hdd_free(job->bif_status);
+    hdd_free(job->vt_type);
+    job->least = job->Yp = job->Eh = job->vt_type = NULL;
+    job->bif_status = NULL;
+    hdd_sweep_results_free(job->vt_res);
+    job->vt_res = NULL;
+    for (size_t i = 0; i < job->nnotes; i++)
+        hdd_free(job->notes[i]);
+    hdd_free(job->notes);
+    job->notes = NULL;
+    job->nnotes = 0;
+    job->orbit = -1;
+    job->complete = 0;
+}
+
+void hdd_stability_job_free(hdd_stability_job *job)
+{
+    if (!job) return;
+    clear_results(job);
+    for (int i = 0; i < STJ_NSPECS; i++)
+        hdd_free(job->spec[i]);
+    hdd_sweep_actuator_free(job->act);
+    hdd_free(job);
+}
+
+/* the options' ranges (the program's messages name its options; these name the fields) */
+static int check_opts(const hdd_stability_job_opts *o, hdd_error *err)
+{
+    if (o->parts & ~HDD_STABILITY_ALL) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "stability: unknown parts");
+    if (!(o->bif_transient_revs >= 0 && o->bif_transient_revs <= 1e6) ||
+        o->bif_transient_revs != floor(o->bif_transient_revs))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                             "stability: bif_transient_revs must be a whole number in [0, 1e6]");
+    if (o->bif_samples < 1 || o->bif_samples > 100000)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "stability: bif_samples must be in [1, 1e5]");
+    if (!(o->orbit_transient_revs >= 1 && o->orbit_transient_revs <= 1e6) ||
+        o->orbit_transient_revs != floor(o->orbit_transient_revs))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                             "stability: orbit_transient_revs must be a whole number in [1, 1e6]");
+    if (o->orbit_max_period < 1 || o->orbit_max_period > 256)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "stability: orbit_max_period must be in [1, 256]");
+    return HDD_OK;
+}
+
+int hdd_stability_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_stability_job_opts *o,
+                             hdd_stability_job **out, hdd_error *err)
+{
+    *out = NULL;
+    int rc = check_opts(o, err);
+    if (rc) return rc;
+    hdd_stability_job *job = hdd_calloc(1, sizeof *job);
+    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->opt = *o;
+    job->orbit = -1;
+    const char *given[STJ_NSPECS] = {o->map_x, o->map_y, o->bif, o->vmap_x, o->vmap_y};
+    const char *def[STJ_NSPECS] = {HDD_STABILITY_DEF_MAP_X, HDD_STABILITY_DEF_MAP_Y, HDD_STABILITY_DEF_BIF,
+                                   HDD_STABILITY_DEF_VMAP_X, HDD_STABILITY_DEF_VMAP_Y};
+    for (int i = 0; !rc && i < STJ_NSPECS; i++)
+        if (!(job->spec[i] = hdd_strdup(given[i] ? given[i] : def[i])))
+            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->opt.map_x = job->opt.map_y = job->opt.bif = job->opt.vmap_x = job->opt.vmap_y = NULL;
+    if (!rc) rc = hdd_sweep_actuator_create(file, sets, nsets, &job->act, err);
+    if (!rc) rc = hdd_sweep_actuator_params(job->act, NULL, 0, &job->p, &job->o, err);
+    /* every grid is checked before anything runs, whether its part is asked for or not */
+    for (int i = 0; !rc && i < STJ_NSPECS; i++) {
+        hdd_sweep_plan *pl = NULL;
+        rc = stj_make_plan((const char *const *)&job->spec[i], 1, &pl, err);
+        hdd_sweep_plan_free(pl);
+    }
+    if (rc) {
+        hdd_stability_job_free(job);
+        return rc;
+    }
+    *out = job;
+    return HDD_OK;
+}
+
+/* the scenario's nondimensional parameters, last in summary.json */
+static void params_json(const hdd_stability_job *job)
+{
+    json_object_set_new(job->sum, "R", json_real(job->p.nd.R));
+    json_object_set_new(job->sum, "Omega1", json_real(job->p.nd.Omega1));
+    json_object_set_new(job->sum, "zeta", json_real(job->p.nd.zeta));
+    json_object_set_new(job->sum, "Omega2", json_real(job->p.nd.Omega2));
+    json_object_set_new(job->sum, "eta2", json_real(job->p.nd.eta2));
+    json_object_set_new(job->sum, "rpm", json_real(job->p.dim.rpm));
+}
+
+int hdd_stability_job_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
+{
+    clear_results(job);
+    if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted; nothing written");
+    if (!(job->sum = json_object())) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    unsigned parts = job->opt.parts;
+    /* modes of both regimes, always: they are cheap and every other part refers to them */
+    int rc = stj_modes_run(job, err);
+    if (!rc && (parts & HDD_STABILITY_MAP)) rc = stj_map_run(job, err);
+    if (!rc && (parts & HDD_STABILITY_ORBIT)) rc = stj_orbit_run(job, err);
+    if (!rc && (parts & HDD_STABILITY_BIFURCATION)) rc = stj_bif_run(job, err);
+    if (!rc && (parts & HDD_STABILITY_VTYPE)) rc = stj_vtype_run(job, cancel, err);
+    if (!rc && cancel && *cancel) rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted; nothing written");
+    if (!rc) params_json(job);
+    job->complete = rc == HDD_OK;
+    return rc;
+}
+
+static int write_json(FILE *f, json_t *o, hdd_error *err)
+{
+    if (hdd_json_dumpf(o, f) != 0) return hdd_error_set(err, HDD_EIO, NULL, 0, "summary.json: write error");
+    fputc('\n', f);
+    return HDD_OK;
+}
+
+int hdd_stability_job_write(const hdd_stability_job *job, hdd_outset *os, hdd_error *err)
+{
+    if (!job->complete) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "stability: write needs a finished run");
+    unsigned parts = job->opt.parts;
+    int rc = stj_modes_write(job, os, err);
+    if (!rc && (parts & HDD_STABILITY_MAP)) rc = stj_map_write(job, os, err);
+    if (!rc && (parts & HDD_STABILITY_BIFURCATION)) rc = stj_bif_write(job, os, err);
+    if (!rc && (parts & HDD_STABILITY_VTYPE)) rc = stj_vtype_write(job, os, err);
+    FILE *f;
+    if (!rc) rc = hdd_outset_fopen(os, "summary.json", &f, err);
+    if (!rc) rc = write_json(f, job->sum, err);
+    return rc;
+}
+
+void hdd_stability_job_print(const hdd_stability_job *job, FILE *f)
+{
+    const hdd_stability_mode *mc = job->mc, *mf = job->mf;
+    const double lz = hdd_stability_least_damping(mc), lf = hdd_stability_least_damping(mf);
+    const double tol = HDD_ACTUATOR_NEUTRAL_DAMPING; /* within it: undamped, neutral */
+    fprintf(f, "contact regime: %.1f Hz (damping ratio %.4f), %.1f Hz (%.4f); least damping ratio %.4f%s\n",
+            mc[0].freq_hz, mc[0].damping_ratio, mc[2].freq_hz, mc[2].damping_ratio, lz,
+            lz < -tol         ? " UNSTABLE"
+            : fabs(lz) <= tol ? " (undamped: neutral)"
+                              : "");
+    fprintf(f,
+            "free flight:    %.1f Hz (damping ratio %.4f) and a neutral rigid drift mode; least damping ratio "
+            "%.4f%s\n",
+            mf[0].freq_hz, mf[0].damping_ratio, lf,
+            lf < -tol         ? " UNSTABLE"
+            : fabs(lf) <= tol ? " (undamped: neutral)"
+                              : "");
+    if (job->orbit == 1)
+        fprintf(f, "periodic orbit: %zu revolution(s), max |Floquet multiplier| %.6f: %s\n", job->fr.period_rev,
+                hypot(job->fr.mult_re[0], job->fr.mult_im[0]), job->fr.stable ? "stable" : "unstable");
+    else if (job->orbit == 0)
+        fprintf(f, "periodic orbit: none found: %s (orbit_error in summary.json)\n",
+                json_is_false(json_object_get(job->sum, "stable")) ? "the motion grows without bound, unstable"
+                                                                   : "stability unknown");
+}
+
+const hdd_stability_mode *hdd_stability_job_modes(const hdd_stability_job *job, int side)
+{
+    return side ? job->mc : job->mf;
+}
+const hdd_floquet_result *hdd_stability_job_orbit(const hdd_stability_job *job)
+{
+    return job->orbit == 1 ? &job->fr : NULL;
+}
+int hdd_stability_job_orbit_failed(const hdd_stability_job *job)
+{
+    return job->orbit == 0;
+}
+size_t hdd_stability_job_notes(const hdd_stability_job *job, const char *const **notes)
+{
+    *notes = (const char *const *)job->notes;
+    return job->nnotes;
+}
+size_t hdd_stability_job_warnings(const hdd_stability_job *job, const char *const **w)
+{
+    return hdd_sweep_actuator_warnings(job->act, w);
+}
