@@ -179,6 +179,36 @@ typedef struct hdd_rd_modes {
     double residual; /* max over modes of |(s^2 M + s (C + Omega G) + K) x| / ((|s|^2 |M| + |s| |C+OG| + |K|) |x|) */
 } hdd_rd_modes;
 
+/* The whirl orbits of one mode at every node: what the 3D mode pictures (whirl_modes_3d.png)
+ * and modes.vtu draw. Node i's orbit is the closed curve of npts points
+ *     x[i npts + j] = scale Re(U_i e^{i t_j}),  y[i npts + j] = scale Re(V_i e^{i t_j}),
+ * t_j = 2 pi j / npts, U_i, V_i the node's complex x and y translations in the mode (t grows
+ * with time, wd > 0). major, minor: the orbit's semi-axes (scaled; the singular values of
+ * [Re U, -Im U; Re V, -Im V], from hdd_rotordyn_orbit); dir: +1 forward, -1 backward,
+ * 0 a straight line. */
+typedef struct hdd_rd_orbits {
+    size_t nnodes, npts;
+    double scale;          /* drawn = scale * shape (shape units: the unit-norm mode) */
+    double *x, *y;         /* nnodes * npts */
+    double *major, *minor; /* nnodes */
+    int *dir;              /* nnodes */
+} hdd_rd_orbits;
+/* Room for nnodes orbits of npts >= 3 points. HDD_EINVAL, HDD_ENOMEM. */
+int hdd_rd_orbits_create(size_t nnodes, size_t npts, hdd_rd_orbits **out, hdd_error *err);
+void hdd_rd_orbits_free(hdd_rd_orbits *o); /* NULL is fine */
+/* Fills o (made for md's nodes: md->ndof = 4 o->nnodes) with mode k's orbits, scaled so that
+ * the largest major semi-axis is `radius` (a mode that does not move: scale 0). Allocates
+ * nothing. HDD_EINVAL (k, sizes, radius not finite and >= 0), HDD_ENUMERIC (a shape not finite). */
+int hdd_rotordyn_mode_orbits(const hdd_rd_modes *md, size_t k, double radius, hdd_rd_orbits *o, hdd_error *err);
+
+/* Draws the first nplot (at most 6) modes of md in 3D, one panel each: every node's whirl orbit
+ * (hdd_rotordyn_mode_orbits, the largest with a radius of 0.12 of the rotor's length) on an
+ * oblique view of the shaft, blue forward, red backward, and the deflected shaft at t = 0 and a
+ * quarter period later. PNG, or SVG when format_hint (NULL: path) contains ".svg".
+ * HDD_EINVAL, HDD_ENUMERIC, HDD_ENOMEM, HDD_EIO (no file written). */
+int hdd_rotordyn_plot_orbits(const char *path, const char *format_hint, const hdd_rotordyn_model *m,
+                             const hdd_rd_modes *md, size_t nplot, hdd_error *err);
+
 /* A plan: the reduced speed-independent matrices and all workspaces for one model and one
  * number of modes. Solving at a speed allocates nothing. The model must outlive the plan. */
 typedef struct hdd_rotordyn_plan hdd_rotordyn_plan;

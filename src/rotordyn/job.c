@@ -391,6 +391,10 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
                          ? hdd_scenario_real(sc, "analysis", "operating_rpm") * RPM
                          : -1;
     job->zeta_tol = hdd_scenario_real(sc, "analysis", "zeta_tol");
+    job->mode_speed = hdd_scenario_source(sc, "output", "modes_rpm") != HDD_SRC_NONE
+                          ? hdd_scenario_real(sc, "output", "modes_rpm") * RPM
+                          : job->operating;
+    job->mode_plots = (size_t)hdd_scenario_real(sc, "output", "mode_plots");
     /* disks, supports, unbalance, bearings (the tables are checked against the speeds) */
     if ((rc = build_disks(job, sc, dn, err))) goto fail;
     for (size_t k = 0; k < nsup; k++) {

@@ -18,7 +18,9 @@ struct hdd_rotordyn_job {
     size_t nspeeds;
     double *harmonics;
     size_t nh;
-    double operating; /* rad/s */
+    double operating; /* rad/s (-1: not given) */
+    double mode_speed; /* rad/s: the mode-shape outputs show the Campbell speed nearest it (-1: the last) */
+    size_t mode_plots; /* modes drawn in whirl_modes_3d.png (0: none) */
     double zeta_tol;
     hdd_rd_unbalance *unb;
     size_t nunb;
@@ -39,8 +41,8 @@ struct hdd_rotordyn_job {
     size_t nchain[2];
 };
 
-/* modes.vtu (write_vtu.c): the index of the Campbell speed it shows (the one nearest the
- * operating speed, else the last), and the writer. */
+/* modes.vtu (write_vtu.c): the index of the Campbell speed that it and the mode plots show
+ * (the one nearest output.modes_rpm, else the operating speed, else the last), and the writer. */
 size_t rd_vtu_speed(const hdd_rotordyn_job *job);
 int rd_write_vtu(const hdd_rotordyn_job *job, FILE *f, hdd_error *err);
 

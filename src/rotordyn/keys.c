@@ -101,5 +101,10 @@ const hdd_key_spec hdd_rotordyn_keys[] = {
     {"response", "speed_range_rpm", HDD_KEY_REAL_LIST, "rpm", NULL, 0, INF, 0, NULL, "rspeeds",
      "first, last, count: evenly spaced speeds of the unbalance response", 0, 0},
     {"output", "plots", HDD_KEY_ENUM, "", "png", 0, 0, 0, "png|svg|both|none", NULL, "plot file format", 0, 0},
+    {"output", "modes_rpm", HDD_KEY_REAL, "rpm", NULL, 0, INF, 0, NULL, NULL,
+     "speed of the mode-shape outputs (whirl_modes.png, whirl_modes_3d.png, modes.vtu): the Campbell speed "
+     "nearest it (default: nearest analysis.operating_rpm, else the last)", 0, 0},
+    {"output", "mode_plots", HDD_KEY_INT, "1", "4", 0, 6, 0, NULL, NULL,
+     "modes drawn in 3D in whirl_modes_3d.png (their whirl orbits along the shaft; 0: no such plot)", 0, 0},
 };
 const size_t hdd_rotordyn_nkeys = sizeof hdd_rotordyn_keys / sizeof hdd_rotordyn_keys[0];

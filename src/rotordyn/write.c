@@ -316,7 +316,8 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
 }
 
 /* whirl_modes.png: each mode's orbit major semi-axis along the shaft (scaled to 1) at the
- * speed of modes.vtu; unbalance_orbits.png: the steady orbits (x, y) at the disks' and
+ * speed of modes.vtu; whirl_modes_3d.png: the first output.mode_plots modes' orbits in 3D
+ * (plot_orbits.c) at that speed; unbalance_orbits.png: the steady orbits (x, y) at the disks' and
  * unbalances' nodes at the response speed nearest the operating speed (else the last). */
 static int write_orbit_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *err)
 {
@@ -350,6 +351,12 @@ static int write_orbit_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_er
     snprintf(title, sizeof title, "Whirl modes at %.6g rpm: orbit size along the shaft", md->omega / RPM);
     hdd_plot_spec sp = {title, "z (m)", "orbit major semi-axis (largest = 1)", 0, 0, 900, 600};
     int rc = plot_both(job, os, "whirl_modes", &sp, s, nm, err);
+    for (int fmt = 0; fmt < 2 && !rc && job->mode_plots > 0 && md->nmodes > 0; fmt++) {
+        if (!(fmt ? job->plot_svg : job->plot_png)) continue;
+        const char *name = fmt ? "whirl_modes_3d.svg" : "whirl_modes_3d.png", *tmp;
+        rc = hdd_outset_path(os, name, &tmp, err);
+        if (!rc) rc = hdd_rotordyn_plot_orbits(tmp, name, m, md, job->mode_plots, err);
+    }
     if (!rc && job->nresp) {
         size_t kr = job->nresp - 1;
         if (job->operating > 0)

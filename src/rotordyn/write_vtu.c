@@ -41,9 +41,9 @@ size_t rd_vtu_speed(const hdd_rotordyn_job *job)
 {
     const hdd_rd_campbell *c = job->camp;
     size_t best = c->nspeeds - 1;
-    if (job->operating > 0)
+    if (job->mode_speed >= 0)
         for (size_t k = 0; k < c->nspeeds; k++)
-            if (fabs(c->at[k].omega - job->operating) < fabs(c->at[best].omega - job->operating)) best = k;
+            if (fabs(c->at[k].omega - job->mode_speed) < fabs(c->at[best].omega - job->mode_speed)) best = k;
     return best;
 }
 
@@ -80,27 +80,22 @@ int rd_write_vtu(const hdd_rotordyn_job *job, FILE *f, hdd_error *err)
         num(f, m->z[i]);
         fputc('\n', f);
     }
-    for (size_t k = 0; k < nm; k++) {
-        const double *re = md->shape_re + k * nf, *im = md->shape_im + k * nf;
-        double amax = 0;
-        for (size_t i = 0; i < nn; i++) {
-            double maj;
-            hdd_rotordyn_orbit(re[4 * i], im[4 * i], re[4 * i + 1], im[4 * i + 1], &maj, NULL);
-            amax = fmax(amax, maj);
+    hdd_rd_orbits *ob = NULL;
+    int rc = hdd_rd_orbits_create(nn, ORBIT_POINTS, &ob, err);
+    for (size_t k = 0; k < nm && !rc; k++) {
+        rc = hdd_rotordyn_mode_orbits(md, k, 0.1 * len, ob, err);
+        for (size_t q = 0; q < nn * ORBIT_POINTS && !rc; q++) {
+            fprintf(f, "          ");
+            num(f, ob->x[q]);
+            fputc(' ', f);
+            num(f, ob->y[q]);
+            fputc(' ', f);
+            num(f, m->z[q / ORBIT_POINTS]);
+            fputc('\n', f);
         }
-        double sc = amax > 0 ? 0.1 * len / amax : 0;
-        for (size_t i = 0; i < nn; i++)
-            for (int q = 0; q < ORBIT_POINTS; q++) {
-                double t = 2 * M_PI * q / ORBIT_POINTS, c = cos(t), s = sin(t);
-                fprintf(f, "          ");
-                num(f, sc * (re[4 * i] * c - im[4 * i] * s));
-                fputc(' ', f);
-                num(f, sc * (re[4 * i + 1] * c - im[4 * i + 1] * s));
-                fputc(' ', f);
-                num(f, m->z[i]);
-                fputc('\n', f);
-            }
     }
+    hdd_rd_orbits_free(ob);
+    if (rc) return rc;
     fprintf(f, "        </DataArray>\n      </Points>\n      <Cells>\n");
     fprintf(f, "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n          ");
     for (size_t i = 0; i < nn; i++)

@@ -116,7 +116,7 @@ assert 600 < f1 < 800, f1
 assert j['first_backward_critical_rpm'] > 1.2 * 3000 and j['first_forward_critical_rpm'] > 1.2 * 3000, j
 assert j['model']['disks'] == 8 and j['stability']['onset_rpm'] is None
 PYEOF
-  for f in campbell.png damping.png unbalance_amplitude.png unbalance_phase.png whirl_modes.png unbalance_orbits.png modes.vtu; do
+  for f in campbell.png damping.png unbalance_amplitude.png unbalance_phase.png whirl_modes.png whirl_modes_3d.png unbalance_orbits.png modes.vtu; do
     [ -s "$T/th/$f" ] || fail "no $f"
   done
 else
@@ -196,6 +196,17 @@ else
   fail "rigid fdb spindle: $(cat "$T/fdbr.txt")"
 fi
 
+# output.modes_rpm picks the speed of the mode-shape outputs; output.mode_plots = 0 drops the 3D picture
+if "$HDDYN" rotor "$ex/friswell_5_9_1.ini" --out "$T/ms" --quiet --set output.modes_rpm=2100 --set output.mode_plots=0 \
+     --set response.speeds_rpm=1000 > "$T/ms.txt" 2>&1; then
+  sp=$(grep -A1 'Name="speed_rpm"' "$T/ms/modes.vtu" | tail -1 | tr -d ' ')
+  [ "$sp" = 2100 ] && ok "output.modes_rpm = 2100: modes.vtu at the Campbell speed nearest it ($sp rpm)" || fail "modes.vtu at $sp rpm"
+  [ -s "$T/ms/whirl_modes.png" ] && [ ! -e "$T/ms/whirl_modes_3d.png" ] && ok "output.mode_plots = 0: no whirl_modes_3d.png" \
+    || fail "output.mode_plots = 0"
+else
+  fail "modes_rpm run: $(cat "$T/ms.txt")"
+fi
+
 # bad input
 base='[rotor]\nnodes_z = 0, 0.5, 1\nouter_diameter = 0.05\n[bearing.a]\nnode = 0\nkxx = 1e6\nkyy = 1e6\n[bearing.b]\nnode = 2\nkxx = 1e6\nkyy = 1e6\n[analysis]\nspeed_range_rpm = 0, 3000, 4\n'
 bad() { # name, needle, ini text
@@ -224,6 +235,8 @@ bad "G and nu" "two forms of one parameter" "[rotor]\nG = 80e9\nnu = 0.3\n"
 bad "unknown section" "bad.ini:1: unknown section [disc.d]" "[disc.d]\nnode = 1\n"
 bad "support enum" "not one of all|translations|tilts" "$base[support.s]\nnode = 0\nfixed = some\n"
 bad "unbalance without me" "[unbalance.u] node: the unbalance needs me" "$base[unbalance.u]\nnode = 1\n"
+bad "too many mode plots" "bad.ini:15: [output] mode_plots: 7 is out of range" "$base[output]\nmode_plots = 7\n"
+bad "negative modes_rpm" "bad.ini:15: [output] modes_rpm: -5 is out of range" "$base[output]\nmodes_rpm = -5\n"
 jb='[bearing.j]\nnode = 1\nmodel = short_journal\nviscosity = 0.01\nlength = 0.01\ndiameter = 0.05\nclearance = 5e-5\nload = 100\n'
 bad "journal at 0 rpm" "[bearing.j] model: a fluid-film bearing has no film at 0 rpm" "$base$jb"
 bad "journal with coefficients" "bad.ini:22: [bearing.j] kxx: a short_journal bearing computes its coefficients" \
