@@ -120,6 +120,13 @@ extern const size_t hdd_identify_nkeys;
 typedef struct hdd_identify_job hdd_identify_job;
 /* Reads the FRFs (frf.csv or UFF 58) and the options; errors name the file and line or the key. */
 int hdd_identify_job_create(const hdd_scenario *sc, const char *frf_path, hdd_identify_job **out, hdd_error *err);
+/* The same on FRFs held in memory (hdd_frf_job_result, or a set a program filled in; frf.h):
+ * frf is not copied and must outlive the job; name stands for the data in
+ * messages and summary.json. */
+int hdd_identify_job_create_set(const hdd_scenario *sc, const hdd_frf_set *frf, const char *name,
+                                hdd_identify_job **out, hdd_error *err);
+/* The FRFs the job fits (valid until the job is freed). */
+const hdd_frf_set *hdd_identify_job_frf(const hdd_identify_job *job);
 int hdd_identify_job_run(hdd_identify_job *job, hdd_error *err);
 /* modes.csv, stabilisation.csv, stabilisation.png, synthesis.png, summary.json */
 int hdd_identify_job_write(const hdd_identify_job *job, hdd_outset *os, hdd_error *err);
@@ -195,6 +202,8 @@ int hdd_correlate_job_run(hdd_correlate_job *job, hdd_error *err);
 /* mac.csv (a_mode,b_mode,mac), pairs.csv, comac.csv, mac.png, summary.json */
 int hdd_correlate_job_write(const hdd_correlate_job *job, hdd_outset *os, hdd_error *err);
 const hdd_correlation *hdd_correlate_job_result(const hdd_correlate_job *job);
+/* The mode sets correlated: A (b = 0) and B (b = 1; NULL for an auto-MAC), owned by the job. */
+const hdd_mode_set *hdd_correlate_job_modes(const hdd_correlate_job *job, int b);
 void hdd_correlate_job_print(const hdd_correlate_job *job, FILE *f);
 void hdd_correlate_job_free(hdd_correlate_job *job);
 

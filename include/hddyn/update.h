@@ -144,6 +144,11 @@ int hdd_update_job_run(hdd_update_job *job, hdd_error *err);
 /* updated.inp, parameters.csv, sensitivity.csv, pairs.csv, history.csv, frequencies.png, summary.json */
 int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *err);
 const hdd_update_result *hdd_update_job_result(const hdd_update_job *job);
+/* The parameters (*n of them) with their bounds and start values, owned by the job. */
+const hdd_update_param *hdd_update_job_params(const hdd_update_job *job, size_t *n);
+/* The updated deck (updated.inp: the deck with every parameter's final value) on f. After run;
+ * the codes of hdd_update_write_deck, HDD_EINVAL before run. */
+int hdd_update_job_write_deck(const hdd_update_job *job, FILE *f, hdd_error *err);
 void hdd_update_job_print(const hdd_update_job *job, FILE *f);
 void hdd_update_job_free(hdd_update_job *job);
 

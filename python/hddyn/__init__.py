@@ -10,18 +10,22 @@ input, 1 analysis failure). The C code runs with the GIL released (cffi's defaul
 several Python threads proceed in parallel; Ctrl-C stops a long run (the library polls a
 cancel flag) and raises KeyboardInterrupt.
 
-One module per area: _actuator, _modal, _spindle, _servo, _rotor (and _core, what they share).
+One module per area: _actuator, _modal, _spindle, _servo, _rotor, _ema (frf, identify,
+correlate), _update (and _core, what they share).
 """
 import os as _os
 
 from ._core import HddynError, ffi, lib
 from ._actuator import HISTORY_COLUMNS, actuator
+from ._ema import FRF, correlate, frf, identify
 from ._modal import modal
 from ._rotor import rotor
 from ._servo import servo
 from ._spindle import spindle
+from ._update import update
 
-__all__ = ["HddynError", "actuator", "modal", "spindle", "servo", "rotor", "version", "blas", "blas_threads"]
+__all__ = ["HddynError", "actuator", "modal", "spindle", "servo", "rotor", "frf", "identify", "correlate", "update",
+           "version", "blas", "blas_threads"]
 __version__ = "0.1.0"
 
 

@@ -23,6 +23,12 @@ PREAMBLE = r"""
 #include <hddyn/servo.h>
 #include <hddyn/servo_loop.h>
 #include <hddyn/servo_pivot.h>
+#include <hddyn/update.h>
+/* after fe.h (update.h): complex.h's macro I would clash with fe.h's field I */
+#include <hddyn/frf.h>
+#include <hddyn/ema.h>
+#include <stdio.h>
+#include <stdlib.h>
 
 /* small accessors the Python side needs (fields of public structs) */
 static size_t hdd_py_fe_model_nnodes(const hdd_fe_model *m) { return m->nnodes; }

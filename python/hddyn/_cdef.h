@@ -170,3 +170,94 @@ int hdd_rotordyn_job_results(const hdd_rotordyn_job *job, hdd_rd_results *out);
 const char *hdd_rotordyn_default_text(void);
 extern const char *const hdd_rotordyn_default_name;
 double hdd_rotordyn_model_mass(const hdd_rotordyn_model *m);
+
+/* ---- output sets (io.h): the functions' out= ---- */
+typedef struct hdd_outset hdd_outset;
+int hdd_outset_create(const char *dir, hdd_outset **out, hdd_error *err);
+int hdd_outset_commit(hdd_outset *os, hdd_error *err);
+void hdd_outset_free(hdd_outset *os);
+int hdd_servo_job_write(const hdd_servo_job *job, hdd_outset *os, hdd_error *err);
+int hdd_rotordyn_job_write(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *err);
+
+/* ---- experimental modal analysis (frf.h, ema.h) ---- */
+typedef struct hdd_dof { long node; int dir; } hdd_dof;
+void hdd_dof_format(const hdd_dof *d, char *buf, size_t len);
+typedef struct hdd_frf_set {
+    size_t nf, nresp, nref; size_t navg; double *freq_hz; char **resp_name, **ref_name;
+    int *resp_has_dof, *ref_has_dof; hdd_dof *resp_dof, *ref_dof;
+    double _Complex *H; double *coh; double _Complex *Gxx; double _Complex *Gxy; double *Gyy;
+    double exp_tau_s; size_t rejected_hits; size_t skipped_hits; ...;
+} hdd_frf_set;
+void hdd_frf_set_label(const hdd_frf_set *f, int ref, size_t k, char *buf, size_t len);
+extern const hdd_key_spec hdd_frf_keys[];
+extern const size_t hdd_frf_nkeys;
+typedef struct hdd_frf_job hdd_frf_job;
+int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char *const *refs, size_t nrefs,
+                       hdd_frf_job **out, hdd_error *err);
+int hdd_frf_job_run(hdd_frf_job *job, hdd_error *err);
+int hdd_frf_job_write(const hdd_frf_job *job, hdd_outset *os, hdd_error *err);
+const hdd_frf_set *hdd_frf_job_result(const hdd_frf_job *job);
+void hdd_frf_job_free(hdd_frf_job *job);
+
+typedef enum hdd_ema_stab_label { HDD_EMA_NEW = 0, HDD_EMA_FREQ, HDD_EMA_FREQ_DAMP, HDD_EMA_FREQ_VEC, HDD_EMA_STABLE } hdd_ema_stab_label;
+typedef struct hdd_ema_pole { size_t order; double freq_hz, damping; hdd_ema_stab_label label; int physical; long cluster; ...; } hdd_ema_pole;
+typedef struct hdd_ema_result {
+    size_t npoles, nref; hdd_ema_pole *poles; size_t norders; size_t rank_deficient;
+    size_t nmodes, ndof; double *freq_hz, *damping; double _Complex *lambda; double _Complex *shape;
+    size_t *cluster_size; int mass_normalised; double _Complex *residue; double *lower, *upper;
+    size_t nf; double *freq_fit_hz; double _Complex *H_synth; double *frac; double *rel_error; size_t line0;
+    ...;
+} hdd_ema_result;
+extern const hdd_key_spec hdd_identify_keys[];
+extern const size_t hdd_identify_nkeys;
+typedef struct hdd_identify_job hdd_identify_job;
+int hdd_identify_job_create(const hdd_scenario *sc, const char *frf_path, hdd_identify_job **out, hdd_error *err);
+int hdd_identify_job_create_set(const hdd_scenario *sc, const hdd_frf_set *frf, const char *name,
+                                hdd_identify_job **out, hdd_error *err);
+const hdd_frf_set *hdd_identify_job_frf(const hdd_identify_job *job);
+int hdd_identify_job_run(hdd_identify_job *job, hdd_error *err);
+int hdd_identify_job_write(const hdd_identify_job *job, hdd_outset *os, hdd_error *err);
+const hdd_ema_result *hdd_identify_job_result(const hdd_identify_job *job);
+void hdd_identify_job_free(hdd_identify_job *job);
+
+typedef struct hdd_mode_set { size_t nmodes, ndof; double *freq_hz; hdd_dof *dof; double _Complex *shape; ...; } hdd_mode_set;
+typedef struct hdd_correlation {
+    size_t na, nb, ndof; hdd_dof *dof; double *mac; size_t npairs; size_t *pa, *pb;
+    double *pair_mac, *freq_diff_pct; double *comac; ...;
+} hdd_correlation;
+extern const hdd_key_spec hdd_correlate_keys[];
+extern const size_t hdd_correlate_nkeys;
+typedef struct hdd_correlate_job hdd_correlate_job;
+int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const char *path_b, hdd_correlate_job **out,
+                             hdd_error *err);
+int hdd_correlate_job_run(hdd_correlate_job *job, hdd_error *err);
+int hdd_correlate_job_write(const hdd_correlate_job *job, hdd_outset *os, hdd_error *err);
+const hdd_correlation *hdd_correlate_job_result(const hdd_correlate_job *job);
+const hdd_mode_set *hdd_correlate_job_modes(const hdd_correlate_job *job, int b);
+void hdd_correlate_job_free(hdd_correlate_job *job);
+
+/* ---- model updating (update.h) ---- */
+typedef struct hdd_update_param { char name[...]; double lo, hi; double start; ...; } hdd_update_param;
+typedef struct hdd_update_state { double *p; double *f_fe; size_t *fe_mode; double *mac; double cost; double freq_rms;
+                                  double *sens; ...; } hdd_update_state;
+typedef struct hdd_update_result {
+    size_t nparam, npairs; size_t *target_mode; double *f_target; int shapes; size_t ncommon;
+    hdd_update_state start, final; size_t iterations, evaluations; double *history; int at_bound;
+    char stop[...]; char method[...]; ...;
+} hdd_update_result;
+extern const hdd_key_spec hdd_update_keys[];
+extern const size_t hdd_update_nkeys;
+typedef struct hdd_update_job hdd_update_job;
+int hdd_update_job_create(const hdd_scenario *sc, const char *deck, const char *target, const char *const *specs,
+                          size_t nspecs, hdd_update_job **out, hdd_error *err);
+void hdd_update_job_set_cancel(hdd_update_job *job, const volatile hdd_cancel_flag *cancel);
+int hdd_update_job_run(hdd_update_job *job, hdd_error *err);
+int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *err);
+const hdd_update_result *hdd_update_job_result(const hdd_update_job *job);
+const hdd_update_param *hdd_update_job_params(const hdd_update_job *job, size_t *n);
+void hdd_update_job_free(hdd_update_job *job);
+int hdd_update_job_write_deck(const hdd_update_job *job, FILE *f, hdd_error *err);
+/* libc, for the text of the updated deck */
+FILE *open_memstream(char **ptr, size_t *sizeloc);
+int fclose(FILE *f);
+void free(void *p);

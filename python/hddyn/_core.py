@@ -166,3 +166,21 @@ def copy(ptr, n, dtype="f8"):
 def text(p):
     return ffi.string(p).decode(errors="replace") if p != ffi.NULL else None
 
+
+
+def write_out(write, job, out, err):
+    """Writes the command's files of `job` into the directory `out` (as the command's --out:
+    every file to a temporary name, renamed when all are written), when out is not None."""
+    if out is None:
+        return
+    os_ = ffi.new("hdd_outset **")
+    check(lib.hdd_outset_create(str(out).encode(), os_, err), err)
+    os_ = ffi.gc(os_[0], lib.hdd_outset_free)
+    check(write(job, os_, err), err)
+    check(lib.hdd_outset_commit(os_, err), err)
+
+
+def strides_view(ptr, shape, strides_items, owner, dtype="f8"):
+    """A view with strides given in items (for the column-major layouts of the C results)."""
+    size = np.dtype(dtype).itemsize
+    return view(ptr, shape, owner, dtype, tuple(int(s) * size for s in strides_items))

@@ -49,13 +49,14 @@ def _campbell(camp, shapes):
     return out
 
 
-def rotor(file=None, set=None, text=None, shapes=False):
+def rotor(file=None, set=None, text=None, shapes=False, out=None):
     """Campbell diagram, critical speeds, onset of instability and unbalance response of a
     gyroscopic FE rotor (as `hddyn rotor`; docs/rotor.md).
 
     file: INI scenario (None: the built-in thesis spindle, examples/rotor/thesis_spindle.ini);
     text: scenario text instead of a file; set: {"analysis.modes": 8, "disk.left.node": 3, ...}
-    overrides. shapes=True adds the complex mode shapes of every speed to the Campbell table.
+    overrides. shapes=True adds the complex mode shapes of every speed to the Campbell table;
+    out: also write the command's files (campbell.csv, ..., summary.json, plots) there.
 
     Returns a dict:
       campbell: speed_rpm (nspeeds), and (nspeeds x nmodes) arrays mode by mode as
@@ -76,6 +77,7 @@ def rotor(file=None, set=None, text=None, shapes=False):
     job = ffi.gc(job[0], lib.hdd_rotordyn_job_free)
     cancel = c.cancel_flag()
     c.check(c.interruptible(lambda: lib.hdd_rotordyn_job_run(job, cancel, err), cancel, err), err)
+    c.write_out(lib.hdd_rotordyn_job_write, job, out, err)
 
     camp = lib.hdd_rotordyn_job_campbell(job)
     n = ffi.new("size_t *")

@@ -61,13 +61,14 @@ def _freqresp(job, i, free, err):
     }
 
 
-def servo(file=None, set=None, text=None, models="nominal", threads=0):
+def servo(file=None, set=None, text=None, models="nominal", threads=0, out=None):
     """The head-positioning servo in track following (as `hddyn servo`; docs/servo.md).
 
     file: INI scenario (None: the built-in thesis scenario, examples/servo/thesis.ini);
     text: scenario text; set: {"servo.revolutions": 20, ...} overrides (applied last);
     models: "nominal" (case 1) or "all" (every member of the plant family); threads: OpenMP
-    threads over the cases (0: OpenMP's default).
+    threads over the cases (0: OpenMP's default); out: also write the command's files (pes.csv,
+    budget.csv, margins.csv, freqresp.csv, summary.json, plots, ...) into that directory.
 
     Returns a dict:
       budget: per case run, numpy arrays with budget.csv's columns (case, model, loopgain,
@@ -96,6 +97,7 @@ def servo(file=None, set=None, text=None, models="nominal", threads=0):
     cancel = c.cancel_flag()
     lib.hdd_servo_job_set_cancel(job, cancel)
     c.check(c.interruptible(lambda: lib.hdd_servo_job_run(job, int(threads), err), cancel, err), err)
+    c.write_out(lib.hdd_servo_job_write, job, out, err)
 
     pitch = lib.hdd_servo_job_track_pitch(job)
     pv = ffi.new("hdd_servo_pes_view *")

@@ -280,6 +280,11 @@ const hdd_correlation *hdd_correlate_job_result(const hdd_correlate_job *job)
     return job->c;
 }
 
+const hdd_mode_set *hdd_correlate_job_modes(const hdd_correlate_job *job, int b)
+{
+    return b ? job->b : job->a;
+}
+
 void hdd_correlate_job_print(const hdd_correlate_job *job, FILE *f)
 {
     const hdd_correlation *c = job->c;

@@ -49,7 +49,7 @@ const size_t hdd_identify_nkeys = sizeof hdd_identify_keys / sizeof hdd_identify
 void hdd_identify_job_free(hdd_identify_job *job)
 {
     if (!job) return;
-    hdd_frf_set_free(job->frf);
+    hdd_frf_set_free(job->frf_owned);
     hdd_ema_result_free(job->res);
     hdd_free(job->bands);
     hdd_free(job->poles);
@@ -57,11 +57,9 @@ void hdd_identify_job_free(hdd_identify_job *job)
     hdd_free(job);
 }
 
-int hdd_identify_job_create(const hdd_scenario *sc, const char *frf_path, hdd_identify_job **out, hdd_error *err)
+/* The options of the scenario into job->opt (everything but the data). */
+static int job_options(const hdd_scenario *sc, hdd_identify_job *job, hdd_error *err)
 {
-    *out = NULL;
-    hdd_identify_job *job = hdd_calloc(1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     int rc = 0;
     hdd_ema_options *o = &job->opt;
     hdd_ema_options_default(o);
@@ -118,8 +116,18 @@ int hdd_identify_job_create(const hdd_scenario *sc, const char *frf_path, hdd_id
         o->poles_hz = job->poles;
         o->npoles = n;
     }
-    if (!(job->path = hdd_strdup(frf_path))) goto nomem;
-    if ((rc = hdd_frf_set_read(frf_path, &job->frf, err))) goto fail;
+    return 0;
+nomem:
+    return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+fail:
+    return rc;
+}
+
+/* The FRFs' exponential window and the band against the data (job->frf set; frf_path names them). */
+static int job_data(const hdd_scenario *sc, hdd_identify_job *job, const char *frf_path, hdd_error *err)
+{
+    int rc;
+    hdd_ema_options *o = &job->opt;
     o->exp_tau_s = job->frf->exp_tau_s;
     if (hdd_scenario_source(sc, "window", "exp_tau_s") != HDD_SRC_NONE)
         o->exp_tau_s = hdd_scenario_real(sc, "window", "exp_tau_s");
@@ -140,13 +148,49 @@ int hdd_identify_job_create(const hdd_scenario *sc, const char *frf_path, hdd_id
                               o->order_max, nl, frf_path, o->order_max + 1);
         goto fail;
     }
+    return 0;
+fail:
+    return rc;
+}
+
+int hdd_identify_job_create(const hdd_scenario *sc, const char *frf_path, hdd_identify_job **out, hdd_error *err)
+{
+    *out = NULL;
+    hdd_identify_job *job = hdd_calloc(1, sizeof *job);
+    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    int rc = job_options(sc, job, err);
+    if (!rc && !(job->path = hdd_strdup(frf_path))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc && !(rc = hdd_frf_set_read(frf_path, &job->frf_owned, err))) job->frf = job->frf_owned;
+    if (!rc) rc = job_data(sc, job, frf_path, err);
+    if (rc) {
+        hdd_identify_job_free(job);
+        return rc;
+    }
     *out = job;
     return 0;
-nomem:
-    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-fail:
-    hdd_identify_job_free(job);
-    return rc;
+}
+
+int hdd_identify_job_create_set(const hdd_scenario *sc, const hdd_frf_set *frf, const char *name,
+                                hdd_identify_job **out, hdd_error *err)
+{
+    *out = NULL;
+    hdd_identify_job *job = hdd_calloc(1, sizeof *job);
+    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    int rc = job_options(sc, job, err);
+    if (!rc && !(job->path = hdd_strdup(name))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->frf = frf;
+    if (!rc) rc = job_data(sc, job, name, err);
+    if (rc) {
+        hdd_identify_job_free(job);
+        return rc;
+    }
+    *out = job;
+    return 0;
+}
+
+const hdd_frf_set *hdd_identify_job_frf(const hdd_identify_job *job)
+{
+    return job->frf;
 }
 
 int hdd_identify_job_run(hdd_identify_job *job, hdd_error *err)

@@ -9,7 +9,8 @@ struct hdd_identify_job {
     hdd_ema_options opt;
     double *bands, *poles; /* owned copies of the manual selection */
     int plot_png, plot_svg;
-    hdd_frf_set *frf;
+    const hdd_frf_set *frf; /* the FRFs: frf_owned (read from path), or the caller's (create_set) */
+    hdd_frf_set *frf_owned;
     hdd_ema_result *res;
 };
 

@@ -161,6 +161,18 @@ const hdd_update_result *hdd_update_job_result(const hdd_update_job *job)
     return job->res;
 }
 
+const hdd_update_param *hdd_update_job_params(const hdd_update_job *job, size_t *n)
+{
+    *n = job->np;
+    return job->p;
+}
+
+int hdd_update_job_write_deck(const hdd_update_job *job, FILE *f, hdd_error *err)
+{
+    if (!job->res) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "the update job has not run");
+    return hdd_update_write_deck(f, job->deck, job->m, job->p, job->np, err);
+}
+
 void hdd_update_job_print(const hdd_update_job *job, FILE *f)
 {
     const hdd_update_result *r = job->res;

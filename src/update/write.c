@@ -49,7 +49,7 @@ int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *e
     char a[40], b[40], c[40], d[40], e[40], g[40], h[40];
     int rc = hdd_outset_fopen(os, "updated.inp", &f, err);
     if (rc) return rc;
-    if ((rc = hdd_update_write_deck(f, job->deck, job->m, job->p, job->np, err))) return rc;
+    if ((rc = hdd_update_job_write_deck(job, f, err))) return rc;
     if ((rc = hdd_outset_fopen(os, "parameters.csv", &f, err))) return rc;
     fprintf(f, "parameter,lower,upper,start,final,change_pct,at_bound\n");
     for (size_t j = 0; j < r->nparam; j++) {
