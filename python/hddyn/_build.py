@@ -23,6 +23,7 @@ PREAMBLE = r"""
 #include <hddyn/servo.h>
 #include <hddyn/servo_loop.h>
 #include <hddyn/servo_pivot.h>
+#include <hddyn/sweep.h>
 #include <hddyn/update.h>
 /* after fe.h (update.h): complex.h's macro I would clash with fe.h's field I */
 #include <hddyn/frf.h>

@@ -261,3 +261,40 @@ int hdd_update_job_write_deck(const hdd_update_job *job, FILE *f, hdd_error *err
 FILE *open_memstream(char **ptr, size_t *sizeloc);
 int fclose(FILE *f);
 void free(void *p);
+
+/* ---- sweep (sweep.h) ---- */
+typedef enum hdd_sweep_metric_kind { HDD_METRIC_REAL = 0, HDD_METRIC_INT, HDD_METRIC_CATEGORY } hdd_sweep_metric_kind;
+typedef struct hdd_sweep_metric { const char *name; hdd_sweep_metric_kind kind; const char *const *categories;
+                                  size_t ncategories; ...; } hdd_sweep_metric;
+typedef struct hdd_sweep_model { const char *name; const hdd_sweep_metric *metrics; size_t nmetrics; ...; } hdd_sweep_model;
+typedef struct hdd_sweep_results { size_t npoints, nmetrics; double *metrics; int *status; unsigned char *done; ...; } hdd_sweep_results;
+typedef struct hdd_sweep_plan hdd_sweep_plan;
+size_t hdd_sweep_plan_npoints(const hdd_sweep_plan *p);
+size_t hdd_sweep_plan_nparams(const hdd_sweep_plan *p);
+const char *hdd_sweep_plan_key(const hdd_sweep_plan *p, size_t j);
+double hdd_sweep_plan_value(const hdd_sweep_plan *p, size_t index, size_t j);
+void hdd_sweep_plan_text(const hdd_sweep_plan *p, size_t index, size_t j, char *buf, size_t len);
+typedef struct hdd_sweep_comm hdd_sweep_comm;
+typedef struct hdd_sweep_job_opts {
+    const char *const *params; size_t nparams; size_t samples; uint64_t seed; int threads; const char *plots;
+    const char *dir; int resume; double sync_interval; const hdd_sweep_comm *comm; ...;
+} hdd_sweep_job_opts;
+void hdd_sweep_job_opts_default(hdd_sweep_job_opts *o);
+typedef void (*hdd_sweep_progress_fn)(void *ud, size_t done, size_t total);
+typedef struct hdd_sweep_job hdd_sweep_job;
+int hdd_sweep_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_sweep_job_opts *o,
+                         hdd_sweep_job **out, hdd_error *err);
+int hdd_sweep_job_run(hdd_sweep_job *job, const volatile hdd_cancel_flag *cancel, hdd_sweep_progress_fn progress,
+                      void *progress_ud, hdd_error *err);
+int hdd_sweep_job_write(const hdd_sweep_job *job, hdd_outset *os, hdd_error *err);
+const hdd_sweep_plan *hdd_sweep_job_plan(const hdd_sweep_job *job);
+const hdd_sweep_model *hdd_sweep_job_model(const hdd_sweep_job *job);
+const hdd_sweep_results *hdd_sweep_job_results(const hdd_sweep_job *job);
+size_t hdd_sweep_job_npoints(const hdd_sweep_job *job);
+size_t hdd_sweep_job_resumed(const hdd_sweep_job *job);
+size_t hdd_sweep_job_nfailed(const hdd_sweep_job *job);
+const hdd_error *hdd_sweep_job_point_error(const hdd_sweep_job *job);
+size_t hdd_sweep_job_notes(const hdd_sweep_job *job, const char *const **notes);
+size_t hdd_sweep_job_warnings(const hdd_sweep_job *job, const char *const **w);
+void hdd_sweep_job_free(hdd_sweep_job *job);
+extern "Python" void hdd_py_sweep_progress(void *ud, size_t done, size_t total);
