@@ -25,12 +25,6 @@
 
 #define TWO_PI 6.283185307179586
 
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* One closed-loop run of `revs` revolutions at clearance r. */
 static int run_once(double r, size_t revs, double *samples, double *transitions, double *cpu, hdd_error *err)
@@ -44,7 +38,7 @@ static int run_once(double r, size_t revs, double *samples, double *transitions,
     if (!rc) rc = hdd_servo_pivot_work_create(pl, &w, err);
     const size_t n = revs * 400;
     double e_prev = 0.0, u = 0.0;
-    const double t0 = cpu_now();
+    const double t0 = hdd_cli_clock_s(CLOCK_THREAD_CPUTIME_ID);
     for (size_t k = 0; k < n && !rc; k++) {
         const double t = (double)k * T;
         const double e = 10e-6 + 1e-6 * sin(TWO_PI * f_rot * t) - hdd_servo_pivot_head(pl, w);
@@ -52,7 +46,7 @@ static int run_once(double r, size_t revs, double *samples, double *transitions,
         e_prev = e;
         rc = hdd_servo_pivot_step(pl, w, u, u, err);
     }
-    *cpu = cpu_now() - t0;
+    *cpu = hdd_cli_clock_s(CLOCK_THREAD_CPUTIME_ID) - t0;
     *samples = (double)n;
     *transitions = w ? (double)hdd_servo_pivot_events_total(w) : 0.0;
     hdd_servo_pivot_work_free(w);

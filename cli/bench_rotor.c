@@ -29,12 +29,6 @@
 
 #define RPM (M_PI / 30)
 
-static double cpu_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 
 /* The benchmark rotor in nel = 10 refine elements: 1 m shaft, 50 mm; disks at 0.2, 0.4, 0.6,
@@ -84,10 +78,10 @@ static int run_case(const hdd_rotordyn_model *m, const double *w, rotor_case *rc
     o.nmodes = 10;
     o.solver = rc->solver;
     hdd_rotordyn_plan *p = NULL;
-    double t0 = cpu_s();
+    double t0 = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
     int r = hdd_rotordyn_plan_create(m, &o, &p, err);
     if (!r) r = hdd_rotordyn_campbell(p, w, rc->nspeeds, NULL, &rc->camp, err);
-    rc->cpu = cpu_s() - t0;
+    rc->cpu = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0;
     rc->dofs = p ? hdd_rotordyn_plan_nfree(p) : 0;
     rc->max_residual = 0;
     if (!r)

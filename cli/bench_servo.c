@@ -28,12 +28,6 @@
 
 #define REPS 3
 
-static double clock_s(clockid_t c)
-{
-    struct timespec t;
-    clock_gettime(c, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static void sort(double *v, int n)
 {
@@ -185,9 +179,9 @@ int hdd_bench_servo(const char *out_dir, int quick)
            t->sectors, t->multirate, ncases, quick ? " (--quick: reduced sizes)" : "");
 
     double load0 = loadavg();
-    double c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    double c0 = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
     if (hdd_servo_dseq_create(hdd_servo_job_dist(job), t, &seq, &err)) goto fail;
-    double dseq_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    double dseq_cpu = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
     bud = hdd_malloc(ncases * sizeof *bud);
     pes = hdd_malloc(seq->n * sizeof(double));
     if (!bud || !pes) {
@@ -197,14 +191,14 @@ int hdd_bench_servo(const char *out_dir, int quick)
     int reps = quick ? 1 : REPS;
     double cpu1[REPS], wall2[REPS], cpu2[REPS];
     for (int r = 0; r < reps; r++) {
-        double a = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+        double a = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
         if (hdd_servo_run_cases(p, c, t, seq, ncases, skip, 1, bud, &err)) goto fail;
-        cpu1[r] = clock_s(CLOCK_PROCESS_CPUTIME_ID) - a;
-        double w = clock_s(CLOCK_MONOTONIC);
-        a = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+        cpu1[r] = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - a;
+        double w = hdd_cli_clock_s(CLOCK_MONOTONIC);
+        a = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
         if (hdd_servo_run_cases(p, c, t, seq, ncases, skip, 2, bud, &err)) goto fail;
-        wall2[r] = clock_s(CLOCK_MONOTONIC) - w;
-        cpu2[r] = clock_s(CLOCK_PROCESS_CPUTIME_ID) - a;
+        wall2[r] = hdd_cli_clock_s(CLOCK_MONOTONIC) - w;
+        cpu2[r] = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - a;
     }
     double cpu1_med, wall2_med;
     sort(cpu1, reps);
@@ -239,9 +233,9 @@ int hdd_bench_servo(const char *out_dir, int quick)
     if (have_peer) {
         hdd_servo_sim *s = NULL;
         if (hdd_servo_sim_create(p, 0, c, t, &s, &err)) goto fail;
-        double a = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+        double a = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
         int rc = hdd_servo_sim_run(s, seq, (1u << HDD_SERVO_NSRC) - 1, pes, NULL, NULL, &err);
-        case1_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - a;
+        case1_cpu = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - a;
         hdd_servo_sim_free(s);
         if (rc) goto fail;
         const char *td = getenv("TMPDIR");

@@ -32,12 +32,6 @@
 
 #define MAXREP 9
 
-static double clock_s(clockid_t c)
-{
-    struct timespec t;
-    clock_gettime(c, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static double median(double *v, int n)
 {
@@ -70,10 +64,10 @@ static int run_mem(const char *spec, int threads, double *wall, double *cpu)
         hdd_sweep_run_opts o;
         memset(&o, 0, sizeof o);
         o.threads = threads;
-        double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+        double w0 = hdd_cli_clock_s(CLOCK_MONOTONIC), c0 = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
         rc = hdd_sweep_run(p, model, &o, r, &err);
-        *wall = clock_s(CLOCK_MONOTONIC) - w0;
-        *cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+        *wall = hdd_cli_clock_s(CLOCK_MONOTONIC) - w0;
+        *cpu = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
         for (size_t i = 0; !rc && i < r->npoints; i++)
             if (r->status[i]) rc = r->status[i];
     }
@@ -87,9 +81,9 @@ static int run_mem(const char *spec, int threads, double *wall, double *cpu)
 /* Wall seconds of a shell command, or -1 if it failed. */
 static double run_cmd(const char *cmd)
 {
-    double t0 = clock_s(CLOCK_MONOTONIC);
+    double t0 = hdd_cli_clock_s(CLOCK_MONOTONIC);
     int st = system(cmd);
-    double t = clock_s(CLOCK_MONOTONIC) - t0;
+    double t = hdd_cli_clock_s(CLOCK_MONOTONIC) - t0;
     if (st == -1 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) {
         fprintf(stderr, "hddyn bench sweep: failed: %s\n", cmd);
         return -1;

@@ -6,6 +6,7 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <time.h>
 
 #include "hddyn/core.h"
 #include "hddyn/io.h"
@@ -58,6 +59,11 @@ void hdd_cli_note_blas_threads(const char *cmd, int threads);
  * was not measured: NAN is the benchmarks' one marker for that), "n/a" (json = 0) or "null"
  * (json = 1). Returns buf. A benchmark never prints a sentinel number as a measurement. */
 const char *hdd_cli_figure(char *buf, size_t len, const char *fmt, double v, int json);
+
+/* The reading of clock c in seconds, for the benchmarks: CLOCK_MONOTONIC (wall time),
+ * CLOCK_PROCESS_CPUTIME_ID (CPU time of every thread of the process) or
+ * CLOCK_THREAD_CPUTIME_ID (CPU time of the calling thread). */
+double hdd_cli_clock_s(clockid_t c);
 
 /* The absolute path of the running executable (Linux /proc/self/exe) into buf; 0, or -1 when
  * it cannot be read or does not fit. The benchmarks start it (or find files beside it). */

@@ -133,19 +133,7 @@ int hdd_cmd_bench(int argc, char **argv)
  * runs in it. The process's CPU time would also count other threads' start-up, such as
  * OpenBLAS's pthread pool spinning for ~0.1 s after it is created at load time, which lowered
  * the first (0.05 s) throughput figure by up to a third. */
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static double wall_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+static const clockid_t ACT_CPU_CLOCK = CLOCK_THREAD_CPUTIME_ID;
 
 typedef struct act_run {
     hdd_actuator_plan *pl;
@@ -174,9 +162,9 @@ static int act_make(act_run *x, hdd_actuator_method m, double dt, double revs, d
     if (!rc) rc = hdd_actuator_work_create(x->pl, &x->w, err);
     x->cpu = HUGE_VAL;
     for (int k = 0; k < reps && !rc; k++) {
-        double t0 = cpu_now();
+        double t0 = hdd_cli_clock_s(ACT_CPU_CLOCK);
         rc = hdd_actuator_execute(x->pl, x->w, NULL, NULL, err);
-        double t = cpu_now() - t0;
+        double t = hdd_cli_clock_s(ACT_CPU_CLOCK) - t0;
         if (t < x->cpu) x->cpu = t;
     }
     return rc;
@@ -231,17 +219,14 @@ typedef struct wp_point {
 
 enum { WP_MAX = 64 };
 
+/* cvode's and the scipy peer's tolerances in the diagram */
+static const double act_rtols[] = {1e-6, 1e-8, 1e-10, 1e-12, 1e-13};
+
 static const char *peer_script(char *buf, size_t len)
 {
     const char *env = getenv("HDDYN_PEER");
     if (env && access(env, R_OK) == 0) return env;
-    char exe[4096];
-    if (hdd_cli_self_exe(exe, sizeof exe)) return NULL;
-    char *slash = strrchr(exe, '/');
-    if (!slash) return NULL;
-    *slash = '\0';
-    if ((size_t)snprintf(buf, len, "%s/../bench/actuator_peer.py", exe) >= len) return NULL;
-    return access(buf, R_OK) == 0 ? buf : NULL;
+    return hdd_cli_beside_exe("bench/actuator_peer.py", buf, len) == 0 ? buf : NULL;
 }
 
 /* Runs the scipy peer at rtol; returns its CPU seconds and fills err against ref. */
@@ -278,36 +263,25 @@ static int run_peer(const char *script, const char *summary, const char *csv, do
     return 0;
 }
 
-static int bench_actuator(const bench_opts *o)
-{
+/* The state of one `bench actuator` run, shared by its steps below. */
+typedef struct act_bench {
+    int quick;
+    hdd_outset *os;
     hdd_error err;
-    hdd_error_clear(&err);
-    hdd_outset *os = NULL;
-    int code = 1;
-    const int q = o->quick;
-    act_run big[3], ref;
-    memset(big, 0, sizeof big);
-    memset(&ref, 0, sizeof ref);
-    char dirbuf[4096], tmpdir[4096], tmp_hist[4200], tmp_sum[4200], tmp_csv[4200];
-    snprintf(dirbuf, sizeof dirbuf, "%s/actuator", o->out_dir);
-    /* intermediates (the 1e6-row file, the peer's input and output) go to a private temp dir */
-    const char *td = getenv("TMPDIR");
-    snprintf(tmpdir, sizeof tmpdir, "%s/hddyn-bench-XXXXXX", td && td[0] ? td : "/tmp");
-    if (!mkdtemp(tmpdir)) {
-        fprintf(stderr, "hddyn bench: cannot create a temporary directory\n");
-        return 1;
-    }
-    snprintf(tmp_hist, sizeof tmp_hist, "%s/history.csv", tmpdir);
-    snprintf(tmp_sum, sizeof tmp_sum, "%s/summary.json", tmpdir);
-    snprintf(tmp_csv, sizeof tmp_csv, "%s/peer.csv", tmpdir);
-    if (hdd_outset_create(dirbuf, &os, &err)) {
-        rmdir(tmpdir);
-        return hdd_cli_report("bench", &err);
-    }
-    printf("hddyn bench actuator: base case (Table 2.1), R = 1e-2%s\n", q ? " (--quick: reduced sizes)" : "");
+    act_run big[3], ref;   /* the throughput runs (kept: the first one's history is written) and the reference */
+    double sps[3];         /* output steps per second of the throughput runs */
+    double t_write, w_write; /* CPU and wall seconds to write the history rows */
+    double revs, cmp_dt;   /* work-precision: revolutions, spacing of the compared outputs */
+    wp_point pts[WP_MAX];
+    size_t np;
+    double speed_cvode, speed_scipy;
+    char tmpdir[4096], tmp_hist[4200], tmp_sum[4200], tmp_csv[4200];
+} act_bench;
 
-    /* 1. exact throughput in memory */
-    const double revs_big = q ? 20 : 1000;
+/* 1. exact throughput in memory: with and without the history, and without transitions */
+static int ab_throughput(act_bench *b)
+{
+    const double revs_big = b->quick ? 20 : 1000;
     const struct {
         double R;
         int keep;
@@ -315,7 +289,6 @@ static int bench_actuator(const bench_opts *o)
     } tp[3] = {{1e-2, 1, "R = 1e-2, history in memory"},
                {1e-2, 0, "R = 1e-2, no history"},
                {0.0, 1, "R = 0 (no transitions), history in memory"}};
-    double sps[3];
     for (int k = 0; k < 3; k++) {
         hdd_actuator_params p;
         hdd_actuator_options op;
@@ -327,115 +300,135 @@ static int bench_actuator(const bench_opts *o)
         op.keep_history = tp[k].keep;
         op.reference = 0;
         op.max_events = 1024;
-        if (hdd_actuator_plan_create(&p, &op, &big[k].pl, &err) || hdd_actuator_work_create(big[k].pl, &big[k].w, &err))
-            goto fail;
+        act_run *x = &b->big[k];
+        if (hdd_actuator_plan_create(&p, &op, &x->pl, &b->err) || hdd_actuator_work_create(x->pl, &x->w, &b->err))
+            return -1;
         double best = HUGE_VAL;
         for (int r = 0; r < 3; r++) {
-            double t0 = cpu_now();
-            if (hdd_actuator_execute(big[k].pl, big[k].w, NULL, NULL, &err)) goto fail;
-            best = fmin(best, cpu_now() - t0);
+            double t0 = hdd_cli_clock_s(ACT_CPU_CLOCK);
+            if (hdd_actuator_execute(x->pl, x->w, NULL, NULL, &b->err)) return -1;
+            best = fmin(best, hdd_cli_clock_s(ACT_CPU_CLOCK) - t0);
         }
-        sps[k] = (double)hdd_actuator_plan_steps(big[k].pl) / best;
+        b->sps[k] = (double)hdd_actuator_plan_steps(x->pl) / best;
         printf("  exact, %-42s %8.2f M output steps/s (%zu steps, %zu transitions, %.3f s CPU)\n", tp[k].what,
-               sps[k] * 1e-6, hdd_actuator_plan_steps(big[k].pl), hdd_actuator_work_result(big[k].w)->summary.events,
-               best);
+               b->sps[k] * 1e-6, hdd_actuator_plan_steps(x->pl), hdd_actuator_work_result(x->w)->summary.events, best);
     }
+    return 0;
+}
 
-    /* 3. one million history rows (from the first throughput run) */
-    const hdd_actuator_result *rbig = hdd_actuator_work_result(big[0].w);
-    double t_write = NAN, w_write = NAN;
-    {
-        const char *tmp = tmp_hist;
-        FILE *f = fopen(tmp, "w");
-        if (!f) {
-            hdd_error_set(&err, HDD_EIO, tmp, 0, "cannot open for writing");
-            goto fail;
-        }
-        double c0 = cpu_now(), w0 = wall_now();
-        int rc = hdd_actuator_write_history(f, rbig, &err);
-        rc |= fclose(f);
-        t_write = cpu_now() - c0;
-        w_write = wall_now() - w0;
-        if (rc) goto fail;
-        unlink(tmp); /* the file itself is not a result */
-        printf("  writing %zu history rows: %.3f s CPU, %.3f s wall\n", rbig->nhistory, t_write, w_write);
+/* 3. one million history rows (from the first throughput run), into a file that is not a result */
+static int ab_write_rows(act_bench *b)
+{
+    const hdd_actuator_result *rbig = hdd_actuator_work_result(b->big[0].w);
+    const char *tmp = b->tmp_hist;
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        hdd_error_set(&b->err, HDD_EIO, tmp, 0, "cannot open for writing");
+        return -1;
     }
+    double c0 = hdd_cli_clock_s(ACT_CPU_CLOCK), w0 = hdd_cli_clock_s(CLOCK_MONOTONIC);
+    int rc = hdd_actuator_write_history(f, rbig, &b->err);
+    rc |= fclose(f);
+    b->t_write = hdd_cli_clock_s(ACT_CPU_CLOCK) - c0;
+    b->w_write = hdd_cli_clock_s(CLOCK_MONOTONIC) - w0;
+    if (rc) return -1;
+    unlink(tmp);
+    printf("  writing %zu history rows: %.3f s CPU, %.3f s wall\n", rbig->nhistory, b->t_write, b->w_write);
+    return 0;
+}
 
-    /* 2. work-precision */
-    const double revs = q ? 2 : 10, cmp_dt = 1e-2;
-    if (act_make(&ref, HDD_ACTUATOR_EXACT, 1e-4, revs, 1e-10, 1, 1, &err)) goto fail;
-    const hdd_actuator_result *rr = hdd_actuator_work_result(ref.w);
-    wp_point pts[WP_MAX];
-    size_t np = 0;
-    const double exact_dts[] = {1e-2, 5e-3, 1e-3};
-    for (size_t k = 0; k < 3; k++) {
-        act_run x;
-        if (act_make(&x, HDD_ACTUATOR_EXACT, exact_dts[k], revs, 1e-10, 1, 3, &err)) goto fail;
-        pts[np++] = (wp_point){"exact", exact_dts[k], x.cpu / revs,
-                               result_err(rr, 1e-4, hdd_actuator_work_result(x.w), exact_dts[k], cmp_dt)};
+/* One point of the diagram: method m at dt (or rtol), best of reps, against the reference. */
+static int ab_point(act_bench *b, hdd_actuator_method m, const char *name, double dt, double rtol, double param,
+                    int reps)
+{
+    act_run x;
+    if (act_make(&x, m, dt, b->revs, rtol, 1, reps, &b->err)) {
         act_free(&x);
+        return -1;
     }
+    b->pts[b->np++] = (wp_point){name, param, x.cpu / b->revs,
+                                 result_err(hdd_actuator_work_result(b->ref.w), 1e-4, hdd_actuator_work_result(x.w),
+                                            dt, b->cmp_dt)};
+    act_free(&x);
+    return 0;
+}
+
+/* 2. work-precision of exact, thesis, rkgill and cvode against exact at dt = 1e-4 */
+static int ab_work_precision(act_bench *b)
+{
+    const int q = b->quick;
+    b->revs = q ? 2 : 10;
+    b->cmp_dt = 1e-2;
+    if (act_make(&b->ref, HDD_ACTUATOR_EXACT, 1e-4, b->revs, 1e-10, 1, 1, &b->err)) return -1;
+    const double exact_dts[] = {1e-2, 5e-3, 1e-3};
+    for (size_t k = 0; k < 3; k++)
+        if (ab_point(b, HDD_ACTUATOR_EXACT, "exact", exact_dts[k], 1e-10, exact_dts[k], 3)) return -1;
     const double fixed_dts[] = {1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5};
     for (int mth = 0; mth < 2; mth++) {
         hdd_actuator_method m = mth ? HDD_ACTUATOR_RKGILL : HDD_ACTUATOR_THESIS;
-        for (size_t k = 0; k < (q ? 2u : 5u); k++) {
-            act_run x;
-            if (act_make(&x, m, fixed_dts[k], revs, 1e-10, 1, q ? 1 : 2, &err)) goto fail;
-            pts[np++] = (wp_point){hdd_actuator_method_name(m), fixed_dts[k], x.cpu / revs,
-                                   result_err(rr, 1e-4, hdd_actuator_work_result(x.w), fixed_dts[k], cmp_dt)};
-            act_free(&x);
-        }
+        for (size_t k = 0; k < (q ? 2u : 5u); k++)
+            if (ab_point(b, m, hdd_actuator_method_name(m), fixed_dts[k], 1e-10, fixed_dts[k], q ? 1 : 2)) return -1;
     }
-    const double rtols[] = {1e-6, 1e-8, 1e-10, 1e-12, 1e-13};
-    for (size_t k = 0; k < (q ? 2u : 5u); k++) {
-        act_run x;
-        if (act_make(&x, HDD_ACTUATOR_CVODE, 1e-3, revs, rtols[k], 1, q ? 1 : 2, &err)) goto fail;
-        pts[np++] = (wp_point){"cvode", rtols[k], x.cpu / revs,
-                               result_err(rr, 1e-4, hdd_actuator_work_result(x.w), 1e-3, cmp_dt)};
-        act_free(&x);
-    }
-    /* scipy peer */
+    for (size_t k = 0; k < (q ? 2u : 5u); k++)
+        if (ab_point(b, HDD_ACTUATOR_CVODE, "cvode", 1e-3, act_rtols[k], act_rtols[k], q ? 1 : 2)) return -1;
+    return 0;
+}
+
+/* The scipy DOP853 peer on the same case (skipped without the script or numpy/scipy). */
+static int ab_scipy_peer(act_bench *b)
+{
+    const int q = b->quick;
     char sbuf[4096];
     const char *script = peer_script(sbuf, sizeof sbuf);
     int have_peer = script && system("/usr/bin/python3 -c 'import numpy, scipy' 2>/dev/null") == 0;
-    if (have_peer) {
-        act_run x;
-        if (act_make(&x, HDD_ACTUATOR_EXACT, 1e-3, revs, 1e-10, 1, 1, &err)) goto fail;
-        const char *sum = tmp_sum, *csv = tmp_csv;
-        FILE *f = fopen(sum, "w");
-        int rc = f ? hdd_actuator_write_summary(f, x.pl, hdd_actuator_work_result(x.w), NULL, 0, &err) : HDD_EIO;
-        if (f && fclose(f)) rc = HDD_EIO;
-        act_free(&x);
-        if (rc) {
-            hdd_error_set(&err, HDD_EIO, sum, 0, "cannot write the peer's input");
-            goto fail;
-        }
-        for (size_t k = 0; k < (q ? 1u : 5u); k++) {
-            double c, e;
-            if (run_peer(script, sum, csv, rtols[q ? 3 : k], rr, 1e-4, 1e-3, cmp_dt, &c, &e) == 0)
-                pts[np++] = (wp_point){"scipy-DOP853", rtols[q ? 3 : k], c / revs, e};
-            else
-                printf("  scipy peer at rtol %g failed\n", rtols[q ? 3 : k]);
-        }
-        unlink(csv);
-        unlink(sum);
-    } else {
+    if (!have_peer) {
         printf("  scipy peer skipped (no bench/actuator_peer.py beside the binary, or no numpy/scipy)\n");
+        return 0;
     }
+    act_run x;
+    if (act_make(&x, HDD_ACTUATOR_EXACT, 1e-3, b->revs, 1e-10, 1, 1, &b->err)) {
+        act_free(&x);
+        return -1;
+    }
+    const char *sum = b->tmp_sum, *csv = b->tmp_csv;
+    FILE *f = fopen(sum, "w");
+    int rc = f ? hdd_actuator_write_summary(f, x.pl, hdd_actuator_work_result(x.w), NULL, 0, &b->err) : HDD_EIO;
+    if (f && fclose(f)) rc = HDD_EIO;
+    act_free(&x);
+    if (rc) {
+        hdd_error_set(&b->err, HDD_EIO, sum, 0, "cannot write the peer's input");
+        return -1;
+    }
+    const hdd_actuator_result *rr = hdd_actuator_work_result(b->ref.w);
+    for (size_t k = 0; k < (q ? 1u : 5u); k++) {
+        double c, e, rtol = act_rtols[q ? 3 : k];
+        if (run_peer(script, sum, csv, rtol, rr, 1e-4, 1e-3, b->cmp_dt, &c, &e) == 0)
+            b->pts[b->np++] = (wp_point){"scipy-DOP853", rtol, c / b->revs, e};
+        else
+            printf("  scipy peer at rtol %g failed\n", rtol);
+    }
+    unlink(csv);
+    unlink(sum);
+    return 0;
+}
 
-    /* table, CSV, speedups, plot */
+/* The table on stdout and work_precision.csv; then exact at dt = 1e-3 against each peer at
+ * its most accurate setting with error <= exact's, or else its most accurate setting (then
+ * exact is both faster and more accurate). */
+static int ab_report(act_bench *b)
+{
     FILE *f;
-    if (hdd_outset_fopen(os, "work_precision.csv", &f, &err)) goto fail;
+    if (hdd_outset_fopen(b->os, "work_precision.csv", &f, &b->err)) return -1;
     fprintf(f, "method,dt_or_rtol,cpu_s_per_rev,max_abs_error\n");
     printf("\n  %-13s %-10s %-16s %s\n", "method", "dt/rtol", "CPU s per rev", "max |dYp|,|dEh| (vs exact dt=1e-4)");
+    const wp_point *pts = b->pts;
+    const size_t np = b->np;
     for (size_t k = 0; k < np; k++) {
         fprintf(f, "%s,%.6g,%.6e,%.6e\n", pts[k].method, pts[k].param, pts[k].cpu_rev, pts[k].err);
         printf("  %-13s %-10.3g %-16.4e %.3e\n", pts[k].method, pts[k].param, pts[k].cpu_rev, pts[k].err);
     }
-    /* exact at dt = 1e-3 against each peer at its most accurate setting with error <= exact's,
-     * or else its most accurate setting (then exact is both faster and more accurate) */
     const wp_point *ex = &pts[2];
-    double speed_cvode = NAN, speed_scipy = NAN;
+    b->speed_cvode = b->speed_scipy = NAN;
     for (int which = 0; which < 2; which++) {
         const char *name = which ? "scipy-DOP853" : "cvode";
         const wp_point *best = NULL, *cheapest_ok = NULL;
@@ -446,64 +439,102 @@ static int bench_actuator(const bench_opts *o)
         }
         const wp_point *cmp = cheapest_ok ? cheapest_ok : best;
         if (!cmp) continue;
-        double s = cmp->cpu_rev / ex->cpu_rev;
+        double sp = cmp->cpu_rev / ex->cpu_rev;
         if (which)
-            speed_scipy = s;
+            b->speed_scipy = sp;
         else
-            speed_cvode = s;
+            b->speed_cvode = sp;
         printf("  exact (dt 1e-3, error %.2e) is %.0fx faster per revolution than %s at %s (%.3g, error %.2e)\n",
-               ex->err, s, name, cheapest_ok ? "the cheapest setting as accurate" : "its most accurate setting",
+               ex->err, sp, name, cheapest_ok ? "the cheapest setting as accurate" : "its most accurate setting",
                cmp->param, cmp->err);
     }
-    /* plot: one series per method */
-    {
-        const char *names[5] = {"exact", "thesis", "rkgill", "cvode", "scipy-DOP853"};
-        double xs[5][WP_MAX], ys[5][WP_MAX];
-        hdd_series s[5];
-        size_t ns = 0;
-        for (int m = 0; m < 5; m++) {
-            size_t n = 0;
-            for (size_t k = 0; k < np; k++)
-                if (!strcmp(pts[k].method, names[m]) && pts[k].err > 0 && pts[k].cpu_rev > 0) {
-                    xs[m][n] = pts[k].cpu_rev;
-                    ys[m][n++] = pts[k].err;
-                }
-            if (n) s[ns++] = (hdd_series){xs[m], ys[m], n, names[m], 2};
-        }
-        const char *png;
-        hdd_plot_spec spec = {"work-precision: actuator base case, R = 1e-2, 10 revolutions",
-                              "CPU seconds per simulated revolution",
-                              "max |#gDY#dp#u|, |#gDE#dh#u| (units of a)",
-                              1,
-                              1,
-                              900,
-                              600};
-        if (hdd_outset_path(os, "work_precision.png", &png, &err) || hdd_plot_lines(png, &spec, s, ns, &err)) goto fail;
+    return 0;
+}
+
+/* work_precision.png: one series per method */
+static int ab_plot(act_bench *b)
+{
+    const char *names[5] = {"exact", "thesis", "rkgill", "cvode", "scipy-DOP853"};
+    double xs[5][WP_MAX], ys[5][WP_MAX];
+    hdd_series s[5];
+    size_t ns = 0;
+    for (int m = 0; m < 5; m++) {
+        size_t n = 0;
+        for (size_t k = 0; k < b->np; k++)
+            if (!strcmp(b->pts[k].method, names[m]) && b->pts[k].err > 0 && b->pts[k].cpu_rev > 0) {
+                xs[m][n] = b->pts[k].cpu_rev;
+                ys[m][n++] = b->pts[k].err;
+            }
+        if (n) s[ns++] = (hdd_series){xs[m], ys[m], n, names[m], 2};
     }
-    if (hdd_outset_fopen(os, "bench_actuator.json", &f, &err)) goto fail;
-    /* a speed-up that was not measured (no scipy peer, ...) is null, never a number */
+    const char *png;
+    hdd_plot_spec spec = {"work-precision: actuator base case, R = 1e-2, 10 revolutions",
+                          "CPU seconds per simulated revolution",
+                          "max |#gDY#dp#u|, |#gDE#dh#u| (units of a)",
+                          1,
+                          1,
+                          900,
+                          600};
+    if (hdd_outset_path(b->os, "work_precision.png", &png, &b->err) || hdd_plot_lines(png, &spec, s, ns, &b->err))
+        return -1;
+    return 0;
+}
+
+/* bench_actuator.json: a speed-up that was not measured (no scipy peer, ...) is null, never a number */
+static int ab_json(act_bench *b)
+{
+    FILE *f;
+    if (hdd_outset_fopen(b->os, "bench_actuator.json", &f, &b->err)) return -1;
     char fc[32], fs[32];
     fprintf(f,
             "{\n  \"exact_steps_per_s_history\": %.6e,\n  \"exact_steps_per_s_no_history\": %.6e,\n"
             "  \"exact_steps_per_s_R0\": %.6e,\n  \"write_1e6_rows_cpu_s\": %.6f,\n  \"write_rows\": %zu,\n"
             "  \"write_wall_s\": %.6f,\n  \"speedup_vs_cvode\": %s,\n  \"speedup_vs_scipy\": %s,\n  \"quick\": %s\n}\n",
-            sps[0], sps[1], sps[2], t_write, rbig->nhistory, w_write,
-            hdd_cli_figure(fc, sizeof fc, "%.6g", speed_cvode, 1), hdd_cli_figure(fs, sizeof fs, "%.6g", speed_scipy, 1),
-            q ? "true" : "false");
-    if (hdd_outset_commit(os, &err)) goto fail;
-    printf("  results in %s/ (work_precision.png, work_precision.csv, bench_actuator.json)\n", dirbuf);
-    code = 0;
-    goto done;
-fail:
-    code = hdd_cli_report("bench", &err);
-done:
-    act_free(&ref);
+            b->sps[0], b->sps[1], b->sps[2], b->t_write, hdd_actuator_work_result(b->big[0].w)->nhistory, b->w_write,
+            hdd_cli_figure(fc, sizeof fc, "%.6g", b->speed_cvode, 1),
+            hdd_cli_figure(fs, sizeof fs, "%.6g", b->speed_scipy, 1), b->quick ? "true" : "false");
+    return 0;
+}
+
+static int bench_actuator(const bench_opts *o)
+{
+    act_bench b;
+    memset(&b, 0, sizeof b);
+    hdd_error_clear(&b.err);
+    b.quick = o->quick;
+    b.t_write = b.w_write = NAN;
+    int code = 1;
+    char dirbuf[4096];
+    snprintf(dirbuf, sizeof dirbuf, "%s/actuator", o->out_dir);
+    /* intermediates (the 1e6-row file, the peer's input and output) go to a private temp dir */
+    const char *td = getenv("TMPDIR");
+    snprintf(b.tmpdir, sizeof b.tmpdir, "%s/hddyn-bench-XXXXXX", td && td[0] ? td : "/tmp");
+    if (!mkdtemp(b.tmpdir)) {
+        fprintf(stderr, "hddyn bench: cannot create a temporary directory\n");
+        return 1;
+    }
+    snprintf(b.tmp_hist, sizeof b.tmp_hist, "%s/history.csv", b.tmpdir);
+    snprintf(b.tmp_sum, sizeof b.tmp_sum, "%s/summary.json", b.tmpdir);
+    snprintf(b.tmp_csv, sizeof b.tmp_csv, "%s/peer.csv", b.tmpdir);
+    if (hdd_outset_create(dirbuf, &b.os, &b.err)) {
+        rmdir(b.tmpdir);
+        return hdd_cli_report("bench", &b.err);
+    }
+    printf("hddyn bench actuator: base case (Table 2.1), R = 1e-2%s\n", b.quick ? " (--quick: reduced sizes)" : "");
+    if (ab_throughput(&b) || ab_write_rows(&b) || ab_work_precision(&b) || ab_scipy_peer(&b) || ab_report(&b) ||
+        ab_plot(&b) || ab_json(&b) || hdd_outset_commit(b.os, &b.err))
+        code = hdd_cli_report("bench", &b.err);
+    else {
+        printf("  results in %s/ (work_precision.png, work_precision.csv, bench_actuator.json)\n", dirbuf);
+        code = 0;
+    }
+    act_free(&b.ref);
     for (int k = 0; k < 3; k++)
-        act_free(&big[k]);
-    hdd_outset_free(os);
-    unlink(tmp_hist);
-    unlink(tmp_sum);
-    unlink(tmp_csv);
-    rmdir(tmpdir);
+        act_free(&b.big[k]);
+    hdd_outset_free(b.os);
+    unlink(b.tmp_hist);
+    unlink(b.tmp_sum);
+    unlink(b.tmp_csv);
+    rmdir(b.tmpdir);
     return code;
 }

@@ -144,6 +144,13 @@ int hdd_cli_beside_exe(const char *rel, char *buf, size_t len)
     return access(buf, R_OK) == 0 ? 0 : -1;
 }
 
+double hdd_cli_clock_s(clockid_t c)
+{
+    struct timespec t;
+    clock_gettime(c, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 int hdd_cli_self_exe(char *buf, size_t len)
 {
     if (!buf || len < 2) return -1;

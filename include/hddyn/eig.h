@@ -37,6 +37,11 @@ typedef struct hdd_eig_sparse_opts {
     int allow_ldlt;                      /* 1 (default): fall back to LDL^T when K - sigma M is not positive
                                             definite; 0: return HDD_ESINGULAR instead */
     const volatile hdd_cancel_flag *cancel; /* polled every iteration (HDD_EINTR) */
+    int omp_dynamic;                     /* 1 (default): OpenMP's dynamic adjustment is on for the call, so that
+                                            CHOLMOD's fixed 4-thread teams fit the free CPUs; set on the calling
+                                            thread only (an OpenMP setting is per thread) and restored on return,
+                                            and never with OpenBLAS's OpenMP build (hdd_blas_openmp). 0: the
+                                            caller's OpenMP settings are left as they are. */
 } hdd_eig_sparse_opts;
 
 void hdd_eig_sparse_opts_default(hdd_eig_sparse_opts *o);
@@ -56,6 +61,12 @@ typedef struct hdd_eig_sparse_info {
 int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const double *Kval, const double *Mval,
                    double sigma, size_t nev, const hdd_eig_sparse_opts *opt, double *lambda, double *X, size_t ldx,
                    hdd_eig_sparse_info *info, hdd_error *err);
+
+/* y = A x for the symmetric matrix A of order n given by its upper triangle in compressed
+ * sparse columns (colptr[n+1], rowind[colptr[n]], val), by CHOLMOD's cholmod_sdmult: the
+ * mat-vec of the sparse eigensolver and of the FE module's checks. x and y (n each) must not
+ * overlap. Allocates nothing. */
+void hdd_eig_symv(size_t n, const size_t *colptr, const size_t *rowind, const double *val, const double *x, double *y);
 
 /* Largest order hdd_eig_values accepts (its copy of A and its workspace are on the stack). */
 #define HDD_EIG_VALUES_STACK 64

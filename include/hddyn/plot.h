@@ -1,7 +1,8 @@
 /* plot.h: a thin layer over PLplot (cairo driver) for the figures hddyn makes.
  * Every function writes one PNG or SVG file (chosen by the path's extension) and returns
- * 0 or a negative status. PLplot keeps global state of its own, so plotting calls must not
- * run concurrently; the library serialises them with a mutex. */
+ * 0 or a negative status. PLplot keeps process-wide state of its own (stream tables, the
+ * current stream), so the library serialises its own plotting calls with a private lock;
+ * a host program that calls PLplot itself must not draw while a hddyn call plots. */
 #ifndef HDDYN_PLOT_H
 #define HDDYN_PLOT_H
 
@@ -47,7 +48,7 @@ int hdd_plot_category_ticks(const char *const *names, size_t n, hdd_plot_ticks *
  * grid lines when grid != 0. yt, when not NULL, replaces the computed y ticks (a categorical
  * axis). xt_out, yt_out (may be NULL) receive the ticks drawn. Returns the displacement (in
  * character heights, for plmtex "l") at which a y-axis title clears the tick labels. For
- * modules that draw with PLplot themselves, under hdd_plot_lock. */
+ * code that draws into its own PLplot stream (the FE mode plots). */
 double hdd_plot_frame(double x0, double x1, int logx, double y0, double y1, int logy, int grid,
                     const hdd_plot_ticks *yt, hdd_plot_ticks *xt_out, hdd_plot_ticks *yt_out);
 
@@ -73,11 +74,6 @@ typedef struct hdd_plot_extra {
     hdd_plot_axes *axes_out; /* if not NULL: receives the ticks drawn (tests) */
 } hdd_plot_extra;
 /* The legend goes in the corner of the plot that covers the fewest data points. */
-
-/* The lock that serialises every PLplot user of the library (PLplot's stream tables are
- * process-global). Modules that call PLplot directly take it around their drawing. */
-void hdd_plot_lock(void);
-void hdd_plot_unlock(void);
 
 /* Line/point plot of ns series. */
 int hdd_plot_lines(const char *path, const hdd_plot_spec *spec, const hdd_series *s, size_t ns, hdd_error *err);

@@ -97,26 +97,34 @@ typedef struct hdd_rotor_response_point {
     double whirl_freq_hz, torsion_freq_hz; /* forcing frequencies */
 } hdd_rotor_response_point;
 
-/* Plan/execute: the plan holds both chains' modes and workspaces; execute allocates
- * nothing. */
+/* Plan, workspace, execute (docs/api.md rule 4). The plan holds both chains' modes, matrices
+ * and forcing patterns; it is immutable once created, so any number of threads may compute
+ * responses from one plan, each with its own workspace (hdd_rotor_work_create; the plan must
+ * outlive it). A response call allocates nothing. Codes of the create functions: HDD_ENOMEM,
+ * HDD_EINVAL (a damping ratio, unbalance or torque that is negative or not finite), and those
+ * of hdd_rotor_modes_solve. */
 typedef struct hdd_rotor_plan hdd_rotor_plan;
+typedef struct hdd_rotor_work hdd_rotor_work;
 
 int hdd_rotor_plan_create(const hdd_rotor_model *m, const hdd_rotor_excitation *ex, hdd_rotor_plan **out,
                           hdd_error *err);
 void hdd_rotor_plan_free(hdd_rotor_plan *p);
 const hdd_rotor_modes *hdd_rotor_plan_modes(const hdd_rotor_plan *p, hdd_rotor_chain chain);
+int hdd_rotor_work_create(const hdd_rotor_plan *p, hdd_rotor_work **out, hdd_error *err);
+void hdd_rotor_work_free(hdd_rotor_work *w);
 
-/* Response at speed_rpm by modal superposition (eqs. 4.36-4.40). xw_re/xw_im: whirl
- * displacement (m), xt_re/xt_im: torsion angle (rad), n values each (caller-owned).
+/* Response at speed_rpm by modal superposition (eqs. 4.36-4.40), with w a workspace of p.
+ * xw_re/xw_im: whirl displacement (m), xt_re/xt_im: torsion angle (rad), n values each
+ * (caller-owned). HDD_EINVAL when w was made for another plan's size.
  * HDD_ESINGULAR at an undamped resonance: a modal denominator |w_k^2 - w^2 + 2i zeta_k w_k w|
  * no larger than the uncertainty of the computed w_k^2 (64 n max(residual, eps) w_max^2). */
-int hdd_rotor_response_modal(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
-                             double *xt_im);
+int hdd_rotor_response_modal(const hdd_rotor_plan *p, hdd_rotor_work *w, double speed_rpm, double *xw_re,
+                             double *xw_im, double *xt_re, double *xt_im);
 /* The same response by a direct complex solve of (K - w^2 M + i w C) X = F, with C built
  * from the modal damping (C = M Phi diag(2 zeta_k w_k) Phi^T M). For verification.
  * Returns HDD_ESINGULAR when the dynamic stiffness is singular (undamped resonance). */
-int hdd_rotor_response_direct(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
-                              double *xt_im);
+int hdd_rotor_response_direct(const hdd_rotor_plan *p, hdd_rotor_work *w, double speed_rpm, double *xw_re,
+                              double *xw_im, double *xt_re, double *xt_im);
 
 /* Critical-speed check of one frequency against the operating speed. */
 typedef struct hdd_rotor_margin {

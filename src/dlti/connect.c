@@ -8,6 +8,8 @@
 
 #include <math.h>
 
+#include "internal.h"
+
 static int same_rate(const hdd_dlti *a, const hdd_dlti *b, hdd_error *err)
 {
     if (fabs(a->ts - b->ts) > 1e-12 * fmax(a->ts, b->ts))
@@ -27,12 +29,7 @@ int hdd_dlti_series(const hdd_dlti *g1, const hdd_dlti *g2, hdd_dlti **out, hdd_
     rc = hdd_dlti_create(N, m, p, g1->ts, out, err);
     if (rc) return rc;
     hdd_dlti *g = *out;
-    for (size_t j = 0; j < n1; j++)
-        for (size_t i = 0; i < n1; i++)
-            g->A[i + N * j] = g1->A[i + n1 * j];
-    for (size_t j = 0; j < n2; j++)
-        for (size_t i = 0; i < n2; i++)
-            g->A[n1 + i + N * (n1 + j)] = g2->A[i + n2 * j];
+    hdd_dlti_blockdiag(g->A, g1->A, n1, g2->A, n2);
     for (size_t j = 0; j < n1; j++)
         for (size_t i = 0; i < n2; i++) {
             double s = 0;
@@ -81,26 +78,14 @@ int hdd_dlti_parallel(const hdd_dlti *g1, const hdd_dlti *g2, hdd_dlti **out, hd
     rc = hdd_dlti_create(N, m, p, g1->ts, out, err);
     if (rc) return rc;
     hdd_dlti *g = *out;
-    for (size_t j = 0; j < n1; j++)
-        for (size_t i = 0; i < n1; i++)
-            g->A[i + N * j] = g1->A[i + n1 * j];
-    for (size_t j = 0; j < n2; j++)
-        for (size_t i = 0; i < n2; i++)
-            g->A[n1 + i + N * (n1 + j)] = g2->A[i + n2 * j];
-    for (size_t j = 0; j < m; j++) {
-        for (size_t i = 0; i < n1; i++)
-            g->B[i + N * j] = g1->B[i + n1 * j];
-        for (size_t i = 0; i < n2; i++)
-            g->B[n1 + i + N * j] = g2->B[i + n2 * j];
-    }
-    for (size_t i = 0; i < p; i++) {
-        for (size_t j = 0; j < n1; j++)
-            g->C[i + p * j] = g1->C[i + p * j];
-        for (size_t j = 0; j < n2; j++)
-            g->C[i + p * (n1 + j)] = g2->C[i + p * j];
-        for (size_t j = 0; j < m; j++)
+    hdd_dlti_blockdiag(g->A, g1->A, n1, g2->A, n2);
+    hdd_dlti_copy_block(n1, m, g1->B, n1, g->B, N);
+    hdd_dlti_copy_block(n2, m, g2->B, n2, g->B + n1, N);
+    hdd_dlti_copy_block(p, n1, g1->C, p, g->C, p);
+    hdd_dlti_copy_block(p, n2, g2->C, p, g->C + p * n1, p);
+    for (size_t j = 0; j < m; j++)
+        for (size_t i = 0; i < p; i++)
             g->D[i + p * j] = g1->D[i + p * j] + g2->D[i + p * j];
-    }
     return HDD_OK;
 }
 
@@ -115,27 +100,12 @@ int hdd_dlti_join(const hdd_dlti *g1, const hdd_dlti *g2, hdd_dlti **out, hdd_er
     rc = hdd_dlti_create(N, m1 + m2, p, g1->ts, out, err);
     if (rc) return rc;
     hdd_dlti *g = *out;
-    for (size_t j = 0; j < n1; j++)
-        for (size_t i = 0; i < n1; i++)
-            g->A[i + N * j] = g1->A[i + n1 * j];
-    for (size_t j = 0; j < n2; j++)
-        for (size_t i = 0; i < n2; i++)
-            g->A[n1 + i + N * (n1 + j)] = g2->A[i + n2 * j];
-    for (size_t j = 0; j < m1; j++)
-        for (size_t i = 0; i < n1; i++)
-            g->B[i + N * j] = g1->B[i + n1 * j];
-    for (size_t j = 0; j < m2; j++)
-        for (size_t i = 0; i < n2; i++)
-            g->B[n1 + i + N * (m1 + j)] = g2->B[i + n2 * j];
-    for (size_t i = 0; i < p; i++) {
-        for (size_t j = 0; j < n1; j++)
-            g->C[i + p * j] = g1->C[i + p * j];
-        for (size_t j = 0; j < n2; j++)
-            g->C[i + p * (n1 + j)] = g2->C[i + p * j];
-        for (size_t j = 0; j < m1; j++)
-            g->D[i + p * j] = g1->D[i + p * j];
-        for (size_t j = 0; j < m2; j++)
-            g->D[i + p * (m1 + j)] = g2->D[i + p * j];
-    }
+    hdd_dlti_blockdiag(g->A, g1->A, n1, g2->A, n2);
+    hdd_dlti_copy_block(n1, m1, g1->B, n1, g->B, N);
+    hdd_dlti_copy_block(n2, m2, g2->B, n2, g->B + n1 + N * m1, N);
+    hdd_dlti_copy_block(p, n1, g1->C, p, g->C, p);
+    hdd_dlti_copy_block(p, n2, g2->C, p, g->C + p * n1, p);
+    hdd_dlti_copy_block(p, m1, g1->D, p, g->D, p);
+    hdd_dlti_copy_block(p, m2, g2->D, p, g->D + p * m1, p);
     return HDD_OK;
 }

@@ -84,12 +84,7 @@ int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_
     if (rc) goto done;
     hdd_dlti *c = *out;
     /* A = diag(Ag, Ak) + [Bu; 0] Cu + [0; Bk] Cyc */
-    for (size_t j = 0; j < ng; j++)
-        for (size_t i = 0; i < ng; i++)
-            c->A[i + N * j] = g->A[i + ng * j];
-    for (size_t j = 0; j < nk; j++)
-        for (size_t i = 0; i < nk; i++)
-            c->A[ng + i + N * (ng + j)] = k->A[i + nk * j];
+    hdd_dlti_blockdiag(c->A, g->A, ng, k->A, nk);
     hdd_dlti_gemm(ng, N, nu, 1.0, g->B, ng, Cu, nu, 1.0, c->A, N);
     hdd_dlti_gemm(nk, N, ny, 1.0, k->B, nk, Cyc, ny, 1.0, c->A + ng, N);
     /* B = [0, Bw; 0, 0] + [Bu; 0] Du + [0; Bk] Dyc */

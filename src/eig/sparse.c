@@ -5,7 +5,8 @@
  * All memory, including CHOLMOD's solve workspace (cholmod_l_solve2), is allocated before
  * the Lanczos iteration. CHOLMOD allocates through the library's allocator hook (core.h):
  * SuiteSparse_config, CHOLMOD's process-wide allocator table, is pointed at hdd_malloc and
- * friends once (pthread_once), so the factor also gets the hook's huge-page advice. */
+ * friends once (pthread_once), so the factor also gets the hook's huge-page advice, unless
+ * the host program has installed functions of its own there (docs/api.md). */
 #include "hddyn/eig.h"
 
 #include <arpack/arpack.h>
@@ -13,6 +14,7 @@
 #include <math.h>
 #include <omp.h>
 #include <pthread.h>
+#include <stdlib.h>
 #include <string.h>
 
 void hdd_eig_sparse_opts_default(hdd_eig_sparse_opts *o)
@@ -21,10 +23,16 @@ void hdd_eig_sparse_opts_default(hdd_eig_sparse_opts *o)
     o->tol = 1e-10;
     o->maxiter = 1000;
     o->allow_ldlt = 1;
+    o->omp_dynamic = 1;
 }
 
+/* Only a table that still holds the C library's functions (SuiteSparse's defaults) is
+ * pointed at the hook: a host that configured SuiteSparse itself keeps its choice. */
 static void route_suitesparse_allocator(void)
 {
+    if (SuiteSparse_config.malloc_func != malloc || SuiteSparse_config.calloc_func != calloc ||
+        SuiteSparse_config.realloc_func != realloc || SuiteSparse_config.free_func != free)
+        return;
     SuiteSparse_config.malloc_func = hdd_malloc;
     SuiteSparse_config.calloc_func = hdd_calloc;
     SuiteSparse_config.realloc_func = hdd_realloc;
@@ -44,18 +52,58 @@ static void keep_solve_workspace(const cholmod_factor *L, cholmod_dense *Y)
     }
 }
 
-static void symv(size_t n, const size_t *cp, const size_t *ri, const double *v, const double *x, double *y)
+/* A view of the upper triangle (colptr[n+1], rowind, val) as a CHOLMOD matrix, without a
+ * copy: size_t and SuiteSparse_long are both 64 bits here (checked at compile time), and a
+ * signed and an unsigned integer of one width may alias. */
+_Static_assert(sizeof(size_t) == sizeof(SuiteSparse_long), "CSC index arrays viewed as SuiteSparse_long");
+static cholmod_sparse csc_view(size_t n, const size_t *colptr, const size_t *rowind, const double *val)
 {
-    memset(y, 0, n * sizeof *y);
-    for (size_t j = 0; j < n; j++) {
-        double xj = x[j], s = 0;
-        for (size_t p = cp[j]; p < cp[j + 1]; p++) {
-            size_t i = ri[p];
-            y[i] += v[p] * xj;
-            if (i != j) s += v[p] * x[i];
-        }
-        y[j] += s;
-    }
+    cholmod_sparse A;
+    memset(&A, 0, sizeof A);
+    A.nrow = A.ncol = n;
+    A.nzmax = colptr[n];
+    A.p = (void *)colptr;
+    A.i = (void *)rowind;
+    A.x = (void *)val;
+    A.stype = 1; /* symmetric, upper triangle stored */
+    A.itype = CHOLMOD_LONG;
+    A.xtype = CHOLMOD_REAL;
+    A.dtype = CHOLMOD_DOUBLE;
+    A.sorted = 1;
+    A.packed = 1;
+    return A;
+}
+
+static cholmod_dense vec_view(size_t n, const double *x)
+{
+    cholmod_dense v;
+    memset(&v, 0, sizeof v);
+    v.nrow = v.d = v.nzmax = n;
+    v.ncol = 1;
+    v.x = (void *)x;
+    v.xtype = CHOLMOD_REAL;
+    v.dtype = CHOLMOD_DOUBLE;
+    return v;
+}
+
+/* y = A x by cholmod_sdmult (one right-hand side: no workspace, no allocation). */
+static void sdmult(const cholmod_sparse *A, const double *x, double *y, cholmod_common *c)
+{
+    double one[2] = {1, 0}, zero[2] = {0, 0}; /* cholmod_sdmult takes them as double * */
+    cholmod_dense X = vec_view(A->nrow, x), Y = vec_view(A->nrow, y);
+    cholmod_l_sdmult((cholmod_sparse *)A, 0, one, zero, &X, &Y, c);
+}
+
+void hdd_eig_symv(size_t n, const size_t *colptr, const size_t *rowind, const double *val, const double *x, double *y)
+{
+    if (n == 0) return;
+    cholmod_common c;
+    cholmod_l_start(&c);
+    c.print = 0;
+    c.error_handler = NULL;
+    cholmod_sparse A = csc_view(n, colptr, rowind, val);
+    sdmult(&A, x, y, &c);
+    cholmod_l_finish(&c);
 }
 
 /* Fill-reducing ordering on the compressed graph. A finite-element matrix has one block of
@@ -171,6 +219,213 @@ static cholmod_factor *analyze(cholmod_sparse *A, SuiteSparse_long *perm, cholmo
     return L;
 }
 
+/* The CHOLMOD matrix K - sigma M (upper triangle, K's pattern). */
+static cholmod_sparse *shifted_matrix(size_t n, const size_t *colptr, const size_t *rowind, const double *Kval,
+                                      const double *Mval, double sigma, cholmod_common *c)
+{
+    size_t nnz = colptr[n];
+    cholmod_sparse *A = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, c);
+    if (!A) return NULL;
+    SuiteSparse_long *Ap = A->p, *Ai = A->i;
+    double *Ax = A->x;
+    for (size_t j = 0; j <= n; j++)
+        Ap[j] = (SuiteSparse_long)colptr[j];
+    for (size_t p = 0; p < nnz; p++) {
+        Ai[p] = (SuiteSparse_long)rowind[p];
+        Ax[p] = Kval[p] - sigma * Mval[p];
+    }
+    return A;
+}
+
+/* Factors A = K - sigma M into *Lout: supernodal LL^T, or, when A is not positive definite
+ * and opt allows it, simplicial LDL^T (a shift inside the spectrum). */
+static int factor_shifted(cholmod_sparse *A, SuiteSparse_long *perm, double sigma, const hdd_eig_sparse_opts *opt,
+                          cholmod_common *c, cholmod_factor **Lout, hdd_eig_sparse_info *info, hdd_error *err)
+{
+    size_t n = A->nrow;
+    cholmod_factor *L = analyze(A, perm, c);
+    if (L) cholmod_l_factorize(A, L, c);
+    *Lout = L;
+    if (!L || c->status == CHOLMOD_OUT_OF_MEMORY)
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory in the factorisation");
+    int indefinite = (c->status == CHOLMOD_NOT_POSDEF || L->minor < n);
+    if (!indefinite && !L->is_ll && !L->is_super) {
+        /* CHOLMOD's simplicial default is LDL^T, which succeeds on indefinite matrices:
+         * K - sigma M is positive definite exactly when every pivot D_jj is positive */
+        const SuiteSparse_long *Lp = L->p;
+        const double *Lx = L->x;
+        for (size_t j = 0; j < n && !indefinite; j++)
+            indefinite = !(Lx[Lp[j]] > 0);
+        if (indefinite && info) info->ldlt = 1;
+        if (indefinite && opt->allow_ldlt)
+            indefinite = 0; /* keep this factor */
+        else if (indefinite)
+            c->status = CHOLMOD_NOT_POSDEF;
+    }
+    if (indefinite && !opt->allow_ldlt)
+        return hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
+                             "sparse eigensolver: K - sigma M is not positive definite (sigma = %g)", sigma);
+    if (indefinite) {
+        /* shift inside the spectrum: simplicial LDL^T (no pivoting) */
+        cholmod_l_free_factor(Lout, c);
+        c->supernodal = CHOLMOD_SIMPLICIAL;
+        c->final_ll = 0;
+        c->status = CHOLMOD_OK;
+        L = *Lout = analyze(A, perm, c);
+        if (L) cholmod_l_factorize(A, L, c);
+        if (!L || L->minor < n || c->status < CHOLMOD_OK)
+            return hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
+                                 "sparse eigensolver: K - sigma M is singular (sigma = %g); try another shift", sigma);
+        if (info) info->ldlt = 1;
+    }
+    if (info) info->factor_nnz = (size_t)c->lnz;
+    return HDD_OK;
+}
+
+/* M without its explicit zeros (a lumped mass shares K's pattern but is nearly diagonal):
+ * every Lanczos step multiplies by it. *cp, *ri, *v are hdd_malloc'd. */
+static int compress_mass(size_t n, const size_t *colptr, const size_t *rowind, const double *Mval, size_t **cp,
+                         size_t **ri, double **v, hdd_error *err)
+{
+    size_t nnz = colptr[n], mnz = 0;
+    for (size_t p = 0; p < nnz; p++)
+        mnz += Mval[p] != 0;
+    size_t *mcp = *cp = hdd_malloc((n + 1) * sizeof *mcp);
+    size_t *mri = *ri = hdd_malloc((mnz + 1) * sizeof *mri);
+    double *mvz = *v = hdd_malloc((mnz + 1) * sizeof *mvz);
+    if (!mcp || !mri || !mvz) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory");
+    size_t q = 0;
+    for (size_t j = 0; j < n; j++) {
+        mcp[j] = q;
+        for (size_t p = colptr[j]; p < colptr[j + 1]; p++)
+            if (Mval[p] != 0) {
+                mri[q] = rowind[p];
+                mvz[q++] = Mval[p];
+            }
+    }
+    mcp[n] = q;
+    return HDD_OK;
+}
+
+/* The Lanczos basis and ARPACK's work arrays, allocated before the iteration. */
+typedef struct lanczos_work {
+    size_t n, ncv, nev;
+    int lworkl;
+    double *resid, *V, *workd, *workl, *d, *Z;
+    a_int *select;
+} lanczos_work;
+
+static void lanczos_free(lanczos_work *w)
+{
+    hdd_free(w->resid);
+    hdd_free(w->V);
+    hdd_free(w->workd);
+    hdd_free(w->workl);
+    hdd_free(w->d);
+    hdd_free(w->Z);
+    hdd_free(w->select);
+}
+
+static int lanczos_alloc(lanczos_work *w, size_t n, size_t ncv, size_t nev, hdd_error *err)
+{
+    memset(w, 0, sizeof *w);
+    w->n = n;
+    w->ncv = ncv;
+    w->nev = nev;
+    w->lworkl = (int)(ncv * (ncv + 8));
+    w->resid = hdd_calloc(n, sizeof *w->resid);
+    w->V = hdd_malloc(n * ncv * sizeof *w->V);
+    w->workd = hdd_malloc(3 * n * sizeof *w->workd);
+    w->workl = hdd_malloc((size_t)w->lworkl * sizeof *w->workl);
+    w->d = hdd_malloc(ncv * sizeof *w->d);
+    w->Z = hdd_malloc(n * nev * sizeof *w->Z);
+    w->select = hdd_calloc(ncv, sizeof *w->select);
+    if (!w->resid || !w->V || !w->workd || !w->workl || !w->d || !w->Z || !w->select)
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory for the Lanczos basis");
+    /* Deterministic pseudo-random start (ARPACK's own random start depends on earlier
+     * calls in the process); random rather than smooth, so that no mode is orthogonal to
+     * it by symmetry. */
+    unsigned long long st = 0x9E3779B97F4A7C15ull;
+    for (size_t i = 0; i < n; i++) {
+        st = st * 6364136223846793005ull + 1442695040888963407ull;
+        w->resid[i] = (double)(st >> 11) / 9007199254740992.0 - 0.5;
+    }
+    return HDD_OK;
+}
+
+/* The solves with the factor and their CHOLMOD workspace (allocated by the first solve). */
+typedef struct factor_solve {
+    cholmod_factor *L;
+    cholmod_dense *B, *X, *Y, *E;
+} factor_solve;
+
+/* X = L^-1 B; 0 when CHOLMOD failed. */
+static int fsolve(factor_solve *f, cholmod_common *c)
+{
+    if (!cholmod_l_solve2(CHOLMOD_A, f->L, f->B, NULL, &f->X, NULL, &f->Y, &f->E, c)) return 0;
+    keep_solve_workspace(f->L, f->Y);
+    return 1;
+}
+
+/* ARPACK's reverse-communication loop, mode 3: OP x = (K - sigma M)^-1 M x, B x = M x. */
+static int lanczos_iterate(lanczos_work *w, factor_solve *f, const cholmod_sparse *Mfull, const cholmod_sparse *Mnz,
+                           const hdd_eig_sparse_opts *opt, a_int *iparam, a_int *ipntr, int *nop, a_int *ainfo,
+                           cholmod_common *c, hdd_error *err)
+{
+    size_t n = w->n;
+    a_int ido = 0;
+    *ainfo = 1;
+    iparam[0] = 1;
+    iparam[2] = opt->maxiter;
+    iparam[6] = 3;
+    for (;;) {
+        dsaupd_c(&ido, "G", (a_int)n, "LM", (a_int)w->nev, opt->tol, w->resid, (a_int)w->ncv, w->V, (a_int)n, iparam,
+                 ipntr, w->workd, w->workl, w->lworkl, ainfo);
+        if (opt->cancel && *opt->cancel)
+            return hdd_error_set(err, HDD_EINTR, NULL, 0, "sparse eigensolver: interrupted");
+        double *xin = w->workd + ipntr[0] - 1, *yout = w->workd + ipntr[1] - 1;
+        if (ido == -1 || ido == 1) {
+            double *bx = f->B->x;
+            if (ido == -1)
+                sdmult(Mfull, xin, bx, c);
+            else
+                memcpy(bx, w->workd + ipntr[2] - 1, n * sizeof *bx);
+            if (!fsolve(f, c)) return hdd_error_set(err, HDD_ESOLVER, NULL, 0, "sparse eigensolver: CHOLMOD solve failed");
+            memcpy(yout, f->X->x, n * sizeof *yout);
+            (*nop)++;
+        } else if (ido == 2) {
+            sdmult(Mnz, xin, yout, c);
+        } else {
+            return HDD_OK;
+        }
+    }
+}
+
+/* dseupd's eigenpairs into lambda (ascending) and X (ld ldx). */
+static void sorted_pairs(lanczos_work *w, double *lambda, double *X, size_t ldx)
+{
+    size_t n = w->n, nev = w->nev;
+    double *d = w->d, *Z = w->Z;
+    /* dseupd returns ascending eigenvalues of the original pencil; sort defensively */
+    for (size_t k = 0; k < nev; k++) {
+        size_t best = k;
+        for (size_t q = k + 1; q < nev; q++)
+            if (d[q] < d[best]) best = q;
+        if (best != k) {
+            double t = d[k];
+            d[k] = d[best];
+            d[best] = t;
+            for (size_t i = 0; i < n; i++) {
+                t = Z[k * n + i];
+                Z[k * n + i] = Z[best * n + i];
+                Z[best * n + i] = t;
+            }
+        }
+        lambda[k] = d[k];
+        memcpy(X + k * ldx, Z + k * n, n * sizeof *X);
+    }
+}
+
 int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const double *Kval, const double *Mval,
                    double sigma, size_t nev, const hdd_eig_sparse_opts *opt, double *lambda, double *X, size_t ldx,
                    hdd_eig_sparse_info *info, hdd_error *err)
@@ -192,169 +447,45 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     /* CHOLMOD 3 runs small loops of its supernodal factorisation on a fixed 4 OpenMP threads
      * (CHOLMOD_OMP_NUM_THREADS, cholmod_core.h), whatever the machine; with dynamic
      * adjustment the OpenMP runtime fits that team to the free CPUs. This thread's setting
-     * only, restored on return. Not with OpenBLAS's OpenMP build: its kernels spin until
-     * every thread of their team arrives, and a team cut short never completes (a run hung). */
-    int omp_dynamic = omp_get_dynamic();
-    if (!hdd_blas_openmp()) omp_set_dynamic(1);
+     * only, restored on return, and only when the caller asks (opt->omp_dynamic, the
+     * default). Not with OpenBLAS's OpenMP build: its kernels spin until every thread of
+     * their team arrives, and a team cut short never completes (a run hung). */
+    const int omp_dynamic = omp_get_dynamic(), set_dynamic = opt->omp_dynamic && !hdd_blas_openmp();
+    if (set_dynamic) omp_set_dynamic(1);
     cholmod_common c;
     cholmod_l_start(&c);
     c.print = 0;
     c.error_handler = NULL;
     cholmod_sparse *A = NULL;
-    cholmod_factor *L = NULL;
-    cholmod_dense *B = NULL, *Xs = NULL, *Ys = NULL, *Es = NULL;
-    double *resid = NULL, *V = NULL, *workd = NULL, *workl = NULL, *d = NULL, *Z = NULL;
-    a_int *select = NULL;
+    factor_solve f = {NULL, NULL, NULL, NULL, NULL};
+    lanczos_work w;
+    memset(&w, 0, sizeof w);
     SuiteSparse_long *perm = NULL;
     size_t *mcp = NULL, *mri = NULL;
     double *mvz = NULL;
-    size_t nnz = colptr[n];
 
-    A = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &c);
-    B = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &c);
-    if (!A || !B) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory (n %zu, nnz %zu)", n, nnz);
+    A = shifted_matrix(n, colptr, rowind, Kval, Mval, sigma, &c);
+    f.B = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &c);
+    if (!A || !f.B) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory (n %zu, nnz %zu)", n,
+                           colptr[n]);
         goto done;
-    }
-    {
-        SuiteSparse_long *Ap = A->p, *Ai = A->i;
-        double *Ax = A->x;
-        for (size_t j = 0; j <= n; j++)
-            Ap[j] = (SuiteSparse_long)colptr[j];
-        for (size_t p = 0; p < nnz; p++) {
-            Ai[p] = (SuiteSparse_long)rowind[p];
-            Ax[p] = Kval[p] - sigma * Mval[p];
-        }
     }
     size_t ngroups = 0;
     perm = block_ordering(A, &c, &ngroups);
-    L = analyze(A, perm, &c);
-    if (L) cholmod_l_factorize(A, L, &c);
-    if (!L || c.status == CHOLMOD_OUT_OF_MEMORY) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory in the factorisation");
-        goto done;
-    }
-    int indefinite = (c.status == CHOLMOD_NOT_POSDEF || L->minor < n);
-    if (!indefinite && !L->is_ll && !L->is_super) {
-        /* CHOLMOD's simplicial default is LDL^T, which succeeds on indefinite matrices:
-         * K - sigma M is positive definite exactly when every pivot D_jj is positive */
-        const SuiteSparse_long *Lp = L->p;
-        const double *Lx = L->x;
-        for (size_t j = 0; j < n && !indefinite; j++)
-            indefinite = !(Lx[Lp[j]] > 0);
-        if (indefinite && info) info->ldlt = 1;
-        if (indefinite && opt->allow_ldlt)
-            indefinite = 0; /* keep this factor */
-        else if (indefinite)
-            c.status = CHOLMOD_NOT_POSDEF;
-    }
-    if (indefinite && !opt->allow_ldlt) {
-        rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
-                           "sparse eigensolver: K - sigma M is not positive definite (sigma = %g)", sigma);
-        goto done;
-    }
-    if (indefinite) {
-        /* shift inside the spectrum: simplicial LDL^T (no pivoting) */
-        cholmod_l_free_factor(&L, &c);
-        c.supernodal = CHOLMOD_SIMPLICIAL;
-        c.final_ll = 0;
-        c.status = CHOLMOD_OK;
-        L = analyze(A, perm, &c);
-        if (L) cholmod_l_factorize(A, L, &c);
-        if (!L || L->minor < n || c.status < CHOLMOD_OK) {
-            rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
-                               "sparse eigensolver: K - sigma M is singular (sigma = %g); try another shift", sigma);
-            goto done;
-        }
-        if (info) info->ldlt = 1;
-    }
-    if (info) info->factor_nnz = (size_t)c.lnz;
-
-    int lworkl = (int)(ncv * (ncv + 8));
-    resid = hdd_calloc(n, sizeof *resid);
-    V = hdd_malloc(n * ncv * sizeof *V);
-    workd = hdd_malloc(3 * n * sizeof *workd);
-    workl = hdd_malloc((size_t)lworkl * sizeof *workl);
-    d = hdd_malloc(ncv * sizeof *d);
-    Z = hdd_malloc(n * nev * sizeof *Z);
-    select = hdd_calloc(ncv, sizeof *select);
-    if (!resid || !V || !workd || !workl || !d || !Z || !select) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory for the Lanczos basis");
-        goto done;
-    }
-    /* M without its explicit zeros (a lumped mass shares K's pattern but is nearly
-     * diagonal): every Lanczos step multiplies by it */
-    {
-        size_t mnz = 0;
-        for (size_t p = 0; p < nnz; p++)
-            mnz += Mval[p] != 0;
-        mcp = hdd_malloc((n + 1) * sizeof *mcp);
-        mri = hdd_malloc((mnz + 1) * sizeof *mri);
-        mvz = hdd_malloc((mnz + 1) * sizeof *mvz);
-        if (!mcp || !mri || !mvz) {
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory");
-            goto done;
-        }
-        size_t q = 0;
-        for (size_t j = 0; j < n; j++) {
-            mcp[j] = q;
-            for (size_t p = colptr[j]; p < colptr[j + 1]; p++)
-                if (Mval[p] != 0) {
-                    mri[q] = rowind[p];
-                    mvz[q++] = Mval[p];
-                }
-        }
-        mcp[n] = q;
-    }
+    if ((rc = factor_shifted(A, perm, sigma, opt, &c, &f.L, info, err))) goto done;
+    if ((rc = lanczos_alloc(&w, n, ncv, nev, err))) goto done;
+    if ((rc = compress_mass(n, colptr, rowind, Mval, &mcp, &mri, &mvz, err))) goto done;
     /* one solve outside the loop so that CHOLMOD allocates its workspace here */
-    memset(B->x, 0, n * sizeof(double));
-    if (!cholmod_l_solve2(CHOLMOD_A, L, B, NULL, &Xs, NULL, &Ys, &Es, &c)) {
+    memset(f.B->x, 0, n * sizeof(double));
+    if (!fsolve(&f, &c)) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: solve workspace");
         goto done;
     }
-    keep_solve_workspace(L, Ys);
-    /* Deterministic pseudo-random start (ARPACK's own random start depends on earlier
-     * calls in the process); random rather than smooth, so that no mode is orthogonal to
-     * it by symmetry. */
-    {
-        unsigned long long st = 0x9E3779B97F4A7C15ull;
-        for (size_t i = 0; i < n; i++) {
-            st = st * 6364136223846793005ull + 1442695040888963407ull;
-            resid[i] = (double)(st >> 11) / 9007199254740992.0 - 0.5;
-        }
-    }
-    a_int iparam[11] = {0}, ipntr[14] = {0}, ido = 0, ainfo = 1;
-    iparam[0] = 1;
-    iparam[2] = opt->maxiter;
-    iparam[6] = 3;
+    const cholmod_sparse Mfull = csc_view(n, colptr, rowind, Mval), Mnz = csc_view(n, mcp, mri, mvz);
+    a_int iparam[11] = {0}, ipntr[14] = {0}, ainfo = 1;
     int nop = 0;
-    for (;;) {
-        dsaupd_c(&ido, "G", (a_int)n, "LM", (a_int)nev, opt->tol, resid, (a_int)ncv, V, (a_int)n, iparam, ipntr, workd,
-                 workl, lworkl, &ainfo);
-        if (opt->cancel && *opt->cancel) {
-            rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "sparse eigensolver: interrupted");
-            goto done;
-        }
-        double *xin = workd + ipntr[0] - 1, *yout = workd + ipntr[1] - 1;
-        if (ido == -1 || ido == 1) {
-            double *bx = B->x;
-            if (ido == -1)
-                symv(n, colptr, rowind, Mval, xin, bx);
-            else
-                memcpy(bx, workd + ipntr[2] - 1, n * sizeof *bx);
-            if (!cholmod_l_solve2(CHOLMOD_A, L, B, NULL, &Xs, NULL, &Ys, &Es, &c)) {
-                rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "sparse eigensolver: CHOLMOD solve failed");
-                goto done;
-            }
-            keep_solve_workspace(L, Ys);
-            memcpy(yout, Xs->x, n * sizeof *yout);
-            nop++;
-        } else if (ido == 2) {
-            symv(n, mcp, mri, mvz, xin, yout);
-        } else {
-            break;
-        }
-    }
+    if ((rc = lanczos_iterate(&w, &f, &Mfull, &Mnz, opt, iparam, ipntr, &nop, &ainfo, &c, err))) goto done;
     if (info) {
         info->iterations = (int)iparam[2];
         info->nop = nop;
@@ -370,50 +501,27 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
         goto done;
     }
     a_int einfo = 0;
-    dseupd_c(1, "A", select, d, Z, (a_int)n, sigma, "G", (a_int)n, "LM", (a_int)nev, opt->tol, resid, (a_int)ncv, V,
-             (a_int)n, iparam, ipntr, workd, workl, lworkl, &einfo);
+    dseupd_c(1, "A", w.select, w.d, w.Z, (a_int)n, sigma, "G", (a_int)n, "LM", (a_int)nev, opt->tol, w.resid,
+             (a_int)ncv, w.V, (a_int)n, iparam, ipntr, w.workd, w.workl, w.lworkl, &einfo);
     if (einfo != 0) {
         rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "sparse eigensolver: ARPACK dseupd info %d", (int)einfo);
         goto done;
     }
-    /* dseupd returns ascending eigenvalues of the original pencil; sort defensively */
-    for (size_t k = 0; k < nev; k++) {
-        size_t best = k;
-        for (size_t q = k + 1; q < nev; q++)
-            if (d[q] < d[best]) best = q;
-        if (best != k) {
-            double t = d[k];
-            d[k] = d[best];
-            d[best] = t;
-            for (size_t i = 0; i < n; i++) {
-                t = Z[k * n + i];
-                Z[k * n + i] = Z[best * n + i];
-                Z[best * n + i] = t;
-            }
-        }
-        lambda[k] = d[k];
-        memcpy(X + k * ldx, Z + k * n, n * sizeof *X);
-    }
+    sorted_pairs(&w, lambda, X, ldx);
     if (!hdd_all_finite(lambda, nev)) rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "sparse eigensolver: NaN");
 done:
     hdd_free(perm);
     hdd_free(mcp);
     hdd_free(mri);
     hdd_free(mvz);
-    hdd_free(resid);
-    hdd_free(V);
-    hdd_free(workd);
-    hdd_free(workl);
-    hdd_free(d);
-    hdd_free(Z);
-    hdd_free(select);
-    cholmod_l_free_dense(&B, &c);
-    cholmod_l_free_dense(&Xs, &c);
-    cholmod_l_free_dense(&Ys, &c);
-    cholmod_l_free_dense(&Es, &c);
-    cholmod_l_free_factor(&L, &c);
+    lanczos_free(&w);
+    cholmod_l_free_dense(&f.B, &c);
+    cholmod_l_free_dense(&f.X, &c);
+    cholmod_l_free_dense(&f.Y, &c);
+    cholmod_l_free_dense(&f.E, &c);
+    cholmod_l_free_factor(&f.L, &c);
     cholmod_l_free_sparse(&A, &c);
     cholmod_l_finish(&c);
-    omp_set_dynamic(omp_dynamic);
+    if (set_dynamic) omp_set_dynamic(omp_dynamic);
     return rc;
 }

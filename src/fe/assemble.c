@@ -7,6 +7,7 @@
  * and zero mass, e.g. rotations of a node that carries only a point mass) are eliminated
  * by renumbering: the free equations keep their order, so the upper triangle stays upper. */
 #include "fe/fe_internal.h"
+#include "hddyn/eig.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -14,17 +15,7 @@
 
 void hdd_fe_csc_symv(const hdd_fe_csc *A, const double *x, double *y)
 {
-    memset(y, 0, A->n * sizeof *y);
-    for (size_t j = 0; j < A->n; j++) {
-        double xj = x[j], s = 0;
-        for (size_t p = A->colptr[j]; p < A->colptr[j + 1]; p++) {
-            size_t i = A->rowind[p];
-            double a = A->val[p];
-            y[i] += a * xj;
-            if (i != j) s += a * x[i];
-        }
-        y[j] += s;
-    }
+    hdd_eig_symv(A->n, A->colptr, A->rowind, A->val, x, y);
 }
 
 static void csc_free(hdd_fe_csc *A)

@@ -232,28 +232,30 @@ int hdd_fe_modes_limited(const hdd_fe_modes *r)
     return r && r->nmodes_requested > r->nmodes_finite;
 }
 
-int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_modes **out, hdd_error *err)
-{
-    *out = NULL;
+/* The state of one modal analysis while its steps run (hdd_fe_modal below). */
+typedef struct modal_run {
+    const hdd_fe_model *m;
     hdd_fe_options opt;
-    if (opt_in)
-        opt = *opt_in;
-    else
-        hdd_fe_options_default(&opt);
-    if (opt.nmodes < 0 || !(opt.tol > 0) || opt.maxiter < 1 || !(opt.zero_tol >= 0) || !isfinite(opt.shift))
-        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "invalid modal analysis options");
-    int want = opt.nmodes > 0 ? opt.nmodes : (m->frequency.present ? m->frequency.nmodes : 10);
-    hdd_fe_system *s = NULL;
-    hdd_fe_modes *r = NULL;
-    double *lambda = NULL, *X = NULL, *tmp1 = NULL, *tmp2 = NULL, *R = NULL;
-    int rc = hdd_fe_assemble(m, opt.dof_mask, &s, err);
-    if (rc != HDD_OK) return rc;
-    size_t n = s->ndof;
+    hdd_fe_system *s;
+    size_t n;          /* free DOFs */
+    size_t nmass;      /* free DOFs that carry mass: the rank of M */
+    double lam_ref;    /* spectrum scale */
+    int want;          /* modes wanted */
+    int window;        /* the deck's *FREQUENCY gives a band */
+    int dense;         /* dense LAPACK (1) or sparse ARPACK (0) */
+    int auto_shift;    /* the shift is ours (a small negative one), not the caller's */
+    size_t nev;        /* eigenpairs computed */
+    double sigma;      /* shift */
+    double *lambda, *X; /* nev eigenvalues, n x nev M-orthonormal vectors */
+} modal_run;
 
-    /* Spectrum scale lambda_ref = max K_ii / M_ii over the translational DOFs (over all
-     * DOFs when no translation has mass): rotations of thin shells carry thickness-shear
-     * ratios 12 kappa G / (rho t^2) that would make the scale, and so the shift and the
-     * zero-mode threshold, meaningless for the flexural modes. Also the mass rank. */
+/* Spectrum scale lambda_ref = max K_ii / M_ii over the translational DOFs (over all DOFs
+ * when no translation has mass): rotations of thin shells carry thickness-shear ratios
+ * 12 kappa G / (rho t^2) that would make the scale, and so the shift and the zero-mode
+ * threshold, meaningless for the flexural modes. Also the mass rank. */
+static int spectrum_scale(modal_run *mr, hdd_error *err)
+{
+    const hdd_fe_system *s = mr->s;
     double lam_ref = 0, lam_all = 0;
     size_t nmass = 0;
     for (size_t i = 0; i < s->ndof_all; i++) {
@@ -267,116 +269,113 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
         }
     }
     if (!(lam_ref > 0)) lam_ref = lam_all;
-    if (nmass == 0) {
-        rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "the free degrees of freedom carry no mass");
-        goto fail;
-    }
+    if (nmass == 0) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "the free degrees of freedom carry no mass");
     if (!(lam_ref > 0)) lam_ref = 1.0;
-    const hdd_fe_frequency *fr = &m->frequency;
-    int window = fr->present && (fr->has_fmin || fr->has_fmax);
-    int dense = opt.solver == HDD_FE_SOLVER_DENSE || (opt.solver == HDD_FE_SOLVER_AUTO && n <= opt.dense_max);
-    size_t nev = (size_t)want;
-    double sigma = opt.shift >= 0 ? opt.shift : -1e-12 * lam_ref;
-    if (window && fr->has_fmin && fr->fmin_hz > 0) {
-        if (dense)
-            nev = nmass; /* small: all finite modes, filtered below */
+    mr->lam_ref = lam_ref;
+    mr->nmass = nmass;
+    return HDD_OK;
+}
+
+/* Which solver, how many eigenpairs and which shift. */
+static int choose_solver(modal_run *mr, hdd_error *err)
+{
+    const hdd_fe_options *opt = &mr->opt;
+    const hdd_fe_frequency *fr = &mr->m->frequency;
+    size_t n = mr->n, nmass = mr->nmass;
+    mr->window = fr->present && (fr->has_fmin || fr->has_fmax);
+    mr->dense = opt->solver == HDD_FE_SOLVER_DENSE || (opt->solver == HDD_FE_SOLVER_AUTO && n <= opt->dense_max);
+    mr->nev = (size_t)mr->want;
+    mr->sigma = opt->shift >= 0 ? opt->shift : -1e-12 * mr->lam_ref;
+    if (mr->window && fr->has_fmin && fr->fmin_hz > 0) {
+        if (mr->dense)
+            mr->nev = nmass; /* small: all finite modes, filtered below */
         else {
-            nev = 2 * (size_t)want;
-            if (opt.shift < 0) sigma = pow(2 * M_PI * fr->fmin_hz, 2);
+            mr->nev = 2 * (size_t)mr->want;
+            if (opt->shift < 0) mr->sigma = pow(2 * M_PI * fr->fmin_hz, 2);
         }
     }
     /* At most nmass finite modes exist (the rank of M): more are not computed, and the
      * result says so (nmodes_requested, nmodes_finite) for the caller to report. */
-    if (nev > nmass) nev = nmass;
+    if (mr->nev > nmass) mr->nev = nmass;
     /* ARPACK needs nev < ncv <= min(n, nmass) (see solve): every finite mode at once is a
      * dense problem, whichever solver was asked for, within the dense solver's size limit */
-    if (!dense && nev >= nmass) {
-        if (n > HDD_FE_DENSE_LIMIT) {
-            rc = hdd_error_set(err, HDD_EINVAL, NULL, 0,
-                               "%zu modes wanted, but the %zu free DOFs carry mass at only %zu: the sparse solver "
-                               "finds at most %zu modes of such a model (ask for fewer)",
-                               (size_t)want, n, nmass, nmass - 1);
-            goto fail;
-        }
-        dense = 1;
+    if (!mr->dense && mr->nev >= nmass) {
+        if (n > HDD_FE_DENSE_LIMIT)
+            return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                                 "%zu modes wanted, but the %zu free DOFs carry mass at only %zu: the sparse solver "
+                                 "finds at most %zu modes of such a model (ask for fewer)",
+                                 (size_t)mr->want, n, nmass, nmass - 1);
+        mr->dense = 1;
     }
-    if (!dense && nev >= n) dense = 1; /* ARPACK needs nev < n */
-    lambda = hdd_malloc(nev * sizeof *lambda);
-    X = hdd_malloc(n * nev * sizeof *X);
-    if (!lambda || !X) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for %zu modes of %zu DOFs", nev, n);
-        goto fail;
-    }
-    int auto_shift = opt.shift < 0 && sigma < 0;
+    if (!mr->dense && mr->nev >= n) mr->dense = 1; /* ARPACK needs nev < n */
+    mr->auto_shift = opt->shift < 0 && mr->sigma < 0;
+    return HDD_OK;
+}
+
+/* The eigenpairs, moving an automatic shift further down while roundoff leaves K - sigma M
+ * indefinite. */
+static int solve_modes(modal_run *mr, hdd_error *err)
+{
+    size_t n = mr->n, nev = mr->nev;
+    mr->lambda = hdd_malloc(nev * sizeof *mr->lambda);
+    mr->X = hdd_malloc(n * nev * sizeof *mr->X);
+    if (!mr->lambda || !mr->X)
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for %zu modes of %zu DOFs", nev, n);
     for (int attempt = 0;; attempt++) {
         hdd_error e2;
         hdd_error_clear(&e2);
-        rc = solve(s, &opt, dense, sigma, auto_shift, nev, nmass, lambda, X, &e2);
-        if (rc == HDD_ESINGULAR && auto_shift && attempt < 3) {
-            sigma *= 1e3; /* roundoff made K - sigma M indefinite: move further down */
+        int rc = solve(mr->s, &mr->opt, mr->dense, mr->sigma, mr->auto_shift, nev, mr->nmass, mr->lambda, mr->X, &e2);
+        if (rc == HDD_ESINGULAR && mr->auto_shift && attempt < 3) {
+            mr->sigma *= 1e3; /* roundoff made K - sigma M indefinite: move further down */
             continue;
         }
-        if (rc == HDD_ESINGULAR && auto_shift) {
+        if (rc == HDD_ESINGULAR && mr->auto_shift)
             /* K - sigma M stays indefinite however far sigma moves down: a motion with neither
              * stiffness nor mass (massless parts free to move) makes the pencil singular */
-            hdd_error_set(err, rc, NULL, 0,
-                          "%s: the stiffness is singular where there is no mass (a mechanism: massless parts "
-                          "free to move); support them or give them mass",
-                          e2.msg);
-            goto fail;
-        }
-        if (rc != HDD_OK) {
-            hdd_error_set(err, e2.code, e2.file[0] ? e2.file : NULL, e2.line, "%s", e2.msg);
-            goto fail;
-        }
-        break;
+            return hdd_error_set(err, rc, NULL, 0,
+                                 "%s: the stiffness is singular where there is no mass (a mechanism: massless parts "
+                                 "free to move); support them or give them mass",
+                                 e2.msg);
+        if (rc != HDD_OK) return hdd_error_set(err, e2.code, e2.file[0] ? e2.file : NULL, e2.line, "%s", e2.msg);
+        return HDD_OK;
     }
-    if (auto_shift) {
-        /* A free structure factors with the tiny shift, but the elastic modes then carry
-         * errors of order eps * lambda_ref / |sigma|. Re-solve with the shift at minus the
-         * first elastic eigenvalue: K - sigma M is then as well conditioned as for a
-         * supported structure and the rigid modes stay well separated. */
-        size_t first = nev;
-        for (size_t k = 0; k < nev && first == nev; k++)
-            if (!(fabs(lambda[k]) < opt.zero_tol * lam_ref)) first = k;
-        if (first > 0 && first < nev) {
-            hdd_error e2;
-            hdd_error_clear(&e2);
-            double sigma2 = -lambda[first];
-            double *l2 = hdd_malloc(nev * sizeof *l2), *X2 = hdd_malloc(n * nev * sizeof *X2);
-            if (l2 && X2 && solve(s, &opt, dense, sigma2, 1, nev, nmass, l2, X2, &e2) == HDD_OK) {
-                hdd_free(lambda);
-                hdd_free(X);
-                lambda = l2;
-                X = X2;
-                sigma = sigma2;
-            } else {
-                hdd_free(l2);
-                hdd_free(X2);
-            }
-        }
-    }
+}
 
-    r = hdd_calloc(1, sizeof *r);
-    if (!r) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        goto fail;
+/* A free structure factors with the tiny shift, but the elastic modes then carry errors of
+ * order eps * lambda_ref / |sigma|. Re-solve with the shift at minus the first elastic
+ * eigenvalue: K - sigma M is then as well conditioned as for a supported structure and the
+ * rigid modes stay well separated. Keeps the first solution when the second fails. */
+static void refine_free_shift(modal_run *mr)
+{
+    if (!mr->auto_shift) return;
+    size_t n = mr->n, nev = mr->nev, first = nev;
+    for (size_t k = 0; k < nev && first == nev; k++)
+        if (!(fabs(mr->lambda[k]) < mr->opt.zero_tol * mr->lam_ref)) first = k;
+    if (!(first > 0 && first < nev)) return;
+    hdd_error e2;
+    hdd_error_clear(&e2);
+    double sigma2 = -mr->lambda[first];
+    double *l2 = hdd_malloc(nev * sizeof *l2), *X2 = hdd_malloc(n * nev * sizeof *X2);
+    if (l2 && X2 && solve(mr->s, &mr->opt, mr->dense, sigma2, 1, nev, mr->nmass, l2, X2, &e2) == HDD_OK) {
+        hdd_free(mr->lambda);
+        hdd_free(mr->X);
+        mr->lambda = l2;
+        mr->X = X2;
+        mr->sigma = sigma2;
+    } else {
+        hdd_free(l2);
+        hdd_free(X2);
     }
-    size_t nd = s->ndof_all;
-    r->nnodes = m->nnodes;
-    r->ndof_free = n;
-    r->nmodes_requested = (size_t)want;
-    r->nmodes_finite = nmass;
-    r->shift = dense ? 0.0 : sigma;
-    snprintf(r->solver, sizeof r->solver, "%s", dense ? "dense (LAPACK dsygvx)" : "sparse (ARPACK+CHOLMOD)");
-    if ((rc = choose_ref(m, s, &opt, r->ref)) != HDD_OK) {
-        rc = hdd_error_set(err, rc, NULL, 0, "cannot place the reference point (no mass?)");
-        goto fail;
-    }
-    if (rigid_mass(m, s, r->ref, r->rigid_mass) != HDD_OK) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        goto fail;
-    }
+}
+
+/* The reference point, the 6x6 rigid-body mass about it, total mass, centre of mass and
+ * inertia. */
+static int rigid_body_properties(const modal_run *mr, hdd_fe_modes *r, hdd_error *err)
+{
+    int rc = choose_ref(mr->m, mr->s, &mr->opt, r->ref);
+    if (rc != HDD_OK) return hdd_error_set(err, rc, NULL, 0, "cannot place the reference point (no mass?)");
+    if (rigid_mass(mr->m, mr->s, r->ref, r->rigid_mass) != HDD_OK)
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     const double *rb = r->rigid_mass;
     r->total_mass = (rb[0] + rb[7] + rb[14]) / 3.0;
     if (r->total_mass > 0) {
@@ -387,22 +386,27 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
     for (int b = 0; b < 3; b++)
         for (int a = 0; a < 3; a++)
             r->inertia[b * 3 + a] = rb[(3 + b) * 6 + 3 + a];
+    return HDD_OK;
+}
 
-    /* select modes (frequency window), ascending */
+/* The computed modes inside the frequency window, ascending, at most `want`: their indices
+ * into sel (nev + 1 entries); returns how many. */
+static size_t select_modes(const modal_run *mr, size_t *sel)
+{
+    const hdd_fe_frequency *fr = &mr->m->frequency;
     size_t keep = 0;
-    size_t *sel = hdd_malloc((nev + 1) * sizeof *sel);
-    if (!sel) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        goto fail;
-    }
-    for (size_t k = 0; k < nev && keep < (size_t)want; k++) {
-        double f = sqrt(fmax(lambda[k], 0)) / (2 * M_PI);
-        if (window && fr->has_fmin && f < fr->fmin_hz) continue;
-        if (window && fr->has_fmax && f > fr->fmax_hz) continue;
+    for (size_t k = 0; k < mr->nev && keep < (size_t)mr->want; k++) {
+        double f = sqrt(fmax(mr->lambda[k], 0)) / (2 * M_PI);
+        if (mr->window && fr->has_fmin && f < fr->fmin_hz) continue;
+        if (mr->window && fr->has_fmax && f > fr->fmax_hz) continue;
         sel[keep++] = k;
     }
-    r->nmodes = keep;
-    size_t nk = keep ? keep : 1;
+    return keep;
+}
+
+/* The result's per-mode arrays for nk modes (at least one entry each). */
+static int modes_alloc(hdd_fe_modes *r, size_t nk, size_t nd)
+{
     r->omega2 = hdd_calloc(nk, sizeof *r->omega2);
     r->freq_hz = hdd_calloc(nk, sizeof *r->freq_hz);
     r->rigid = hdd_calloc(nk, sizeof *r->rigid);
@@ -411,26 +415,21 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
     r->residual = hdd_calloc(nk, sizeof *r->residual);
     r->partic = hdd_calloc(6 * nk, sizeof *r->partic);
     r->eff_mass = hdd_calloc(6 * nk, sizeof *r->eff_mass);
-    tmp1 = hdd_malloc(n * sizeof *tmp1);
-    tmp2 = hdd_malloc(n * sizeof *tmp2);
-    R = hdd_malloc(6 * n * sizeof *R);
-    if (!r->omega2 || !r->freq_hz || !r->rigid || !r->shape || !r->gen_mass || !r->residual || !r->partic ||
-        !r->eff_mass || !tmp1 || !tmp2 || !R) {
-        hdd_free(sel);
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the mode shapes");
-        goto fail;
-    }
-    /* rigid-body influence vectors on the free DOFs, and M r */
-    double *MR = hdd_malloc(6 * n * sizeof *MR);
-    if (!MR) {
-        hdd_free(sel);
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        goto fail;
-    }
-    for (size_t i = 0; i < nd; i++) {
+    return r->omega2 && r->freq_hz && r->rigid && r->shape && r->gen_mass && r->residual && r->partic && r->eff_mass
+               ? HDD_OK
+               : HDD_ENOMEM;
+}
+
+/* Rigid-body influence vectors R (n x 6) on the free DOFs about r->ref, MR = M R, and the
+ * total effective mass R_d^T M R_d of each direction. */
+static void rigid_vectors(const modal_run *mr, hdd_fe_modes *r, double *R, double *MR)
+{
+    const hdd_fe_system *s = mr->s;
+    size_t n = mr->n;
+    for (size_t i = 0; i < s->ndof_all; i++) {
         if (s->eq[i] < 0) continue;
         for (int d = 0; d < 6; d++)
-            R[(size_t)d * n + (size_t)s->eq[i]] = rigid_value(d, m->nodes[i / 6].x, r->ref, (int)(i % 6));
+            R[(size_t)d * n + (size_t)s->eq[i]] = rigid_value(d, mr->m->nodes[i / 6].x, r->ref, (int)(i % 6));
     }
     for (int d = 0; d < 6; d++) {
         hdd_fe_csc_symv(&s->M, R + (size_t)d * n, MR + (size_t)d * n);
@@ -439,109 +438,180 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
             sum += R[(size_t)d * n + i] * MR[(size_t)d * n + i];
         r->eff_total[d] = sum;
     }
-    /* Purify: elastic modes are M-orthogonal to the rigid ones in exact arithmetic; the
-     * near-singular factor of a free structure leaves rigid-body components of relative
-     * size eps * cond in them, which this Gram-Schmidt step removes. */
-    for (size_t k = 0; k < nev; k++) {
-        if (fabs(lambda[k]) < opt.zero_tol * lam_ref) continue;
-        double *phi = X + k * n;
-        for (size_t j = 0; j < nev; j++) {
-            if (!(fabs(lambda[j]) < opt.zero_tol * lam_ref)) continue;
-            const double *z = X + j * n;
-            hdd_fe_csc_symv(&s->M, z, tmp1);
+}
+
+/* Purify: elastic modes are M-orthogonal to the rigid ones in exact arithmetic; the
+ * near-singular factor of a free structure leaves rigid-body components of relative size
+ * eps * cond in them, which this Gram-Schmidt step removes. tmp: n scratch. */
+static void purify(modal_run *mr, double *tmp)
+{
+    size_t n = mr->n;
+    const double zlim = mr->opt.zero_tol * mr->lam_ref;
+    for (size_t k = 0; k < mr->nev; k++) {
+        if (fabs(mr->lambda[k]) < zlim) continue;
+        double *phi = mr->X + k * n;
+        for (size_t j = 0; j < mr->nev; j++) {
+            if (!(fabs(mr->lambda[j]) < zlim)) continue;
+            const double *z = mr->X + j * n;
+            hdd_fe_csc_symv(&mr->s->M, z, tmp);
             double zz = 0, zp = 0;
             for (size_t i = 0; i < n; i++) {
-                zz += z[i] * tmp1[i];
-                zp += phi[i] * tmp1[i];
+                zz += z[i] * tmp[i];
+                zp += phi[i] * tmp[i];
             }
             if (zz > 0)
                 for (size_t i = 0; i < n; i++)
                     phi[i] -= zp / zz * z[i];
         }
     }
+}
+
+/* The diagonal of the model's bounding box. */
+static double model_size(const hdd_fe_model *m)
+{
     double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
     for (size_t i = 0; i < m->nnodes; i++)
         for (int d = 0; d < 3; d++) {
             lo[d] = fmin(lo[d], m->nodes[i].x[d]);
             hi[d] = fmax(hi[d], m->nodes[i].x[d]);
         }
-    double size =
-        sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
-    double knorm = norm1(&s->K, tmp1), mnorm = norm1(&s->M, tmp1);
-    for (size_t q = 0; q < keep; q++) {
-        size_t k = sel[q];
-        double *phi = X + k * n;
-        double lam = lambda[k];
-        int rigid = fabs(lam) < opt.zero_tol * lam_ref;
-        /* scale: largest translation component +1, or largest rotation when the
-         * translations are roundoff (pure torsion): |u| < 1e-8 * size * |theta| */
-        double bigt = 0, valt = 0, bigr = 0, valr = 0;
-        for (size_t i = 0; i < nd; i++) {
-            if (s->eq[i] < 0) continue;
-            double v = phi[s->eq[i]];
-            if (i % 6 < 3 && fabs(v) > bigt) {
-                bigt = fabs(v);
-                valt = v;
-            } else if (i % 6 >= 3 && fabs(v) > bigr) {
-                bigr = fabs(v);
-                valr = v;
-            }
-        }
-        double val = (bigt > 1e-8 * size * bigr) ? valt : valr;
-        double sc = val != 0 ? 1.0 / val : 1.0;
-        for (size_t i = 0; i < n; i++)
-            phi[i] *= sc;
-        for (size_t i = 0; i < nd; i++)
-            r->shape[q * nd + i] = s->eq[i] >= 0 ? phi[s->eq[i]] : 0.0;
-        hdd_fe_csc_symv(&s->K, phi, tmp1);
-        hdd_fe_csc_symv(&s->M, phi, tmp2);
-        double gm = 0;
-        for (size_t i = 0; i < n; i++)
-            gm += phi[i] * tmp2[i];
-        double nk1 = norm2(tmp1, n), nm1 = norm2(tmp2, n);
-        for (size_t i = 0; i < n; i++)
-            tmp1[i] -= lam * tmp2[i];
-        /* normwise backward error (Tisseur, Linear Algebra Appl. 309, 2000) */
-        double res = norm2(tmp1, n) / ((knorm + fabs(lam) * mnorm) * norm2(phi, n) + 1e-300);
-        (void)nk1;
-        (void)nm1;
-        r->omega2[q] = rigid ? 0.0 : lam;
-        r->freq_hz[q] = sqrt(fmax(r->omega2[q], 0)) / (2 * M_PI);
-        r->rigid[q] = rigid;
-        r->nrigid += (size_t)rigid;
-        r->gen_mass[q] = gm;
-        r->residual[q] = res;
-        for (int d = 0; d < 6; d++) {
-            double L = 0;
-            for (size_t i = 0; i < n; i++)
-                L += phi[i] * MR[(size_t)d * n + i];
-            r->partic[q * 6 + (size_t)d] = L / gm;
-            r->eff_mass[q * 6 + (size_t)d] = L * L / gm;
-        }
-        if (!isfinite(res) || !isfinite(gm) || !(gm > 0)) {
-            hdd_free(sel);
-            hdd_free(MR);
-            rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "mode %zu is not finite or has no mass", q + 1);
-            goto fail;
+    return sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+/* Scales mode phi (free DOFs): largest translation component +1, or largest rotation when
+ * the translations are roundoff (pure torsion): |u| < 1e-8 * size * |theta|. */
+static void scale_mode(const hdd_fe_system *s, double size, double *phi, size_t n)
+{
+    double bigt = 0, valt = 0, bigr = 0, valr = 0;
+    for (size_t i = 0; i < s->ndof_all; i++) {
+        if (s->eq[i] < 0) continue;
+        double v = phi[s->eq[i]];
+        if (i % 6 < 3 && fabs(v) > bigt) {
+            bigt = fabs(v);
+            valt = v;
+        } else if (i % 6 >= 3 && fabs(v) > bigr) {
+            bigr = fabs(v);
+            valr = v;
         }
     }
+    double val = (bigt > 1e-8 * size * bigr) ? valt : valr;
+    double sc = val != 0 ? 1.0 / val : 1.0;
+    for (size_t i = 0; i < n; i++)
+        phi[i] *= sc;
+}
+
+/* Mode q of the result from eigenpair k: scaled shape on all DOFs, generalised mass,
+ * normwise backward error (Tisseur, Linear Algebra Appl. 309, 2000), participation factors
+ * and effective masses. tmp1, tmp2: n scratch each. */
+static int mode_result(modal_run *mr, hdd_fe_modes *r, size_t q, size_t k, const double *MR, double size,
+                       double knorm, double mnorm, double *tmp1, double *tmp2, hdd_error *err)
+{
+    const hdd_fe_system *s = mr->s;
+    size_t n = mr->n, nd = s->ndof_all;
+    double *phi = mr->X + k * n;
+    double lam = mr->lambda[k];
+    int rigid = fabs(lam) < mr->opt.zero_tol * mr->lam_ref;
+    scale_mode(s, size, phi, n);
+    for (size_t i = 0; i < nd; i++)
+        r->shape[q * nd + i] = s->eq[i] >= 0 ? phi[s->eq[i]] : 0.0;
+    hdd_fe_csc_symv(&s->K, phi, tmp1);
+    hdd_fe_csc_symv(&s->M, phi, tmp2);
+    double gm = 0;
+    for (size_t i = 0; i < n; i++)
+        gm += phi[i] * tmp2[i];
+    for (size_t i = 0; i < n; i++)
+        tmp1[i] -= lam * tmp2[i];
+    double res = norm2(tmp1, n) / ((knorm + fabs(lam) * mnorm) * norm2(phi, n) + 1e-300);
+    r->omega2[q] = rigid ? 0.0 : lam;
+    r->freq_hz[q] = sqrt(fmax(r->omega2[q], 0)) / (2 * M_PI);
+    r->rigid[q] = rigid;
+    r->nrigid += (size_t)rigid;
+    r->gen_mass[q] = gm;
+    r->residual[q] = res;
+    for (int d = 0; d < 6; d++) {
+        double L = 0;
+        for (size_t i = 0; i < n; i++)
+            L += phi[i] * MR[(size_t)d * n + i];
+        r->partic[q * 6 + (size_t)d] = L / gm;
+        r->eff_mass[q * 6 + (size_t)d] = L * L / gm;
+    }
+    if (!isfinite(res) || !isfinite(gm) || !(gm > 0))
+        return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "mode %zu is not finite or has no mass", q + 1);
+    return HDD_OK;
+}
+
+/* The result from the solved eigenpairs: rigid-body properties, the selected modes with
+ * their checks and participation. */
+static int build_result(modal_run *mr, hdd_fe_modes *r, hdd_error *err)
+{
+    size_t n = mr->n, nd = mr->s->ndof_all;
+    r->nnodes = mr->m->nnodes;
+    r->ndof_free = n;
+    r->nmodes_requested = (size_t)mr->want;
+    r->nmodes_finite = mr->nmass;
+    r->shift = mr->dense ? 0.0 : mr->sigma;
+    snprintf(r->solver, sizeof r->solver, "%s", mr->dense ? "dense (LAPACK dsygvx)" : "sparse (ARPACK+CHOLMOD)");
+    int rc = rigid_body_properties(mr, r, err);
+    if (rc) return rc;
+    size_t *sel = hdd_malloc((mr->nev + 1) * sizeof *sel);
+    double *tmp1 = hdd_malloc(n * sizeof *tmp1), *tmp2 = hdd_malloc(n * sizeof *tmp2);
+    double *R = hdd_malloc(6 * n * sizeof *R), *MR = hdd_malloc(6 * n * sizeof *MR);
+    size_t keep = sel ? select_modes(mr, sel) : 0;
+    r->nmodes = keep;
+    if (!sel || !tmp1 || !tmp2 || !R || !MR || modes_alloc(r, keep ? keep : 1, nd)) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the mode shapes");
+        goto done;
+    }
+    rigid_vectors(mr, r, R, MR);
+    purify(mr, tmp1);
+    const double size = model_size(mr->m);
+    const double knorm = norm1(&mr->s->K, tmp1), mnorm = norm1(&mr->s->M, tmp1);
+    for (size_t q = 0; q < keep && !rc; q++)
+        rc = mode_result(mr, r, q, sel[q], MR, size, knorm, mnorm, tmp1, tmp2, err);
+done:
     hdd_free(sel);
-    hdd_free(MR);
-    hdd_free(lambda);
-    hdd_free(X);
     hdd_free(tmp1);
     hdd_free(tmp2);
     hdd_free(R);
-    hdd_fe_system_free(s);
+    hdd_free(MR);
+    return rc;
+}
+
+int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_modes **out, hdd_error *err)
+{
+    *out = NULL;
+    modal_run mr;
+    memset(&mr, 0, sizeof mr);
+    mr.m = m;
+    if (opt_in)
+        mr.opt = *opt_in;
+    else
+        hdd_fe_options_default(&mr.opt);
+    const hdd_fe_options *opt = &mr.opt;
+    if (opt->nmodes < 0 || !(opt->tol > 0) || opt->maxiter < 1 || !(opt->zero_tol >= 0) || !isfinite(opt->shift))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "invalid modal analysis options");
+    mr.want = opt->nmodes > 0 ? opt->nmodes : (m->frequency.present ? m->frequency.nmodes : 10);
+    int rc = hdd_fe_assemble(m, opt->dof_mask, &mr.s, err);
+    if (rc != HDD_OK) return rc;
+    mr.n = mr.s->ndof;
+    hdd_fe_modes *r = NULL;
+    if ((rc = spectrum_scale(&mr, err)) || (rc = choose_solver(&mr, err)) || (rc = solve_modes(&mr, err))) goto done;
+    refine_free_shift(&mr);
+    r = hdd_calloc(1, sizeof *r);
+    if (!r) {
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        goto done;
+    }
+    rc = build_result(&mr, r, err);
+done:
+    hdd_free(mr.lambda);
+    hdd_free(mr.X);
+    hdd_fe_system_free(mr.s);
+    if (rc) {
+        hdd_fe_modes_free(r);
+        return rc;
+    }
     *out = r;
     return HDD_OK;
-fail:
-    hdd_free(lambda);
-    hdd_free(X);
-    hdd_free(tmp1);
-    hdd_free(tmp2);
-    hdd_free(R);
-    hdd_fe_system_free(s);
-    hdd_fe_modes_free(r);
-    return rc;
 }

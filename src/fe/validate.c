@@ -104,6 +104,145 @@ static int check_node_set(const hdd_fe_model *m, const hdd_fe_set *s, hdd_error 
     return HDD_OK;
 }
 
+/* Step 1: every element's nodes exist and are distinct; their indices into r->enode. */
+static int resolve_element_nodes(const hdd_fe_model *m, hdd_fe_resolved *r, hdd_error *err)
+{
+    for (size_t e = 0; e < m->nelems; e++) {
+        const hdd_fe_element *el = &m->elems[e];
+        r->prop[e] = -1;
+        r->mat[e] = -1;
+        for (int k = 0; k < el->nnode; k++) {
+            long ni = hdd_fe_model_node_index(m, el->node[k]);
+            if (ni < 0)
+                return hdd_error_set(err, HDD_EPARSE, SRC(el->loc),
+                                     "element %ld refers to node %ld, which is not defined", el->id, el->node[k]);
+            for (int j = 0; j < k; j++)
+                if (el->node[j] == el->node[k])
+                    return hdd_error_set(err, HDD_EPARSE, SRC(el->loc), "element %ld names node %ld twice", el->id,
+                                         el->node[k]);
+            r->enode[4 * e + (size_t)k] = (size_t)ni;
+        }
+    }
+    return HDD_OK;
+}
+
+/* A rotary inertia tensor is positive semi-definite with a positive trace (Sylvester on
+ * its minors). */
+static int rotary_ok(const double *I)
+{
+    double d2 = I[0] * I[1] - I[3] * I[3];
+    double d3 = I[0] * (I[1] * I[2] - I[5] * I[5]) - I[3] * (I[3] * I[2] - I[5] * I[4]) +
+                I[4] * (I[3] * I[5] - I[1] * I[4]);
+    double tr = I[0] + I[1] + I[2];
+    return !(!(tr > 0) || I[0] < 0 || I[1] < 0 || I[2] < 0 || d2 < -1e-12 * tr * tr || d3 < -1e-12 * tr * tr * tr);
+}
+
+/* Step 2: each property card (sections, masses, rotary inertias, springs) is valid and is
+ * assigned to the elements of its set. */
+static int resolve_properties(const hdd_fe_model *m, hdd_fe_resolved *r, hdd_error *err)
+{
+    int rc;
+    for (size_t i = 0; i < m->nbeams; i++) {
+        const hdd_fe_beam_section *s = &m->beams[i];
+        long mi;
+        if ((rc = check_material(m, s->material, s->loc, &mi, err)) != HDD_OK) return rc;
+        hdd_fe_beam_props bp;
+        const char *why = "";
+        if (hdd_fe_beam_section_props(s, m->materials[mi].nu, &bp, &why) != HDD_OK)
+            return hdd_error_set(err, HDD_EPARSE, SRC(s->loc), "beam section on '%s': %s", s->elset, why);
+        if ((rc = assign(m, r, 0, i, s->elset, s->loc, err)) != HDD_OK) return rc;
+    }
+    for (size_t i = 0; i < m->nshells; i++) {
+        const hdd_fe_shell_section *s = &m->shells[i];
+        long mi;
+        if ((rc = check_material(m, s->material, s->loc, &mi, err)) != HDD_OK) return rc;
+        if (!(s->thickness > 0))
+            return hdd_error_set(err, HDD_EPARSE, SRC(s->loc), "shell thickness on '%s' must be positive (got %g)",
+                                 s->elset, s->thickness);
+        if ((rc = assign(m, r, 1, i, s->elset, s->loc, err)) != HDD_OK) return rc;
+    }
+    for (size_t i = 0; i < m->nmasses; i++) {
+        const hdd_fe_mass_prop *p = &m->masses[i];
+        if (!(p->mass > 0))
+            return hdd_error_set(err, HDD_EPARSE, SRC(p->loc), "mass on '%s' must be positive (got %g)", p->elset,
+                                 p->mass);
+        if ((rc = assign(m, r, 2, i, p->elset, p->loc, err)) != HDD_OK) return rc;
+    }
+    for (size_t i = 0; i < m->nrotary; i++) {
+        const hdd_fe_rotary_prop *p = &m->rotary[i];
+        if (!rotary_ok(p->I))
+            return hdd_error_set(err, HDD_EPARSE, SRC(p->loc), "rotary inertia on '%s' is not positive semi-definite",
+                                 p->elset);
+        if ((rc = assign(m, r, 3, i, p->elset, p->loc, err)) != HDD_OK) return rc;
+    }
+    for (size_t i = 0; i < m->nsprings; i++) {
+        const hdd_fe_spring_prop *p = &m->springs[i];
+        if (!(p->k > 0))
+            return hdd_error_set(err, HDD_EPARSE, SRC(p->loc), "spring stiffness on '%s' must be positive (got %g)",
+                                 p->elset, p->k);
+        if ((rc = assign(m, r, 4, i, p->elset, p->loc, err)) != HDD_OK) return rc;
+    }
+    return HDD_OK;
+}
+
+/* Step 3, one element: it has a property, and its geometry suits it (a beam has length
+ * and an orientation off its axis, a shell has area, a SPRING2 has two DOFs). */
+static int check_element(const hdd_fe_model *m, hdd_fe_resolved *r, size_t e, hdd_error *err)
+{
+    const hdd_fe_element *el = &m->elems[e];
+    int kind = prop_kind(el->type);
+    if (r->prop[e] < 0)
+        return hdd_error_set(err, HDD_EPARSE, SRC(el->loc), "element %ld (%s) has no %s", el->id,
+                             hdd_fe_elem_name(el->type), kind_name[kind]);
+    const size_t *en = &r->enode[4 * e];
+    if (kind == 0) {
+        const hdd_fe_beam_section *s = &m->beams[r->prop[e]];
+        r->mat[e] = find_material(m, s->material);
+        double lam[9], L;
+        if (hdd_fe_beam_frame(m->nodes[en[0]].x, m->nodes[en[1]].x, s->n1, lam, &L) != HDD_OK)
+            return hdd_error_set(err, HDD_EPARSE, SRC(el->loc),
+                                 L > 0 ? "beam element %ld: orientation n1 is parallel to its axis"
+                                       : "beam element %ld has zero length",
+                                 el->id);
+    } else if (kind == 1) {
+        const hdd_fe_shell_section *s = &m->shells[r->prop[e]];
+        r->mat[e] = find_material(m, s->material);
+        double x[4][3];
+        for (int k = 0; k < el->nnode; k++)
+            memcpy(x[k], m->nodes[en[k]].x, sizeof x[k]);
+        double area = hdd_fe_shell_area(el->nnode, (const double(*)[3])x);
+        double scale = 0;
+        for (int k = 1; k < el->nnode; k++)
+            for (int d = 0; d < 3; d++)
+                scale = fmax(scale, fabs(x[k][d] - x[0][d]));
+        if (!(area > 1e-12 * scale * scale))
+            return hdd_error_set(err, HDD_EPARSE, SRC(el->loc), "shell element %ld has zero area", el->id);
+    } else if (kind == 4) {
+        const hdd_fe_spring_prop *p = &m->springs[r->prop[e]];
+        if (el->type == HDD_FE_SPRING2 && p->dof2 == 0)
+            return hdd_error_set(err, HDD_EPARSE, SRC(p->loc), "*SPRING on '%s' needs two DOFs for SPRING2 element %ld",
+                                 p->elset, el->id);
+    }
+    return HDD_OK;
+}
+
+/* Step 4: every *BOUNDARY names a node or node set that exists. */
+static int check_boundaries(const hdd_fe_model *m, hdd_error *err)
+{
+    for (size_t i = 0; i < m->nbcs; i++) {
+        const hdd_fe_boundary *b = &m->bcs[i];
+        if (b->nset[0]) {
+            if (!hdd_fe_model_find_set(m, HDD_FE_NSET, b->nset))
+                return hdd_error_set(err, HDD_EPARSE, SRC(b->loc),
+                                     "*BOUNDARY names node set '%s', which is not defined", b->nset);
+        } else if (hdd_fe_model_node_index(m, b->node) < 0) {
+            return hdd_error_set(err, HDD_EPARSE, SRC(b->loc), "*BOUNDARY names node %ld, which is not defined",
+                                 b->node);
+        }
+    }
+    return HDD_OK;
+}
+
 int hdd_fe_resolve(const hdd_fe_model *m, hdd_fe_resolved *r, hdd_error *err)
 {
     int rc = HDD_OK;
@@ -125,143 +264,13 @@ int hdd_fe_resolve(const hdd_fe_model *m, hdd_fe_resolved *r, hdd_error *err)
         rc = hdd_error_set(err, HDD_EPARSE, hdd_fe_model_source(m, (hdd_fe_loc){0, 0}), 0, "the model has no elements");
         goto fail;
     }
-    for (size_t e = 0; e < ne; e++) {
-        const hdd_fe_element *el = &m->elems[e];
-        r->prop[e] = -1;
-        r->mat[e] = -1;
-        for (int k = 0; k < el->nnode; k++) {
-            long ni = hdd_fe_model_node_index(m, el->node[k]);
-            if (ni < 0) {
-                rc = hdd_error_set(err, HDD_EPARSE, SRC(el->loc),
-                                   "element %ld refers to node %ld, which is not defined", el->id, el->node[k]);
-                goto fail;
-            }
-            for (int j = 0; j < k; j++)
-                if (el->node[j] == el->node[k]) {
-                    rc = hdd_error_set(err, HDD_EPARSE, SRC(el->loc), "element %ld names node %ld twice", el->id,
-                                       el->node[k]);
-                    goto fail;
-                }
-            r->enode[4 * e + (size_t)k] = (size_t)ni;
-        }
-    }
+    if ((rc = resolve_element_nodes(m, r, err)) != HDD_OK) goto fail;
     for (size_t i = 0; i < m->nsets; i++)
         if (m->sets[i].kind == HDD_FE_NSET && (rc = check_node_set(m, &m->sets[i], err)) != HDD_OK) goto fail;
-
-    for (size_t i = 0; i < m->nbeams; i++) {
-        const hdd_fe_beam_section *s = &m->beams[i];
-        long mi;
-        if ((rc = check_material(m, s->material, s->loc, &mi, err)) != HDD_OK) goto fail;
-        hdd_fe_beam_props bp;
-        const char *why = "";
-        if (hdd_fe_beam_section_props(s, m->materials[mi].nu, &bp, &why) != HDD_OK) {
-            rc = hdd_error_set(err, HDD_EPARSE, SRC(s->loc), "beam section on '%s': %s", s->elset, why);
-            goto fail;
-        }
-        if ((rc = assign(m, r, 0, i, s->elset, s->loc, err)) != HDD_OK) goto fail;
-    }
-    for (size_t i = 0; i < m->nshells; i++) {
-        const hdd_fe_shell_section *s = &m->shells[i];
-        long mi;
-        if ((rc = check_material(m, s->material, s->loc, &mi, err)) != HDD_OK) goto fail;
-        if (!(s->thickness > 0)) {
-            rc = hdd_error_set(err, HDD_EPARSE, SRC(s->loc), "shell thickness on '%s' must be positive (got %g)",
-                               s->elset, s->thickness);
-            goto fail;
-        }
-        if ((rc = assign(m, r, 1, i, s->elset, s->loc, err)) != HDD_OK) goto fail;
-    }
-    for (size_t i = 0; i < m->nmasses; i++) {
-        const hdd_fe_mass_prop *p = &m->masses[i];
-        if (!(p->mass > 0)) {
-            rc = hdd_error_set(err, HDD_EPARSE, SRC(p->loc), "mass on '%s' must be positive (got %g)", p->elset,
-                               p->mass);
-            goto fail;
-        }
-        if ((rc = assign(m, r, 2, i, p->elset, p->loc, err)) != HDD_OK) goto fail;
-    }
-    for (size_t i = 0; i < m->nrotary; i++) {
-        const hdd_fe_rotary_prop *p = &m->rotary[i];
-        const double *I = p->I;
-        /* positive semi-definite 3x3 tensor with a positive trace (Sylvester on minors) */
-        double d2 = I[0] * I[1] - I[3] * I[3];
-        double d3 = I[0] * (I[1] * I[2] - I[5] * I[5]) - I[3] * (I[3] * I[2] - I[5] * I[4]) +
-                    I[4] * (I[3] * I[5] - I[1] * I[4]);
-        double tr = I[0] + I[1] + I[2];
-        if (!(tr > 0) || I[0] < 0 || I[1] < 0 || I[2] < 0 || d2 < -1e-12 * tr * tr || d3 < -1e-12 * tr * tr * tr) {
-            rc = hdd_error_set(err, HDD_EPARSE, SRC(p->loc), "rotary inertia on '%s' is not positive semi-definite",
-                               p->elset);
-            goto fail;
-        }
-        if ((rc = assign(m, r, 3, i, p->elset, p->loc, err)) != HDD_OK) goto fail;
-    }
-    for (size_t i = 0; i < m->nsprings; i++) {
-        const hdd_fe_spring_prop *p = &m->springs[i];
-        if (!(p->k > 0)) {
-            rc = hdd_error_set(err, HDD_EPARSE, SRC(p->loc), "spring stiffness on '%s' must be positive (got %g)",
-                               p->elset, p->k);
-            goto fail;
-        }
-        if ((rc = assign(m, r, 4, i, p->elset, p->loc, err)) != HDD_OK) goto fail;
-    }
-
-    for (size_t e = 0; e < ne; e++) {
-        const hdd_fe_element *el = &m->elems[e];
-        int kind = prop_kind(el->type);
-        if (r->prop[e] < 0) {
-            rc = hdd_error_set(err, HDD_EPARSE, SRC(el->loc), "element %ld (%s) has no %s", el->id,
-                               hdd_fe_elem_name(el->type), kind_name[kind]);
-            goto fail;
-        }
-        const size_t *en = &r->enode[4 * e];
-        if (kind == 0) {
-            const hdd_fe_beam_section *s = &m->beams[r->prop[e]];
-            r->mat[e] = find_material(m, s->material);
-            double lam[9], L;
-            if (hdd_fe_beam_frame(m->nodes[en[0]].x, m->nodes[en[1]].x, s->n1, lam, &L) != HDD_OK) {
-                rc = hdd_error_set(err, HDD_EPARSE, SRC(el->loc),
-                                   L > 0 ? "beam element %ld: orientation n1 is parallel to its axis"
-                                         : "beam element %ld has zero length",
-                                   el->id);
-                goto fail;
-            }
-        } else if (kind == 1) {
-            const hdd_fe_shell_section *s = &m->shells[r->prop[e]];
-            r->mat[e] = find_material(m, s->material);
-            double x[4][3];
-            for (int k = 0; k < el->nnode; k++)
-                memcpy(x[k], m->nodes[en[k]].x, sizeof x[k]);
-            double area = hdd_fe_shell_area(el->nnode, (const double(*)[3])x);
-            double scale = 0;
-            for (int k = 1; k < el->nnode; k++)
-                for (int d = 0; d < 3; d++)
-                    scale = fmax(scale, fabs(x[k][d] - x[0][d]));
-            if (!(area > 1e-12 * scale * scale)) {
-                rc = hdd_error_set(err, HDD_EPARSE, SRC(el->loc), "shell element %ld has zero area", el->id);
-                goto fail;
-            }
-        } else if (kind == 4) {
-            const hdd_fe_spring_prop *p = &m->springs[r->prop[e]];
-            if (el->type == HDD_FE_SPRING2 && p->dof2 == 0) {
-                rc = hdd_error_set(err, HDD_EPARSE, SRC(p->loc),
-                                   "*SPRING on '%s' needs two DOFs for SPRING2 element %ld", p->elset, el->id);
-                goto fail;
-            }
-        }
-    }
-    for (size_t i = 0; i < m->nbcs; i++) {
-        const hdd_fe_boundary *b = &m->bcs[i];
-        if (b->nset[0]) {
-            if (!hdd_fe_model_find_set(m, HDD_FE_NSET, b->nset)) {
-                rc = hdd_error_set(err, HDD_EPARSE, SRC(b->loc), "*BOUNDARY names node set '%s', which is not defined",
-                                   b->nset);
-                goto fail;
-            }
-        } else if (hdd_fe_model_node_index(m, b->node) < 0) {
-            rc = hdd_error_set(err, HDD_EPARSE, SRC(b->loc), "*BOUNDARY names node %ld, which is not defined", b->node);
-            goto fail;
-        }
-    }
+    if ((rc = resolve_properties(m, r, err)) != HDD_OK) goto fail;
+    for (size_t e = 0; e < ne; e++)
+        if ((rc = check_element(m, r, e, err)) != HDD_OK) goto fail;
+    if ((rc = check_boundaries(m, err)) != HDD_OK) goto fail;
     return HDD_OK;
 fail:
     hdd_fe_resolved_free(r);

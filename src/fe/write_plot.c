@@ -15,6 +15,7 @@
 #include "hddyn/plot.h"
 
 #include "fe/write_internal.h"
+#include "plot/plot_internal.h"
 
 
 /* cmap0 entries used */
@@ -326,11 +327,11 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
     }
     static const char *const axname[3] = {"x", "y", "z"};
 
-    hdd_plot_lock();
+    plot_lock_take();
     PLINT strm;
     plmkstrm(&strm);
     if (strm < 0) {
-        hdd_plot_unlock();
+        plot_lock_release();
         geom_free(&g);
         geom_free(&gout);
         return hdd_error_set(err, HDD_EIO, path, 0, "PLplot: no free stream");
@@ -412,7 +413,7 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
     plwidth(nedges > OUTLINE_ABOVE ? 0.5 : 2.0); /* a dense mesh in thin lines */
     draw(m, &g, u, s, NULL, ax, ay);
     plend1();
-    hdd_plot_unlock();
+    plot_lock_release();
     geom_free(&g);
     geom_free(&gout);
     FILE *chk = fopen(path, "rb");

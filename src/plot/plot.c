@@ -1,7 +1,9 @@
 /* plot.c: line plots and colour maps through PLplot's cairo drivers (pngcairo, svgcairo).
  * Each call opens its own PLplot stream (plmkstrm), draws, and closes it (plend1). PLplot
- * keeps process-global stream tables, so calls are serialised by a mutex. */
+ * keeps process-global stream tables, so calls are serialised by the library's private lock
+ * (plot_internal.h). */
 #include "hddyn/plot.h"
+#include "plot/plot_internal.h"
 
 #include <math.h>
 #include <plplot/plplot.h>
@@ -12,8 +14,8 @@
 
 static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
 
-void hdd_plot_lock(void) { pthread_mutex_lock(&plot_lock); }
-void hdd_plot_unlock(void) { pthread_mutex_unlock(&plot_lock); }
+void plot_lock_take(void) { pthread_mutex_lock(&plot_lock); }
+void plot_lock_release(void) { pthread_mutex_unlock(&plot_lock); }
 
 /* cmap0: 0 background white, 1 axes black, then series colours (colour-blind safe set). */
 static const PLINT c0r[] = {255, 0, 0, 213, 0, 230, 86, 204, 240, 120};

@@ -270,7 +270,8 @@ int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err)
     job->speeds = hdd_malloc(job->npoints * sizeof(double));
     job->resp = hdd_malloc(job->npoints * n * 4 * sizeof(double));
     double *d = hdd_malloc(4 * n * sizeof(double));
-    if (!job->speeds || !job->resp || !d) {
+    hdd_rotor_work *w = NULL;
+    if (!job->speeds || !job->resp || !d || hdd_rotor_work_create(job->plan, &w, err)) {
         hdd_free(d);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the response");
     }
@@ -281,9 +282,10 @@ int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err)
                        : job->rpm_min + (job->rpm_max - job->rpm_min) * (double)p / (double)(job->npoints - 1);
         job->speeds[p] = s;
         double *r = job->resp + p * n * 4;
-        rc = hdd_rotor_response_modal(job->plan, s, r, r + n, r + 2 * n, r + 3 * n);
+        rc = hdd_rotor_response_modal(job->plan, w, s, r, r + n, r + 2 * n, r + 3 * n);
         if (rc) {
             hdd_free(d);
+            hdd_rotor_work_free(w);
             if (rc == HDD_ESINGULAR)
                 return hdd_error_set(err, rc, NULL, 0,
                                      "response at %.10g rpm: singular dynamic stiffness: a forcing frequency is a "
@@ -293,7 +295,7 @@ int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err)
             return hdd_error_set(err, rc, NULL, 0, "response at %g rpm: %s", s, hdd_strerror(rc));
         }
         /* check against the direct solve */
-        rc = hdd_rotor_response_direct(job->plan, s, d, d + n, d + 2 * n, d + 3 * n);
+        rc = hdd_rotor_response_direct(job->plan, w, s, d, d + n, d + 2 * n, d + 3 * n);
         if (rc == HDD_OK) {
             for (size_t c = 0; c < 2; c++) {
                 double num = 0, den = 0;
@@ -309,6 +311,7 @@ int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err)
         rc = HDD_OK;
     }
     hdd_free(d);
+    hdd_rotor_work_free(w);
     return HDD_OK;
 }
 

@@ -14,20 +14,30 @@
 
 #include "hddyn/rotor.h"
 
+/* What one chain's response needs, computed once; read only after hdd_rotor_plan_create. */
 typedef struct chain_plan {
     hdd_rotor_modes *modes;
     double *M, *K, *C;       /* n x n */
     double *zeta;            /* n */
     double complex *F0;      /* forcing amplitude pattern (whirl: me e^{i phi}, torsion: unit at station 1) */
-    double complex *P;       /* n, modal workspace */
-    double complex *D;       /* n x n, direct-solve workspace */
-    lapack_int *ipiv;
 } chain_plan;
 
 struct hdd_rotor_plan {
     size_t n;
     chain_plan ch[2];
     double torque_amp, torque_order, torque_freq_hz;
+};
+
+/* What a response call writes, one per thread. */
+typedef struct chain_work {
+    double complex *P; /* n, modal amplitudes (the direct solve's right-hand side and solution) */
+    double complex *D; /* n x n, dynamic stiffness of the direct solve */
+    lapack_int *ipiv;  /* n */
+} chain_work;
+
+struct hdd_rotor_work {
+    size_t n;
+    chain_work ch[2];
 };
 
 static void chain_free(chain_plan *c)
@@ -38,9 +48,6 @@ static void chain_free(chain_plan *c)
     hdd_free(c->C);
     hdd_free(c->zeta);
     hdd_free(c->F0);
-    hdd_free(c->P);
-    hdd_free(c->D);
-    hdd_free(c->ipiv);
 }
 
 void hdd_rotor_plan_free(hdd_rotor_plan *p)
@@ -49,6 +56,36 @@ void hdd_rotor_plan_free(hdd_rotor_plan *p)
     chain_free(&p->ch[0]);
     chain_free(&p->ch[1]);
     hdd_free(p);
+}
+
+void hdd_rotor_work_free(hdd_rotor_work *w)
+{
+    if (!w) return;
+    for (int c = 0; c < 2; c++) {
+        hdd_free(w->ch[c].P);
+        hdd_free(w->ch[c].D);
+        hdd_free(w->ch[c].ipiv);
+    }
+    hdd_free(w);
+}
+
+int hdd_rotor_work_create(const hdd_rotor_plan *p, hdd_rotor_work **out, hdd_error *err)
+{
+    *out = NULL;
+    hdd_rotor_work *w = hdd_calloc(1, sizeof *w);
+    if (!w) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    size_t n = w->n = p->n;
+    for (int c = 0; c < 2; c++) {
+        w->ch[c].P = hdd_calloc(n, sizeof(double complex));
+        w->ch[c].D = hdd_calloc(n * n, sizeof(double complex));
+        w->ch[c].ipiv = hdd_calloc(n, sizeof(lapack_int));
+        if (!w->ch[c].P || !w->ch[c].D || !w->ch[c].ipiv) {
+            hdd_rotor_work_free(w);
+            return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        }
+    }
+    *out = w;
+    return HDD_OK;
 }
 
 const hdd_rotor_modes *hdd_rotor_plan_modes(const hdd_rotor_plan *p, hdd_rotor_chain chain)
@@ -67,10 +104,7 @@ static int chain_init(chain_plan *c, const hdd_rotor_model *m, hdd_rotor_chain c
     c->C = hdd_calloc(n * n, sizeof(double));
     c->zeta = hdd_malloc(n * sizeof(double));
     c->F0 = hdd_calloc(n, sizeof(double complex));
-    c->P = hdd_calloc(n, sizeof(double complex));
-    c->D = hdd_calloc(n * n, sizeof(double complex));
-    c->ipiv = hdd_calloc(n, sizeof(lapack_int));
-    if (!c->M || !c->K || !c->C || !c->zeta || !c->F0 || !c->P || !c->D || !c->ipiv)
+    if (!c->M || !c->K || !c->C || !c->zeta || !c->F0)
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     hdd_rotor_assemble(m, chain, c->M, c->K);
     for (size_t k = 0; k < n; k++) {
@@ -144,7 +178,8 @@ static void forcing(const hdd_rotor_plan *p, double w, double *wf, double *scale
 }
 
 /* X = Phi P with P_k of eq. (4.40), one chain at forcing frequency wf (rad/s). */
-static int chain_modal(chain_plan *ch, size_t n, double wf, double scale, double *re, double *im)
+static int chain_modal(const chain_plan *ch, chain_work *cw, size_t n, double wf, double scale, double *re,
+                       double *im)
 {
     const double *Phi = ch->modes->shapes;
     /* Undamped resonance. The computed w_k^2 are uncertain by about residual * w_max^2
@@ -160,11 +195,11 @@ static int chain_modal(chain_plan *ch, size_t n, double wf, double scale, double
         double wk = ch->modes->omega[k];
         double complex den = wk * wk - wf * wf + 2.0 * I * ch->zeta[k] * wk * wf;
         if (!(cabs(den) > den_floor)) return HDD_ESINGULAR;
-        ch->P[k] = scale * sigma / den;
+        cw->P[k] = scale * sigma / den;
     }
     for (size_t i = 0; i < n; i++) {
         double complex x = 0;
-        for (size_t k = 0; k < n; k++) x += Phi[i + n * k] * ch->P[k];
+        for (size_t k = 0; k < n; k++) x += Phi[i + n * k] * cw->P[k];
         if (!isfinite(creal(x)) || !isfinite(cimag(x))) return HDD_ENUMERIC;
         re[i] = creal(x);
         im[i] = cimag(x);
@@ -173,47 +208,50 @@ static int chain_modal(chain_plan *ch, size_t n, double wf, double scale, double
 }
 
 /* (K - wf^2 M + i wf C) X = scale F0 by LU, one chain. */
-static int chain_direct(chain_plan *ch, size_t n, double wf, double scale, double *re, double *im)
+static int chain_direct(const chain_plan *ch, chain_work *cw, size_t n, double wf, double scale, double *re,
+                        double *im)
 {
     for (size_t j = 0; j < n; j++)
         for (size_t i = 0; i < n; i++)
-            ch->D[i + n * j] = ch->K[i + n * j] - wf * wf * ch->M[i + n * j] + I * wf * ch->C[i + n * j];
-    for (size_t i = 0; i < n; i++) ch->P[i] = scale * ch->F0[i];
-    lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, (lapack_complex_double *)ch->D, (lapack_int)n,
-                                    ch->ipiv, (lapack_complex_double *)ch->P, (lapack_int)n);
+            cw->D[i + n * j] = ch->K[i + n * j] - wf * wf * ch->M[i + n * j] + I * wf * ch->C[i + n * j];
+    for (size_t i = 0; i < n; i++) cw->P[i] = scale * ch->F0[i];
+    lapack_int info = LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, (lapack_complex_double *)cw->D, (lapack_int)n,
+                                    cw->ipiv, (lapack_complex_double *)cw->P, (lapack_int)n);
     if (info > 0) return HDD_ESINGULAR;
     if (info < 0) return HDD_ELAPACK;
     for (size_t i = 0; i < n; i++) {
-        re[i] = creal(ch->P[i]);
-        im[i] = cimag(ch->P[i]);
+        re[i] = creal(cw->P[i]);
+        im[i] = cimag(cw->P[i]);
     }
     return HDD_OK;
 }
 
-typedef int (*chain_solver)(chain_plan *ch, size_t n, double wf, double scale, double *re, double *im);
+typedef int (*chain_solver)(const chain_plan *ch, chain_work *cw, size_t n, double wf, double scale, double *re,
+                            double *im);
 
 /* Both chains at running speed speed_rpm, each by solve. */
-static int respond(hdd_rotor_plan *p, double speed_rpm, chain_solver solve, double *xw_re, double *xw_im, double *xt_re,
-                   double *xt_im)
+static int respond(const hdd_rotor_plan *p, hdd_rotor_work *w, double speed_rpm, chain_solver solve, double *xw_re,
+                   double *xw_im, double *xt_re, double *xt_im)
 {
-    double w = 2.0 * acos(-1.0) * speed_rpm / 60.0, wf[2], scale[2];
-    forcing(p, w, wf, scale);
+    if (w->n != p->n) return HDD_EINVAL;
+    double om = 2.0 * acos(-1.0) * speed_rpm / 60.0, wf[2], scale[2];
+    forcing(p, om, wf, scale);
     double *re[2] = {xw_re, xt_re}, *im[2] = {xw_im, xt_im};
     for (int c = 0; c < 2; c++) {
-        int rc = solve(&p->ch[c], p->n, wf[c], scale[c], re[c], im[c]);
+        int rc = solve(&p->ch[c], &w->ch[c], p->n, wf[c], scale[c], re[c], im[c]);
         if (rc) return rc;
     }
     return HDD_OK;
 }
 
-int hdd_rotor_response_modal(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
-                             double *xt_im)
+int hdd_rotor_response_modal(const hdd_rotor_plan *p, hdd_rotor_work *w, double speed_rpm, double *xw_re,
+                             double *xw_im, double *xt_re, double *xt_im)
 {
-    return respond(p, speed_rpm, chain_modal, xw_re, xw_im, xt_re, xt_im);
+    return respond(p, w, speed_rpm, chain_modal, xw_re, xw_im, xt_re, xt_im);
 }
 
-int hdd_rotor_response_direct(hdd_rotor_plan *p, double speed_rpm, double *xw_re, double *xw_im, double *xt_re,
-                              double *xt_im)
+int hdd_rotor_response_direct(const hdd_rotor_plan *p, hdd_rotor_work *w, double speed_rpm, double *xw_re,
+                              double *xw_im, double *xt_re, double *xt_im)
 {
-    return respond(p, speed_rpm, chain_direct, xw_re, xw_im, xt_re, xt_im);
+    return respond(p, w, speed_rpm, chain_direct, xw_re, xw_im, xt_re, xt_im);
 }

@@ -391,6 +391,7 @@ static int add_whirl(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
     hdd_scenario *ss = NULL;
     hdd_spindle_job *sj = NULL;
     hdd_rotor_plan *plan = NULL;
+    hdd_rotor_work *work = NULL;
     double *buf = NULL;
     int rc = hdd_scenario_create(hdd_spindle_keys, hdd_spindle_nkeys, &ss, err);
     if (rc) return rc;
@@ -418,8 +419,8 @@ static int add_whirl(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
         zw[n + i] = zw[i];
     }
     hdd_rotor_excitation ex = {me, ph, zw, zw + n, 0, 1, 0};
-    if ((rc = hdd_rotor_plan_create(rm, &ex, &plan, err))) goto done;
-    if ((rc = hdd_rotor_response_modal(plan, job->timing.rpm, x, x + n, x + 2 * n, x + 3 * n))) {
+    if ((rc = hdd_rotor_plan_create(rm, &ex, &plan, err)) || (rc = hdd_rotor_work_create(plan, &work, err))) goto done;
+    if ((rc = hdd_rotor_response_modal(plan, work, job->timing.rpm, x, x + n, x + 2 * n, x + 3 * n))) {
         rc = hdd_error_set(err, rc, NULL, 0, "spindle whirl at %g rpm: %s", job->timing.rpm, hdd_strerror(rc));
         goto done;
     }
@@ -445,6 +446,7 @@ static int add_whirl(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
     d->nharm = k + 1;
 done:
     hdd_free(buf);
+    hdd_rotor_work_free(work);
     hdd_rotor_plan_free(plan);
     hdd_spindle_job_free(sj);
     hdd_scenario_free(ss);

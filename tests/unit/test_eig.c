@@ -265,6 +265,35 @@ static void test_no_allocation_in_iteration(void **state)
     free_chain(&c);
 }
 
+/* hdd_eig_symv (CHOLMOD's sdmult on the upper triangle) against the full symmetric product
+ * written out, on a 5x5 matrix with an empty column and off-diagonal entries in both halves. */
+static void test_symv(void **state)
+{
+    (void)state;
+    enum { N = 5 };
+    double full[N][N] = {{4, 1, 0, 2, 0}, {1, 3, 0, 0, -1}, {0, 0, 0, 0, 0}, {2, 0, 0, 5, 0.5}, {0, -1, 0, 0.5, 2}};
+    size_t colptr[N + 1], rowind[N * N];
+    double val[N * N];
+    size_t q = 0;
+    for (size_t j = 0; j < N; j++) {
+        colptr[j] = q;
+        for (size_t i = 0; i <= j; i++)
+            if (full[i][j] != 0) {
+                rowind[q] = i;
+                val[q++] = full[i][j];
+            }
+    }
+    colptr[N] = q;
+    const double x[N] = {1, -2, 3, 0.5, 4};
+    double y[N], want[N];
+    for (size_t i = 0; i < N; i++) {
+        want[i] = 0;
+        for (size_t j = 0; j < N; j++) want[i] += full[i][j] * x[j];
+    }
+    hdd_eig_symv(N, colptr, rowind, val, x, y);
+    for (size_t i = 0; i < N; i++) assert_true(fabs(y[i] - want[i]) <= 1e-15 * (1 + fabs(want[i])));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -272,6 +301,7 @@ int main(void)
         cmocka_unit_test(test_dense_singular_mass),
         cmocka_unit_test(test_sparse_chain),
         cmocka_unit_test(test_no_allocation_in_iteration),
+        cmocka_unit_test(test_symv),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

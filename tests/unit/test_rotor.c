@@ -7,6 +7,7 @@
 #include <cmocka.h>
 #include <complex.h>
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
 
 #include "hddyn/rotor.h"
@@ -91,14 +92,16 @@ static void test_modal_equals_direct(void **state)
     hdd_rotor_excitation ex = {me, ph, zw, zt, 0.05, 3.0, 0};
     hdd_rotor_plan *p;
     assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
+    hdd_rotor_work *wk;
+    assert_int_equal(hdd_rotor_work_create(p, &wk, NULL), HDD_OK);
     const hdd_rotor_modes *w = hdd_rotor_plan_modes(p, HDD_ROTOR_WHIRL);
     const hdd_rotor_modes *t = hdd_rotor_plan_modes(p, HDD_ROTOR_TORSION);
     /* speeds through the resonances: whirl mode 1, torsion mode 1 (order 3), plus ordinary */
     double speeds[] = {3000, 60 * w->freq_hz[0], 60 * t->freq_hz[0] / 3.0, 60 * w->freq_hz[3] * 1.01, 1e6};
     for (size_t s = 0; s < 5; s++) {
         double a[4][8], b[4][8];
-        assert_int_equal(hdd_rotor_response_modal(p, speeds[s], a[0], a[1], a[2], a[3]), HDD_OK);
-        assert_int_equal(hdd_rotor_response_direct(p, speeds[s], b[0], b[1], b[2], b[3]), HDD_OK);
+        assert_int_equal(hdd_rotor_response_modal(p, wk, speeds[s], a[0], a[1], a[2], a[3]), HDD_OK);
+        assert_int_equal(hdd_rotor_response_direct(p, wk, speeds[s], b[0], b[1], b[2], b[3]), HDD_OK);
         for (int c = 0; c < 2; c++) {
             double num = 0, den = 0;
             for (int i = 0; i < 8; i++) {
@@ -109,6 +112,7 @@ static void test_modal_equals_direct(void **state)
             assert_true(num / den < 1e-9);
         }
     }
+    hdd_rotor_work_free(wk);
     hdd_rotor_plan_free(p);
     hdd_rotor_model_free(m);
 }
@@ -127,14 +131,17 @@ static void test_single_station_analytic(void **state)
     hdd_rotor_excitation ex = {&me, &ph, &zeta, &zt, 0.2, 0, 100.0};
     hdd_rotor_plan *p;
     assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
+    hdd_rotor_work *wk;
+    assert_int_equal(hdd_rotor_work_create(p, &wk, NULL), HDD_OK);
     double rpm = 40000, w = 2 * M_PI * rpm / 60, wt = 2 * M_PI * 100.0;
     double xr, xi, tr, ti;
-    assert_int_equal(hdd_rotor_response_modal(p, rpm, &xr, &xi, &tr, &ti), HDD_OK);
+    assert_int_equal(hdd_rotor_response_modal(p, wk, rpm, &xr, &xi, &tr, &ti), HDD_OK);
     double complex X = me * w * w * cexp(I * ph * M_PI / 180) /
                        (1e7 - 0.3 * w * w + 2 * I * zeta * sqrt(1e7 * 0.3) * w);
     double complex T = 0.2 / (1e4 - 0.01 * wt * wt + 2 * I * zt * sqrt(1e4 * 0.01) * wt);
     assert_true(cabs(xr + I * xi - X) / cabs(X) < 1e-12);
     assert_true(cabs(tr + I * ti - T) / cabs(T) < 1e-12);
+    hdd_rotor_work_free(wk);
     hdd_rotor_plan_free(p);
     hdd_rotor_model_free(m);
 }
@@ -155,21 +162,24 @@ static void test_undamped_resonance(void **state)
     hdd_rotor_excitation ex = {me, ph, z0, z0, 0.05, 1.0, 0};
     hdd_rotor_plan *p;
     assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
+    hdd_rotor_work *wk;
+    assert_int_equal(hdd_rotor_work_create(p, &wk, NULL), HDD_OK);
     const hdd_rotor_modes *w = hdd_rotor_plan_modes(p, HDD_ROTOR_WHIRL);
     const hdd_rotor_modes *t = hdd_rotor_plan_modes(p, HDD_ROTOR_TORSION);
     double a[4][8];
     /* whirl mode 1 as the user reads it (rpm = 60 f, rounded) and torsion mode 2 (order 1) */
-    assert_int_equal(hdd_rotor_response_modal(p, 60 * w->freq_hz[0], a[0], a[1], a[2], a[3]), HDD_ESINGULAR);
-    assert_int_equal(hdd_rotor_response_modal(p, 60 * t->freq_hz[1], a[0], a[1], a[2], a[3]), HDD_ESINGULAR);
+    assert_int_equal(hdd_rotor_response_modal(p, wk, 60 * w->freq_hz[0], a[0], a[1], a[2], a[3]), HDD_ESINGULAR);
+    assert_int_equal(hdd_rotor_response_modal(p, wk, 60 * t->freq_hz[1], a[0], a[1], a[2], a[3]), HDD_ESINGULAR);
     /* 1e-6 above whirl mode 1: P_1 = Phi_1^T F / (w1^2 - w^2), X = Phi_1 P_1 dominates */
     double rpm = 60 * w->freq_hz[0] * (1 + 1e-6), wf = 2 * M_PI * rpm / 60, w1 = w->omega[0];
-    assert_int_equal(hdd_rotor_response_modal(p, rpm, a[0], a[1], a[2], a[3]), HDD_OK);
+    assert_int_equal(hdd_rotor_response_modal(p, wk, rpm, a[0], a[1], a[2], a[3]), HDD_OK);
     double s1 = 0;
     for (int i = 0; i < 8; i++) s1 += w->shapes[i] * me[i];
     for (int i = 0; i < 8; i++) {
         double x1 = w->shapes[i] * wf * wf * s1 / (w1 * w1 - wf * wf);
         assert_true(isfinite(a[0][i]) && fabs(a[0][i] - x1) <= 1e-3 * fabs(x1));
     }
+    hdd_rotor_work_free(wk);
     hdd_rotor_plan_free(p);
     hdd_rotor_model_free(m);
 }
@@ -199,12 +209,84 @@ static void test_bad_models(void **state)
     assert_non_null(strstr(e.msg, "L1"));
 }
 
+/* The plan is const once made: four threads, each with its own workspace, compute the
+ * responses of one shared plan and get, to the bit, what one thread computes alone; a
+ * workspace made for a plan of another size is refused. */
+enum { NSPEED = 48 };
+typedef struct shared_run {
+    const hdd_rotor_plan *p;
+    double x[NSPEED][8 * 8]; /* modal (4 x 8), then direct (4 x 8) */
+    int rc;
+} shared_run;
+
+static void *shared_thread(void *arg)
+{
+    shared_run *r = arg;
+    hdd_rotor_work *w = NULL;
+    r->rc = hdd_rotor_work_create(r->p, &w, NULL);
+    for (int s = 0; s < NSPEED && !r->rc; s++) {
+        double rpm = 1000.0 + 977.0 * s, *x = r->x[s];
+        r->rc = hdd_rotor_response_modal(r->p, w, rpm, x, x + 8, x + 16, x + 24);
+        if (!r->rc) r->rc = hdd_rotor_response_direct(r->p, w, rpm, x + 32, x + 40, x + 48, x + 56);
+    }
+    hdd_rotor_work_free(w);
+    return NULL;
+}
+
+static void test_plan_shared_by_threads(void **state)
+{
+    (void)state;
+    hdd_rotor_model *m = thesis_model();
+    double me[8], ph[8], zw[8], zt[8];
+    for (int i = 0; i < 8; i++) {
+        me[i] = 1e-6 * (1 + i);
+        ph[i] = 30.0 * i;
+        zw[i] = 0.02;
+        zt[i] = 0.03;
+    }
+    hdd_rotor_excitation ex = {me, ph, zw, zt, 0.05, 2.0, 0};
+    hdd_rotor_plan *p;
+    assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
+    static shared_run alone, run[4];
+    alone.p = p;
+    shared_thread(&alone);
+    assert_int_equal(alone.rc, HDD_OK);
+    pthread_t th[4];
+    for (int t = 0; t < 4; t++) {
+        run[t].p = p;
+        assert_int_equal(pthread_create(&th[t], NULL, shared_thread, &run[t]), 0);
+    }
+    for (int t = 0; t < 4; t++) {
+        assert_int_equal(pthread_join(th[t], NULL), 0);
+        assert_int_equal(run[t].rc, HDD_OK);
+        assert_memory_equal(run[t].x, alone.x, sizeof alone.x);
+    }
+    hdd_rotor_model *m1;
+    assert_int_equal(hdd_rotor_model_create(1, &m1, NULL), HDD_OK);
+    m1->mass[0] = 0.3;
+    m1->inertia[0] = 0.01;
+    m1->k_whirl[0] = 1e7;
+    m1->k_torsion[0] = 1e4;
+    hdd_rotor_plan *p1;
+    hdd_rotor_work *w1;
+    assert_int_equal(hdd_rotor_plan_create(m1, NULL, &p1, NULL), HDD_OK);
+    assert_int_equal(hdd_rotor_work_create(p1, &w1, NULL), HDD_OK);
+    double x[8][4];
+    assert_int_equal(hdd_rotor_response_modal(p, w1, 3000, x[0], x[1], x[2], x[3]), HDD_EINVAL);
+    hdd_rotor_work_free(w1);
+    hdd_rotor_plan_free(p1);
+    hdd_rotor_model_free(m1);
+    hdd_rotor_plan_free(p);
+    hdd_rotor_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_4_2),           cmocka_unit_test(test_uniform_chain_closed_form),
         cmocka_unit_test(test_modal_equals_direct), cmocka_unit_test(test_single_station_analytic),
         cmocka_unit_test(test_bad_models),          cmocka_unit_test(test_undamped_resonance),
+        cmocka_unit_test(test_plan_shared_by_threads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
