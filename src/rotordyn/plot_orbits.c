@@ -7,7 +7,7 @@
  * orbit has a radius of 0.12 of the rotor's length (the shape's scale is arbitrary).
  * The view: the shaft axis z runs to the right, y up, x into the page at 30 degrees, shortened
  * by half (a cabinet projection): X = z + x cos(30) / 2, Y = y + x sin(30) / 2. PLplot keeps
- * process-global stream tables: the drawing runs under hdd_plot_lock. */
+ * process-global stream tables: the drawing runs under the library's PLplot lock (plot/plot_internal.h). */
 #include <math.h>
 #include <plplot/plplot.h>
 #include <stdio.h>
@@ -15,6 +15,7 @@
 
 #include "hddyn/plot.h"
 #include "hddyn/rotordyn.h"
+#include "plot/plot_internal.h"
 
 #define NPTS 72
 #define MAX_PANELS 6
@@ -125,11 +126,11 @@ int hdd_rotordyn_plot_orbits(const char *path, const char *format_hint, const hd
     const char *hint = format_hint ? format_hint : path;
     const char *dev = strstr(hint, ".svg") ? "svgcairo" : "pngcairo";
     size_t cols = nplot > 1 ? 2 : 1, rows = (nplot + cols - 1) / cols;
-    hdd_plot_lock();
+    plot_lock_take();
     PLINT strm;
     plmkstrm(&strm);
     if (strm < 0) {
-        hdd_plot_unlock();
+        plot_lock_release();
         rc = hdd_error_set(err, HDD_EIO, path, 0, "PLplot: no free stream");
         goto done;
     }
@@ -147,7 +148,7 @@ int hdd_rotordyn_plot_orbits(const char *path, const char *format_hint, const hd
         panel(m, md, k, o[k], radius);
     }
     plend1();
-    hdd_plot_unlock();
+    plot_lock_release();
     FILE *chk = fopen(path, "rb");
     if (!chk) rc = hdd_error_set(err, HDD_EIO, path, 0, "PLplot wrote no file");
     else fclose(chk);
