@@ -135,13 +135,20 @@ typedef struct hdd_margin_opts {
                           wmin = 1e-4 wmax, wmax = pi / ts (discrete) */
     size_t ngrid;      /* log-spaced bracketing grid; 0 = 20000 */
     double xtol;       /* relative tolerance in w of the root finder; 0 = 1e-13 */
+    double phase_tol;  /* a grid point w bounds a phase-crossover bracket only when L is resolved off
+                          the real axis: |Im L| > tol |L|, tol = max(phase_tol, n eps / (w ts)) for a
+                          discrete loop of n states (the rounding of z = e^{j w ts} near z = 1, where
+                          integrators have their poles), phase_tol for a continuous one; L(-1) counts
+                          only when |L(-1)| > phase_tol |L| one grid step below Nyquist (not a rounded
+                          zero at z = -1); in (0, 0.01), 0 = 1e-8 */
 } hdd_margin_opts;
 
 typedef struct hdd_margins {
     size_t ngain, nphase;
     hdd_crossover *gain;  /* every gain crossover in the band, by frequency */
-    hdd_crossover *phase; /* every phase crossover (Im L = 0 with Re L < 0), by frequency; one at
-                             wmax = pi / ts is included when Re L(-1) < 0 (L is real there) */
+    hdd_crossover *phase; /* every phase crossover (Im L changes sign with Re L < 0: arg L crosses
+                             -180 deg mod 360), by frequency; one at wmax = pi / ts is included when
+                             Re L(-1) < 0 (L is real there) and L(-1) is not a rounded zero */
     double gm_db;         /* the smallest |gain margin| of the phase crossovers, signed; NAN if none */
     double pm_deg;        /* the smallest |phase margin| of the gain crossovers, signed; NAN if none */
     double peak_s_db;     /* max over the band of 20 log10 |1 / (1 + L)| */

@@ -8,12 +8,17 @@
  * log-spaced grid and each refined by Brent's method (R. P. Brent, Algorithms for Minimization
  * without Derivatives, 1973, chapter 4: secant / inverse quadratic steps safeguarded by
  * bisection). Two crossings closer than one grid step apart are missed; the grid's size is an
- * option. At the Nyquist frequency L is real, so a negative L(-1) is a phase crossover there. */
+ * option. Only true crossings of -180 deg (mod 360) count: where Im L is within rounding of zero
+ * relative to |L| (phase_tol), its sign says nothing, so a loop whose phase only tends to
+ * -180 deg (a double integrator at low frequency) has no phase crossover there. At the Nyquist
+ * frequency L is real, so a negative L(-1) is a phase crossover there unless it is a rounded
+ * zero. */
 #include "hddyn/dlti.h"
 
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 enum { KIND_GAIN, KIND_IMAG, KIND_NEG_S };
@@ -162,6 +167,9 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
     if (o.ngrid < 3 || o.ngrid > 100000000)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "margins: grid of %zu points", o.ngrid);
     if (o.xtol == 0) o.xtol = 1e-13;
+    if (o.phase_tol == 0) o.phase_tol = 1e-8;
+    if (!(o.phase_tol > 0 && o.phase_tol < 1e-2))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "margins: phase_tol %g outside (0, 0.01)", o.phase_tol);
     int at_nyq = o.wmax >= wnyq * (1 - 1e-12);
     if (at_nyq) o.wmax = wnyq;
 
@@ -210,20 +218,39 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
         if (c.fault || hdd_dlti_fr_eval(fr, wr, &Lr) != HDD_OK) goto numfail;
         fill(&res->gain[res->ngain++], wr, Lr, 1, b > a);
     }
-    /* phase crossovers; the last interval is left to the Nyquist check (Im L = 0 there up to
-     * rounding, whose sign would make a spurious bracket) */
-    size_t last = at_nyq ? N - 2 : N - 1;
+    /* Phase crossovers: sign changes of Im L between grid points where its sign is known, i.e.
+     * where L is off the real axis by more than the resolution of the phase: |Im L| > tol |L|.
+     * A loop that starts as a double integrator has arg L -> -180 deg as w -> 0 without crossing
+     * it, and there Im L is at the rounding level of |L|, its sign noise: those points bridge
+     * nothing and make no crossing.
+     * A run of such points between two resolved points of opposite sign is one bracket. The
+     * Nyquist point (L real there) is left to the check below. */
+    size_t last = at_nyq ? N - 1 : N; /* points that may bound a bracket: [0, last) */
+    size_t prev = SIZE_MAX;
+    /* the phase's resolution at w: phase_tol, or for a discrete loop the rounding of z = e^{jwT}
+     * itself: z - 1 (the distance to an integrator's pole) is known to about eps / (w T)
+     * relative, and each of up to n such poles adds that to arg L */
+    const double zres = l->ts > 0 ? (double)(l->n ? l->n : 1) * DBL_EPSILON / l->ts : 0.0;
     for (size_t k = 0; k < last; k++) {
-        double a = cimag(L[k]), b = cimag(L[k + 1]);
-        if ((a < 0) == (b < 0)) continue;
+        double tol = fmax(o.phase_tol, zres / w[k]);
+        if (!(fabs(cimag(L[k])) > tol * cabs(L[k]))) continue; /* not resolved off the axis */
+        if (prev == SIZE_MAX || (cimag(L[prev]) < 0) == (cimag(L[k]) < 0)) {
+            prev = k;
+            continue;
+        }
+        double a = cimag(L[prev]), b = cimag(L[k]);
         c.kind = KIND_IMAG;
-        double wr = brent_zero(&c, w[k], w[k + 1], a, b, o.xtol);
+        double wr = brent_zero(&c, w[prev], w[k], a, b, o.xtol);
+        prev = k;
         double complex Lr;
         if (c.fault || hdd_dlti_fr_eval(fr, wr, &Lr) != HDD_OK) goto numfail;
         if (creal(Lr) >= 0) continue; /* a crossing of the positive real axis */
         fill(&res->phase[res->nphase++], wr, Lr, 0, b > a);
     }
-    if (at_nyq && creal(L[N - 1]) < 0) {
+    /* At the Nyquist frequency L is real: a negative L(-1) is a phase crossover unless L(-1)
+     * is a rounded zero (a zero of L at z = -1, as the ZOH double integrator's): then |L| falls
+     * towards w = pi / ts far below its value one grid step before. */
+    if (at_nyq && creal(L[N - 1]) < 0 && cabs(L[N - 1]) > o.phase_tol * cabs(L[N - 2])) {
         hdd_crossover *x = &res->phase[res->nphase++];
         fill(x, w[N - 1], creal(L[N - 1]) + 0.0 * I, 0, 0);
     }

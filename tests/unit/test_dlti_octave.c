@@ -238,8 +238,167 @@ static void test_octave_peer(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+
+/* Loops that start as a pure double integrator (tests/peer/di_margins.m builds the same four
+ * with the control package: ZOH kp/s^2 at T = 50 us under the thesis's PD law, the PD law with a
+ * one-sample delay, a PID, and a plain gain). arg L tends to -180 deg as w -> 0 without crossing
+ * it, so the low end holds no phase crossover even when the search starts at 1e-6 rad/s, where
+ * Im L is at the rounding level of |L|; and L(-1) = 0 (the ZOH double integrator's zero at
+ * z = -1) is no phase crossover at the Nyquist frequency. Every crossover must match one of
+ * Octave's (the roots on the unit circle of margin.m's polynomials; those with |L| outside
+ * [1e-6, 1e6], i.e. margins beyond 120 dB, are rounded zeros and poles and are not crossings)
+ * one to one: frequency 1e-6 relative, phase margin 0.01 deg, gain margin 0.01 dB; and
+ * margin()'s summary where it has one (Octave's margin misses crossings where |z| - 1 of a root
+ * exceeds its sqrt(eps) test after the division by T, the PID's gain crossover here; and it
+ * takes the rounded L(-1) of the plain gain loop for a 383 dB gain margin). */
+static hdd_dlti *di_loop(int k)
+{
+    const double T = 50e-6, kp = 7, K1 = 177e3, K2 = 141;
+    hdd_dlti *pc, *pd, *c, *l;
+    assert_int_equal(hdd_dlti_create(2, 1, 1, 0.0, &pc, NULL), 0);
+    pc->A[0 + 2 * 1] = 1;
+    pc->B[1] = kp;
+    pc->C[0] = 1;
+    assert_int_equal(hdd_dlti_c2d_zoh(pc, T, k == 2 ? T : 0.0, &pd, NULL), 0);
+    if (k == 3) {
+        /* Tustin PID with filtered derivative (as margins' peer: kd s / (1 + s / wd)) */
+        double ki = K1 * 2 * M_PI * 20, wd = 2 * M_PI * 5000, a = 2 / T;
+        /* C(s) = K1 + ki / s + K2 s wd / (s + wd), s = a (z - 1) / (z + 1) */
+        /* expand over the common denominator s (s + wd) with s = a (z - 1)/(z + 1):
+         * num(z) = K1 a (z - 1) (a (z - 1) + wd (z + 1)) + ki (z + 1) (a (z - 1) + wd (z + 1))
+         *          + K2 wd a^2 (z - 1)^2,  den(z) = a (z - 1) (a (z - 1) + wd (z + 1)) */
+        double p[3], q[3]; /* a (z - 1) + wd (z + 1) = (a + wd) z + (wd - a) */
+        double c1 = a + wd, c0 = wd - a;
+        /* (z - 1)(c1 z + c0) = c1 z^2 + (c0 - c1) z - c0 ; (z + 1)(c1 z + c0) = c1 z^2 + (c0 + c1) z + c0 */
+        p[0] = K1 * a * c1 + ki * c1 + K2 * wd * a * a;
+        p[1] = K1 * a * (c0 - c1) + ki * (c0 + c1) - 2 * K2 * wd * a * a;
+        p[2] = -K1 * a * c0 + ki * c0 + K2 * wd * a * a;
+        q[0] = a * c1;
+        q[1] = a * (c0 - c1);
+        q[2] = -a * c0;
+        assert_int_equal(hdd_dlti_from_tf(p, 3, q, 3, T, &c, NULL), 0);
+    } else if (k == 4) {
+        const double num[1] = {K1}, den[1] = {1};
+        assert_int_equal(hdd_dlti_from_tf(num, 1, den, 1, T, &c, NULL), 0);
+    } else {
+        const double num[2] = {K1 + K2 / T, -K2 / T}, den[2] = {1, 0};
+        assert_int_equal(hdd_dlti_from_tf(num, 2, den, 2, T, &c, NULL), 0);
+    }
+    assert_int_equal(hdd_dlti_series(c, pd, &l, NULL), 0);
+    hdd_dlti_free(pc);
+    hdd_dlti_free(pd);
+    hdd_dlti_free(c);
+    return l;
+}
+
+static double wrap180(double d)
+{
+    while (d > 180) d -= 360;
+    while (d <= -180) d += 360;
+    return d;
+}
+
+static void test_double_integrator_margins(void **state)
+{
+    (void)state;
+    if (!have_octave()) {
+        print_message("octave with the control package not found: skipped\n");
+        skip();
+    }
+    const char *src = getenv("HDD_SOURCE_DIR");
+    if (!src) src = HDD_SOURCE_DIR;
+    const char *tmp = getenv("TMPDIR");
+    snprintf(dir, sizeof dir, "%s/hdd_octXXXXXX", tmp ? tmp : "/tmp");
+    assert_non_null(mkdtemp(dir));
+    char cmd[1024], path[512], line[512];
+    snprintf(cmd, sizeof cmd, "octave --no-gui --norc -q '%s/tests/peer/di_margins.m' '%s' >'%s/octave.log' 2>&1",
+             src, dir, dir);
+    assert_int_equal(system(cmd), 0);
+    snprintf(path, sizeof path, "%s/di_margins.csv", dir);
+    for (int k = 1; k <= 4; k++) {
+        hdd_dlti *l = di_loop(k);
+        for (int pass = 0; pass < 2; pass++) {
+            hdd_margin_opts o = {0};
+            if (pass == 1) o.wmin = 1e-6; /* deep into the double integrator's -180 deg asymptote */
+            hdd_margins *m;
+            assert_int_equal(hdd_dlti_margins(l, &o, &m, NULL), 0);
+            size_t matched_g = 0, matched_p = 0;
+            double dpm = 0, dgm = 0, dfr = 0;
+            FILE *f = fopen(path, "r");
+            assert_non_null(f);
+            assert_non_null(fgets(line, sizeof line, f));
+            int lk;
+            char kind[16];
+            double fhz, re, im;
+            double oct_pm = NAN, oct_wpm = NAN, oct_gm = NAN, oct_wgm = NAN;
+            while (fscanf(f, "%d,%15[a-z_],%lf,%lf,%lf", &lk, kind, &fhz, &re, &im) == 5) {
+                if (lk != k) continue;
+                if (strcmp(kind, "margin") == 0) {
+                    oct_wpm = fhz;
+                    oct_gm = re;
+                    oct_pm = im;
+                    continue;
+                }
+                if (strcmp(kind, "margin_wgm") == 0) {
+                    oct_wgm = re;
+                    continue;
+                }
+                double mag = hypot(re, im);
+                int isg = strcmp(kind, "pm_root") == 0;
+                if (!isg && (re >= 0 || mag < 1e-6 || mag > 1e6)) continue; /* not a crossing of -180 deg */
+                const hdd_crossover *xs = isg ? m->gain : m->phase;
+                size_t nx = isg ? m->ngain : m->nphase, hit = SIZE_MAX;
+                for (size_t i = 0; i < nx; i++)
+                    if (fabs(xs[i].w / (2 * M_PI) / fhz - 1) < 1e-6) hit = i;
+                if (hit == SIZE_MAX) print_error("loop %d: Octave's %s at %.9g Hz not found\n", k, kind, fhz);
+                assert_true(hit != SIZE_MAX);
+                double fr = fabs(xs[hit].w / (2 * M_PI) / fhz - 1);
+                if (fr > dfr) dfr = fr;
+                if (isg) {
+                    matched_g++;
+                    double d = fabs(wrap180(xs[hit].margin - (180 + atan2(im, re) * 180 / M_PI)));
+                    if (d > dpm) dpm = d;
+                } else {
+                    matched_p++;
+                    double d = fabs(xs[hit].margin + 20 * log10(mag));
+                    if (d > dgm) dgm = d;
+                }
+            }
+            fclose(f);
+            print_message("double integrator loop %d (search from %g rad/s): %zu gain and %zu phase crossovers, "
+                          "Octave's %zu and %zu: max |dPM| %.3g deg, |dGM| %.3g dB, rel. freq. %.3g\n",
+                          k, pass ? 1e-6 : 0.0, m->ngain, m->nphase, matched_g, matched_p, dpm, dgm, dfr);
+            for (size_t i = 0; i < m->nphase; i++)
+                print_message("  phase crossover %.9g Hz, gain margin %.6g dB\n", m->phase[i].w / (2 * M_PI),
+                              m->phase[i].margin);
+            assert_int_equal(m->ngain, matched_g);
+            assert_int_equal(m->nphase, matched_p);
+            assert_true(dpm < 0.01 && dgm < 0.01 && dfr < 1e-6);
+            /* margin()'s summary: the phase margin where Octave found its crossover, the gain
+             * margin where it is not Octave's rounded L(-1) */
+            if (isfinite(oct_wpm)) {
+                assert_true(m->ngain >= 1);
+                assert_true(fabs(m->gain[0].w / (2 * M_PI) / oct_wpm - 1) < 1e-6);
+                assert_true(fabs(wrap180(m->pm_deg - oct_pm)) < 0.01);
+            }
+            if (isfinite(oct_gm) && fabs(oct_gm) < 120) {
+                int found = 0;
+                for (size_t i = 0; i < m->nphase; i++)
+                    if (fabs(m->phase[i].w / (2 * M_PI) / oct_wgm - 1) < 1e-6 && fabs(m->phase[i].margin - oct_gm) < 0.01)
+                        found = 1;
+                assert_true(found);
+            }
+            hdd_margins_free(m);
+        }
+        hdd_dlti_free(l);
+    }
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_alias_term), cmocka_unit_test(test_octave_peer)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_alias_term), cmocka_unit_test(test_octave_peer),
+                                       cmocka_unit_test(test_double_integrator_margins)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
