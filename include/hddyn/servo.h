@@ -429,6 +429,38 @@ int hdd_servo_job_pes(const hdd_servo_job *job, hdd_servo_pes_view *out);
 int hdd_servo_job_freqresp(const hdd_servo_job *job, size_t i, int free_regime, struct hdd_servo_loop_fr **out,
                            hdd_error *err);
 
+/* ---------------------------------------------------------------------------------------
+ * The servo as a sweep model (sweep.h, `hddyn sweep` over a servo scenario): a point is the
+ * nominal case (case 1) of the servo job of the base scenario plus the point's assignments, run
+ * as `hddyn servo FILE --set <base sets> --set <point's keys>` runs it. Metrics: rpe_pp_nm,
+ * nrpe_3sigma_nm, total_3sigma_nm (the PES 3 sigma), the same in % of the track pitch
+ * (rpe_pp_pct, nrpe_3sigma_pct, total_3sigma_pct), nrpe_3sigma_pred_nm (the NRPE predicted by
+ * the Lyapunov equation), gain_margin_db, phase_margin_deg, crossover_hz (the lowest gain
+ * crossover), peak_sensitivity_db (for the pivot plant: of the loop in contact) and stable (1).
+ * A point whose closed loop is unstable fails with HDD_EUNSTABLE (no numbers); a bad value
+ * fails with the job's HDD_EPARSE.
+ * ------------------------------------------------------------------------------------- */
+struct hdd_sweep_model;
+struct hdd_sweep_plan;
+typedef struct hdd_servo_sweep hdd_servo_sweep;
+
+/* Reads the base scenario: `file` (NULL: the built-in thesis scenario of `hddyn servo`) and the
+ * --set overrides (nsets, copied), and checks that it is a valid servo job. Errors name the
+ * file:line or --set (HDD_EPARSE, HDD_EIO), HDD_ENOMEM. */
+int hdd_servo_sweep_create(const char *file, const char *const *sets, size_t nsets, hdd_servo_sweep **out,
+                           hdd_error *err);
+void hdd_servo_sweep_free(hdd_servo_sweep *s); /* accepts NULL */
+/* The model (owned by s; its workers are thread-safe, one scenario each). */
+const struct hdd_sweep_model *hdd_servo_sweep_model(const hdd_servo_sweep *s);
+/* The canonical text of the base scenario (one "section.key=value" line per servo key). */
+const char *hdd_servo_sweep_base(const hdd_servo_sweep *s);
+/* Checks that every point of the plan builds a valid servo job (nothing runs): HDD_EPARSE naming
+ * the first bad point, its settings and the job's message. */
+int hdd_servo_sweep_check(const hdd_servo_sweep *s, const struct hdd_sweep_plan *p, hdd_error *err);
+/* 1 if the INI file at path has a [plant] section (every servo scenario has one; the actuator's
+ * scenarios have none), 0 otherwise or when it cannot be read. */
+int hdd_servo_sweep_is_servo_file(const char *path);
+
 #ifdef __cplusplus
 }
 #endif

@@ -9,6 +9,7 @@
  *   log:a:b:n        n values from a to b, evenly spaced in log (a, b same sign, nonzero)
  *   normal:mean:sd   Monte Carlo: one normal draw per sample (sd >= 0)
  *   uniform:a:b      Monte Carlo: one uniform draw in [a, b) per sample (a < b)
+ * A list-valued key (a servo's notch.freq_hz) takes one number per point: the list of that value.
  * Grid parameters (list, lin, log) form their Cartesian product, the first parameter varying
  * slowest. Monte Carlo parameters need `samples`; each grid point then has `samples` points,
  * the sample index varying fastest: point p has grid index p / samples, sample s = p % samples.

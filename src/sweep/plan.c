@@ -169,7 +169,7 @@ static int parse_list(const char *arg, const char *text, sweep_param *q, hdd_err
     size_t n = 1;
     for (const char *c = text; *c; c++)
         n += *c == ',';
-    int numeric = q->spec->type == HDD_KEY_REAL || q->spec->type == HDD_KEY_INT;
+    int numeric = q->spec->type == HDD_KEY_REAL || q->spec->type == HDD_KEY_INT || q->spec->type == HDD_KEY_REAL_LIST;
     int rc = alloc_grid(q, n, !numeric, err);
     if (rc) return rc;
     const char *c = text;
@@ -201,7 +201,7 @@ static int parse_spec(const char *arg, char *text, sweep_param *q, hdd_error *er
     char *f[6];
     size_t nf = split_colon(text, f, 5);
     const char *kind = f[0];
-    int numeric = q->spec->type == HDD_KEY_REAL || q->spec->type == HDD_KEY_INT;
+    int numeric = q->spec->type == HDD_KEY_REAL || q->spec->type == HDD_KEY_INT || q->spec->type == HDD_KEY_REAL_LIST;
     if (nf == 1) {
         q->kind = HDD_SWEEP_LIST;
         return parse_list(arg, f[0], q, err);
@@ -283,9 +283,7 @@ int hdd_sweep_plan_add(hdd_sweep_plan *p, const char *arg, hdd_error *err)
     if (!q.spec)
         return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: unknown scenario key '%s' (see hddyn help sweep)", arg,
                              q.key);
-    if (q.spec->type == HDD_KEY_REAL_LIST)
-        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: %s is a list-valued key and cannot be swept", arg,
-                             q.key);
+    /* a list-valued key (notch.freq_hz) takes one number per point: the list of that one value */
     for (size_t j = 0; j < p->nparams; j++) {
         const hdd_key_spec *o = p->param[j].spec;
         if (o == q.spec) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: %s is swept twice", arg, q.key);

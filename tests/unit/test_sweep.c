@@ -205,12 +205,23 @@ static void test_bad_specs(void **state)
     expect_bad("solver.method=exact,euler", HDD_EPARSE, "not one of");
     expect_bad("solver.method=lin:1:2:3", HDD_EPARSE, "takes words");
     expect_bad("solver.steps=lin:1:2:3", HDD_EPARSE, "not an integer");
-    expect_bad("track.list=1,2", HDD_EPARSE, "list-valued");
+    expect_bad("track.list=1,x", HDD_EPARSE, "not a finite number"); /* a list key takes one number per point */
 
     /* plan-level errors */
     hdd_sweep_plan *p;
     hdd_error err;
     hdd_error_clear(&err);
+    /* a list-valued key: one number per point, its assignment sets the one-value list */
+    {
+        const char *la[] = {"track.list=3,4.5"};
+        hdd_sweep_plan *pl = plan_of(la, 1, 0, 0);
+        assert_int_equal(hdd_sweep_plan_npoints(pl), 2);
+        char abuf[HDD_SWEEP_ASSIGN_MAX];
+        const char *ap[1];
+        hdd_sweep_plan_assign(pl, 1, abuf, ap);
+        assert_string_equal(ap[0], "track.list=4.5");
+        hdd_sweep_plan_free(pl);
+    }
     assert_int_equal(hdd_sweep_plan_create(keys, nkeys, &p, &err), 0);
     assert_int_equal(hdd_sweep_plan_finish(p, &err), HDD_EUSAGE); /* no parameter */
     hdd_error_clear(&err);
