@@ -74,11 +74,22 @@ add_custom_command(OUTPUT ${HDD_ROTOR_C}
   COMMAND ${CMAKE_COMMAND} -DIN=${HDD_ROTOR_INI} -DOUT=${HDD_ROTOR_C} -DSYM=rd_thesis_spindle_ini
           -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
   DEPENDS ${HDD_ROTOR_INI} ${CMAKE_SOURCE_DIR}/cmake/embed.cmake)
+# The IEEJ/NSS HDD benchmark example and its RRO sequence, for the report's servo section.
+set(HDD_IEEJ_C ${CMAKE_BINARY_DIR}/generated/ieej_v1.c)
+set(HDD_IEEJ_RRO_C ${CMAKE_BINARY_DIR}/generated/ieej_rro.c)
+add_custom_command(OUTPUT ${HDD_IEEJ_C}
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/examples/servo/ieej_v1.ini -DOUT=${HDD_IEEJ_C} -DSYM=hdd_ieej_v1_ini
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/examples/servo/ieej_v1.ini ${CMAKE_SOURCE_DIR}/cmake/embed.cmake)
+add_custom_command(OUTPUT ${HDD_IEEJ_RRO_C}
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/examples/servo/ieej_rro_sequence.csv -DOUT=${HDD_IEEJ_RRO_C}
+          -DSYM=hdd_ieej_rro_csv -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/examples/servo/ieej_rro_sequence.csv ${CMAKE_SOURCE_DIR}/cmake/embed.cmake)
 # The sources are compiled once (position-independent) into both libraries: libhddyn.a, which
 # the tests and the program link, and libhddyn.so.MAJOR, which pkg-config, the CMake package
 # and the Python package use (docs/api.md). Only the hdd_* names are exported from the shared
 # library (cmake/hddyn.map).
-add_library(hddyn_objects OBJECT ${HDD_SOURCES} ${HDD_ARM_C} ${HDD_ROTOR_C})
+add_library(hddyn_objects OBJECT ${HDD_SOURCES} ${HDD_ARM_C} ${HDD_ROTOR_C} ${HDD_IEEJ_C} ${HDD_IEEJ_RRO_C})
 set_target_properties(hddyn_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(HDD_PRIVATE_DEPS PkgConfig::INIH PkgConfig::JANSSON PkgConfig::PLPLOT PkgConfig::ARPACK PkgConfig::FFTW3 PkgConfig::NLOPT
   ${SUNDIALS_CVODE} ${SUNDIALS_NVECSERIAL} ${CHOLMOD_LIB} ${SUITESPARSECONFIG_LIB} ${SLICOT_LIB} ${LAPACKE_LIB}

@@ -116,6 +116,7 @@ int hdd_reproduce_run(hdd_outset *os, const hdd_reproduce_options *opt, hdd_erro
         {"Beyond the thesis: the spindle as an FE rotor", hdd_repro_rotor},
         {"Beyond the thesis: the arm updated to Table 3.1", hdd_repro_ema},
         {"Beyond the thesis", hdd_repro_beyond},
+        {"Beyond the thesis: the head-positioning servo", hdd_repro_servo},
     };
     const int nst = (int)(sizeof stages / sizeof stages[0]);
     hdd_report *r;

@@ -12,5 +12,6 @@ int hdd_repro_beyond(hdd_report *r, hdd_outset *os, hdd_error *err);
 int hdd_repro_rotor(hdd_report *r, hdd_outset *os, hdd_error *err);
 int hdd_repro_ema(hdd_report *r, hdd_outset *os, hdd_error *err);
 int hdd_repro_beyond_stability(hdd_report *r, hdd_outset *os, hdd_error *err);
+int hdd_repro_servo(hdd_report *r, hdd_outset *os, hdd_error *err); /* reproduce_servo.c */
 
 #endif

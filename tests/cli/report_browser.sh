@@ -128,6 +128,17 @@ for t in "Table 2.1" "Table 3.1"; do
     grep -q 'class="missing"' "$rep/index.html" && ok "$t listed as missing" || fail "$t neither present nor listed missing"
   fi
 done
+# the servo section: the budget against the clearance (always), the benchmark's 30-model table
+# (listed as missing in the quick report, --quick under memcheck)
+case "$line" in *"Head position error against the pivot clearance"*) ok "servo clearance table rendered";;
+  *) fail "no servo clearance table";; esac
+if memcheck; then
+  grep -q "The benchmark&#39;s 30-model table\|The benchmark's 30-model table" "$rep/index.html" && ok "quick: 30-model table listed as missing" \
+    || fail "quick report lacks the missing note of the 30-model table"
+else
+  case "$line" in *"The benchmark's 30 cases"*|*"The benchmark&#39;s 30 cases"*) ok "benchmark 30-case table rendered";;
+    *) fail "no benchmark 30-case table";; esac
+fi
 chrome --screenshot="$T/shot.png" --window-size=1200,2400 --hide-scrollbars "file://$rep/index.html" >/dev/null
 if [ -s "$T/shot.png" ]; then cp "$T/shot.png" "$(dirname "$TMPDIR_BASE")/report-screenshot.png"; ok "screenshot kept"; else fail "no screenshot"; fi
 finish
