@@ -8,7 +8,6 @@
  * the scenario after a point's sets equals a fresh one with the base sets followed by the
  * point's). A closed loop that is unstable (for the pivot plant: in contact) is a failed point
  * (HDD_EUNSTABLE), never a row of numbers. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -50,7 +49,6 @@ static const hdd_sweep_metric servo_metrics[M_COUNT] = {
 
 struct hdd_servo_sweep {
     char *file; /* path (relative paths in the scenario resolve against it), or NULL */
-    char *text; /* the file's contents, read once */
     char **sets;
     size_t nsets;
     char *base; /* canonical text: one section.key=value line per key */
@@ -62,45 +60,14 @@ typedef struct servo_worker {
     hdd_scenario *sc;
 } servo_worker;
 
-static int read_file(const char *path, char **out, hdd_error *err)
-{
-    *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
-    size_t cap = 4096, len = 0;
-    char *buf = hdd_malloc(cap);
-    while (buf) {
-        len += fread(buf + len, 1, cap - len - 1, f);
-        if (len + 1 < cap) break;
-        char *nb = hdd_realloc(buf, 2 * cap);
-        if (!nb) {
-            hdd_free(buf);
-            buf = NULL;
-        } else {
-            buf = nb;
-            cap *= 2;
-        }
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    if (bad) {
-        hdd_free(buf);
-        return hdd_error_set(err, HDD_EIO, path, 0, "read error");
-    }
-    buf[len] = '\0';
-    *out = buf;
-    return HDD_OK;
-}
-
-/* A scenario with the base loaded: the file (from memory; the built-in thesis scenario when there
- * is no file) and the --set overrides. */
+/* A scenario with the base loaded: the file (the built-in thesis scenario when there is none) and
+ * the --set overrides. Each worker reads the file when it is created, at the start of the run. */
 static int base_scenario(const hdd_servo_sweep *s, hdd_scenario **out, hdd_error *err)
 {
     hdd_scenario *sc = NULL;
     int rc = hdd_scenario_create(hdd_servo_keys, hdd_servo_nkeys, &sc, err);
     if (!rc)
-        rc = s->text ? hdd_scenario_load_string(sc, s->file, s->text, err)
+        rc = s->file ? hdd_scenario_load_file(sc, s->file, err)
                      : hdd_scenario_load_string(sc, "built-in thesis scenario", hdd_servo_pivot_default_scenario(), err);
     for (size_t i = 0; !rc && i < s->nsets; i++) rc = hdd_scenario_set(sc, s->sets[i], err);
     if (rc) {
@@ -203,10 +170,7 @@ int hdd_servo_sweep_create(const char *file, const char *const *sets, size_t nse
     hdd_servo_sweep *s = hdd_calloc(1, sizeof *s);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     int rc = HDD_OK;
-    if (file) {
-        if (!(s->file = hdd_strdup(file))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        else rc = read_file(file, &s->text, err);
-    }
+    if (file && !(s->file = hdd_strdup(file))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc && nsets && !(s->sets = hdd_calloc(nsets, sizeof *s->sets)))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; !rc && i < nsets; i++) {
@@ -235,7 +199,6 @@ void hdd_servo_sweep_free(hdd_servo_sweep *s)
     for (size_t i = 0; i < s->nsets; i++) hdd_free(s->sets[i]);
     hdd_free(s->sets);
     hdd_free(s->file);
-    hdd_free(s->text);
     hdd_free(s->base);
     hdd_free(s);
 }

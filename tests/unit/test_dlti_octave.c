@@ -143,9 +143,9 @@ static int have_octave(void)
     return system("octave --no-gui --norc -q --eval 'pkg load control' >/dev/null 2>&1") == 0;
 }
 
-static void test_octave_peer(void **state)
+/* Runs tests/peer/<script> into a fresh directory `dir` (skips the test without Octave). */
+static void run_peer(const char *script)
 {
-    (void)state;
     if (!have_octave()) {
         print_message("octave with the control package not found: skipped\n");
         skip();
@@ -156,9 +156,16 @@ static void test_octave_peer(void **state)
     snprintf(dir, sizeof dir, "%s/hdd_octXXXXXX", tmp ? tmp : "/tmp");
     assert_non_null(mkdtemp(dir));
     char cmd[1024];
-    snprintf(cmd, sizeof cmd, "octave --no-gui --norc -q '%s/tests/peer/ieej_loop.m' '%s' >'%s/octave.log' 2>&1", src,
+    snprintf(cmd, sizeof cmd, "octave --no-gui --norc -q '%s/tests/peer/%s' '%s' >'%s/octave.log' 2>&1", src, script,
              dir, dir);
     assert_int_equal(system(cmd), 0);
+}
+
+static void test_octave_peer(void **state)
+{
+    (void)state;
+    run_peer("ieej_loop.m");
+    char cmd[1024];
 
     char path[512];
     snprintf(path, sizeof path, "%s/octave_fr.csv", dir);
@@ -301,19 +308,8 @@ static double wrap180(double d)
 static void test_double_integrator_margins(void **state)
 {
     (void)state;
-    if (!have_octave()) {
-        print_message("octave with the control package not found: skipped\n");
-        skip();
-    }
-    const char *src = getenv("HDD_SOURCE_DIR");
-    if (!src) src = HDD_SOURCE_DIR;
-    const char *tmp = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/hdd_octXXXXXX", tmp ? tmp : "/tmp");
-    assert_non_null(mkdtemp(dir));
+    run_peer("di_margins.m");
     char cmd[1024], path[512], line[512];
-    snprintf(cmd, sizeof cmd, "octave --no-gui --norc -q '%s/tests/peer/di_margins.m' '%s' >'%s/octave.log' 2>&1",
-             src, dir, dir);
-    assert_int_equal(system(cmd), 0);
     snprintf(path, sizeof path, "%s/di_margins.csv", dir);
     for (int k = 1; k <= 4; k++) {
         hdd_dlti *l = di_loop(k);
