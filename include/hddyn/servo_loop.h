@@ -109,11 +109,6 @@ void hdd_servo_loop_free(hdd_servo_loop *l);
 int hdd_servo_loop_nrpe_psd(const hdd_servo_loop *l, const double *freq_hz, size_t n, double *psd, double *psd_src,
                             hdd_error *err);
 
-/* The frequency-domain analysis of the i-th case a servo job ran (servo.h; valid after
- * hdd_servo_job_run, owned by the job): the modal plant's loop, or the pivot plant's loop in
- * contact; NULL out of range, before the run, or for a kind without a linear loop. */
-const hdd_servo_loop *hdd_servo_job_loop(const hdd_servo_job *job, size_t i);
-
 /* The responses on the log grid of the options: nf points (*nf set), arrays owned by the
  * object (free with hdd_servo_loop_fr_free). plant: the lifted plant; controller: slow(z) x
  * fast(e^{j w Tu}) (the controller's response at the fundamental, no alias); open_loop: the

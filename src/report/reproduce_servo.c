@@ -191,10 +191,10 @@ static int ieej_part(hdd_report *r, hdd_error *err)
     if (rc) return rc;
     size_t nc = hdd_servo_job_ncases(job);
     if (reduced) {
-        hdd_servo_case cs;
-        hdd_servo_budget b;
-        hdd_servo_job_budget(job, 0, &cs, &b);
-        const hdd_servo_loop *l = hdd_servo_job_loop(job, 0);
+        hdd_servo_case_view v;
+        hdd_servo_job_case(job, 0, &v);
+        const hdd_servo_budget b = v.total;
+        const hdd_servo_loop *l = v.loop;
         hdd_report_text(r, "Nominal model: RPE p-p %.3f %%TP, NRPE 3 sigma %.3f %%TP (predicted %.3f), %s.",
                         100 * b.rpe_pp, 100 * b.nrpe_3sigma, l ? 100 * l->nrpe3_lyap_total : NAN,
                         l && l->stable ? "stable" : "not stable");
@@ -207,12 +207,11 @@ static int ieej_part(hdd_report *r, hdd_error *err)
     double rp[30], nr[30], pred[30];
     int stable = nc == 30;
     for (size_t i = 0; i < nc && i < 30; i++) {
-        hdd_servo_case cs;
-        hdd_servo_budget b;
-        hdd_servo_job_budget(job, i, &cs, &b);
-        rp[i] = to_pct * b.rpe_pp;
-        nr[i] = to_pct * b.nrpe_3sigma;
-        const hdd_servo_loop *l = hdd_servo_job_loop(job, i);
+        hdd_servo_case_view v;
+        hdd_servo_job_case(job, i, &v);
+        rp[i] = to_pct * v.total.rpe_pp;
+        nr[i] = to_pct * v.total.nrpe_3sigma;
+        const hdd_servo_loop *l = v.loop;
         pred[i] = l ? to_pct * l->nrpe3_lyap_total : NAN;
         stable &= l && l->stable;
     }

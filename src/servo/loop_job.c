@@ -47,11 +47,6 @@ int hdd_servo_job_loop_case(const hdd_servo_job *job, size_t c, servo_case_resul
     return rc;
 }
 
-const hdd_servo_loop *hdd_servo_job_loop(const hdd_servo_job *job, size_t i)
-{
-    return job->res && i < job->ncases ? job->res[i].loop : NULL;
-}
-
 static int plot_to(const hdd_servo_job *job, hdd_outset *os, const char *stem, const hdd_servo_loop_fr *fr,
                    const hdd_servo_loop *const *loops, size_t nl, int kind, hdd_error *err)
 {
