@@ -1,6 +1,7 @@
 /* cmd_sweep.c: `hddyn sweep [FILE] --param KEY=SPEC ... [--samples N --seed S] [-j N]
- * [--out DIR] [--resume] [--quiet]`: a parameter study of `hddyn actuator` on OpenMP
- * threads and, under mpirun, MPI ranks. The work is the library's sweep job (sweep.h:
+ * [--out DIR] [--resume] [--quiet]`: a parameter study of `hddyn actuator` (or, for a FILE with a
+ * [plant] section, of `hddyn servo`: the servo's sweep model) on OpenMP threads and, under mpirun,
+ * MPI ranks. The work is the library's sweep job (sweep.h:
  * hdd_sweep_job); the MPI communicator is libhddyn_mpi's (sweep_mpi.h), which initialises MPI
  * only when the program was started by mpirun. This file maps the arguments to the job's
  * options, shows progress on a terminal, and maps the outcome to messages and exit codes. */
@@ -15,6 +16,7 @@
 
 #include "cli.h"
 #include "hddyn/actuator.h"
+#include "hddyn/servo.h"
 #include "hddyn/sweep.h"
 #include "hddyn/sweep_mpi.h"
 
@@ -41,7 +43,13 @@ void hdd_cmd_sweep_help(void)
            "  mpirun -n N hddyn sweep ...   splits the points across N ranks (docs/sweep.md)\n\n"
            "outputs in DIR (default out/sweep): results.csv (point, swept keys, the summary metrics of\n"
            "hddyn actuator, status), sweep.json (the sweep's identity), journal.* (finished points),\n"
-           "<metric>.png (against one swept parameter, or a colour map over two).\n"
+           "<metric>.png (against one swept parameter, or a colour map over two).\n\n"
+           "A FILE with a [plant] section is a servo scenario: the sweep runs `hddyn servo` (the nominal case)\n"
+           "at every point instead, KEY is any key of `hddyn help servo` (pivot.r, notch.freq_hz, pd.k1, ...;\n"
+           "a list-valued key takes one value per point), and the metrics are rpe_pp_nm, nrpe_3sigma_nm,\n"
+           "total_3sigma_nm, the same in %% of the track (_pct), nrpe_3sigma_pred_nm, gain_margin_db,\n"
+           "phase_margin_deg, crossover_hz, peak_sensitivity_db, stable (default plots nrpe_3sigma_nm,rpe_pp_nm);\n"
+           "an unstable closed loop is a failed point (status unstable).\n"
            "exit codes: 0 every point ran, 1 a point failed or the sweep was interrupted (resume it),\n"
            "2 bad usage or input.\n\n"
            "scenario keys:\n");
@@ -218,9 +226,19 @@ static int run_sweep(const sweep_args *a, const hdd_sweep_comm *comm)
     jo.sync_interval = a->sync_interval;
     jo.comm = comm->size > 1 ? comm : NULL;
     hdd_sweep_job *job = NULL;
-    int rc = hdd_sweep_job_create(a->o.file, a->o.sets, a->o.nsets, &jo, &job, &err);
-    if (rc) /* identical on every rank: said once */
+    hdd_servo_sweep *servo = NULL; /* a servo scenario (a [plant] section): the servo's model */
+    hdd_sweep_target st;
+    int rc = a->o.file && hdd_servo_sweep_is_servo_file(a->o.file)
+                 ? hdd_servo_sweep_create(a->o.file, a->o.sets, a->o.nsets, &servo, &err)
+                 : hdd_sweep_job_create(a->o.file, a->o.sets, a->o.nsets, &jo, &job, &err);
+    if (!rc && servo) {
+        hdd_servo_sweep_target(servo, &st);
+        rc = hdd_sweep_job_create_target(&st, &jo, &job, &err);
+    }
+    if (rc) { /* identical on every rank: said once */
+        hdd_servo_sweep_free(servo);
         return lead ? hdd_cli_report(CMD, &err) : hdd_status_exit_code(rc);
+    }
     progress_ctx pc = {
         1, 0, !a->o.quiet && isatty(2) && lead, lead && a->resume && !a->o.quiet, lead ? a->threads : -1, 0, 0.0};
     rc = hdd_sweep_job_run(job, &hdd_cli_interrupted, progress, &pc, &err);
@@ -237,6 +255,7 @@ static int run_sweep(const sweep_args *a, const hdd_sweep_comm *comm)
         code = lead ? write_results(a, job) : hdd_sweep_job_nfailed(job) ? 1 : 0;
     }
     hdd_sweep_job_free(job);
+    hdd_servo_sweep_free(servo);
     return code;
 }
 

@@ -460,6 +460,11 @@ int hdd_servo_sweep_check(const hdd_servo_sweep *s, const struct hdd_sweep_plan 
 /* 1 if the INI file at path has a [plant] section (every servo scenario has one; the actuator's
  * scenarios have none), 0 otherwise or when it cannot be read. */
 int hdd_servo_sweep_is_servo_file(const char *path);
+/* The sweep job's target (sweep.h: hdd_sweep_job_create_target) of this model: the servo's key
+ * table, the base text, the point check and the default plots "nrpe_3sigma_nm,rpe_pp_nm"; all
+ * owned by s, which must outlive the job. */
+struct hdd_sweep_target;
+void hdd_servo_sweep_target(const hdd_servo_sweep *s, struct hdd_sweep_target *t);
 
 #ifdef __cplusplus
 }

@@ -255,3 +255,21 @@ int hdd_servo_sweep_is_servo_file(const char *path)
     fclose(f);
     return found;
 }
+
+/* the sweep job's point check (hdd_sweep_target.check) */
+static int target_check(const void *ctx, const hdd_sweep_plan *p, hdd_error *err)
+{
+    return hdd_servo_sweep_check(ctx, p, err);
+}
+
+void hdd_servo_sweep_target(const hdd_servo_sweep *s, struct hdd_sweep_target *t)
+{
+    memset(t, 0, sizeof *t);
+    t->model = &s->model;
+    t->keys = hdd_servo_keys;
+    t->nkeys = hdd_servo_nkeys;
+    t->base = s->base;
+    t->default_plots = "nrpe_3sigma_nm,rpe_pp_nm";
+    t->check = target_check;
+    t->check_ctx = s;
+}
