@@ -177,6 +177,11 @@ typedef struct hdd_rd_modes {
     double *shape_re, *shape_im; /* ndof x nmodes column-major (clamped DOFs zero), unit 2-norm,
                                     phase so that the largest entry is real and positive */
     double residual; /* max over modes of |(s^2 M + s (C + Omega G) + K) x| / ((|s|^2 |M| + |s| |C+OG| + |K|) |x|) */
+    double complete_zeta; /* every mode that belongs among the lowest nmodes by wd and has a damping ratio below
+                             this is reported: 1 on the dense path; on the ARPACK path sqrt(1 - (W / R)^2), W the
+                             highest wd reported, R the largest |s| computed (a root it did not compute has
+                             |s| > R, so with wd <= W its damping ratio exceeds this); 0 when fewer modes than
+                             asked came back */
 } hdd_rd_modes;
 
 /* The whirl orbits of one mode at every node: what the 3D mode pictures (whirl_modes_3d.png)
@@ -227,6 +232,9 @@ typedef struct hdd_rotordyn_opts {
                            0.1; a degenerate pair still matches with MAC >= 0.5) ... */
     double track_ratio; /* ... and damped frequencies within this factor of each other (default 2) */
     int solver;         /* hdd_rd_solver (default AUTO) */
+    double arpack_zeta; /* ARPACK: the search widens (up to 4 times the eigenvalues) until every mode among
+                           the lowest nmodes by wd with a damping ratio below this is certain to be found
+                           (hdd_rd_modes.complete_zeta); default 0.5 */
 } hdd_rotordyn_opts;
 void hdd_rotordyn_opts_default(hdd_rotordyn_opts *o);
 
@@ -248,8 +256,11 @@ int hdd_rd_modes_create(size_t nmodes, size_t ndof, hdd_rd_modes **out, hdd_erro
 void hdd_rd_modes_free(hdd_rd_modes *md); /* frees the object and its arrays; NULL is fine */
 
 /* Solves at speed omega (rad/s) into md (allocated for the plan's nmodes and ndof). Fewer
- * modes than asked when the model has fewer: md->nmodes says. Codes: HDD_EINVAL (bearing
- * table does not cover omega), HDD_ELAPACK, HDD_ENUMERIC (NaN). */
+ * modes than asked when the model has fewer: md->nmodes says. The ARPACK path computes the
+ * 2 nmodes + 6 roots of least |s| and, while md->complete_zeta stays below opts.arpack_zeta,
+ * twice as many, up to four times (a heavily damped mode has a small wd but a large |s|);
+ * md->complete_zeta says what it could guarantee. Codes: HDD_EINVAL (bearing table does not
+ * cover omega), HDD_ELAPACK, HDD_ENUMERIC (NaN). */
 int hdd_rotordyn_solve(hdd_rotordyn_plan *p, double omega, hdd_rd_modes *md, hdd_error *err);
 
 /* ---- Unbalance response ---- */

@@ -23,6 +23,7 @@ void hdd_rotordyn_opts_default(hdd_rotordyn_opts *o)
     o->track_mac = 0.1;
     o->track_ratio = 2;
     o->solver = HDD_RD_SOLVER_AUTO;
+    o->arpack_zeta = 0.5;
 }
 
 const char *hdd_rotordyn_whirl_name(hdd_rd_whirl w)
@@ -172,6 +173,9 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
     *out = NULL;
     int rc = hdd_rotordyn_model_validate(m, err);
     if (rc) return rc;
+    if (o && !(o->arpack_zeta >= 0 && o->arpack_zeta <= 1))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "arpack_zeta %g: a damping ratio in [0, 1] is needed",
+                             o->arpack_zeta);
     hdd_rotordyn_plan *p = hdd_calloc(1, sizeof *p);
     if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     p->m = m;
@@ -425,6 +429,7 @@ int rd_collect(hdd_rotordyn_plan *p, double omega, size_t N, const double *VR, s
     md->nmodes = nm;
     md->omega = omega;
     md->residual = 0;
+    md->complete_zeta = 1; /* every root is there (the ARPACK path restates it) */
     double Knorm, Dnorm;
     if (p->banded) {
         Knorm = rd_band_norm(p, p->Kb);

@@ -9,7 +9,13 @@
  * and K, M, D of a shaft-element rotor are banded (each element couples 8 consecutive DOFs),
  * so a banded LU of K(Omega) (LAPACK dgbtrf, O(n bw^2)) and band products make every step
  * O(n). The eigenvectors z = (x, s x) are ARPACK's Ritz vectors; their x parts go through the
- * same selection, residual check and whirl classification as the dense path (eigen.c). */
+ * same selection, residual check and whirl classification as the dense path (eigen.c).
+ * The roots of least |s| are not always the modes of least wd: a heavily damped mode has a
+ * small wd but a large |s| (wd = |s| sqrt(1 - zeta^2)). A root that was not computed has
+ * |s| > R, the largest |s| computed, so if its wd is at most W, the highest wd reported, its
+ * damping ratio exceeds sqrt(1 - (W / R)^2): that is what a solve can guarantee
+ * (hdd_rd_modes.complete_zeta). Below opts.arpack_zeta the solve is repeated with twice the
+ * eigenvalues, up to four times the first count (the workspaces are made for that once). */
 #include <arpack/arpack.h>
 #include <complex.h>
 #include <lapacke.h>
@@ -36,6 +42,13 @@ void rd_banded_free(hdd_rotordyn_plan *p)
     p->select = NULL;
 }
 
+/* ARPACK's Krylov dimension for nev eigenvalues of an operator of size Nop */
+static size_t arpack_ncv(size_t nev, size_t Nop)
+{
+    size_t ncv = 2 * nev + 1 > nev + 20 ? 2 * nev + 1 : nev + 20;
+    return ncv > Nop ? Nop : ncv;
+}
+
 int rd_banded_setup(hdd_rotordyn_plan *p, hdd_error *err)
 {
     size_t n = p->n, bw = 1, Nop = 2 * n;
@@ -49,9 +62,10 @@ int rd_banded_setup(hdd_rotordyn_plan *p, hdd_error *err)
     size_t ld = 2 * bw + 1;
     p->nev = 2 * p->o.nmodes + 6;
     if (p->nev > Nop - 3) p->nev = Nop - 3;
-    p->ncv = 2 * p->nev + 1 > p->nev + 20 ? 2 * p->nev + 1 : p->nev + 20;
-    if (p->ncv > Nop) p->ncv = Nop;
-    size_t ncv = p->ncv;
+    p->ncv = arpack_ncv(p->nev, Nop);
+    p->nev_max = 4 * p->nev < Nop - 3 ? 4 * p->nev : Nop - 3;
+    p->ncv_max = arpack_ncv(p->nev_max, Nop);
+    size_t ncv = p->ncv_max, nev = p->nev_max;
     p->Mb = hdd_calloc(ld * n, sizeof(double));
     p->Gb = hdd_calloc(ld * n, sizeof(double));
     p->K0b = hdd_calloc(ld * n, sizeof(double));
@@ -64,9 +78,9 @@ int rd_banded_setup(hdd_rotordyn_plan *p, hdd_error *err)
     p->workd = hdd_calloc(3 * Nop, sizeof(double));
     p->workl = hdd_calloc(3 * ncv * ncv + 6 * ncv, sizeof(double));
     p->workev = hdd_calloc(3 * ncv, sizeof(double));
-    p->Zr = hdd_calloc(Nop * (p->nev + 1), sizeof(double));
-    p->dr = hdd_calloc(p->nev + 1, sizeof(double));
-    p->di = hdd_calloc(p->nev + 1, sizeof(double));
+    p->Zr = hdd_calloc(Nop * (nev + 1), sizeof(double));
+    p->dr = hdd_calloc(nev + 1, sizeof(double));
+    p->di = hdd_calloc(nev + 1, sizeof(double));
     p->tmp = hdd_calloc(n, sizeof(double));
     p->select = hdd_calloc(ncv, sizeof(int));
     p->Zb = hdd_calloc((3 * bw + 1) * n, sizeof(double complex));
@@ -153,45 +167,12 @@ int rd_band_speed(hdd_rotordyn_plan *p, double omega, hdd_error *err)
     return HDD_OK;
 }
 
-int rd_solve_arpack(hdd_rotordyn_plan *p, double omega, hdd_rd_modes *md, hdd_error *err)
+/* One ARPACK run for nev roots of least |s| with the LU of K in p->LU and the scale c; then
+ * the modes into md. *rmax: the largest |s| computed (HUGE_VAL when every root was). */
+static int arpack_run(hdd_rotordyn_plan *p, double omega, double c, size_t nev, hdd_rd_modes *md, double *rmax,
+                      hdd_error *err)
 {
-    size_t n = p->n, bw = p->bw, ld = 2 * bw + 1, ldlu = 3 * bw + 1, Nop = 2 * n, nev = p->nev, ncv = p->ncv;
-    int rc = rd_band_speed(p, omega, err);
-    if (rc) return rc;
-    /* the LU of K in dgbtrf's layout: rows bw..3bw hold the band */
-    memset(p->LU, 0, ldlu * n * sizeof(double));
-    for (size_t j = 0; j < n; j++)
-        for (size_t i = (j > bw ? j - bw : 0); i < n && i <= j + bw; i++)
-            p->LU[(2 * bw + i - j) + ldlu * j] = BREF(p->Kb, ld, bw, i, j);
-    lapack_int info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)bw,
-                                          (lapack_int)bw, p->LU, (lapack_int)ldlu, p->bpiv);
-    /* exactly or numerically singular (rigid-body motion): a pivot at round-off of |K| */
-    double pmin = HUGE_VAL, knorm = rd_band_norm(p, p->Kb);
-    for (size_t j = 0; info == 0 && j < n; j++)
-        pmin = fmin(pmin, fabs(p->LU[2 * bw + ldlu * j]));
-    if (info > 0 || !(pmin > 1e-13 * knorm))
-        return hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
-                             "the stiffness at %g rpm is singular: the ARPACK path (shift 0) needs a supported rotor; "
-                             "use the dense solver",
-                             omega * 30 / M_PI);
-    if (info < 0) return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "dgbtrf failed (info %d)", (int)info);
-    /* the scale c of z = (x, s x / c), which balances the two halves of the Ritz vectors: the
-     * Rayleigh quotient of the static deflection under the inertia loads M 1, an estimate of
-     * the lowest |s| (workd is free scratch before ARPACK's first call) */
-    double *v = p->workd, *x0 = v + n, *mx = x0 + n, num = 0, den = 0;
-    for (size_t i = 0; i < n; i++)
-        x0[i] = 1;
-    band_mv(p, p->Mb, x0, v, 0);
-    memcpy(x0, v, n * sizeof(double));
-    LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)bw, (lapack_int)bw, 1, p->LU,
-                        (lapack_int)ldlu, p->bpiv, x0, (lapack_int)n);
-    band_mv(p, p->Mb, x0, mx, 0);
-    for (size_t i = 0; i < n; i++) {
-        num += x0[i] * v[i];
-        den += x0[i] * mx[i];
-    }
-    double c = sqrt(fabs(num / den));
-    if (!(c > 0) || !isfinite(c)) c = 1;
+    size_t n = p->n, bw = p->bw, ldlu = 3 * bw + 1, Nop = 2 * n, ncv = arpack_ncv(nev, Nop);
     /* a fixed starting vector: the same speed gives the same result */
     unsigned long long st = 0x9E3779B97F4A7C15ull;
     for (size_t i = 0; i < Nop; i++) {
@@ -260,5 +241,61 @@ int rd_solve_arpack(hdd_rotordyn_plan *p, double omega, hdd_rd_modes *md, hdd_er
             p->Zr[i + Nop * (j + 1)] = -p->Zr[i + Nop * (j + 1)];
         j++;
     }
+    /* the largest |s| among the roots kept (a pair cut at the end is not) */
+    double r = 0;
+    for (size_t j = 0; j < nconv; j++)
+        if (p->beta[j] != 0) r = fmax(r, hypot(p->wr[j], p->wi[j]));
+    *rmax = nconv >= Nop ? HUGE_VAL : r;
     return rd_collect(p, omega, nconv, p->Zr, Nop, md, err);
+}
+
+int rd_solve_arpack(hdd_rotordyn_plan *p, double omega, hdd_rd_modes *md, hdd_error *err)
+{
+    size_t n = p->n, bw = p->bw, ld = 2 * bw + 1, ldlu = 3 * bw + 1;
+    int rc = rd_band_speed(p, omega, err);
+    if (rc) return rc;
+    /* the LU of K in dgbtrf's layout: rows bw..3bw hold the band */
+    memset(p->LU, 0, ldlu * n * sizeof(double));
+    for (size_t j = 0; j < n; j++)
+        for (size_t i = (j > bw ? j - bw : 0); i < n && i <= j + bw; i++)
+            p->LU[(2 * bw + i - j) + ldlu * j] = BREF(p->Kb, ld, bw, i, j);
+    lapack_int info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n, (lapack_int)bw,
+                                          (lapack_int)bw, p->LU, (lapack_int)ldlu, p->bpiv);
+    /* exactly or numerically singular (rigid-body motion): a pivot at round-off of |K| */
+    double pmin = HUGE_VAL, knorm = rd_band_norm(p, p->Kb);
+    for (size_t j = 0; info == 0 && j < n; j++)
+        pmin = fmin(pmin, fabs(p->LU[2 * bw + ldlu * j]));
+    if (info > 0 || !(pmin > 1e-13 * knorm))
+        return hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
+                             "the stiffness at %g rpm is singular: the ARPACK path (shift 0) needs a supported rotor; "
+                             "use the dense solver",
+                             omega * 30 / M_PI);
+    if (info < 0) return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "dgbtrf failed (info %d)", (int)info);
+    /* the scale c of z = (x, s x / c), which balances the two halves of the Ritz vectors: the
+     * Rayleigh quotient of the static deflection under the inertia loads M 1, an estimate of
+     * the lowest |s| (workd is free scratch before ARPACK's first call) */
+    double *v = p->workd, *x0 = v + n, *mx = x0 + n, num = 0, den = 0;
+    for (size_t i = 0; i < n; i++)
+        x0[i] = 1;
+    band_mv(p, p->Mb, x0, v, 0);
+    memcpy(x0, v, n * sizeof(double));
+    LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)bw, (lapack_int)bw, 1, p->LU,
+                        (lapack_int)ldlu, p->bpiv, x0, (lapack_int)n);
+    band_mv(p, p->Mb, x0, mx, 0);
+    for (size_t i = 0; i < n; i++) {
+        num += x0[i] * v[i];
+        den += x0[i] * mx[i];
+    }
+    double c = sqrt(fabs(num / den));
+    if (!(c > 0) || !isfinite(c)) c = 1;
+    /* the roots of least |s|, widened while the guarantee on heavily damped modes is short of
+     * arpack_zeta (see the top of this file) */
+    for (size_t nev = p->nev;; nev = 2 * nev < p->nev_max ? 2 * nev : p->nev_max) {
+        double rmax = HUGE_VAL;
+        if ((rc = arpack_run(p, omega, c, nev, md, &rmax, err))) return rc;
+        double W = md->nmodes == p->o.nmodes && md->nmodes > 0 ? md->wd[md->nmodes - 1] : HUGE_VAL;
+        md->complete_zeta = rmax == HUGE_VAL ? 1 : W >= rmax ? 0 : sqrt(1 - (W / rmax) * (W / rmax));
+        if (md->complete_zeta >= p->o.arpack_zeta || nev >= p->nev_max) break;
+    }
+    return HDD_OK;
 }

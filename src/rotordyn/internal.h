@@ -37,7 +37,8 @@ struct hdd_rotordyn_plan {
      * matrices with half-bandwidth bw (LAPACK general band, ld 2 bw + 1), the LU of K (ld 3 bw + 1)
      * and ARPACK's workspaces; A, B, VR, T, L and work are then not allocated */
     int banded;
-    size_t bw, nev, ncv;
+    size_t bw, nev, ncv; /* nev, ncv: the first attempt's; the workspaces hold nev_max, ncv_max */
+    size_t nev_max, ncv_max;
     double *Mb, *Gb, *K0b, *Kb, *Db, *LU;
     lapack_int *bpiv;
     double *resid, *V, *workd, *workl, *workev, *Zr, *dr, *di, *tmp;

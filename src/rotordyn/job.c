@@ -366,6 +366,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     }
     job->opts.track_mac = hdd_scenario_real(sc, "analysis", "track_mac");
     job->opts.track_ratio = hdd_scenario_real(sc, "analysis", "track_ratio");
+    job->opts.arpack_zeta = hdd_scenario_real(sc, "analysis", "arpack_zeta");
     if (job->opts.nmodes > 2 * 4 * nn) {
         rc = hdd_scenario_fail(sc, "analysis", "modes", err, "%zu modes asked; the model has %zu DOFs",
                                job->opts.nmodes, 4 * nn);
@@ -502,8 +503,15 @@ int hdd_rotordyn_job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *
     }
     if ((rc = hdd_rotordyn_campbell(job->plan, job->speeds, job->nspeeds, cancel, &job->camp, err))) return rc;
     job->max_residual = 0;
-    for (size_t k = 0; k < job->nspeeds; k++)
+    job->complete_zeta = 1;
+    job->complete_zeta_rpm = job->speeds[0] / RPM;
+    for (size_t k = 0; k < job->nspeeds; k++) {
         job->max_residual = fmax(job->max_residual, job->camp->at[k].residual);
+        if (job->camp->at[k].complete_zeta < job->complete_zeta) {
+            job->complete_zeta = job->camp->at[k].complete_zeta;
+            job->complete_zeta_rpm = job->speeds[k] / RPM;
+        }
+    }
     const double tol = 1e-8; /* far above round-off (1e-14), far below any modelling error */
     if (job->max_residual > tol)
         return hdd_error_set(err, HDD_ENOCONV, NULL, 0, "eigen solution failed its check: residual %.3g",

@@ -36,6 +36,8 @@ struct hdd_rotordyn_job {
     size_t onset_branch;
     double *resp_re, *resp_im; /* nresp x 4 nnodes */
     double max_residual;
+    double complete_zeta; /* the least hdd_rd_modes.complete_zeta over the Campbell speeds (1: dense) */
+    double complete_zeta_rpm; /* the speed where it is least, rpm */
     int torsion;         /* rotor.torsion: also the torsional and axial chains */
     double *chain_hz[2]; /* HDD_RD_TORSION, HDD_RD_AXIAL: opts.nmodes values each */
     size_t nchain[2];

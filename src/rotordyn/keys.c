@@ -85,6 +85,9 @@ const hdd_key_spec hdd_rotordyn_keys[] = {
     {"analysis", "solver", HDD_KEY_ENUM, "", "auto", 0, 0, 0, "auto|dense|arpack", NULL,
      "eigen-solver: dense LAPACK, or ARPACK shift-invert on a banded LU (the modes of least |s|; a supported "
      "rotor); auto: ARPACK above 400 free DOFs", 0, 0},
+    {"analysis", "arpack_zeta", HDD_KEY_REAL, "1", "0.5", 0, 1, 0, NULL, NULL,
+     "ARPACK: the search widens (up to 4 times the eigenvalues) until every mode among the lowest by wd with a "
+     "damping ratio below this is certain to be found; summary.json's complete_zeta says what was reached", 0, 0},
     {"analysis", "track_mac", HDD_KEY_REAL, "1", "0.1", 0, 1, 0, NULL, NULL,
      "a mode continues a Campbell branch only when its MAC with the branch's previous shape is at least this", 0,
      0},

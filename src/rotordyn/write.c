@@ -136,6 +136,8 @@ static int write_summary(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error 
     json_object_set_new(an, "branches", json_integer((json_int_t)job->camp->nbranches));
     json_object_set_new(an, "tracking_mac_min", json_real(job->camp->mac_min));
     json_object_set_new(an, "max_residual", json_real(job->max_residual));
+    /* every mode among the lowest by wd with a damping ratio below this was found (1: the dense path) */
+    json_object_set_new(an, "complete_zeta", json_real(job->complete_zeta));
     json_object_set_new(root, "analysis_range", an);
     json_t *cr = json_array();
     for (size_t i = 0; i < job->ncrit; i++) {
@@ -430,6 +432,12 @@ void hdd_rotordyn_job_print(const hdd_rotordyn_job *job, FILE *f)
             any++;
         }
     fprintf(f, "%s\n", any ? "" : "none in the range");
+    if (job->complete_zeta < job->opts.arpack_zeta)
+        fprintf(f,
+                "  warning: at %.5g rpm ARPACK could only make sure of the modes with a damping ratio below %.4g "
+                "(analysis.arpack_zeta = %g): a more heavily damped mode with a lower wd may be missing; "
+                "analysis.solver = dense finds every one\n",
+                job->complete_zeta_rpm, job->complete_zeta, job->opts.arpack_zeta);
     if (job->unstable)
         fprintf(f, "  unstable above %.5g rpm (branch %zu)\n", job->onset / RPM, job->onset_branch + 1);
     else

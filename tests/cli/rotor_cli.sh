@@ -207,6 +207,24 @@ else
   fail "modes_rpm run: $(cat "$T/ms.txt")"
 fi
 
+# a heavily damped rotor (10 kN s/m bearings, 42 elements) at 4000 rpm on the ARPACK path: asked for a
+# guarantee it cannot reach (arpack_zeta = 1), it widens to its limit, says how far it got and warns;
+# the dense path finds every root (complete_zeta 1) and does not warn
+hd=(--set rotor.refine=7 --set bearing.a.cxx=1e4 --set bearing.a.cyy=1e4 --set bearing.b.cxx=1e4 --set bearing.b.cyy=1e4
+    --set analysis.speeds_rpm=4000 --set response.speeds_rpm=1000 --set output.plots=none)
+if "$HDDYN" rotor "$ex/friswell_5_9_1.ini" --out "$T/hda" "${hd[@]}" --set analysis.solver=arpack --set analysis.arpack_zeta=1 \
+     > "$T/hda.txt" 2>&1 &&
+   "$HDDYN" rotor "$ex/friswell_5_9_1.ini" --out "$T/hdd" "${hd[@]}" --set analysis.solver=dense > "$T/hdd.txt" 2>&1; then
+  cza=$(json_get "$T/hda/summary.json" "j['analysis_range']['complete_zeta']")
+  czd=$(json_get "$T/hdd/summary.json" "j['analysis_range']['complete_zeta']")
+  grep -q "warning: at 4000 rpm ARPACK could only make sure of the modes with a damping ratio below" "$T/hda.txt" &&
+    python3 -c "assert 0.99 < $cza < 1 and $czd == 1" && ! grep -q warning "$T/hdd.txt" &&
+    ok "heavily damped rotor: ARPACK guarantees zeta < $cza and warns; dense: complete_zeta $czd, no warning" ||
+    fail "heavily damped rotor: complete_zeta $cza / $czd: $(cat "$T/hda.txt")"
+else
+  fail "heavily damped rotor: $(cat "$T/hda.txt" "$T/hdd.txt")"
+fi
+
 # bad input
 base='[rotor]\nnodes_z = 0, 0.5, 1\nouter_diameter = 0.05\n[bearing.a]\nnode = 0\nkxx = 1e6\nkyy = 1e6\n[bearing.b]\nnode = 2\nkxx = 1e6\nkyy = 1e6\n[analysis]\nspeed_range_rpm = 0, 3000, 4\n'
 bad() { # name, needle, ini text
@@ -235,6 +253,7 @@ bad "G and nu" "two forms of one parameter" "[rotor]\nG = 80e9\nnu = 0.3\n"
 bad "unknown section" "bad.ini:1: unknown section [disc.d]" "[disc.d]\nnode = 1\n"
 bad "support enum" "not one of all|translations|tilts" "$base[support.s]\nnode = 0\nfixed = some\n"
 bad "unbalance without me" "[unbalance.u] node: the unbalance needs me" "$base[unbalance.u]\nnode = 1\n"
+bad "arpack_zeta above 1" "bad.ini:14: [analysis] arpack_zeta: 2 is out of range" "$base""arpack_zeta = 2\n"
 bad "too many mode plots" "bad.ini:15: [output] mode_plots: 7 is out of range" "$base[output]\nmode_plots = 7\n"
 bad "negative modes_rpm" "bad.ini:15: [output] modes_rpm: -5 is out of range" "$base[output]\nmodes_rpm = -5\n"
 jb='[bearing.j]\nnode = 1\nmodel = short_journal\nviscosity = 0.01\nlength = 0.01\ndiameter = 0.05\nclearance = 5e-5\nload = 100\n'

@@ -2,7 +2,8 @@
  * crossing that a frequency sort swaps, critical speeds and the onset of instability,
  * unbalance response against a static solve and against the critical speed, eigenvalues
  * against a CVODE time integration, and the lumped limit against the thesis's chain
- * (Table 4.2 and hdd_rotor_modes_solve). */
+ * (Table 4.2 and hdd_rotor_modes_solve); the ARPACK path against the dense one on a lightly
+ * and on a heavily damped rotor. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -453,6 +454,110 @@ static void test_arpack_against_dense(void **state)
     hdd_rotordyn_model_free(m0);
 }
 
+/* A heavily damped rotor (Friswell 5.9.1's shaft in 40 elements, 1 MN/m and 10 kN s/m bearings
+ * at 4000 rpm): the dense path's six lowest modes by wd include a pair of local bearing modes
+ * with wd 5.9 Hz but |s| 2043 Hz (zeta 0.99998). The roots of least |s| that ARPACK computes first
+ * do not hold them: with the default arpack_zeta (0.5) it reports what it can guarantee
+ * (complete_zeta 0.97), every mode it reports is a root of the dense problem, and every dense
+ * mode it lacks has a damping ratio above complete_zeta; asked for 0.99999 it widens its search
+ * and finds the dense path's six; asked for 1 it widens to its limit and says how far it got. */
+static void test_arpack_heavily_damped(void **state)
+{
+    (void)state;
+    size_t ne = 40, nf = 4 * (ne + 1);
+    hdd_rotordyn_model *m = NULL;
+    assert_int_equal(hdd_rotordyn_model_create(ne + 1, 2, 2, &m, NULL), HDD_OK);
+    for (size_t i = 0; i <= ne; i++)
+        m->z[i] = 1.5 * (double)i / (double)ne;
+    for (size_t e = 0; e < ne; e++)
+        m->od[e] = 0.05;
+    m->E = 211e9;
+    m->G = 81.2e9;
+    m->rho = 7810;
+    m->disks[0].node = ne / 3;
+    hdd_rotordyn_disk_annulus(0.07, 0.28, 0.05, 7810, &m->disks[0]);
+    m->disks[1].node = 2 * ne / 3;
+    hdd_rotordyn_disk_annulus(0.07, 0.35, 0.05, 7810, &m->disks[1]);
+    for (size_t b = 0; b < 2; b++) {
+        assert_int_equal(hdd_rotordyn_bearing_alloc(m, b, 1, NULL), HDD_OK);
+        m->bearings[b].node = b ? ne : 0;
+        m->bearings[b].k[HDD_RD_XX][0] = m->bearings[b].k[HDD_RD_YY][0] = 1e6;
+        m->bearings[b].c[HDD_RD_XX][0] = m->bearings[b].c[HDD_RD_YY][0] = 1e4;
+    }
+    const double w = 4000 * RPM;
+    hdd_rotordyn_opts o;
+    hdd_rotordyn_opts_default(&o);
+    assert_true(o.arpack_zeta == 0.5);
+    /* the dense reference: the six lowest by wd, and the twelve lowest */
+    o.solver = HDD_RD_SOLVER_DENSE;
+    o.nmodes = 12;
+    hdd_rotordyn_plan *p = NULL;
+    hdd_rd_modes *d12 = NULL, *d = NULL, *a = NULL;
+    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, NULL), HDD_OK);
+    assert_int_equal(hdd_rd_modes_create(12, nf, &d12, NULL), HDD_OK);
+    assert_int_equal(hdd_rotordyn_solve(p, w, d12, NULL), HDD_OK);
+    assert_true(d12->complete_zeta == 1);
+    hdd_rotordyn_plan_free(p);
+    o.nmodes = 6;
+    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, NULL), HDD_OK);
+    assert_int_equal(hdd_rd_modes_create(6, nf, &d, NULL), HDD_OK);
+    assert_int_equal(hdd_rotordyn_solve(p, w, d, NULL), HDD_OK);
+    hdd_rotordyn_plan_free(p);
+    assert_int_equal(d->nmodes, 6);
+    int heavy = 0;
+    for (size_t j = 0; j < 6; j++)
+        heavy += d->zeta[j] > 0.9999 && d->wn[j] > 100 * d->wd[j];
+    assert_true(heavy >= 2); /* the case is what it claims */
+    assert_int_equal(hdd_rd_modes_create(6, nf, &a, NULL), HDD_OK);
+    o.solver = HDD_RD_SOLVER_ARPACK;
+    const double targets[3] = {0.5, 0.99999, 1};
+    for (int t = 0; t < 3; t++) {
+        o.arpack_zeta = targets[t];
+        assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, NULL), HDD_OK);
+        assert_int_equal(hdd_rotordyn_solve(p, w, a, NULL), HDD_OK);
+        hdd_rotordyn_plan_free(p);
+        assert_int_equal(a->nmodes, 6);
+        assert_true(a->residual < 1e-10);
+        /* every mode ARPACK reports is a root of the dense problem */
+        for (size_t j = 0; j < a->nmodes; j++) {
+            int found = 0;
+            for (size_t q = 0; q < d12->nmodes; q++)
+                found |= hypot(a->s_re[j] - d12->s_re[q], a->s_im[j] - d12->s_im[q]) < 1e-8 * d12->wn[q];
+            assert_true(found);
+        }
+        /* every dense mode it lacks is more heavily damped than its guarantee */
+        int missing = 0;
+        for (size_t q = 0; q < d->nmodes; q++) {
+            int found = 0;
+            for (size_t j = 0; j < a->nmodes; j++)
+                found |= hypot(a->s_re[j] - d->s_re[q], a->s_im[j] - d->s_im[q]) < 1e-8 * d->wn[q];
+            if (!found) {
+                missing++;
+                assert_true(d->zeta[q] > a->complete_zeta);
+            }
+        }
+        if (t == 0) {
+            assert_true(a->complete_zeta >= 0.5 && a->complete_zeta < 0.9999);
+            assert_true(missing >= 2);
+        } else if (t == 1) {
+            assert_true(a->complete_zeta >= 0.99999);
+            assert_int_equal(missing, 0);
+        } else {
+            assert_true(a->complete_zeta < 1); /* at its limit: it says how far it got */
+            assert_int_equal(missing, 0);
+        }
+    }
+    o.arpack_zeta = 1.5;
+    hdd_error err;
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, &err), HDD_EINVAL);
+    assert_null(p);
+    hdd_rd_modes_free(a);
+    hdd_rd_modes_free(d);
+    hdd_rd_modes_free(d12);
+    hdd_rotordyn_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -462,6 +567,7 @@ int main(void)
         cmocka_unit_test(test_eigen_against_cvode),
         cmocka_unit_test(test_lumped_limit),
         cmocka_unit_test(test_arpack_against_dense),
+        cmocka_unit_test(test_arpack_heavily_damped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
