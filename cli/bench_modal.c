@@ -181,8 +181,9 @@ int hdd_bench_modal(const char *out_dir, int quick)
     }
     char dir[4096];
     snprintf(dir, sizeof dir, "%s/modal", out_dir);
-    if ((mkdir(out_dir, 0777) != 0 && errno != EEXIST) || (mkdir(dir, 0777) != 0 && errno != EEXIST)) {
-        fprintf(stderr, "hddyn bench modal: cannot create %s: %s\n", dir, strerror(errno));
+    hdd_error derr = {0};
+    if (hdd_io_mkdir_p(dir, NULL, &derr)) {
+        fprintf(stderr, "hddyn bench modal: %s: %s\n", derr.file, derr.msg);
         return 2;
     }
     char deck[4200], half[4200];

@@ -127,8 +127,9 @@ int hdd_bench_sweep(const char *out_dir, int quick)
     const int reps = quick ? 1 : 3;
     char dir[4096], self[4096];
     snprintf(dir, sizeof dir, "%s/sweep", out_dir);
-    if ((mkdir(out_dir, 0777) != 0 && errno != EEXIST) || (mkdir(dir, 0777) != 0 && errno != EEXIST)) {
-        fprintf(stderr, "hddyn bench sweep: cannot create %s: %s\n", dir, strerror(errno));
+    hdd_error derr = {0};
+    if (hdd_io_mkdir_p(dir, NULL, &derr)) {
+        fprintf(stderr, "hddyn bench sweep: %s: %s\n", derr.file, derr.msg);
         return 1;
     }
     if (hdd_cli_self_exe(self, sizeof self)) {

@@ -147,6 +147,19 @@ int hdd_outset_commit(hdd_outset *os, hdd_error *err);
 void hdd_outset_free(hdd_outset *os);
 const char *hdd_outset_dir(const hdd_outset *os);
 
+/* ---- Files (src/io/files.c) ---- */
+/* Reads the text file `path` whole into a NUL-terminated buffer (*out, the caller's: hdd_free).
+ * Errors: HDD_EPARSE (cannot open, a read error such as a directory, a NUL byte: the message
+ * gives its line), HDD_ELIMIT (longer than max_size bytes), HDD_ENOMEM; *out NULL then. */
+int hdd_io_read_text(const char *path, size_t max_size, char **out, hdd_error *err);
+/* The size limit of a scenario file (what hdd_scenario_load_file reads): 16 MiB. */
+#define HDD_IO_SCENARIO_MAX ((size_t)16 << 20)
+/* Makes directory `dir` and its missing parents (mkdir -p, mode 0777 less the umask).
+ * *created (may be NULL) is set to 1 when the last component was made here, 0 when it
+ * existed. Errors: HDD_EIO (a component cannot be made, or `dir` is not a directory),
+ * HDD_EINVAL (empty name), HDD_ENOMEM. */
+int hdd_io_mkdir_p(const char *dir, int *created, hdd_error *err);
+
 /* Writes a single file atomically (temp + rename) with a callback. */
 int hdd_write_atomic(const char *path, int (*write_fn)(FILE *f, void *ud), void *ud, hdd_error *err);
 

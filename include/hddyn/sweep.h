@@ -368,7 +368,10 @@ int hdd_sweep_job_write(const hdd_sweep_job *job, hdd_outset *os, hdd_error *err
 /* Results and what the caller reports. Owned by the job. */
 const hdd_sweep_plan *hdd_sweep_job_plan(const hdd_sweep_job *job);
 const hdd_sweep_model *hdd_sweep_job_model(const hdd_sweep_job *job);
-/* The table (complete on rank 0 after a run that returned 0; partial before). */
+/* The table, never NULL: made with the job (every point not done: done[i] 0, metrics NAN)
+ * and refilled in place by each run, so the pointer stays valid until hdd_sweep_job_free.
+ * Complete on rank 0 after a run that returned 0; after HDD_EINTR it holds the points this
+ * rank finished or found in the journal (done[i] 1), the others not done. */
 const hdd_sweep_results *hdd_sweep_job_results(const hdd_sweep_job *job);
 size_t hdd_sweep_job_npoints(const hdd_sweep_job *job);
 /* Points found done in the journal when the run started (a resume). */

@@ -160,27 +160,9 @@ const char *hdd_outset_dir(const hdd_outset *os) { return os->dir; }
 static int ensure_dir(hdd_outset *os, hdd_error *err)
 {
     if (os->dir_ready) return HDD_OK;
-    char *p = hdd_strdup(os->dir);
-    if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    size_t len = strlen(p);
-    for (size_t i = 1; i <= len; i++) {
-        if (p[i] != '/' && p[i] != '\0') continue;
-        char c = p[i];
-        p[i] = '\0';
-        if (mkdir(p, 0777) == 0) {
-            if (i == len) os->created = 1;
-        } else if (errno != EEXIST) {
-            int e = errno;
-            hdd_error_set(err, HDD_EIO, p, 0, "cannot create directory: %s", strerror(e));
-            hdd_free(p);
-            return HDD_EIO;
-        }
-        p[i] = c;
-    }
-    hdd_free(p);
-    struct stat st;
-    if (stat(os->dir, &st) != 0 || !S_ISDIR(st.st_mode))
-        return hdd_error_set(err, HDD_EIO, os->dir, 0, "output path is not a directory");
+    int created = 0, rc = hdd_io_mkdir_p(os->dir, &created, err);
+    if (rc) return rc;
+    if (created) os->created = 1;
     os->dir_ready = 1;
     return HDD_OK;
 }

@@ -659,61 +659,10 @@ int hdd_scenario_load_string(hdd_scenario *sc, const char *name, const char *tex
     return HDD_OK;
 }
 
-/* Reads a scenario file into a NUL-terminated buffer (owned by the caller). */
-static int read_text(const char *path, char **out, hdd_error *err)
-{
-    *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
-    size_t cap = 4096, len = 0;
-    char *buf = hdd_malloc(cap);
-    if (!buf) {
-        fclose(f);
-        return hdd_error_set(err, HDD_ENOMEM, path, 0, "out of memory");
-    }
-    const size_t max_size = (size_t)16 << 20;
-    for (;;) {
-        if (len + 1 >= cap) {
-            if (cap >= max_size) {
-                hdd_free(buf);
-                fclose(f);
-                return hdd_error_set(err, HDD_ELIMIT, path, 0, "scenario file is larger than 16 MiB");
-            }
-            char *nb = hdd_realloc(buf, cap * 2);
-            if (!nb) {
-                hdd_free(buf);
-                fclose(f);
-                return hdd_error_set(err, HDD_ENOMEM, path, 0, "out of memory");
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - 1 - len, f);
-        len += got;
-        if (got == 0) break;
-    }
-    int rerr = ferror(f);
-    fclose(f);
-    if (rerr) {
-        hdd_free(buf);
-        return hdd_error_set(err, HDD_EPARSE, path, 0, "read error (is it a directory?)");
-    }
-    buf[len] = '\0';
-    if (strlen(buf) != len) {
-        long line = 1;
-        for (size_t i = 0; i < len && buf[i]; i++)
-            if (buf[i] == '\n') line++;
-        hdd_free(buf);
-        return hdd_error_set(err, HDD_EPARSE, path, line, "file contains a NUL byte (not a text file?)");
-    }
-    *out = buf;
-    return HDD_OK;
-}
-
 int hdd_scenario_load_file(hdd_scenario *sc, const char *path, hdd_error *err)
 {
     char *buf = NULL;
-    int rc = read_text(path, &buf, err);
+    int rc = hdd_io_read_text(path, HDD_IO_SCENARIO_MAX, &buf, err);
     if (rc) return rc;
     rc = hdd_scenario_load_string(sc, path, buf, err);
     hdd_free(buf);
@@ -974,7 +923,7 @@ int hdd_scenario_create_families(const hdd_key_spec *specs, size_t n, const char
     hdd_scenario *sc = NULL;
     /* instance sections named by the file's headers and by --set, in that order */
     const char *src = text;
-    if (path && !text && read_text(path, &own, NULL) == HDD_OK) src = own;
+    if (path && !text && hdd_io_read_text(path, HDD_IO_SCENARIO_MAX, &own, NULL) == HDD_OK) src = own;
     if (src) {
         for (const char *l = src; *l;) {
             const char *e = strchr(l, '\n');

@@ -81,41 +81,6 @@ typedef struct actuator_worker {
     hdd_actuator_plan *last; /* the last point's plan: what the next one may copy */
 } actuator_worker;
 
-static int read_file(const char *path, char **out, hdd_error *err)
-{
-    *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno)); /* bad input: exit 2 */
-    size_t cap = 4096, len = 0;
-    char *buf = hdd_malloc(cap);
-    int rc = HDD_OK;
-    while (buf) {
-        size_t got = fread(buf + len, 1, cap - len - 1, f);
-        len += got;
-        if (len + 1 < cap) break;
-        char *nb = hdd_realloc(buf, cap * 2);
-        if (!nb) {
-            hdd_free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = nb;
-        cap *= 2;
-    }
-    if (!buf)
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    else if (ferror(f))
-        rc = hdd_error_set(err, HDD_EIO, path, 0, "read error");
-    fclose(f);
-    if (rc) {
-        hdd_free(buf);
-        return rc;
-    }
-    buf[len] = '\0';
-    *out = buf;
-    return HDD_OK;
-}
-
 /* A scenario with the base loaded: the file (from memory) and the --set overrides. */
 static int base_scenario(const hdd_sweep_actuator *a, hdd_scenario **out, hdd_error *err)
 {
@@ -334,7 +299,7 @@ int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t 
         if (!(a->file = hdd_strdup(file)))
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         else
-            rc = read_file(file, &a->text, err);
+            rc = hdd_io_read_text(file, HDD_IO_SCENARIO_MAX, &a->text, err);
     }
     if (!rc && nsets && !(a->sets = hdd_calloc(nsets, sizeof *a->sets)))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");

@@ -7,6 +7,7 @@
  *   write:  results.csv and the plots (job_plots.c) into the caller's output set.
  * Under several ranks every step is collective and its status is combined over the ranks, so
  * that every rank takes the same path. */
+#include <math.h>
 #include <string.h>
 
 #include "job_internal.h"
@@ -66,6 +67,10 @@ static int job_setup(hdd_sweep_job *job, const hdd_sweep_job_opts *o, hdd_error 
     if (!rc) rc = sj_plots_setup(job, o->plots, err);
     if (!rc) rc = hdd_sweep_identity(job->plan, job->target.model, job->target.base, &job->identity, err);
     if (!rc) job->fingerprint = hdd_sweep_hash(job->identity, strlen(job->identity), HDD_SWEEP_HASH_INIT);
+    /* the table exists from the start (every point not done), so hdd_sweep_job_results is
+     * never NULL and a run refills it in place */
+    if (!rc)
+        rc = hdd_sweep_results_create(hdd_sweep_plan_npoints(job->plan), job->target.model->nmetrics, &job->res, err);
     return rc;
 }
 
@@ -153,23 +158,28 @@ static int run_points(hdd_sweep_job *job, const size_t *todo, size_t ntodo, size
     return rc ? rc : crc;
 }
 
+/* Every point back to not done (metrics NAN, status 0), as hdd_sweep_results_create makes it. */
+static void clear_results(hdd_sweep_results *r)
+{
+    for (size_t i = 0; i < r->npoints * r->nmetrics; i++) r->metrics[i] = NAN;
+    memset(r->status, 0, r->npoints * sizeof *r->status);
+    memset(r->done, 0, r->npoints);
+}
+
 int hdd_sweep_job_run(hdd_sweep_job *job, const volatile hdd_cancel_flag *cancel, hdd_sweep_progress_fn progress,
                       void *progress_ud, hdd_error *err)
 {
     job->complete = 0;
     job->resumed = job->nfailed = 0;
     hdd_error_clear(&job->point_err);
-    hdd_sweep_results_free(job->res);
-    job->res = NULL;
+    clear_results(job->res);
     /* cancelled before the start: nothing touched */
     int rc =
         cancel && *cancel ? hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted before the sweep started") : HDD_OK;
     rc = sj_all_status(job, rc);
     if (rc) return rc;
     size_t npoints = hdd_sweep_plan_npoints(job->plan);
-    rc = hdd_sweep_results_create(npoints, job->target.model->nmetrics, &job->res, err);
-    rc = sj_all_status(job, rc);
-    if (!rc && job->dir) rc = sj_dir_prepare(job, err);
+    if (job->dir) rc = sj_dir_prepare(job, err);
     if (rc) return rc;
     int *owner = hdd_malloc((npoints ? npoints : 1) * sizeof *owner);
     size_t *todo = hdd_malloc((npoints ? npoints : 1) * sizeof *todo);

@@ -15,22 +15,6 @@
 
 #include "job_internal.h"
 
-static int mkdir_p(const char *dir, hdd_error *err)
-{
-    char buf[4096];
-    snprintf(buf, sizeof buf, "%s", dir);
-    for (char *c = buf + 1; *c; c++) {
-        if (*c != '/') continue;
-        *c = '\0';
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-            return hdd_error_set(err, HDD_EIO, buf, 0, "cannot create the directory: %s", strerror(errno));
-        *c = '/';
-    }
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-        return hdd_error_set(err, HDD_EIO, buf, 0, "cannot create the directory: %s", strerror(errno));
-    return HDD_OK;
-}
-
 static int file_exists(const char *dir, const char *name)
 {
     char path[4096];
@@ -96,7 +80,7 @@ int sj_dir_prepare(hdd_sweep_job *job, hdd_error *err)
     if (job->comm.size > 1 && (rc = job->comm.min_int(job->comm.ctx, &f, 1)))
         return hdd_error_set(err, rc, NULL, 0, "sweep: the ranks could not agree on a fresh start");
     fresh = f ? 1 : 0;
-    rc = mkdir_p(job->dir, err);
+    rc = hdd_io_mkdir_p(job->dir, NULL, err);
     if (!rc && fresh) rc = clear_old(job, err);
     rc = write_manifest(job, rc, err);
     size_t loaded = 0;

@@ -560,6 +560,63 @@ static void test_json_dump(void **state)
     json_decref(o);
 }
 
+/* hdd_io_mkdir_p makes every missing level and says whether it made the last; a file in the
+ * way is HDD_EIO. hdd_io_read_text reads a file whole, refuses one over its limit (HDD_ELIMIT)
+ * or holding a NUL byte (HDD_EPARSE, with its line), and a directory (HDD_EPARSE). */
+static void test_files_mkdir_and_read(void **state)
+{
+    (void)state;
+    char *dir = tmpdir();
+    char deep[600], file[600];
+    snprintf(deep, sizeof deep, "%s/a/b/c", dir);
+    hdd_error e;
+    hdd_error_clear(&e);
+    int created = -1;
+    assert_int_equal(hdd_io_mkdir_p(deep, &created, &e), 0);
+    assert_int_equal(created, 1);
+    struct stat st;
+    assert_int_equal(stat(deep, &st), 0);
+    assert_true(S_ISDIR(st.st_mode));
+    assert_int_equal(hdd_io_mkdir_p(deep, &created, &e), 0); /* already there */
+    assert_int_equal(created, 0);
+    snprintf(file, sizeof file, "%s/a/f.txt", dir);
+    FILE *f = fopen(file, "wb");
+    assert_non_null(f);
+    fputs("one\ntwo\n", f);
+    fclose(f);
+    char sub[700];
+    snprintf(sub, sizeof sub, "%s/x", file);
+    assert_int_equal(hdd_io_mkdir_p(sub, NULL, &e), HDD_EIO); /* a file in the way */
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_io_mkdir_p(file, NULL, &e), HDD_EIO); /* exists, not a directory */
+    hdd_error_clear(&e);
+
+    char *text = NULL;
+    assert_int_equal(hdd_io_read_text(file, HDD_IO_SCENARIO_MAX, &text, &e), 0);
+    assert_string_equal(text, "one\ntwo\n");
+    hdd_free(text);
+    assert_int_equal(hdd_io_read_text(file, 4, &text, &e), HDD_ELIMIT);
+    assert_null(text);
+    hdd_error_clear(&e);
+    assert_int_equal(hdd_io_read_text(deep, HDD_IO_SCENARIO_MAX, &text, &e), HDD_EPARSE);
+    hdd_error_clear(&e);
+    f = fopen(file, "wb");
+    assert_non_null(f);
+    fwrite("a\nb\n\0c", 1, 7, f);
+    fclose(f);
+    assert_int_equal(hdd_io_read_text(file, HDD_IO_SCENARIO_MAX, &text, &e), HDD_EPARSE);
+    assert_int_equal(e.line, 3);
+    assert_non_null(strstr(e.msg, "NUL"));
+    remove(file);
+    snprintf(sub, sizeof sub, "%s/a/b/c", dir);
+    rmdir(sub);
+    snprintf(sub, sizeof sub, "%s/a/b", dir);
+    rmdir(sub);
+    snprintf(sub, sizeof sub, "%s/a", dir);
+    rmdir(sub);
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -569,7 +626,7 @@ int main(void)
         cmocka_unit_test(test_fmt_real_round_trips), cmocka_unit_test(test_fmt_real_matches_definition),
         cmocka_unit_test(test_fmt_real_plain), cmocka_unit_test(test_key_list_elided_visibly), cmocka_unit_test(test_actuator_describe),
         cmocka_unit_test(test_json_dump), cmocka_unit_test(test_plausibility_warnings),
-        cmocka_unit_test(test_defaults_are_plausible),
+        cmocka_unit_test(test_defaults_are_plausible), cmocka_unit_test(test_files_mkdir_and_read),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -212,12 +212,21 @@ static void test_job_cancel_before_start(void **state)
     hdd_error_clear(&err);
     hdd_sweep_job *job = NULL;
     assert_int_equal(hdd_sweep_job_create_target(&t, &o, &job, &err), 0);
+    /* the table exists before any run: every point not done, its metrics NAN */
+    const hdd_sweep_results *r = hdd_sweep_job_results(job);
+    assert_non_null(r);
+    assert_int_equal(r->npoints, 10);
+    assert_int_equal(r->nmetrics, 2);
+    assert_int_equal(hdd_sweep_results_count_done(r), 0);
+    for (size_t i = 0; i < 10; i++) assert_true(isnan(r->metrics[2 * i]) && r->status[i] == 0);
     volatile hdd_cancel_flag flag = 1;
     progress_log pl = {0, 0, 0, 0, 0};
     assert_int_equal(hdd_sweep_job_run(job, &flag, log_progress, &pl, &err), HDD_EINTR);
     assert_int_equal(err.code, HDD_EINTR);
     assert_int_equal(c.evals, 0);
     assert_int_equal(pl.calls, 0);
+    assert_ptr_equal(hdd_sweep_job_results(job), r); /* the same table, still empty */
+    assert_int_equal(hdd_sweep_results_count_done(r), 0);
     struct stat st;
     assert_int_not_equal(stat(dir, &st), 0); /* nothing written */
     hdd_error_clear(&err);
@@ -259,6 +268,15 @@ static void test_job_resume(void **state)
     assert_int_equal(hdd_sweep_job_run(job, &flag, NULL, NULL, &err), HDD_EINTR);
     int first = c.evals;
     assert_true(first >= 7 && first < 30);
+    /* the partial table: exactly the points run (one thread, each journaled), each f = a^2 + b */
+    const hdd_sweep_results *part = hdd_sweep_job_results(job);
+    assert_int_equal(hdd_sweep_results_count_done(part), (size_t)first);
+    for (size_t i = 0; i < part->npoints; i++) {
+        const double a = hdd_sweep_plan_value(hdd_sweep_job_plan(job), i, 0);
+        const double b = hdd_sweep_plan_value(hdd_sweep_job_plan(job), i, 1);
+        if (part->done[i]) assert_true(part->metrics[2 * i] == a * a + b);
+        else assert_true(isnan(part->metrics[2 * i]));
+    }
     hdd_sweep_job_free(job);
     char path[600];
     snprintf(path, sizeof path, "%s/results.csv", dir);
