@@ -163,8 +163,9 @@ const char *hdd_rotordyn_whirl_name(hdd_rd_whirl w); /* "forward" | "backward" |
  * semi-axes are af + ab and |af - ab|. Returns +1 forward, -1 backward, 0 straight line. */
 int hdd_rotordyn_orbit(double Ure, double Uim, double Vre, double Vim, double *major, double *minor);
 
-/* The modes of one speed, ascending by damped frequency wd (modes with wd > 0 only: real
- * (overdamped) and rigid-body eigenvalues are not vibration modes). */
+/* The modes of one speed, ascending by damped frequency wd (the roots that
+ * hdd_rotordyn_root_is_mode accepts: real (overdamped), near-real and rigid-body eigenvalues
+ * are not vibration modes). */
 typedef struct hdd_rd_modes {
     size_t nmodes;               /* reported */
     size_t ndof;                 /* 4 nnodes: the shape length */
@@ -227,7 +228,10 @@ typedef enum hdd_rd_solver { HDD_RD_SOLVER_AUTO = 0, HDD_RD_SOLVER_DENSE = 1, HD
 
 typedef struct hdd_rotordyn_opts {
     size_t nmodes;      /* lowest modes reported (default 6) */
-    double wd_tol;      /* modes need wd > wd_tol * max|s| (default 1e-7): drops rigid-body and real roots */
+    double wd_tol;      /* a mode needs wd > wd_tol * the problem's frequency scale (default 1e-7): drops the
+                           round-off roots of rigid-body motion (hdd_rotordyn_root_is_mode) ... */
+    double zeta_max;    /* ... and a damping ratio of at most zeta_max (default 0.999, wd > 0.045 wn): drops the
+                           real (overdamped) roots and the near-real ones around them */
     double track_mac;   /* Campbell tracking: a mode continues a branch only with MAC >= track_mac (default
                            0.1; a degenerate pair still matches with MAC >= 0.5) ... */
     double track_ratio; /* ... and damped frequencies within this factor of each other (default 2) */
@@ -237,6 +241,16 @@ typedef struct hdd_rotordyn_opts {
                            (hdd_rd_modes.complete_zeta); default 0.5 */
 } hdd_rotordyn_opts;
 void hdd_rotordyn_opts_default(hdd_rotordyn_opts *o);
+
+/* Which eigenvalues are vibration modes: the one rule of both solver paths (docs/theory.md 11.4).
+ * A root s = s_re + i s_im is a mode when
+ *     s_im > o->wd_tol * floor   and   s_im > sqrt(1 - o->zeta_max^2) |s|,
+ * decided from the root and the problem alone, never from which other roots a solver computed.
+ * floor is hdd_rotordyn_root_floor of the reduced matrices at that speed:
+ *     sqrt(|K| / |M|) + |D| / |M|  (infinity norms; 0 when |M| = 0),
+ * a scale of the problem's largest |s|, against which round-off places a rigid-body root. */
+double hdd_rotordyn_root_floor(double Mnorm, double Dnorm, double Knorm);
+int hdd_rotordyn_root_is_mode(const hdd_rotordyn_opts *o, double s_re, double s_im, double floor);
 
 /* HDD_EINVAL (model invalid, no free DOF), HDD_ENOMEM. */
 int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opts *o, hdd_rotordyn_plan **out,

@@ -20,6 +20,7 @@ void hdd_rotordyn_opts_default(hdd_rotordyn_opts *o)
 {
     o->nmodes = 6;
     o->wd_tol = 1e-7;
+    o->zeta_max = 0.999;
     o->track_mac = 0.1;
     o->track_ratio = 2;
     o->solver = HDD_RD_SOLVER_AUTO;
@@ -176,6 +177,10 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
     if (o && !(o->arpack_zeta >= 0 && o->arpack_zeta <= 1))
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "arpack_zeta %g: a damping ratio in [0, 1] is needed",
                              o->arpack_zeta);
+    if (o && !(o->zeta_max > 0 && o->zeta_max <= 1))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "zeta_max %g: a damping ratio in (0, 1] is needed", o->zeta_max);
+    if (o && !(o->wd_tol >= 0 && o->wd_tol < 1))
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "wd_tol %g: a value in [0, 1) is needed", o->wd_tol);
     hdd_rotordyn_plan *p = hdd_calloc(1, sizeof *p);
     if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     p->m = m;
@@ -401,24 +406,40 @@ static double dense_residual(const hdd_rotordyn_plan *p, double complex s, const
     return rmax;
 }
 
+double hdd_rotordyn_root_floor(double Mnorm, double Dnorm, double Knorm)
+{
+    return Mnorm > 0 ? sqrt(Knorm / Mnorm) + Dnorm / Mnorm : 0;
+}
+
+int hdd_rotordyn_root_is_mode(const hdd_rotordyn_opts *o, double s_re, double s_im, double floor)
+{
+    double wn = hypot(s_re, s_im);
+    return s_im > o->wd_tol * floor && s_im > sqrt(1 - o->zeta_max * o->zeta_max) * wn;
+}
+
 int rd_collect(hdd_rotordyn_plan *p, double omega, size_t N, const double *VR, size_t ldv, hdd_rd_modes *md,
                hdd_error *err)
 {
     size_t n = p->n, nf = p->nfull;
-    /* finite eigenvalues, their largest modulus, and the candidates with wd > 0 */
-    double smax = 0;
-    for (size_t i = 0; i < N; i++) {
-        double mod = hypot(p->wr[i], p->wi[i]);
-        if (!isfinite(mod)) return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "NaN eigenvalue at %g rad/s", omega);
-        if (fabs(p->beta[i]) > 1e-12 * mod || (mod == 0 && p->beta[i] != 0)) smax = fmax(smax, mod / fabs(p->beta[i]));
+    double Knorm, Dnorm;
+    if (p->banded) {
+        Knorm = rd_band_norm(p, p->Kb);
+        Dnorm = rd_band_norm(p, p->Db);
+    } else {
+        Knorm = norm_inf(p->K, n);
+        Dnorm = norm_inf(p->D, n);
     }
+    /* which roots are vibration modes: one rule for both paths, from this root and the norms of
+     * the problem only, never from the other roots a path happened to compute (rotordyn.h) */
+    const double floor = hdd_rotordyn_root_floor(p->Mnorm, Dnorm, Knorm);
     size_t nc = 0;
     for (size_t i = 0; i < N; i++) {
         double mod = hypot(p->wr[i], p->wi[i]);
+        if (!isfinite(mod)) return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "NaN eigenvalue at %g rad/s", omega);
         if (!(fabs(p->beta[i]) > 1e-12 * mod)) continue; /* infinite */
-        double wd = p->wi[i] / p->beta[i];
         /* dggev may return a negative beta: then the member with wi < 0 has wd > 0 */
-        if (wd > p->o.wd_tol * smax) {
+        double sr = p->wr[i] / p->beta[i], wd = p->wi[i] / p->beta[i];
+        if (hdd_rotordyn_root_is_mode(&p->o, sr, wd, floor)) {
             p->c[nc].wd = wd;
             p->c[nc].col = i;
             nc++;
@@ -430,14 +451,6 @@ int rd_collect(hdd_rotordyn_plan *p, double omega, size_t N, const double *VR, s
     md->omega = omega;
     md->residual = 0;
     md->complete_zeta = 1; /* every root is there (the ARPACK path restates it) */
-    double Knorm, Dnorm;
-    if (p->banded) {
-        Knorm = rd_band_norm(p, p->Kb);
-        Dnorm = rd_band_norm(p, p->Db);
-    } else {
-        Knorm = norm_inf(p->K, n);
-        Dnorm = norm_inf(p->D, n);
-    }
     const hdd_rotordyn_model *m = p->m;
     for (size_t k = 0; k < nm; k++) {
         size_t col = p->c[k].col;

@@ -295,7 +295,8 @@ int rd_solve_arpack(hdd_rotordyn_plan *p, double omega, hdd_rd_modes *md, hdd_er
         if ((rc = arpack_run(p, omega, c, nev, md, &rmax, err))) return rc;
         double W = md->nmodes == p->o.nmodes && md->nmodes > 0 ? md->wd[md->nmodes - 1] : HUGE_VAL;
         md->complete_zeta = rmax == HUGE_VAL ? 1 : W >= rmax ? 0 : sqrt(1 - (W / rmax) * (W / rmax));
-        if (md->complete_zeta >= p->o.arpack_zeta || nev >= p->nev_max) break;
+        /* a root above zeta_max is not reported by either path: no need to search for it */
+        if (md->complete_zeta >= fmin(p->o.arpack_zeta, p->o.zeta_max) || nev >= p->nev_max) break;
     }
     return HDD_OK;
 }

@@ -46,7 +46,8 @@ static int write_criticals(const hdd_rotordyn_job *job, hdd_outset *os, hdd_erro
         char h[40], s[40];
         hdd_fmt_real(h, sizeof h, job->crit[i].harmonic);
         hdd_fmt_real(s, sizeof s, job->crit[i].omega / RPM);
-        fprintf(f, "%zu,%s,%s,%s\n", job->crit[i].branch + 1, hdd_rotordyn_whirl_name((hdd_rd_whirl)job->crit[i].whirl), h, s);
+        fprintf(f, "%zu,%s,%s,%s\n", job->crit[i].branch + 1, hdd_rotordyn_whirl_name((hdd_rd_whirl)job->crit[i].whirl),
+                h, s);
     }
     return HDD_OK;
 }
@@ -432,7 +433,7 @@ void hdd_rotordyn_job_print(const hdd_rotordyn_job *job, FILE *f)
             any++;
         }
     fprintf(f, "%s\n", any ? "" : "none in the range");
-    if (job->complete_zeta < job->opts.arpack_zeta)
+    if (job->complete_zeta < fmin(job->opts.arpack_zeta, job->opts.zeta_max))
         fprintf(f,
                 "  warning: at %.5g rpm ARPACK could only make sure of the modes with a damping ratio below %.4g "
                 "(analysis.arpack_zeta = %g): a more heavily damped mode with a lower wd may be missing; "

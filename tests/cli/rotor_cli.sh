@@ -208,11 +208,13 @@ else
 fi
 
 # a heavily damped rotor (10 kN s/m bearings, 42 elements) at 4000 rpm on the ARPACK path: asked for a
-# guarantee it cannot reach (arpack_zeta = 1), it widens to its limit, says how far it got and warns;
-# the dense path finds every root (complete_zeta 1) and does not warn
+# guarantee it cannot reach (arpack_zeta = 1 with every root a mode, zeta_max = 1), it widens to its
+# limit, says how far it got and warns; the dense path finds every root (complete_zeta 1) and does not
+# warn
 hd=(--set rotor.refine=7 --set bearing.a.cxx=1e4 --set bearing.a.cyy=1e4 --set bearing.b.cxx=1e4 --set bearing.b.cyy=1e4
     --set analysis.speeds_rpm=4000 --set response.speeds_rpm=1000 --set output.plots=none)
 if "$HDDYN" rotor "$ex/friswell_5_9_1.ini" --out "$T/hda" "${hd[@]}" --set analysis.solver=arpack --set analysis.arpack_zeta=1 \
+     --set analysis.zeta_max=1 \
      > "$T/hda.txt" 2>&1 &&
    "$HDDYN" rotor "$ex/friswell_5_9_1.ini" --out "$T/hdd" "${hd[@]}" --set analysis.solver=dense > "$T/hdd.txt" 2>&1; then
   cza=$(json_get "$T/hda/summary.json" "j['analysis_range']['complete_zeta']")

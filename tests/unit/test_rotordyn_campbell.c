@@ -3,7 +3,7 @@
  * unbalance response against a static solve and against the critical speed, eigenvalues
  * against a CVODE time integration, and the lumped limit against the thesis's chain
  * (Table 4.2 and hdd_rotor_modes_solve); the ARPACK path against the dense one on a lightly
- * and on a heavily damped rotor. */
+ * and on a heavily damped rotor, and the one rule by which both decide which roots are modes. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -461,10 +461,9 @@ static void test_arpack_against_dense(void **state)
  * (complete_zeta 0.97), every mode it reports is a root of the dense problem, and every dense
  * mode it lacks has a damping ratio above complete_zeta; asked for 0.99999 it widens its search
  * and finds the dense path's six; asked for 1 it widens to its limit and says how far it got. */
-static void test_arpack_heavily_damped(void **state)
+/* Friswell 5.9.1's shaft and disks in ne elements on 1 MN/m bearings with damping c (N s/m) */
+static hdd_rotordyn_model *friswell_damped(size_t ne, double c)
 {
-    (void)state;
-    size_t ne = 40, nf = 4 * (ne + 1);
     hdd_rotordyn_model *m = NULL;
     assert_int_equal(hdd_rotordyn_model_create(ne + 1, 2, 2, &m, NULL), HDD_OK);
     for (size_t i = 0; i <= ne; i++)
@@ -482,12 +481,24 @@ static void test_arpack_heavily_damped(void **state)
         assert_int_equal(hdd_rotordyn_bearing_alloc(m, b, 1, NULL), HDD_OK);
         m->bearings[b].node = b ? ne : 0;
         m->bearings[b].k[HDD_RD_XX][0] = m->bearings[b].k[HDD_RD_YY][0] = 1e6;
-        m->bearings[b].c[HDD_RD_XX][0] = m->bearings[b].c[HDD_RD_YY][0] = 1e4;
+        m->bearings[b].c[HDD_RD_XX][0] = m->bearings[b].c[HDD_RD_YY][0] = c;
     }
+    return m;
+}
+
+static void test_arpack_heavily_damped(void **state)
+{
+    (void)state;
+    size_t ne = 40, nf = 4 * (ne + 1);
+    hdd_rotordyn_model *m = friswell_damped(ne, 1e4);
     const double w = 4000 * RPM;
     hdd_rotordyn_opts o;
     hdd_rotordyn_opts_default(&o);
     assert_true(o.arpack_zeta == 0.5);
+    /* every root with wd above the round-off floor, however near real: the search mechanism, not
+     * the default selection (zeta_max 0.999 drops these bearing modes on both paths alike:
+     * test_same_modes_heavily_damped) */
+    o.zeta_max = 1;
     /* the dense reference: the six lowest by wd, and the twelve lowest */
     o.solver = HDD_RD_SOLVER_DENSE;
     o.nmodes = 12;
@@ -558,6 +569,98 @@ static void test_arpack_heavily_damped(void **state)
     hdd_rotordyn_model_free(m);
 }
 
+/* The rule that decides which roots are vibration modes (hdd_rotordyn_root_is_mode), at its
+ * boundaries: wd against sqrt(1 - zeta_max^2) |s| and against wd_tol times the floor. */
+static void test_root_rule(void **state)
+{
+    (void)state;
+    hdd_rotordyn_opts o;
+    hdd_rotordyn_opts_default(&o);
+    assert_true(o.zeta_max == 0.999 && o.wd_tol == 1e-7);
+    const double r = sqrt(1 - 0.999 * 0.999); /* 0.0447 */
+    /* s = -a + i b with b / |s| just above and just below r */
+    double b = 1.001 * r / sqrt(1 - 1.001 * 1.001 * r * r), b2 = 0.999 * r / sqrt(1 - 0.999 * 0.999 * r * r);
+    assert_true(hdd_rotordyn_root_is_mode(&o, -1, b, 1));
+    assert_false(hdd_rotordyn_root_is_mode(&o, -1, b2, 1));
+    assert_false(hdd_rotordyn_root_is_mode(&o, -1, 0, 1));     /* real */
+    assert_false(hdd_rotordyn_root_is_mode(&o, 0, -1, 1));     /* the conjugate member */
+    assert_true(hdd_rotordyn_root_is_mode(&o, 0, 0.2, 1e6));   /* undamped, above the floor 0.1 */
+    assert_false(hdd_rotordyn_root_is_mode(&o, 0, 0.09, 1e6)); /* round-off of a rigid-body root */
+    assert_true(hdd_rotordyn_root_is_mode(&o, 1, 10, 1));      /* unstable modes are modes */
+    o.zeta_max = 1;
+    assert_true(hdd_rotordyn_root_is_mode(&o, -1, 1e-6, 1)); /* only the floor left */
+    /* the floor: sqrt(|K| / |M|) + |D| / |M| */
+    assert_true(fabs(hdd_rotordyn_root_floor(4, 8, 64) - 6) < 1e-15);
+    assert_true(hdd_rotordyn_root_floor(0, 1, 1) == 0);
+}
+
+/* One rule on both paths: Friswell 5.9.1's shaft in 40 elements on 1 MN/m, 30 kN s/m bearings.
+ * Its spectrum holds near-real roots: the x and y copies of an overdamped bearing mode, a double
+ * real root at rest, which the gyroscopic coupling splits into a complex pair with a wd that
+ * grows with speed (at 4000 rpm s = -35.4 +/- 0.0058i 1/s: |s| = 5.63 Hz, wd = 0.0009 Hz), and
+ * pairs at |s| = 5.36 Hz and 16.7 kHz. ARPACK computes the first; the dense path used to drop it
+ * (wd below 1e-7 of the largest |s| it had, 16.7 kHz) and ARPACK to report it (1e-7 of the largest
+ * |s| it had computed, 0.2 kHz): two rules. Now the same six modes come back on both paths at
+ * every speed from 0 to 4000 rpm (eigenvalues equal to 1e-9 of |s|), none above zeta_max, and
+ * they are the dense path's roots with every root above zeta_max taken out, in order. */
+static void test_same_modes_heavily_damped(void **state)
+{
+    (void)state;
+    size_t ne = 40, nf = 4 * (ne + 1);
+    hdd_rotordyn_model *m = friswell_damped(ne, 3e4);
+    hdd_rotordyn_opts o;
+    hdd_rotordyn_opts_default(&o);
+    o.solver = HDD_RD_SOLVER_DENSE;
+    hdd_rotordyn_plan *pd = NULL, *pa = NULL, *pall = NULL;
+    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &pd, NULL), HDD_OK);
+    o.solver = HDD_RD_SOLVER_ARPACK;
+    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &pa, NULL), HDD_OK);
+    o.solver = HDD_RD_SOLVER_DENSE;
+    o.zeta_max = 1;
+    o.nmodes = 16;
+    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &pall, NULL), HDD_OK);
+    hdd_rd_modes *d = NULL, *a = NULL, *all = NULL;
+    assert_int_equal(hdd_rd_modes_create(6, nf, &d, NULL), HDD_OK);
+    assert_int_equal(hdd_rd_modes_create(6, nf, &a, NULL), HDD_OK);
+    assert_int_equal(hdd_rd_modes_create(16, nf, &all, NULL), HDD_OK);
+    int slow_root = 0;
+    for (int k = 0; k <= 8; k++) {
+        double w = 500.0 * k * RPM;
+        assert_int_equal(hdd_rotordyn_solve(pd, w, d, NULL), HDD_OK);
+        assert_int_equal(hdd_rotordyn_solve(pa, w, a, NULL), HDD_OK);
+        assert_int_equal(hdd_rotordyn_solve(pall, w, all, NULL), HDD_OK);
+        assert_int_equal(d->nmodes, 6);
+        assert_int_equal(a->nmodes, 6);
+        for (size_t j = 0; j < 6; j++) {
+            assert_true(hypot(a->s_re[j] - d->s_re[j], a->s_im[j] - d->s_im[j]) < 1e-9 * d->wn[j]);
+            assert_true(d->zeta[j] <= 0.999 && a->zeta[j] <= 0.999);
+        }
+        /* the default set is the full one without its near-real roots */
+        size_t q = 0, nearreal = 0;
+        for (size_t i = 0; i < all->nmodes; i++) {
+            if (all->zeta[i] > 0.999) {
+                nearreal++;
+                slow_root |= w > 0 && all->wd[i] < 0.001 * 2 * M_PI && fabs(all->wn[i] / (2 * M_PI) - 5.63) < 0.01;
+                continue;
+            }
+            if (q < 6) {
+                assert_true(all->s_re[i] == d->s_re[q] && all->s_im[i] == d->s_im[q]);
+                q++;
+            }
+        }
+        assert_int_equal(q, 6);
+        if (k > 0) assert_true(nearreal >= 1); /* the case is what it claims */
+    }
+    assert_true(slow_root); /* the 0.0009 Hz root at 4000 rpm */
+    hdd_rd_modes_free(d);
+    hdd_rd_modes_free(a);
+    hdd_rd_modes_free(all);
+    hdd_rotordyn_plan_free(pd);
+    hdd_rotordyn_plan_free(pa);
+    hdd_rotordyn_plan_free(pall);
+    hdd_rotordyn_model_free(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -568,6 +671,8 @@ int main(void)
         cmocka_unit_test(test_lumped_limit),
         cmocka_unit_test(test_arpack_against_dense),
         cmocka_unit_test(test_arpack_heavily_damped),
+        cmocka_unit_test(test_root_rule),
+        cmocka_unit_test(test_same_modes_heavily_damped),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
