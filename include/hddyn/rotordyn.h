@@ -235,6 +235,11 @@ typedef struct hdd_rotordyn_opts {
     double track_mac;   /* Campbell tracking: a mode continues a branch only with MAC >= track_mac (default
                            0.1; a degenerate pair still matches with MAC >= 0.5) ... */
     double track_ratio; /* ... and damped frequencies within this factor of each other (default 2) */
+    double track_resolved; /* a step between two speeds is resolved unless two matched pairs, one of them with a
+                              MAC below this (default 0.99), swap their order in wd or share their shapes (a cross
+                              MAC above 1 - track_resolved): a veering or crossing the grid does not resolve ... */
+    size_t track_refine;   /* ... which is bisected (a solve at the midpoint) up to this many times (default 8,
+                              at most 30; 0: never) and flagged when still unresolved (hdd_rd_campbell.undecided) */
     int solver;         /* hdd_rd_solver (default AUTO) */
     double arpack_zeta; /* ARPACK: the search widens (up to 4 times the eigenvalues) until every mode among
                            the lowest nmodes by wd with a damping ratio below this is certain to be found
@@ -312,12 +317,19 @@ typedef struct hdd_rd_campbell {
     size_t nmodes;    /* columns of branch (the plan's nmodes) */
     size_t nbranches;
     double mac_min; /* the smallest MAC of an accepted match (1: perfect tracking) */
+    unsigned char *undecided; /* nspeeds flags: 1 when the step from speed k-1 to k stayed unresolved after
+                                 opts.track_refine bisections (its branches there are the last sub-step's
+                                 best match, not a decision); undecided[0] = 0 */
+    size_t nundecided;        /* how many steps are flagged */
+    size_t nrefine;           /* solves at bisection midpoints (not in `at`) */
 } hdd_rd_campbell;
 
 /* Solves at each of the nspeeds speeds (rad/s, increasing) and tracks the modes: mode j at
  * speed k continues the branch of the mode at speed k-1 with the largest MAC (greedy over
  * the MAC matrix, largest first, pairs with MAC >= opts.track_mac and frequencies within a
- * factor opts.track_ratio only); an unmatched mode
+ * factor opts.track_ratio only). A step the matching does not resolve (opts.track_resolved) is
+ * bisected up to opts.track_refine times, the branches connected through the midpoints' modes,
+ * and flagged in undecided[] when that does not resolve it either; an unmatched mode
  * starts a new branch (a mode that enters the reported set, such as a whirl mode that was
  * overdamped at the previous speed) and an unmatched branch ends. Codes as
  * hdd_rotordyn_solve, HDD_ENOMEM, HDD_EINTR (cancel, may be NULL, polled per speed). */

@@ -23,6 +23,8 @@ void hdd_rotordyn_opts_default(hdd_rotordyn_opts *o)
     o->zeta_max = 0.999;
     o->track_mac = 0.1;
     o->track_ratio = 2;
+    o->track_resolved = 0.99;
+    o->track_refine = 8;
     o->solver = HDD_RD_SOLVER_AUTO;
     o->arpack_zeta = 0.5;
 }
@@ -179,6 +181,11 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
                              o->arpack_zeta);
     if (o && !(o->zeta_max > 0 && o->zeta_max <= 1))
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "zeta_max %g: a damping ratio in (0, 1] is needed", o->zeta_max);
+    if (o && (!(o->track_resolved >= 0 && o->track_resolved <= 1) || o->track_refine > 30))
+        return hdd_error_set(
+            err, HDD_EINVAL, NULL, 0,
+            "track_resolved %g, track_refine %zu: a MAC in [0, 1] and at most 30 bisections are needed",
+            o->track_resolved, o->track_refine);
     if (o && !(o->wd_tol >= 0 && o->wd_tol < 1))
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "wd_tol %g: a value in [0, 1) is needed", o->wd_tol);
     hdd_rotordyn_plan *p = hdd_calloc(1, sizeof *p);

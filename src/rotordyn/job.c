@@ -368,6 +368,8 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     job->opts.track_ratio = hdd_scenario_real(sc, "analysis", "track_ratio");
     job->opts.arpack_zeta = hdd_scenario_real(sc, "analysis", "arpack_zeta");
     job->opts.zeta_max = hdd_scenario_real(sc, "analysis", "zeta_max");
+    job->opts.track_resolved = hdd_scenario_real(sc, "analysis", "track_resolved");
+    job->opts.track_refine = (size_t)hdd_scenario_real(sc, "analysis", "track_refine");
     if (job->opts.nmodes > 2 * 4 * nn) {
         rc = hdd_scenario_fail(sc, "analysis", "modes", err, "%zu modes asked; the model has %zu DOFs",
                                job->opts.nmodes, 4 * nn);

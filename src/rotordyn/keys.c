@@ -102,6 +102,14 @@ const hdd_key_spec hdd_rotordyn_keys[] = {
      "a mode continues a Campbell branch only when its MAC with the branch's previous shape is at least this", 0, 0},
     {"analysis", "track_ratio", HDD_KEY_REAL, "1", "2", 1, INF, HDD_KEY_MIN_OPEN, NULL, NULL,
      "... and when its damped frequency is within this factor of the branch's previous one", 0, 0},
+    {"analysis", "track_resolved", HDD_KEY_REAL, "1", "0.99", 0, 1, 0, NULL, NULL,
+     "a step between two speeds is resolved unless two tracked modes, one matched with a MAC below this, swap "
+     "their order or share their shapes; an unresolved step is bisected",
+     0, 0},
+    {"analysis", "track_refine", HDD_KEY_INT, "1", "8", 0, 30, 0, NULL, NULL,
+     "bisections of an unresolved step (solves at midpoints) before it is reported as undecided in summary.json "
+     "(tracking_undecided_rpm) and warned about; 0: none",
+     0, 0},
     {"analysis", "harmonics", HDD_KEY_REAL_LIST, "1", "1", 0, INF, HDD_KEY_MIN_OPEN, NULL, NULL,
      "excitation orders n of the nX lines for critical speeds", 0, 0},
     {"analysis", "operating_rpm", HDD_KEY_REAL, "rpm", NULL, 0, INF, HDD_KEY_MIN_OPEN, NULL, NULL,

@@ -136,6 +136,17 @@ static int write_summary(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error 
     json_object_set_new(an, "modes", json_integer((json_int_t)job->opts.nmodes));
     json_object_set_new(an, "branches", json_integer((json_int_t)job->camp->nbranches));
     json_object_set_new(an, "tracking_mac_min", json_real(job->camp->mac_min));
+    /* the tracker's extra solves at bisection midpoints, and the steps it could not resolve: [from, to] rpm */
+    json_object_set_new(an, "tracking_refine_solves", json_integer((json_int_t)job->camp->nrefine));
+    json_t *und = json_array();
+    for (size_t k = 1; k < job->nspeeds; k++)
+        if (job->camp->undecided[k]) {
+            json_t *st = json_array();
+            json_array_append_new(st, json_real(job->speeds[k - 1] / RPM));
+            json_array_append_new(st, json_real(job->speeds[k] / RPM));
+            json_array_append_new(und, st);
+        }
+    json_object_set_new(an, "tracking_undecided_rpm", und);
     json_object_set_new(an, "max_residual", json_real(job->max_residual));
     /* every mode among the lowest by wd with a damping ratio below this was found (1: the dense path) */
     json_object_set_new(an, "complete_zeta", json_real(job->complete_zeta));
@@ -439,6 +450,14 @@ void hdd_rotordyn_job_print(const hdd_rotordyn_job *job, FILE *f)
                 "(analysis.arpack_zeta = %g): a more heavily damped mode with a lower wd may be missing; "
                 "analysis.solver = dense finds every one\n",
                 job->complete_zeta_rpm, job->complete_zeta, job->opts.arpack_zeta);
+    for (size_t k = 1, shown = 0; k < job->nspeeds; k++)
+        if (job->camp->undecided[k] && shown++ < 3)
+            fprintf(f,
+                    "  warning: between %.6g and %.6g rpm the mode tracking could not decide which modes continue "
+                    "which branches (%zu bisections did not resolve the step): the branch numbers "
+                    "there are a best guess; give more speeds in that range\n",
+                    job->speeds[k - 1] / RPM, job->speeds[k] / RPM, job->opts.track_refine);
+    if (job->camp->nundecided > 3) fprintf(f, "  (%zu such steps in all)\n", job->camp->nundecided);
     if (job->unstable)
         fprintf(f, "  unstable above %.5g rpm (branch %zu)\n", job->onset / RPM, job->onset_branch + 1);
     else

@@ -227,6 +227,23 @@ else
   fail "heavily damped rotor: $(cat "$T/hda.txt" "$T/hdd.txt")"
 fi
 
+# mode tracking on a coarse grid (Friswell 5.9.6 on plain journals, 100 to 500 rpm in 5 speeds): steps
+# the MAC of two speeds does not resolve are bisected (tracking_refine_solves > 0) and nothing is left
+# undecided; with bisection off they are listed in summary.json and warned about, not guessed silently
+tr=(--set analysis.speeds_rpm=100,200,300,400,500 --set output.plots=none)
+if "$HDDYN" rotor "$ex/friswell_5_9_6.ini" --out "$T/tr1" "${tr[@]}" > "$T/tr1.txt" 2>&1 &&
+   "$HDDYN" rotor "$ex/friswell_5_9_6.ini" --out "$T/tr0" "${tr[@]}" --set analysis.track_refine=0 > "$T/tr0.txt" 2>&1; then
+  [ "$(json_get "$T/tr1/summary.json" "j['analysis_range']['tracking_refine_solves'] > 0 and j['analysis_range']['tracking_undecided_rpm'] == []")" = True ] &&
+    ! grep -q "could not decide" "$T/tr1.txt" && ok "tracking: coarse steps bisected, none undecided" ||
+    fail "tracking with bisection: $(cat "$T/tr1.txt" "$T/tr1/summary.json")"
+  [ "$(json_get "$T/tr0/summary.json" "j['analysis_range']['tracking_refine_solves'] == 0 and [100.0, 200.0] in j['analysis_range']['tracking_undecided_rpm']")" = True ] &&
+    grep -q "warning: between 100 and 200 rpm the mode tracking could not decide" "$T/tr0.txt" &&
+    ok "tracking: without bisection the unresolved steps are listed and warned about" ||
+    fail "tracking without bisection: $(cat "$T/tr0.txt" "$T/tr0/summary.json")"
+else
+  fail "tracking runs: $(cat "$T/tr1.txt" "$T/tr0.txt")"
+fi
+
 # bad input
 base='[rotor]\nnodes_z = 0, 0.5, 1\nouter_diameter = 0.05\n[bearing.a]\nnode = 0\nkxx = 1e6\nkyy = 1e6\n[bearing.b]\nnode = 2\nkxx = 1e6\nkyy = 1e6\n[analysis]\nspeed_range_rpm = 0, 3000, 4\n'
 bad() { # name, needle, ini text
