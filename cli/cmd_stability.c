@@ -110,7 +110,7 @@ int hdd_cmd_stability(int argc, char **argv)
     int rc = parse_opts(&a, &o, &err);
     if (!rc) rc = hdd_stability_job_create(a.file, a.sets, a.nsets, &o, &job, &err);
     if (!rc && (o.parts & (HDD_STABILITY_BIFURCATION | HDD_STABILITY_VTYPE))) hdd_cli_note_blas_threads(CMD, o.threads);
-    if (!rc) rc = hdd_stability_job_run(job, &hdd_cli_interrupted, &err);
+    if (!rc) rc = hdd_stability_job_run(job, &hdd_cli_interrupted, NULL, NULL, &err);
     if (job) print_notes(job);
     const char *dir = a.out_dir ? a.out_dir : "out/stability";
     if (!rc) rc = hdd_outset_create(dir, &os, &err);

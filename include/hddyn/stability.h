@@ -88,14 +88,27 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
  * least[i] for point i. A point whose parameters are invalid: its error, nothing else. */
 int hdd_stability_map(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, int side, double *least, hdd_error *err);
 
-/* Bifurcation diagram: at every point of p, run transient_revs revolutions from rest, then
- * take nsamples Poincare samples, one per revolution at whole revolutions, of Y_p and E_h:
+/* What a bifurcation diagram computes and how it runs (hdd_stability_bif_opts_default). */
+typedef struct hdd_stability_bif_opts {
+    size_t transient_revs; /* whole revolutions from rest before the first sample (default 60) */
+    size_t nsamples;       /* Poincare samples per point, at least 1 (default 16) */
+    int threads;           /* OpenMP threads (0: default; 1 when the BLAS is not thread-safe, hdd_blas_thread_safe) */
+    const volatile hdd_cancel_flag *cancel; /* polled before each point (NULL: never): HDD_EINTR once the
+                                             * points in flight finish, the others' samples NAN */
+    hdd_sweep_progress_fn progress;         /* (ud, points finished, points) after each point, from one
+                                             * thread at a time; NULL: none */
+    void *progress_ud;
+} hdd_stability_bif_opts;
+
+void hdd_stability_bif_opts_default(hdd_stability_bif_opts *o);
+
+/* Bifurcation diagram: at every point of p, run o->transient_revs revolutions from rest, then
+ * take o->nsamples Poincare samples, one per revolution at whole revolutions, of Y_p and E_h:
  * Yp[i * nsamples + k], Eh[...]. status[i] is 0 or the point's failure (its samples NAN); the
- * first failure's message goes to point_err (may be NULL). OpenMP threads (0: default; 1 when
- * the BLAS is not thread-safe, hdd_blas_thread_safe). */
-int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_t transient_revs,
-                              size_t nsamples, int threads, double *Yp, double *Eh, int *status, hdd_error *point_err,
-                              hdd_error *err);
+ * first failure's message goes to point_err (may be NULL). Returns 0 (failed points are
+ * results), HDD_EINTR (cancelled) or HDD_EINVAL (a bad option). */
+int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, const hdd_stability_bif_opts *o,
+                              double *Yp, double *Eh, int *status, hdd_error *point_err, hdd_error *err);
 
 
 /* ---- The stability job (`hddyn stability`): scenario -> modes of both regimes, and the parts
@@ -142,13 +155,21 @@ typedef struct hdd_stability_job hdd_stability_job;
  * numeric), HDD_EINVAL (an option out of its range), HDD_EIO, HDD_ENOMEM. */
 int hdd_stability_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_stability_job_opts *o,
                              hdd_stability_job **out, hdd_error *err);
+/* The same from the INI text of the actuator scenario (copied; NULL: the built-in base), read
+ * as the file `name` for file:line messages (NULL: "<text>"). */
+int hdd_stability_job_create_text(const char *name, const char *text, const char *const *sets, size_t nsets,
+                                  const hdd_stability_job_opts *o, hdd_stability_job **out, hdd_error *err);
 /* Computes the modes and the parts asked for. No periodic orbit (HDD_ENOCONV, HDD_ENUMERIC,
  * HDD_ESINGULAR, HDD_EUNSTABLE of hdd_stability_floquet) is an outcome, not a failure: the
  * summary says so (orbit_found false, stable null, or false when the motion grows without
  * bound), hdd_stability_job_orbit returns NULL and the run goes on. Points of a map that fail
- * are recorded (empty cells) and counted in the notes. cancel (may be NULL) is polled:
- * HDD_EINTR. Returns 0 or the status of a failure. */
-int hdd_stability_job_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
+ * are recorded (empty cells) and counted in the notes. cancel (may be NULL) is polled per
+ * point of the maps and between the parts: HDD_EINTR. progress (may be NULL) is told the
+ * points finished of the run's total (the map's, the bifurcation's and the vibration map's
+ * points asked for, the orbit as one), from one thread at a time: once before the first part,
+ * then at most every 0.2 s, and at the end. Returns 0 or the status of a failure. */
+int hdd_stability_job_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_sweep_progress_fn progress,
+                          void *progress_ud, hdd_error *err);
 /* Writes modes.csv, summary.json and each part's files (stability_map.csv/.png,
  * bifurcation.csv, bifurcation_Yp.png, bifurcation_Eh.png, vibration_map.csv/.png) into os,
  * which the caller commits. After a run that returned 0; HDD_EINVAL otherwise. */
@@ -158,6 +179,21 @@ void hdd_stability_job_print(const hdd_stability_job *job, FILE *f);
 
 /* Results, owned by the job. The modes of regime `side` (1 contact, 0 free flight), four. */
 const hdd_stability_mode *hdd_stability_job_modes(const hdd_stability_job *job, int side);
+/* The stability map (NULL before a run that computed it): its plan over the two keys (point i's
+ * values: hdd_sweep_plan_value(plan, i, 0 or 1); grid indices: hdd_sweep_plan_grid_index) and
+ * *least the least damping ratio of the contact regime at each point, npoints of them. */
+const hdd_sweep_plan *hdd_stability_job_map(const hdd_stability_job *job, const double **least);
+/* The bifurcation diagram (NULL before a run that computed it): its plan over the one key,
+ * *nsamples samples per point, *Yp and *Eh [point * nsamples + k] (NAN for a failed point) and
+ * *status per point (0 or the point's failure). */
+const hdd_sweep_plan *hdd_stability_job_bifurcation(const hdd_stability_job *job, size_t *nsamples, const double **Yp,
+                                                    const double **Eh, const int **status);
+/* The vibration-type map (NULL before a run that computed it): its plan over the two keys,
+ * *type the vibration type per point (an hdd_actuator_vibration as a double, NAN for a failed
+ * point) and *res the actuator run's metrics per point (those of hdd_sweep_actuator_model,
+ * whose table *model receives; status per point). */
+const hdd_sweep_plan *hdd_stability_job_vibration_map(const hdd_stability_job *job, const double **type,
+                                                      const hdd_sweep_results **res, const hdd_sweep_model **model);
 /* The orbit and its multipliers, or NULL when none was found or the part was not asked for. */
 const hdd_floquet_result *hdd_stability_job_orbit(const hdd_stability_job *job);
 /* 1 when the orbit part was asked for and found no periodic orbit (the command's exit 1). */

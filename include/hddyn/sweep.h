@@ -242,6 +242,10 @@ typedef struct hdd_sweep_actuator hdd_sweep_actuator;
  * HDD_EIO). */
 int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t nsets, hdd_sweep_actuator **out,
                               hdd_error *err);
+/* The same from the INI text of the base scenario (copied; NULL: the built-in base), read as
+ * the file `name` for file:line messages (NULL: "<text>"). */
+int hdd_sweep_actuator_create_text(const char *name, const char *text, const char *const *sets, size_t nsets,
+                                   hdd_sweep_actuator **out, hdd_error *err);
 void hdd_sweep_actuator_free(hdd_sweep_actuator *a);
 /* The model (metrics named as in `hddyn actuator`'s summary.json). Owned by a. */
 const hdd_sweep_model *hdd_sweep_actuator_model(const hdd_sweep_actuator *a);
@@ -345,6 +349,11 @@ typedef void (*hdd_sweep_progress_fn)(void *ud, size_t done, size_t total);
  * unknown or repeated metric), HDD_ELIMIT (too many points), HDD_EIO, HDD_ENOMEM. */
 int hdd_sweep_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_sweep_job_opts *o,
                          hdd_sweep_job **out, hdd_error *err);
+/* The same from the INI text of the base scenario (copied; NULL: the built-in base), read as
+ * the file `name` for file:line messages (NULL: "<text>"), so that a program need not write a
+ * file first. The text is an actuator scenario (a servo one is swept from a file). */
+int hdd_sweep_job_create_text(const char *name, const char *text, const char *const *sets, size_t nsets,
+                              const hdd_sweep_job_opts *o, hdd_sweep_job **out, hdd_error *err);
 /* The same over any target (borrowed: it and what it points at must outlive the job). */
 int hdd_sweep_job_create_target(const hdd_sweep_target *t, const hdd_sweep_job_opts *o, hdd_sweep_job **out,
                                 hdd_error *err);

@@ -11,7 +11,7 @@ several Python threads proceed in parallel; Ctrl-C stops a long run (the library
 cancel flag) and raises KeyboardInterrupt.
 
 One module per area: _actuator, _modal, _spindle, _servo, _rotor, _ema (frf, identify,
-correlate), _update, _sweep (and _core, what they share).
+correlate), _update, _sweep, _stability (and _core, what they share).
 """
 import os as _os
 
@@ -22,10 +22,11 @@ from ._modal import modal
 from ._rotor import rotor
 from ._servo import servo
 from ._spindle import spindle
+from ._stability import stability
 from ._sweep import sweep
 from ._update import update
 
-__all__ = ["HddynError", "actuator", "modal", "spindle", "servo", "rotor", "frf", "identify", "correlate", "update", "sweep",
+__all__ = ["HddynError", "actuator", "modal", "spindle", "servo", "rotor", "frf", "identify", "correlate", "update", "sweep", "stability",
            "version", "blas", "blas_threads"]
 __version__ = "0.1.0"
 

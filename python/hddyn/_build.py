@@ -24,6 +24,7 @@ PREAMBLE = r"""
 #include <hddyn/servo_loop.h>
 #include <hddyn/servo_pivot.h>
 #include <hddyn/sweep.h>
+#include <hddyn/stability.h>
 #include <hddyn/update.h>
 /* after fe.h (update.h): complex.h's macro I would clash with fe.h's field I */
 #include <hddyn/frf.h>

@@ -273,6 +273,11 @@ size_t hdd_sweep_plan_npoints(const hdd_sweep_plan *p);
 size_t hdd_sweep_plan_nparams(const hdd_sweep_plan *p);
 const char *hdd_sweep_plan_key(const hdd_sweep_plan *p, size_t j);
 double hdd_sweep_plan_value(const hdd_sweep_plan *p, size_t index, size_t j);
+typedef enum hdd_sweep_kind { HDD_SWEEP_LIST, HDD_SWEEP_LIN, HDD_SWEEP_LOG, ... } hdd_sweep_kind;
+hdd_sweep_kind hdd_sweep_plan_kind(const hdd_sweep_plan *p, size_t j);
+size_t hdd_sweep_plan_grid_n(const hdd_sweep_plan *p, size_t j);
+double hdd_sweep_plan_grid_value(const hdd_sweep_plan *p, size_t j, size_t i);
+size_t hdd_sweep_plan_grid_index(const hdd_sweep_plan *p, size_t index, size_t j);
 void hdd_sweep_plan_text(const hdd_sweep_plan *p, size_t index, size_t j, char *buf, size_t len);
 typedef struct hdd_sweep_comm hdd_sweep_comm;
 typedef struct hdd_sweep_job_opts {
@@ -284,6 +289,8 @@ typedef void (*hdd_sweep_progress_fn)(void *ud, size_t done, size_t total);
 typedef struct hdd_sweep_job hdd_sweep_job;
 int hdd_sweep_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_sweep_job_opts *o,
                          hdd_sweep_job **out, hdd_error *err);
+int hdd_sweep_job_create_text(const char *name, const char *text, const char *const *sets, size_t nsets,
+                              const hdd_sweep_job_opts *o, hdd_sweep_job **out, hdd_error *err);
 int hdd_sweep_job_run(hdd_sweep_job *job, const volatile hdd_cancel_flag *cancel, hdd_sweep_progress_fn progress,
                       void *progress_ud, hdd_error *err);
 int hdd_sweep_job_write(const hdd_sweep_job *job, hdd_outset *os, hdd_error *err);
@@ -298,3 +305,39 @@ size_t hdd_sweep_job_notes(const hdd_sweep_job *job, const char *const **notes);
 size_t hdd_sweep_job_warnings(const hdd_sweep_job *job, const char *const **w);
 void hdd_sweep_job_free(hdd_sweep_job *job);
 extern "Python" void hdd_py_sweep_progress(void *ud, size_t done, size_t total);
+
+/* ---- stability (stability.h) ---- */
+typedef struct hdd_stability_mode { double re, im; double freq_hz; double damped_freq_hz; double damping_ratio; } hdd_stability_mode;
+typedef struct hdd_floquet_result {
+    size_t period_rev; int detected; double tau0, z0[4]; double monodromy[16]; double mult_re[4], mult_im[4];
+    double max_modulus; int stable; size_t transitions; int iterations; double residual;
+} hdd_floquet_result;
+#define HDD_STABILITY_ALL ...
+typedef struct hdd_stability_job_opts {
+    unsigned parts; const char *map_x, *map_y, *bif, *vmap_x, *vmap_y; double bif_transient_revs; size_t bif_samples;
+    double orbit_transient_revs; size_t orbit_max_period; int threads;
+} hdd_stability_job_opts;
+typedef struct hdd_stability_job hdd_stability_job;
+void hdd_stability_job_opts_default(hdd_stability_job_opts *o);
+int hdd_stability_parts_parse(const char *list, unsigned *parts, hdd_error *err);
+int hdd_stability_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_stability_job_opts *o,
+                             hdd_stability_job **out, hdd_error *err);
+int hdd_stability_job_create_text(const char *name, const char *text, const char *const *sets, size_t nsets,
+                                  const hdd_stability_job_opts *o, hdd_stability_job **out, hdd_error *err);
+int hdd_stability_job_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_sweep_progress_fn progress,
+                          void *progress_ud, hdd_error *err);
+int hdd_stability_job_write(const hdd_stability_job *job, hdd_outset *os, hdd_error *err);
+double hdd_stability_least_damping(const hdd_stability_mode m[4]);
+int hdd_stability_modes(const hdd_actuator_params *p, int side, hdd_stability_mode m[4], hdd_error *err);
+const hdd_stability_mode *hdd_stability_job_modes(const hdd_stability_job *job, int side);
+const hdd_sweep_plan *hdd_stability_job_map(const hdd_stability_job *job, const double **least);
+const hdd_sweep_plan *hdd_stability_job_bifurcation(const hdd_stability_job *job, size_t *nsamples, const double **Yp,
+                                                    const double **Eh, const int **status);
+const hdd_sweep_plan *hdd_stability_job_vibration_map(const hdd_stability_job *job, const double **type,
+                                                      const hdd_sweep_results **res, const hdd_sweep_model **model);
+const hdd_floquet_result *hdd_stability_job_orbit(const hdd_stability_job *job);
+int hdd_stability_job_orbit_failed(const hdd_stability_job *job);
+size_t hdd_stability_job_notes(const hdd_stability_job *job, const char *const **notes);
+size_t hdd_stability_job_warnings(const hdd_stability_job *job, const char *const **w);
+void hdd_stability_job_free(hdd_stability_job *job);
+extern "Python" void hdd_py_stability_progress(void *ud, size_t done, size_t total);

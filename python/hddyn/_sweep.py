@@ -52,11 +52,12 @@ def _table(job, owner):
 
 
 def sweep(file=None, param=(), set=None, samples=0, seed=1, threads=0, out=None, resume=False, plots=None,
-          progress=None, sync_interval=0.1):
+          progress=None, sync_interval=0.1, text=None):
     """A parameter study of the clearance actuator (as `hddyn sweep [FILE] --param KEY=SPEC ...`;
     docs/sweep.md): every point is the run `hddyn actuator FILE --set <set> --set <point>` makes.
 
-    file: the base scenario (None: the built-in Table 2.1 default); set: {"section.key": value}
+    file: the base scenario (None: the built-in Table 2.1 default); text: the base scenario's INI
+    text instead of a file (its errors are named "<string>:line"); set: {"section.key": value}
     overrides of the base; param: the swept keys, "KEY=SPEC" (list v1,v2,..., lin:a:b:n,
     log:a:b:n, normal:mean:sd, uniform:a:b), a list or one string; samples, seed: Monte Carlo
     draws per grid point; threads: OpenMP threads (0: OpenMP's default).
@@ -74,6 +75,8 @@ def sweep(file=None, param=(), set=None, samples=0, seed=1, threads=0, out=None,
         param = [param]
     if not param:
         raise TypeError("param: at least one 'KEY=SPEC' (as --param)")
+    if file is not None and text is not None:
+        raise TypeError("give file or text, not both")
     if resume and out is None:
         raise TypeError("resume needs out (the directory of the sweep to continue)")
     err = c.new_err()
@@ -90,9 +93,12 @@ def sweep(file=None, param=(), set=None, samples=0, seed=1, threads=0, out=None,
     dir_c = ffi.new("char[]", str(out).encode()) if out is not None else ffi.NULL
     o.dir, o.resume, o.sync_interval = dir_c, 1 if resume else 0, float(sync_interval)
     job = ffi.new("hdd_sweep_job **")
-    fp = str(file).encode() if file is not None else ffi.NULL
     arr = ffi.new("char *[]", keep_sets) if keep_sets else ffi.NULL
-    c.check(lib.hdd_sweep_job_create(fp, arr, len(sets), o, job, err), err)
+    if text is not None:
+        c.check(lib.hdd_sweep_job_create_text(b"<string>", text.encode(), arr, len(sets), o, job, err), err)
+    else:
+        fp = str(file).encode() if file is not None else ffi.NULL
+        c.check(lib.hdd_sweep_job_create(fp, arr, len(sets), o, job, err), err)
     job = ffi.gc(job[0], lib.hdd_sweep_job_free)
     cancel = c.cancel_flag()
     st = {"fn": progress, "cancel": cancel, "error": None}

@@ -94,3 +94,25 @@ def test_errors():
     assert e.value.exit_code == 2 and "Rx" in str(e.value)
     with pytest.raises(TypeError):
         hddyn.sweep()
+
+
+def test_text_is_the_file(tmp_path):
+    # the base scenario as text: the same sweep (table and sweep.json identity) as from a file
+    # holding it; a bad line is named "<string>:line", as a file's is named FILE:line
+    text = "# base\n[solver]\nrevolutions = 6\n[bearing]\nzeta = 0.1\n"
+    f = tmp_path / "base.ini"
+    f.write_text(text)
+    p = "bearing.R=0,1e-3,1e-1"
+    a = hddyn.sweep(file=f, param=p, out=tmp_path / "f")
+    b = hddyn.sweep(text=text, param=p, out=tmp_path / "t")
+    np.testing.assert_array_equal(a["metrics"], b["metrics"])
+    assert list(b["results"]["vibration_type"]) == list(a["results"]["vibration_type"])
+    assert (tmp_path / "f" / "results.csv").read_text() == (tmp_path / "t" / "results.csv").read_text()
+    s = hddyn.actuator(set={"solver.revolutions": 6, "bearing.zeta": 0.1, "bearing.R": 1e-1}, history=False)["summary"]
+    assert b["results"]["max_abs_Eh"][2] == s["max_abs_Eh"]
+    with pytest.raises(hddyn.HddynError) as e:
+        hddyn.sweep(text="[solver]\nrevolutions = 6\n[bearing]\nzeta = x\n", param=p)
+    assert e.value.exit_code == 2 and e.value.file == "<string>" and e.value.line == 4
+    assert str(e.value).startswith("<string>:4:")
+    with pytest.raises(TypeError):
+        hddyn.sweep(file=f, text=text, param=p)

@@ -108,7 +108,11 @@ static int bifurcation(hdd_report *r, hdd_outset *os, const hdd_sweep_actuator *
     if (!Yp || !Eh || !x || !yy || !st) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     hdd_error perr;
     hdd_error_clear(&perr);
-    if (!rc) rc = hdd_stability_bifurcation(act, p, transient, ns, 0, Yp, Eh, st, &perr, err);
+    hdd_stability_bif_opts bo;
+    hdd_stability_bif_opts_default(&bo);
+    bo.transient_revs = transient;
+    bo.nsamples = ns;
+    if (!rc) rc = hdd_stability_bifurcation(act, p, &bo, Yp, Eh, st, &perr, err);
     size_t failed = 0;
     for (size_t q = 0; !rc && q < 2; q++) {
         const double *v = q ? Eh : Yp;

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <string.h>
+#include <time.h>
 
 #include "job_internal.h"
 
@@ -51,6 +52,29 @@ int stj_note(hdd_stability_job *job, hdd_error *err, const char *fmt, ...)
     if (!n[job->nnotes]) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     job->nnotes++;
     return HDD_OK;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+void stj_progress(hdd_stability_job *job, size_t part_done, int force)
+{
+    if (!job->progress) return;
+    double t = now_s();
+    if (!force && t - job->plast < 0.2) return;
+    job->plast = t;
+    size_t d = job->pdone + part_done;
+    job->progress(job->progress_ud, d < job->ptotal ? d : job->ptotal, job->ptotal);
+}
+
+void stj_progress_fn(void *ud, size_t done, size_t total)
+{
+    (void)total;
+    stj_progress(ud, done, 0);
 }
 
 void stj_csv_real(FILE *f, double v, const char *sep)
@@ -135,8 +159,9 @@ static int check_opts(const hdd_stability_job_opts *o, hdd_error *err)
     return HDD_OK;
 }
 
-int hdd_stability_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_stability_job_opts *o,
-                             hdd_stability_job **out, hdd_error *err)
+/* the job over a file (text NULL) or over INI text named `file` */
+static int job_create(const char *file, const char *text, const char *const *sets, size_t nsets,
+                      const hdd_stability_job_opts *o, hdd_stability_job **out, hdd_error *err)
 {
     *out = NULL;
     int rc = check_opts(o, err);
@@ -152,12 +177,15 @@ int hdd_stability_job_create(const char *file, const char *const *sets, size_t n
         if (!(job->spec[i] = hdd_strdup(given[i] ? given[i] : def[i])))
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     job->opt.map_x = job->opt.map_y = job->opt.bif = job->opt.vmap_x = job->opt.vmap_y = NULL;
-    if (!rc) rc = hdd_sweep_actuator_create(file, sets, nsets, &job->act, err);
+    if (!rc)
+        rc = text ? hdd_sweep_actuator_create_text(file, text, sets, nsets, &job->act, err)
+                  : hdd_sweep_actuator_create(file, sets, nsets, &job->act, err);
     if (!rc) rc = hdd_sweep_actuator_params(job->act, NULL, 0, &job->p, &job->o, err);
     /* every grid is checked before anything runs, whether its part is asked for or not */
     for (int i = 0; !rc && i < STJ_NSPECS; i++) {
         hdd_sweep_plan *pl = NULL;
         rc = stj_make_plan((const char *const *)&job->spec[i], 1, &pl, err);
+        if (!rc) job->npts[i] = hdd_sweep_plan_npoints(pl);
         hdd_sweep_plan_free(pl);
     }
     if (rc) {
@@ -166,6 +194,18 @@ int hdd_stability_job_create(const char *file, const char *const *sets, size_t n
     }
     *out = job;
     return HDD_OK;
+}
+
+int hdd_stability_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_stability_job_opts *o,
+                             hdd_stability_job **out, hdd_error *err)
+{
+    return job_create(file, NULL, sets, nsets, o, out, err);
+}
+
+int hdd_stability_job_create_text(const char *name, const char *text, const char *const *sets, size_t nsets,
+                                  const hdd_stability_job_opts *o, hdd_stability_job **out, hdd_error *err)
+{
+    return job_create(text ? (name ? name : "<text>") : NULL, text, sets, nsets, o, out, err);
 }
 
 /* the scenario's nondimensional parameters, last in summary.json */
@@ -179,20 +219,53 @@ static void params_json(const hdd_stability_job *job)
     json_object_set_new(job->sum, "rpm", json_real(job->p.dim.rpm));
 }
 
-int hdd_stability_job_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
+/* the points of the parts asked for (the orbit as one) */
+static size_t run_points(const hdd_stability_job *job)
+{
+    unsigned parts = job->opt.parts;
+    const size_t *n = job->npts;
+    return (parts & HDD_STABILITY_MAP ? n[STJ_MAP_X] * n[STJ_MAP_Y] : 0) + (parts & HDD_STABILITY_ORBIT ? 1 : 0) +
+           (parts & HDD_STABILITY_BIFURCATION ? n[STJ_BIF] : 0) +
+           (parts & HDD_STABILITY_VTYPE ? n[STJ_VMAP_X] * n[STJ_VMAP_Y] : 0);
+}
+
+/* a part finished: its points join the finished ones, and the callback hears of it (throttled) */
+static int part_done(hdd_stability_job *job, size_t points, hdd_error *err)
+{
+    job->pdone += points;
+    stj_progress(job, 0, 0);
+    return job->cancel && *job->cancel ? hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted; nothing written")
+                                       : HDD_OK;
+}
+
+int hdd_stability_job_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_sweep_progress_fn progress,
+                          void *progress_ud, hdd_error *err)
 {
     clear_results(job);
     if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted; nothing written");
     if (!(job->sum = json_object())) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->cancel = cancel;
+    job->progress = progress;
+    job->progress_ud = progress_ud;
+    job->pdone = 0;
+    job->ptotal = run_points(job);
+    stj_progress(job, 0, 1);
     unsigned parts = job->opt.parts;
+    const size_t *n = job->npts;
     /* modes of both regimes, always: they are cheap and every other part refers to them */
     int rc = stj_modes_run(job, err);
     if (!rc && (parts & HDD_STABILITY_MAP)) rc = stj_map_run(job, err);
+    if (!rc && (parts & HDD_STABILITY_MAP)) rc = part_done(job, n[STJ_MAP_X] * n[STJ_MAP_Y], err);
     if (!rc && (parts & HDD_STABILITY_ORBIT)) rc = stj_orbit_run(job, err);
+    if (!rc && (parts & HDD_STABILITY_ORBIT)) rc = part_done(job, 1, err);
     if (!rc && (parts & HDD_STABILITY_BIFURCATION)) rc = stj_bif_run(job, err);
-    if (!rc && (parts & HDD_STABILITY_VTYPE)) rc = stj_vtype_run(job, cancel, err);
-    if (!rc && cancel && *cancel) rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted; nothing written");
+    if (!rc && (parts & HDD_STABILITY_BIFURCATION)) rc = part_done(job, n[STJ_BIF], err);
+    if (!rc && (parts & HDD_STABILITY_VTYPE)) rc = stj_vtype_run(job, err);
+    if (!rc && (parts & HDD_STABILITY_VTYPE)) rc = part_done(job, n[STJ_VMAP_X] * n[STJ_VMAP_Y], err);
     if (!rc) params_json(job);
+    if (!rc) stj_progress(job, 0, 1);
+    job->cancel = NULL;
+    job->progress = NULL;
     job->complete = rc == HDD_OK;
     return rc;
 }
@@ -247,6 +320,30 @@ void hdd_stability_job_print(const hdd_stability_job *job, FILE *f)
 const hdd_stability_mode *hdd_stability_job_modes(const hdd_stability_job *job, int side)
 {
     return side ? job->mc : job->mf;
+}
+const hdd_sweep_plan *hdd_stability_job_map(const hdd_stability_job *job, const double **least)
+{
+    *least = job->complete ? job->least : NULL;
+    return job->complete ? job->map_plan : NULL;
+}
+const hdd_sweep_plan *hdd_stability_job_bifurcation(const hdd_stability_job *job, size_t *nsamples, const double **Yp,
+                                                    const double **Eh, const int **status)
+{
+    int have = job->complete && job->bif_plan;
+    *nsamples = have ? job->opt.bif_samples : 0;
+    *Yp = have ? job->Yp : NULL;
+    *Eh = have ? job->Eh : NULL;
+    *status = have ? job->bif_status : NULL;
+    return have ? job->bif_plan : NULL;
+}
+const hdd_sweep_plan *hdd_stability_job_vibration_map(const hdd_stability_job *job, const double **type,
+                                                      const hdd_sweep_results **res, const hdd_sweep_model **model)
+{
+    int have = job->complete && job->vt_plan;
+    *type = have ? job->vt_type : NULL;
+    *res = have ? job->vt_res : NULL;
+    *model = hdd_sweep_actuator_model(job->act);
+    return have ? job->vt_plan : NULL;
 }
 const hdd_floquet_result *hdd_stability_job_orbit(const hdd_stability_job *job)
 {

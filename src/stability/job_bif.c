@@ -21,9 +21,15 @@ int stj_bif_run(hdd_stability_job *job, hdd_error *err)
     }
     hdd_error perr;
     hdd_error_clear(&perr);
-    if (!rc)
-        rc = hdd_stability_bifurcation(job->act, job->bif_plan, (size_t)job->opt.bif_transient_revs, ns,
-                                       job->opt.threads, job->Yp, job->Eh, job->bif_status, &perr, err);
+    hdd_stability_bif_opts bo;
+    hdd_stability_bif_opts_default(&bo);
+    bo.transient_revs = (size_t)job->opt.bif_transient_revs;
+    bo.nsamples = ns;
+    bo.threads = job->opt.threads;
+    bo.cancel = job->cancel;
+    bo.progress = stj_progress_fn;
+    bo.progress_ud = job;
+    if (!rc) rc = hdd_stability_bifurcation(job->act, job->bif_plan, &bo, job->Yp, job->Eh, job->bif_status, &perr, err);
     if (rc) return rc;
     job->bif_failed = 0;
     for (size_t i = 0; i < n; i++)

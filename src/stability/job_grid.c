@@ -128,7 +128,14 @@ static void vtype_summary(hdd_stability_job *job, const char *const *specs)
     json_object_set_new(job->sum, "vibration_map", o);
 }
 
-int stj_vtype_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
+/* hdd_sweep_run's progress shape */
+static void vt_progress(void *ud, size_t done, size_t total, double elapsed_s)
+{
+    (void)elapsed_s;
+    stj_progress_fn(ud, done, total);
+}
+
+int stj_vtype_run(hdd_stability_job *job, hdd_error *err)
 {
     const char *specs[2] = {job->spec[STJ_VMAP_X], job->spec[STJ_VMAP_Y]};
     const hdd_sweep_model *m = hdd_sweep_actuator_model(job->act);
@@ -141,7 +148,10 @@ int stj_vtype_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel
         hdd_sweep_run_opts o;
         memset(&o, 0, sizeof o);
         o.threads = job->opt.threads;
-        o.cancel = cancel;
+        o.cancel = job->cancel;
+        o.progress = job->progress ? vt_progress : NULL;
+        o.progress_ud = job;
+        o.progress_interval = 0.2;
         o.point_error = &perr;
         rc = hdd_sweep_run(job->vt_plan, m, &o, job->vt_res, err);
     }

@@ -42,6 +42,13 @@ struct hdd_stability_job {
     size_t vt_failed;
     char **notes;
     size_t nnotes;
+    size_t npts[STJ_NSPECS]; /* points of each grid (create checks them) */
+    /* progress of the run in points (stj_progress) */
+    const volatile hdd_cancel_flag *cancel;
+    hdd_sweep_progress_fn progress;
+    void *progress_ud;
+    size_t pdone, ptotal;  /* points of the parts finished, points of the run */
+    double plast;          /* monotonic time of the last report, s */
 };
 
 /* job.c */
@@ -53,6 +60,12 @@ int stj_note(hdd_stability_job *job, hdd_error *err, const char *fmt, ...)
     ;
 /* A CSV cell: the number in shortest round-trip form, empty when not finite; then sep. */
 void stj_csv_real(FILE *f, double v, const char *sep);
+/* Tells the progress callback (if any) that `part_done` points of the running part are
+ * finished besides the finished parts' (job->pdone): always when force, else at most every
+ * 0.2 s. Called from one thread at a time. */
+void stj_progress(hdd_stability_job *job, size_t part_done, int force);
+/* The same with the hdd_sweep_progress_fn shape (ud: the job; total: unused). */
+void stj_progress_fn(void *ud, size_t done, size_t total);
 /* A finished plan over the actuator keys from KEY=SPEC arguments, numeric grids only. */
 int stj_make_plan(const char *const *specs, size_t n, hdd_sweep_plan **out, hdd_error *err);
 
@@ -64,7 +77,7 @@ int stj_orbit_run(hdd_stability_job *job, hdd_error *err);
 /* job_grid.c */
 int stj_map_run(hdd_stability_job *job, hdd_error *err);
 int stj_map_write(const hdd_stability_job *job, hdd_outset *os, hdd_error *err);
-int stj_vtype_run(hdd_stability_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
+int stj_vtype_run(hdd_stability_job *job, hdd_error *err);
 int stj_vtype_write(const hdd_stability_job *job, hdd_outset *os, hdd_error *err);
 
 /* job_bif.c */

@@ -77,16 +77,25 @@ static int bif_point(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_
     return rc;
 }
 
-int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, size_t transient_revs,
-                              size_t nsamples, int threads, double *Yp, double *Eh, int *status, hdd_error *point_err,
-                              hdd_error *err)
+void hdd_stability_bif_opts_default(hdd_stability_bif_opts *o)
 {
-    size_t n = hdd_sweep_plan_npoints(p);
+    memset(o, 0, sizeof *o);
+    o->transient_revs = 60;
+    o->nsamples = 16;
+}
+
+int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, const hdd_stability_bif_opts *o,
+                              double *Yp, double *Eh, int *status, hdd_error *point_err, hdd_error *err)
+{
+    size_t n = hdd_sweep_plan_npoints(p), nsamples = o->nsamples, transient_revs = o->transient_revs;
     if (hdd_sweep_plan_nparams(p) > 8)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at most 8 parameters");
     if (nsamples < 1) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bifurcation: at least one sample");
-    int nt = hdd_sweep_threads(threads);
+    const volatile hdd_cancel_flag *cancel = o->cancel;
+    int nt = hdd_sweep_threads(o->threads);
     int have = 0;
+    size_t done = 0;
+    if (o->progress) o->progress(o->progress_ud, 0, n);
 #pragma omp parallel num_threads(nt)
     {
         hdd_actuator_plan *last = NULL; /* this thread's previous plan */
@@ -94,19 +103,25 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
         for (size_t i = 0; i < n; i++) {
             hdd_error e;
             hdd_error_clear(&e);
-            int rc = bif_point(a, p, i, transient_revs, nsamples, &last, Yp + i * nsamples, Eh + i * nsamples, &e);
+            int rc = cancel && *cancel ? HDD_EINTR
+                                       : bif_point(a, p, i, transient_revs, nsamples, &last, Yp + i * nsamples,
+                                                   Eh + i * nsamples, &e);
             status[i] = rc;
             if (rc) {
                 for (size_t k = 0; k < nsamples; k++)
                     Yp[i * nsamples + k] = Eh[i * nsamples + k] = NAN;
+            }
 #pragma omp critical(hdd_bif_err)
-                if (!have) {
+            {
+                if (rc && rc != HDD_EINTR && !have) {
                     have = 1;
                     if (point_err) *point_err = e;
                 }
+                if (rc != HDD_EINTR && o->progress) o->progress(o->progress_ud, ++done, n);
             }
         }
         hdd_actuator_plan_free(last);
     }
+    if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
     return HDD_OK;
 }

@@ -288,19 +288,15 @@ static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
     return rc;
 }
 
-int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t nsets, hdd_sweep_actuator **out,
-                              hdd_error *err)
+int hdd_sweep_actuator_create_text(const char *name, const char *text, const char *const *sets, size_t nsets,
+                                   hdd_sweep_actuator **out, hdd_error *err)
 {
     *out = NULL;
     hdd_sweep_actuator *a = hdd_calloc(1, sizeof *a);
     if (!a) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     int rc = HDD_OK;
-    if (file) {
-        if (!(a->file = hdd_strdup(file)))
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        else
-            rc = hdd_io_read_text(file, HDD_IO_SCENARIO_MAX, &a->text, err);
-    }
+    if (text && (!(a->file = hdd_strdup(name ? name : "<text>")) || !(a->text = hdd_strdup(text))))
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc && nsets && !(a->sets = hdd_calloc(nsets, sizeof *a->sets)))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; !rc && i < nsets; i++) {
@@ -328,6 +324,17 @@ int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t 
     a->model.eval = eval;
     *out = a;
     return HDD_OK;
+}
+
+int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t nsets, hdd_sweep_actuator **out,
+                              hdd_error *err)
+{
+    *out = NULL;
+    char *text = NULL;
+    int rc = file ? hdd_io_read_text(file, HDD_IO_SCENARIO_MAX, &text, err) : HDD_OK;
+    if (!rc) rc = hdd_sweep_actuator_create_text(file, text, sets, nsets, out, err);
+    hdd_free(text);
+    return rc;
 }
 
 void hdd_sweep_actuator_free(hdd_sweep_actuator *a)

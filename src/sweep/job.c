@@ -90,23 +90,41 @@ int hdd_sweep_job_create_target(const hdd_sweep_target *t, const hdd_sweep_job_o
     return HDD_OK;
 }
 
-int hdd_sweep_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_sweep_job_opts *o,
-                         hdd_sweep_job **out, hdd_error *err)
+/* the actuator's job over the base scenario `a` (the job takes it) */
+static int actuator_job(hdd_sweep_actuator *a, const hdd_sweep_job_opts *o, hdd_sweep_job **out, hdd_error *err)
 {
-    *out = NULL;
     hdd_sweep_job *job = hdd_calloc(1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    int rc = hdd_sweep_actuator_create(file, sets, nsets, &job->act, err);
-    if (!rc) {
-        hdd_sweep_actuator_target(job->act, &job->target);
-        rc = job_setup(job, o, err);
+    if (!job) {
+        hdd_sweep_actuator_free(a);
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
+    job->act = a;
+    hdd_sweep_actuator_target(job->act, &job->target);
+    int rc = job_setup(job, o, err);
     if (rc) {
         hdd_sweep_job_free(job);
         return rc;
     }
     *out = job;
     return HDD_OK;
+}
+
+int hdd_sweep_job_create(const char *file, const char *const *sets, size_t nsets, const hdd_sweep_job_opts *o,
+                         hdd_sweep_job **out, hdd_error *err)
+{
+    *out = NULL;
+    hdd_sweep_actuator *a = NULL;
+    int rc = hdd_sweep_actuator_create(file, sets, nsets, &a, err);
+    return rc ? rc : actuator_job(a, o, out, err);
+}
+
+int hdd_sweep_job_create_text(const char *name, const char *text, const char *const *sets, size_t nsets,
+                              const hdd_sweep_job_opts *o, hdd_sweep_job **out, hdd_error *err)
+{
+    *out = NULL;
+    hdd_sweep_actuator *a = NULL;
+    int rc = hdd_sweep_actuator_create_text(name, text, sets, nsets, &a, err);
+    return rc ? rc : actuator_job(a, o, out, err);
 }
 
 /* ---- run ---- */

@@ -117,6 +117,126 @@ static void test_actuator_job(void **state)
     hdd_scenario_free(sc);
 }
 
+/* progress of a stability run: (done, total) seen by the callback, and a cancel it may raise */
+typedef struct stab_progress {
+    size_t calls, last, total, stop_at;
+    int monotonic;
+    volatile hdd_cancel_flag *cancel;
+} stab_progress;
+
+static void stab_progress_fn(void *ud, size_t done, size_t total)
+{
+    stab_progress *p = ud;
+    p->monotonic &= done >= p->last && (p->calls == 0 || total == p->total) && done <= total;
+    p->calls++;
+    p->last = done;
+    p->total = total;
+    if (p->cancel && done >= p->stop_at) *p->cancel = 1;
+}
+
+/* The job's map, bifurcation and vibration-map views against the computation they come from
+ * (hdd_stability_modes at each map point; the bifurcation's samples at whole revolutions of
+ * the point's own run, hdd_stability_bifurcation); the progress callback's points add up to
+ * the parts' points (6 map + 1 orbit + 3 bifurcation + 4 vibration map); a cancel raised from
+ * the callback during the bifurcation stops the run with HDD_EINTR and nothing to write. */
+static void test_stability_job_views(void **state)
+{
+    (void)state;
+    hdd_stability_job_opts o;
+    hdd_stability_job_opts_default(&o);
+    o.map_x = "servo.Omega2=lin:2:40:3";
+    o.map_y = "servo.eta2=0,30";
+    o.bif = "bearing.R=0,1e-3,1e-1";
+    o.vmap_x = "bearing.R=0,1e-1";
+    o.vmap_y = "bearing.zeta=0.05,0.2";
+    o.bif_transient_revs = 5;
+    o.bif_samples = 2;
+    o.orbit_transient_revs = 10;
+    o.orbit_max_period = 2;
+    o.threads = 2;
+    hdd_error err;
+    hdd_error_clear(&err);
+    hdd_stability_job *job = NULL;
+    assert_int_equal(hdd_stability_job_create(NULL, NULL, 0, &o, &job, &err), 0);
+    const double *least, *Yp, *Eh, *type;
+    const int *status;
+    size_t ns;
+    const hdd_sweep_results *res;
+    const hdd_sweep_model *model;
+    assert_null(hdd_stability_job_map(job, &least)); /* before a run */
+    stab_progress pr = {0, 0, 0, 0, 1, NULL};
+    assert_int_equal(hdd_stability_job_run(job, NULL, stab_progress_fn, &pr, &err), 0);
+    assert_true(pr.monotonic && pr.calls >= 2);
+    assert_int_equal(pr.total, 6 + 1 + 3 + 4);
+    assert_int_equal(pr.last, pr.total);
+    const hdd_sweep_plan *mp = hdd_stability_job_map(job, &least);
+    assert_non_null(mp);
+    assert_int_equal(hdd_sweep_plan_npoints(mp), 6);
+    hdd_sweep_actuator *act = NULL;
+    assert_int_equal(hdd_sweep_actuator_create(NULL, NULL, 0, &act, &err), 0);
+    for (size_t i = 0; i < 6; i++) {
+        char buf[8 * HDD_SWEEP_ASSIGN_MAX];
+        const char *ptrs[8];
+        hdd_sweep_plan_assign(mp, i, buf, ptrs);
+        hdd_actuator_params p;
+        hdd_actuator_options ao;
+        assert_int_equal(hdd_sweep_actuator_params(act, ptrs, 2, &p, &ao, &err), 0);
+        hdd_stability_mode m[4];
+        assert_int_equal(hdd_stability_modes(&p, 1, m, &err), 0);
+        assert_true(hdd_stability_least_damping(m) == least[i]);
+    }
+    const hdd_sweep_plan *bp = hdd_stability_job_bifurcation(job, &ns, &Yp, &Eh, &status);
+    assert_non_null(bp);
+    assert_int_equal(ns, 2);
+    assert_int_equal(hdd_sweep_plan_npoints(bp), 3);
+    double y2[6], e2[6];
+    int st2[3];
+    hdd_stability_bif_opts bo;
+    hdd_stability_bif_opts_default(&bo);
+    bo.transient_revs = 5;
+    bo.nsamples = 2;
+    bo.threads = 1;
+    assert_int_equal(hdd_stability_bifurcation(act, bp, &bo, y2, e2, st2, NULL, &err), 0);
+    for (size_t i = 0; i < 3; i++) {
+        assert_int_equal(status[i], 0);
+        assert_int_equal(st2[i], 0);
+    }
+    assert_memory_equal(Yp, y2, sizeof y2);
+    assert_memory_equal(Eh, e2, sizeof e2);
+    const hdd_sweep_plan *vp = hdd_stability_job_vibration_map(job, &type, &res, &model);
+    assert_non_null(vp);
+    assert_int_equal(res->npoints, 4);
+    assert_int_equal(res->nmetrics, model->nmetrics);
+    for (size_t i = 0; i < 4; i++) {
+        /* bearing.R = 0 never leaves contact: sinusoidal */
+        if (hdd_sweep_plan_value(vp, i, 0) == 0) assert_true(type[i] == (double)HDD_ACTUATOR_SINUSOIDAL);
+    }
+    /* the diagram cancelled from its own callback after its first point (one thread): that
+     * point's samples stand, the others are NAN with HDD_EINTR, and so is the return */
+    volatile hdd_cancel_flag flag = 0;
+    stab_progress pb = {0, 0, 0, 1, 1, &flag};
+    bo.cancel = &flag;
+    bo.progress = stab_progress_fn;
+    bo.progress_ud = &pb;
+    assert_int_equal(hdd_stability_bifurcation(act, bp, &bo, y2, e2, st2, NULL, &err), HDD_EINTR);
+    assert_true(pb.monotonic && pb.last == 1 && pb.total == 3);
+    assert_int_equal(st2[0], 0);
+    assert_true(y2[0] == Yp[0] && y2[1] == Yp[1]);
+    assert_true(st2[1] == HDD_EINTR && st2[2] == HDD_EINTR && isnan(y2[2]) && isnan(e2[5]));
+    /* the job cancelled from its callback (at its first call): HDD_EINTR after the part that
+     * runs, nothing to write */
+    flag = 0;
+    stab_progress pc = {0, 0, 0, 0, 1, &flag};
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_stability_job_run(job, &flag, stab_progress_fn, &pc, &err), HDD_EINTR);
+    assert_true(pc.last < pc.total);
+    assert_null(hdd_stability_job_map(job, &least));
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_stability_job_write(job, NULL, &err), HDD_EINVAL);
+    hdd_sweep_actuator_free(act);
+    hdd_stability_job_free(job);
+}
+
 static void test_stability_job(void **state)
 {
     (void)state;
@@ -135,11 +255,11 @@ static void test_stability_job(void **state)
     assert_int_equal(hdd_stability_job_create(NULL, sets, 1, &o, &job, &err), 0);
     /* cancelled before the start */
     volatile hdd_cancel_flag flag = 1;
-    assert_int_equal(hdd_stability_job_run(job, &flag, &err), HDD_EINTR);
+    assert_int_equal(hdd_stability_job_run(job, &flag, NULL, NULL, &err), HDD_EINTR);
     hdd_error_clear(&err);
     assert_int_equal(hdd_stability_job_write(job, NULL, &err), HDD_EINVAL);
     hdd_error_clear(&err);
-    assert_int_equal(hdd_stability_job_run(job, NULL, &err), 0);
+    assert_int_equal(hdd_stability_job_run(job, NULL, NULL, NULL, &err), 0);
     /* the contact regime's two modes: about 1201 and 199 Hz (docs/theory.md 0.1) */
     const hdd_stability_mode *mc = hdd_stability_job_modes(job, 1);
     assert_true(fabs(mc[0].freq_hz - 1201) < 2 && fabs(mc[2].freq_hz - 199) < 2);
@@ -215,6 +335,7 @@ static void test_stability_job(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_actuator_job), cmocka_unit_test(test_stability_job)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_actuator_job), cmocka_unit_test(test_stability_job),
+                                       cmocka_unit_test(test_stability_job_views)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

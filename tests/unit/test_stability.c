@@ -337,7 +337,12 @@ static void test_plan_reuse_bitwise(void **state)
     double Yp[2][NPT * NS], Eh[2][NPT * NS], fYp[NPT * NS], fEh[NPT * NS];
     int st[NPT];
     for (int t = 0; t < 2; t++) {
-        assert_int_equal(hdd_stability_bifurcation(a, sp, TRANS, NS, t + 1, Yp[t], Eh[t], st, NULL, &err), 0);
+        hdd_stability_bif_opts bo;
+        hdd_stability_bif_opts_default(&bo);
+        bo.transient_revs = TRANS;
+        bo.nsamples = NS;
+        bo.threads = t + 1;
+        assert_int_equal(hdd_stability_bifurcation(a, sp, &bo, Yp[t], Eh[t], st, NULL, &err), 0);
         for (size_t i = 0; i < NPT; i++)
             assert_int_equal(st[i], 0);
     }

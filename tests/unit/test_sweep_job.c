@@ -430,12 +430,56 @@ static void test_job_actuator(void **state)
     assert_null(job);
 }
 
+/* The base scenario as INI text: the same sweep as from a file holding the text (bit for
+ * bit, and the same identity), and a bad line is named "name:line" as a file's would be. */
+static void test_job_text(void **state)
+{
+    (void)state;
+    const char *text = "# base\n[solver]\nrevolutions = 4\n[metrics]\nsteady_revs = 2\n";
+    const char *base = getenv("TMPDIR");
+    char path[512];
+    snprintf(path, sizeof path, "%s/hddyn_test_sweep_text_%ld.ini", base ? base : "/tmp", (long)getpid());
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    const char *params[] = {"bearing.R=0,1e-3,1e-1"};
+    hdd_sweep_job_opts o;
+    hdd_sweep_job_opts_default(&o);
+    o.params = params;
+    o.nparams = 1;
+    hdd_error err;
+    hdd_error_clear(&err);
+    hdd_sweep_job *jf = NULL, *jt = NULL;
+    assert_int_equal(hdd_sweep_job_create(path, NULL, 0, &o, &jf, &err), 0);
+    assert_int_equal(hdd_sweep_job_create_text(path, text, NULL, 0, &o, &jt, &err), 0);
+    assert_string_equal(hdd_sweep_job_identity(jf), hdd_sweep_job_identity(jt));
+    assert_int_equal(hdd_sweep_job_run(jf, NULL, NULL, NULL, &err), 0);
+    assert_int_equal(hdd_sweep_job_run(jt, NULL, NULL, NULL, &err), 0);
+    const hdd_sweep_results *rf = hdd_sweep_job_results(jf), *rt = hdd_sweep_job_results(jt);
+    assert_int_equal(rf->npoints, 3);
+    assert_memory_equal(rf->metrics, rt->metrics, rf->npoints * rf->nmetrics * sizeof(double));
+    hdd_sweep_job_free(jf);
+    hdd_sweep_job_free(jt);
+    remove(path);
+    /* errors name the text's name and line */
+    const char *bad = "[solver]\nrevolutions = 4\n[bearing]\nR = abc\n";
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_sweep_job_create_text("base.ini", bad, NULL, 0, &o, &jt, &err), HDD_EPARSE);
+    assert_null(jt);
+    assert_string_equal(err.file, "base.ini");
+    assert_int_equal(err.line, 4);
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_sweep_job_create_text(NULL, bad, NULL, 0, &o, &jt, &err), HDD_EPARSE);
+    assert_string_equal(err.file, "<text>");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_job_in_memory), cmocka_unit_test(test_job_cancel_before_start),
         cmocka_unit_test(test_job_resume),    cmocka_unit_test(test_job_bad_options),
-        cmocka_unit_test(test_job_actuator),
+        cmocka_unit_test(test_job_actuator),  cmocka_unit_test(test_job_text),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
