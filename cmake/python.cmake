@@ -27,9 +27,14 @@ endif()
 if(hdd_py_ok)
   set(HDD_PY_DIR ${CMAKE_BINARY_DIR}/python/hddyn)
   set(HDD_PY_C ${CMAKE_BINARY_DIR}/generated/_hddyn.c)
-  add_custom_command(OUTPUT ${HDD_PY_C}
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/python/hddyn/_build.py ${HDD_PY_C}
-    DEPENDS ${CMAKE_SOURCE_DIR}/python/hddyn/_build.py ${CMAKE_SOURCE_DIR}/python/hddyn/_cdef.h)
+  # the cffi declarations are the public headers run through the C preprocessor (_build.py),
+  # so the binding cannot drift from them; the cdef text is kept beside the package for the tests
+  set(HDD_PY_CDEF ${CMAKE_BINARY_DIR}/generated/_hddyn.cdef)
+  file(GLOB hdd_py_headers CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/include/hddyn/*.h ${CMAKE_SOURCE_DIR}/python/fake_libc/*.h)
+  add_custom_command(OUTPUT ${HDD_PY_C} ${HDD_PY_CDEF}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/python/hddyn/_build.py --cc ${CMAKE_C_COMPILER}
+            --include ${CMAKE_SOURCE_DIR}/include --cdef ${HDD_PY_CDEF} ${HDD_PY_C}
+    DEPENDS ${CMAKE_SOURCE_DIR}/python/hddyn/_build.py ${CMAKE_SOURCE_DIR}/python/hddyn/_cdef_extra.h ${hdd_py_headers})
   Python3_add_library(hddyn_python MODULE ${HDD_PY_C})
   # generated code: not held to the project's warning flags
   set_source_files_properties(${HDD_PY_C} PROPERTIES COMPILE_OPTIONS "-w")

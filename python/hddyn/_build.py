@@ -1,37 +1,46 @@
-"""Generates the C source of hddyn's cffi extension module (hddyn._hddyn).
+"""Generates the C source of hddyn's cffi extension module (hddyn._hddyn) from the public headers.
 
-Run by the project's CMake build (target hddyn_python): `python3 _build.py OUT.c`. CMake then
-compiles OUT.c against the public headers and links it to libhddyn.so, so no setuptools or
-distutils step is involved. The declarations the extension exposes are in _cdef.h.
+Run by the project's CMake build (target hddyn_python):
+
+    python3 _build.py --cc CC --include INCLUDE_DIR OUT.c [--cdef OUT.cdef]
+
+The declarations the extension exposes are not written by hand: they are the public headers
+(HEADERS, below) run through the C preprocessor (CC -E) over the small stand-ins of the C
+library's headers in python/fake_libc (cffi knows size_t, FILE, uint64_t, ... itself), with
+the integer macros of the headers (#define HDD_X <integer>) passed on as `#define HDD_X ...`,
+whose value cffi takes from the compiled C. What cffi cannot take (functions of a va_list) is
+left out. Only what the package adds of its own is hand-written, in _cdef_extra.h: a few
+accessors (hdd_py_*, defined in PREAMBLE), three libc functions and the extern "Python"
+callbacks. So a binding cannot drift from its header: the build declares exactly what the
+header says, and cffi's API mode checks every struct's layout against the compiler's when the
+module loads. CMake then compiles OUT.c against the same headers and links it to libhddyn.so
+(no setuptools or distutils step). OUT.cdef (optional) receives the cdef text, for the tests.
 """
+import argparse
 import os
+import re
+import subprocess
 import sys
 
 import cffi
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+FAKE_LIBC = os.path.join(HERE, "..", "fake_libc")
 
-PREAMBLE = r"""
-#include <signal.h>
-#include <hddyn/core.h>
-#include <hddyn/io.h>
-#include <hddyn/actuator.h>
-#include <hddyn/fe.h>
-#include <hddyn/fe_inp.h>
-#include <hddyn/rotor.h>
-#include <hddyn/rotordyn.h>
-#include <hddyn/servo.h>
-#include <hddyn/servo_loop.h>
-#include <hddyn/servo_pivot.h>
-#include <hddyn/sweep.h>
-#include <hddyn/stability.h>
-#include <hddyn/update.h>
-/* after fe.h (update.h): complex.h's macro I would clash with fe.h's field I */
-#include <hddyn/frf.h>
-#include <hddyn/ema.h>
+# the public headers the package binds, in an order that compiles (update.h pulls in fe.h
+# before complex.h's macro I could clash with fe.h's field I)
+HEADERS = ("core.h", "io.h", "actuator.h", "fe.h", "fe_inp.h", "rotor.h", "rotordyn.h", "servo.h", "servo_loop.h",
+           "servo_pivot.h", "sweep.h", "stability.h", "update.h", "frf.h", "ema.h")
+
+PREAMBLE_HEAD = "#include <signal.h>\n" + "".join(f"#include <hddyn/{h}>\n" for h in HEADERS) + r"""
 #include <stdio.h>
 #include <stdlib.h>
+/* complex.h's macro I (pulled in by frf.h) would rename the field I of fe.h's structs in the
+ * layout checks cffi generates; the module itself never uses it */
+#undef I
+"""
 
+PREAMBLE = PREAMBLE_HEAD + r"""
 /* small accessors the Python side needs (fields of public structs) */
 static size_t hdd_py_fe_model_nnodes(const hdd_fe_model *m) { return m->nnodes; }
 static long hdd_py_fe_model_node_id(const hdd_fe_model *m, size_t i) { return m->nodes[i].id; }
@@ -43,18 +52,68 @@ static const hdd_key_spec *hdd_py_spindle_keys(size_t *n)
 static void hdd_py_fe_set_cancel(hdd_fe_options *o, const volatile hdd_cancel_flag *cancel) { o->cancel = cancel; }
 """
 
+# a macro whose value is an integer constant expression cffi can take from the compiled C
+_INT_MACRO = re.compile(r"^\s*#\s*define\s+(HDD_\w+)\s+(.+?)\s*(?:/\*.*)?$", re.M)
+_INT_BODY = re.compile(r"^[\s()0-9uUlL+\-*/<>|&~]+$")  # after hex literals are replaced
 
-def main(out_c):
+
+def integer_macros(include_dir):
+    """The #define HDD_X <integer expression> of the bound headers, in order, as
+    "#define HDD_X ..." lines (a body of numbers, operators and other such macros)."""
+    found = {}
+    for h in HEADERS:
+        with open(os.path.join(include_dir, "hddyn", h)) as f:
+            text = f.read()
+        for m in _INT_MACRO.finditer(text):
+            name, body = m.group(1), m.group(2)
+            stripped = re.sub(r"\bUINT64_C\(([^)]*)\)", r"(\1)", body)
+            stripped = re.sub(r"\b0[xX][0-9a-fA-F]+", "1", stripped)
+            stripped = re.sub(r"\bHDD_\w+\b", lambda t: "1" if t.group(0) in found else "?", stripped)
+            if _INT_BODY.match(stripped) and re.search(r"[0-9]", stripped):
+                found[name] = True
+    return "".join(f"#define {n} ...\n" for n in found)
+
+
+def preprocess(cc, include_dir):
+    """The bound headers through the C preprocessor, as cffi's cdef text."""
+    src = "".join(f"#include <hddyn/{h}>\n" for h in HEADERS)
+    cmd = [*cc.split(), "-E", "-P", "-nostdinc", "-I", FAKE_LIBC, "-I", include_dir, "-D__attribute__(x)=", "-x", "c", "-"]
+    out = subprocess.run(cmd, input=src, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit("_build.py: the preprocessor failed:\n" + out.stderr)
+    text = out.stdout
+    # what cffi cannot declare: functions of a va_list
+    text = re.sub(r"^[^;{}]*\bva_list\b[^;{}]*;", "", text, flags=re.M)
+    return text
+
+
+def cdef_text(cc, include_dir):
+    with open(os.path.join(HERE, "_cdef_extra.h")) as f:
+        extra = f.read()
+    return ("/* generated by python/hddyn/_build.py from include/hddyn/*.h: do not edit */\n" + preprocess(cc, include_dir)
+            + "\n/* integer macros */\n" + integer_macros(include_dir) + "\n/* the package's own (_cdef_extra.h) */\n"
+            + extra)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--cc", default=os.environ.get("CC", "cc"))
+    ap.add_argument("--include", default=os.path.join(HERE, "..", "..", "include"))
+    ap.add_argument("--cdef", help="also write the cdef text here")
+    ap.add_argument("out_c")
+    a = ap.parse_args()
+    cdef = cdef_text(a.cc, os.path.abspath(a.include))
     ffi = cffi.FFI()
-    with open(os.path.join(HERE, "_cdef.h")) as f:
-        ffi.cdef(f.read())
+    ffi.cdef(cdef)
     ffi.set_source("hddyn._hddyn", PREAMBLE)
-    tmp = out_c + ".tmp"
+    tmp = a.out_c + ".tmp"
     ffi.emit_c_code(tmp)
-    os.replace(tmp, out_c)
+    os.replace(tmp, a.out_c)
+    if a.cdef:
+        with open(a.cdef + ".tmp", "w") as f:
+            f.write(cdef)
+        os.replace(a.cdef + ".tmp", a.cdef)
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: _build.py OUT.c")
-    main(sys.argv[1])
+    main()
