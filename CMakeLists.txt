@@ -118,7 +118,9 @@ file(GLOB HDD_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/sweep_mpi/*.
 add_library(hddyn_mpi STATIC ${HDD_MPI_SOURCES})
 target_include_directories(hddyn_mpi PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(hddyn_mpi PUBLIC hddyn MPI::MPI_C)
+# in the build tree over the static libhddyn (the program's); installed, over the shared one
+# (find_package(hddyn COMPONENTS mpi): hddyn::hddyn_mpi; pkg-config hddyn-mpi)
+target_link_libraries(hddyn_mpi PUBLIC $<BUILD_INTERFACE:hddyn> $<INSTALL_INTERFACE:hddyn::hddyn> MPI::MPI_C)
 
 file(GLOB HDD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(hddyn_cli ${HDD_CLI_SOURCES})

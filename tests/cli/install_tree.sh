@@ -1,7 +1,8 @@
 # install_tree.sh: `cmake --install` into a temporary prefix gives a tree a user can build
 # against: the C examples (examples/c: actuator_run, spindle_modes, sweep_run) built by pkg-config (shared and --static) and by
 # CMake's find_package(hddyn) (hddyn::hddyn and hddyn::hddyn_static) run and print the
-# thesis's numbers; the installed program and man page work; the shared library exports only
+# thesis's numbers; sweep_mpi_run, built by pkg-config hddyn-mpi and by CMake's component mpi
+# (hddyn::hddyn_mpi), gives sweep_run's table alone and under mpirun -n 2 (when MPI is there); the installed program and man page work; the shared library exports only
 # hdd_* names and carries its SONAME.
 # hardening: no-valgrind (it builds programs against the installed library; hddyn itself is memchecked by the other tests)
 source "$(dirname "$0")/lib/common.bash"
@@ -77,6 +78,29 @@ cmake -S "$ex" -B "$T/exb" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_RPATH="$libdir
 "$T/exb/sweep_run" >"$T/sw1.out" 2>/dev/null && check_sweep "$T/sw1.out" && cmp -s "$T/sw1.out" "$T/sw_pc.out" \
   && ok "CMake: sweep_run, in memory, as by pkg-config" || fail "cmake sweep_run"
 cmp -s "$T/a1.out" "$T/a2.out" && ok "shared and static give the same numbers" || fail "shared/static differ"
+# libhddyn_mpi: by pkg-config (hddyn-mpi) and by CMake (find_package(hddyn COMPONENTS mpi)),
+# one process and mpirun -n 2 give sweep_run's table
+[ -f "$libdir/pkgconfig/hddyn-mpi.pc" ] && ok "hddyn-mpi.pc installed" || fail "no hddyn-mpi.pc"
+[ -f "$libdir/cmake/hddyn/hddynMpiTargets.cmake" ] && ok "CMake component mpi installed" || fail "no hddynMpiTargets.cmake"
+if command -v mpirun >/dev/null; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  cc "$ex/sweep_mpi_run.c" $(pkg-config --cflags --libs hddyn-mpi) -Wl,-rpath,"$libdir" -o "$T/swm_pc" 2>"$T/cc4.log" \
+    && ok "pkg-config hddyn-mpi: sweep_mpi_run builds" || { cat "$T/cc4.log"; fail "pkg-config hddyn-mpi build"; }
+  readelf -d "$T/swm_pc" 2>/dev/null | grep -q "NEEDED.*libhddyn.so.0" && readelf -d "$T/swm_pc" | grep -q "NEEDED.*libmpi" \
+    && ok "sweep_mpi_run: libhddyn_mpi.a over the shared libhddyn and MPI" || fail "sweep_mpi_run's libraries"
+  "$T/swm_pc" >"$T/swm1.out" 2>"$T/swm1.err" && cmp -s "$T/swm1.out" "$T/sw1.out" && grep -q "1 rank" "$T/swm1.err" \
+    && ok "sweep_mpi_run without mpirun: one process, sweep_run's table" || fail "sweep_mpi_run alone: $(cat "$T/swm1.err")"
+  mpirun -n 2 "$T/swm_pc" >"$T/swm2.out" 2>"$T/swm2.err" && cmp -s "$T/swm2.out" "$T/sw1.out" && grep -q "2 rank" "$T/swm2.err" \
+    && ok "mpirun -n 2 sweep_mpi_run (pkg-config): sweep_run's table" || fail "mpirun pkg-config build: $(tail -5 "$T/swm2.err")"
+  if [ -x "$T/exb/sweep_mpi_run" ]; then
+    mpirun -n 2 "$T/exb/sweep_mpi_run" >"$T/swm3.out" 2>"$T/swm3.err" && cmp -s "$T/swm3.out" "$T/sw1.out" \
+      && ok "mpirun -n 2 sweep_mpi_run (CMake hddyn::hddyn_mpi): sweep_run's table" || fail "mpirun CMake build: $(tail -5 "$T/swm3.err")"
+  else
+    fail "CMake did not build sweep_mpi_run (find_package(hddyn COMPONENTS mpi)): $(grep -i mpi "$T/cm.log" | head -3)"
+  fi
+else
+  echo "note: mpirun not installed: the MPI example is not run"
+fi
 "$T/exb/spindle_modes" /nonexistent.ini 2>"$T/e.err"; rc=$?
 [ $rc -eq 2 ] && grep -q nonexistent "$T/e.err" && ok "example reports a bad file (exit 2)" || fail "bad file rc=$rc"
 
