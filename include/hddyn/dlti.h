@@ -106,6 +106,22 @@ int hdd_dlti_fr_create(const hdd_dlti *g, hdd_dlti_fr **out, hdd_error *err);
 int hdd_dlti_fr_eval(hdd_dlti_fr *f, double w, double _Complex *Hk);
 void hdd_dlti_fr_free(hdd_dlti_fr *f);
 
+/* The same evaluator on the block-diagonal (modal) form of A: real Schur form, then SLICOT MB03RD's
+ * well-conditioned block diagonalisation (elements of each coupling solution at most pmax; clustered
+ * and defective eigenvalues stay in one block), so that each evaluation costs O(n (m + p)) for
+ * small blocks instead of O(n^2). Every evaluation estimates its rounding (eps cond(X) times the
+ * sum of the blocks' term magnitudes, X the basis) and recomputes the frequency in the Hessenberg
+ * form when that exceeds rtol |G| (entry by entry): the response is accurate to rtol, where the
+ * modal terms cancel too. pmax 0 = HDD_DLTI_MODAL_PMAX, rtol 0 = HDD_DLTI_MODAL_RTOL. Returns 0,
+ * HDD_EINVAL (pmax < 1, rtol outside (0, 1)), HDD_ENOMEM, HDD_ENUMERIC, HDD_ELAPACK. */
+#define HDD_DLTI_MODAL_PMAX 1000.0
+#define HDD_DLTI_MODAL_RTOL 1e-10
+int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dlti_fr **out, hdd_error *err);
+/* The evaluator's blocks: returns their number (1 for the Hessenberg form of n > 0 states);
+ * *largest the largest order, *fallbacks the evaluations recomputed in the Hessenberg form so far,
+ * *cond the condition number estimate of the modal basis (1 for the Hessenberg form). Any may be NULL. */
+size_t hdd_dlti_fr_blocks(const hdd_dlti_fr *f, size_t *largest, size_t *fallbacks, double *cond);
+
 /* Poles: the n eigenvalues of A (LAPACK dgeev), re/im arrays of n. */
 int hdd_dlti_poles(const hdd_dlti *g, double *re, double *im, hdd_error *err);
 

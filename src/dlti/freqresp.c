@@ -4,8 +4,15 @@
  *
  * After a diagonal balancing (LAPACK dgebal), A = Q H Q^T with H upper Hessenberg (LAPACK dgehrd, Householder
  * reflectors), so G(z) = C (zI - A)^-1 B + D = (C Q) (zI - H)^-1 (Q^T B) + D. At each frequency zI - H is still upper
- * Hessenberg: Gaussian elimination with partial pivoting between adjacent rows solves it in O(n^2) instead of the
- * O(n^3) of a dense solve. z = exp(j w ts) for a discrete system, j w for a continuous one. */
+ * Hessenberg: Gaussian elimination with partial pivoting between adjacent rows factors it in O(n^2) instead of the
+ * O(n^3) of a dense solve. The factors are then applied from the side with fewer vectors: to the m columns of
+ * Q^T B (a right solve, m back substitutions) or to the p rows of C Q (a left solve,
+ * C Q (zI - H)^-1 = C Q U^-1 E_{n-2} P_{n-2} ... E_0 P_0 with the row interchanges P_r and eliminations E_r of
+ * the factorisation), so a one-output system with many inputs costs one O(n^2) solve, not m of them.
+ * z = exp(j w ts) for a discrete system, j w for a continuous one.
+ *
+ * The same evaluator serves the modal form of modal.c: there H is block diagonal with small upper Hessenberg
+ * (real Schur) blocks and each block is solved alone. */
 #include "hddyn/dlti.h"
 
 #include <complex.h>
@@ -13,23 +20,41 @@
 #include <math.h>
 #include <string.h>
 
-struct hdd_dlti_fr {
-    size_t n, m, p;
-    double ts;
-    double *Hs, *Bt, *Ct, *D; /* Hessenberg H, Q^T B, C Q, D */
-    double complex *M, *X;    /* per-frequency work */
-};
+#include "internal.h"
 
 void hdd_dlti_fr_free(hdd_dlti_fr *f)
 {
     if (!f) return;
+    hdd_free(f->bofs);
     hdd_free(f->Hs);
     hdd_free(f->Bt);
     hdd_free(f->Ct);
     hdd_free(f->D);
     hdd_free(f->M);
     hdd_free(f->X);
+    hdd_free(f->lm);
+    hdd_free(f->sw);
+    hdd_free(f->mag);
+    hdd_dlti_fr_free(f->exact);
     hdd_free(f);
+}
+
+int hdd_dlti_fr_alloc_work(hdd_dlti_fr *f)
+{
+    size_t b = f->maxb, v = f->m > f->p ? f->m : f->p;
+    f->M = hdd_calloc(b * b + 1, sizeof(double complex));
+    f->X = hdd_calloc(b * v + 1, sizeof(double complex));
+    f->lm = hdd_calloc(b + 1, sizeof(double complex));
+    f->sw = hdd_calloc(b + 1, 1);
+    f->mag = hdd_calloc(f->p * f->m + 1, sizeof(double));
+    return f->M && f->X && f->lm && f->sw && f->mag ? HDD_OK : HDD_ENOMEM;
+}
+
+void hdd_dlti_fr_shift(hdd_dlti_fr *f)
+{
+    if (f->ts > 0)
+        for (size_t i = 0; i < f->n; i++)
+            f->Hs[i + f->n * i] -= 1.0;
 }
 
 int hdd_dlti_fr_create(const hdd_dlti *g, hdd_dlti_fr **out, hdd_error *err)
@@ -45,18 +70,20 @@ int hdd_dlti_fr_create(const hdd_dlti *g, hdd_dlti_fr **out, hdd_error *err)
     f->m = m;
     f->p = p;
     f->ts = g->ts;
+    f->nblk = n > 0 ? 1 : 0;
+    f->maxb = n;
+    f->bofs = hdd_calloc(2, sizeof(size_t));
     f->Hs = hdd_calloc(n * n + 1, sizeof(double));
     f->Bt = hdd_calloc(n * m + 1, sizeof(double));
     f->Ct = hdd_calloc(p * n + 1, sizeof(double));
     f->D = hdd_calloc(p * m, sizeof(double));
-    f->M = hdd_calloc(n * n + 1, sizeof(double complex));
-    f->X = hdd_calloc(n * m + 1, sizeof(double complex));
     double *tau = hdd_calloc(n + 1, sizeof(double));
-    if (!f->Hs || !f->Bt || !f->Ct || !f->D || !f->M || !f->X || !tau) {
+    if (!f->bofs || !f->Hs || !f->Bt || !f->Ct || !f->D || !tau || hdd_dlti_fr_alloc_work(f)) {
         hdd_free(tau);
         hdd_dlti_fr_free(f);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "freqresp: out of memory");
     }
+    f->bofs[1] = n;
     memcpy(f->Hs, g->A, n * n * sizeof(double));
     memcpy(f->Bt, g->B, n * m * sizeof(double));
     memcpy(f->Ct, g->C, p * n * sizeof(double));
@@ -89,65 +116,151 @@ int hdd_dlti_fr_create(const hdd_dlti *g, hdd_dlti_fr **out, hdd_error *err)
                 f->Hs[i + n * j] = 0.0; /* reflectors below the subdiagonal */
     }
     hdd_free(tau);
+    hdd_dlti_fr_shift(f);
     *out = f;
+    return HDD_OK;
+}
+
+static inline double cabs1(double complex a)
+{
+    return fabs(creal(a)) + fabs(cimag(a));
+}
+
+/* a / b by Smith's algorithm (R. L. Smith, "Algorithm 116: complex division", CACM 5(8):435,
+ * 1962): no overflow for moderate quotients, inline instead of libgcc's __divdc3 with its
+ * C99 Annex G special cases (b is a nonzero pivot here) */
+static inline double complex cdiv(double complex a, double complex b)
+{
+    double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
+    if (fabs(br) >= fabs(bi)) {
+        double r = bi / br, d = br + bi * r;
+        return CMPLX((ar + ai * r) / d, (ai - ar * r) / d);
+    }
+    double r = br / bi, d = br * r + bi;
+    return CMPLX((ar * r + ai) / d, (ai * r - ar) / d);
+}
+
+/* Adds block b's term Ct_b (zI - H_b)^-1 Bt_b to Hk (p x m); with mag, adds its magnitude
+ * entry by entry. 0 or HDD_ESINGULAR (a zero pivot: z on an eigenvalue of the block). */
+static int block_term(hdd_dlti_fr *f, size_t b, double complex z, /* z - 1 (discrete), j w (continuous) */ double complex *Hk, double *mag)
+{
+    const size_t n = f->n, m = f->m, p = f->p, o = f->bofs[b], nb = f->bofs[b + 1] - o;
+    double complex *M = f->M, *X = f->X, *lm = f->lm;
+    unsigned char *sw = f->sw;
+    const double *Hs = f->Hs;
+    /* M = zI - H_b (the upper Hessenberg part), then M = (E P ...) U in place: U above, the
+     * multipliers in lm, the interchanges in sw */
+    for (size_t j = 0; j < nb; j++) {
+        size_t top = j + 2 < nb ? j + 2 : nb;
+        for (size_t i = 0; i < top; i++)
+            M[i + nb * j] = -Hs[(o + i) + n * (o + j)];
+        M[j + nb * j] += z;
+    }
+    for (size_t r = 0; r + 1 < nb; r++) {
+        sw[r] = cabs1(M[r + 1 + nb * r]) > cabs1(M[r + nb * r]);
+        if (sw[r])
+            for (size_t j = r; j < nb; j++) {
+                double complex t = M[r + nb * j];
+                M[r + nb * j] = M[r + 1 + nb * j];
+                M[r + 1 + nb * j] = t;
+            }
+        double complex piv = M[r + nb * r];
+        if (piv == 0) return HDD_ESINGULAR;
+        double complex l = cdiv(M[r + 1 + nb * r], piv);
+        lm[r] = l;
+        if (l != 0)
+            for (size_t j = r + 1; j < nb; j++)
+                M[r + 1 + nb * j] -= l * M[r + nb * j];
+    }
+    if (nb > 0 && M[(nb - 1) + nb * (nb - 1)] == 0) return HDD_ESINGULAR;
+    if (p <= m) {
+        /* left: t = c U^-1, then t E_r, t P_r for r = nb-2 .. 0; each output row alone */
+        for (size_t i = 0; i < p; i++) {
+            double complex *t = X;
+            for (size_t j = 0; j < nb; j++) {
+                double complex s = f->Ct[i + p * (o + j)];
+                const double complex *Uc = M + nb * j;
+                for (size_t k = 0; k < j; k++)
+                    s -= t[k] * Uc[k];
+                t[j] = cdiv(s, Uc[j]);
+            }
+            for (size_t r = nb - 1; r-- > 0;) {
+                t[r] -= lm[r] * t[r + 1];
+                if (sw[r]) {
+                    double complex tt = t[r];
+                    t[r] = t[r + 1];
+                    t[r + 1] = tt;
+                }
+            }
+            for (size_t k = 0; k < m; k++) {
+                const double *Bc = f->Bt + o + n * k;
+                double complex s = 0;
+                for (size_t j = 0; j < nb; j++)
+                    s += t[j] * Bc[j];
+                Hk[i + p * k] += s;
+                if (mag) mag[i + p * k] += cabs1(s);
+            }
+        }
+    } else {
+        /* right: x = U^-1 E P ... b for each input column */
+        for (size_t k = 0; k < m; k++) {
+            double complex *x = X;
+            for (size_t j = 0; j < nb; j++)
+                x[j] = f->Bt[(o + j) + n * k];
+            for (size_t r = 0; r + 1 < nb; r++) {
+                if (sw[r]) {
+                    double complex tt = x[r];
+                    x[r] = x[r + 1];
+                    x[r + 1] = tt;
+                }
+                x[r + 1] -= lm[r] * x[r];
+            }
+            for (size_t r = nb; r-- > 0;) {
+                double complex s = x[r];
+                for (size_t c = r + 1; c < nb; c++)
+                    s -= M[r + nb * c] * x[c];
+                x[r] = cdiv(s, M[r + nb * r]);
+            }
+            for (size_t i = 0; i < p; i++) {
+                double complex s = 0;
+                for (size_t j = 0; j < nb; j++)
+                    s += f->Ct[i + p * (o + j)] * x[j];
+                Hk[i + p * k] += s;
+                if (mag) mag[i + p * k] += cabs1(s);
+            }
+        }
+    }
     return HDD_OK;
 }
 
 int hdd_dlti_fr_eval(hdd_dlti_fr *f, double w, double complex *Hk)
 {
-    size_t n = f->n, m = f->m, p = f->p;
-    double complex *M = f->M, *X = f->X;
-    const double *Hs = f->Hs;
-    double complex z = f->ts > 0 ? cexp(I * w * f->ts) : I * w;
-    for (size_t j = 0; j < n; j++) {
-        size_t top = j + 2 < n ? j + 2 : n;
-        for (size_t i = 0; i < top; i++)
-            M[i + n * j] = -Hs[i + n * j];
-        M[j + n * j] += z;
+    const size_t pm = f->p * f->m;
+    double complex z; /* z - 1 for a discrete system (hdd_dlti_fr_shift), j w for a continuous one */
+    if (f->ts > 0) {
+        double h = sin(0.5 * w * f->ts);
+        z = -2 * h * h + I * sin(w * f->ts);
+    } else {
+        z = I * w;
     }
-    for (size_t i = 0; i < n * m; i++)
-        X[i] = f->Bt[i];
-    /* elimination of the subdiagonal, adjacent-row pivoting */
-    for (size_t r = 0; r + 1 < n; r++) {
-        if (cabs(M[r + 1 + n * r]) > cabs(M[r + n * r])) {
-            for (size_t j = r; j < n; j++) {
-                double complex t = M[r + n * j];
-                M[r + n * j] = M[r + 1 + n * j];
-                M[r + 1 + n * j] = t;
-            }
-            for (size_t j = 0; j < m; j++) {
-                double complex t = X[r + n * j];
-                X[r + n * j] = X[r + 1 + n * j];
-                X[r + 1 + n * j] = t;
-            }
-        }
-        double complex piv = M[r + n * r];
-        if (piv == 0) return HDD_ESINGULAR;
-        double complex l = M[r + 1 + n * r] / piv;
-        if (l != 0) {
-            for (size_t j = r + 1; j < n; j++)
-                M[r + 1 + n * j] -= l * M[r + n * j];
-            for (size_t j = 0; j < m; j++)
-                X[r + 1 + n * j] -= l * X[r + n * j];
-        }
+    double *mag = f->exact ? f->mag : NULL;
+    for (size_t e = 0; e < pm; e++) {
+        Hk[e] = f->D[e];
+        if (mag) mag[e] = 0;
     }
-    if (n > 0 && M[(n - 1) + n * (n - 1)] == 0) return HDD_ESINGULAR;
-    for (size_t j = 0; j < m; j++)
-        for (size_t r = n; r-- > 0;) {
-            double complex s = X[r + n * j];
-            for (size_t c = r + 1; c < n; c++)
-                s -= M[r + n * c] * X[c + n * j];
-            X[r + n * j] = s / M[r + n * r];
-        }
-    for (size_t j = 0; j < m; j++)
-        for (size_t i = 0; i < p; i++) {
-            double complex s = f->D[i + p * j];
-            for (size_t c = 0; c < n; c++)
-                s += f->Ct[i + p * c] * X[c + n * j];
-            if (!isfinite(creal(s)) || !isfinite(cimag(s))) return HDD_ESINGULAR;
-            Hk[i + p * j] = s;
-        }
-    return HDD_OK;
+    int rc = HDD_OK;
+    for (size_t b = 0; b < f->nblk && rc == HDD_OK; b++)
+        rc = block_term(f, b, z, Hk, mag);
+    int redo = rc != HDD_OK;
+    for (size_t e = 0; e < pm && !redo; e++) {
+        if (!isfinite(creal(Hk[e])) || !isfinite(cimag(Hk[e]))) redo = 1;
+        /* modal: the blocks' terms carry a relative rounding of about eps cond(X) each */
+        else if (mag && f->errfac * mag[e] > f->rtol * cabs1(Hk[e])) redo = 1;
+    }
+    if (!redo) return HDD_OK;
+    if (!f->exact) return HDD_ESINGULAR;
+    f->nfallback++;
+    return hdd_dlti_fr_eval(f->exact, w, Hk);
 }
 
 int hdd_dlti_freqresp(const hdd_dlti *g, const double *w, size_t nw, double complex *H, hdd_error *err)

@@ -12,7 +12,8 @@
  * relative to |L| (phase_tol), its sign says nothing, so a loop whose phase only tends to
  * -180 deg (a double integrator at low frequency) has no phase crossover there. At the Nyquist
  * frequency L is real, so a negative L(-1) is a phase crossover there unless it is a rounded
- * zero. */
+ * zero. L is evaluated on the modal form (modal.c: O(n) per frequency, each value within
+ * HDD_DLTI_MODAL_RTOL of the exact response, the Hessenberg form taking over where it is not). */
 #include "hddyn/dlti.h"
 
 #include <complex.h>
@@ -183,7 +184,8 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "margins: out of memory");
         goto fail;
     }
-    rc = hdd_dlti_fr_create(l, &fr, err);
+    /* the modal evaluator: O(n) per frequency, each evaluation within HDD_DLTI_MODAL_RTOL (modal.c) */
+    rc = hdd_dlti_fr_create_modal(l, 0, 0, &fr, err);
     if (rc) goto fail;
     double lr = log(o.wmax / o.wmin);
     for (size_t k = 0; k < N; k++) {

@@ -62,7 +62,19 @@ static int inputs_create(const hdd_servo_loop *l, nrpe_inputs *in, hdd_error *er
             in->Wd[j] = l->w_flutter;
         }
     }
-    int rc = hdd_dlti_fr_create(l->closed, &in->fr, err);
+    /* the evaluator on the random inputs only (the reference input r, column 0, carries no
+     * disturbance), in the modal form (dlti.h: O(n M) per frequency, within HDD_DLTI_MODAL_RTOL) */
+    hdd_dlti *g = NULL;
+    int rc = hdd_dlti_create(l->closed->n, M - 1, 1, l->ts, &g, err);
+    if (!rc) {
+        size_t n = g->n;
+        memcpy(g->A, l->closed->A, n * n * sizeof(double));
+        memcpy(g->B, l->closed->B + n, n * (M - 1) * sizeof(double));
+        memcpy(g->C, l->closed->C, n * sizeof(double));
+        memcpy(g->D, l->closed->D + 1, (M - 1) * sizeof(double));
+        rc = hdd_dlti_fr_create_modal(g, 0, 0, &in->fr, err);
+    }
+    hdd_dlti_free(g);
     if (rc) inputs_free(in);
     return rc;
 }
@@ -72,9 +84,9 @@ static int integrand(nrpe_inputs *in, double theta, double ts, double wt, double
 {
     if (hdd_dlti_fr_eval(in->fr, theta / ts, in->H) != HDD_OK)
         return hdd_error_set(err, HDD_ESINGULAR, NULL, 0, "servo loop: closed-loop pole on the unit circle");
-    for (size_t j = 0; j < in->M; j++)
+    for (size_t j = 1; j < in->M; j++) /* H[j - 1]: input j of the closed loop */
         if (in->src[j] >= 0) {
-            double a = cabs(in->H[j]);
+            double a = cabs(in->H[j - 1]);
             v[in->src[j]] += wt * a * a * in->Wd[j];
         }
     return HDD_OK;

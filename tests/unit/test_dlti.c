@@ -338,6 +338,201 @@ static void test_lift(void **state)
     hdd_dlti_free(g);
 }
 
+/* Dense complex reference C (zI - A)^-1 B + D in long double (Gaussian elimination with partial
+ * pivoting on the original, unbalanced matrices), output i, input j. */
+static double complex dense_ref(const hdd_dlti *g, double w, size_t i, size_t j)
+{
+    size_t n = g->n;
+    long double complex *M = malloc((n * n + 1) * sizeof *M), *x = malloc((n + 1) * sizeof *x);
+    assert_non_null(M);
+    assert_non_null(x);
+    long double th = (long double)w * g->ts;
+    long double complex z = g->ts > 0 ? cosl(th) + I * sinl(th) : I * (long double)w;
+    for (size_t r = 0; r < n; r++) {
+        x[r] = g->B[r + n * j];
+        for (size_t c = 0; c < n; c++)
+            M[r + n * c] = (r == c ? z : 0) - g->A[r + n * c];
+    }
+    for (size_t k = 0; k < n; k++) {
+        size_t pv = k;
+        for (size_t r = k + 1; r < n; r++)
+            if (cabsl(M[r + n * k]) > cabsl(M[pv + n * k])) pv = r;
+        for (size_t c = 0; c < n; c++) {
+            long double complex t = M[k + n * c];
+            M[k + n * c] = M[pv + n * c];
+            M[pv + n * c] = t;
+        }
+        long double complex t = x[k];
+        x[k] = x[pv];
+        x[pv] = t;
+        for (size_t r = k + 1; r < n; r++) {
+            long double complex l = M[r + n * k] / M[k + n * k];
+            for (size_t c = k; c < n; c++)
+                M[r + n * c] -= l * M[k + n * c];
+            x[r] -= l * x[k];
+        }
+    }
+    for (size_t r = n; r-- > 0;) {
+        long double complex s = x[r];
+        for (size_t c = r + 1; c < n; c++)
+            s -= M[r + n * c] * x[c];
+        x[r] = s / M[r + n * r];
+    }
+    long double complex y = g->D[i + g->p * j];
+    for (size_t r = 0; r < n; r++)
+        y += g->C[i + g->p * r] * x[r];
+    free(M);
+    free(x);
+    return (double complex)y;
+}
+
+/* The modal evaluator (modal.c) and the Hessenberg one with left and right solves (freqresp.c)
+ * against the long-double dense solve, on a system that has what the servo's loops have: a
+ * ZOH double integrator (a defective eigenvalue pair at z = 1), a delay chain (a nilpotent
+ * Jordan block at z = 0), lightly damped resonances at kilohertz scale, well separated real poles;
+ * outputs and inputs of different counts, so both solve sides run. */
+static void test_modal_freqresp(void **state)
+{
+    (void)state;
+    const double T = 1e-4;
+    const size_t n = 11, m = 3, p = 2;
+    hdd_dlti *g;
+    assert_int_equal(hdd_dlti_create(n, m, p, T, &g, NULL), 0);
+    /* ZOH double integrator: [[1, T], [0, 1]] */
+    g->A[0] = 1, g->A[0 + n * 1] = T, g->A[1 + n * 1] = 1;
+    /* delay chain x2 <- x3 <- x4 <- u */
+    g->A[2 + n * 3] = 1, g->A[3 + n * 4] = 1;
+    /* two resonances r (cos, sin) at 3 kHz and 4.1 kHz, |z| = 0.999 and 0.99 */
+    const double fr[2] = {3000, 4100}, rr[2] = {0.999, 0.99};
+    for (int k = 0; k < 2; k++) {
+        size_t o = 5 + 2 * (size_t)k;
+        double th = 2 * M_PI * fr[k] * T;
+        g->A[o + n * o] = rr[k] * cos(th), g->A[o + n * (o + 1)] = -rr[k] * sin(th) * 1e3;
+        g->A[(o + 1) + n * o] = rr[k] * sin(th) * 1e-3, g->A[(o + 1) + n * (o + 1)] = rr[k] * cos(th);
+    }
+    g->A[9 + n * 9] = 0.5, g->A[10 + n * 10] = -0.3;
+    g->A[0 + n * 9] = 0.2, g->A[5 + n * 10] = -0.7; /* couplings: not a direct sum */
+    unsigned seed = 12345;
+    for (size_t i = 0; i < n * m; i++) {
+        seed = seed * 1103515245u + 12345u;
+        g->B[i] = ((double)(seed >> 8) / 16777216.0) - 0.5;
+    }
+    for (size_t i = 0; i < p * n; i++) {
+        seed = seed * 1103515245u + 12345u;
+        g->C[i] = ((double)(seed >> 8) / 16777216.0) - 0.5;
+    }
+    g->D[1] = 0.25;
+    hdd_dlti *gt; /* the transpose system (m outputs, p inputs): the other solve side */
+    assert_int_equal(hdd_dlti_create(n, p, m, T, &gt, NULL), 0);
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+            gt->A[i + n * j] = g->A[j + n * i];
+    for (size_t i = 0; i < n; i++) {
+        for (size_t j = 0; j < m; j++)
+            gt->C[j + m * i] = g->B[i + n * j];
+        for (size_t j = 0; j < p; j++)
+            gt->B[i + n * j] = g->C[j + p * i];
+    }
+    for (size_t i = 0; i < p; i++)
+        for (size_t j = 0; j < m; j++)
+            gt->D[j + m * i] = g->D[i + p * j];
+    hdd_dlti *sys[2] = {g, gt};
+    for (int s = 0; s < 2; s++) {
+        hdd_dlti_fr *fm, *fh;
+        assert_int_equal(hdd_dlti_fr_create_modal(sys[s], 0, 0, &fm, NULL), 0);
+        assert_int_equal(hdd_dlti_fr_create(sys[s], &fh, NULL), 0);
+        size_t big, fb;
+        double cond;
+        size_t nb = hdd_dlti_fr_blocks(fm, &big, &fb, &cond);
+        print_message("modal form: %zu blocks, largest %zu, cond(X) %.3g\n", nb, big, cond);
+        assert_true(nb >= 6);     /* the resonances and real poles split off */
+        assert_true(big >= 2);    /* the Jordan blocks cannot be split */
+        assert_true(cond >= 1 && cond < 1e8);
+        assert_int_equal(hdd_dlti_fr_blocks(fh, NULL, NULL, &cond), 1);
+        assert_true(cond == 1);
+        double em = 0, eh = 0;
+        double complex Hm[6], Hh[6];
+        for (int k = 1; k <= 400; k++) {
+            double w = M_PI / T * pow(10.0, -5.0 + 5.0 * k / 400.0); /* 5 decades up to Nyquist */
+            assert_int_equal(hdd_dlti_fr_eval(fm, w, Hm), 0);
+            assert_int_equal(hdd_dlti_fr_eval(fh, w, Hh), 0);
+            for (size_t i = 0; i < sys[s]->p; i++)
+                for (size_t j = 0; j < sys[s]->m; j++) {
+                    double complex r = dense_ref(sys[s], w, i, j);
+                    em = fmax(em, cabs(Hm[i + sys[s]->p * j] - r) / cabs(r));
+                    eh = fmax(eh, cabs(Hh[i + sys[s]->p * j] - r) / cabs(r));
+                }
+        }
+        hdd_dlti_fr_blocks(fm, NULL, &fb, NULL);
+        print_message("largest relative error against the long-double solve: modal %.2e, Hessenberg %.2e (%zu of "
+                      "400 modal evaluations recomputed)\n",
+                      em, eh, fb);
+        assert_true(em < 1e-9);
+        assert_true(eh < 1e-9);
+        hdd_dlti_fr_free(fm);
+        hdd_dlti_fr_free(fh);
+    }
+    /* a continuous system (no shift) with a double integrator: G(s) = 1/s^2 + 2/(s + 3) */
+    hdd_dlti *c;
+    assert_int_equal(hdd_dlti_create(3, 1, 1, 0.0, &c, NULL), 0);
+    c->A[0 + 3 * 1] = 1, c->A[2 + 3 * 2] = -3;
+    c->B[1] = 1, c->B[2] = 2, c->C[0] = 1, c->C[2] = 1;
+    hdd_dlti_fr *fc;
+    assert_int_equal(hdd_dlti_fr_create_modal(c, 0, 0, &fc, NULL), 0);
+    for (double w = 0.01; w < 1e4; w *= 1.7) {
+        double complex H, s = I * w, r = 1 / (s * s) + 2 / (s + 3);
+        assert_int_equal(hdd_dlti_fr_eval(fc, w, &H), 0);
+        assert_true(cabs(H - r) < 1e-13 * cabs(r));
+    }
+    hdd_dlti_fr_free(fc);
+    hdd_dlti_free(c);
+    hdd_dlti_free(gt);
+    hdd_dlti_free(g);
+}
+
+/* Where the modal terms cancel, the evaluator recomputes in the Hessenberg form:
+ * G(z) = 1/(z - a) - 1/(z - b) with b - a = 1e-7 on a diagonal A (a basis with cond 1, two 1x1
+ * blocks): the terms are 1e7 times |G|, above rtol = 1e-10, so every evaluation falls back and
+ * returns the Hessenberg form's value exactly; with rtol = 0.5 none does. The arguments are checked. */
+static void test_modal_fallback(void **state)
+{
+    (void)state;
+    hdd_dlti *g;
+    assert_int_equal(hdd_dlti_create(2, 1, 1, 1e-3, &g, NULL), 0);
+    g->A[0] = 0.5, g->A[3] = 0.5 + 1e-7;
+    g->B[0] = g->B[1] = 1, g->C[0] = 1, g->C[1] = -1;
+    hdd_dlti_fr *fm, *fh, *fl;
+    assert_int_equal(hdd_dlti_fr_create_modal(g, 0, 0, &fm, NULL), 0);
+    assert_int_equal(hdd_dlti_fr_create_modal(g, 0, 0.5, &fl, NULL), 0);
+    assert_int_equal(hdd_dlti_fr_create(g, &fh, NULL), 0);
+    size_t big, fb;
+    assert_int_equal(hdd_dlti_fr_blocks(fm, &big, NULL, NULL), 2);
+    assert_int_equal(big, 1);
+    for (int k = 1; k <= 50; k++) {
+        double w = M_PI / 1e-3 * k / 50.0;
+        double complex a, b, c;
+        assert_int_equal(hdd_dlti_fr_eval(fm, w, &a), 0);
+        assert_int_equal(hdd_dlti_fr_eval(fh, w, &b), 0);
+        assert_int_equal(hdd_dlti_fr_eval(fl, w, &c), 0);
+        assert_true(a == b);
+        double complex z = cexp(I * w * 1e-3), r = -1e-7 / ((z - 0.5) * (z - 0.5 - 1e-7));
+        assert_true(cabs(c - r) < 1e-7 * cabs(r)); /* the cancellation's own loss, about 1e-9 */
+    }
+    hdd_dlti_fr_blocks(fm, NULL, &fb, NULL);
+    assert_int_equal(fb, 50);
+    hdd_dlti_fr_blocks(fl, NULL, &fb, NULL);
+    assert_int_equal(fb, 0);
+    hdd_dlti_fr_free(fm);
+    hdd_dlti_fr_free(fl);
+    hdd_dlti_fr_free(fh);
+    assert_int_equal(hdd_dlti_fr_create_modal(g, 0.5, 0, &fm, NULL), HDD_EINVAL);
+    assert_null(fm);
+    assert_int_equal(hdd_dlti_fr_create_modal(g, 0, 1.5, &fm, NULL), HDD_EINVAL);
+    g->A[1] = NAN;
+    assert_int_equal(hdd_dlti_fr_create_modal(g, 0, 0, &fm, NULL), HDD_ENUMERIC);
+    hdd_dlti_free(g);
+}
+
 /* L(z) = k / (z (z - a)): phase crossover at cos(theta) = a / 2 with |L| = k; gain crossover at
  * |e^{j theta} - a| = k, i.e. cos(theta) = (1 + a^2 - k^2) / (2 a), PM = 180 - theta - arg(e^{j theta} - a). */
 static void test_margins_closed_form(void **state)
@@ -608,6 +803,8 @@ int main(void)
         cmocka_unit_test(test_delay_simulation),
         cmocka_unit_test(test_connections),
         cmocka_unit_test(test_lift),
+        cmocka_unit_test(test_modal_freqresp),
+        cmocka_unit_test(test_modal_fallback),
         cmocka_unit_test(test_margins_closed_form),
         cmocka_unit_test(test_margins_multiple),
         cmocka_unit_test(test_poles_stability),
