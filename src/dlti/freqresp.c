@@ -32,6 +32,7 @@ void hdd_dlti_fr_free(hdd_dlti_fr *f)
     hdd_free(f->D);
     hdd_free(f->M);
     hdd_free(f->X);
+    hdd_free(f->W);
     hdd_free(f->lm);
     hdd_free(f->sw);
     hdd_free(f->mag);
@@ -43,11 +44,12 @@ int hdd_dlti_fr_alloc_work(hdd_dlti_fr *f)
 {
     size_t b = f->maxb, v = f->m > f->p ? f->m : f->p;
     f->M = hdd_calloc(b * b + 1, sizeof(double complex));
-    f->X = hdd_calloc(b * v + 1, sizeof(double complex));
+    f->X = hdd_calloc(b + 1, sizeof(double complex));
+    f->W = hdd_calloc(f->n * v + 1, sizeof(double complex));
     f->lm = hdd_calloc(b + 1, sizeof(double complex));
     f->sw = hdd_calloc(b + 1, 1);
     f->mag = hdd_calloc(f->p * f->m + 1, sizeof(double));
-    return f->M && f->X && f->lm && f->sw && f->mag ? HDD_OK : HDD_ENOMEM;
+    return f->M && f->X && f->W && f->lm && f->sw && f->mag ? HDD_OK : HDD_ENOMEM;
 }
 
 void hdd_dlti_fr_shift(hdd_dlti_fr *f)
@@ -134,20 +136,55 @@ static inline double complex cdiv(double complex a, double complex b)
     double ar = creal(a), ai = cimag(a), br = creal(b), bi = cimag(b);
     if (fabs(br) >= fabs(bi)) {
         double r = bi / br, d = br + bi * r;
-        return CMPLX((ar + ai * r) / d, (ai - ar * r) / d);
+        return (ar + ai * r) / d + I * ((ai - ar * r) / d);
     }
     double r = br / bi, d = br * r + bi;
-    return CMPLX((ar * r + ai) / d, (ai * r - ar) / d);
+    return (ar * r + ai) / d + I * ((ai * r - ar) / d);
 }
 
-/* Adds block b's term Ct_b (zI - H_b)^-1 Bt_b to Hk (p x m); with mag, adds its magnitude
- * entry by entry. 0 or HDD_ESINGULAR (a zero pivot: z on an eigenvalue of the block). */
-static int block_term(hdd_dlti_fr *f, size_t b, double complex z, /* z - 1 (discrete), j w (continuous) */ double complex *Hk, double *mag)
+/* Block b's part of the solve, into the work W: left (p <= m), the rows Y_b = Ct_b (zI - H_b)^-1
+ * (Y p x n, leading dimension p); right, the columns X_b = (zI - H_b)^-1 Bt_b (X n x m, leading
+ * dimension n). 1x1 and 2x2 blocks (the modal form's) in closed form (Cramer's rule, forward stable
+ * for order 2: N. J. Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., 2002,
+ * section 1.10.1), larger ones by the elimination. 0 or HDD_ESINGULAR (z on an eigenvalue). */
+static int block_solve(hdd_dlti_fr *f, size_t b, double complex z, /* z - 1 (discrete), j w (continuous) */
+                       double complex *W)
 {
     const size_t n = f->n, m = f->m, p = f->p, o = f->bofs[b], nb = f->bofs[b + 1] - o;
-    double complex *M = f->M, *X = f->X, *lm = f->lm;
-    unsigned char *sw = f->sw;
+    const int left = p <= m;
     const double *Hs = f->Hs;
+    if (nb == 1) {
+        double complex d = z - Hs[o + n * o];
+        if (d == 0) return HDD_ESINGULAR;
+        double complex r = cdiv(1.0, d);
+        if (left)
+            for (size_t i = 0; i < p; i++) W[i + p * o] = f->Ct[i + p * o] * r;
+        else
+            for (size_t k = 0; k < m; k++) W[o + n * k] = f->Bt[o + n * k] * r;
+        return HDD_OK;
+    }
+    if (nb == 2) {
+        double complex a = z - Hs[o + n * o], bb = -Hs[o + n * (o + 1)], c = -Hs[(o + 1) + n * o],
+                       d = z - Hs[(o + 1) + n * (o + 1)];
+        double complex det = a * d - bb * c;
+        if (det == 0) return HDD_ESINGULAR;
+        double complex r = cdiv(1.0, det);
+        if (left)
+            for (size_t i = 0; i < p; i++) { /* t M = c: t = c adj(M) / det */
+                double c0 = f->Ct[i + p * o], c1 = f->Ct[i + p * (o + 1)];
+                W[i + p * o] = (c0 * d - c1 * c) * r;
+                W[i + p * (o + 1)] = (c1 * a - c0 * bb) * r;
+            }
+        else
+            for (size_t k = 0; k < m; k++) {
+                double b0 = f->Bt[o + n * k], b1 = f->Bt[(o + 1) + n * k];
+                W[o + n * k] = (d * b0 - bb * b1) * r;
+                W[(o + 1) + n * k] = (a * b1 - c * b0) * r;
+            }
+        return HDD_OK;
+    }
+    double complex *M = f->M, *lm = f->lm;
+    unsigned char *sw = f->sw;
     /* M = zI - H_b (the upper Hessenberg part), then M = (E P ...) U in place: U above, the
      * multipliers in lm, the interchanges in sw */
     for (size_t j = 0; j < nb; j++) {
@@ -172,17 +209,17 @@ static int block_term(hdd_dlti_fr *f, size_t b, double complex z, /* z - 1 (disc
             for (size_t j = r + 1; j < nb; j++)
                 M[r + 1 + nb * j] -= l * M[r + nb * j];
     }
-    if (nb > 0 && M[(nb - 1) + nb * (nb - 1)] == 0) return HDD_ESINGULAR;
-    if (p <= m) {
-        /* left: t = c U^-1, then t E_r, t P_r for r = nb-2 .. 0; each output row alone */
+    if (M[(nb - 1) + nb * (nb - 1)] == 0) return HDD_ESINGULAR;
+    double complex *t = f->X; /* one row or column of the block, contiguous */
+    if (left) {
+        /* t = c U^-1, then t E_r, t P_r for r = nb-2 .. 0; each output row alone */
         for (size_t i = 0; i < p; i++) {
-            double complex *t = X;
             for (size_t j = 0; j < nb; j++) {
-                double complex s = f->Ct[i + p * (o + j)];
+                double complex sum = f->Ct[i + p * (o + j)];
                 const double complex *Uc = M + nb * j;
                 for (size_t k = 0; k < j; k++)
-                    s -= t[k] * Uc[k];
-                t[j] = cdiv(s, Uc[j]);
+                    sum -= t[k] * Uc[k];
+                t[j] = cdiv(sum, Uc[j]);
             }
             for (size_t r = nb - 1; r-- > 0;) {
                 t[r] -= lm[r] * t[r + 1];
@@ -192,42 +229,28 @@ static int block_term(hdd_dlti_fr *f, size_t b, double complex z, /* z - 1 (disc
                     t[r + 1] = tt;
                 }
             }
-            for (size_t k = 0; k < m; k++) {
-                const double *Bc = f->Bt + o + n * k;
-                double complex s = 0;
-                for (size_t j = 0; j < nb; j++)
-                    s += t[j] * Bc[j];
-                Hk[i + p * k] += s;
-                if (mag) mag[i + p * k] += cabs1(s);
-            }
+            for (size_t j = 0; j < nb; j++) W[i + p * (o + j)] = t[j];
         }
     } else {
         /* right: x = U^-1 E P ... b for each input column */
         for (size_t k = 0; k < m; k++) {
-            double complex *x = X;
             for (size_t j = 0; j < nb; j++)
-                x[j] = f->Bt[(o + j) + n * k];
+                t[j] = f->Bt[(o + j) + n * k];
             for (size_t r = 0; r + 1 < nb; r++) {
                 if (sw[r]) {
-                    double complex tt = x[r];
-                    x[r] = x[r + 1];
-                    x[r + 1] = tt;
+                    double complex tt = t[r];
+                    t[r] = t[r + 1];
+                    t[r + 1] = tt;
                 }
-                x[r + 1] -= lm[r] * x[r];
+                t[r + 1] -= lm[r] * t[r];
             }
             for (size_t r = nb; r-- > 0;) {
-                double complex s = x[r];
+                double complex sum = t[r];
                 for (size_t c = r + 1; c < nb; c++)
-                    s -= M[r + nb * c] * x[c];
-                x[r] = cdiv(s, M[r + nb * r]);
+                    sum -= M[r + nb * c] * t[c];
+                t[r] = cdiv(sum, M[r + nb * r]);
             }
-            for (size_t i = 0; i < p; i++) {
-                double complex s = 0;
-                for (size_t j = 0; j < nb; j++)
-                    s += f->Ct[i + p * (o + j)] * x[j];
-                Hk[i + p * k] += s;
-                if (mag) mag[i + p * k] += cabs1(s);
-            }
+            for (size_t j = 0; j < nb; j++) W[(o + j) + n * k] = t[j];
         }
     }
     return HDD_OK;
@@ -235,7 +258,7 @@ static int block_term(hdd_dlti_fr *f, size_t b, double complex z, /* z - 1 (disc
 
 int hdd_dlti_fr_eval(hdd_dlti_fr *f, double w, double complex *Hk)
 {
-    const size_t pm = f->p * f->m;
+    const size_t n = f->n, m = f->m, p = f->p, pm = p * m;
     double complex z; /* z - 1 for a discrete system (hdd_dlti_fr_shift), j w for a continuous one */
     if (f->ts > 0) {
         double h = sin(0.5 * w * f->ts);
@@ -243,18 +266,41 @@ int hdd_dlti_fr_eval(hdd_dlti_fr *f, double w, double complex *Hk)
     } else {
         z = I * w;
     }
-    double *mag = f->exact ? f->mag : NULL;
-    for (size_t e = 0; e < pm; e++) {
-        Hk[e] = f->D[e];
-        if (mag) mag[e] = 0;
-    }
+    double complex *W = f->W;
     int rc = HDD_OK;
     for (size_t b = 0; b < f->nblk && rc == HDD_OK; b++)
-        rc = block_term(f, b, z, Hk, mag);
+        rc = block_solve(f, b, z, W);
     int redo = rc != HDD_OK;
+    /* G = D + Y Bt (left) or D + Ct X (right); in the modal form with mag = |Y| |Bt| or |Ct| |X|,
+     * the magnitude the rounding of the non-orthogonal basis scales with */
+    double *mag = f->exact ? f->mag : NULL;
+    const int left = p <= m;
+    for (size_t k = 0; k < m && !redo; k++)
+        for (size_t i = 0; i < p; i++) {
+            double sr = 0, si = 0, sm = 0;
+            if (left) {
+                const double *bc = f->Bt + n * k;
+                for (size_t j = 0; j < n; j++) {
+                    double complex y = W[i + p * j];
+                    sr += creal(y) * bc[j];
+                    si += cimag(y) * bc[j];
+                    if (mag) sm += cabs1(y) * fabs(bc[j]);
+                }
+            } else {
+                const double complex *xc = W + n * k;
+                for (size_t j = 0; j < n; j++) {
+                    double c = f->Ct[i + p * j];
+                    sr += c * creal(xc[j]);
+                    si += c * cimag(xc[j]);
+                    if (mag) sm += fabs(c) * cabs1(xc[j]);
+                }
+            }
+            Hk[i + p * k] = (f->D[i + p * k] + sr) + I * si;
+            if (mag) mag[i + p * k] = sm;
+        }
     for (size_t e = 0; e < pm && !redo; e++) {
         if (!isfinite(creal(Hk[e])) || !isfinite(cimag(Hk[e]))) redo = 1;
-        /* modal: the blocks' terms carry a relative rounding of about eps cond(X) each */
+        /* modal: the terms carry a relative rounding of about eps cond(X) each */
         else if (mag && f->errfac * mag[e] > f->rtol * cabs1(Hk[e])) redo = 1;
     }
     if (!redo) return HDD_OK;

@@ -27,10 +27,11 @@ struct hdd_dlti_fr {
     size_t maxb;              /* largest block */
     double *Hs, *Bt, *Ct, *D; /* the block-diagonal H (n x n), Bt (n x m), Ct (p x n), D; a discrete system's
                                  H holds H - I (hdd_dlti_fr_shift) */
-    double _Complex *M, *X;   /* per-frequency work: maxb x maxb, maxb x max(m, p) */
+    double _Complex *M, *X;   /* per-frequency work of a block's elimination: maxb x maxb, maxb */
+    double _Complex *W;       /* the solve's rows (p x n) or columns (n x m) */
     double _Complex *lm;      /* the elimination's multipliers (maxb) */
     unsigned char *sw;        /* its row interchanges (maxb) */
-    double *mag;              /* modal: sum over blocks of |term| per entry (p x m) */
+    double *mag;              /* modal: |Y| |Bt| or |Ct| |X| per entry (p x m) */
     double errfac;            /* modal: eps cond(X) (a term's relative rounding); 0: Hessenberg */
     double rtol;              /* modal: an entry whose estimated error exceeds rtol |G| is recomputed */
     struct hdd_dlti_fr *exact; /* modal: the Hessenberg evaluator of the same system */

@@ -15,9 +15,10 @@
  *
  * The terms are computed in a non-orthogonal basis: each carries a relative rounding of about
  * eps cond(X). Where they cancel (|G| much smaller than the sum of the terms' magnitudes) the
- * response loses that factor, so every evaluation estimates its error, eps cond(X) sum_b |term_b|
- * per entry, and an entry above rtol |G| makes that frequency be recomputed by the Hessenberg form
- * (kept beside). The response is therefore as accurate as rtol at every frequency. */
+ * response loses that factor, so every evaluation estimates its error entry by entry,
+ * eps cond(X) sum_j |y_j| |(X^-1 B)_jk| with y = (C X)_i (zI - Tb)^-1 (or the transposed form for
+ * fewer inputs than outputs), and an entry above rtol |G| makes that frequency be recomputed by the
+ * Hessenberg form (kept beside). The response is therefore as accurate as rtol at every frequency. */
 #include "hddyn/dlti.h"
 
 #include <float.h>
