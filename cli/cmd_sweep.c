@@ -26,7 +26,8 @@ void hdd_cmd_sweep_help(void)
 {
     printf("usage: hddyn sweep [FILE] --param KEY=SPEC [--param ...] [--set section.key=value ...]\n"
            "                   [--samples N --seed S] [-j N] [--out DIR] [--resume] [--quiet]\n"
-           "                   [--plot METRIC[,METRIC...]|none] [--sync-interval SECONDS]\n\n"
+           "                   [--plot METRIC[,METRIC...]|none] [--sync-interval SECONDS]\n"
+           "                   [--models nominal|all]\n\n"
            "Runs `hddyn actuator` (same scenario FILE and --set overrides) at every point of a parameter\n"
            "study. KEY is any scenario key below (bearing.R, servo.Omega2, solver.method, ...). SPEC:\n"
            "  v1,v2,...        the listed values (numbers, or words for keys such as solver.method)\n"
@@ -49,7 +50,12 @@ void hdd_cmd_sweep_help(void)
            "a list-valued key takes one value per point), and the metrics are rpe_pp_nm, nrpe_3sigma_nm,\n"
            "total_3sigma_nm, the same in %% of the track (_pct), nrpe_3sigma_pred_nm, gain_margin_db,\n"
            "phase_margin_deg, crossover_hz, peak_sensitivity_db, stable (default plots nrpe_3sigma_nm,rpe_pp_nm);\n"
-           "an unstable closed loop is a failed point (status unstable).\n"
+           "an unstable closed loop is a failed point (status unstable). --models all runs every case of the\n"
+           "servo's model family at each point (`hddyn servo --models all`): the metrics are then the mean and\n"
+           "worst over the cases (rpe_pp_nm_mean, rpe_pp_nm_worst, nrpe_3sigma_nm_mean/_worst,\n"
+           "total_3sigma_nm_mean/_worst, the same in %% of the track, nrpe_3sigma_pred_nm_mean/_worst),\n"
+           "gain_margin_db_worst, phase_margin_deg_worst, peak_sensitivity_db_worst, stable, nrpe_worst_case,\n"
+           "cases (default plots nrpe_3sigma_nm_worst,rpe_pp_nm_worst); one unstable case fails the point.\n"
            "exit codes: 0 every point ran, 1 a point failed or the sweep was interrupted (resume it),\n"
            "2 bad usage or input.\n\n"
            "scenario keys:\n");
@@ -103,6 +109,7 @@ typedef struct sweep_args {
     size_t samples;
     unsigned long long seed;
     int threads, resume;
+    hdd_servo_models models; /* --models (a servo FILE only) */
     double sync_interval;
     const char *dir;
 } sweep_args;
@@ -122,8 +129,8 @@ static int parse_uint(const char *opt, const char *v, unsigned long long max, un
 
 static int parse_args(int argc, char **argv, sweep_args *a, hdd_error *err)
 {
-    static const char *const valued[] = {"--param", "--samples", "--seed",          "-j",
-                                         "--jobs",  "--plot",    "--sync-interval", NULL};
+    static const char *const valued[] = {"--param", "--samples", "--seed",          "-j",      "--jobs",
+                                         "--plot",  "--models",  "--sync-interval", NULL};
     static const char *const flags[] = {"--resume", NULL};
     memset(a, 0, sizeof *a);
     int code = hdd_cli_parse(argc, argv, valued, flags, &a->o);
@@ -159,6 +166,14 @@ static int parse_args(int argc, char **argv, sweep_args *a, hdd_error *err)
     if (!rc && (s = hdd_cli_opt(&a->o, "--sync-interval"))) {
         if (hdd_parse_real(s, &a->sync_interval) || a->sync_interval < 0)
             rc = hdd_error_set(err, HDD_EUSAGE, "--sync-interval", 0, "'%s' is not a number of seconds >= 0", s);
+    }
+    a->models = HDD_SERVO_MODELS_NOMINAL;
+    if (!rc && (s = hdd_cli_opt(&a->o, "--models"))) {
+        if (strcmp(s, "all") == 0) a->models = HDD_SERVO_MODELS_ALL;
+        else if (strcmp(s, "nominal") != 0)
+            rc = hdd_error_set(err, HDD_EUSAGE, "--models", 0, "'%s' is not nominal or all", s);
+        if (!rc && !(a->o.file && hdd_servo_sweep_is_servo_file(a->o.file)))
+            rc = hdd_error_set(err, HDD_EUSAGE, "--models", 0, "needs a servo FILE (one with a [plant] section)");
     }
     a->resume = hdd_cli_flag(&a->o, "--resume");
     a->dir = a->o.out_dir ? a->o.out_dir : "out/sweep";
@@ -231,6 +246,7 @@ static int run_sweep(const sweep_args *a, const hdd_sweep_comm *comm)
     int rc = a->o.file && hdd_servo_sweep_is_servo_file(a->o.file)
                  ? hdd_servo_sweep_create(a->o.file, a->o.sets, a->o.nsets, &servo, &err)
                  : hdd_sweep_job_create(a->o.file, a->o.sets, a->o.nsets, &jo, &job, &err);
+    if (!rc && servo) rc = hdd_servo_sweep_set_models(servo, a->models, &err);
     if (!rc && servo) {
         hdd_servo_sweep_target(servo, &st);
         rc = hdd_sweep_job_create_target(&st, &jo, &job, &err);

@@ -450,6 +450,14 @@ typedef struct hdd_servo_sweep hdd_servo_sweep;
 int hdd_servo_sweep_create(const char *file, const char *const *sets, size_t nsets, hdd_servo_sweep **out,
                            hdd_error *err);
 void hdd_servo_sweep_free(hdd_servo_sweep *s); /* accepts NULL */
+/* A point runs the nominal case (HDD_SERVO_MODELS_NOMINAL, the default) or every case of the family
+ * (HDD_SERVO_MODELS_ALL, as `hddyn servo --models all`): then the metrics are each budget figure's
+ * _mean and _worst over the cases (rpe_pp_nm_mean, rpe_pp_nm_worst, nrpe_3sigma_nm_*, total_3sigma_nm_*,
+ * the same in %TP, nrpe_3sigma_pred_nm_*), gain_margin_db_worst, phase_margin_deg_worst (the smallest),
+ * peak_sensitivity_db_worst (the largest), stable, nrpe_worst_case (1-based), cases; the base text
+ * gets a "models=all" line (a resumed sweep must match). Call before the model or the target is used.
+ * Returns 0, HDD_EINVAL, HDD_ENOMEM. */
+int hdd_servo_sweep_set_models(hdd_servo_sweep *s, hdd_servo_models models, hdd_error *err);
 /* The model (owned by s; its workers are thread-safe, one scenario each). */
 const struct hdd_sweep_model *hdd_servo_sweep_model(const hdd_servo_sweep *s);
 /* The canonical text of the base scenario (one "section.key=value" line per servo key). */

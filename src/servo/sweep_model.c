@@ -7,7 +7,9 @@
  * point's assignments are further --set's (a later --set of a key replaces the earlier one, so
  * the scenario after a point's sets equals a fresh one with the base sets followed by the
  * point's). A closed loop that is unstable (for the pivot plant: in contact) is a failed point
- * (HDD_EUNSTABLE), never a row of numbers. */
+ * (HDD_EUNSTABLE), never a row of numbers. With hdd_servo_sweep_set_models(HDD_SERVO_MODELS_ALL)
+ * a point is `hddyn servo FILE --models all --set ...`: every case of the family, the metrics their
+ * mean and worst (any unstable case fails the point, as the single run exits 1). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -47,7 +49,58 @@ static const hdd_sweep_metric servo_metrics[M_COUNT] = {
     [M_STABLE] = {"stable", HDD_METRIC_INT, NULL, 0},
 };
 
+/* With the family (hdd_servo_sweep_set_models HDD_SERVO_MODELS_ALL): every case of the point's job,
+ * their mean and worst as `hddyn servo --models all` gives them in summary.json (worst: the largest
+ * error; the smallest margins, the largest |S| peak). */
+enum {
+    A_RPE_NM_MEAN,
+    A_RPE_NM_WORST,
+    A_NRPE_NM_MEAN,
+    A_NRPE_NM_WORST,
+    A_TOTAL_NM_MEAN,
+    A_TOTAL_NM_WORST,
+    A_RPE_PCT_MEAN,
+    A_RPE_PCT_WORST,
+    A_NRPE_PCT_MEAN,
+    A_NRPE_PCT_WORST,
+    A_TOTAL_PCT_MEAN,
+    A_TOTAL_PCT_WORST,
+    A_PRED_NM_MEAN,
+    A_PRED_NM_WORST,
+    A_GM_WORST,
+    A_PM_WORST,
+    A_PEAK_S_WORST,
+    A_STABLE,
+    A_NRPE_WORST_CASE,
+    A_CASES,
+    A_COUNT
+};
+
+static const hdd_sweep_metric servo_metrics_all[A_COUNT] = {
+    [A_RPE_NM_MEAN] = {"rpe_pp_nm_mean", HDD_METRIC_REAL, NULL, 0},
+    [A_RPE_NM_WORST] = {"rpe_pp_nm_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_NRPE_NM_MEAN] = {"nrpe_3sigma_nm_mean", HDD_METRIC_REAL, NULL, 0},
+    [A_NRPE_NM_WORST] = {"nrpe_3sigma_nm_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_TOTAL_NM_MEAN] = {"total_3sigma_nm_mean", HDD_METRIC_REAL, NULL, 0},
+    [A_TOTAL_NM_WORST] = {"total_3sigma_nm_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_RPE_PCT_MEAN] = {"rpe_pp_pct_mean", HDD_METRIC_REAL, NULL, 0},
+    [A_RPE_PCT_WORST] = {"rpe_pp_pct_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_NRPE_PCT_MEAN] = {"nrpe_3sigma_pct_mean", HDD_METRIC_REAL, NULL, 0},
+    [A_NRPE_PCT_WORST] = {"nrpe_3sigma_pct_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_TOTAL_PCT_MEAN] = {"total_3sigma_pct_mean", HDD_METRIC_REAL, NULL, 0},
+    [A_TOTAL_PCT_WORST] = {"total_3sigma_pct_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_PRED_NM_MEAN] = {"nrpe_3sigma_pred_nm_mean", HDD_METRIC_REAL, NULL, 0},
+    [A_PRED_NM_WORST] = {"nrpe_3sigma_pred_nm_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_GM_WORST] = {"gain_margin_db_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_PM_WORST] = {"phase_margin_deg_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_PEAK_S_WORST] = {"peak_sensitivity_db_worst", HDD_METRIC_REAL, NULL, 0},
+    [A_STABLE] = {"stable", HDD_METRIC_INT, NULL, 0},
+    [A_NRPE_WORST_CASE] = {"nrpe_worst_case", HDD_METRIC_INT, NULL, 0},
+    [A_CASES] = {"cases", HDD_METRIC_INT, NULL, 0},
+};
+
 struct hdd_servo_sweep {
+    hdd_servo_models models;
     char *file; /* path (relative paths in the scenario resolve against it), or NULL */
     char **sets;
     size_t nsets;
@@ -123,6 +176,60 @@ static void fill_metrics(const hdd_servo_job *job, double *m)
     m[M_STABLE] = r->stable > 0 ? 1.0 : NAN; /* a nonlinear kind without a linear regime: unknown */
 }
 
+/* the mean and worst over the point's cases (sum in case order, as write.c's summary does) */
+static void fill_metrics_all(const hdd_servo_job *job, double *m)
+{
+    const double nm = 1e9 * job->unit_m, pct = 100.0 * job->unit_m / job->pitch;
+    const size_t nc = job->ncases;
+    double sum[4] = {0}, worst[4] = {-1, -1, -1, -1}, pred_sum = 0, pred_worst = -1;
+    double gm = INFINITY, pm = INFINITY, peak = -INFINITY;
+    size_t iw = 0;
+    int stable = 1, have_loop = 1;
+    for (size_t i = 0; i < nc; i++) {
+        const servo_case_result *r = &job->res[i];
+        const double v[4] = {pct * r->total.rpe_pp, pct * r->total.nrpe_3sigma, pct * r->total.pes_3sigma, 0};
+        for (int k = 0; k < 3; k++) {
+            sum[k] += v[k];
+            if (v[k] > worst[k]) {
+                worst[k] = v[k];
+                if (k == 1) iw = i;
+            }
+        }
+        if (r->stable <= 0) stable = 0;
+        const hdd_servo_loop *l = r->loop;
+        if (!l) {
+            have_loop = 0;
+            continue;
+        }
+        pred_sum += nm * l->nrpe3_lyap_total;
+        pred_worst = fmax(pred_worst, nm * l->nrpe3_lyap_total);
+        if (!isnan(l->margins->gm_db)) gm = fmin(gm, l->margins->gm_db);
+        if (!isnan(l->margins->pm_deg)) pm = fmin(pm, l->margins->pm_deg);
+        peak = fmax(peak, l->margins->peak_s_db);
+    }
+    const double to_nm = nm / pct; /* %TP -> nm */
+    m[A_RPE_PCT_MEAN] = sum[0] / (double)nc;
+    m[A_RPE_PCT_WORST] = worst[0];
+    m[A_NRPE_PCT_MEAN] = sum[1] / (double)nc;
+    m[A_NRPE_PCT_WORST] = worst[1];
+    m[A_TOTAL_PCT_MEAN] = sum[2] / (double)nc;
+    m[A_TOTAL_PCT_WORST] = worst[2];
+    m[A_RPE_NM_MEAN] = to_nm * m[A_RPE_PCT_MEAN];
+    m[A_RPE_NM_WORST] = to_nm * worst[0];
+    m[A_NRPE_NM_MEAN] = to_nm * m[A_NRPE_PCT_MEAN];
+    m[A_NRPE_NM_WORST] = to_nm * worst[1];
+    m[A_TOTAL_NM_MEAN] = to_nm * m[A_TOTAL_PCT_MEAN];
+    m[A_TOTAL_NM_WORST] = to_nm * worst[2];
+    m[A_PRED_NM_MEAN] = have_loop ? pred_sum / (double)nc : NAN;
+    m[A_PRED_NM_WORST] = have_loop ? pred_worst : NAN;
+    m[A_GM_WORST] = have_loop && isfinite(gm) ? gm : NAN;
+    m[A_PM_WORST] = have_loop && isfinite(pm) ? pm : NAN;
+    m[A_PEAK_S_WORST] = have_loop ? peak : NAN;
+    m[A_STABLE] = stable ? 1.0 : NAN;
+    m[A_NRPE_WORST_CASE] = (double)(job->res[iw].cs.index + 1);
+    m[A_CASES] = (double)nc;
+}
+
 static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_error *err)
 {
     servo_worker *k = w;
@@ -131,9 +238,12 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
         if (rc) return rc;
     }
     hdd_servo_job *job = NULL;
-    int rc = hdd_servo_job_create(k->sc, HDD_SERVO_MODELS_NOMINAL, &job, err);
+    int rc = hdd_servo_job_create(k->sc, k->s->models, &job, err);
     if (!rc) rc = hdd_servo_job_run(job, 1, err); /* the sweep runs points in parallel, a point on one thread */
-    if (!rc) fill_metrics(job, m);
+    if (!rc) {
+        if (k->s->models == HDD_SERVO_MODELS_ALL) fill_metrics_all(job, m);
+        else fill_metrics(job, m);
+    }
     hdd_servo_job_free(job);
     return rc;
 }
@@ -203,6 +313,31 @@ void hdd_servo_sweep_free(hdd_servo_sweep *s)
     hdd_free(s);
 }
 
+int hdd_servo_sweep_set_models(hdd_servo_sweep *s, hdd_servo_models models, hdd_error *err)
+{
+    if (models != HDD_SERVO_MODELS_NOMINAL && models != HDD_SERVO_MODELS_ALL)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "servo sweep: models must be nominal or all");
+    if (models == s->models) return HDD_OK;
+    static const char tag[] = "models=all\n"; /* in the base text: a sweep's identity for --resume */
+    size_t len = strlen(s->base);
+    if (models == HDD_SERVO_MODELS_ALL) {
+        char *b = hdd_malloc(len + sizeof tag);
+        if (!b) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        memcpy(b, s->base, len);
+        memcpy(b + len, tag, sizeof tag);
+        hdd_free(s->base);
+        s->base = b;
+        s->model.metrics = servo_metrics_all;
+        s->model.nmetrics = A_COUNT;
+    } else {
+        s->base[len - (sizeof tag - 1)] = '\0';
+        s->model.metrics = servo_metrics;
+        s->model.nmetrics = M_COUNT;
+    }
+    s->models = models;
+    return HDD_OK;
+}
+
 const struct hdd_sweep_model *hdd_servo_sweep_model(const hdd_servo_sweep *s) { return &s->model; }
 const char *hdd_servo_sweep_base(const hdd_servo_sweep *s) { return s->base; }
 
@@ -269,7 +404,7 @@ void hdd_servo_sweep_target(const hdd_servo_sweep *s, struct hdd_sweep_target *t
     t->keys = hdd_servo_keys;
     t->nkeys = hdd_servo_nkeys;
     t->base = s->base;
-    t->default_plots = "nrpe_3sigma_nm,rpe_pp_nm";
+    t->default_plots = s->models == HDD_SERVO_MODELS_ALL ? "nrpe_3sigma_nm_worst,rpe_pp_nm_worst" : "nrpe_3sigma_nm,rpe_pp_nm";
     t->check = target_check;
     t->check_ctx = s;
 }

@@ -5,7 +5,9 @@
 # digits margins.csv and summary.json print); the notch moved off the coupled 939 Hz mode leaves the loop in contact unstable: those
 # points fail (status "unstable", no numbers, exit 1), as the single run exits 1; a list-valued key
 # (notch.freq_hz) takes one value per point; a point the servo refuses (a notch above the Nyquist
-# frequency) stops the sweep before anything runs (exit 2, nothing written).
+# frequency) stops the sweep before anything runs (exit 2, nothing written). With --models all on
+# the IEEJ benchmark (30 cases a point) the mean and worst columns equal the single
+# `hddyn servo FILE --models all --set ...` runs.
 source "$(dirname "$0")/lib/common.bash"
 INI="$SRC/examples/servo/thesis.ini"
 REV=12
@@ -61,6 +63,62 @@ for row in rows:
     print('ok: r = %s: NRPE 3 sigma %s nm, RPE p-p %s nm, PM %s deg, equal to hddyn servo --set' %
           (row['pivot.r'], row['nrpe_3sigma_nm'], row['rpe_pp_nm'], row['phase_margin_deg']))
 PYEOF
+# --models all: every case of the IEEJ benchmark's 30-model family at each point; the mean and
+# worst columns equal `hddyn servo FILE --models all --set ...` (summary.json's mean and worst: 9
+# digits; margins.csv's 30 rows: the budget to round-off, the smallest margins and the largest
+# |S| peak to its 6 digits)
+IEEJ="$SRC/examples/servo/ieej_v1.ini"
+IREV=10 KPS="3.744882e9,3.3e9" ISETS=""
+memcheck && IREV=4 KPS="3.744882e9" ISETS="--set servo.nrpe_spectral_points=0"
+"$HDDYN" sweep "$IEEJ" --models all --set servo.revolutions=$IREV $ISETS --param plant.kp=$KPS -j 2 --plot none \
+  --out "$T/swa" > "$T/swa.txt" 2> "$T/swa.err" && ok "sweep --models all" || fail "sweep --models all: $(cat "$T/swa.err")"
+for kp in ${KPS//,/ }; do
+  "$HDDYN" servo "$IEEJ" --models all -j 2 --set servo.revolutions=$IREV $ISETS --set plant.kp=$kp --set output.plots=none \
+    --set output.pes_csv=false --out "$T/sa_$kp" > /dev/null 2>&1 || fail "single --models all run kp=$kp"
+done
+python3 - "$T" "$KPS" <<'PYEOF' || fail "results.csv (--models all) against the single runs"
+import csv, json, sys
+d, kps = sys.argv[1], sys.argv[2].split(',')
+rows = list(csv.DictReader(open(d + '/swa/results.csv')))
+assert len(rows) == len(kps), (len(rows), kps)
+want = ['point', 'plant.kp'] + [m + s for m in ('rpe_pp_nm', 'nrpe_3sigma_nm', 'total_3sigma_nm', 'rpe_pp_pct',
+        'nrpe_3sigma_pct', 'total_3sigma_pct', 'nrpe_3sigma_pred_nm') for s in ('_mean', '_worst')] + \
+       ['gain_margin_db_worst', 'phase_margin_deg_worst', 'peak_sensitivity_db_worst', 'stable', 'nrpe_worst_case',
+        'cases', 'status']
+assert list(rows[0].keys()) == want, list(rows[0].keys())
+for row, kp in zip(rows, kps):
+    assert row['status'] == 'ok' and row['stable'] == '1' and row['cases'] == '30', row
+    assert abs(float(row['plant.kp']) / float(kp) - 1) < 1e-15, (row['plant.kp'], kp)
+    s = d + '/sa_' + kp
+    j = json.load(open(s + '/summary.json'))
+    pitch_nm = 1e9 * j['track_pitch_m']
+    for col, key in (('rpe_pp', 'rpe_pp_pct'), ('nrpe_3sigma', 'nrpe_3sigma_pct'), ('total_3sigma', 'pes_3sigma_pct')):
+        for stat in ('mean', 'worst'):
+            a, c = float(row[col + '_pct_' + stat]), j[key][stat]
+            assert abs(a - c) <= 1e-8 * abs(c), (col, stat, a, c)
+            a = float(row[col + '_nm_' + stat])
+            assert abs(a - c * pitch_nm / 100) <= 1e-8 * abs(a), (col, stat, 'nm', a, c)
+    assert int(row['nrpe_worst_case']) == j['nrpe_3sigma_pct']['worst_case'], row
+    m = list(csv.DictReader(open(s + '/margins.csv')))
+    assert len(m) == 30
+    for col, f in (('gain_margin_db_worst', min), ('phase_margin_deg_worst', min), ('peak_sensitivity_db_worst', max)):
+        c = f(float(r[col[:-6]]) for r in m)
+        assert abs(float(row[col]) - c) <= 5e-6 * abs(c), (col, row[col], c)
+    # the budget per case: margins.csv's %TP columns give the mean and worst again
+    for col in ('rpe_pp_pct', 'nrpe_3sigma_pct'):
+        v = [float(r[col]) for r in m]
+        assert abs(float(row[col + '_mean']) - sum(v) / 30) <= 1e-12 * max(v), col
+        assert abs(float(row[col + '_worst']) - max(v)) <= 1e-12 * max(v), col
+    pred = float(row['nrpe_3sigma_pred_nm_mean'])
+    assert pred > 0 and float(row['nrpe_3sigma_pred_nm_worst']) >= pred, row
+    print('ok: --models all, kp = %s: NRPE 3 sigma mean %s worst %s %%TP (case %s), RPE p-p worst %s %%TP, '
+          'GM worst %s dB: equal to hddyn servo --models all --set' % (row['plant.kp'], row['nrpe_3sigma_pct_mean'],
+          row['nrpe_3sigma_pct_worst'], row['nrpe_worst_case'], row['rpe_pp_pct_worst'], row['gain_margin_db_worst']))
+PYEOF
+expect_bad "--models all on an actuator scenario" "--models: needs a servo FILE" -- \
+  "$HDDYN" sweep --models all --param bearing.R=0.01,0.02 --out "$T/out_bad"
+expect_bad "--models with a bad word" "--models: 'some' is not nominal or all" -- \
+  "$HDDYN" sweep "$IEEJ" --models some --param plant.kp=3e9 --out "$T/out_bad"
 expect_bad "a notch above the Nyquist frequency" "point 1 (notch.freq_hz=12000)" -- \
   "$HDDYN" sweep "$INI" --set servo.revolutions=$REV --param notch.freq_hz=939,12000 --out "$T/out_bad"
 expect_bad "an actuator key on a servo scenario" "unknown scenario key 'bearing.R'" -- \
