@@ -141,7 +141,18 @@ void hdd_servo_job_loop_json(const hdd_servo_job *job, int free_regime, FILE *f)
     else fprintf(f, "%.9g", 100 * l->nrpe3_spec_total / pitch_units);
     for (int s = 1; s < HDD_SERVO_NSRC; s++)
         fprintf(f, ", \"%s\": %.9g", hdd_servo_source_name((hdd_servo_source)s), 100 * l->nrpe3_lyap[s] / pitch_units);
-    fprintf(f, "}}");
+    fprintf(f, ", \"random_inputs\": %s}}", strcmp(hdd_servo_job_nrpe_origin(job), "random") == 0 ? "true" : "false");
+}
+
+const char *hdd_servo_job_nrpe_origin(const hdd_servo_job *job)
+{
+    const hdd_servo_dist *d = &job->dist;
+    int random = d->force_asd > 0 || d->noise_sigma > 0;
+    for (size_t k = 0; k < d->nflutter; k++)
+        if (d->flutter[k].asd > 0) random = 1;
+    if (random) return "random";
+    if (job->plant.ops == &hdd_servo_pivot_ops && job->pivot.params.r > 0) return "clearance";
+    return "none";
 }
 
 /* One line per regime of the PES case: the summary margins, the lowest gain crossover, the peak
@@ -165,8 +176,21 @@ static void print_loop(const char *what, const hdd_servo_loop *l, FILE *f)
 static void print_prediction(const hdd_servo_job *job, const servo_case_result *r, FILE *f)
 {
     const hdd_servo_loop *l = r->loop;
-    if (!l || !l->stable || !(l->nrpe3_lyap_total > 0)) return;
     double to_pct = 100 * job->unit_m / job->pitch;
+    const char *origin = hdd_servo_job_nrpe_origin(job);
+    if (l && l->stable && strcmp(origin, "random") != 0) {
+        /* no random input: the prediction is 0 by construction; say what the simulated NRPE is */
+        fprintf(f,
+                "  NRPE 3 sigma predicted from the disturbance spectra: 0 (no random disturbance: force, flutter and "
+                "sensor noise are off); simulated %.4g nm (%.4f %%TP): %s\n",
+                1e9 * job->unit_m * r->total.nrpe_3sigma, to_pct * r->total.nrpe_3sigma,
+                strcmp(origin, "clearance") == 0
+                    ? "the motion of the pivot in its clearance, whose contacts do not repeat from one revolution to "
+                      "the next (deterministic, not noise; the linear prediction does not describe it)"
+                    : "the remainder of the transient after the skipped time (deterministic, not noise)");
+        return;
+    }
+    if (!l || !l->stable || !(l->nrpe3_lyap_total > 0)) return;
     fprintf(f, "  NRPE 3 sigma predicted from the disturbance spectra and |S|^2%s: %.4f %%TP (Lyapunov)",
             job->plant.linear ? "" : " (loop in contact)", to_pct * l->nrpe3_lyap_total);
     if (!isnan(l->nrpe3_spec_total)) fprintf(f, ", %.4f %%TP (spectral)", to_pct * l->nrpe3_spec_total);

@@ -70,4 +70,12 @@ int hdd_servo_job_loop_write(const hdd_servo_job *job, hdd_outset *os, hdd_error
 void hdd_servo_job_loop_json(const hdd_servo_job *job, int free_regime, FILE *f);
 void hdd_servo_job_loop_print(const hdd_servo_job *job, FILE *f);
 
+/* What the simulated NRPE consists of (loop_job.c), for the summary beside the predicted one:
+ * "random" (a random disturbance is on: force, flutter or sensor noise; the frequency-domain
+ * prediction describes it), "clearance" (none is on and the pivot has a clearance r > 0: the NRPE is
+ * the motion of the pivot's contacts that does not repeat from one revolution to the next, which the
+ * linear prediction, 0, does not describe), "none" (none is on and the plant is linear: what remains
+ * is the transient after the skipped time). */
+const char *hdd_servo_job_nrpe_origin(const hdd_servo_job *job);
+
 #endif

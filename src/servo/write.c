@@ -263,6 +263,17 @@ static int write_summary(const hdd_servo_job *job, hdd_outset *os, hdd_error *er
             r->cs.model, r->cs.loopgain, r->stable > 0 ? "true" : (r->stable == 0 ? "false" : "null"));
     fprintf(f, "    \"rpe_pp_nm\": %.9g, \"nrpe_3sigma_nm\": %.9g, \"tpe_pp_nm\": %.9g,\n", nm(job, r->total.rpe_pp),
             nm(job, r->total.nrpe_3sigma), nm(job, r->total.tpe_pp));
+    /* what the simulated NRPE is (the prediction in "margins" covers the random inputs only) */
+    const char *origin = hdd_servo_job_nrpe_origin(job);
+    fprintf(f, "    \"nrpe_origin\": \"%s\", \"nrpe_note\": \"%s\",\n", origin,
+            strcmp(origin, "random") == 0
+                ? "random disturbances (force, flutter, sensor noise): margins.nrpe_3sigma_pred_pct predicts them"
+                : strcmp(origin, "clearance") == 0
+                      ? "no random disturbance is on, so the predicted NRPE is 0; the simulated NRPE is the motion of "
+                        "the pivot in its clearance, whose contacts do not repeat from one revolution to the next "
+                        "(deterministic, not noise; the linear prediction does not describe it)"
+                      : "no random disturbance is on, so the predicted NRPE is 0; the simulated NRPE is the remainder "
+                        "of the transient after the skipped time");
     fprintf(f, "    \"contributions\": ");
     if (r->have_parts) {
         fprintf(f, "{");

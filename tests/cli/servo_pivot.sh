@@ -139,6 +139,30 @@ for r in 0 1e-9 1e-8 3e-8 1e-7; do
   prev=$cur
 done
 ok "NRPE 3 sigma increases with r, PES 3 sigma from r = 1e-9 m on"
+# no random disturbance in the thesis scenario: the predicted NRPE is 0 and the summary says what
+# the simulated NRPE is instead (the clearance's contacts; at r = 0 the transient's remainder),
+# the printed report too; the same run with sensor noise on is "random" and predicted
+python3 - "$T" <<'PYEOF' || fail "NRPE origin in summary.json"
+import json, sys
+d = sys.argv[1]
+for r, want in (('0', 'none'), ('1e-8', 'clearance'), ('1e-7', 'clearance')):
+    j = json.load(open('%s/r_%s/summary.json' % (d, r)))
+    pc, pred = j['pes_case'], j['margins']['nrpe_3sigma_pred_pct']
+    assert pc['nrpe_origin'] == want and 'predicted NRPE is 0' in pc['nrpe_note'], (r, pc)
+    assert pred['random_inputs'] is False and pred['lyapunov'] == 0, (r, pred)
+# the contacts, not the transient: the NRPE with clearance is far above the r = 0 remainder
+n0 = json.load(open(d + '/r_0/summary.json'))['pes_case']['nrpe_3sigma_nm']
+n8 = json.load(open(d + '/r_1e-8/summary.json'))['pes_case']['nrpe_3sigma_nm']
+assert n8 > 20 * n0, (n0, n8)
+print('ok: no random disturbance: nrpe_origin none (r = 0, %.3g nm) / clearance (r = 1e-8, %.3g nm), prediction 0' % (n0, n8))
+PYEOF
+"$HDDYN" servo --set servo.revolutions=$REV "${Q[@]}" --out "$T/pr" > "$T/pr.txt" 2>&1 || fail "default run, printed"
+grep -q "predicted from the disturbance spectra: 0 (no random disturbance" "$T/pr.txt" \
+  && grep -q "the motion of the pivot in its clearance" "$T/pr.txt" && ok "the printed summary says why the prediction is 0" \
+  || fail "printed summary: $(tail -3 "$T/pr.txt")"
+"$HDDYN" servo --set servo.revolutions=$REV --set noise.sigma=1e-9 "${Q[@]}" --out "$T/pn" > /dev/null 2>&1 || fail "noise run"
+[ "$(json_get "$T/pn/summary.json" "j['pes_case']['nrpe_origin'] == 'random' and j['margins']['nrpe_3sigma_pred_pct']['random_inputs'] and j['margins']['nrpe_3sigma_pred_pct']['lyapunov'] > 0")" = True ] \
+  && ok "with sensor noise on: nrpe_origin random, a prediction > 0" || fail "noise run origin: $(json_get "$T/pn/summary.json" "j['pes_case']")"
 
 # 4. bad [pivot] input
 bad() { # name, needle, ini text
