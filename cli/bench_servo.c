@@ -10,8 +10,14 @@
  *    ratio to hddyn's per case, and the largest difference of the two PES sequences relative to
  *    the PES's largest value (the peer discretises the whole plant at once with scipy's expm, so
  *    the two agree to round-off);
- *  - with the clearance on (the pivot plant of the thesis's actuator, bench_pivot.c): the cost per
- *    sample and per contact transition.
+ *  - the whole per-case analysis of `hddyn servo --models all` (hdd_servo_job_run, no files: the
+ *    total run, each disturbance's run, the closed-loop poles, the frequency domain), 30 cases on 2
+ *    threads (wall clock and CPU), best and median of 3 (--quick: 1);
+ *  - the frequency domain alone, per case on 1 thread (hdd_servo_loop_create: the lifted loop, its
+ *    poles, every crossover on the 20000-point grid refined by Brent, the |S| peak, the Lyapunov
+ *    NRPE and the spectral cross-check on 8193 frequencies), with and without the cross-check;
+ *  - with the clearance on (the pivot plant of the thesis's actuator, bench_pivot.c): each run's
+ *    samples, contact transitions and CPU, and the fit of the cost per sample and per transition.
  * Timings are never asserted: tests/cli/servo_bench.sh checks that the figures are written.
  * Results in OUT/servo/bench_servo.json. */
 #define _DEFAULT_SOURCE
@@ -25,6 +31,7 @@
 #include <unistd.h>
 
 #include "hddyn/servo.h"
+#include "hddyn/servo_loop.h"
 
 #define REPS 3
 
@@ -147,6 +154,45 @@ static int run_peer(const char *script, const char *tmpdir, const hdd_servo_job 
     return rc;
 }
 
+/* The whole `hddyn servo --models all` analysis (without its files) of a fresh job on `threads`
+ * threads: *wall and *cpu seconds of hdd_servo_job_run. 0 ok. */
+static int run_full(const hdd_scenario *sc, int threads, double *wall, double *cpu, hdd_error *err)
+{
+    hdd_servo_job *job = NULL;
+    int rc = hdd_servo_job_create(sc, HDD_SERVO_MODELS_ALL, &job, err);
+    if (rc) return rc;
+    double w = hdd_cli_clock_s(CLOCK_MONOTONIC), c = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    rc = hdd_servo_job_run(job, threads, err);
+    *wall = hdd_cli_clock_s(CLOCK_MONOTONIC) - w;
+    *cpu = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - c;
+    hdd_servo_job_free(job);
+    return rc;
+}
+
+/* The frequency-domain analysis of every case on this thread (servo_loop.h), the spectral
+ * cross-check on (no_spectral 0) or off: CPU seconds per case into *per_case. 0 ok. */
+static int run_fd(const hdd_servo_job *job, size_t ncases, int no_spectral, double *per_case, hdd_error *err)
+{
+    const hdd_servo_plant *p = hdd_servo_job_plant(job);
+    hdd_servo_loop_opts o = {0};
+    o.no_spectral = no_spectral;
+    double c = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    for (size_t i = 0; i < ncases; i++) {
+        hdd_dlti *pc = NULL;
+        hdd_servo_loop *l = NULL;
+        double lg;
+        int rc = hdd_servo_loop_modal_plant(&p->modal, i, &pc, &lg, err);
+        if (!rc)
+            rc = hdd_servo_loop_create(pc, p->modal.delay_s, lg, hdd_servo_job_controller(job), hdd_servo_job_timing(job),
+                                       hdd_servo_job_dist(job), &o, &l, err);
+        hdd_servo_loop_free(l);
+        hdd_dlti_free(pc);
+        if (rc) return rc;
+    }
+    *per_case = (hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - c) / (double)ncases;
+    return HDD_OK;
+}
+
 int hdd_bench_servo(const char *out_dir, int quick)
 {
     hdd_error err;
@@ -228,6 +274,25 @@ int hdd_bench_servo(const char *out_dir, int quick)
     printf("  budget: NRPE 3 sigma mean %.4f worst %.4f %%TP, RPE p-p mean %.4f worst %.4f %%TP\n", nr_mean, nr_worst,
            rp_mean, rp_worst);
 
+    /* the whole per-case analysis of `hddyn servo --models all`, and its frequency domain alone */
+    double fwall[REPS], fcpu[REPS];
+    for (int r = 0; r < reps; r++)
+        if (run_full(sc, 2, &fwall[r], &fcpu[r], &err)) goto fail;
+    sort(fwall, reps);
+    sort(fcpu, reps);
+    double fd_ms = NAN, fd0_ms = NAN;
+    if (run_fd(job, ncases, 0, &fd_ms, &err) || run_fd(job, ncases, 1, &fd0_ms, &err)) goto fail;
+    fd_ms *= 1e3;
+    fd0_ms *= 1e3;
+    printf("  hddyn servo --models all, 30 cases, 2 threads %8.4f s wall (best of %d; median %.4f), CPU %.4f s:\n"
+           "    per case the total run, each of the 4 disturbances' runs, the closed-loop poles and the\n"
+           "    frequency domain (no files written)\n",
+           fwall[0], reps, fwall[reps / 2], fcpu[0]);
+    printf("  frequency domain alone, 1 thread  %8.2f ms CPU per case (lifted loop, poles, margins on 20000\n"
+           "    points + Brent, |S| peak, Lyapunov NRPE, spectral NRPE on 8193 points); %.2f ms without the\n"
+           "    spectral cross-check (servo.nrpe_spectral_points = 0)\n",
+           fd_ms, fd0_ms);
+
     /* the peer, on case 1 */
     double peer_cpu = NAN, peer_diff = NAN, case1_cpu = NAN;
     if (have_peer) {
@@ -265,6 +330,15 @@ int hdd_bench_servo(const char *out_dir, int quick)
     size_t npr = 0;
     double piv_a = NAN, piv_b = NAN;
     if (hdd_bench_pivot_measure(quick, prow, &npr, &piv_a, &piv_b, &err)) goto fail;
+    printf("  pivot plant (thesis arm) under the PD law, the cost against the contact transitions:\n");
+    printf("    %-10s %10s %12s %12s %14s %16s\n", "r_m", "samples", "transitions", "cpu_s", "ns_per_sample",
+           "fit_cpu_s");
+    for (size_t i = 0; i < npr; i++) {
+        char fit[32] = "-"; /* the fit is over the runs with clearance */
+        if (prow[i].r_m > 0) snprintf(fit, sizeof fit, "%.4f", piv_a * prow[i].samples + piv_b * prow[i].transitions);
+        printf("    %-10.3g %10.0f %12.0f %12.4f %14.1f %16s\n", prow[i].r_m, prow[i].samples, prow[i].transitions,
+               prow[i].cpu_s, prow[i].ns_per_sample, fit);
+    }
     printf("  pivot plant (thesis arm), r = 0  %10.1f ns per sample (the linear plant)\n", prow[0].ns_per_sample);
     printf("  pivot plant with clearance       %10.1f ns per sample + %.1f ns per contact transition (fit over r = "
            "1e-10..1e-7 m; hddyn bench pivot)\n",
@@ -284,6 +358,11 @@ int hdd_bench_servo(const char *out_dir, int quick)
     fprintf(f, "  \"cases_2_threads_wall_s\": {\"best\": %.6g, \"median\": %.6g},\n", wall2[0], wall2_med);
     if (load0 >= 0 && load1 >= 0) fprintf(f, "  \"load_average\": [%.3g, %.3g],\n", load0, load1);
     else fprintf(f, "  \"load_average\": null,\n");
+    fprintf(f, "  \"servo_models_all_2_threads\": {\"wall_s\": {\"best\": %.6g, \"median\": %.6g}, \"cpu_s\": %.6g,\n"
+               "    \"contains\": \"per case: the total run, each disturbance's run, the closed-loop poles, the frequency domain\"},\n",
+            fwall[0], fwall[reps / 2], fcpu[0]);
+    fprintf(f, "  \"frequency_domain_ms_per_case\": {\"with_spectral\": %.6g, \"without_spectral\": %.6g},\n", fd_ms,
+            fd0_ms);
     fprintf(f, "  \"nrpe_3sigma_pct\": {\"mean\": %.9g, \"worst\": %.9g},\n", nr_mean, nr_worst);
     fprintf(f, "  \"rpe_pp_pct\": {\"mean\": %.9g, \"worst\": %.9g},\n", rp_mean, rp_worst);
     if (isfinite(peer_cpu)) {
@@ -298,9 +377,13 @@ int hdd_bench_servo(const char *out_dir, int quick)
     if (isfinite(peer_diff)) fprintf(f, "  \"peer_pes_rel_diff\": %.6g,\n", peer_diff);
     else fprintf(f, "  \"peer_pes_rel_diff\": null,\n");
     char pa[32], pb[32];
-    fprintf(f, "  \"pivot\": {\"linear_ns_per_sample\": %.6g, \"ns_per_sample\": %s, \"ns_per_transition\": %s}\n}\n",
+    fprintf(f, "  \"pivot\": {\"linear_ns_per_sample\": %.6g, \"ns_per_sample\": %s, \"ns_per_transition\": %s,\n    \"runs\": [",
             prow[0].ns_per_sample, hdd_cli_figure(pa, sizeof pa, "%.6g", 1e9 * piv_a, 1),
             hdd_cli_figure(pb, sizeof pb, "%.6g", 1e9 * piv_b, 1));
+    for (size_t i = 0; i < npr; i++)
+        fprintf(f, "%s{\"r_m\": %.6g, \"samples\": %.0f, \"transitions\": %.0f, \"cpu_s\": %.6g}", i ? ", " : "",
+                prow[i].r_m, prow[i].samples, prow[i].transitions, prow[i].cpu_s);
+    fprintf(f, "]}\n}\n");
     if (hdd_outset_commit(os, &err)) goto fail;
     printf("  results in %s/\n", dir);
     code = 0;
