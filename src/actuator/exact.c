@@ -30,6 +30,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/event_root.h"
 #include "internal.h"
 
 enum { K = HDD_ACT_TAYLOR, NP = HDD_ACT_NP };
@@ -266,110 +267,10 @@ ACT_INLINE void series_y(const series *s, int order, double x, double *y, double
     }
 }
 
-/* Violation of one boundary: v = sg (Y_p - bnd) > 0 means the state left its regime. */
-typedef struct bound {
-    double sg, bnd;
-} bound;
-
-ACT_INLINE void vfun(const series *s, const bound *b, int order, double x, double *v, double *v1)
+/* hdd_event_yfun over this file's series (event_root.h); inlined into the search. */
+ACT_INLINE void series_yfun(const void *ctx, int order, double x, double *y, double *y1)
 {
-    double y, y1;
-    series_y(s, order, x, &y, &y1);
-    if (order == 0) {
-        *v = b->sg * (y - b->bnd);
-        *v1 = b->sg * y1;
-    } else { /* the derivative and its derivative */
-        *v = b->sg * y;
-        *v1 = b->sg * y1;
-    }
-}
-
-/* Root of f (order 0: v, 1: v') in [lo, hi] with f(lo) <= 0 < f(hi) for `up`, or the reverse.
- * Safeguarded Newton (bisection when a Newton step leaves the bracket) until the step is below
- * 2 ulp; the point returned is on the f > 0 side (for `up`), so that the located event is never
- * short of the crossing. */
-ACT_INLINE double bracket_root(const series *s, const bound *b, int order, double lo, double hi, int up, double flo,
-                           double fhi)
-{
-    const double eps = 2.220446049250313e-16;
-    /* start at the secant point of the bracket when its end values are known (most crossings
-     * are transversal: Newton then needs two or three steps) */
-    double x = 0.5 * (lo + hi);
-    if (isfinite(flo) && isfinite(fhi) && flo != fhi) {
-        double xs = lo + (hi - lo) * flo / (flo - fhi);
-        if (xs > lo && xs < hi) x = xs;
-    }
-    for (int it = 0; it < 100; it++) {
-        double f, f1;
-        vfun(s, b, order, x, &f, &f1);
-        if (!up) f = -f, f1 = -f1;
-        if (f == 0) return x;
-        if (f > 0) hi = x;
-        else lo = x;
-        double xn = (f1 != 0) ? x - f / f1 : 0.5 * (lo + hi);
-        if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
-        if (fabs(xn - x) <= 2.0 * eps || hi - lo <= 2.0 * eps) { /* x in [0, 1]: 2 ulp of 1 */
-            if (f > 0) return x; /* converged, and already beyond the crossing */
-            x = xn;
-            break;
-        }
-        x = xn;
-    }
-    /* step onto the f > 0 side within a few ulp, else the bracket end */
-    for (int k = 0; k < 8; k++) {
-        double f, f1;
-        vfun(s, b, order, x, &f, &f1);
-        if (!up) f = -f;
-        if (f >= 0) return x;
-        x = nextafter(x, 2.0);
-        if (x > hi) break;
-    }
-    return hi;
-}
-
-/* First x in [0, xe] at which boundary b is violated, or -1. */
-static double first_violation(const series *s, const bound *b)
-{
-    const double xe = s->xe;
-    double va, da, vb, db;
-    vfun(s, b, 0, 0.0, &va, &da);
-    if (va > 0 && da >= 0) return 0.0; /* already outside and not coming back: switch now */
-    vfun(s, b, 0, xe, &vb, &db);
-    double xm = -1, vm = 0, dm;
-    if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
-        xm = bracket_root(s, b, 1, 0.0, xe, da < 0, da, db); /* root of v' */
-        vfun(s, b, 0, xm, &vm, &dm);
-    }
-    if (xm >= 0 && da > 0) { /* maximum inside */
-        if (vm > 0) return va <= 0 ? bracket_root(s, b, 0, 0.0, xm, 1, va, vm) : 0.0;
-        return -1;
-    }
-    if (vb <= 0) return -1;
-    if (xm >= 0) { /* minimum inside, violated at the end */
-        if (vm <= 0) return bracket_root(s, b, 0, xm, xe, 1, vm, vb);
-        return 0.0;
-    }
-    if (va <= 0) return bracket_root(s, b, 0, 0.0, xe, 1, va, vb);
-    /* outside at the start but moving in (rounding at the boundary) and outside at the end:
-     * look for the dip inside by sampling */
-    for (int j = 1; j < 64; j++) {
-        double x = j / 64.0 * xe, v, d;
-        vfun(s, b, 0, x, &v, &d);
-        if (v <= 0) return bracket_root(s, b, 0, x, xe, 1, v, vb);
-    }
-    return 0.0;
-}
-
-/* Boundaries of a regime. */
-static int bounds_of(int side, double R, bound out[2])
-{
-    if (side == 0) {
-        out[0] = (bound){1.0, R};
-        out[1] = (bound){-1.0, -R};
-        return 2;
-    }
-    out[0] = side > 0 ? (bound){-1.0, R} : (bound){1.0, -R};
-    return 1;
+    series_y(ctx, order, x, y, y1);
 }
 
 /* The two-end test of a regime in the form the step loop uses: a sub-step from (ya, da) to
@@ -420,11 +321,11 @@ static int substep_events(exact_state *es, double tau_a, double sn, double cs, d
     for (;;) {
         const int q = *side + 1;
         series_build(pl, es->rb[q], q, w, xe, &s);
-        bound b[2];
-        int nb = bounds_of(*side, R, b), jb = -1;
+        hdd_event_bound b[2];
+        int nb = hdd_event_bounds(*side, R, b), jb = -1;
         double xbest = 2.0;
         for (int j = 0; j < nb; j++) {
-            double x = first_violation(&s, &b[j]);
+            double x = hdd_event_first_violation(series_yfun, &s, &b[j], s.xe);
             if (x >= 0 && x < xbest) {
                 xbest = x;
                 jb = j;

@@ -15,6 +15,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/event_root.h"
 #include "pivot_internal.h"
 
 int hdd_servo_pivot_work_create(const hdd_servo_pivot_plan *pl, hdd_servo_pivot_work **out, hdd_error *err)
@@ -97,104 +98,17 @@ static void series_y(const series *s, int order, double x, double *f, double *f1
     else *f = b, *f1 = 2.0 * c;
 }
 
-typedef struct bound {
-    double sg, bnd;
-} bound;
-
-static void vfun(const series *s, const bound *b, int order, double x, double *v, double *v1)
+/* hdd_event_yfun over this file's series: the event search is the actuator's (event_root.h). */
+static inline void series_yfun(const void *ctx, int order, double x, double *y, double *y1)
 {
-    double y, y1;
-    series_y(s, order, x, &y, &y1);
-    *v = order == 0 ? b->sg * (y - b->bnd) : b->sg * y;
-    *v1 = b->sg * y1;
-}
-
-/* Root of f (order 0: v, 1: v') in [lo, hi], f(lo) <= 0 < f(hi) for `up`, or the reverse:
- * safeguarded Newton from the secant point until the step is below 2 ulp; returns a point on
- * the f > 0 side (for `up`), so that an event is never short of its crossing (exact.c). */
-static double bracket_root(const series *s, const bound *b, int order, double lo, double hi, int up, double flo,
-                           double fhi)
-{
-    const double eps = 2.220446049250313e-16;
-    double x = 0.5 * (lo + hi);
-    if (isfinite(flo) && isfinite(fhi) && flo != fhi) {
-        const double xs = lo + (hi - lo) * flo / (flo - fhi);
-        if (xs > lo && xs < hi) x = xs;
-    }
-    for (int it = 0; it < 100; it++) {
-        double f, f1;
-        vfun(s, b, order, x, &f, &f1);
-        if (!up) f = -f, f1 = -f1;
-        if (f == 0) return x;
-        if (f > 0) hi = x;
-        else lo = x;
-        double xn = (f1 != 0) ? x - f / f1 : 0.5 * (lo + hi);
-        if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
-        if (fabs(xn - x) <= 2.0 * eps || hi - lo <= 2.0 * eps) {
-            if (f > 0) return x;
-            x = xn;
-            break;
-        }
-        x = xn;
-    }
-    for (int k = 0; k < 8; k++) {
-        double f, f1;
-        vfun(s, b, order, x, &f, &f1);
-        if (!up) f = -f;
-        if (f >= 0) return x;
-        x = nextafter(x, 2.0);
-        if (x > hi) break;
-    }
-    return hi;
-}
-
-/* First xi in [0, xe] at which boundary b is violated, or -1 (exact.c's first_violation). */
-static double first_violation(const series *s, const bound *b)
-{
-    const double xe = s->xe;
-    double va, da, vb, db;
-    vfun(s, b, 0, 0.0, &va, &da);
-    if (va > 0 && da >= 0) return 0.0;
-    vfun(s, b, 0, xe, &vb, &db);
-    double xm = -1, vm = 0, dm;
-    if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
-        xm = bracket_root(s, b, 1, 0.0, xe, da < 0, da, db);
-        vfun(s, b, 0, xm, &vm, &dm);
-    }
-    if (xm >= 0 && da > 0) {
-        if (vm > 0) return va <= 0 ? bracket_root(s, b, 0, 0.0, xm, 1, va, vm) : 0.0;
-        return -1;
-    }
-    if (vb <= 0) return -1;
-    if (xm >= 0) {
-        if (vm <= 0) return bracket_root(s, b, 0, xm, xe, 1, vm, vb);
-        return 0.0;
-    }
-    if (va <= 0) return bracket_root(s, b, 0, 0.0, xe, 1, va, vb);
-    for (int j = 1; j < 64; j++) {
-        double x = j / 64.0 * xe, v, d;
-        vfun(s, b, 0, x, &v, &d);
-        if (v <= 0) return bracket_root(s, b, 0, x, xe, 1, v, vb);
-    }
-    return 0.0;
-}
-
-static int bounds_of(int side, double r, bound out[2])
-{
-    if (side == 0) {
-        out[0] = (bound){1.0, r};
-        out[1] = (bound){-1.0, -r};
-        return 2;
-    }
-    out[0] = side > 0 ? (bound){-1.0, r} : (bound){1.0, -r};
-    return 1;
+    series_y(ctx, order, x, y, y1);
 }
 
 /* Whether a sub-step from (ya, va) to (yb, vb) (y_p and its rate) may cross a boundary of side. */
 static int may_cross(int side, double r, double ya, double va, double yb, double vb)
 {
-    bound b[2];
-    const int nb = bounds_of(side, r, b);
+    hdd_event_bound b[2];
+    const int nb = hdd_event_bounds(side, r, b);
     for (int j = 0; j < nb; j++) {
         const double v0 = b[j].sg * (ya - b[j].bnd), v1 = b[j].sg * (yb - b[j].bnd);
         const double d0 = b[j].sg * va, d1 = b[j].sg * vb;
@@ -275,12 +189,12 @@ static int substep_events(hdd_servo_pivot_work *w, const sp_segment *sg, double 
             w->ycoef[k] = v;
         }
         series s = {w->ycoef, rg->nterms, 1.0 - off};
-        bound b[2];
-        const int nb = bounds_of(w->side, r, b);
+        hdd_event_bound b[2];
+        const int nb = hdd_event_bounds(w->side, r, b);
         int jb = -1;
         double xbest = 2.0;
         for (int j = 0; j < nb; j++) {
-            const double xi = first_violation(&s, &b[j]);
+            const double xi = hdd_event_first_violation(series_yfun, &s, &b[j], s.xe);
             if (xi >= 0 && xi < xbest) xbest = xi, jb = j;
         }
         if (jb < 0) {
