@@ -82,11 +82,15 @@ void hdd_uff_file_free(hdd_uff_file *f);
 /* 1 when the first non-blank line of buf is a UFF delimiter "-1". */
 int hdd_uff_sniff(const char *buf, size_t len);
 
-/* Initialises r for writing: blank text fields ("NONE" entity names as other tools write),
- * zero numbers, no arrays. */
-void hdd_uff58_init(hdd_uff58 *r);
-/* Frees r's arrays (not r). */
-void hdd_uff58_clear(hdd_uff58 *r);
+/* Makes a record to write (*out, freed with hdd_uff58_free): blank text fields ("NONE" entity
+ * names as other tools write), zero numbers, an even abscissa (set r->xmin, r->dx; or clear
+ * r->even and fill r->x), ordinate type ord_type (HDD_UFF_REAL_SINGLE .. HDD_UFF_COMPLEX_DOUBLE)
+ * and its n values zeroed: r->x and r->re of n, r->im of n for a complex type (NULL otherwise),
+ * owned by the record. Returns 0, HDD_EINVAL (an unknown ord_type), HDD_ENOMEM (*out NULL).
+ * The records of an hdd_uff_file belong to the file (hdd_uff_file_free). */
+int hdd_uff58_create(size_t n, int ord_type, hdd_uff58 **out, hdd_error *err);
+/* Frees the record and its arrays; NULL is allowed. */
+void hdd_uff58_free(hdd_uff58 *r);
 /* Writes r as one dataset (ASCII, or 58b when r->binary, in r->big_endian order) in
  * r->ord_type precision. Returns 0, HDD_EINVAL (bad field: type, direction, n 0) or HDD_EIO. */
 int hdd_uff58_write(FILE *f, const hdd_uff58 *r, hdd_error *err);

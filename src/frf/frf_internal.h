@@ -2,8 +2,19 @@
 #ifndef HDDYN_FRF_INTERNAL_H
 #define HDDYN_FRF_INTERNAL_H
 
+#include <stdio.h>
+
 #include "hddyn/frf.h"
 #include "hddyn/plot.h"
+#include "hddyn/uff.h"
+
+/* Opens an input file of the frf module (frfio.c): a UFF file (sniffed from its first 4 KiB)
+ * is read whole into *uff (hdd_uff_file_free), anything else is left open as *csv at its start
+ * (the caller closes it). Exactly one of them is set on 0; errors: HDD_EPARSE (cannot open,
+ * a bad UFF file), HDD_EIO, HDD_ENOMEM, HDD_ELIMIT (hdd_uff_read). */
+int frf_input_open(const char *path, FILE **csv, hdd_uff_file **uff, hdd_error *err);
+/* Frees n strings and their array (estimate.c); v may be NULL. */
+void frf_free_names(char **v, size_t n);
 
 
 /* Writes one line plot as stem.png and/or stem.svg into the output set. */

@@ -110,60 +110,44 @@ static int even_lines(const hdd_frf_set *set, double *dx)
 
 int hdd_frf_write_uff(FILE *f, const hdd_frf_set *set, int binary, int single, int big_endian, hdd_error *err)
 {
-    hdd_uff58 r;
+    hdd_uff58 *r = NULL;
+    int rc = hdd_uff58_create(set->nf, single ? HDD_UFF_COMPLEX_SINGLE : HDD_UFF_COMPLEX_DOUBLE, &r, err);
+    if (rc) return rc;
+    /* what every record shares: the frequency axis, the function type, the form on file */
     double dx;
-    int even = even_lines(set, &dx);
-    double *re = hdd_malloc(set->nf * sizeof(double)), *im = hdd_malloc(set->nf * sizeof(double));
-    if (!re || !im) {
-        hdd_free(re);
-        hdd_free(im);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    }
-    int rc = 0;
+    r->even = even_lines(set, &dx);
+    r->xmin = set->freq_hz[0];
+    r->dx = dx;
+    memcpy(r->x, set->freq_hz, set->nf * sizeof *r->x);
+    r->func_type = HDD_UFF_FRF;
+    if (set->exp_tau_s > 0) snprintf(r->id[3], sizeof r->id[3], "exp_window_tau_s=%.17g", set->exp_tau_s);
+    r->axis[0].spec_type = 18;
+    strcpy(r->axis[0].label, "Frequency");
+    strcpy(r->axis[0].units, "Hz");
+    r->axis[2].spec_type = 13;
+    r->binary = binary;
+    r->big_endian = big_endian;
     for (size_t i = 0; i < set->nref && !rc; i++)
         for (size_t o = 0; o < set->nresp && !rc; o++) {
-            hdd_uff58_init(&r);
             char a[36], b[36];
             hdd_frf_set_label(set, 0, o, a, sizeof a);
             hdd_frf_set_label(set, 1, i, b, sizeof b);
-            snprintf(r.id[0], sizeof r.id[0], "H_%s_%s", a, b);
-            snprintf(r.id[1], sizeof r.id[1], "hddyn frf: response %.24s, reference %.24s", set->resp_name[o],
+            snprintf(r->id[0], sizeof r->id[0], "H_%s_%s", a, b);
+            snprintf(r->id[1], sizeof r->id[1], "hddyn frf: response %.24s, reference %.24s", set->resp_name[o],
                      set->ref_name[i]);
-            snprintf(r.id[2], sizeof r.id[2], "NONE");
-            if (set->exp_tau_s > 0) snprintf(r.id[3], sizeof r.id[3], "exp_window_tau_s=%.17g", set->exp_tau_s);
-            r.func_type = HDD_UFF_FRF;
-            r.func_id = (long)(1 + o + set->nresp * i);
-            if (set->resp_has_dof[o]) {
-                r.rsp_node = set->resp_dof[o].node;
-                r.rsp_dir = set->resp_dof[o].dir;
-            }
-            if (set->ref_has_dof[i]) {
-                r.ref_node = set->ref_dof[i].node;
-                r.ref_dir = set->ref_dof[i].dir;
-            }
-            r.ord_type = single ? HDD_UFF_COMPLEX_SINGLE : HDD_UFF_COMPLEX_DOUBLE;
-            r.n = set->nf;
-            r.even = even;
-            r.xmin = set->freq_hz[0];
-            r.dx = dx;
-            r.axis[0].spec_type = 18;
-            strcpy(r.axis[0].label, "Frequency");
-            strcpy(r.axis[0].units, "Hz");
-            r.axis[2].spec_type = 13;
+            r->func_id = (long)(1 + o + set->nresp * i);
+            r->rsp_node = set->resp_has_dof[o] ? set->resp_dof[o].node : 0;
+            r->rsp_dir = set->resp_has_dof[o] ? set->resp_dof[o].dir : 0;
+            r->ref_node = set->ref_has_dof[i] ? set->ref_dof[i].node : 0;
+            r->ref_dir = set->ref_has_dof[i] ? set->ref_dof[i].dir : 0;
             for (size_t k = 0; k < set->nf; k++) {
                 size_t q = k + set->nf * (o + set->nresp * i);
-                re[k] = creal(set->H[q]);
-                im[k] = cimag(set->H[q]);
+                r->re[k] = creal(set->H[q]);
+                r->im[k] = cimag(set->H[q]);
             }
-            r.x = set->freq_hz;
-            r.re = re;
-            r.im = im;
-            r.binary = binary;
-            r.big_endian = big_endian;
-            rc = hdd_uff58_write(f, &r, err);
+            rc = hdd_uff58_write(f, r, err);
         }
-    hdd_free(re);
-    hdd_free(im);
+    hdd_uff58_free(r);
     return rc;
 }
 
@@ -204,209 +188,254 @@ typedef struct col {
     int o, i;
 } col;
 
-static int read_csv(const char *path, FILE *fp, hdd_frf_set **out, hdd_error *err)
+/* frf.csv as it is read: the header's columns, the rows so far, the labels met. */
+typedef struct csv_reader {
+    const char *path;
+    hdd_error *err;
+    char **resp, **ref; /* labels (owned), NULL until the header is read */
+    size_t nresp, nref, ncol, nrow, rcap;
+    col *cols;    /* per column (from 1) */
+    char **fld;   /* the fields of the current line (into it) */
+    double *rows; /* nrow x ncol, row-major */
+    int have_coh;
+    double tau;
+} csv_reader;
+
+static int csv_nomem(csv_reader *r)
 {
-    char *line = NULL;
-    size_t cap = 0;
-    long ln = 0;
-    int rc = 0;
-    char **resp = NULL, **ref = NULL;
-    size_t nresp = 0, nref = 0, ncol = 0, nrow = 0, rcap = 0;
-    col *cols = NULL;
-    double *rows = NULL;
-    char **fld = NULL;
+    return hdd_error_set(r->err, HDD_ENOMEM, NULL, 0, "out of memory");
+}
+
+/* The line without its leading and trailing white space (in place). */
+static char *trim_line(char *line)
+{
+    char *p = line;
+    while (isspace((unsigned char)*p))
+        p++;
+    size_t L = strlen(p);
+    while (L && isspace((unsigned char)p[L - 1]))
+        p[--L] = '\0';
+    return p;
+}
+
+/* A comment; "# exp_window_tau_s=V" before the header records the exponential window. */
+static int csv_comment(csv_reader *r, const char *p, long ln)
+{
+    const char *q = p + 1;
+    while (*q == ' ')
+        q++;
+    if (!r->ncol && strncmp(q, "exp_window_tau_s=", 17) == 0 && (hdd_parse_real(q + 17, &r->tau) || !(r->tau > 0)))
+        return hdd_error_set(r->err, HDD_EPARSE, r->path, ln, "exp_window_tau_s= wants a time constant > 0, got '%s'",
+                             q + 17);
+    return HDD_OK;
+}
+
+/* Splits line p at its commas into r->fld (trimmed); the first line fixes the column count. */
+static int csv_split(csv_reader *r, char *p, long ln)
+{
+    size_t n = 1;
+    for (char *q = p; *q; q++)
+        n += *q == ',';
+    if (!r->ncol) {
+        r->ncol = n;
+        r->cols = hdd_calloc(n, sizeof *r->cols);
+        r->fld = hdd_calloc(n, sizeof *r->fld);
+        if (!r->cols || !r->fld) return csv_nomem(r);
+    } else if (n != r->ncol) {
+        return hdd_error_set(r->err, HDD_EPARSE, r->path, ln, "%zu fields; the header has %zu", n, r->ncol);
+    }
+    size_t k = 0;
+    for (char *q = p;; k++) {
+        char *c = strchr(q, ',');
+        if (c) *c = '\0';
+        while (isspace((unsigned char)*q))
+            q++;
+        char *e = q + strlen(q);
+        while (e > q && isspace((unsigned char)e[-1]))
+            *--e = '\0';
+        r->fld[k] = q;
+        if (!c) break;
+        q = c + 1;
+    }
+    return HDD_OK;
+}
+
+/* Header column c: H_<resp>_<ref>_re, H_<resp>_<ref>_im or coh_<resp>_<ref>. */
+static int csv_header_column(csv_reader *r, size_t c, long ln)
+{
+    const char *h = r->fld[c];
+    int kind;
+    size_t hl = strlen(h);
+    char body[256];
+    if (strncmp(h, "H_", 2) == 0 && hl > 5 && strcmp(h + hl - 3, "_re") == 0)
+        kind = 0;
+    else if (strncmp(h, "H_", 2) == 0 && hl > 5 && strcmp(h + hl - 3, "_im") == 0)
+        kind = 1;
+    else if (strncmp(h, "coh_", 4) == 0)
+        kind = 2;
+    else
+        return hdd_error_set(r->err, HDD_EPARSE, r->path, ln,
+                             "column %zu '%s': expected H_<resp>_<ref>_re, H_<resp>_<ref>_im or coh_<resp>_<ref>",
+                             c + 1, h);
+    const char *b0 = kind == 2 ? h + 4 : h + 2;
+    size_t bl = kind == 2 ? hl - 4 : hl - 5;
+    if (bl >= sizeof body) bl = sizeof body - 1;
+    memcpy(body, b0, bl);
+    body[bl] = '\0';
+    char *us = strchr(body, '_');
+    if (!us || us == body || !us[1])
+        return hdd_error_set(r->err, HDD_EPARSE, r->path, ln, "column %zu '%s': no <resp>_<ref> in the name", c + 1, h);
+    *us = '\0';
+    hdd_dof d;
+    if (hdd_dof_parse(body, &d))
+        return hdd_error_set(r->err, HDD_EPARSE, r->path, ln,
+                             "column %zu '%s': the response '%s' is not a DOF label (node and direction, e.g. 3z)",
+                             c + 1, h, body);
+    int o = add_label(&r->resp, &r->nresp, body), i = add_label(&r->ref, &r->nref, us + 1);
+    if (o < 0 || i < 0) return csv_nomem(r);
+    r->cols[c].kind = kind;
+    r->cols[c].o = o;
+    r->cols[c].i = i;
+    r->have_coh |= kind == 2;
+    return HDD_OK;
+}
+
+static int csv_header(csv_reader *r, long ln)
+{
+    for (size_t c = 1; c < r->ncol; c++) {
+        int rc = csv_header_column(r, c, ln);
+        if (rc) return rc;
+    }
+    if (!r->nresp) return hdd_error_set(r->err, HDD_EPARSE, r->path, ln, "no FRF columns");
+    return HDD_OK;
+}
+
+/* A data row: every field a finite number, freq_hz increasing. */
+static int csv_row(csv_reader *r, long ln)
+{
+    const size_t ncol = r->ncol;
+    if (r->nrow == r->rcap) {
+        size_t nc = r->rcap ? 2 * r->rcap : 1024;
+        double *nr = hdd_realloc(r->rows, nc * ncol * sizeof(double));
+        if (!nr) return csv_nomem(r);
+        r->rows = nr;
+        r->rcap = nc;
+    }
+    double *row = r->rows + r->nrow * ncol;
+    for (size_t c = 0; c < ncol; c++)
+        if (hdd_parse_real(r->fld[c], &row[c]))
+            return hdd_error_set(r->err, HDD_EPARSE, r->path, ln, "column %zu: '%s' is not a finite number", c + 1,
+                                 r->fld[c]);
+    if (r->nrow && !(row[0] > r->rows[(r->nrow - 1) * ncol]))
+        return hdd_error_set(r->err, HDD_EPARSE, r->path, ln, "freq_hz %.17g does not increase", row[0]);
+    r->nrow++;
+    return HDD_OK;
+}
+
+/* Every FRF of the matrix has its re and im column once (and its coh column when any is given). */
+static int csv_check_matrix(csv_reader *r)
+{
+    const size_t nresp = r->nresp, nref = r->nref;
+    unsigned char *seen = hdd_calloc(nresp * nref * 3, 1);
+    if (!seen) return csv_nomem(r);
+    for (size_t c = 1; c < r->ncol; c++)
+        seen[3 * ((size_t)r->cols[c].o + nresp * (size_t)r->cols[c].i) + (size_t)r->cols[c].kind]++;
+    int rc = HDD_OK;
+    for (size_t q = 0; q < nresp * nref && !rc; q++)
+        for (int kd = 0; kd < 3; kd++) {
+            if ((kd < 2 && seen[3 * q + (size_t)kd] != 1) || (kd == 2 && r->have_coh && seen[3 * q + 2] != 1)) {
+                static const char *const suf[] = {"_re", "_im", ""};
+                rc = hdd_error_set(r->err, HDD_EPARSE, r->path, 1, "%s%s_%s%s is %s (the FRF matrix is %zu x %zu)",
+                                   kd == 2 ? "coh_" : "H_", r->resp[q % nresp], r->ref[q / nresp], suf[kd],
+                                   seen[3 * q + (size_t)kd] ? "given twice" : "missing", nresp, nref);
+                break;
+            }
+        }
+    hdd_free(seen);
+    return rc;
+}
+
+/* The set from the rows; the labels move into it. */
+static int csv_build(csv_reader *r, hdd_frf_set **out)
+{
+    const size_t nrow = r->nrow, ncol = r->ncol, nresp = r->nresp;
     hdd_frf_set *f = NULL;
-    int have_coh = 0;
-    double tau = 0;
-    while (getline(&line, &cap, fp) >= 0) {
-        ln++;
-        char *p = line;
-        while (isspace((unsigned char)*p))
-            p++;
-        size_t L = strlen(p);
-        while (L && isspace((unsigned char)p[L - 1]))
-            p[--L] = '\0';
-        if (*p == '#') { /* a comment; "# exp_window_tau_s=V" before the header records the exponential window */
-            const char *q = p + 1;
-            while (*q == ' ')
-                q++;
-            if (!ncol && strncmp(q, "exp_window_tau_s=", 17) == 0 && (hdd_parse_real(q + 17, &tau) || !(tau > 0))) {
-                rc = hdd_error_set(err, HDD_EPARSE, path, ln, "exp_window_tau_s= wants a time constant > 0, got '%s'",
-                                   q + 17);
-                goto done;
-            }
-            continue;
-        }
-        if (!*p) continue;
-        size_t n = 1;
-        for (char *q = p; *q; q++)
-            n += *q == ',';
-        if (!ncol) {
-            ncol = n;
-            cols = hdd_calloc(n, sizeof *cols);
-            fld = hdd_calloc(n, sizeof *fld);
-            if (!cols || !fld) goto nomem;
-        } else if (n != ncol) {
-            rc = hdd_error_set(err, HDD_EPARSE, path, ln, "%zu fields; the header has %zu", n, ncol);
-            goto done;
-        }
-        size_t k = 0;
-        for (char *q = p;; k++) {
-            char *c = strchr(q, ',');
-            if (c) *c = '\0';
-            while (isspace((unsigned char)*q))
-                q++;
-            char *e = q + strlen(q);
-            while (e > q && isspace((unsigned char)e[-1]))
-                *--e = '\0';
-            fld[k] = q;
-            if (!c) break;
-            q = c + 1;
-        }
-        if (!resp && nrow == 0 && strcmp(fld[0], "freq_hz") == 0) {
-            /* header */
-            for (size_t c = 1; c < ncol; c++) {
-                const char *h = fld[c];
-                int kind;
-                size_t hl = strlen(h);
-                char body[256];
-                if (strncmp(h, "H_", 2) == 0 && hl > 5 && strcmp(h + hl - 3, "_re") == 0)
-                    kind = 0;
-                else if (strncmp(h, "H_", 2) == 0 && hl > 5 && strcmp(h + hl - 3, "_im") == 0)
-                    kind = 1;
-                else if (strncmp(h, "coh_", 4) == 0)
-                    kind = 2;
-                else {
-                    rc = hdd_error_set(err, HDD_EPARSE, path, ln,
-                                       "column %zu '%s': expected H_<resp>_<ref>_re, H_<resp>_<ref>_im or "
-                                       "coh_<resp>_<ref>",
-                                       c + 1, h);
-                    goto done;
-                }
-                const char *b0 = kind == 2 ? h + 4 : h + 2;
-                size_t bl = kind == 2 ? hl - 4 : hl - 5;
-                if (bl >= sizeof body) bl = sizeof body - 1;
-                memcpy(body, b0, bl);
-                body[bl] = '\0';
-                char *us = strchr(body, '_');
-                if (!us || us == body || !us[1]) {
-                    rc = hdd_error_set(err, HDD_EPARSE, path, ln, "column %zu '%s': no <resp>_<ref> in the name", c + 1,
-                                       h);
-                    goto done;
-                }
-                *us = '\0';
-                hdd_dof d;
-                if (hdd_dof_parse(body, &d)) {
-                    rc = hdd_error_set(err, HDD_EPARSE, path, ln,
-                                       "column %zu '%s': the response '%s' is not a DOF label (node and direction, "
-                                       "e.g. 3z)",
-                                       c + 1, h, body);
-                    goto done;
-                }
-                int o = add_label(&resp, &nresp, body), i = add_label(&ref, &nref, us + 1);
-                if (o < 0 || i < 0) goto nomem;
-                cols[c].kind = kind;
-                cols[c].o = o;
-                cols[c].i = i;
-                have_coh |= kind == 2;
-            }
-            if (!nresp) {
-                rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no FRF columns");
-                goto done;
-            }
-            continue;
-        }
-        if (!resp) {
-            rc = hdd_error_set(err, HDD_EPARSE, path, ln, "the first column must be freq_hz");
-            goto done;
-        }
-        if (nrow == rcap) {
-            size_t nc = rcap ? 2 * rcap : 1024;
-            double *nr = hdd_realloc(rows, nc * ncol * sizeof(double));
-            if (!nr) goto nomem;
-            rows = nr;
-            rcap = nc;
-        }
-        for (size_t c = 0; c < ncol; c++)
-            if (hdd_parse_real(fld[c], &rows[nrow * ncol + c])) {
-                rc = hdd_error_set(err, HDD_EPARSE, path, ln, "column %zu: '%s' is not a finite number", c + 1, fld[c]);
-                goto done;
-            }
-        if (nrow && !(rows[nrow * ncol] > rows[(nrow - 1) * ncol])) {
-            rc = hdd_error_set(err, HDD_EPARSE, path, ln, "freq_hz %.17g does not increase", rows[nrow * ncol]);
-            goto done;
-        }
-        nrow++;
-    }
-    if (!resp) {
-        rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no header freq_hz,H_<resp>_<ref>_re,...");
-        goto done;
-    }
-    if (!nrow) {
-        rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no spectral lines");
-        goto done;
-    }
-    {
-        /* every FRF of the matrix needs its re and im column */
-        unsigned char *seen = hdd_calloc(nresp * nref * 3, 1);
-        if (!seen) goto nomem;
-        for (size_t c = 1; c < ncol; c++)
-            seen[3 * ((size_t)cols[c].o + nresp * (size_t)cols[c].i) + (size_t)cols[c].kind]++;
-        for (size_t q = 0; q < nresp * nref && !rc; q++)
-            for (int kd = 0; kd < 3; kd++) {
-                if ((kd < 2 && seen[3 * q + (size_t)kd] != 1) || (kd == 2 && have_coh && seen[3 * q + 2] != 1)) {
-                    static const char *const suf[] = {"_re", "_im", ""};
-                    rc = hdd_error_set(err, HDD_EPARSE, path, 1, "%s%s_%s%s is %s (the FRF matrix is %zu x %zu)",
-                                       kd == 2 ? "coh_" : "H_", resp[q % nresp], ref[q / nresp], suf[kd],
-                                       seen[3 * q + (size_t)kd] ? "given twice" : "missing", nresp, nref);
-                    break;
-                }
-            }
-        hdd_free(seen);
-        if (rc) goto done;
-    }
-    if ((rc = hdd_frf_set_create(nrow, nresp, nref, 0, &f, err))) goto done;
-    if (!have_coh) {
+    int rc = hdd_frf_set_create(nrow, nresp, r->nref, 0, &f, r->err);
+    if (rc) return rc;
+    if (!r->have_coh) {
         hdd_free(f->coh);
         f->coh = NULL;
     }
     for (size_t k = 0; k < nrow; k++) {
-        f->freq_hz[k] = rows[k * ncol];
+        f->freq_hz[k] = r->rows[k * ncol];
         for (size_t c = 1; c < ncol; c++) {
-            size_t q = k + nrow * ((size_t)cols[c].o + nresp * (size_t)cols[c].i);
-            double v = rows[k * ncol + c];
-            if (cols[c].kind == 0)
+            size_t q = k + nrow * ((size_t)r->cols[c].o + nresp * (size_t)r->cols[c].i);
+            double v = r->rows[k * ncol + c];
+            if (r->cols[c].kind == 0)
                 f->H[q] += v;
-            else if (cols[c].kind == 1)
+            else if (r->cols[c].kind == 1)
                 f->H[q] += I * v;
             else
                 f->coh[q] = v;
         }
     }
-    f->exp_tau_s = tau;
-    set_labels(f, resp, ref);
-    hdd_free(resp);
-    hdd_free(ref);
-    resp = ref = NULL;
-    nresp = nref = 0;
+    f->exp_tau_s = r->tau;
+    set_labels(f, r->resp, r->ref);
+    hdd_free(r->resp);
+    hdd_free(r->ref);
+    r->resp = r->ref = NULL;
+    r->nresp = r->nref = 0;
     *out = f;
-    f = NULL;
-    goto done;
-nomem:
-    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-done:
+    return HDD_OK;
+}
+
+/* One line of the file: a comment, blank, the header or a row. */
+static int csv_line(csv_reader *r, char *line, long ln)
+{
+    char *p = trim_line(line);
+    if (*p == '#') return csv_comment(r, p, ln);
+    if (!*p) return HDD_OK;
+    int rc = csv_split(r, p, ln);
+    if (rc) return rc;
+    if (!r->resp && r->nrow == 0 && strcmp(r->fld[0], "freq_hz") == 0) return csv_header(r, ln);
+    if (!r->resp) return hdd_error_set(r->err, HDD_EPARSE, r->path, ln, "the first column must be freq_hz");
+    return csv_row(r, ln);
+}
+
+static int read_csv(const char *path, FILE *fp, hdd_frf_set **out, hdd_error *err)
+{
+    csv_reader r = {0};
+    r.path = path;
+    r.err = err;
+    char *line = NULL;
+    size_t cap = 0;
+    long ln = 0;
+    int rc = HDD_OK;
+    while (!rc && getline(&line, &cap, fp) >= 0)
+        rc = csv_line(&r, line, ++ln);
+    if (!rc && !r.resp) rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no header freq_hz,H_<resp>_<ref>_re,...");
+    if (!rc && !r.nrow) rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no spectral lines");
+    if (!rc) rc = csv_check_matrix(&r);
+    if (!rc) rc = csv_build(&r, out);
     free(line);
-    for (size_t k = 0; k < nresp; k++)
-        hdd_free(resp[k]);
-    for (size_t k = 0; k < nref; k++)
-        hdd_free(ref[k]);
-    hdd_free(resp);
-    hdd_free(ref);
-    hdd_free(cols);
-    hdd_free(fld);
-    hdd_free(rows);
-    hdd_frf_set_free(f);
+    frf_free_names(r.resp, r.nresp);
+    frf_free_names(r.ref, r.nref);
+    hdd_free(r.cols);
+    hdd_free(r.fld);
+    hdd_free(r.rows);
     return rc;
+}
+
+/* The response label (its DOF) and reference label (its DOF, or "ref<node>") of a record. */
+static void uff_labels(const hdd_uff58 *r, char a[64], char b[96])
+{
+    hdd_dof d = {r->rsp_node, r->rsp_dir};
+    hdd_dof_format(&d, a, 64);
+    if (r->ref_node >= 1 && r->ref_dir != 0) {
+        hdd_dof e = {r->ref_node, r->ref_dir};
+        hdd_dof_format(&e, b, 96);
+    } else
+        snprintf(b, 96, "ref%ld", r->ref_node);
 }
 
 static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, hdd_error *err)
@@ -432,7 +461,6 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
                                u->record[first]);
             goto done;
         }
-        hdd_dof d = {r->rsp_node, r->rsp_dir};
         if (r->rsp_node < 1 || r->rsp_dir == 0) {
             rc = hdd_error_set(err, HDD_EPARSE, path, u->line[k],
                                "UFF record %zu: response node %ld direction %d is no DOF", u->record[k], r->rsp_node,
@@ -440,12 +468,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
             goto done;
         }
         char a[64], b[96];
-        hdd_dof_format(&d, a, sizeof a);
-        if (r->ref_node >= 1 && r->ref_dir != 0) {
-            hdd_dof e = {r->ref_node, r->ref_dir};
-            hdd_dof_format(&e, b, sizeof b);
-        } else
-            snprintf(b, sizeof b, "ref%ld", r->ref_node);
+        uff_labels(r, a, b);
         if (add_label(&resp, &nresp, a) < 0 || add_label(&ref, &nref, b) < 0) {
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
             goto done;
@@ -468,14 +491,8 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
     for (size_t k = 0; k < u->n; k++) {
         const hdd_uff58 *r = &u->rec[k];
         if (r->func_type != HDD_UFF_FRF && r->func_type != HDD_UFF_COHERENCE) continue;
-        hdd_dof d = {r->rsp_node, r->rsp_dir};
         char a[64], b[96];
-        hdd_dof_format(&d, a, sizeof a);
-        if (r->ref_node >= 1 && r->ref_dir != 0) {
-            hdd_dof e = {r->ref_node, r->ref_dir};
-            hdd_dof_format(&e, b, sizeof b);
-        } else
-            snprintf(b, sizeof b, "ref%ld", r->ref_node);
+        uff_labels(r, a, b);
         int o = find_label(resp, nresp, a), i = find_label(ref, nref, b);
         if (o < 0 || i < 0 || r->n != r0->n) continue; /* coherence of an FRF not given */
         size_t q = (size_t)o + nresp * (size_t)i;
@@ -524,33 +541,41 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
     *out = f;
     f = NULL;
 done:
-    for (size_t k = 0; k < nresp; k++)
-        hdd_free(resp[k]);
-    for (size_t k = 0; k < nref; k++)
-        hdd_free(ref[k]);
-    hdd_free(resp);
-    hdd_free(ref);
+    frf_free_names(resp, nresp);
+    frf_free_names(ref, nref);
     hdd_frf_set_free(f);
     return rc;
+}
+
+int frf_input_open(const char *path, FILE **csv, hdd_uff_file **uff, hdd_error *err)
+{
+    *csv = NULL;
+    *uff = NULL;
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
+    char head[4096];
+    size_t nh = fread(head, 1, sizeof head, fp);
+    if (hdd_uff_sniff(head, nh)) {
+        fclose(fp);
+        return hdd_uff_read(path, uff, err);
+    }
+    rewind(fp);
+    *csv = fp;
+    return HDD_OK;
 }
 
 int hdd_frf_set_read(const char *path, hdd_frf_set **out, hdd_error *err)
 {
     *out = NULL;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
-    char head[4096];
-    size_t nh = fread(head, 1, sizeof head, fp);
-    int rc;
-    if (hdd_uff_sniff(head, nh)) {
-        fclose(fp);
-        hdd_uff_file *u = NULL;
-        rc = hdd_uff_read(path, &u, err);
-        if (!rc) rc = from_uff(path, u, out, err);
+    FILE *fp;
+    hdd_uff_file *u;
+    int rc = frf_input_open(path, &fp, &u, err);
+    if (rc) return rc;
+    if (u) {
+        rc = from_uff(path, u, out, err);
         hdd_uff_file_free(u);
         return rc;
     }
-    rewind(fp);
     rc = read_csv(path, fp, out, err);
     if (!rc && ferror(fp)) rc = hdd_error_set(err, HDD_EIO, path, 0, "read error");
     fclose(fp);

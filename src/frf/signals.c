@@ -7,8 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hddyn/frf.h"
-#include "hddyn/uff.h"
+#include "frf_internal.h"
 
 /* Relative tolerance on each sampling interval against the median interval: times printed
  * with 6 decimals at 1 kHz (jitter 1e-6 s on 1e-3 s) pass, a dropped or repeated sample fails. */
@@ -286,25 +285,13 @@ int hdd_frf_signals_read(const char *path, hdd_frf_signals **out, hdd_error *err
     *out = NULL;
     hdd_frf_signals *s = hdd_calloc(1, sizeof *s);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
-        hdd_free(s);
-        return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
-    }
-    char head[4096];
-    size_t nh = fread(head, 1, sizeof head, fp);
-    int rc;
-    if (hdd_uff_sniff(head, nh)) {
-        fclose(fp);
-        hdd_uff_file *u = NULL;
-        rc = hdd_uff_read(path, &u, err);
-        if (!rc) rc = from_uff(path, u, s, err);
-        hdd_uff_file_free(u);
-    } else {
-        rewind(fp);
-        rc = read_csv(path, fp, s, err);
-        fclose(fp);
-    }
+    FILE *fp;
+    hdd_uff_file *u;
+    int rc = frf_input_open(path, &fp, &u, err);
+    if (!rc && u) rc = from_uff(path, u, s, err);
+    if (!rc && fp) rc = read_csv(path, fp, s, err);
+    hdd_uff_file_free(u);
+    if (fp) fclose(fp);
     if (rc) {
         hdd_frf_signals_free(s);
         return rc;

@@ -122,7 +122,8 @@ static int want_line(cursor *c, const char **s, size_t *n, const char *what, hdd
     return 0;
 }
 
-void hdd_uff58_init(hdd_uff58 *r)
+/* Blank text fields ("NONE" entity names as other tools write), zero numbers, no arrays. */
+static void record_defaults(hdd_uff58 *r)
 {
     memset(r, 0, sizeof *r);
     for (int i = 0; i < 5; i++)
@@ -137,20 +138,55 @@ void hdd_uff58_init(hdd_uff58 *r)
     r->ord_type = HDD_UFF_COMPLEX_DOUBLE;
 }
 
-void hdd_uff58_clear(hdd_uff58 *r)
+/* Frees r's arrays (not r: the records of a file live in its array). */
+static void record_clear(hdd_uff58 *r)
 {
-    if (!r) return;
     hdd_free(r->x);
     hdd_free(r->re);
     hdd_free(r->im);
     r->x = r->re = r->im = NULL;
 }
 
+static int is_complex(int t)
+{
+    return t == HDD_UFF_COMPLEX_SINGLE || t == HDD_UFF_COMPLEX_DOUBLE;
+}
+
+int hdd_uff58_create(size_t n, int ord_type, hdd_uff58 **out, hdd_error *err)
+{
+    *out = NULL;
+    if (ord_type != HDD_UFF_REAL_SINGLE && ord_type != HDD_UFF_REAL_DOUBLE && ord_type != HDD_UFF_COMPLEX_SINGLE &&
+        ord_type != HDD_UFF_COMPLEX_DOUBLE)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "UFF 58: ordinate data type %d", ord_type);
+    hdd_uff58 *r = hdd_malloc(sizeof *r);
+    if (!r) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    record_defaults(r);
+    r->ord_type = ord_type;
+    r->n = n;
+    const size_t m = n ? n : 1;
+    r->x = hdd_calloc(m, sizeof *r->x);
+    r->re = hdd_calloc(m, sizeof *r->re);
+    if (is_complex(ord_type)) r->im = hdd_calloc(m, sizeof *r->im);
+    if (!r->x || !r->re || (is_complex(ord_type) && !r->im)) {
+        hdd_uff58_free(r);
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    }
+    *out = r;
+    return HDD_OK;
+}
+
+void hdd_uff58_free(hdd_uff58 *r)
+{
+    if (!r) return;
+    record_clear(r);
+    hdd_free(r);
+}
+
 void hdd_uff_file_free(hdd_uff_file *f)
 {
     if (!f) return;
     for (size_t i = 0; i < f->n; i++)
-        hdd_uff58_clear(&f->rec[i]);
+        record_clear(&f->rec[i]);
     hdd_free(f->rec);
     hdd_free(f->line);
     hdd_free(f->record);
@@ -172,10 +208,6 @@ int hdd_uff_sniff(const char *buf, size_t len)
     return 0;
 }
 
-static int is_complex(int t)
-{
-    return t == HDD_UFF_COMPLEX_SINGLE || t == HDD_UFF_COMPLEX_DOUBLE;
-}
 static int is_single(int t)
 {
     return t == HDD_UFF_REAL_SINGLE || t == HDD_UFF_COMPLEX_SINGLE;
@@ -232,33 +264,31 @@ static uint64_t load_u(const unsigned char *p, int nbytes, int big)
     return u;
 }
 
-static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, hdd_error *err)
+/* The dataset line: "    58", or "    58b" and its binary header (byte order, IEEE 754, 11
+ * ASCII lines, *nbytes of data). */
+static int read58_dataset_line(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, size_t *nbytes, hdd_error *err)
 {
-    const long start_line = c->line;
-    hdd_uff58_init(r);
-    size_t nascii = 11, nbytes = 0;
-    /* dataset line: "    58" or "    58b" + binary header */
-    if (hn >= 7 && (hdr[6] == 'b' || hdr[6] == 'B')) {
-        long bo, fp, na, nb;
-        if (field_long(hdr, hn, 7, 6, &bo) || field_long(hdr, hn, 13, 6, &fp) || field_long(hdr, hn, 19, 12, &na) ||
-            field_long(hdr, hn, 31, 12, &nb))
-            BAD(c, c->line, "58b header is not (I6,A1,I6,I6,I12,I12,...)");
-        if (bo != 1 && bo != 2) BAD(c, c->line, "58b byte ordering %ld (1 little-endian or 2 big-endian)", bo);
-        if (fp != 2) BAD(c, c->line, "58b floating-point format %ld: only 2 (IEEE 754) is read", fp);
-        if (na != 11) BAD(c, c->line, "58b announces %ld ASCII lines; dataset 58 has 11", na);
-        if (nb < 0) BAD(c, c->line, "58b byte count %ld", nb);
-        r->binary = 1;
-        r->big_endian = bo == 2;
-        nbytes = (size_t)nb;
-    }
+    *nbytes = 0;
+    if (!(hn >= 7 && (hdr[6] == 'b' || hdr[6] == 'B'))) return 0;
+    long bo, fp, na, nb;
+    if (field_long(hdr, hn, 7, 6, &bo) || field_long(hdr, hn, 13, 6, &fp) || field_long(hdr, hn, 19, 12, &na) ||
+        field_long(hdr, hn, 31, 12, &nb))
+        BAD(c, c->line, "58b header is not (I6,A1,I6,I6,I12,I12,...)");
+    if (bo != 1 && bo != 2) BAD(c, c->line, "58b byte ordering %ld (1 little-endian or 2 big-endian)", bo);
+    if (fp != 2) BAD(c, c->line, "58b floating-point format %ld: only 2 (IEEE 754) is read", fp);
+    if (na != 11) BAD(c, c->line, "58b announces %ld ASCII lines; dataset 58 has 11", na);
+    if (nb < 0) BAD(c, c->line, "58b byte count %ld", nb);
+    r->binary = 1;
+    r->big_endian = bo == 2;
+    *nbytes = (size_t)nb;
+    return 0;
+}
+
+/* Record 6, DOF identification: 2(I5,I10),2(1X,10A1,I10,I4). */
+static int read58_record6(cursor *c, hdd_uff58 *r, hdd_error *err)
+{
     const char *s;
     size_t n;
-    for (int i = 0; i < 5; i++) {
-        if (want_line(c, &s, &n, "ID lines 1-5", err)) return err->code;
-        field(s, n, 0, 80, r->id[i], sizeof r->id[i]);
-    }
-    (void)nascii;
-    /* record 6: 2(I5,I10),2(1X,10A1,I10,I4) */
     if (want_line(c, &s, &n, "record 6", err)) return err->code;
     long ft, fid, ver, lc, rn, rd, fn, fd;
     if (field_long(s, n, 0, 5, &ft) || field_long(s, n, 5, 10, &fid) || field_long(s, n, 15, 5, &ver) ||
@@ -276,7 +306,14 @@ static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, hdd_error
     r->rsp_dir = (int)rd;
     r->ref_node = fn;
     r->ref_dir = (int)fd;
-    /* record 7: 3I10,3E13.5 */
+    return 0;
+}
+
+/* Record 7, data form: 3I10,3E13.5 (ordinate type, values, spacing, xmin, dx, z). */
+static int read58_record7(cursor *c, hdd_uff58 *r, hdd_error *err)
+{
+    const char *s;
+    size_t n;
     if (want_line(c, &s, &n, "record 7", err)) return err->code;
     long ot, np, sp;
     if (field_long(s, n, 0, 10, &ot) || field_long(s, n, 10, 10, &np) || field_long(s, n, 20, 10, &sp) ||
@@ -291,6 +328,21 @@ static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, hdd_error
     r->n = (size_t)np;
     r->even = (int)sp;
     if (r->even && !(r->dx > 0)) BAD(c, c->line, "even abscissa with increment %g", r->dx);
+    return 0;
+}
+
+/* Records 1-11: ID lines 1-5, records 6 and 7, axes 8-11 (I10,3I5,2(1X,20A1)). */
+static int read58_header(cursor *c, hdd_uff58 *r, hdd_error *err)
+{
+    const char *s;
+    size_t n;
+    for (int i = 0; i < 5; i++) {
+        if (want_line(c, &s, &n, "ID lines 1-5", err)) return err->code;
+        field(s, n, 0, 80, r->id[i], sizeof r->id[i]);
+    }
+    int rc = read58_record6(c, r, err);
+    if (!rc) rc = read58_record7(c, r, err);
+    if (rc) return rc;
     for (int a = 0; a < 4; a++) {
         if (want_line(c, &s, &n, "records 8-11", err)) return err->code;
         long st, le, fe, te;
@@ -304,6 +356,103 @@ static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, hdd_error
         field(s, n, 26, 20, r->axis[a].label, sizeof r->axis[a].label);
         field(s, n, 47, 20, r->axis[a].units, sizeof r->axis[a].units);
     }
+    return 0;
+}
+
+/* Record 12 of a 58b dataset: nv values in nbytes of IEEE 754 in r's byte order, then the
+ * closing delimiter (the dataset started at start_line). */
+static int read58_binary_values(cursor *c, const hdd_uff58 *r, size_t nbytes, long start_line, double *v, size_t nv,
+                                hdd_error *err)
+{
+    size_t w = is_single(r->ord_type) ? 4 : 8;
+    if (nbytes != nv * w)
+        BAD(c, start_line + 1, "58b header announces %zu bytes; %zu values of %zu bytes need %zu", nbytes, nv, w,
+            nv * w);
+    if (c->len - c->pos < nbytes) {
+        size_t have = c->len - c->pos;
+        BAD(c, c->line + 1, "truncated: binary data of %zu bytes, the file holds %zu more", nbytes, have);
+    }
+    const unsigned char *p = (const unsigned char *)c->buf + c->pos;
+    for (size_t k = 0; k < nv; k++) {
+        uint64_t u = load_u(p + w * k, (int)w, r->big_endian);
+        if (w == 4) {
+            uint32_t u32 = (uint32_t)u;
+            float f;
+            memcpy(&f, &u32, 4);
+            v[k] = (double)f;
+        } else
+            memcpy(&v[k], &u, 8);
+    }
+    /* count the newlines inside the binary block so that later line numbers stay right */
+    for (size_t k = 0; k < nbytes; k++)
+        if (p[k] == '\n') c->line++;
+    c->pos += nbytes;
+    /* the delimiter follows, on the same line as the data's end or after a newline */
+    const char *q = c->buf + c->pos;
+    size_t rest = c->len - c->pos, k = 0;
+    while (k < rest && (q[k] == '\n' || q[k] == '\r')) {
+        if (q[k] == '\n') c->line++;
+        k++;
+    }
+    c->pos += k;
+    const char *s;
+    size_t n;
+    if (!next_line(c, &s, &n) || !is_delim(s, n))
+        BAD(c, c->line, "no closing -1 after the binary data (truncated or a wrong byte count)");
+    return 0;
+}
+
+/* Record 12 in ASCII: nv values in the fixed fields of r's layout (or, where a line does not
+ * parse so, blank-separated), then the closing delimiter. */
+static int read58_ascii_values(cursor *c, const hdd_uff58 *r, double *v, size_t nv, hdd_error *err)
+{
+    const char *s;
+    size_t n;
+    size_t per_line, widths[6], k = 0;
+    ascii_layout(r, &per_line, widths);
+    while (k < nv) {
+        if (!next_line(c, &s, &n) || is_delim(s, n))
+            BAD(c, c->line, "truncated: %zu of %zu values (%zu points) before the end of the dataset", k, nv, r->n);
+        size_t a = 0;
+        int fixed_ok = 1;
+        size_t k0 = k;
+        for (size_t j = 0; j < per_line && k < nv && a < n; j++) {
+            char b[64];
+            field(s, n, a, widths[j], b, sizeof b);
+            a += widths[j];
+            if (!b[0]) break;
+            if (parse_fortran_real(b, &v[k])) {
+                fixed_ok = 0;
+                break;
+            }
+            k++;
+        }
+        if (!fixed_ok) { /* free-format line: blank-separated numbers */
+            k = k0;
+            char tmp[512];
+            size_t l = n < sizeof tmp - 1 ? n : sizeof tmp - 1;
+            memcpy(tmp, s, l);
+            tmp[l] = '\0';
+            char *save = NULL;
+            for (char *t = strtok_r(tmp, " \t", &save); t && k < nv; t = strtok_r(NULL, " \t", &save)) {
+                if (parse_fortran_real(t, &v[k])) BAD(c, c->line, "'%s' is not a number", t);
+                k++;
+            }
+        }
+        if (k == k0) BAD(c, c->line, "a data line without values");
+    }
+    if (!next_line(c, &s, &n) || !is_delim(s, n)) BAD(c, c->line, "%zu values expected, more found (or no closing -1)", nv);
+    return 0;
+}
+
+static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, hdd_error *err)
+{
+    const long start_line = c->line;
+    record_defaults(r);
+    size_t nbytes;
+    int rc = read58_dataset_line(c, hdr, hn, r, &nbytes, err);
+    if (!rc) rc = read58_header(c, r, err);
+    if (rc) return rc;
     size_t pp = per_point(r), nv = pp * r->n;
     r->x = hdd_malloc(r->n * sizeof(double));
     r->re = hdd_malloc(r->n * sizeof(double));
@@ -313,94 +462,10 @@ static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, hdd_error
         hdd_free(v);
         return hdd_error_set(err, HDD_ENOMEM, c->name, c->line, "out of memory");
     }
-    if (r->binary) {
-        size_t w = is_single(r->ord_type) ? 4 : 8;
-        if (nbytes != nv * w) {
-            hdd_free(v);
-            BAD(c, start_line + 1, "58b header announces %zu bytes; %zu values of %zu bytes need %zu", nbytes, nv, w,
-                nv * w);
-        }
-        if (c->len - c->pos < nbytes) {
-            size_t have = c->len - c->pos;
-            hdd_free(v);
-            BAD(c, c->line + 1, "truncated: binary data of %zu bytes, the file holds %zu more", nbytes, have);
-        }
-        const unsigned char *p = (const unsigned char *)c->buf + c->pos;
-        for (size_t k = 0; k < nv; k++) {
-            uint64_t u = load_u(p + w * k, (int)w, r->big_endian);
-            if (w == 4) {
-                uint32_t u32 = (uint32_t)u;
-                float f;
-                memcpy(&f, &u32, 4);
-                v[k] = (double)f;
-            } else
-                memcpy(&v[k], &u, 8);
-        }
-        /* count the newlines inside the binary block so that later line numbers stay right */
-        for (size_t k = 0; k < nbytes; k++)
-            if (p[k] == '\n') c->line++;
-        c->pos += nbytes;
-        /* the delimiter follows, on the same line as the data's end or after a newline */
-        const char *q = c->buf + c->pos;
-        size_t rest = c->len - c->pos, k = 0;
-        while (k < rest && (q[k] == '\n' || q[k] == '\r')) {
-            if (q[k] == '\n') c->line++;
-            k++;
-        }
-        c->pos += k;
-        if (!next_line(c, &s, &n) || !is_delim(s, n)) {
-            hdd_free(v);
-            BAD(c, c->line, "no closing -1 after the binary data (truncated or a wrong byte count)");
-        }
-    } else {
-        size_t per_line, widths[6], k = 0;
-        ascii_layout(r, &per_line, widths);
-        while (k < nv) {
-            if (!next_line(c, &s, &n) || is_delim(s, n)) {
-                hdd_free(v);
-                BAD(c, c->line, "truncated: %zu of %zu values (%zu points) before the end of the dataset", k, nv, r->n);
-            }
-            size_t a = 0;
-            int fixed_ok = 1;
-            size_t k0 = k;
-            for (size_t j = 0; j < per_line && k < nv && a < n; j++) {
-                char b[64];
-                field(s, n, a, widths[j], b, sizeof b);
-                a += widths[j];
-                if (!b[0]) break;
-                if (parse_fortran_real(b, &v[k])) {
-                    fixed_ok = 0;
-                    break;
-                }
-                k++;
-            }
-            if (!fixed_ok) { /* free-format line: blank-separated numbers */
-                k = k0;
-                char tmp[512];
-                size_t l = n < sizeof tmp - 1 ? n : sizeof tmp - 1;
-                memcpy(tmp, s, l);
-                tmp[l] = '\0';
-                char *save = NULL;
-                for (char *t = strtok_r(tmp, " \t", &save); t && k < nv; t = strtok_r(NULL, " \t", &save)) {
-                    if (parse_fortran_real(t, &v[k])) {
-                        hdd_free(v);
-                        BAD(c, c->line, "'%s' is not a number", t);
-                    }
-                    k++;
-                }
-            }
-            if (k == k0) {
-                hdd_free(v);
-                BAD(c, c->line, "a data line without values");
-            }
-        }
-        if (!next_line(c, &s, &n) || !is_delim(s, n)) {
-            hdd_free(v);
-            BAD(c, c->line, "%zu values expected, more found (or no closing -1)", nv);
-        }
-    }
-    store_values(r, v);
+    rc = r->binary ? read58_binary_values(c, r, nbytes, start_line, v, nv, err) : read58_ascii_values(c, r, v, nv, err);
+    if (!rc) store_values(r, v);
     hdd_free(v);
+    if (rc) return rc;
     for (size_t k = 0; k < r->n; k++) {
         int finite = isfinite(r->re[k]) && (!r->im || isfinite(r->im[k])) && isfinite(r->x[k]);
         if (!finite) BAD(c, start_line, "value %zu is not finite", k + 1);

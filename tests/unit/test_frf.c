@@ -505,26 +505,25 @@ static void test_uff_roundtrip(void **state)
         for (int even = 0; even <= 1; even++)
             for (int binary = 0; binary <= 1; binary++)
                 for (int big = 0; big <= binary; big++) {
-                    hdd_uff58 r;
-                    hdd_uff58_init(&r);
-                    r.func_type = type >= 5 ? HDD_UFF_FRF : HDD_UFF_TIME;
-                    r.rsp_node = 12;
-                    r.rsp_dir = -3;
-                    r.ref_node = 1;
-                    r.ref_dir = 2;
-                    r.ord_type = type;
-                    r.n = n;
-                    r.even = even;
-                    r.xmin = 0.5;
-                    r.dx = 0.25;
-                    r.x = x;
-                    r.re = re;
-                    r.im = type >= 5 ? im : NULL;
-                    r.binary = binary;
-                    r.big_endian = big;
-                    snprintf(r.id[0], sizeof r.id[0], "round trip %d %d %d", type, even, binary);
+                    hdd_uff58 *r = NULL;
+                    assert_int_equal(hdd_uff58_create(n, type, &r, NULL), 0);
+                    assert_true((r->im != NULL) == (type >= 5));
+                    r->func_type = type >= 5 ? HDD_UFF_FRF : HDD_UFF_TIME;
+                    r->rsp_node = 12;
+                    r->rsp_dir = -3;
+                    r->ref_node = 1;
+                    r->ref_dir = 2;
+                    r->even = even;
+                    r->xmin = 0.5;
+                    r->dx = 0.25;
+                    memcpy(r->x, x, sizeof x);
+                    memcpy(r->re, re, sizeof re);
+                    if (r->im) memcpy(r->im, im, sizeof im);
+                    r->binary = binary;
+                    r->big_endian = big;
+                    snprintf(r->id[0], sizeof r->id[0], "round trip %d %d %d", type, even, binary);
                     size_t len;
-                    char *a = write_mem(&r, &len);
+                    char *a = write_mem(r, &len);
                     hdd_uff_file *u;
                     hdd_error e;
                     hdd_error_clear(&e);
@@ -539,7 +538,7 @@ static void test_uff_roundtrip(void **state)
                     assert_int_equal(b->ref_dir, 2);
                     assert_int_equal(b->ord_type, type);
                     assert_int_equal(b->binary, binary);
-                    assert_string_equal(b->id[0], r.id[0]);
+                    assert_string_equal(b->id[0], r->id[0]);
                     /* values: binary double bit for bit; single = the float of each value; ASCII
                      * to the digits of the format */
                     for (size_t k = 0; k < n; k++) {
@@ -559,6 +558,7 @@ static void test_uff_roundtrip(void **state)
                     free(a);
                     free(c);
                     hdd_uff_file_free(u);
+                    hdd_uff58_free(r);
                 }
     }
 }
@@ -624,29 +624,32 @@ static void test_uff_bad(void **state)
 {
     (void)state;
     double x[4] = {0, 1, 2, 3}, re[4] = {1, 2, 3, 4}, im[4] = {4, 3, 2, 1};
-    hdd_uff58 r;
-    hdd_uff58_init(&r);
-    r.func_type = 4;
-    r.rsp_node = 1;
-    r.rsp_dir = 3;
-    r.n = 4;
-    r.dx = 1;
-    r.x = x;
-    r.re = re;
-    r.im = im;
+    hdd_uff58 *r = NULL;
+    hdd_error e0;
+    hdd_error_clear(&e0);
+    assert_int_equal(hdd_uff58_create(4, 3, &r, &e0), HDD_EINVAL); /* no such ordinate type */
+    assert_null(r);
+    assert_int_equal(hdd_uff58_create(4, HDD_UFF_COMPLEX_DOUBLE, &r, NULL), 0);
+    r->func_type = 4;
+    r->rsp_node = 1;
+    r->rsp_dir = 3;
+    r->dx = 1;
+    memcpy(r->x, x, sizeof x);
+    memcpy(r->re, re, sizeof re);
+    memcpy(r->im, im, sizeof im);
     size_t len;
-    char *a = write_mem(&r, &len);
+    char *a = write_mem(r, &len);
     /* truncated ASCII: cut in the values */
     expect_uff_error(a, len - 60, "truncated", 0);
     /* binary truncated */
-    r.binary = 1;
-    char *b = write_mem(&r, &len);
+    r->binary = 1;
+    char *b = write_mem(r, &len);
     expect_uff_error(b, len - 40, "truncated", 0);
     free(b);
     /* unknown dataset, in record 2 at line 16 */
     char *c = malloc(len + 64);
-    r.binary = 0;
-    char *d = write_mem(&r, &len);
+    r->binary = 0;
+    char *d = write_mem(r, &len);
     size_t l2 = (size_t)snprintf(c, len + 64, "%s    -1\n  9999\nfoo\n    -1\n", d);
     expect_uff_error(c, l2, "UFF record 2: unknown dataset 9999", 18);
     /* bad ordinate type */
@@ -657,6 +660,7 @@ static void test_uff_bad(void **state)
     free(a);
     free(c);
     free(d);
+    hdd_uff58_free(r);
     expect_uff_error("hello\n", 6, "not a Universal File Format file", 1);
 }
 
