@@ -262,6 +262,127 @@ static void draw(const hdd_fe_model *m, const geom *g, const double *u, double s
     if (g->npt) plpoin((PLINT)g->npt, g->bx, g->by, 4);
 }
 
+/* The drawing's frame: the undeformed model's extents lo..hi, widened by the largest
+ * displacement s = plot_scale x size and a margin into dlo..dhi. */
+typedef struct mode_frame {
+    double lo[3], hi[3], dlo[3], dhi[3];
+    double size, s;
+    int ax, ay; /* the axes of the right panel's projection */
+} mode_frame;
+
+/* The main plane holds the two axes of largest extent, in axis order; a mode that moves mostly
+ * across it is seen side-on instead: the longest axis against the direction of motion. */
+static void frame_choose_plane(mode_frame *fr, const double *u, size_t nnodes)
+{
+    const double *lo = fr->lo, *hi = fr->hi;
+    int thin = 2;
+    for (int d = 0; d < 3; d++)
+        if (hi[d] - lo[d] < hi[thin] - lo[thin]) thin = d;
+    int ax = thin == 0 ? 1 : 0, ay = thin == 2 ? 1 : 2;
+    double mot[3] = {0, 0, 0};
+    for (size_t i = 0; i < nnodes; i++)
+        for (int d = 0; d < 3; d++) mot[d] += fabs(u[6 * i + (size_t)d]);
+    if (mot[thin] > mot[ax] && mot[thin] > mot[ay]) {
+        int longest = hi[ax] - lo[ax] >= hi[ay] - lo[ay] ? ax : ay;
+        ax = longest < thin ? longest : thin;
+        ay = longest < thin ? thin : longest;
+    }
+    fr->ax = ax;
+    fr->ay = ay;
+}
+
+static void frame_make(mode_frame *fr, const hdd_fe_model *m, const double *u, double plot_scale)
+{
+    for (int d = 0; d < 3; d++) fr->lo[d] = fr->hi[d] = m->nodes[0].x[d];
+    for (size_t i = 0; i < m->nnodes; i++)
+        for (int d = 0; d < 3; d++) {
+            if (m->nodes[i].x[d] < fr->lo[d]) fr->lo[d] = m->nodes[i].x[d];
+            if (m->nodes[i].x[d] > fr->hi[d]) fr->hi[d] = m->nodes[i].x[d];
+        }
+    double size = 0;
+    for (int d = 0; d < 3; d++) size = fmax(size, fr->hi[d] - fr->lo[d]);
+    if (!(size > 0)) size = 1.0;
+    fr->size = size;
+    fr->s = plot_scale * size;
+    for (int d = 0; d < 3; d++) {
+        fr->dlo[d] = fr->lo[d] - fr->s - 0.02 * size;
+        fr->dhi[d] = fr->hi[d] + fr->s + 0.02 * size;
+    }
+    frame_choose_plane(fr, u, m->nnodes);
+}
+
+/* Left panel: the oblique 3D view in a box proportional to the drawing's extents, an axis triad
+ * at the lower corner instead of a tick box (which crowds a small panel), the title. */
+static void panel_oblique(const hdd_fe_model *m, const geom *g, const geom *gref, const double *u,
+                          const mode_frame *fr, int dense, const char *title)
+{
+    pladv(1);
+    plvpor(0.0, 1.0, 0.0, 0.9);
+    double ext[3], emax = 0;
+    for (int d = 0; d < 3; d++) {
+        ext[d] = fr->dhi[d] - fr->dlo[d];
+        emax = fmax(emax, ext[d]);
+    }
+    double bx = fmax(ext[0] / emax, 0.05), by = fmax(ext[1] / emax, 0.05), bz = fmax(ext[2] / emax, 0.05);
+    double R = 0.5 * sqrt(bx * bx + by * by + bz * bz);
+    plwind(-R, R, -0.75 * R, 1.25 * R);
+    const view3 v3 = view3_make(bx, by, bz, fr->dlo, fr->dhi, 30.0, -55.0);
+    plcol0(C_AXES);
+    plwidth(1.0);
+    double tri = 0.15 * emax;
+    static const char *const lab[3] = {"x", "y", "z"};
+    for (int d = 0; d < 3; d++) {
+        double a[3] = {fr->dlo[0], fr->dlo[1], fr->dlo[2]}, b[3] = {fr->dlo[0], fr->dlo[1], fr->dlo[2]};
+        b[d] += tri;
+        PLFLT x[2], y[2];
+        view3_project(&v3, a, &x[0], &y[0]);
+        view3_project(&v3, b, &x[1], &y[1]);
+        plline(2, x, y);
+        plptex(x[1], y[1], x[1] - x[0], y[1] - y[0], -0.3, lab[d]);
+    }
+    plcol0(C_UNDEF);
+    plwidth(1.0);
+    draw(m, gref, NULL, 0, &v3, 0, 0);
+    plcol0(C_DEF);
+    plwidth(dense ? 0.5 : 2.0); /* a dense mesh in thin lines */
+    draw(m, g, u, fr->s, &v3, 0, 0);
+    plcol0(C_AXES);
+    plmtex("t", 1.0, 0.5, 0.5, title);
+}
+
+/* Right panel: the projection on the main plane at true aspect, with axes in the model's units. */
+static void panel_projection(const hdd_fe_model *m, const geom *g, const geom *gref, const double *u,
+                             const mode_frame *fr, int dense, hdd_fe_units units)
+{
+    static const char *const axname[3] = {"x", "y", "z"};
+    const int ax = fr->ax, ay = fr->ay;
+    pladv(2);
+    double w = fr->dhi[ax] - fr->dlo[ax], h = fr->dhi[ay] - fr->dlo[ay];
+    plvpor(0.12, 0.95, 0.12, 0.88);
+    plvasp(h / w);
+    plwind(fr->dlo[ax], fr->dhi[ax], fr->dlo[ay], fr->dhi[ay]);
+    plcol0(C_AXES);
+    plwidth(1.0);
+    double yd = hdd_plot_frame(fr->dlo[ax], fr->dhi[ax], 0, fr->dlo[ay], fr->dhi[ay], 0, 0, NULL, NULL, NULL);
+    char xl[64], yl[64], tl[96];
+    const hdd_fe_unit_labels *ul = hdd_fe_units_labels(units);
+    if (ul->length[0]) {
+        snprintf(xl, sizeof xl, "%s (%s)", axname[ax], ul->length);
+        snprintf(yl, sizeof yl, "%s (%s)", axname[ay], ul->length);
+    } else { /* a deck has no unit system of its own */
+        snprintf(xl, sizeof xl, "%s (consistent units)", axname[ax]);
+        snprintf(yl, sizeof yl, "%s (consistent units)", axname[ay]);
+    }
+    snprintf(tl, sizeof tl, "projection on %s-%s (grey: undeformed)", axname[ax], axname[ay]);
+    pllab(xl, "", tl);
+    plmtex("l", yd, 0.5, 0.5, yl);
+    plcol0(C_UNDEF);
+    draw(m, gref, NULL, 0, NULL, ax, ay);
+    plcol0(C_DEF);
+    plwidth(dense ? 0.5 : 2.0); /* a dense mesh in thin lines */
+    draw(m, g, u, fr->s, NULL, ax, ay);
+}
+
 int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_model *m, const hdd_fe_modes *r,
                      size_t k, const hdd_fe_write_opts *o, hdd_error *err)
 {
@@ -291,41 +412,8 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
         }
         gref = &gout;
     }
-
-    /* extents of the undeformed model and of the drawing */
-    double lo[3], hi[3];
-    for (int d = 0; d < 3; d++) lo[d] = hi[d] = m->nodes[0].x[d];
-    for (size_t i = 0; i < m->nnodes; i++)
-        for (int d = 0; d < 3; d++) {
-            if (m->nodes[i].x[d] < lo[d]) lo[d] = m->nodes[i].x[d];
-            if (m->nodes[i].x[d] > hi[d]) hi[d] = m->nodes[i].x[d];
-        }
-    double size = 0;
-    for (int d = 0; d < 3; d++) size = fmax(size, hi[d] - lo[d]);
-    if (!(size > 0)) size = 1.0;
-    double s = o->plot_scale * size;
-    double dlo[3], dhi[3];
-    for (int d = 0; d < 3; d++) {
-        dlo[d] = lo[d] - s - 0.02 * size;
-        dhi[d] = hi[d] + s + 0.02 * size;
-    }
-    /* main plane: the two axes of largest extent, in axis order */
-    int ax = 0, ay = 1, thin = 2;
-    for (int d = 0; d < 3; d++)
-        if (hi[d] - lo[d] < hi[thin] - lo[thin]) thin = d;
-    ax = thin == 0 ? 1 : 0;
-    ay = thin == 2 ? 1 : 2;
-    /* a mode that moves mostly across the main plane is seen side-on instead: the longest
-     * axis against the direction of motion */
-    double mot[3] = {0, 0, 0};
-    for (size_t i = 0; i < m->nnodes; i++)
-        for (int d = 0; d < 3; d++) mot[d] += fabs(u[6 * i + (size_t)d]);
-    if (mot[thin] > mot[ax] && mot[thin] > mot[ay]) {
-        int longest = hi[ax] - lo[ax] >= hi[ay] - lo[ay] ? ax : ay;
-        ax = longest < thin ? longest : thin;
-        ay = longest < thin ? thin : longest;
-    }
-    static const char *const axname[3] = {"x", "y", "z"};
+    mode_frame fr;
+    frame_make(&fr, m, u, o->plot_scale);
 
     plot_lock_take();
     PLINT strm;
@@ -348,70 +436,10 @@ int hdd_fe_plot_mode(const char *path, const char *format_hint, const hdd_fe_mod
 
     char title[160], f[48];
     hdd_fmt_real_plain(f, sizeof f, r->freq_hz[k], 6);
-    snprintf(title, sizeof title, "mode %zu: %s Hz%s", k + 1, f,
-             r->rigid && r->rigid[k] ? " (rigid-body)" : "");
-
-    /* left: oblique 3D view, box proportional to the drawing's extents */
-    pladv(1);
-    plvpor(0.0, 1.0, 0.0, 0.9);
-    double ext[3], emax = 0;
-    for (int d = 0; d < 3; d++) {
-        ext[d] = dhi[d] - dlo[d];
-        emax = fmax(emax, ext[d]);
-    }
-    double bx = fmax(ext[0] / emax, 0.05), by = fmax(ext[1] / emax, 0.05), bz = fmax(ext[2] / emax, 0.05);
-    double R = 0.5 * sqrt(bx * bx + by * by + bz * bz);
-    plwind(-R, R, -0.75 * R, 1.25 * R);
-    const view3 v3 = view3_make(bx, by, bz, dlo, dhi, 30.0, -55.0);
-    /* an axis triad at the lower corner instead of a tick box, which crowds a small panel */
-    plcol0(C_AXES);
-    plwidth(1.0);
-    double tri = 0.15 * emax;
-    static const char *const lab[3] = {"x", "y", "z"};
-    for (int d = 0; d < 3; d++) {
-        double a[3] = {dlo[0], dlo[1], dlo[2]}, b[3] = {dlo[0], dlo[1], dlo[2]};
-        b[d] += tri;
-        PLFLT x[2], y[2];
-        view3_project(&v3, a, &x[0], &y[0]);
-        view3_project(&v3, b, &x[1], &y[1]);
-        plline(2, x, y);
-        plptex(x[1], y[1], x[1] - x[0], y[1] - y[0], -0.3, lab[d]);
-    }
-    plcol0(C_UNDEF);
-    plwidth(1.0);
-    draw(m, gref, NULL, 0, &v3, 0, 0);
-    plcol0(C_DEF);
-    plwidth(nedges > OUTLINE_ABOVE ? 0.5 : 2.0); /* a dense mesh in thin lines */
-    draw(m, &g, u, s, &v3, 0, 0);
-    plcol0(C_AXES);
-    plmtex("t", 1.0, 0.5, 0.5, title);
-
-    /* right: projection on the main plane at true aspect */
-    pladv(2);
-    double w = dhi[ax] - dlo[ax], h = dhi[ay] - dlo[ay];
-    plvpor(0.12, 0.95, 0.12, 0.88);
-    plvasp(h / w);
-    plwind(dlo[ax], dhi[ax], dlo[ay], dhi[ay]);
-    plcol0(C_AXES);
-    plwidth(1.0);
-    double yd = hdd_plot_frame(dlo[ax], dhi[ax], 0, dlo[ay], dhi[ay], 0, 0, NULL, NULL, NULL);
-    char xl[64], yl[64], tl[96];
-    const hdd_fe_unit_labels *ul = hdd_fe_units_labels(o->units);
-    if (ul->length[0]) {
-        snprintf(xl, sizeof xl, "%s (%s)", axname[ax], ul->length);
-        snprintf(yl, sizeof yl, "%s (%s)", axname[ay], ul->length);
-    } else { /* a deck has no unit system of its own */
-        snprintf(xl, sizeof xl, "%s (consistent units)", axname[ax]);
-        snprintf(yl, sizeof yl, "%s (consistent units)", axname[ay]);
-    }
-    snprintf(tl, sizeof tl, "projection on %s-%s (grey: undeformed)", axname[ax], axname[ay]);
-    pllab(xl, "", tl);
-    plmtex("l", yd, 0.5, 0.5, yl);
-    plcol0(C_UNDEF);
-    draw(m, gref, NULL, 0, NULL, ax, ay);
-    plcol0(C_DEF);
-    plwidth(nedges > OUTLINE_ABOVE ? 0.5 : 2.0); /* a dense mesh in thin lines */
-    draw(m, &g, u, s, NULL, ax, ay);
+    snprintf(title, sizeof title, "mode %zu: %s Hz%s", k + 1, f, r->rigid && r->rigid[k] ? " (rigid-body)" : "");
+    const int dense = nedges > OUTLINE_ABOVE;
+    panel_oblique(m, &g, gref, u, &fr, dense, title);
+    panel_projection(m, &g, gref, u, &fr, dense, o->units);
     plend1();
     plot_lock_release();
     geom_free(&g);
