@@ -218,10 +218,8 @@ int hdd_bench_rotor(const char *out_dir, int quick)
     double peer_cpu = NAN, peer_rel = NAN;
     size_t whirl_diff = 0;
     if (have_peer) {
-        const char *td = getenv("TMPDIR");
         char tmpdir[4096];
-        snprintf(tmpdir, sizeof tmpdir, "%s/hddyn-bench-XXXXXX", td && td[0] ? td : "/tmp");
-        if (!mkdtemp(tmpdir)) {
+        if (hdd_cli_bench_tmpdir(tmpdir, sizeof tmpdir)) {
             hdd_error_set(&err, HDD_EIO, NULL, 0, "cannot create a temporary directory");
             goto fail;
         }

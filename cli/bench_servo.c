@@ -36,17 +36,6 @@
 #define REPS 3
 
 
-static void sort(double *v, int n)
-{
-    for (int i = 1; i < n; i++)
-        for (int j = i; j > 0 && v[j - 1] > v[j]; j--) {
-            double t = v[j];
-            v[j] = v[j - 1];
-            v[j - 1] = t;
-        }
-}
-
-
 /* the 1-minute load average, or -1 when it cannot be read (printed as n/a) */
 static double loadavg(void)
 {
@@ -246,11 +235,7 @@ int hdd_bench_servo(const char *out_dir, int quick)
         wall2[r] = hdd_cli_clock_s(CLOCK_MONOTONIC) - w;
         cpu2[r] = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - a;
     }
-    double cpu1_med, wall2_med;
-    sort(cpu1, reps);
-    sort(wall2, reps);
-    cpu1_med = cpu1[reps / 2];
-    wall2_med = wall2[reps / 2];
+    const double cpu1_med = hdd_cli_median(cpu1, (size_t)reps), wall2_med = hdd_cli_median(wall2, (size_t)reps);
     double per_case = cpu1[0] / (double)ncases;
     double nr_mean = 0, nr_worst = 0, rp_mean = 0, rp_worst = 0, pitch = hdd_servo_job_track_pitch(job);
     double to_pct = 100.0 * (p->unit == HDD_SERVO_UNIT_M ? 1.0 / pitch : 1.0);
@@ -303,10 +288,8 @@ int hdd_bench_servo(const char *out_dir, int quick)
         case1_cpu = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - a;
         hdd_servo_sim_free(s);
         if (rc) goto fail;
-        const char *td = getenv("TMPDIR");
         char tmpdir[4096];
-        snprintf(tmpdir, sizeof tmpdir, "%s/hddyn-bench-XXXXXX", td && td[0] ? td : "/tmp");
-        if (!mkdtemp(tmpdir)) {
+        if (hdd_cli_bench_tmpdir(tmpdir, sizeof tmpdir)) {
             hdd_error_set(&err, HDD_EIO, NULL, 0, "cannot create a temporary directory");
             goto fail;
         }

@@ -33,17 +33,6 @@
 #define MAXREP 9
 
 
-static double median(double *v, int n)
-{
-    for (int i = 1; i < n; i++)
-        for (int j = i; j > 0 && v[j - 1] > v[j]; j--) {
-            double t = v[j];
-            v[j] = v[j - 1];
-            v[j - 1] = t;
-        }
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 /* One in-memory sweep: wall and CPU seconds. */
 static int run_mem(const char *spec, int threads, double *wall, double *cpu)
 {
@@ -108,11 +97,11 @@ static int bench_mem(const char *spec, int reps, mem_fig *f)
         su[k] = w1 / w2;
         cr[k] = c2 / c1;
     }
-    f->per_core = median(pc, reps);
-    f->per_core_best = pc[reps - 1]; /* median() sorted pc ascending */
-    f->speedup = median(su, reps);
+    f->per_core = hdd_cli_median(pc, (size_t)reps);
+    f->per_core_best = pc[reps - 1]; /* hdd_cli_median() sorted pc ascending */
+    f->speedup = hdd_cli_median(su, (size_t)reps);
     f->eff = f->speedup / 2.0;
-    f->cpu_ratio = median(cr, reps);
+    f->cpu_ratio = hdd_cli_median(cr, (size_t)reps);
     return 0;
 }
 
@@ -172,7 +161,7 @@ int hdd_bench_sweep(const char *out_dir, int quick)
                      q == 1 ? 2 : 1, dir, q);
             if (!((v[k] = run_cmd(cmd)) >= 0)) return 1;
         }
-        t[q] = median(v, reps);
+        t[q] = hdd_cli_median(v, (size_t)reps);
     }
     /* the launcher's own cost: a one-point sweep under mpirun -n 1 and -n 2 */
     double t0[2] = {NAN, NAN};
@@ -185,7 +174,7 @@ int hdd_bench_sweep(const char *out_dir, int quick)
                      dir, mpirun, q + 1, self, dir);
             if (!((v[k] = run_cmd(cmd)) >= 0)) return 1;
         }
-        t0[q] = median(v, reps);
+        t0[q] = hdd_cli_median(v, (size_t)reps);
     }
     /* the speed-up without the launcher's start-up: measured only when both runs outlast it
      * (in a --quick run the start-up can be most of the time: then n/a, not a number) */

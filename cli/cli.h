@@ -60,6 +60,13 @@ void hdd_cli_note_blas_threads(const char *cmd, int threads);
  * (json = 1). Returns buf. A benchmark never prints a sentinel number as a measurement. */
 const char *hdd_cli_figure(char *buf, size_t len, const char *fmt, double v, int json);
 
+/* The median of v[0..n) (NAN when n is 0), sorting v ascending in place, so that v[0] is then
+ * the best and v[n - 1] the worst of the benchmark's repetitions. */
+double hdd_cli_median(double *v, size_t n);
+/* Makes a private temporary directory for a benchmark's intermediates, $TMPDIR (or /tmp)
+ * /hddyn-bench-XXXXXX, into buf: 0, or -1 when it cannot be made (errno says why). */
+int hdd_cli_bench_tmpdir(char *buf, size_t len);
+
 /* The reading of clock c in seconds, for the benchmarks: CLOCK_MONOTONIC (wall time),
  * CLOCK_PROCESS_CPUTIME_ID (CPU time of every thread of the process) or
  * CLOCK_THREAD_CPUTIME_ID (CPU time of the calling thread). */

@@ -507,9 +507,7 @@ static int bench_actuator(const bench_opts *o)
     char dirbuf[4096];
     snprintf(dirbuf, sizeof dirbuf, "%s/actuator", o->out_dir);
     /* intermediates (the 1e6-row file, the peer's input and output) go to a private temp dir */
-    const char *td = getenv("TMPDIR");
-    snprintf(b.tmpdir, sizeof b.tmpdir, "%s/hddyn-bench-XXXXXX", td && td[0] ? td : "/tmp");
-    if (!mkdtemp(b.tmpdir)) {
+    if (hdd_cli_bench_tmpdir(b.tmpdir, sizeof b.tmpdir)) {
         fprintf(stderr, "hddyn bench: cannot create a temporary directory\n");
         return 1;
     }

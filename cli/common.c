@@ -144,6 +144,25 @@ int hdd_cli_beside_exe(const char *rel, char *buf, size_t len)
     return access(buf, R_OK) == 0 ? 0 : -1;
 }
 
+double hdd_cli_median(double *v, size_t n)
+{
+    for (size_t i = 1; i < n; i++) /* insertion sort: a benchmark's few repetitions */
+        for (size_t j = i; j > 0 && v[j - 1] > v[j]; j--) {
+            double t = v[j];
+            v[j] = v[j - 1];
+            v[j - 1] = t;
+        }
+    if (!n) return NAN;
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int hdd_cli_bench_tmpdir(char *buf, size_t len)
+{
+    const char *td = getenv("TMPDIR");
+    if ((size_t)snprintf(buf, len, "%s/hddyn-bench-XXXXXX", td && td[0] ? td : "/tmp") >= len) return -1;
+    return mkdtemp(buf) ? 0 : -1;
+}
+
 double hdd_cli_clock_s(clockid_t c)
 {
     struct timespec t;
