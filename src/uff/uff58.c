@@ -287,8 +287,8 @@ static int read58_dataset_line(cursor *c, const char *hdr, size_t hn, hdd_uff58 
 /* Record 6, DOF identification: 2(I5,I10),2(1X,10A1,I10,I4). */
 static int read58_record6(cursor *c, hdd_uff58 *r, hdd_error *err)
 {
-    const char *s;
-    size_t n;
+    const char *s = NULL;
+    size_t n = 0;
     if (want_line(c, &s, &n, "record 6", err)) return err->code;
     long ft, fid, ver, lc, rn, rd, fn, fd;
     if (field_long(s, n, 0, 5, &ft) || field_long(s, n, 5, 10, &fid) || field_long(s, n, 15, 5, &ver) ||
@@ -312,8 +312,8 @@ static int read58_record6(cursor *c, hdd_uff58 *r, hdd_error *err)
 /* Record 7, data form: 3I10,3E13.5 (ordinate type, values, spacing, xmin, dx, z). */
 static int read58_record7(cursor *c, hdd_uff58 *r, hdd_error *err)
 {
-    const char *s;
-    size_t n;
+    const char *s = NULL;
+    size_t n = 0;
     if (want_line(c, &s, &n, "record 7", err)) return err->code;
     long ot, np, sp;
     if (field_long(s, n, 0, 10, &ot) || field_long(s, n, 10, 10, &np) || field_long(s, n, 20, 10, &sp) ||
@@ -334,8 +334,8 @@ static int read58_record7(cursor *c, hdd_uff58 *r, hdd_error *err)
 /* Records 1-11: ID lines 1-5, records 6 and 7, axes 8-11 (I10,3I5,2(1X,20A1)). */
 static int read58_header(cursor *c, hdd_uff58 *r, hdd_error *err)
 {
-    const char *s;
-    size_t n;
+    const char *s = NULL;
+    size_t n = 0;
     for (int i = 0; i < 5; i++) {
         if (want_line(c, &s, &n, "ID lines 1-5", err)) return err->code;
         field(s, n, 0, 80, r->id[i], sizeof r->id[i]);
@@ -395,8 +395,8 @@ static int read58_binary_values(cursor *c, const hdd_uff58 *r, size_t nbytes, lo
         k++;
     }
     c->pos += k;
-    const char *s;
-    size_t n;
+    const char *s = NULL;
+    size_t n = 0;
     if (!next_line(c, &s, &n) || !is_delim(s, n))
         BAD(c, c->line, "no closing -1 after the binary data (truncated or a wrong byte count)");
     return 0;
@@ -406,8 +406,8 @@ static int read58_binary_values(cursor *c, const hdd_uff58 *r, size_t nbytes, lo
  * parse so, blank-separated), then the closing delimiter. */
 static int read58_ascii_values(cursor *c, const hdd_uff58 *r, double *v, size_t nv, hdd_error *err)
 {
-    const char *s;
-    size_t n;
+    const char *s = NULL;
+    size_t n = 0;
     size_t per_line, widths[6], k = 0;
     ascii_layout(r, &per_line, widths);
     while (k < nv) {
@@ -609,6 +609,16 @@ static void put_u(unsigned char *p, uint64_t u, int nbytes, int big)
     }
 }
 
+/* The values of point k as record 12 holds them: the abscissa (uneven only), re, im (complex). */
+static size_t point_values(const hdd_uff58 *r, size_t k, double vals[3])
+{
+    size_t j = 0;
+    if (!r->even) vals[j++] = r->x[k];
+    vals[j++] = r->re[k];
+    if (is_complex(r->ord_type)) vals[j++] = r->im[k];
+    return j;
+}
+
 int hdd_uff58_write(FILE *f, const hdd_uff58 *r, hdd_error *err)
 {
     int ot = r->ord_type;
@@ -637,10 +647,7 @@ int hdd_uff58_write(FILE *f, const hdd_uff58 *r, hdd_error *err)
         unsigned char b[8];
         for (size_t k = 0; k < r->n; k++) {
             double vals[3];
-            size_t j = 0;
-            if (!r->even) vals[j++] = r->x[k];
-            vals[j++] = r->re[k];
-            if (is_complex(ot)) vals[j++] = r->im[k];
+            const size_t j = point_values(r, k, vals);
             for (size_t q = 0; q < j; q++) {
                 uint64_t u;
                 if (w == 4) {
@@ -660,10 +667,7 @@ int hdd_uff58_write(FILE *f, const hdd_uff58 *r, hdd_error *err)
         ascii_layout(r, &per_line, widths);
         for (size_t k = 0; k < r->n; k++) {
             double vals[3];
-            size_t j = 0;
-            if (!r->even) vals[j++] = r->x[k];
-            vals[j++] = r->re[k];
-            if (is_complex(ot)) vals[j++] = r->im[k];
+            const size_t j = point_values(r, k, vals);
             for (size_t q = 0; q < j; q++) {
                 if (widths[col] == 13)
                     fprintf(f, "%13.5E", vals[q]);
