@@ -185,6 +185,9 @@ struct json_t;
  * value keeps a ".0"; NaN and infinities, which JSON cannot hold, are written as null).
  * Returns 0, or HDD_EIO if the stream reports an error, HDD_ENOMEM. Does not add a newline. */
 int hdd_json_dumpf(const struct json_t *v, FILE *f);
+/* Writes root as the file `name` of the output set (hdd_json_dumpf and a final newline); root
+ * stays the caller's. Errors: those of hdd_outset_fopen, HDD_EIO, HDD_ENOMEM, HDD_EINVAL (root NULL). */
+int hdd_outset_write_json(hdd_outset *os, const char *name, const struct json_t *root, hdd_error *err);
 
 #ifdef __cplusplus
 }

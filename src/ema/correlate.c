@@ -374,15 +374,7 @@ int hdd_correlate_job_write(const hdd_correlate_job *job, hdd_outset *os, hdd_er
                                             "b_freq_hz", B->freq_hz[c->pb[p]], "freq_diff_pct", c->freq_diff_pct[p],
                                             "mac", c->pair_mac[p]));
     json_object_set_new(root, "pairs", pr);
-    FILE *out;
-    if ((rc = hdd_outset_fopen(os, "summary.json", &out, err))) {
-        json_decref(root);
-        return rc;
-    }
-    if (json_dumpf(root, out, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0)
-        rc = hdd_error_set(err, HDD_EIO, "summary.json", 0, "JSON write failed");
-    else
-        fputc('\n', out);
+    rc = hdd_outset_write_json(os, "summary.json", root, err);
     json_decref(root);
     if (rc || (!job->plot_png && !job->plot_svg)) return rc;
     double *xa = hdd_malloc((c->na + c->nb) * sizeof(double));

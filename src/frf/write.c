@@ -94,25 +94,17 @@ static int write_summary(const hdd_frf_job *job, hdd_outset *os, hdd_error *err)
             char a[128], b[128];
             hdd_frf_set_label(s, 0, q, a, sizeof a);
             hdd_frf_set_label(s, 1, i, b, sizeof b);
-            double m = 0, mn = 1;
-            for (size_t k = 0; k < s->nf; k++) {
-                double c = s->coh[k + s->nf * (q + s->nresp * i)];
-                m += c;
-                if (c < mn) mn = c;
-            }
+            double m, mn;
+            frf_coherence_stats(s, q, i, &m, &mn);
             json_t *e = json_object();
             json_object_set_new(e, "response", json_string(a));
             json_object_set_new(e, "reference", json_string(b));
-            json_object_set_new(e, "coherence_mean", json_real(m / (double)s->nf));
+            json_object_set_new(e, "coherence_mean", json_real(m));
             json_object_set_new(e, "coherence_min", json_real(mn));
             json_array_append_new(fr, e);
         }
     json_object_set_new(root, "frfs", fr);
-    FILE *out;
-    int rc = hdd_outset_fopen(os, "summary.json", &out, err);
-    if (rc == HDD_OK && json_dumpf(root, out, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0)
-        rc = hdd_error_set(err, HDD_EIO, "summary.json", 0, "JSON write failed");
-    if (rc == HDD_OK) fputc('\n', out);
+    int rc = hdd_outset_write_json(os, "summary.json", root, err);
     json_decref(root);
     return rc;
 }

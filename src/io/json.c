@@ -121,3 +121,14 @@ int hdd_json_dumpf(const struct json_t *v, FILE *f)
     if (rc == HDD_OK && ferror(f)) rc = HDD_EIO;
     return rc;
 }
+
+int hdd_outset_write_json(hdd_outset *os, const char *name, const struct json_t *root, hdd_error *err)
+{
+    FILE *f;
+    int rc = hdd_outset_fopen(os, name, &f, err);
+    if (rc) return rc;
+    rc = hdd_json_dumpf(root, f);
+    if (rc) return hdd_error_set(err, rc, name, 0, "JSON write failed");
+    fputc('\n', f);
+    return HDD_OK;
+}

@@ -215,11 +215,7 @@ static int write_summary(const hdd_spindle_job *job, hdd_outset *os, hdd_error *
     json_object_set_new(ver, "modal_vs_direct_max_rel_diff", json_real(job->modal_direct_diff));
     json_object_set_new(root, "verification", ver);
 
-    FILE *out;
-    int rc = hdd_outset_fopen(os, "summary.json", &out, err);
-    if (rc == HDD_OK && hdd_json_dumpf(root, out) != 0)
-        rc = hdd_error_set(err, HDD_EIO, "summary.json", 0, "JSON write failed");
-    if (rc == HDD_OK) fputc('\n', out);
+    int rc = hdd_outset_write_json(os, "summary.json", root, err);
     json_decref(root);
     return rc;
 }

@@ -197,11 +197,7 @@ static int write_summary(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error 
                                           : json_null());
         json_object_set_new(root, "operating", op);
     }
-    FILE *out;
-    int rc = hdd_outset_fopen(os, "summary.json", &out, err);
-    if (rc == HDD_OK && json_dumpf(root, out, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0)
-        rc = hdd_error_set(err, HDD_EIO, "summary.json", 0, "JSON write failed");
-    if (rc == HDD_OK) fputc('\n', out);
+    int rc = hdd_outset_write_json(os, "summary.json", root, err);
     json_decref(root);
     return rc;
 }

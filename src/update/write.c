@@ -110,14 +110,9 @@ int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *e
     json_object_set_new(root, "parameters_at_bound", json_integer(r->at_bound));
     json_object_set_new(root, "start", state_json(job, &r->start));
     json_object_set_new(root, "final", state_json(job, &r->final));
-    if ((rc = hdd_outset_fopen(os, "summary.json", &f, err))) {
-        json_decref(root);
-        return rc;
-    }
-    rc = hdd_json_dumpf(root, f);
+    rc = hdd_outset_write_json(os, "summary.json", root, err);
     json_decref(root);
-    if (rc) return hdd_error_set(err, rc, "summary.json", 0, "JSON write failed");
-    fputc('\n', f);
+    if (rc) return rc;
     if (!job->plot_png && !job->plot_svg) return 0;
     /* the frequency differences per pair, before and after */
     double *buf = hdd_malloc(3 * r->npairs * sizeof(double) + 1);
