@@ -209,6 +209,26 @@ static size_t split_commas(const char *p, const char **starts, size_t *lens, siz
     return n;
 }
 
+/* Every piece of split_commas in arrays of their own (*starts, *lens: hdd_free), *total of
+ * them. 0, or HDD_ENOMEM with both NULL. */
+static int split_commas_alloc(const char *p, const char ***starts, size_t **lens, size_t *total)
+{
+    const char *st[1];
+    size_t ln[1];
+    split_commas(p, st, ln, 0, total);
+    *starts = hdd_malloc(*total * sizeof **starts);
+    *lens = hdd_malloc(*total * sizeof **lens);
+    if (!*starts || !*lens) {
+        hdd_free(*starts);
+        hdd_free(*lens);
+        *starts = NULL;
+        *lens = NULL;
+        return HDD_ENOMEM;
+    }
+    split_commas(p, *starts, *lens, *total, total);
+    return HDD_OK;
+}
+
 /* ---- the reader ---- */
 typedef struct reader {
     hdd_inp_deck *d;
@@ -278,17 +298,10 @@ static int push_data(reader *r, const char *text, const char *file, long line)
     if (d->ncards == 0) return hdd_error_set(r->err, HDD_EPARSE, file, line, "data line before the first keyword");
     if (strcmp(d->cards[d->ncards - 1].keyword, "HEADING") == 0) return push_text(r, text, file, line);
     size_t total;
-    const char *st[1];
-    size_t ln[1];
-    split_commas(text, st, ln, 0, &total);
-    const char **starts = hdd_malloc(total * sizeof *starts);
-    size_t *lens = hdd_malloc(total * sizeof *lens);
-    if (!starts || !lens) {
-        hdd_free(starts);
-        hdd_free(lens);
+    const char **starts;
+    size_t *lens;
+    if (split_commas_alloc(text, &starts, &lens, &total))
         return hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");
-    }
-    split_commas(text, starts, lens, total, &total);
     size_t nf = total;
     /* a trailing comma (Gmsh writes set lists that way) adds no field */
     if (nf > 1 && trimmed_len(starts[nf - 1], lens[nf - 1]) == 0 && *skip_blank(starts[nf - 1]) == '\0') nf--;
@@ -383,18 +396,14 @@ static int keyword_line(reader *r, const char *text, const char *file, long line
 {
     hdd_inp_deck *d = r->d;
     size_t total;
-    const char *st0[1];
-    size_t ln0[1];
-    split_commas(text, st0, ln0, 0, &total);
-    const char **starts = hdd_malloc(total * sizeof *starts);
-    size_t *lens = hdd_malloc(total * sizeof *lens);
-    hdd_inp_param *par = total > 1 ? arena_alloc(d, (total - 1) * sizeof *par) : NULL;
-    int rc = 0;
-    if (!starts || !lens || (total > 1 && !par)) {
+    const char **starts;
+    size_t *lens;
+    int rc = split_commas_alloc(text, &starts, &lens, &total);
+    hdd_inp_param *par = !rc && total > 1 ? arena_alloc(d, (total - 1) * sizeof *par) : NULL;
+    if (rc || (total > 1 && !par)) {
         rc = hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");
         goto done;
     }
-    split_commas(text, starts, lens, total, &total);
     char *kw = clean_token(d, starts[0], lens[0], 1, 1);
     if (!kw) {
         rc = hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");

@@ -168,6 +168,31 @@ static int solve4(double A[16], double *B, int nb)
     return HDD_OK;
 }
 
+/* The plane-stress membrane (Dm), bending (Db) and transverse shear (Ds) matrices of an
+ * isotropic plate from cm = E t / (1 - nu^2), cb = E t^3 / (12 (1 - nu^2)) and the shear
+ * stiffness cs. */
+static void plate_constitutive(double cm, double cb, double cs, double nu, double Dm[9], double Db[9], double Ds[4])
+{
+    const double dm[9] = {cm, cm * nu, 0, cm * nu, cm, 0, 0, 0, cm * (1 - nu) / 2};
+    const double db[9] = {cb, cb * nu, 0, cb * nu, cb, 0, 0, 0, cb * (1 - nu) / 2};
+    memcpy(Dm, dm, sizeof dm);
+    memcpy(Db, db, sizeof db);
+    Ds[0] = cs, Ds[1] = 0, Ds[2] = 0, Ds[3] = cs;
+}
+
+/* The element DOFs of the membrane (u, v: mapm, 2 per node) and of the plate (w, rx, ry: mapb,
+ * 3 per node) among the 6 per node of nn nodes. */
+static void shell_dof_maps(int nn, int *mapm, int *mapb)
+{
+    for (int k = 0; k < nn; k++) {
+        mapm[2 * k] = 6 * k;
+        mapm[2 * k + 1] = 6 * k + 1;
+        mapb[3 * k] = 6 * k + 2;
+        mapb[3 * k + 1] = 6 * k + 3;
+        mapb[3 * k + 2] = 6 * k + 4;
+    }
+}
+
 /* Local stiffness of the quadrilateral (24x24, column-major). */
 static int quad_local(const double xl[4][2], double t, double E, double nu, double *K, double *area)
 {
@@ -175,17 +200,10 @@ static int quad_local(const double xl[4][2], double t, double E, double nu, doub
     const double gp[2] = {-g, g};
     double G = E / (2 * (1 + nu));
     double cm = E * t / (1 - nu * nu), cb = E * t * t * t / (12 * (1 - nu * nu)), cs = 5.0 / 6.0 * G * t;
-    double Dm[9] = {cm, cm * nu, 0, cm * nu, cm, 0, 0, 0, cm * (1 - nu) / 2};
-    double Db[9] = {cb, cb * nu, 0, cb * nu, cb, 0, 0, 0, cb * (1 - nu) / 2};
-    double Ds[4] = {cs, 0, 0, cs};
+    double Dm[9], Db[9], Ds[4];
+    plate_constitutive(cm, cb, cs, nu, Dm, Db, Ds);
     int mapm[8], mapb[12];
-    for (int k = 0; k < 4; k++) {
-        mapm[2 * k] = 6 * k;
-        mapm[2 * k + 1] = 6 * k + 1;
-        mapb[3 * k] = 6 * k + 2;
-        mapb[3 * k + 1] = 6 * k + 3;
-        mapb[3 * k + 2] = 6 * k + 4;
-    }
+    shell_dof_maps(4, mapm, mapb);
     double N[4], dxi[4], deta[4], J0[4];
     q4_shape(0, 0, N, dxi, deta);
     double det0 = q4_jac(xl, dxi, deta, J0);
@@ -342,17 +360,10 @@ static int tri_local(const double xl[3][2], double t, double E, double nu, doubl
         h2 = fmax(h2, dx * dx + dy * dy);
     }
     double cs = 5.0 / 6.0 * G * t * t * t / (t * t + 0.1 * h2);
-    double Dm[9] = {cm, cm * nu, 0, cm * nu, cm, 0, 0, 0, cm * (1 - nu) / 2};
-    double Db[9] = {cb, cb * nu, 0, cb * nu, cb, 0, 0, 0, cb * (1 - nu) / 2};
-    double Ds[4] = {cs, 0, 0, cs};
+    double Dm[9], Db[9], Ds[4];
+    plate_constitutive(cm, cb, cs, nu, Dm, Db, Ds);
     int mapm[6], mapb[9];
-    for (int k = 0; k < 3; k++) {
-        mapm[2 * k] = 6 * k;
-        mapm[2 * k + 1] = 6 * k + 1;
-        mapb[3 * k] = 6 * k + 2;
-        mapb[3 * k + 1] = 6 * k + 3;
-        mapb[3 * k + 2] = 6 * k + 4;
-    }
+    shell_dof_maps(3, mapm, mapb);
     double Bm[3 * 6] = {0}, Bb[3 * 9] = {0};
     for (int k = 0; k < 3; k++) {
         Bm[0 * 6 + 2 * k] = gx[k];

@@ -233,13 +233,9 @@ void hdd_frf_job_print(const hdd_frf_job *job, FILE *f)
             char a[128], b[128];
             hdd_frf_set_label(s, 0, o, a, sizeof a);
             hdd_frf_set_label(s, 1, i, b, sizeof b);
-            double m = 0, mn = 1;
-            for (size_t k = 0; k < s->nf; k++) {
-                double c = s->coh[k + s->nf * (o + s->nresp * i)];
-                m += c;
-                if (c < mn) mn = c;
-            }
-            fprintf(f, "  H_%s_%s: coherence mean %.4f, min %.4f\n", a, b, m / (double)s->nf, mn);
+            double m, mn;
+            frf_coherence_stats(s, o, i, &m, &mn);
+            fprintf(f, "  H_%s_%s: coherence mean %.4f, min %.4f\n", a, b, m, mn);
             if (o >= 15 && o + 1 < s->nresp) {
                 fprintf(f, "  ... %zu more responses\n", s->nresp - o - 1);
                 break;
