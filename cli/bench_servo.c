@@ -263,8 +263,8 @@ int hdd_bench_servo(const char *out_dir, int quick)
     double fwall[REPS], fcpu[REPS];
     for (int r = 0; r < reps; r++)
         if (run_full(sc, 2, &fwall[r], &fcpu[r], &err)) goto fail;
-    sort(fwall, reps);
-    sort(fcpu, reps);
+    hdd_cli_median(fwall, (size_t)reps); /* sorts ascending: [0] best, [reps / 2] median */
+    hdd_cli_median(fcpu, (size_t)reps);
     double fd_ms = NAN, fd0_ms = NAN;
     if (run_fd(job, ncases, 0, &fd_ms, &err) || run_fd(job, ncases, 1, &fd0_ms, &err)) goto fail;
     fd_ms *= 1e3;
