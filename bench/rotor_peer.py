@@ -5,8 +5,9 @@ same quadratic eigenproblem, written independently of hddyn's C code.
 At each speed Omega: K = K0 + Kb(Omega), D = Omega G + Cb(Omega) on the free DOFs (the bearings'
 2x2 blocks on their node's x, y), the first-order form A = [0 I; -M^-1 K, -M^-1 D] and a dense
 scipy.linalg.eig of it with its eigenvectors (a Campbell diagram needs them for the whirl
-direction); the modes are the roots with Im s > 1e-7 max|s|, the lowest `modes` of them by
-Im s, and each mode's whirl: forward (+1) or backward (-1) when every node with at least 1e-3
+direction); the modes are the roots hddyn's rule accepts (docs/theory.md 11.4: Im s >
+sqrt(1 - 0.999^2) |s| and Im s > 1e-7 (sqrt(|K| / |M|) + |D| / |M|), infinity norms), the lowest
+`modes` of them by Im s, and each mode's whirl: forward (+1) or backward (-1) when every node with at least 1e-3
 of the largest orbit turns that way (|U + iV| against |U - iV|), else mixed (0). Inputs written by the benchmark: SPEC.json (sizes, speeds,
 bearing nodes, fixed DOFs) and MATS.bin (float64: M, G, K0 full, column-major, then the bearing
 coefficients kxx kxy kyx kyy cxx cxy cyx cyy per speed and bearing). Output: S_OUT.bin
@@ -37,6 +38,7 @@ def main():
     out = np.full((ns, nm, 3), np.nan)
     t0 = time.process_time()
     Minv = np.linalg.inv(M)
+    Mnorm = np.abs(M).sum(axis=1).max()
     for k, w in enumerate(spec["speeds"]):
         K = K0.copy()
         D = w * G
@@ -54,7 +56,8 @@ def main():
         A[n:, :n] = -Minv @ K
         A[n:, n:] = -Minv @ D
         s, Z = scipy.linalg.eig(A)
-        keep = s.imag > 1e-7 * np.abs(s).max()
+        floor = np.sqrt(np.abs(K).sum(axis=1).max() / Mnorm) + np.abs(D).sum(axis=1).max() / Mnorm
+        keep = (s.imag > np.sqrt(1 - 0.999**2) * np.abs(s)) & (s.imag > 1e-7 * floor)
         s, Z = s[keep], Z[:, keep]
         order = np.argsort(s.imag)[:nm]
         s, Z = s[order], Z[:n, order]
