@@ -50,7 +50,8 @@ typedef struct track_ws {
     unsigned char *deg_a, *deg_b;   /* nm: the mode has a degenerate partner */
     hdd_rd_modes *mid;              /* depth_max solutions at the bisection midpoints */
     long *maps;                     /* depth_max levels x 2 maps of nm */
-    double mac_min;
+    double mac_min;                 /* the least MAC of the matches kept */
+    double step_min;                /* the least MAC of match()'s last matching */
     size_t nsolves;
 } track_ws;
 
@@ -79,6 +80,7 @@ static int match(track_ws *w, const hdd_rd_modes *a, const hdd_rd_modes *b, long
                                   ? 0 /* not the same mode */
                                   : hdd_rotordyn_mac(ndof, a->shape_re + i * ndof, a->shape_im + i * ndof,
                                                      b->shape_re + j * ndof, b->shape_im + j * ndof);
+    w->step_min = 1;
     memset(w->used_a, 0, nm);
     memset(w->used_b, 0, nm);
     mark_degenerate(a, w->deg_a);
@@ -101,7 +103,7 @@ static int match(track_ws *w, const hdd_rd_modes *a, const hdd_rd_modes *b, long
         if (best < track_mac || best <= 0) break; /* the rest are different modes */
         w->used_a[bi] = w->used_b[bj] = 1;
         map[bj] = (long)bi;
-        if (best < w->mac_min) w->mac_min = best;
+        if (best < w->step_min) w->step_min = best;
     }
     for (size_t j1 = 0; j1 < b->nmodes; j1++) {
         if (map[j1] < 0 || w->deg_b[j1]) continue;
@@ -125,9 +127,10 @@ static int match(track_ws *w, const hdd_rd_modes *a, const hdd_rd_modes *b, long
 static int connect(track_ws *w, const hdd_rd_modes *a, const hdd_rd_modes *b, size_t depth, long *map, int *undecided,
                    hdd_error *err)
 {
-    if (match(w, a, b, map)) return HDD_OK;
-    if (depth >= w->depth_max) {
-        *undecided = 1;
+    int resolved = match(w, a, b, map);
+    if (resolved || depth >= w->depth_max) { /* this matching is kept */
+        w->mac_min = fmin(w->mac_min, w->step_min);
+        if (!resolved) *undecided = 1;
         return HDD_OK;
     }
     hdd_rd_modes *mid = &w->mid[depth];

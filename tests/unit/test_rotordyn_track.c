@@ -205,6 +205,7 @@ static void test_veering_coarse(void **state)
     hdd_rd_campbell *c = campbell(m, 2, 8, w, 4);
     assert_int_equal(c->nundecided, 0);
     assert_true(c->nrefine > 0);
+    assert_true(c->mac_min >= 0.99); /* the matches kept are the resolved sub-steps' */
     assert_int_equal(c->nbranches, 2);
     for (size_t k = 0; k < 4; k++)
         for (size_t j = 0; j < 2; j++)
