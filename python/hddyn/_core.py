@@ -184,3 +184,27 @@ def strides_view(ptr, shape, strides_items, owner, dtype="f8"):
     """A view with strides given in items (for the column-major layouts of the C results)."""
     size = np.dtype(dtype).itemsize
     return view(ptr, shape, owner, dtype, tuple(int(s) * size for s in strides_items))
+
+
+def run_job(kind, file, text, sets, opts, progress, err):
+    """Create the `kind` job (hdd_<kind>_job) from a file or INI text, run it with the Python
+    progress callback and Ctrl-C, and return the job (owned by the garbage collector)."""
+    keep_sets = [ffi.new("char[]", s) for s in sets]
+    arr = ffi.new("char *[]", keep_sets) if keep_sets else ffi.NULL
+    job = ffi.new(f"hdd_{kind}_job **")
+    if text is not None:
+        check(getattr(lib, f"hdd_{kind}_job_create_text")(b"<string>", text.encode(), arr, len(sets), opts, job, err), err)
+    else:
+        fp = str(file).encode() if file is not None else ffi.NULL
+        check(getattr(lib, f"hdd_{kind}_job_create")(fp, arr, len(sets), opts, job, err), err)
+    job = ffi.gc(job[0], getattr(lib, f"hdd_{kind}_job_free"))
+    cancel = cancel_flag()
+    st = {"fn": progress, "cancel": cancel, "error": None}
+    handle = ffi.new_handle(st)
+    cb = getattr(lib, f"hdd_py_{kind}_progress") if progress is not None else ffi.NULL
+    run = getattr(lib, f"hdd_{kind}_job_run")
+    rc = interruptible(lambda: run(job, cancel, cb, handle, err), cancel, err)
+    if st["error"] is not None:
+        raise st["error"]
+    check(rc, err)
+    return job

@@ -186,23 +186,7 @@ def stability(file=None, set=None, text=None, parts=None, map_x=None, map_y=None
     o.orbit_transient_revs, o.orbit_max_period = float(orbit_transient_revs), int(orbit_max_period)
     o.threads = int(threads)
     sets = c.set_strings(set)
-    keep_sets = [ffi.new("char[]", s) for s in sets]
-    arr = ffi.new("char *[]", keep_sets) if keep_sets else ffi.NULL
-    job = ffi.new("hdd_stability_job **")
-    if text is not None:
-        c.check(lib.hdd_stability_job_create_text(b"<string>", text.encode(), arr, len(sets), o, job, err), err)
-    else:
-        fp = str(file).encode() if file is not None else ffi.NULL
-        c.check(lib.hdd_stability_job_create(fp, arr, len(sets), o, job, err), err)
-    job = ffi.gc(job[0], lib.hdd_stability_job_free)
-    cancel = c.cancel_flag()
-    st = {"fn": progress, "cancel": cancel, "error": None}
-    handle = ffi.new_handle(st)
-    cb = lib.hdd_py_stability_progress if progress is not None else ffi.NULL
-    rc = c.interruptible(lambda: lib.hdd_stability_job_run(job, cancel, cb, handle, err), cancel, err)
-    if st["error"] is not None:
-        raise st["error"]
-    c.check(rc, err)
+    job = c.run_job("stability", file, text, sets, o, progress, err)
     c.write_out(lib.hdd_stability_job_write, job, out, err)
     contact, free = _modes(job, 1), _modes(job, 0)
     least = [float(lib.hdd_stability_least_damping(lib.hdd_stability_job_modes(job, side))) for side in (1, 0)]

@@ -82,7 +82,6 @@ def sweep(file=None, param=(), set=None, samples=0, seed=1, threads=0, out=None,
     err = c.new_err()
     keep = [ffi.new("char[]", p.encode()) for p in param]
     sets = c.set_strings(set)
-    keep_sets = [ffi.new("char[]", s) for s in sets]
     o = ffi.new("hdd_sweep_job_opts *")
     lib.hdd_sweep_job_opts_default(o)
     params = ffi.new("char *[]", keep)
@@ -92,22 +91,7 @@ def sweep(file=None, param=(), set=None, samples=0, seed=1, threads=0, out=None,
     o.plots = plots_c
     dir_c = ffi.new("char[]", str(out).encode()) if out is not None else ffi.NULL
     o.dir, o.resume, o.sync_interval = dir_c, 1 if resume else 0, float(sync_interval)
-    job = ffi.new("hdd_sweep_job **")
-    arr = ffi.new("char *[]", keep_sets) if keep_sets else ffi.NULL
-    if text is not None:
-        c.check(lib.hdd_sweep_job_create_text(b"<string>", text.encode(), arr, len(sets), o, job, err), err)
-    else:
-        fp = str(file).encode() if file is not None else ffi.NULL
-        c.check(lib.hdd_sweep_job_create(fp, arr, len(sets), o, job, err), err)
-    job = ffi.gc(job[0], lib.hdd_sweep_job_free)
-    cancel = c.cancel_flag()
-    st = {"fn": progress, "cancel": cancel, "error": None}
-    handle = ffi.new_handle(st)
-    cb = lib.hdd_py_sweep_progress if progress is not None else ffi.NULL
-    rc = c.interruptible(lambda: lib.hdd_sweep_job_run(job, cancel, cb, handle, err), cancel, err)
-    if st["error"] is not None:
-        raise st["error"]
-    c.check(rc, err)
+    job = c.run_job("sweep", file, text, sets, o, progress, err)
     if out is not None:
         c.write_out(lib.hdd_sweep_job_write, job, out, err)
     results, table, status = _table(job, job)
