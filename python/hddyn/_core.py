@@ -198,6 +198,13 @@ def run_job(kind, file, text, sets, opts, progress, err):
         fp = str(file).encode() if file is not None else ffi.NULL
         check(getattr(lib, f"hdd_{kind}_job_create")(fp, arr, len(sets), opts, job, err), err)
     job = ffi.gc(job[0], getattr(lib, f"hdd_{kind}_job_free"))
+    run_created_job(kind, job, progress, err)
+    return job
+
+
+def run_created_job(kind, job, progress, err):
+    """Run a `kind` job made by the caller (hdd_<kind>_job_run) with the Python progress
+    callback and Ctrl-C, as run_job does."""
     cancel = cancel_flag()
     st = {"fn": progress, "cancel": cancel, "error": None}
     handle = ffi.new_handle(st)
@@ -207,4 +214,3 @@ def run_job(kind, file, text, sets, opts, progress, err):
     if st["error"] is not None:
         raise st["error"]
     check(rc, err)
-    return job

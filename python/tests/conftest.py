@@ -18,16 +18,18 @@ def src(*parts):
 @pytest.fixture
 def cli(tmp_path):
     """cli(args..., out="name") runs `hddyn ARGS --out DIR --quiet` (one BLAS thread, as the
-    package uses) and returns DIR; skips when no program is found."""
+    package uses) and returns DIR; skips when no program is found. codes: the exit codes
+    expected (default 0 only; a sweep with failed points exits 1)."""
     exe = os.environ.get("HDDYN") or shutil.which("hddyn")
     if not exe or not os.access(exe, os.X_OK):
         pytest.skip("no hddyn program to compare with")
 
-    def run(*args, out="out"):
+    def run(*args, out="out", codes=(0,)):
         d = tmp_path / out
         env = dict(os.environ)
         env.pop("OPENBLAS_NUM_THREADS", None)
-        subprocess.run([exe, *map(str, args), "--out", str(d), "--quiet"], check=True, env=env)
+        rc = subprocess.run([exe, *map(str, args), "--out", str(d), "--quiet"], env=env).returncode
+        assert rc in codes, f"hddyn {' '.join(map(str, args))}: exit {rc}, expected {codes}"
         return d
 
     return run
