@@ -122,10 +122,17 @@ target_include_directories(hddyn_mpi PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR
 # (find_package(hddyn COMPONENTS mpi): hddyn::hddyn_mpi; pkg-config hddyn-mpi)
 target_link_libraries(hddyn_mpi PUBLIC $<BUILD_INTERFACE:hddyn> $<INSTALL_INTERFACE:hddyn::hddyn> MPI::MPI_C)
 
+# The benchmark harness of `hddyn bench` (bench/harness/hddyn_bench.h): an internal static library
+# of the program, neither installed nor part of libhddyn's API
+file(GLOB HDD_BENCH_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/harness/*.c)
+add_library(hddyn_bench STATIC ${HDD_BENCH_HARNESS_SOURCES})
+target_include_directories(hddyn_bench PUBLIC ${CMAKE_SOURCE_DIR}/bench/harness)
+target_link_libraries(hddyn_bench PRIVATE hddyn)
+
 file(GLOB HDD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)
 add_executable(hddyn_cli ${HDD_CLI_SOURCES})
 set_target_properties(hddyn_cli PROPERTIES OUTPUT_NAME hddyn)
-target_link_libraries(hddyn_cli PRIVATE hddyn_mpi hddyn)
+target_link_libraries(hddyn_cli PRIVATE hddyn_bench hddyn_mpi hddyn)
 
 file(GLOB HDD_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)
 foreach(src ${HDD_BENCH_SOURCES})

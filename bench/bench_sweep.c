@@ -1,5 +1,5 @@
 /* bench_sweep.c: the sweep benchmark as a program of its own: runs `hddyn bench sweep`
- * (cli/bench_sweep.c: points/s per core for an R and a zeta sweep of 3000 points, the
+ * (bench/harness/sweep.c: points/s per core for an R and a zeta sweep of 3000 points, the
  * 2-thread speed-up and efficiency, the 2-rank MPI speed-up; median of 3) with the results
  * in a temporary directory, and prints its table.
  * usage: bench_sweep [HDDYN] [--quick]   (HDDYN: argv, $HDDYN, or hddyn beside this program;

@@ -6,7 +6,6 @@
 
 #include <signal.h>
 #include <stddef.h>
-#include <time.h>
 
 #include "hddyn/core.h"
 #include "hddyn/io.h"
@@ -55,30 +54,6 @@ int hdd_cli_report(const char *cmd, const hdd_error *err);
 /* A note on stderr when -j asks for more than one thread (threads != 1; 0 is "all cores")
  * but the BLAS is not thread-safe, so the run uses one (hdd_blas_thread_safe). */
 void hdd_cli_note_blas_threads(const char *cmd, int threads);
-/* A benchmark figure as text: printf(fmt, v) into buf, or, when v is not finite (the figure
- * was not measured: NAN is the benchmarks' one marker for that), "n/a" (json = 0) or "null"
- * (json = 1). Returns buf. A benchmark never prints a sentinel number as a measurement. */
-const char *hdd_cli_figure(char *buf, size_t len, const char *fmt, double v, int json);
-
-/* The median of v[0..n) (NAN when n is 0), sorting v ascending in place, so that v[0] is then
- * the best and v[n - 1] the worst of the benchmark's repetitions. */
-double hdd_cli_median(double *v, size_t n);
-/* Makes a private temporary directory for a benchmark's intermediates, $TMPDIR (or /tmp)
- * /hddyn-bench-XXXXXX, into buf: 0, or -1 when it cannot be made (errno says why). */
-int hdd_cli_bench_tmpdir(char *buf, size_t len);
-
-/* The reading of clock c in seconds, for the benchmarks: CLOCK_MONOTONIC (wall time),
- * CLOCK_PROCESS_CPUTIME_ID (CPU time of every thread of the process) or
- * CLOCK_THREAD_CPUTIME_ID (CPU time of the calling thread). */
-double hdd_cli_clock_s(clockid_t c);
-
-/* The absolute path of the running executable (Linux /proc/self/exe) into buf; 0, or -1 when
- * it cannot be read or does not fit. The benchmarks start it (or find files beside it). */
-int hdd_cli_self_exe(char *buf, size_t len);
-/* A readable file of the source tree beside the running binary (its directory/../rel) into
- * buf: 0, or -1 when it is not there (an installed hddyn) or does not fit. */
-int hdd_cli_beside_exe(const char *rel, char *buf, size_t len);
-
 /* The skeleton of an analysis command that computes first and then writes one output set:
  * parse argv, create the scenario and load FILE and --set into it, run, write every file
  * under DIR atomically, print the summary, map the outcome to an exit code. A command keeps
@@ -127,24 +102,6 @@ int hdd_cmd_actuator(int argc, char **argv);
 void hdd_cmd_actuator_help(void);
 int hdd_cmd_bench(int argc, char **argv);
 void hdd_cmd_bench_help(void);
-/* `hddyn bench modal` (cli/bench_modal.c): results in out_dir/modal; returns an exit code. */
-int hdd_bench_modal(const char *out_dir, int quick);
-/* `hddyn bench sweep` (cli/bench_sweep.c): results in out_dir/sweep; returns an exit code. */
-int hdd_bench_sweep(const char *out_dir, int quick);
-/* `hddyn bench servo` (cli/bench_servo.c): results in out_dir/servo; returns an exit code. */
-int hdd_bench_servo(const char *out_dir, int quick);
-/* `hddyn bench pivot` (cli/bench_pivot.c): the pivot plant's cost against its contact
- * transitions; results in out_dir/pivot; returns an exit code. */
-int hdd_bench_pivot(const char *out_dir, int quick);
-/* The measurement alone (for `bench servo`): per clearance one row (rows holds 16), and the fit
- * cpu = a samples + b transitions (seconds) over the runs with clearance. */
-typedef struct hdd_bench_pivot_row {
-    double r_m, samples, transitions, cpu_s, ns_per_sample;
-} hdd_bench_pivot_row;
-int hdd_bench_pivot_measure(int quick, hdd_bench_pivot_row *rows, size_t *nrows, double *a_s, double *b_s,
-                            hdd_error *err);
-/* `hddyn bench rotor` (cli/bench_rotor.c): results in out_dir/rotor; returns an exit code. */
-int hdd_bench_rotor(const char *out_dir, int quick);
 int hdd_cmd_reproduce(int argc, char **argv);
 void hdd_cmd_reproduce_help(void);
 int hdd_cmd_modal(int argc, char **argv);

@@ -1,10 +1,7 @@
 /* common.c: argument handling shared by the subcommands (see cli.h). */
-#define _DEFAULT_SOURCE /* readlink */
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "cli.h"
 
@@ -121,61 +118,6 @@ int hdd_cli_flag(const hdd_cli_opts *opts, const char *name)
 {
     for (size_t i = 0; i < opts->nrest; i++)
         if (strcmp(opts->rest[i], name) == 0) return 1;
-    return 0;
-}
-
-const char *hdd_cli_figure(char *buf, size_t len, const char *fmt, double v, int json)
-{
-    if (isfinite(v))
-        snprintf(buf, len, fmt, v);
-    else
-        snprintf(buf, len, "%s", json ? "null" : "n/a");
-    return buf;
-}
-
-int hdd_cli_beside_exe(const char *rel, char *buf, size_t len)
-{
-    char exe[4096];
-    if (hdd_cli_self_exe(exe, sizeof exe)) return -1;
-    char *slash = strrchr(exe, '/');
-    if (!slash) return -1;
-    *slash = '\0';
-    if ((size_t)snprintf(buf, len, "%s/../%s", exe, rel) >= len) return -1;
-    return access(buf, R_OK) == 0 ? 0 : -1;
-}
-
-double hdd_cli_median(double *v, size_t n)
-{
-    for (size_t i = 1; i < n; i++) /* insertion sort: a benchmark's few repetitions */
-        for (size_t j = i; j > 0 && v[j - 1] > v[j]; j--) {
-            double t = v[j];
-            v[j] = v[j - 1];
-            v[j - 1] = t;
-        }
-    if (!n) return NAN;
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-int hdd_cli_bench_tmpdir(char *buf, size_t len)
-{
-    const char *td = getenv("TMPDIR");
-    if ((size_t)snprintf(buf, len, "%s/hddyn-bench-XXXXXX", td && td[0] ? td : "/tmp") >= len) return -1;
-    return mkdtemp(buf) ? 0 : -1;
-}
-
-double hdd_cli_clock_s(clockid_t c)
-{
-    struct timespec t;
-    clock_gettime(c, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-int hdd_cli_self_exe(char *buf, size_t len)
-{
-    if (!buf || len < 2) return -1;
-    ssize_t n = readlink("/proc/self/exe", buf, len - 1);
-    if (n <= 0 || (size_t)n >= len - 1) return -1; /* error, or possibly truncated */
-    buf[n] = '\0';
     return 0;
 }
 

@@ -29,35 +29,39 @@ static void on_signal(int sig)
     hdd_cli_interrupted = 1;
 }
 
+/* A command: its name, its summary for `hddyn help`, and its scenario key table (NULL, NULL: none);
+ * it runs hdd_cmd_<name> and prints hdd_cmd_<name>_help (cli.h). */
+#define COMMAND(name, summary, keys, nkeys) {#name, summary, hdd_cmd_##name, hdd_cmd_##name##_help, keys, nkeys}
 static const hdd_cli_command commands[] = {
-    {"spindle", "natural frequencies, mode shapes, critical speeds and forced response of the disk spindle (thesis ch. 4)",
-     hdd_cmd_spindle, hdd_cmd_spindle_help, hdd_spindle_keys, &hdd_spindle_nkeys},
-    {"rotor", "gyroscopic finite-element rotor: Campbell diagram, critical speeds, stability, unbalance response",
-     hdd_cmd_rotor, hdd_cmd_rotor_help, hdd_rotordyn_keys, &hdd_rotordyn_nkeys},
-    {"actuator", "rotary actuator with pivot clearance: bearing displacement and head positioning error (thesis ch. 2)",
-     hdd_cmd_actuator, hdd_cmd_actuator_help, hdd_actuator_key_table, &hdd_actuator_nkeys},
-    {"reproduce", "every table and figure of the thesis in one HTML report, beside the published values",
-     hdd_cmd_reproduce, hdd_cmd_reproduce_help, NULL, NULL},
-    {"modal", "natural frequencies and mode shapes of an arm model read from an Abaqus/CalculiX deck (thesis ch. 3)",
-     hdd_cmd_modal, hdd_cmd_modal_help, NULL, NULL},
-    {"sweep", "parameter study of the actuator: grids and Monte Carlo on threads and MPI ranks, resumable",
-     hdd_cmd_sweep, hdd_cmd_sweep_help, NULL, NULL},
-    {"stability", "eigenvalues of the regimes, stability map, periodic orbit and Floquet multipliers, bifurcation",
-     hdd_cmd_stability, hdd_cmd_stability_help, NULL, NULL},
-    {"frf", "frequency response functions from measured time histories (Welch or impact; H1, H2, Hv; MIMO)",
-     hdd_cmd_frf, hdd_cmd_frf_help, hdd_frf_keys, &hdd_frf_nkeys},
-    {"identify", "modal parameters from FRFs: pLSCF poles, stabilisation diagram, LSFD mode shapes",
-     hdd_cmd_identify, hdd_cmd_identify_help, hdd_identify_keys, &hdd_identify_nkeys},
-    {"correlate", "MAC, mode pairs, frequency differences and COMAC of two mode sets (identified or FE)",
-     hdd_cmd_correlate, hdd_cmd_correlate_help, hdd_correlate_keys, &hdd_correlate_nkeys},
-    {"update", "FE model updating: deck values within bounds fitted to target modes (frequencies and MAC)",
-     hdd_cmd_update, hdd_cmd_update_help, hdd_update_keys, &hdd_update_nkeys},
-    {"servo", "sampled-data track-following servo: position-error budget (RPE, NRPE) over a family of plant models",
-     hdd_cmd_servo, hdd_cmd_servo_help, hdd_servo_keys, &hdd_servo_nkeys},
-    {"bench", "benchmarks: timings and work-precision diagrams (hddyn help bench)", hdd_cmd_bench, hdd_cmd_bench_help,
-     NULL, NULL},
+    COMMAND(spindle, "natural frequencies, mode shapes, critical speeds and forced response of the disk spindle (thesis ch. 4)",
+            hdd_spindle_keys, &hdd_spindle_nkeys),
+    COMMAND(rotor, "gyroscopic finite-element rotor: Campbell diagram, critical speeds, stability, unbalance response",
+            hdd_rotordyn_keys, &hdd_rotordyn_nkeys),
+    COMMAND(actuator, "rotary actuator with pivot clearance: bearing displacement and head positioning error (thesis ch. 2)",
+            hdd_actuator_key_table, &hdd_actuator_nkeys),
+    COMMAND(reproduce, "every table and figure of the thesis in one HTML report, beside the published values",
+            NULL, NULL),
+    COMMAND(modal, "natural frequencies and mode shapes of an arm model read from an Abaqus/CalculiX deck (thesis ch. 3)",
+            NULL, NULL),
+    COMMAND(sweep, "parameter study of the actuator: grids and Monte Carlo on threads and MPI ranks, resumable",
+            NULL, NULL),
+    COMMAND(stability, "eigenvalues of the regimes, stability map, periodic orbit and Floquet multipliers, bifurcation",
+            NULL, NULL),
+    COMMAND(frf, "frequency response functions from measured time histories (Welch or impact; H1, H2, Hv; MIMO)",
+            hdd_frf_keys, &hdd_frf_nkeys),
+    COMMAND(identify, "modal parameters from FRFs: pLSCF poles, stabilisation diagram, LSFD mode shapes",
+            hdd_identify_keys, &hdd_identify_nkeys),
+    COMMAND(correlate, "MAC, mode pairs, frequency differences and COMAC of two mode sets (identified or FE)",
+            hdd_correlate_keys, &hdd_correlate_nkeys),
+    COMMAND(update, "FE model updating: deck values within bounds fitted to target modes (frequencies and MAC)",
+            hdd_update_keys, &hdd_update_nkeys),
+    COMMAND(servo, "sampled-data track-following servo: position-error budget (RPE, NRPE) over a family of plant models",
+            hdd_servo_keys, &hdd_servo_nkeys),
+    COMMAND(bench, "benchmarks: timings and work-precision diagrams (hddyn help bench)",
+            NULL, NULL),
     {NULL, NULL, NULL, NULL, NULL, NULL},
 };
+#undef COMMAND
 static const size_t ncommands = sizeof commands / sizeof commands[0] - 1;
 
 static void usage(FILE *f)

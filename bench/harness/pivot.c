@@ -1,4 +1,4 @@
-/* bench_pivot.c: `hddyn bench pivot`, the cost of the servo's pivot plant (servo_pivot.h)
+/* pivot.c: `hddyn bench pivot`, the cost of the servo's pivot plant (servo_pivot.h)
  * against the number of contact transitions (issue 13: "with the clearance on, say how the cost
  * grows with the number of contact transitions").
  *
@@ -13,7 +13,7 @@
  * OUT/pivot/bench_pivot.json. hdd_bench_pivot_measure is the measurement alone, for `bench
  * servo`. */
 #define _DEFAULT_SOURCE
-#include "cli.h"
+#include "harness.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -24,7 +24,6 @@
 #include "hddyn/servo_pivot.h"
 
 #define TWO_PI 6.283185307179586
-
 
 /* One closed-loop run of `revs` revolutions at clearance r. */
 static int run_once(double r, size_t revs, double *samples, double *transitions, double *cpu, hdd_error *err)
@@ -38,7 +37,7 @@ static int run_once(double r, size_t revs, double *samples, double *transitions,
     if (!rc) rc = hdd_servo_pivot_work_create(pl, &w, err);
     const size_t n = revs * 400;
     double e_prev = 0.0, u = 0.0;
-    const double t0 = hdd_cli_clock_s(CLOCK_THREAD_CPUTIME_ID);
+    const double t0 = hdd_bench_clock_s(CLOCK_THREAD_CPUTIME_ID);
     for (size_t k = 0; k < n && !rc; k++) {
         const double t = (double)k * T;
         const double e = 10e-6 + 1e-6 * sin(TWO_PI * f_rot * t) - hdd_servo_pivot_head(pl, w);
@@ -46,7 +45,7 @@ static int run_once(double r, size_t revs, double *samples, double *transitions,
         e_prev = e;
         rc = hdd_servo_pivot_step(pl, w, u, u, err);
     }
-    *cpu = hdd_cli_clock_s(CLOCK_THREAD_CPUTIME_ID) - t0;
+    *cpu = hdd_bench_clock_s(CLOCK_THREAD_CPUTIME_ID) - t0;
     *samples = (double)n;
     *transitions = w ? (double)hdd_servo_pivot_events_total(w) : 0.0;
     hdd_servo_pivot_work_free(w);
@@ -90,54 +89,41 @@ int hdd_bench_pivot_measure(int quick, hdd_bench_pivot_row *rows, size_t *nrows,
     return HDD_OK;
 }
 
-int hdd_bench_pivot(const char *out_dir, int quick)
+int hdd_bench_pivot(const hdd_bench_opts *o, hdd_error *err)
 {
-    hdd_error err;
-    hdd_error_clear(&err);
+    const int quick = o->quick;
     hdd_bench_pivot_row rows[16];
     size_t nr = 0;
     double a, b;
     printf("hddyn bench pivot: the servo's pivot plant (thesis arm, 4 in-plane modes, Table 2.1 bearing), PD law at "
            "3000 rpm x 400 sectors, %s revolutions per clearance, best of %d\n",
            quick ? "2" : "20", quick ? 1 : 3);
-    int rc = hdd_bench_pivot_measure(quick, rows, &nr, &a, &b, &err);
-    if (rc) {
-        char buf[HDD_ERROR_MSG_MAX + 600];
-        hdd_error_format(&err, buf, sizeof buf);
-        fprintf(stderr, "hddyn bench pivot: %s\n", buf);
-        return hdd_status_exit_code(rc);
-    }
+    int rc = hdd_bench_pivot_measure(quick, rows, &nr, &a, &b, err);
+    if (rc) return rc;
     printf("  %-10s %10s %12s %12s %14s\n", "r_m", "samples", "transitions", "cpu_s", "ns_per_sample");
     for (size_t i = 0; i < nr; i++)
         printf("  %-10.3g %10.0f %12.0f %12.4f %14.1f\n", rows[i].r_m, rows[i].samples, rows[i].transitions,
                rows[i].cpu_s, rows[i].ns_per_sample);
     char fa[32], fb[32];
-    printf("  fit over r > 0: cpu = %s ns x samples + %s ns x transitions\n", hdd_cli_figure(fa, sizeof fa, "%.1f", 1e9 * a, 0),
-           hdd_cli_figure(fb, sizeof fb, "%.1f", 1e9 * b, 0));
-    char dir[1024];
-    snprintf(dir, sizeof dir, "%s/pivot", out_dir);
+    printf("  fit over r > 0: cpu = %s ns x samples + %s ns x transitions\n",
+           hdd_bench_figure(fa, sizeof fa, "%.1f", 1e9 * a, 0), hdd_bench_figure(fb, sizeof fb, "%.1f", 1e9 * b, 0));
+    char dir[4096];
     hdd_outset *os = NULL;
     FILE *f;
-    if ((rc = hdd_outset_create(dir, &os, &err)) || (rc = hdd_outset_fopen(os, "bench_pivot.json", &f, &err))) goto fail;
-    fprintf(f, "{\n  \"benchmark\": \"pivot\",\n  \"quick\": %s,\n  \"runs\": [\n", quick ? "true" : "false");
-    for (size_t i = 0; i < nr; i++)
-        fprintf(f,
-                "    {\"r_m\": %.6g, \"samples\": %.0f, \"transitions\": %.0f, \"cpu_s\": %.6g, \"ns_per_sample\": "
-                "%.6g}%s\n",
-                rows[i].r_m, rows[i].samples, rows[i].transitions, rows[i].cpu_s, rows[i].ns_per_sample,
-                i + 1 < nr ? "," : "");
-    fprintf(f, "  ],\n  \"ns_per_sample\": %s,\n  \"ns_per_transition\": %s\n}\n",
-            hdd_cli_figure(fa, sizeof fa, "%.6g", 1e9 * a, 1), hdd_cli_figure(fb, sizeof fb, "%.6g", 1e9 * b, 1));
-    if ((rc = hdd_outset_commit(os, &err))) goto fail;
-    hdd_outset_free(os);
-    printf("  results in %s/ (bench_pivot.json)\n", dir);
-    return 0;
-fail:
-    hdd_outset_free(os);
-    {
-        char buf[HDD_ERROR_MSG_MAX + 600];
-        hdd_error_format(&err, buf, sizeof buf);
-        fprintf(stderr, "hddyn bench pivot: %s\n", buf);
+    if (!(rc = hdd_bench_outset(o, "pivot", dir, sizeof dir, &os, err)) &&
+        !(rc = hdd_outset_fopen(os, "bench_pivot.json", &f, err))) {
+        fprintf(f, "{\n  \"benchmark\": \"pivot\",\n  \"quick\": %s,\n  \"runs\": [\n", quick ? "true" : "false");
+        for (size_t i = 0; i < nr; i++)
+            fprintf(f,
+                    "    {\"r_m\": %.6g, \"samples\": %.0f, \"transitions\": %.0f, \"cpu_s\": %.6g, \"ns_per_sample\": "
+                    "%.6g}%s\n",
+                    rows[i].r_m, rows[i].samples, rows[i].transitions, rows[i].cpu_s, rows[i].ns_per_sample,
+                    i + 1 < nr ? "," : "");
+        fprintf(f, "  ],\n  \"ns_per_sample\": %s,\n  \"ns_per_transition\": %s\n}\n",
+                hdd_bench_figure(fa, sizeof fa, "%.6g", 1e9 * a, 1),
+                hdd_bench_figure(fb, sizeof fb, "%.6g", 1e9 * b, 1));
+        rc = hdd_bench_commit(os, "bench_pivot.json", err);
     }
-    return hdd_status_exit_code(rc);
+    hdd_outset_free(os);
+    return rc;
 }

@@ -1,4 +1,4 @@
-/* bench_rotor.c: `hddyn bench rotor`, the performance figures of issue 14 in one run.
+/* rotor.c: `hddyn bench rotor`, the performance figures of issue 14 in one run.
  *
  * Case A: a 1 m steel shaft of 50 Timoshenko elements with 4 disks on two short-bearing
  * journals (fluid-film, speed-dependent cross-coupled coefficients), 400 speeds from 500 to
@@ -16,7 +16,7 @@
  * Timings are never asserted: tests/cli/rotor_bench.sh checks the figures are written and that
  * the peer's eigenvalues agree. Results in OUT/rotor/bench_rotor.json. */
 #define _DEFAULT_SOURCE
-#include "cli.h"
+#include "harness.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -28,8 +28,6 @@
 #include "hddyn/rotordyn.h"
 
 #define RPM (M_PI / 30)
-
-
 
 /* The benchmark rotor in nel = 10 refine elements: 1 m shaft, 50 mm; disks at 0.2, 0.4, 0.6,
  * 0.8 m; short journals (D 50 mm, L 20 mm, c 50 um, 0.02 Pa s, 600 N) at both ends. */
@@ -78,10 +76,10 @@ static int run_case(const hdd_rotordyn_model *m, const double *w, rotor_case *rc
     o.nmodes = 10;
     o.solver = rc->solver;
     hdd_rotordyn_plan *p = NULL;
-    double t0 = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    double t0 = hdd_bench_clock_s(CLOCK_PROCESS_CPUTIME_ID);
     int r = hdd_rotordyn_plan_create(m, &o, &p, err);
     if (!r) r = hdd_rotordyn_campbell(p, w, rc->nspeeds, NULL, &rc->camp, err);
-    rc->cpu = hdd_cli_clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0;
+    rc->cpu = hdd_bench_clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0;
     rc->dofs = p ? hdd_rotordyn_plan_nfree(p) : 0;
     rc->max_residual = 0;
     if (!r)
@@ -112,11 +110,8 @@ static int run_peer(const char *script, const char *tmpdir, const hdd_rotordyn_m
             double *q = buf + 3 * nf * nf + (k * nb + b) * 8;
             if (hdd_rotordyn_bearing_at(&m->bearings[b], w[k], q, q + 4)) goto done;
         }
-    FILE *f = fopen(mats, "wb");
-    if (!f) goto done;
-    size_t nwr = fwrite(buf, sizeof(double), 3 * nf * nf + ns * nb * 8, f);
-    if (fclose(f) || nwr != 3 * nf * nf + ns * nb * 8) goto done;
-    f = fopen(spec, "w");
+    if (hdd_bench_write_raw(mats, buf, 3 * nf * nf + ns * nb * 8)) goto done;
+    FILE *f = fopen(spec, "w");
     if (!f) goto done;
     fprintf(f, "{\"ndof\": %zu, \"modes\": %zu, \"speeds\": [", nf, nm);
     for (size_t k = 0; k < ns; k++)
@@ -134,19 +129,7 @@ static int run_peer(const char *script, const char *tmpdir, const hdd_rotordyn_m
                          spec, mats, sout, res) >= sizeof cmd ||
         system(cmd) != 0)
         goto done;
-    f = fopen(res, "r");
-    if (!f) goto done;
-    char txt[512];
-    size_t got = fread(txt, 1, sizeof txt - 1, f);
-    txt[got] = '\0';
-    fclose(f);
-    char *q = strstr(txt, "\"cpu_s\":");
-    if (!q || sscanf(q + 8, "%lf", cpu) != 1) goto done;
-    f = fopen(sout, "rb");
-    if (!f) goto done;
-    got = fread(s, sizeof(double), ns * nm * 3, f);
-    fclose(f);
-    if (got != ns * nm * 3) goto done;
+    if (hdd_bench_peer_cpu(res, cpu) || hdd_bench_read_raw(sout, s, ns * nm * 3)) goto done;
     *whirl_diff = 0;
     double worst = 0;
     for (size_t k = 0; k < ns; k++) {
@@ -184,49 +167,48 @@ static double max_rel_diff(const hdd_rd_campbell *a, const hdd_rd_campbell *b)
     return worst;
 }
 
-int hdd_bench_rotor(const char *out_dir, int quick)
-{
-    hdd_error err;
-    hdd_error_clear(&err);
+/* The state of one `bench rotor` run, shared by its steps below. */
+typedef struct rotor_bench {
+    int quick;
+    hdd_error *err;
+    hdd_rotordyn_job *ja, *jb; /* the rotor in 50 and in 500 elements */
+    double *wa, *wb;           /* their speeds */
+    rotor_case A, Aa, B;       /* case A dense and ARPACK, case B ARPACK */
+    double arpack_rel;         /* case A: ARPACK's eigenvalues against the dense ones */
+    int have_peer;
     char script[4200];
-    int have_peer = hdd_cli_beside_exe("bench/rotor_peer.py", script, sizeof script) == 0 &&
-                    system("/usr/bin/python3 -c 'import numpy, scipy' 2>/dev/null") == 0;
-    hdd_rotordyn_job *ja = NULL, *jb = NULL;
-    hdd_outset *os = NULL;
-    double *wa = NULL, *wb = NULL;
-    rotor_case A = {50, quick ? 20 : 400, 0, HDD_RD_SOLVER_DENSE, 0, 0, NULL},
-               Aa = {50, quick ? 20 : 400, 0, HDD_RD_SOLVER_ARPACK, 0, 0, NULL},
-               B = {500, quick ? 4 : 100, 0, HDD_RD_SOLVER_ARPACK, 0, 0, NULL};
-    int code = 1;
-    printf("hddyn bench rotor: 4 disks on two short-bearing journals, 10 modes%s\n",
-           quick ? " (--quick: reduced sizes)" : "");
-    wa = hdd_malloc(A.nspeeds * sizeof(double));
-    wb = hdd_malloc(B.nspeeds * sizeof(double));
-    if (!wa || !wb) {
-        hdd_error_set(&err, HDD_ENOMEM, NULL, 0, "out of memory");
-        goto fail;
-    }
-    speeds_of(wa, A.nspeeds);
-    speeds_of(wb, B.nspeeds);
-    if (make_job(5, &ja, &err) || run_case(hdd_rotordyn_job_model(ja), wa, &A, &err)) goto fail;
-    if (run_case(hdd_rotordyn_job_model(ja), wa, &Aa, &err)) goto fail;
-    double arpack_rel = max_rel_diff(Aa.camp, A.camp);
-    printf("  case A: %zu elements, %zu free DOFs, %zu speeds\n", A.nel, A.dofs, A.nspeeds);
-    printf("    hddyn dense (dgeev)            %10.4f s CPU (residual %.2g)\n", A.cpu, A.max_residual);
+    double peer_cpu, peer_rel; /* NAN: not measured */
+    size_t whirl_diff;
+    double dense_b; /* the dense path's estimated time on case B */
+} rotor_bench;
+
+/* case A by the dense path and by ARPACK */
+static int rb_case_a(rotor_bench *b)
+{
+    speeds_of(b->wa, b->A.nspeeds);
+    int rc = make_job(5, &b->ja, b->err);
+    if (!rc) rc = run_case(hdd_rotordyn_job_model(b->ja), b->wa, &b->A, b->err);
+    if (!rc) rc = run_case(hdd_rotordyn_job_model(b->ja), b->wa, &b->Aa, b->err);
+    if (rc) return rc;
+    b->arpack_rel = max_rel_diff(b->Aa.camp, b->A.camp);
+    printf("  case A: %zu elements, %zu free DOFs, %zu speeds\n", b->A.nel, b->A.dofs, b->A.nspeeds);
+    printf("    hddyn dense (dgeev)            %10.4f s CPU (residual %.2g)\n", b->A.cpu, b->A.max_residual);
     printf("    hddyn arpack (banded LU)       %10.4f s CPU (residual %.2g; eigenvalues = dense to %.2g of |s|)\n",
-           Aa.cpu, Aa.max_residual, arpack_rel);
-    double peer_cpu = NAN, peer_rel = NAN;
-    size_t whirl_diff = 0;
-    if (have_peer) {
+           b->Aa.cpu, b->Aa.max_residual, b->arpack_rel);
+    return HDD_OK;
+}
+
+/* the numpy/scipy peer on case A (skipped without the script or numpy/scipy) */
+static int rb_peer(rotor_bench *b)
+{
+    if (b->have_peer) {
         char tmpdir[4096];
-        if (hdd_cli_bench_tmpdir(tmpdir, sizeof tmpdir)) {
-            hdd_error_set(&err, HDD_EIO, NULL, 0, "cannot create a temporary directory");
-            goto fail;
-        }
-        if (run_peer(script, tmpdir, hdd_rotordyn_job_model(ja), wa, A.nspeeds, A.camp, &peer_cpu, &peer_rel,
-                     &whirl_diff)) {
+        int rc = hdd_bench_tmpdir(tmpdir, sizeof tmpdir, b->err);
+        if (rc) return rc;
+        if (run_peer(b->script, tmpdir, hdd_rotordyn_job_model(b->ja), b->wa, b->A.nspeeds, b->A.camp, &b->peer_cpu,
+                     &b->peer_rel, &b->whirl_diff)) {
             printf("  numpy peer failed\n");
-            peer_cpu = peer_rel = NAN;
+            b->peer_cpu = b->peer_rel = NAN;
         }
         rmdir(tmpdir);
     } else {
@@ -235,55 +217,92 @@ int hdd_bench_rotor(const char *out_dir, int quick)
     char fig[4][32];
     printf("    numpy/scipy peer (scipy eig)   %s s CPU: %sx hddyn dense, %sx hddyn arpack; eigenvalues = dense to "
            "%s of |s|\n",
-           hdd_cli_figure(fig[0], sizeof fig[0], "%10.4f", peer_cpu, 0),
-           hdd_cli_figure(fig[1], sizeof fig[1], "%.1f", peer_cpu / A.cpu, 0),
-           hdd_cli_figure(fig[3], sizeof fig[3], "%.0f", peer_cpu / Aa.cpu, 0),
-           hdd_cli_figure(fig[2], sizeof fig[2], "%.2g", peer_rel, 0));
-    if (isfinite(peer_cpu)) printf("    whirl directions that differ   %10zu\n", whirl_diff);
-    if (make_job(50, &jb, &err) || run_case(hdd_rotordyn_job_model(jb), wb, &B, &err)) goto fail;
-    /* the dense path on case B is not run: O(n^3) per speed from case A's time */
-    double dense_b = A.cpu / (double)A.nspeeds * pow((double)B.dofs / (double)A.dofs, 3) * (double)B.nspeeds;
-    printf("  case B: %zu elements, %zu free DOFs, %zu speeds\n", B.nel, B.dofs, B.nspeeds);
-    printf("    hddyn arpack (banded LU)       %10.4f s CPU (residual %.2g); dense would take about %.0f s\n", B.cpu,
-           B.max_residual, dense_b);
+           hdd_bench_figure(fig[0], sizeof fig[0], "%10.4f", b->peer_cpu, 0),
+           hdd_bench_figure(fig[1], sizeof fig[1], "%.1f", b->peer_cpu / b->A.cpu, 0),
+           hdd_bench_figure(fig[3], sizeof fig[3], "%.0f", b->peer_cpu / b->Aa.cpu, 0),
+           hdd_bench_figure(fig[2], sizeof fig[2], "%.2g", b->peer_rel, 0));
+    if (isfinite(b->peer_cpu)) printf("    whirl directions that differ   %10zu\n", b->whirl_diff);
+    return HDD_OK;
+}
 
-    char dir[4200];
-    snprintf(dir, sizeof dir, "%s/rotor", out_dir);
-    if (hdd_outset_create(dir, &os, &err)) goto fail;
+/* case B by ARPACK; the dense path is not run: O(n^3) per speed from case A's time */
+static int rb_case_b(rotor_bench *b)
+{
+    speeds_of(b->wb, b->B.nspeeds);
+    int rc = make_job(50, &b->jb, b->err);
+    if (!rc) rc = run_case(hdd_rotordyn_job_model(b->jb), b->wb, &b->B, b->err);
+    if (rc) return rc;
+    const rotor_case *A = &b->A, *B = &b->B;
+    b->dense_b = A->cpu / (double)A->nspeeds * pow((double)B->dofs / (double)A->dofs, 3) * (double)B->nspeeds;
+    printf("  case B: %zu elements, %zu free DOFs, %zu speeds\n", B->nel, B->dofs, B->nspeeds);
+    printf("    hddyn arpack (banded LU)       %10.4f s CPU (residual %.2g); dense would take about %.0f s\n", B->cpu,
+           B->max_residual, b->dense_b);
+    return HDD_OK;
+}
+
+/* bench_rotor.json: a figure that was not measured is null */
+static int rb_json(const rotor_bench *b, hdd_outset *os)
+{
     FILE *f;
-    if (hdd_outset_fopen(os, "bench_rotor.json", &f, &err)) goto fail;
-    fprintf(f, "{\n  \"quick\": %s,\n  \"modes\": 10,\n", quick ? "true" : "false");
-    const rotor_case *cs[3] = {&A, &Aa, &B};
+    int rc = hdd_outset_fopen(os, "bench_rotor.json", &f, b->err);
+    if (rc) return rc;
+    char fig[4][32];
+    const double peer_cpu = b->peer_cpu;
+    fprintf(f, "{\n  \"quick\": %s,\n  \"modes\": 10,\n", b->quick ? "true" : "false");
+    const rotor_case *cs[3] = {&b->A, &b->Aa, &b->B};
     static const char *const nm[3] = {"case_a_dense", "case_a_arpack", "case_b_arpack"};
     for (int i = 0; i < 3; i++)
         fprintf(f,
                 "  \"%s\": {\"elements\": %zu, \"free_dofs\": %zu, \"speeds\": %zu, \"cpu_s\": %.6g, "
                 "\"max_residual\": %.3g},\n",
                 nm[i], cs[i]->nel, cs[i]->dofs, cs[i]->nspeeds, cs[i]->cpu, cs[i]->max_residual);
-    fprintf(f, "  \"case_b_dense_estimate_s\": %.6g,\n", dense_b);
+    fprintf(f, "  \"case_b_dense_estimate_s\": %.6g,\n", b->dense_b);
     fprintf(f, "  \"arpack_vs_dense_rel_diff_case_a\": %s,\n",
-            hdd_cli_figure(fig[3], sizeof fig[3], "%.3g", arpack_rel, 1));
+            hdd_bench_figure(fig[3], sizeof fig[3], "%.3g", b->arpack_rel, 1));
     fprintf(f,
             "  \"peer\": %s,\n  \"peer_cpu_s_case_a\": %s,\n  \"peer_ratio_to_dense_case_a\": %s,\n"
             "  \"peer_ratio_to_arpack_case_a\": %s,\n",
-            have_peer ? "true" : "false", hdd_cli_figure(fig[0], sizeof fig[0], "%.6g", peer_cpu, 1),
-            hdd_cli_figure(fig[1], sizeof fig[1], "%.6g", peer_cpu / A.cpu, 1),
-            hdd_cli_figure(fig[3], sizeof fig[3], "%.6g", peer_cpu / Aa.cpu, 1));
+            b->have_peer ? "true" : "false", hdd_bench_figure(fig[0], sizeof fig[0], "%.6g", peer_cpu, 1),
+            hdd_bench_figure(fig[1], sizeof fig[1], "%.6g", peer_cpu / b->A.cpu, 1),
+            hdd_bench_figure(fig[3], sizeof fig[3], "%.6g", peer_cpu / b->Aa.cpu, 1));
     fprintf(f, "  \"peer_whirl_mismatches\": %s,\n",
-            hdd_cli_figure(fig[1], sizeof fig[1], "%.0f", isfinite(peer_cpu) ? (double)whirl_diff : NAN, 1));
-    fprintf(f, "  \"peer_eigenvalue_rel_diff\": %s\n}\n", hdd_cli_figure(fig[2], sizeof fig[2], "%.3g", peer_rel, 1));
-    if (hdd_outset_commit(os, &err)) goto fail;
-    printf("  results in %s/\n", dir);
-    code = 0;
-fail:
-    if (code) code = hdd_cli_report("bench", &err);
+            hdd_bench_figure(fig[1], sizeof fig[1], "%.0f", isfinite(peer_cpu) ? (double)b->whirl_diff : NAN, 1));
+    fprintf(f, "  \"peer_eigenvalue_rel_diff\": %s\n}\n",
+            hdd_bench_figure(fig[2], sizeof fig[2], "%.3g", b->peer_rel, 1));
+    return HDD_OK;
+}
+
+int hdd_bench_rotor(const hdd_bench_opts *o, hdd_error *err)
+{
+    const int quick = o->quick;
+    rotor_bench b = {.quick = quick,
+                     .err = err,
+                     .A = {50, quick ? 20 : 400, 0, HDD_RD_SOLVER_DENSE, 0, 0, NULL},
+                     .Aa = {50, quick ? 20 : 400, 0, HDD_RD_SOLVER_ARPACK, 0, 0, NULL},
+                     .B = {500, quick ? 4 : 100, 0, HDD_RD_SOLVER_ARPACK, 0, 0, NULL},
+                     .peer_cpu = NAN,
+                     .peer_rel = NAN};
+    b.have_peer = hdd_bench_beside_exe("bench/rotor_peer.py", b.script, sizeof b.script) == 0 && hdd_bench_have_scipy();
+    printf("hddyn bench rotor: 4 disks on two short-bearing journals, 10 modes%s\n",
+           quick ? " (--quick: reduced sizes)" : "");
+    char dir[4200];
+    hdd_outset *os = NULL;
+    int rc = hdd_bench_outset(o, "rotor", dir, sizeof dir, &os, err);
+    b.wa = hdd_malloc(b.A.nspeeds * sizeof(double));
+    b.wb = hdd_malloc(b.B.nspeeds * sizeof(double));
+    if (!rc && (!b.wa || !b.wb)) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc) rc = rb_case_a(&b);
+    if (!rc) rc = rb_peer(&b);
+    if (!rc) rc = rb_case_b(&b);
+    if (!rc) rc = rb_json(&b, os);
+    if (!rc) rc = hdd_bench_commit(os, NULL, err);
     hdd_outset_free(os);
-    hdd_rd_campbell_free(A.camp);
-    hdd_rd_campbell_free(Aa.camp);
-    hdd_rd_campbell_free(B.camp);
-    hdd_rotordyn_job_free(ja);
-    hdd_rotordyn_job_free(jb);
-    hdd_free(wa);
-    hdd_free(wb);
-    return code;
+    hdd_rd_campbell_free(b.A.camp);
+    hdd_rd_campbell_free(b.Aa.camp);
+    hdd_rd_campbell_free(b.B.camp);
+    hdd_rotordyn_job_free(b.ja);
+    hdd_rotordyn_job_free(b.jb);
+    hdd_free(b.wa);
+    hdd_free(b.wb);
+    return rc;
 }
