@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #include "hddyn/actuator.h"
 
@@ -159,10 +160,7 @@ __attribute__((always_inline)) static inline void act_rec_step(act_recorder *r, 
         row[0] = tau;
         row[1] = Yp;
         row[2] = Eh;
-        row[3] = z[0];
-        row[4] = z[1];
-        row[5] = z[2];
-        row[6] = z[3];
+        memcpy(row + 3, z, 4 * sizeof *z); /* z1 .. z4 */
         row[7] = (double)side;
         r->nhistory = i + 1;
     }
@@ -176,10 +174,7 @@ __attribute__((always_inline)) static inline void act_rec_step(act_recorder *r, 
         r->nsamples < r->cap_samples) {
         double *row = r->samples + (size_t)HDD_ACTUATOR_SAMPLE_COLS * r->nsamples++;
         row[0] = tau;
-        row[1] = z[0];
-        row[2] = z[1];
-        row[3] = z[2];
-        row[4] = z[3];
+        memcpy(row + 1, z, 4 * sizeof *z);
         row[5] = (double)side;
     }
     /* settling: |E_h(tau) - E_h(tau - 1)| against the ring of the last revolution */

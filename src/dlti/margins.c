@@ -182,11 +182,11 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
     int rc;
     if (!res || !w || !L) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "margins: out of memory");
-        goto fail;
+        goto done;
     }
     /* the modal evaluator: O(n) per frequency, each evaluation within HDD_DLTI_MODAL_RTOL (modal.c) */
     rc = hdd_dlti_fr_create_modal(l, 0, 0, &fr, err);
-    if (rc) goto fail;
+    if (rc) goto done;
     double lr = log(o.wmax / o.wmin);
     for (size_t k = 0; k < N; k++) {
         w[k] = o.wmin * exp(lr * (double)k / (double)(N - 1));
@@ -194,7 +194,7 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
         if (hdd_dlti_fr_eval(fr, w[k], &L[k]) != HDD_OK) {
             rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
                                "margins: the loop has a pole on the unit circle at %g rad/s", w[k]);
-            goto fail;
+            goto done;
         }
     }
     /* count the brackets first, then fill */
@@ -208,7 +208,7 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
     res->phase = hdd_calloc(cap_p + 1, sizeof(hdd_crossover));
     if (!res->gain || !res->phase) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "margins: out of memory");
-        goto fail;
+        goto done;
     }
     ctx c = {fr, KIND_GAIN, 0};
     for (size_t k = 0; k + 1 < N; k++) {
@@ -287,14 +287,13 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
     res->peak_s_db = 20 * log10(smax);
     res->peak_s_w = wpk;
     if (!isfinite(res->peak_s_db)) goto numfail;
-    hdd_dlti_fr_free(fr);
-    hdd_free(w);
-    hdd_free(L);
     *out = res;
-    return HDD_OK;
+    res = NULL; /* the caller's */
+    rc = HDD_OK;
+    goto done;
 numfail:
     rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "margins: the loop's response is not finite near a crossover");
-fail:
+done:
     hdd_dlti_fr_free(fr);
     hdd_free(w);
     hdd_free(L);

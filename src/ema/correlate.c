@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "core/swap.h"
 #include "frf/frf_internal.h"
 #include "hddyn/ema.h"
 
@@ -119,18 +120,10 @@ int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
     /* pairs in A's order */
     for (size_t p = 1; p < c->npairs; p++)
         for (size_t q = p; q > 0 && c->pa[q - 1] > c->pa[q]; q--) {
-            size_t t = c->pa[q];
-            c->pa[q] = c->pa[q - 1];
-            c->pa[q - 1] = t;
-            t = c->pb[q];
-            c->pb[q] = c->pb[q - 1];
-            c->pb[q - 1] = t;
-            double u = c->pair_mac[q];
-            c->pair_mac[q] = c->pair_mac[q - 1];
-            c->pair_mac[q - 1] = u;
-            u = c->freq_diff_pct[q];
-            c->freq_diff_pct[q] = c->freq_diff_pct[q - 1];
-            c->freq_diff_pct[q - 1] = u;
+            hdd_swap_size(c->pa, q, q - 1);
+            hdd_swap_size(c->pb, q, q - 1);
+            hdd_swap_double(c->pair_mac, q, q - 1);
+            hdd_swap_double(c->freq_diff_pct, q, q - 1);
         }
     /* COMAC, each pair's shapes first scaled to unit norm (so that one mode does not dominate) */
     for (size_t d = 0; d < nd; d++) {

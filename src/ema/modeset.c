@@ -39,6 +39,23 @@ static size_t split(char *line, char **f, size_t max)
 
 #define MAXCOL 65536
 
+/* Reads the next record of fp: the next line that is not blank and not a # comment, split at
+ * commas into f (at most max fields kept; their count, which may exceed max, in *n). *ln counts
+ * every line read (for file:line messages). Returns 0 at the end of the file. */
+static int next_record(FILE *fp, char **line, size_t *cap, long *ln, char **f, size_t max, size_t *n)
+{
+    while (getline(line, cap, fp) >= 0) {
+        ++*ln;
+        char *p = *line;
+        while (isspace((unsigned char)*p))
+            p++;
+        if (!*p || *p == '#') continue;
+        *n = split(p, f, max);
+        return 1;
+    }
+    return 0;
+}
+
 /* modes.csv: mode,freq_hz[,damping_ratio], then <dof>_re,<dof>_im (or a real <dof> column); no shape
  * columns at all is a set of frequencies (a target for hddyn update; correlate needs 2 common DOFs). */
 static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
@@ -53,13 +70,8 @@ static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
         fclose(fp);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
-    while (getline(&line, &cap, fp) >= 0) {
-        ln++;
-        char *p = line;
-        while (isspace((unsigned char)*p))
-            p++;
-        if (!*p || *p == '#') continue;
-        size_t n = split(p, f, MAXCOL);
+    size_t n;
+    while (next_record(fp, &line, &cap, &ln, f, MAXCOL, &n)) {
         if (n > MAXCOL) {
             rc = hdd_error_set(err, HDD_ELIMIT, path, ln, "over %d columns", MAXCOL);
             break;
@@ -168,13 +180,8 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
     long ln = 0;
     int rc = 0;
     double *v = NULL; /* rows x 9 */
-    while (getline(&line, &cap, fp) >= 0) {
-        ln++;
-        char *p = line;
-        while (isspace((unsigned char)*p))
-            p++;
-        if (!*p || *p == '#') continue;
-        size_t n = split(p, f, 16);
+    size_t n;
+    while (next_record(fp, &line, &cap, &ln, f, 16, &n)) {
         if (ln == 1) {
             if (n != 9 || strcmp(f[0], "mode") != 0 || strcmp(f[2], "node") != 0) {
                 rc = hdd_error_set(err, HDD_EPARSE, path, ln, "expected mode,freq_hz,node,ux,uy,uz,rx,ry,rz");

@@ -211,17 +211,12 @@ static int element_matrices(const hdd_fe_model *m, const hdd_fe_resolved *r, siz
 /* Marks constrained DOFs in eq (-1) from the boundary conditions. */
 static void apply_bcs(const hdd_fe_model *m, long *eq)
 {
-    for (size_t i = 0; i < m->nbcs; i++) {
-        const hdd_fe_boundary *b = &m->bcs[i];
-        const hdd_fe_set *s = b->nset[0] ? hdd_fe_model_find_set(m, HDD_FE_NSET, b->nset) : NULL;
-        size_t cnt = s ? s->n : 1;
-        for (size_t k = 0; k < cnt; k++) {
-            long ni = hdd_fe_model_node_index(m, s ? s->ids[k] : b->node);
-            if (ni < 0) continue; /* validated before */
-            for (int d = b->first; d <= b->last; d++)
-                eq[6 * (size_t)ni + (size_t)(d - 1)] = -1;
-        }
-    }
+    hdd_fe_bc_iter it = {0};
+    const hdd_fe_boundary *b;
+    long ni;
+    while (hdd_fe_bc_next(m, &it, &b, &ni))
+        for (int d = b->first; d <= b->last; d++)
+            eq[6 * (size_t)ni + (size_t)(d - 1)] = -1;
 }
 
 /* Extracts the free-equation submatrix of A (upper CSC) into B. */

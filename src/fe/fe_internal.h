@@ -57,4 +57,33 @@ double hdd_fe_shell_area(int nn, const double (*x)[3]);
 /* Drilling stiffness factor: k_drill = HDD_FE_DRILL * G * t * area (see theory.md 5.3). */
 #define HDD_FE_DRILL 1e-3
 
+/* A walk over the nodes the boundary conditions constrain: every member of each condition's
+ * node set, or its one node. Start from hdd_fe_bc_iter it = {0}; each hdd_fe_bc_next gives the
+ * next one's condition (*b) and node index into m->nodes (*ni), and returns 0 after the last.
+ * Nodes that are not defined are passed over (hdd_fe_model_validate reports them). */
+typedef struct hdd_fe_bc_iter {
+    size_t next;                 /* the next condition to start */
+    const hdd_fe_boundary *cur;  /* the condition being walked */
+    const long *ids;             /* its node ids ... */
+    size_t k, n;                 /* ... of which k have been given, of n */
+} hdd_fe_bc_iter;
+
+static inline int hdd_fe_bc_next(const hdd_fe_model *m, hdd_fe_bc_iter *it, const hdd_fe_boundary **b, long *ni)
+{
+    for (;;) {
+        while (it->k == it->n) {
+            if (it->next == m->nbcs) return 0;
+            const hdd_fe_boundary *c = &m->bcs[it->next++];
+            const hdd_fe_set *s = c->nset[0] ? hdd_fe_model_find_set(m, HDD_FE_NSET, c->nset) : NULL;
+            it->cur = c;
+            it->ids = s ? s->ids : &c->node;
+            it->n = s ? s->n : 1;
+            it->k = 0;
+        }
+        *b = it->cur;
+        *ni = hdd_fe_model_node_index(m, it->ids[it->k++]);
+        if (*ni >= 0) return 1;
+    }
+}
+
 #endif

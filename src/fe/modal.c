@@ -124,17 +124,13 @@ static int choose_ref(const hdd_fe_model *m, const hdd_fe_system *s, const hdd_f
     /* centroid of the nodes that carry a boundary condition */
     double c[3] = {0, 0, 0};
     size_t cnt = 0;
-    for (size_t i = 0; i < m->nbcs; i++) {
-        const hdd_fe_boundary *b = &m->bcs[i];
-        const hdd_fe_set *set = b->nset[0] ? hdd_fe_model_find_set(m, HDD_FE_NSET, b->nset) : NULL;
-        size_t n = set ? set->n : 1;
-        for (size_t k = 0; k < n; k++) {
-            long ni = hdd_fe_model_node_index(m, set ? set->ids[k] : b->node);
-            if (ni < 0) continue;
-            for (int d = 0; d < 3; d++)
-                c[d] += m->nodes[ni].x[d];
-            cnt++;
-        }
+    hdd_fe_bc_iter it = {0};
+    const hdd_fe_boundary *b;
+    long ni;
+    while (hdd_fe_bc_next(m, &it, &b, &ni)) {
+        for (int d = 0; d < 3; d++)
+            c[d] += m->nodes[ni].x[d];
+        cnt++;
     }
     if (cnt > 0) {
         for (int d = 0; d < 3; d++)

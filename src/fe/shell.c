@@ -193,6 +193,33 @@ static void shell_dof_maps(int nn, int *mapm, int *mapb)
     }
 }
 
+/* The strain rows of nn nodes from the shape functions' derivatives dNx, dNy in the element's
+ * plane, row-major over the element DOFs of shell_dof_maps; B is zeroed by the caller.
+ * Membrane (B: 3 x 2nn over u, v): eps_x = du/dx, eps_y = dv/dy, gamma_xy = du/dy + dv/dx.
+ * Bending (B: 3 x 3nn over w, th_x, th_y): kappa_x = d(th_y)/dx, kappa_y = -d(th_x)/dy,
+ * kappa_xy = d(th_y)/dy - d(th_x)/dx. */
+static void membrane_rows(int nn, const double *dNx, const double *dNy, double *B)
+{
+    const int w = 2 * nn;
+    for (int k = 0; k < nn; k++) {
+        B[0 * w + 2 * k] = dNx[k];
+        B[1 * w + 2 * k + 1] = dNy[k];
+        B[2 * w + 2 * k] = dNy[k];
+        B[2 * w + 2 * k + 1] = dNx[k];
+    }
+}
+
+static void bending_rows(int nn, const double *dNx, const double *dNy, double *B)
+{
+    const int w = 3 * nn;
+    for (int k = 0; k < nn; k++) {
+        B[0 * w + 3 * k + 2] = dNx[k];
+        B[1 * w + 3 * k + 1] = -dNy[k];
+        B[2 * w + 3 * k + 1] = -dNx[k];
+        B[2 * w + 3 * k + 2] = dNy[k];
+    }
+}
+
 /* Local stiffness of the quadrilateral (24x24, column-major). */
 static int quad_local(const double xl[4][2], double t, double E, double nu, double *K, double *area)
 {
@@ -244,12 +271,7 @@ static int quad_local(const double xl[4][2], double t, double E, double nu, doub
             }
             /* membrane, compatible part and incompatible modes (Taylor: J0, det0/det) */
             double Bc[3 * 8] = {0}, Bi[3 * 4] = {0};
-            for (int k = 0; k < 4; k++) {
-                Bc[0 * 8 + 2 * k] = dNx[k];
-                Bc[1 * 8 + 2 * k + 1] = dNy[k];
-                Bc[2 * 8 + 2 * k] = dNy[k];
-                Bc[2 * 8 + 2 * k + 1] = dNx[k];
-            }
+            membrane_rows(4, dNx, dNy, Bc);
             double s0 = det0 / det;
             double p1x = J0i[0] * (-2 * xi) * s0, p1y = J0i[2] * (-2 * xi) * s0;
             double p2x = J0i[1] * (-2 * eta) * s0, p2y = J0i[3] * (-2 * eta) * s0;
@@ -297,14 +319,8 @@ static int quad_local(const double xl[4][2], double t, double E, double nu, doub
                         s += Bc[r * 8 + i] * DBc[r * 8 + j];
                     Kcc[j * 8 + i] += det * s;
                 }
-            /* bending: kappa_x = d(th_y)/dx, kappa_y = -d(th_x)/dy, kappa_xy = d(th_y)/dy - d(th_x)/dx */
             double Bb[3 * 12] = {0};
-            for (int k = 0; k < 4; k++) {
-                Bb[0 * 12 + 3 * k + 2] = dNx[k];
-                Bb[1 * 12 + 3 * k + 1] = -dNy[k];
-                Bb[2 * 12 + 3 * k + 1] = -dNx[k];
-                Bb[2 * 12 + 3 * k + 2] = dNy[k];
-            }
+            bending_rows(4, dNx, dNy, Bb);
             add_btdb(K, 24, Bb, 3, 12, Db, det, mapb);
             /* MITC4 shear: covariant interpolation, then Cartesian = J^-1 [g_xi; g_eta] */
             double Bs[2 * 12];
@@ -365,16 +381,8 @@ static int tri_local(const double xl[3][2], double t, double E, double nu, doubl
     int mapm[6], mapb[9];
     shell_dof_maps(3, mapm, mapb);
     double Bm[3 * 6] = {0}, Bb[3 * 9] = {0};
-    for (int k = 0; k < 3; k++) {
-        Bm[0 * 6 + 2 * k] = gx[k];
-        Bm[1 * 6 + 2 * k + 1] = gy[k];
-        Bm[2 * 6 + 2 * k] = gy[k];
-        Bm[2 * 6 + 2 * k + 1] = gx[k];
-        Bb[0 * 9 + 3 * k + 2] = gx[k];
-        Bb[1 * 9 + 3 * k + 1] = -gy[k];
-        Bb[2 * 9 + 3 * k + 1] = -gx[k];
-        Bb[2 * 9 + 3 * k + 2] = gy[k];
-    }
+    membrane_rows(3, gx, gy, Bm);
+    bending_rows(3, gx, gy, Bb);
     add_btdb(K, 18, Bm, 3, 6, Dm, A, mapm);
     add_btdb(K, 18, Bb, 3, 9, Db, A, mapb);
     /* MITC3 shear: edge circulations c_e = (w_j - w_i) + L_e t_e . (beta_i + beta_j) / 2,

@@ -984,23 +984,23 @@ int hdd_scenario_create_families(const hdd_key_spec *specs, size_t n, const char
             }
         }
     rc = hdd_scenario_create(ex, nex, &sc, err);
-    if (rc) goto fail;
+    if (rc) goto done;
     sc->own_specs = ex;
     sc->own_names = names;
     sc->nown_names = nn;
     ex = NULL;
     names = NULL;
     nn = 0;
-    if (path && text && (rc = hdd_scenario_load_string(sc, path, text, err))) goto fail;
-    if (path && !text && (rc = hdd_scenario_load_file(sc, path, err))) goto fail;
+    if (path && text && (rc = hdd_scenario_load_string(sc, path, text, err))) goto done;
+    if (path && !text && (rc = hdd_scenario_load_file(sc, path, err))) goto done;
     for (size_t k = 0; k < nsets; k++)
-        if ((rc = hdd_scenario_set(sc, sets[k], err))) goto fail;
-    hdd_free(own);
+        if ((rc = hdd_scenario_set(sc, sets[k], err))) goto done;
     *out = sc;
-    return HDD_OK;
+    sc = NULL; /* the caller's */
+    goto done;
 nomem:
     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-fail:
+done:
     hdd_free(own);
     hdd_free(ex);
     for (size_t j = 0; j < nn; j++) hdd_free(names[j]);

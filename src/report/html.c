@@ -81,6 +81,14 @@ void hdd_report_free(hdd_report *r)
     hdd_free(r);
 }
 
+/* The formatted string (the caller frees it), or NULL with the report marked out of memory. */
+static char *vformat(hdd_report *r, const char *fmt, va_list ap)
+{
+    char *s = hdd_vstrdupf(fmt, ap);
+    if (!s) r->oom = 1;
+    return s;
+}
+
 const char *hdd_report_strf(hdd_report *r, const char *fmt, ...)
 {
     if (r->oom) return "";
@@ -96,12 +104,9 @@ const char *hdd_report_strf(hdd_report *r, const char *fmt, ...)
     }
     va_list ap;
     va_start(ap, fmt);
-    char *s = hdd_vstrdupf(fmt, ap);
+    char *s = vformat(r, fmt, ap);
     va_end(ap);
-    if (!s) {
-        r->oom = 1;
-        return "";
-    }
+    if (!s) return "";
     r->strs[r->nstrs++] = s;
     return s;
 }
@@ -138,12 +143,9 @@ void hdd_report_text(hdd_report *r, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    char *tmp = hdd_vstrdupf(fmt, ap);
+    char *tmp = vformat(r, fmt, ap);
     va_end(ap);
-    if (!tmp) {
-        r->oom = 1;
-        return;
-    }
+    if (!tmp) return;
     put(r, "<p>");
     esc(r, tmp);
     put(r, "</p>\n");

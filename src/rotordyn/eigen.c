@@ -319,33 +319,7 @@ static int cand_cmp(const void *a, const void *b)
 
 int rd_speed_matrices(hdd_rotordyn_plan *p, double omega, hdd_error *err)
 {
-    const hdd_rotordyn_model *m = p->m;
-    size_t n = p->n;
-    memcpy(p->K, p->K0, n * n * sizeof(double));
-    for (size_t i = 0; i < n * n; i++)
-        p->D[i] = omega * p->G[i];
-    for (size_t b = 0; b < m->nbearings; b++) {
-        const hdd_rd_bearing *br = &m->bearings[b];
-        double k[4], c[4];
-        if (hdd_rotordyn_bearing_at(br, omega, k, c)) {
-            if (br->kind == HDD_RD_BEARING_SHORT)
-                return hdd_error_set(err, HDD_EINVAL, NULL, 0,
-                                     "bearing %zu is a fluid-film bearing: it has no film at %g rpm", b,
-                                     omega * 30 / M_PI);
-            return hdd_error_set(err, HDD_EINVAL, NULL, 0,
-                                 "bearing %zu: its table covers %g to %g rpm, not the speed %g rpm", b,
-                                 br->speeds[0] * 30 / M_PI, br->speeds[br->nspeeds - 1] * 30 / M_PI, omega * 30 / M_PI);
-        }
-        long r[2] = {p->red[HDD_RD_NDOF_NODE * br->node], p->red[HDD_RD_NDOF_NODE * br->node + 1]};
-        for (int a = 0; a < 2; a++)
-            for (int bb = 0; bb < 2; bb++) {
-                if (r[a] < 0 || r[bb] < 0) continue;
-                size_t ix = (size_t)r[a] + n * (size_t)r[bb];
-                p->K[ix] += k[2 * a + bb];
-                p->D[ix] += c[2 * a + bb];
-            }
-    }
-    return HDD_OK;
+    return rd_speed_fill(p, omega, p->K0, p->G, p->n * p->n, 0, p->n, p->K, p->D, err);
 }
 
 int hdd_rotordyn_solve(hdd_rotordyn_plan *p, double omega, hdd_rd_modes *md, hdd_error *err)

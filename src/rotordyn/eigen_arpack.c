@@ -143,24 +143,9 @@ double rd_band_residual(const hdd_rotordyn_plan *p, double complex s, const doub
 int rd_band_speed(hdd_rotordyn_plan *p, double omega, hdd_error *err)
 {
     size_t n = p->n, bw = p->bw, ld = 2 * bw + 1;
-    const hdd_rotordyn_model *m = p->m;
-    memcpy(p->Kb, p->K0b, ld * n * sizeof(double));
-    for (size_t i = 0; i < ld * n; i++)
-        p->Db[i] = omega * p->Gb[i];
-    for (size_t b = 0; b < m->nbearings; b++) {
-        const hdd_rd_bearing *br = &m->bearings[b];
-        double k[4], c[4];
-        if (hdd_rotordyn_bearing_at(br, omega, k, c))
-            return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bearing %zu: no coefficients at %g rpm", b,
-                                 omega * 30 / M_PI);
-        long r[2] = {p->red[HDD_RD_NDOF_NODE * br->node], p->red[HDD_RD_NDOF_NODE * br->node + 1]};
-        for (int a = 0; a < 2; a++)
-            for (int q = 0; q < 2; q++) {
-                if (r[a] < 0 || r[q] < 0) continue;
-                BREF(p->Kb, ld, bw, (size_t)r[a], (size_t)r[q]) += k[2 * a + q];
-                BREF(p->Db, ld, bw, (size_t)r[a], (size_t)r[q]) += c[2 * a + q];
-            }
-    }
+    /* entry (i, j) of the band is at BREF: bw + i - j + ld j = i + bw + (ld - 1) j */
+    int rc = rd_speed_fill(p, omega, p->K0b, p->Gb, ld * n, bw, ld - 1, p->Kb, p->Db, err);
+    if (rc) return rc;
     for (size_t i = 0; i < ld * n; i++)
         if (!isfinite(p->Kb[i]) || !isfinite(p->Db[i]))
             return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "non-finite matrix entry at %g rad/s", omega);

@@ -68,6 +68,19 @@ int rd_collect(hdd_rotordyn_plan *p, double omega, size_t N, const double *VR, s
 int rd_modes_init(size_t nmodes, size_t ndof, hdd_rd_modes *md, hdd_error *err);
 void rd_modes_clear(hdd_rd_modes *md);
 
+/* Bearing b's coefficients at omega [rad/s] (hdd_rotordyn_bearing_at); HDD_EINVAL where it has
+ * none (a fluid film at rest, a speed outside its table), the message giving speeds in rpm
+ * (rpm != 0) or rad/s (assemble.c). */
+int rd_bearing_coeffs(const hdd_rotordyn_model *m, size_t b, double omega, int rpm, double k[4], double c[4],
+                      hdd_error *err);
+
+/* K = K0 + the bearings' stiffness and D = omega G + their damping at omega (assemble.c), in a
+ * storage of len entries that holds entry (i, j) of the reduced matrices at i + off + stride j
+ * (dense: off 0, stride n; LAPACK band: off bw, stride 2 bw). HDD_EINVAL where a bearing has no
+ * coefficients at omega. */
+int rd_speed_fill(const hdd_rotordyn_plan *p, double omega, const double *K0, const double *G, size_t len, size_t off,
+                  size_t stride, double *K, double *D, hdd_error *err);
+
 /* Bearings at omega into p->K (= K0 + Kb) and p->D (= Cb + omega G). HDD_EINVAL outside a table. */
 int rd_speed_matrices(hdd_rotordyn_plan *p, double omega, hdd_error *err);
 

@@ -44,27 +44,52 @@ static int blank(const char *s)
     return *s == '\0' || *s == '\n' || *s == '\r';
 }
 
+/* A table file read row by row: its first non-blank line (the header) is skipped. */
+typedef struct {
+    FILE *f;
+    long ln; /* lines read, for file:line messages */
+    int header;
+    char line[LINE_MAX_CSV];
+} table_file;
+
+static int table_open(table_file *t, const char *path, hdd_error *err)
+{
+    t->ln = 0;
+    t->header = 1;
+    t->f = fopen(path, "r");
+    if (!t->f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
+    return HDD_OK;
+}
+
+/* The next row after the header, split into cells (*nc of them, at most max kept in cell; the
+ * cells point into t). Returns 0 at the end of the file. */
+static int table_row(table_file *t, char **cell, size_t max, size_t *nc)
+{
+    while (fgets(t->line, sizeof t->line, t->f)) {
+        t->ln++;
+        if (blank(t->line)) continue;
+        if (t->header) {
+            t->header = 0;
+            continue;
+        }
+        *nc = split(t->line, cell, max);
+        return 1;
+    }
+    return 0;
+}
+
 int hdd_servo_read_tf_csv(const char *path, double **num, size_t *nb, double **den, size_t *na, hdd_error *err)
 {
     *num = *den = NULL;
     *nb = *na = 0;
-    FILE *f = fopen(path, "r");
-    if (!f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
-    char line[LINE_MAX_CSV];
-    long ln = 0;
-    int rc = HDD_OK, header = 1, ended[2] = {0, 0};
-    size_t cap = 0;
-    while (fgets(line, sizeof line, f)) {
-        ln++;
-        if (blank(line)) continue;
-        if (header) {
-            header = 0;
-            continue;
-        }
-        char *cell[3];
-        size_t nc = split(line, cell, 3);
+    table_file t;
+    int rc = table_open(&t, path, err), ended[2] = {0, 0};
+    if (rc) return rc;
+    size_t cap = 0, nc;
+    char *cell[3];
+    while (table_row(&t, cell, 3, &nc)) {
         if (nc != 2) {
-            rc = hdd_error_set(err, HDD_EPARSE, path, ln, "expected 'num,den' (two cells, one may be empty), got %zu",
+            rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "expected 'num,den' (two cells, one may be empty), got %zu",
                                nc);
             break;
         }
@@ -87,18 +112,18 @@ int hdd_servo_read_tf_csv(const char *path, double **num, size_t *nb, double **d
                 continue;
             }
             if (ended[k])
-                rc = hdd_error_set(err, HDD_EPARSE, path, ln, "%s coefficient after an empty cell (only a list's end "
+                rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "%s coefficient after an empty cell (only a list's end "
                                    "may be left empty)", k ? "den" : "num");
             else if (hdd_parse_real(cell[k], &dst[*len]))
-                rc = hdd_error_set(err, HDD_EPARSE, path, ln, "'%s' is not a finite number", cell[k]);
+                rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "'%s' is not a finite number", cell[k]);
             else
                 (*len)++;
         }
         if (rc) break;
     }
-    fclose(f);
+    fclose(t.f);
     if (!rc && (*nb == 0 || *na == 0))
-        rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no %s coefficients (a header line, then rows 'num,den')",
+        rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "no %s coefficients (a header line, then rows 'num,den')",
                            *nb == 0 ? "num" : "den");
     if (rc) {
         hdd_free(*num);
@@ -113,42 +138,33 @@ int hdd_servo_read_ss_csv(const char *path, size_t nmax, size_t *n, double *A, d
                           hdd_error *err)
 {
     *n = 0;
-    FILE *f = fopen(path, "r");
-    if (!f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
-    char line[LINE_MAX_CSV];
-    long ln = 0;
-    int rc = HDD_OK, header = 1;
-    size_t row = 0, w = 0;
+    table_file t;
+    int rc = table_open(&t, path, err);
+    if (rc) return rc;
+    size_t row = 0, w = 0, nc;
     char *cell[HDD_SERVO_MAX_ORDER + 2];
-    while (fgets(line, sizeof line, f)) {
-        ln++;
-        if (blank(line)) continue;
-        if (header) {
-            header = 0;
-            continue;
-        }
-        size_t nc = split(line, cell, HDD_SERVO_MAX_ORDER + 2);
+    while (table_row(&t, cell, HDD_SERVO_MAX_ORDER + 2, &nc)) {
         if (row == 0) {
             if (nc < 2 || nc - 1 > nmax) {
-                rc = hdd_error_set(err, HDD_EPARSE, path, ln,
+                rc = hdd_error_set(err, HDD_EPARSE, path, t.ln,
                                    "%zu columns: the rows [A_i, B_i] of an order-n block have n + 1 (n = 1..%zu)", nc,
                                    nmax);
                 break;
             }
             w = nc;
         } else if (row > w - 1) {
-            rc = hdd_error_set(err, HDD_EPARSE, path, ln, "more than %zu rows: [A, B] has %zu and [C, D] one", w, w - 1);
+            rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "more than %zu rows: [A, B] has %zu and [C, D] one", w, w - 1);
             break;
         }
         if (nc != w) {
-            rc = hdd_error_set(err, HDD_EPARSE, path, ln, "%zu columns; the first row has %zu", nc, w);
+            rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "%zu columns; the first row has %zu", nc, w);
             break;
         }
         const size_t ord = w - 1;
         for (size_t j = 0; j < w && !rc; j++) {
             double v;
             if (hdd_parse_real(cell[j], &v)) {
-                rc = hdd_error_set(err, HDD_EPARSE, path, ln, "'%s' is not a finite number", cell[j]);
+                rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "'%s' is not a finite number", cell[j]);
                 break;
             }
             if (row < ord) {
@@ -162,10 +178,10 @@ int hdd_servo_read_ss_csv(const char *path, size_t nmax, size_t *n, double *A, d
         if (rc) break;
         row++;
     }
-    fclose(f);
-    if (!rc && w == 0) rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no rows after the header line");
+    fclose(t.f);
+    if (!rc && w == 0) rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "no rows after the header line");
     if (!rc && row != w)
-        rc = hdd_error_set(err, HDD_EPARSE, path, ln, "%zu rows after the header; an order-%zu block needs %zu ([A, B] "
+        rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "%zu rows after the header; an order-%zu block needs %zu ([A, B] "
                            "rows, then [C, D])", row, w - 1, w);
     if (!rc) *n = w - 1;
     return rc;

@@ -119,18 +119,21 @@ void hdd_servo_job_loop_json(const hdd_servo_job *job, int free_regime, FILE *f)
         return;
     }
     const hdd_margins *mg = l->margins;
-    fprintf(f, "{\"gain_crossovers_hz\": [");
-    for (size_t i = 0; i < mg->ngain; i++)
-        fprintf(f, "%s%.9g", i ? ", " : "", mg->gain[i].w / (2 * M_PI));
-    fprintf(f, "], \"phase_margins_deg\": [");
-    for (size_t i = 0; i < mg->ngain; i++)
-        fprintf(f, "%s%.9g", i ? ", " : "", mg->gain[i].margin);
-    fprintf(f, "], \"phase_crossovers_hz\": [");
-    for (size_t i = 0; i < mg->nphase; i++)
-        fprintf(f, "%s%.9g", i ? ", " : "", mg->phase[i].w / (2 * M_PI));
-    fprintf(f, "], \"gain_margins_db\": [");
-    for (size_t i = 0; i < mg->nphase; i++)
-        fprintf(f, "%s%.9g", i ? ", " : "", mg->phase[i].margin);
+    /* each crossover list twice: its frequencies [Hz] and its margins */
+    const struct {
+        const char *key;
+        const hdd_crossover *c;
+        size_t n;
+        int hz;
+    } lists[4] = {{"gain_crossovers_hz", mg->gain, mg->ngain, 1},
+                  {"phase_margins_deg", mg->gain, mg->ngain, 0},
+                  {"phase_crossovers_hz", mg->phase, mg->nphase, 1},
+                  {"gain_margins_db", mg->phase, mg->nphase, 0}};
+    for (int k = 0; k < 4; k++) {
+        fprintf(f, "%s\"%s\": [", k ? "], " : "{", lists[k].key);
+        for (size_t i = 0; i < lists[k].n; i++)
+            fprintf(f, "%s%.9g", i ? ", " : "", lists[k].hz ? lists[k].c[i].w / (2 * M_PI) : lists[k].c[i].margin);
+    }
     fprintf(f,
             "],\n    \"peak_sensitivity_db\": %.9g, \"peak_sensitivity_hz\": %.9g, \"stable\": %s, "
             "\"closed_loop_pole_modulus\": %.12g,\n",

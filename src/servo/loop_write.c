@@ -47,23 +47,22 @@ int hdd_servo_loop_freqresp(const hdd_servo_loop *l, const hdd_servo_loop_opts *
         if (k == n - 1) fr->freq_hz[k] = fny;
         w[k] = 2 * M_PI * fr->freq_hz[k];
     }
-    if ((rc = hdd_dlti_freqresp(l->plant, w, n, fr->plant, err))) goto fail;
-    if ((rc = hdd_dlti_freqresp(l->open_loop, w, n, fr->open_loop, err))) goto fail;
-    if ((rc = hdd_dlti_freqresp(l->slow, w, n, fr->controller, err))) goto fail;
-    if ((rc = hdd_dlti_freqresp(l->fast, w, n, cf, err))) goto fail;
+    if ((rc = hdd_dlti_freqresp(l->plant, w, n, fr->plant, err))) goto done;
+    if ((rc = hdd_dlti_freqresp(l->open_loop, w, n, fr->open_loop, err))) goto done;
+    if ((rc = hdd_dlti_freqresp(l->slow, w, n, fr->controller, err))) goto done;
+    if ((rc = hdd_dlti_freqresp(l->fast, w, n, cf, err))) goto done;
     for (size_t k = 0; k < n; k++) {
         fr->controller[k] *= cf[k];
         double complex L = fr->open_loop[k];
         fr->sens[k] = 1.0 / (1.0 + L);
         fr->comp[k] = L / (1.0 + L);
     }
-    hdd_free(w);
-    hdd_free(cf);
     *out = fr;
-    return HDD_OK;
+    fr = NULL; /* the caller's */
+    goto done;
 nomem:
     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
-fail:
+done:
     hdd_free(w);
     hdd_free(cf);
     hdd_servo_loop_fr_free(fr);

@@ -10,6 +10,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "core/swap.h"
 #include "hddyn/eig.h"
 #include "hddyn/expm.h"
 #include "hddyn/stability.h"
@@ -343,12 +344,8 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
     for (int i = 1; i < 4; i++)
         for (int j = i;
              j > 0 && hypot(out->mult_re[j], out->mult_im[j]) > hypot(out->mult_re[j - 1], out->mult_im[j - 1]); j--) {
-            double t = out->mult_re[j];
-            out->mult_re[j] = out->mult_re[j - 1];
-            out->mult_re[j - 1] = t;
-            t = out->mult_im[j];
-            out->mult_im[j] = out->mult_im[j - 1];
-            out->mult_im[j - 1] = t;
+            hdd_swap_double(out->mult_re, (size_t)j, (size_t)j - 1);
+            hdd_swap_double(out->mult_im, (size_t)j, (size_t)j - 1);
         }
     out->max_modulus = hypot(out->mult_re[0], out->mult_im[0]);
     out->stable = out->max_modulus < 1.0;
