@@ -47,7 +47,7 @@ static int corr_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_error
 {
     corr_cli *c = ud;
     int rc = hdd_correlate_job_create(sc, o->file, c->b, &c->job, err);
-    return rc ? rc : hdd_correlate_job_run(c->job, err);
+    return rc ? rc : hdd_correlate_job_run(c->job, &hdd_cli_interrupted, err);
 }
 
 static int corr_write(void *ud, hdd_outset *os, hdd_error *err)

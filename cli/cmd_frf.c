@@ -81,7 +81,7 @@ static int frf_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_error 
 {
     frf_cli *c = ud;
     int rc = hdd_frf_job_create(sc, o->file, c->refs, c->nrefs, &c->job, err);
-    return rc ? rc : hdd_frf_job_run(c->job, err);
+    return rc ? rc : hdd_frf_job_run(c->job, &hdd_cli_interrupted, err);
 }
 
 static int frf_write(void *ud, hdd_outset *os, hdd_error *err)

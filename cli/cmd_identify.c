@@ -42,7 +42,7 @@ static int id_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_error *
 {
     hdd_identify_job **job = ud;
     int rc = hdd_identify_job_create(sc, o->file, job, err);
-    return rc ? rc : hdd_identify_job_run(*job, err);
+    return rc ? rc : hdd_identify_job_run(*job, &hdd_cli_interrupted, err);
 }
 
 static int id_write(void *ud, hdd_outset *os, hdd_error *err)

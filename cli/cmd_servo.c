@@ -65,7 +65,7 @@ static int servo_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_erro
         threads = (int)v;
     }
     int rc = hdd_servo_job_create(sc, models, job, err);
-    return rc ? rc : hdd_servo_job_run(*job, threads, err);
+    return rc ? rc : hdd_servo_job_run(*job, &hdd_cli_interrupted, threads, err);
 }
 
 static int servo_write(void *ud, hdd_outset *os, hdd_error *err)

@@ -23,7 +23,7 @@ static int spindle_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_er
     (void)o;
     hdd_spindle_job **job = ud;
     int rc = hdd_spindle_job_create(sc, job, err);
-    return rc ? rc : hdd_spindle_job_run(*job, err);
+    return rc ? rc : hdd_spindle_job_run(*job, &hdd_cli_interrupted, err);
 }
 
 static int spindle_write(void *ud, hdd_outset *os, hdd_error *err)

@@ -71,9 +71,7 @@ static int upd_run(void *ud, const hdd_cli_opts *o, hdd_scenario *sc, hdd_error 
 {
     upd_cli *c = ud;
     int rc = hdd_update_job_create(sc, o->file, c->target, c->specs, c->nspecs, &c->job, err);
-    if (rc) return rc;
-    hdd_update_job_set_cancel(c->job, &hdd_cli_interrupted);
-    return hdd_update_job_run(c->job, err);
+    return rc ? rc : hdd_update_job_run(c->job, &hdd_cli_interrupted, err);
 }
 
 static int upd_write(void *ud, hdd_outset *os, hdd_error *err)

@@ -26,7 +26,7 @@ static void spindle(const char *text)
             /* solve only small models: the fuzzer looks for faults, not for big problems */
             const hdd_rotor_model *m = hdd_spindle_job_model(job);
             if (m->n <= 16 && hdd_scenario_real(sc, "response", "points") <= 400) {
-                rc = hdd_spindle_job_run(job, &err);
+                rc = hdd_spindle_job_run(job, NULL, &err);
                 fuzz_check_error(rc, &err);
             }
         }

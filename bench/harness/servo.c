@@ -115,7 +115,7 @@ static int run_full(const hdd_scenario *sc, int threads, double *wall, double *c
     int rc = hdd_servo_job_create(sc, HDD_SERVO_MODELS_ALL, &job, err);
     if (rc) return rc;
     double w = hdd_bench_clock_s(CLOCK_MONOTONIC), c = hdd_bench_clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    rc = hdd_servo_job_run(job, threads, err);
+    rc = hdd_servo_job_run(job, NULL, threads, err);
     *wall = hdd_bench_clock_s(CLOCK_MONOTONIC) - w;
     *cpu = hdd_bench_clock_s(CLOCK_PROCESS_CPUTIME_ID) - c;
     hdd_servo_job_free(job);

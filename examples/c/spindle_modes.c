@@ -18,7 +18,7 @@ int main(int argc, char **argv)
     if (rc == 0 && argc > 1) rc = hdd_scenario_load_file(sc, argv[1], &err);
     for (int i = 2; rc == 0 && i < argc; i++) rc = hdd_scenario_set(sc, argv[i], &err);
     if (rc == 0) rc = hdd_spindle_job_create(sc, &job, &err);
-    if (rc == 0) rc = hdd_spindle_job_run(job, &err);
+    if (rc == 0) rc = hdd_spindle_job_run(job, NULL, &err);
     if (rc == 0) {
         const hdd_rotor_modes *w = hdd_spindle_job_modes(job, HDD_ROTOR_WHIRL);
         const hdd_rotor_modes *t = hdd_spindle_job_modes(job, HDD_ROTOR_TORSION);

@@ -52,6 +52,8 @@ typedef struct hdd_ema_options {
     int line_weighting; /* pLSCF equations weighted per line by 1 / mean |H|^2 (for errors proportional
                            to the FRF, as at constant coherence); default 0: uniform */
     double exp_tau_s;   /* exponential window to correct for (Re lambda += 1/tau); <= 0: none */
+    const volatile hdd_cancel_flag *cancel; /* polled per model order and before LSFD (NULL: never):
+                                               nonzero stops hdd_ema_identify with HDD_EINTR, no result */
 } hdd_ema_options;
 
 void hdd_ema_options_default(hdd_ema_options *o);
@@ -127,7 +129,10 @@ int hdd_identify_job_create_set(const hdd_scenario *sc, const hdd_frf_set *frf, 
                                 hdd_identify_job **out, hdd_error *err);
 /* The FRFs the job fits (valid until the job is freed). */
 const hdd_frf_set *hdd_identify_job_frf(const hdd_identify_job *job);
-int hdd_identify_job_run(hdd_identify_job *job, hdd_error *err);
+/* Fits the FRFs (hdd_ema_identify). cancel (caller-owned, may be NULL: never) is polled per model
+ * order and before LSFD: nonzero stops the run with HDD_EINTR and no result
+ * (hdd_identify_job_write: HDD_EINVAL, as before a run). */
+int hdd_identify_job_run(hdd_identify_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
 /* modes.csv, stabilisation.csv, stabilisation.png, synthesis.png, summary.json */
 int hdd_identify_job_write(const hdd_identify_job *job, hdd_outset *os, hdd_error *err);
 const hdd_ema_result *hdd_identify_job_result(const hdd_identify_job *job);
@@ -170,9 +175,10 @@ typedef struct hdd_correlation {
 int hdd_correlate(const hdd_mode_set *a, const hdd_mode_set *b, double min_mac, hdd_correlation **out, hdd_error *err);
 /* The same with A's DOFs taken at other nodes of B: a_node[i] (A's ndof values) is the B node that
  * A's DOF i is compared with (hdd_correlate_nearest); NULL: A's own nodes. The labels of c->dof
- * stay A's. */
+ * stay A's. cancel (may be NULL: never) is polled per mode of B in the MAC matrix and per pair
+ * chosen: nonzero stops it with HDD_EINTR and no correlation. */
 int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_set *b, double min_mac,
-                      hdd_correlation **out, hdd_error *err);
+                      const volatile hdd_cancel_flag *cancel, hdd_correlation **out, hdd_error *err);
 void hdd_correlation_free(hdd_correlation *c);
 
 /* Node coordinates: node,x_m,y_m,z_m (the nodes.csv of hddyn modal, or a test's geometry). */
@@ -198,7 +204,10 @@ typedef struct hdd_correlate_job hdd_correlate_job;
 /* path_b NULL: the auto-MAC of A. */
 int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const char *path_b, hdd_correlate_job **out,
                              hdd_error *err);
-int hdd_correlate_job_run(hdd_correlate_job *job, hdd_error *err);
+/* MAC, pairs and COMAC (hdd_correlate_map). cancel (caller-owned, may be NULL: never) is polled per
+ * mode of B and per pair: nonzero stops the run with HDD_EINTR and no result
+ * (hdd_correlate_job_write: HDD_EINVAL, as before a run). */
+int hdd_correlate_job_run(hdd_correlate_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
 /* mac.csv (a_mode,b_mode,mac), pairs.csv, comac.csv, mac.png, summary.json */
 int hdd_correlate_job_write(const hdd_correlate_job *job, hdd_outset *os, hdd_error *err);
 const hdd_correlation *hdd_correlate_job_result(const hdd_correlate_job *job);

@@ -97,6 +97,8 @@ typedef struct hdd_frf_options {
     double exp_tau_s;        /* exponential window exp(-t/tau) on every channel of the record (adds
                                 1/tau to every pole's decay rate; docs/ema.md); <= 0: none */
     double fmin_hz, fmax_hz; /* band of the lines kept (0 Hz is never kept); default 0, HUGE_VAL */
+    const volatile hdd_cancel_flag *cancel; /* polled per record and per block of lines (NULL: never):
+                                               nonzero stops hdd_frf_estimate with HDD_EINTR, no set */
 } hdd_frf_options;
 
 void hdd_frf_options_default(hdd_frf_options *o);
@@ -172,7 +174,10 @@ typedef struct hdd_frf_job hdd_frf_job;
  * the --ref argument or the scenario key: HDD_EPARSE (exit 2). Computes nothing yet. */
 int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char *const *refs, size_t nrefs,
                        hdd_frf_job **out, hdd_error *err);
-int hdd_frf_job_run(hdd_frf_job *job, hdd_error *err);
+/* Estimates the FRFs (hdd_frf_estimate). cancel (caller-owned, may be NULL: never) is polled per
+ * record (segment or hit) and per block of lines: nonzero stops the run with HDD_EINTR and no
+ * result (hdd_frf_job_write: HDD_EINVAL, as before a run). */
+int hdd_frf_job_run(hdd_frf_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
 /* frf.csv, frf.uff, summary.json, frf_mag/frf_phase/coherence plots, spectra.csv if asked. */
 int hdd_frf_job_write(const hdd_frf_job *job, hdd_outset *os, hdd_error *err);
 const hdd_frf_set *hdd_frf_job_result(const hdd_frf_job *job);

@@ -145,8 +145,11 @@ typedef struct hdd_spindle_job hdd_spindle_job;
 /* Builds and validates the model and excitation from a scenario; every error names the key's
  * file and line (HDD_EPARSE). Computes nothing yet. */
 int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_error *err);
-/* Solves both chains, the margins and the response over the speed range. */
-int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err);
+/* Solves both chains, the margins and the response over the speed range. cancel (caller-owned,
+ * may be NULL: never) is polled before the eigensolution and at each speed of the response:
+ * nonzero stops the run with HDD_EINTR. A failed or cancelled run leaves no result
+ * (hdd_spindle_job_write: HDD_EINVAL, as before a run). */
+int hdd_spindle_job_run(hdd_spindle_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
 /* Writes frequencies.csv, modes_whirl.csv, modes_torsion.csv, response.csv, summary.json and
  * the plots into the output set (committed by the caller). */
 int hdd_spindle_job_write(const hdd_spindle_job *job, hdd_outset *os, hdd_error *err);

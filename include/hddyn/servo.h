@@ -369,8 +369,10 @@ typedef struct hdd_servo_job hdd_servo_job;
 int hdd_servo_job_create(const hdd_scenario *sc, hdd_servo_models models, hdd_servo_job **out, hdd_error *err);
 /* Runs every selected case (OpenMP over cases; threads 0: OpenMP's default). Each case's closed-loop
  * poles are checked before it is simulated: an unstable closed loop is HDD_EUNSTABLE naming the case,
- * the model and the pole (the lowest such case), and no budget. */
-int hdd_servo_job_run(hdd_servo_job *job, int threads, hdd_error *err);
+ * the model and the pole (the lowest such case), and no budget. cancel (caller-owned, may be NULL:
+ * never) is polled before each case and once per simulated revolution: nonzero stops the run with
+ * HDD_EINTR and no result (hdd_servo_job_write: HDD_EINVAL, as before a run). */
+int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel, int threads, hdd_error *err);
 /* Writes the output files into os (committed by the caller). */
 int hdd_servo_job_write(const hdd_servo_job *job, hdd_outset *os, hdd_error *err);
 /* The table of cases with mean and worst, on f. */
@@ -387,10 +389,6 @@ size_t hdd_servo_job_ncases(const hdd_servo_job *job);      /* cases run */
 size_t hdd_servo_job_skip(const hdd_servo_job *job);        /* samples dropped before the budget */
 /* Budget of the i-th case run (position units) and its case; HDD_EINVAL out of range or before run. */
 int hdd_servo_job_budget(const hdd_servo_job *job, size_t i, hdd_servo_case *cs, hdd_servo_budget *b);
-
-/* Polls *cancel (caller-owned, may be NULL: never) once per simulated revolution and between
- * cases: nonzero stops hdd_servo_job_run with HDD_EINTR and no result. Set before run. */
-void hdd_servo_job_set_cancel(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel);
 
 /* Everything the job computed for one case (a view: the pointers belong to the job and live
  * until hdd_servo_job_free). */

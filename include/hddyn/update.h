@@ -139,8 +139,10 @@ typedef struct hdd_update_job hdd_update_job;
  * file and line, the key, or the parameter. */
 int hdd_update_job_create(const hdd_scenario *sc, const char *deck, const char *target, const char *const *specs,
                           size_t nspecs, hdd_update_job **out, hdd_error *err);
-void hdd_update_job_set_cancel(hdd_update_job *job, const volatile hdd_cancel_flag *cancel);
-int hdd_update_job_run(hdd_update_job *job, hdd_error *err);
+/* Runs the update (hdd_update_run). cancel (caller-owned, may be NULL: never) is polled before the
+ * start and by every eigensolution: nonzero stops the run with HDD_EINTR and no result
+ * (hdd_update_job_write: HDD_EINVAL, as before a run). */
+int hdd_update_job_run(hdd_update_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
 /* updated.inp, parameters.csv, sensitivity.csv, pairs.csv, history.csv, frequencies.png, summary.json */
 int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *err);
 const hdd_update_result *hdd_update_job_result(const hdd_update_job *job);

@@ -85,8 +85,9 @@ def frf(data, ref, set=None, text=None, config=None, out=None):
     job = ffi.new("hdd_frf_job **")
     c.check(lib.hdd_frf_job_create(sc, str(data).encode(), ffi.new("char *[]", keep), len(keep), job, err), err)
     job = ffi.gc(job[0], lib.hdd_frf_job_free)
+    cancel = c.cancel_flag()
     with _FFTW_PLANNER:
-        rc = lib.hdd_frf_job_run(job, err)
+        rc = c.interruptible(lambda: lib.hdd_frf_job_run(job, cancel, err), cancel, err)
     c.check(rc, err)
     c.write_out(lib.hdd_frf_job_write, job, out, err)
     s = lib.hdd_frf_job_result(job)
@@ -153,7 +154,8 @@ def identify(frf, set=None, text=None, config=None, out=None):
         c.check(lib.hdd_identify_job_create(sc, str(frf).encode(), job, err), err)
         job = ffi.gc(job[0], lib.hdd_identify_job_free)
         keep = None
-    c.check(lib.hdd_identify_job_run(job, err), err)
+    cancel = c.cancel_flag()
+    c.check(c.interruptible(lambda: lib.hdd_identify_job_run(job, cancel, err), cancel, err), err)
     c.write_out(lib.hdd_identify_job_write, job, out, err)
     owner = (job, keep)
     d = _ema_dict(lib.hdd_identify_job_result(job), lib.hdd_identify_job_frf(job), _Owner(owner))
@@ -192,7 +194,8 @@ def correlate(a, b=None, set=None, text=None, config=None, out=None):
     pb = str(b).encode() if b is not None else ffi.NULL
     c.check(lib.hdd_correlate_job_create(sc, str(a).encode(), pb, job, err), err)
     job = ffi.gc(job[0], lib.hdd_correlate_job_free)
-    c.check(lib.hdd_correlate_job_run(job, err), err)
+    cancel = c.cancel_flag()
+    c.check(c.interruptible(lambda: lib.hdd_correlate_job_run(job, cancel, err), cancel, err), err)
     c.write_out(lib.hdd_correlate_job_write, job, out, err)
     r = lib.hdd_correlate_job_result(job)
     A = _modes_dict(lib.hdd_correlate_job_modes(job, 0), job)

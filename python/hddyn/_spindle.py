@@ -14,7 +14,8 @@ def spindle(file=None, set=None, text=None):
     job = ffi.new("hdd_spindle_job **")
     c.check(lib.hdd_spindle_job_create(sc, job, err), err)
     job = ffi.gc(job[0], lib.hdd_spindle_job_free)
-    c.check(lib.hdd_spindle_job_run(job, err), err)
+    cancel = c.cancel_flag()
+    c.check(c.interruptible(lambda: lib.hdd_spindle_job_run(job, cancel, err), cancel, err), err)
     out = {}
     for name, chain in (("whirl", lib.HDD_ROTOR_WHIRL), ("torsion", lib.HDD_ROTOR_TORSION)):
         md = lib.hdd_spindle_job_modes(job, chain)

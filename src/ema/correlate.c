@@ -28,11 +28,11 @@ void hdd_correlation_free(hdd_correlation *c)
 
 int hdd_correlate(const hdd_mode_set *a, const hdd_mode_set *b, double min_mac, hdd_correlation **out, hdd_error *err)
 {
-    return hdd_correlate_map(a, NULL, b, min_mac, out, err);
+    return hdd_correlate_map(a, NULL, b, min_mac, NULL, out, err);
 }
 
 int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_set *b, double min_mac,
-                      hdd_correlation **out, hdd_error *err)
+                      const volatile hdd_cancel_flag *cancel, hdd_correlation **out, hdd_error *err)
 {
     *out = NULL;
     const hdd_mode_set *B = b ? b : a;
@@ -84,7 +84,12 @@ int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
     }
     for (size_t d = 0; d < nd; d++)
         c->dof[d] = a->dof[ia[d]];
-    for (size_t j = 0; j < c->nb; j++)
+    int stop = 0;
+    for (size_t j = 0; j < c->nb; j++) {
+        if (cancel && *cancel) { /* per mode of B */
+            stop = 1;
+            break;
+        }
         for (size_t i = 0; i < c->na; i++) {
             double complex s = 0;
             double na = 0, nb = 0;
@@ -96,8 +101,15 @@ int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
             }
             c->mac[i + c->na * j] = na > 0 && nb > 0 ? creal(s * conj(s)) / (na * nb) : 0;
         }
+    }
     /* pairs: largest remaining MAC first */
     for (;;) {
+        if (stop || (cancel && *cancel)) { /* per pair */
+            hdd_free(used_a);
+            hdd_free(used_b);
+            rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
+            goto done;
+        }
         double best = -1;
         size_t bi = 0, bj = 0;
         for (size_t j = 0; j < c->nb; j++)
@@ -261,9 +273,11 @@ int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const c
     return 0;
 }
 
-int hdd_correlate_job_run(hdd_correlate_job *job, hdd_error *err)
+int hdd_correlate_job_run(hdd_correlate_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
-    int rc = hdd_correlate_map(job->a, job->a_node, job->b, job->min_mac, &job->c, err);
+    hdd_correlation_free(job->c);
+    job->c = NULL;
+    int rc = hdd_correlate_map(job->a, job->a_node, job->b, job->min_mac, cancel, &job->c, err);
     if (rc == HDD_EINVAL) err->code = HDD_EPARSE; /* the inputs do not fit together: bad input */
     return rc == HDD_EINVAL ? HDD_EPARSE : rc;
 }

@@ -78,6 +78,7 @@ int hdd_ema_identify(const hdd_frf_set *f, const hdd_ema_options *o, hdd_ema_res
     double complex *lam = NULL, *part = NULL;
     int rc = hdd_ema_poles(f, k0, nf, o, r, err);
     if (!rc) rc = hdd_ema_select(r, o, &lam, &part, err);
+    if (!rc && o->cancel && *o->cancel) rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted before LSFD");
     if (!rc) rc = hdd_ema_lsfd(f, k0, nf, o, lam, part, r, err);
     hdd_free(lam);
     hdd_free(part);

@@ -193,9 +193,15 @@ const hdd_frf_set *hdd_identify_job_frf(const hdd_identify_job *job)
     return job->frf;
 }
 
-int hdd_identify_job_run(hdd_identify_job *job, hdd_error *err)
+int hdd_identify_job_run(hdd_identify_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
-    return hdd_ema_identify(job->frf, &job->opt, &job->res, err);
+    hdd_ema_result_free(job->res);
+    job->res = NULL;
+    if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
+    job->opt.cancel = cancel;
+    int rc = hdd_ema_identify(job->frf, &job->opt, &job->res, err);
+    job->opt.cancel = NULL;
+    return rc;
 }
 
 const hdd_ema_result *hdd_identify_job_result(const hdd_identify_job *job)

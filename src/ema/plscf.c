@@ -150,6 +150,10 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
         }
         cblas_dsyrk(CblasColMajor, CblasUpper, CblasTrans, (int)K, (int)l, 1.0, Rn, (int)l, 1.0, P, (int)K);
         if (n < o->order_min || n < 1 || (n - o->order_min) % o->order_step) continue;
+        if (o->cancel && *o->cancel) {
+            rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted at model order %zu of %zu", n, N);
+            goto done;
+        }
         const size_t Kn = (n + 1) * m, nm = n * m;
         for (size_t c = 0; c < Kn; c++)
             for (size_t a = 0; a <= c; a++) {

@@ -13,6 +13,8 @@
 
 #include "frf_internal.h"
 
+#define LINE_BLOCK 1024 /* lines between two polls of the cancel flag */
+
 void hdd_frf_options_default(hdd_frf_options *o)
 {
     memset(o, 0, sizeof *o);
@@ -498,16 +500,24 @@ int hdd_frf_estimate(const hdd_frf_signals *s, const size_t *ref, const hdd_dof 
     if (!rc) rc = wrc;
     if (!rc) {
         const double s2 = fill_windows(&w, s, o);
-        for (size_t r = 0; r < nrec; r++)
-            add_record(&w, f, s, ref, resp, nresp, starts[r], kmin, o->detrend_mean);
+        for (size_t r = 0; !rc && r < nrec; r++) {
+            if (o->cancel && *o->cancel)
+                rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted at record %zu of %zu", r + 1, nrec);
+            else add_record(&w, f, s, ref, resp, nresp, starts[r], kmin, o->detrend_mean);
+        }
         f->navg = nrec;
         f->exp_tau_s = o->impact && o->exp_tau_s > 0 ? o->exp_tau_s : 0;
-        scale_spectra(f, N, kmin, df, 1.0 / s->dt, s2, nrec);
+        if (!rc) scale_spectra(f, N, kmin, df, 1.0 / s->dt, s2, nrec);
     }
     /* the estimators, line by line */
-    for (size_t k = 0; !rc && k < nf; k++)
+    for (size_t k = 0; !rc && k < nf; k++) {
+        if (k % LINE_BLOCK == 0 && o->cancel && *o->cancel) {
+            rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted at line %zu of %zu", k + 1, nf);
+            break;
+        }
         rc = nref == 1 ? estimate_line_one_ref(f, k, s, resp, o->estimator, err)
                        : estimate_line_refs(&w, f, k, o->estimator, err);
+    }
     if (!rc) rc = name_channels(f, s, ref, ref_dof, ref_has_dof, resp, err);
     if (!rc) {
         f->rejected_hits = rejected;

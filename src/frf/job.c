@@ -194,10 +194,14 @@ fail:
     return rc;
 }
 
-int hdd_frf_job_run(hdd_frf_job *job, hdd_error *err)
+int hdd_frf_job_run(hdd_frf_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
+    hdd_frf_set_free(job->set);
+    job->set = NULL;
+    job->opt.cancel = cancel;
     int rc = hdd_frf_estimate(job->sig, job->ref, job->ref_dof, job->ref_has_dof, job->nref, job->resp, job->nresp,
                               &job->opt, &job->set, err);
+    job->opt.cancel = NULL;
     if (rc && !err->file[0] && rc == HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->data_path);
     return rc;
 }

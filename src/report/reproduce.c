@@ -23,7 +23,7 @@ int hdd_repro_chapter4(hdd_report *r, hdd_outset *os, hdd_error *err)
     hdd_spindle_job *job = NULL;
     int rc = hdd_scenario_create(hdd_spindle_keys, hdd_spindle_nkeys, &sc, err);
     if (!rc) rc = hdd_spindle_job_create(sc, &job, err);
-    if (!rc) rc = hdd_spindle_job_run(job, err);
+    if (!rc) rc = hdd_spindle_job_run(job, NULL, err);
     if (!rc) {
         hdd_outset_set_prefix(os, "ch4/");
         rc = hdd_spindle_job_write(job, os, err);

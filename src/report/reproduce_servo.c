@@ -32,7 +32,7 @@ static int servo_run(const char *name, const char *text, const char *const *sets
     if (!rc) rc = hdd_scenario_load_string(sc, name, text, err);
     for (size_t i = 0; !rc && i < nsets; i++) rc = hdd_scenario_set(sc, sets[i], err);
     if (!rc) rc = hdd_servo_job_create(sc, mo, out, err);
-    if (!rc) rc = hdd_servo_job_run(*out, 0, err);
+    if (!rc) rc = hdd_servo_job_run(*out, NULL, 0, err);
     hdd_scenario_free(sc);
     if (rc) {
         hdd_servo_job_free(*out);

@@ -91,19 +91,28 @@ static int station_list(const hdd_scenario *sc, const char *sec, const char *key
                              allow_one ? " (give one value for all, or one per station)" : "");
 }
 
-void hdd_spindle_job_free(hdd_spindle_job *job)
+/* Frees what a run made (the job is as created again: no result to write). */
+static void drop_results(hdd_spindle_job *job)
 {
-    if (!job) return;
-    hdd_rotor_model_free(job->model);
     hdd_rotor_plan_free(job->plan);
-    hdd_free(job->me);
-    hdd_free(job->phase);
-    hdd_free(job->zw);
-    hdd_free(job->zt);
     hdd_free(job->speeds);
     hdd_free(job->resp);
     hdd_free(job->margin[0]);
     hdd_free(job->margin[1]);
+    job->plan = NULL;
+    job->speeds = job->resp = NULL;
+    job->margin[0] = job->margin[1] = NULL;
+}
+
+void hdd_spindle_job_free(hdd_spindle_job *job)
+{
+    if (!job) return;
+    hdd_rotor_model_free(job->model);
+    drop_results(job);
+    hdd_free(job->me);
+    hdd_free(job->phase);
+    hdd_free(job->zw);
+    hdd_free(job->zt);
     for (size_t i = 0; i < job->nwarnings; i++)
         hdd_free(job->warnings[i]);
     hdd_free(job->warnings);
@@ -247,9 +256,12 @@ fail:
     return rc;
 }
 
-int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err)
+#define INTERRUPTED(err) hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted")
+
+static int spindle_solve(hdd_spindle_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
     size_t n = job->model->n;
+    if (cancel && *cancel) return INTERRUPTED(err);
     int rc = hdd_rotor_plan_create(job->model, &job->ex, &job->plan, err);
     if (rc) return rc;
     const hdd_rotor_modes *mw = hdd_rotor_plan_modes(job->plan, HDD_ROTOR_WHIRL);
@@ -277,6 +289,11 @@ int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err)
     }
     job->modal_direct_diff = 0;
     for (size_t p = 0; p < job->npoints; p++) {
+        if (cancel && *cancel) { /* per speed of the response */
+            hdd_free(d);
+            hdd_rotor_work_free(w);
+            return INTERRUPTED(err);
+        }
         double s = job->npoints == 1
                        ? job->rpm_min
                        : job->rpm_min + (job->rpm_max - job->rpm_min) * (double)p / (double)(job->npoints - 1);
@@ -313,6 +330,14 @@ int hdd_spindle_job_run(hdd_spindle_job *job, hdd_error *err)
     hdd_free(d);
     hdd_rotor_work_free(w);
     return HDD_OK;
+}
+
+int hdd_spindle_job_run(hdd_spindle_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
+{
+    drop_results(job);
+    int rc = spindle_solve(job, cancel, err);
+    if (rc) drop_results(job);
+    return rc;
 }
 
 const hdd_rotor_model *hdd_spindle_job_model(const hdd_spindle_job *job)

@@ -15,12 +15,9 @@
 
 #define NOMEM(err) hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory")
 
-void hdd_servo_job_free(hdd_servo_job *job)
+/* Frees what a run made (the job is as created again: no result to write). */
+static void drop_results(hdd_servo_job *job)
 {
-    if (!job) return;
-    hdd_servo_modal_clear(&job->plant.modal);
-    hdd_servo_controller_clear(&job->ctrl);
-    hdd_servo_dist_clear(&job->dist);
     for (size_t i = 0; job->res && i < job->ncases; i++) {
         hdd_servo_loop_free(job->res[i].loop);
         hdd_servo_loop_free(job->res[i].loop_free);
@@ -31,6 +28,19 @@ void hdd_servo_job_free(hdd_servo_job *job)
     hdd_free(job->u);
     hdd_free(job->y);
     hdd_free(job->rpe);
+    job->res = NULL;
+    job->seq = NULL;
+    job->pes = job->u = job->y = job->rpe = NULL;
+    job->ncases = 0;
+}
+
+void hdd_servo_job_free(hdd_servo_job *job)
+{
+    if (!job) return;
+    hdd_servo_modal_clear(&job->plant.modal);
+    hdd_servo_controller_clear(&job->ctrl);
+    hdd_servo_dist_clear(&job->dist);
+    drop_results(job);
     hdd_free(job);
 }
 
@@ -607,13 +617,14 @@ fail:
  * closed-loop poles, predicted NRPE) is called here once it is in the library; until then the
  * margin columns are not written (write.c) rather than estimated. */
 
-static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *pes, int keep, hdd_error *err)
+static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *pes, int keep,
+                    const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
     hdd_servo_sim *s = NULL;
-    if (job->cancel && *job->cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "case %zu: interrupted", c + 1);
+    if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "case %zu: interrupted", c + 1);
     int rc = hdd_servo_sim_create(&job->plant, c, &job->ctrl, &job->timing, &s, err);
     if (rc) return rc;
-    hdd_servo_sim_set_cancel(s, job->cancel);
+    hdd_servo_sim_set_cancel(s, cancel);
     hdd_servo_family_case(&job->plant.modal, c, &r->cs, NULL);
     r->stable = -1;
     r->regime = "";
@@ -678,8 +689,10 @@ static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *
     return rc;
 }
 
-int hdd_servo_job_run(hdd_servo_job *job, int threads, hdd_error *err)
+int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel, int threads, hdd_error *err)
 {
+    drop_results(job);
+    if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
     int rc = hdd_servo_dseq_create(&job->dist, &job->timing, &job->seq, err);
     if (rc) return rc;
     size_t total = hdd_servo_family_size(&job->plant.modal);
@@ -697,6 +710,9 @@ int hdd_servo_job_run(hdd_servo_job *job, int threads, hdd_error *err)
     hdd_error e_first;
     hdd_error_clear(&e_first);
     int rc_first = HDD_OK;
+    int interrupted = 0; /* a case stopped on the flag: no result at all, whatever the other cases found */
+    hdd_error e_intr;
+    hdd_error_clear(&e_intr);
 #pragma omp parallel num_threads(nth > 0 ? nth : omp_get_max_threads()) if (job->ncases > 1)
     {
         double *buf = hdd_malloc(n * sizeof(double));
@@ -706,10 +722,14 @@ int hdd_servo_job_run(hdd_servo_job *job, int threads, hdd_error *err)
             hdd_error_clear(&e);
             size_t c = (size_t)i;
             int keep = c == job->pes_index;
-            int r = buf ? run_case(job, c, &job->res[c], keep ? job->pes : buf, keep, &e) : HDD_ENOMEM;
+            int r = buf ? run_case(job, c, &job->res[c], keep ? job->pes : buf, keep, cancel, &e) : HDD_ENOMEM;
             if (r == HDD_ENOMEM && !buf) hdd_error_set(&e, r, NULL, 0, "out of memory");
 #pragma omp critical(servo_first_error)
             {
+                if (r == HDD_EINTR && !interrupted) {
+                    interrupted = 1;
+                    e_intr = e;
+                }
                 int bad = r != HDD_OK || job->res[c].stable == 0;
                 if (bad && (first_bad < 0 || (long)c < first_bad)) {
                     first_bad = (int)c;
@@ -719,6 +739,10 @@ int hdd_servo_job_run(hdd_servo_job *job, int threads, hdd_error *err)
             }
         }
         hdd_free(buf);
+    }
+    if (interrupted) {
+        drop_results(job);
+        return hdd_error_set(err, HDD_EINTR, NULL, 0, "%s", e_intr.msg);
     }
     if (first_bad >= 0) {
         const servo_case_result *r = &job->res[first_bad];

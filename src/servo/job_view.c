@@ -5,8 +5,6 @@
 #include "hddyn/servo_loop.h"
 #include "servo_internal.h"
 
-void hdd_servo_job_set_cancel(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel) { job->cancel = cancel; }
-
 int hdd_servo_job_case(const hdd_servo_job *job, size_t i, hdd_servo_case_view *out)
 {
     if (!job->res || i >= job->ncases) return HDD_EINVAL;

@@ -45,7 +45,6 @@ struct hdd_servo_job {
     double *pes, *u, *y;    /* the pes case's run (n, nu, n) */
     double *rpe;            /* its RPE per sector */
     size_t pes_index;       /* position of the pes case in res */
-    const volatile hdd_cancel_flag *cancel; /* hdd_servo_job_set_cancel (NULL: never) */
 };
 
 /* Welch PSD (Hann window, 50 % overlap, nfft a power of two) of x (n samples at period T):

@@ -239,7 +239,7 @@ static int eval(void *w, const char *const *assign, size_t n, double *m, hdd_err
     }
     hdd_servo_job *job = NULL;
     int rc = hdd_servo_job_create(k->sc, k->s->models, &job, err);
-    if (!rc) rc = hdd_servo_job_run(job, 1, err); /* the sweep runs points in parallel, a point on one thread */
+    if (!rc) rc = hdd_servo_job_run(job, NULL, 1, err); /* the sweep runs points in parallel, a point on one thread */
     if (!rc) {
         if (k->s->models == HDD_SERVO_MODELS_ALL) fill_metrics_all(job, m);
         else fill_metrics(job, m);

@@ -144,14 +144,14 @@ fail:
     return rc;
 }
 
-void hdd_update_job_set_cancel(hdd_update_job *job, const volatile hdd_cancel_flag *cancel)
+int hdd_update_job_run(hdd_update_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
-    job->opt.fe.cancel = cancel;
-}
-
-int hdd_update_job_run(hdd_update_job *job, hdd_error *err)
-{
+    hdd_update_result_free(job->res);
+    job->res = NULL;
+    if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
+    job->opt.fe.cancel = cancel; /* polled by every eigensolution */
     int rc = hdd_update_run(job->m, job->t, job->target_name, job->p, job->np, &job->opt, &job->res, err);
+    job->opt.fe.cancel = NULL;
     if (rc && !err->file[0] && rc != HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->deck);
     return rc;
 }

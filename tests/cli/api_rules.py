@@ -15,8 +15,8 @@ Rules (docs/api.md "The rules every public header follows"):
             can fail)
   free      every hdd_X_free returns void and takes one hdd_X * (or const hdd_X *)
   cancel    every parameter or field named cancel is `const volatile hdd_cancel_flag *`, and
-            every hdd_*_job_run takes one (or its job has hdd_*_job_set_cancel), but for the
-            short jobs listed in SHORT_JOBS
+            every hdd_*_job_run takes one as its second parameter, right after the job (no
+            exception; no hdd_*_set_cancel on a job: the flag goes to the run)
   private   no struct field is marked private (a trailing or leading underscore, or a name
             such as priv, internal_, reserved): what is private belongs behind an opaque type
 """
@@ -24,11 +24,6 @@ import glob
 import os
 import re
 import sys
-
-# Jobs whose runs are short (milliseconds to a few seconds) and poll no cancel flag, as
-# docs/api.md rule 6 lists them; every other job's _run takes the flag (or, servo and update,
-# the job has _set_cancel, called before the run).
-SHORT_JOBS = {"hdd_spindle_job_run", "hdd_frf_job_run", "hdd_identify_job_run", "hdd_correlate_job_run"}
 
 C_HEADERS = {"stddef.h", "stdio.h", "stdint.h", "stdbool.h", "stdarg.h", "signal.h", "complex.h", "stdlib.h",
              "string.h", "math.h", "limits.h", "float.h"}
@@ -166,10 +161,10 @@ def check(inc):
             elif frees[base] != n:
                 bad.append(f"{n}: {name} has its {base}_free in {frees[base]}, not in the same header (create)")
         jm = re.fullmatch(r"(hdd_\w+_job)_run", name)
-        if jm and name not in SHORT_JOBS and not any(
-                re.fullmatch(r"const\s+volatile\s+hdd_cancel_flag\s*\*\s*\w+", a) for a in args) and not any(
-                q[2] == jm.group(1) + "_set_cancel" for q in protos):
-            bad.append(f"{n}: {name} takes no cancel flag and its job has no _set_cancel (cancel)")
+        if jm and not (len(args) >= 2 and re.fullmatch(r"const\s+volatile\s+hdd_cancel_flag\s*\*\s*\w+", args[1])):
+            bad.append(f"{n}: {name} takes no cancel flag after the job (cancel)")
+        if re.fullmatch(r"hdd_\w+_job_set_cancel", name):
+            bad.append(f"{n}: {name}: a job's cancel flag is a parameter of its _run, not set before (cancel)")
     return bad
 
 

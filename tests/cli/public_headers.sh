@@ -53,6 +53,7 @@ int hdd_d_step(hdd_d *d, const int *cancel, hdd_error *err);
 typedef struct hdd_e_job hdd_e_job;
 int hdd_e_job_create(hdd_e_job **out, hdd_error *err);
 void hdd_e_job_free(hdd_e_job *job);
+void hdd_e_job_set_cancel(hdd_e_job *job, const volatile hdd_cancel_flag *cancel);
 int hdd_e_job_run(hdd_e_job *job, hdd_error *err);
 typedef struct hdd_f hdd_f;
 double hdd_f_create(hdd_f **out);
@@ -85,8 +86,9 @@ python3 "$SRC/tests/cli/api_rules.py" "$T/bad" >"$T/bad.out" 2>&1 && fail "api_r
 for want in "includes jansson.h" "macro BAD_MACRO" "type foo_t" "hdd_a_create has no hdd_a_free" \
             "hdd_b_make hands out a hdd_b" "hdd_c_free must be void" "field secret_ of hdd_d" \
             "field 'volatile int \*cancel' of hdd_d_opts" "hdd_d_step: parameter 'const int \*cancel'" \
-            "hdd_e_job_run takes no cancel flag" "hdd_f_create must return int" "function bare_function"; do
+            "hdd_e_job_run takes no cancel flag" "hdd_e_job_set_cancel: a job's cancel flag is a parameter" \
+            "hdd_f_create must return int" "function bare_function"; do
   grep -q "$want" "$T/bad.out" && ok "planted violation reported: $want" || fail "planted violation not reported: $want ($(cat "$T/bad.out"))"
 done
-[ "$(grep -c . "$T/bad.out")" -eq 13 ] && ok "exactly the planted violations (13: hdd_a_create breaks two rules)" || fail "other reports: $(cat "$T/bad.out")"
+[ "$(grep -c . "$T/bad.out")" -eq 14 ] && ok "exactly the planted violations (14: hdd_a_create breaks two rules)" || fail "other reports: $(cat "$T/bad.out")"
 finish

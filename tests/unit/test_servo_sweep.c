@@ -51,7 +51,7 @@ static int direct(const char *path, const char *const *asg, size_t n, hdd_servo_
     for (size_t i = 0; i < n; i++) assert_int_equal(hdd_scenario_set(sc, asg[i], NULL), 0);
     hdd_servo_job *job;
     assert_int_equal(hdd_servo_job_create(sc, HDD_SERVO_MODELS_NOMINAL, &job, NULL), 0);
-    int rc = hdd_servo_job_run(job, 1, NULL);
+    int rc = hdd_servo_job_run(job, NULL, 1, NULL);
     if (!rc) {
         hdd_servo_case cs;
         assert_int_equal(hdd_servo_job_budget(job, 0, &cs, b), 0);
