@@ -275,9 +275,10 @@ int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const c
 
 int hdd_correlate_job_run(hdd_correlate_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
+    hdd_correlation *c = NULL;
+    int rc = hdd_correlate_map(job->a, job->a_node, job->b, job->min_mac, cancel, &c, err);
     hdd_correlation_free(job->c);
-    job->c = NULL;
-    int rc = hdd_correlate_map(job->a, job->a_node, job->b, job->min_mac, cancel, &job->c, err);
+    job->c = c; /* NULL after a failed or cancelled run: nothing to write */
     if (rc == HDD_EINVAL) err->code = HDD_EPARSE; /* the inputs do not fit together: bad input */
     return rc == HDD_EINVAL ? HDD_EPARSE : rc;
 }

@@ -1,50 +1,11 @@
-/* job.c: the `hddyn identify` analysis as a library job: scenario keys, the FRF file
- * (frf.csv or UFF 58), hdd_ema_identify; the files are written in write.c. */
+/* job.c: the `hddyn identify` analysis as a library job: the scenario (keys in identify_keys.c),
+ * the FRF file (frf.csv or UFF 58), hdd_ema_identify; the files are written in write.c. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "hddyn/ema.h"
 #include "job_internal.h"
-
-#define INF HUGE_VAL
-
-const hdd_key_spec hdd_identify_keys[] = {
-    {"identify", "order_min", HDD_KEY_INT, "1", "4", 1, HDD_EMA_MAX_ORDER, 0, NULL, NULL,
-     "lowest pLSCF model order (each order n gives n x references poles)", 0, 0},
-    {"identify", "order_max", HDD_KEY_INT, "1", "40", 1, HDD_EMA_MAX_ORDER, 0, NULL, NULL, "highest model order", 0, 0},
-    {"identify", "order_step", HDD_KEY_INT, "1", "1", 1, HDD_EMA_MAX_ORDER, 0, NULL, NULL, "order increment", 0, 0},
-    {"identify", "fmin_hz", HDD_KEY_REAL, "Hz", "0", 0, INF, 0, NULL, NULL, "lowest line fitted", 0, 0},
-    {"identify", "fmax_hz", HDD_KEY_REAL, "Hz", NULL, 0, INF, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "highest line fitted (default: the FRFs' last line)", 0, 0},
-    {"identify", "modes", HDD_KEY_ENUM, "", "complex", 0, 0, 0, "complex|real", NULL,
-     "complex modes, or real (normal) modes: purely imaginary residues", 0, 0},
-    {"identify", "residuals", HDD_KEY_BOOL, "", "true", 0, 0, 0, NULL, NULL,
-     "lower (-LR / w^2) and upper (UR) residual terms for the modes outside the band", 0, 0},
-    {"identify", "weighting", HDD_KEY_ENUM, "", "uniform", 0, 0, 0, "uniform|line", NULL,
-     "pLSCF equation weights: uniform (each response scaled by its rms), or line: also 1 / mean |H|^2 per line "
-     "(for FRF errors proportional to the FRF)", 0, 0},
-    {"stabilisation", "tol_freq", HDD_KEY_REAL, "1", "0.01", 0, 1, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "stable in frequency: |df| / f to the nearest pole of the previous order", 0, 0},
-    {"stabilisation", "tol_damp", HDD_KEY_REAL, "1", "0.05", 0, 10, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "stable in damping: |dzeta| / zeta", 0, 0},
-    {"stabilisation", "tol_vec", HDD_KEY_REAL, "1", "0.02", 0, 1, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "stable in participation: 1 - MAC of the participation vectors", 0, 0},
-    {"stabilisation", "max_damping", HDD_KEY_REAL, "1", "0.3", 0, 1, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "physical poles have 0 < zeta <= max_damping", 0, 0},
-    {"selection", "cluster_tol", HDD_KEY_REAL, "1", "0.003", 0, 0.5, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "stable poles whose frequencies differ by less than this (relative) join one cluster", 0, 0},
-    {"selection", "min_fraction", HDD_KEY_REAL, "1", "0.3", 0, 1, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "a cluster is a mode when its poles come from at least this fraction of the orders", 0, 0},
-    {"selection", "bands_hz", HDD_KEY_REAL_LIST, "Hz", NULL, 0, INF, 0, NULL, NULL,
-     "manual selection: pairs lo, hi; one mode per band (the largest cluster in it)", 0, 0},
-    {"selection", "poles_hz", HDD_KEY_REAL_LIST, "Hz", NULL, 0, INF, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "manual selection: one mode per frequency (the nearest stable cluster, within 10%)", 0, 0},
-    {"window", "exp_tau_s", HDD_KEY_REAL, "s", NULL, 0, INF, HDD_KEY_MIN_OPEN, NULL, NULL,
-     "exponential window of the FRFs to correct for (default: frf.uff's exp_window_tau_s, else none)", 0, 0},
-    {"output", "plots", HDD_KEY_ENUM, "", "png", 0, 0, 0, "png|svg|both|none", NULL, "plot file format", 0, 0},
-};
-const size_t hdd_identify_nkeys = sizeof hdd_identify_keys / sizeof hdd_identify_keys[0];
 
 void hdd_identify_job_free(hdd_identify_job *job)
 {
@@ -195,12 +156,13 @@ const hdd_frf_set *hdd_identify_job_frf(const hdd_identify_job *job)
 
 int hdd_identify_job_run(hdd_identify_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
+    hdd_ema_options o = job->opt;
+    o.cancel = cancel;
+    hdd_ema_result *res = NULL;
+    int rc = cancel && *cancel ? hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted")
+                               : hdd_ema_identify(job->frf, &o, &res, err);
     hdd_ema_result_free(job->res);
-    job->res = NULL;
-    if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
-    job->opt.cancel = cancel;
-    int rc = hdd_ema_identify(job->frf, &job->opt, &job->res, err);
-    job->opt.cancel = NULL;
+    job->res = res; /* NULL after a failed or cancelled run: nothing to write */
     return rc;
 }
 

@@ -59,16 +59,18 @@ void hdd_frf_set_free(hdd_frf_set *f)
     hdd_free(f);
 }
 
-void frf_coherence_stats(const hdd_frf_set *s, size_t o, size_t i, double *mean, double *min)
+void frf_summarise(const hdd_frf_set *s, size_t o, size_t i, frf_summary *out)
 {
+    hdd_frf_set_label(s, 0, o, out->resp, sizeof out->resp);
+    hdd_frf_set_label(s, 1, i, out->ref, sizeof out->ref);
     double m = 0, mn = 1;
     for (size_t k = 0; k < s->nf; k++) {
         double c = s->coh[k + s->nf * (o + s->nresp * i)];
         m += c;
         if (c < mn) mn = c;
     }
-    *mean = m / (double)s->nf;
-    *min = mn;
+    out->coh_mean = m / (double)s->nf;
+    out->coh_min = mn;
 }
 
 void hdd_frf_set_label(const hdd_frf_set *f, int ref, size_t k, char *buf, size_t len)

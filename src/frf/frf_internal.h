@@ -13,9 +13,14 @@
  * (the caller closes it). Exactly one of them is set on 0; errors: HDD_EPARSE (cannot open,
  * a bad UFF file), HDD_EIO, HDD_ENOMEM, HDD_ELIMIT (hdd_uff_read). */
 int frf_input_open(const char *path, FILE **csv, hdd_uff_file **uff, hdd_error *err);
-/* The mean and the least coherence over the lines of FRF (response o, reference i); s->coh
- * must be set (estimate.c). */
-void frf_coherence_stats(const hdd_frf_set *s, size_t o, size_t i, double *mean, double *min);
+/* What the job's summaries (hdd_frf_job_print, summary.json) state of FRF (response o,
+ * reference i): its labels (hdd_frf_set_label) and the mean and the least coherence over the
+ * lines; s->coh must be set (estimate.c). */
+typedef struct frf_summary {
+    char resp[128], ref[128];
+    double coh_mean, coh_min;
+} frf_summary;
+void frf_summarise(const hdd_frf_set *s, size_t o, size_t i, frf_summary *out);
 /* Frees n strings and their array (estimate.c); v may be NULL. */
 void frf_free_names(char **v, size_t n);
 

@@ -196,12 +196,13 @@ fail:
 
 int hdd_frf_job_run(hdd_frf_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
-    hdd_frf_set_free(job->set);
-    job->set = NULL;
-    job->opt.cancel = cancel;
+    hdd_frf_options o = job->opt;
+    o.cancel = cancel;
+    hdd_frf_set *set = NULL;
     int rc = hdd_frf_estimate(job->sig, job->ref, job->ref_dof, job->ref_has_dof, job->nref, job->resp, job->nresp,
-                              &job->opt, &job->set, err);
-    job->opt.cancel = NULL;
+                              &o, &set, err);
+    hdd_frf_set_free(job->set);
+    job->set = set; /* NULL after a failed or cancelled run: nothing to write */
     if (rc && !err->file[0] && rc == HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->data_path);
     return rc;
 }
@@ -234,12 +235,9 @@ void hdd_frf_job_print(const hdd_frf_job *job, FILE *f)
     fprintf(f, "\n");
     for (size_t i = 0; i < s->nref; i++)
         for (size_t o = 0; o < s->nresp; o++) {
-            char a[128], b[128];
-            hdd_frf_set_label(s, 0, o, a, sizeof a);
-            hdd_frf_set_label(s, 1, i, b, sizeof b);
-            double m, mn;
-            frf_coherence_stats(s, o, i, &m, &mn);
-            fprintf(f, "  H_%s_%s: coherence mean %.4f, min %.4f\n", a, b, m, mn);
+            frf_summary u;
+            frf_summarise(s, o, i, &u);
+            fprintf(f, "  H_%s_%s: coherence mean %.4f, min %.4f\n", u.resp, u.ref, u.coh_mean, u.coh_min);
             if (o >= 15 && o + 1 < s->nresp) {
                 fprintf(f, "  ... %zu more responses\n", s->nresp - o - 1);
                 break;

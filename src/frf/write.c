@@ -91,16 +91,13 @@ static int write_summary(const hdd_frf_job *job, hdd_outset *os, hdd_error *err)
     json_t *fr = json_array();
     for (size_t i = 0; i < s->nref; i++)
         for (size_t q = 0; q < s->nresp; q++) {
-            char a[128], b[128];
-            hdd_frf_set_label(s, 0, q, a, sizeof a);
-            hdd_frf_set_label(s, 1, i, b, sizeof b);
-            double m, mn;
-            frf_coherence_stats(s, q, i, &m, &mn);
+            frf_summary u;
+            frf_summarise(s, q, i, &u);
             json_t *e = json_object();
-            json_object_set_new(e, "response", json_string(a));
-            json_object_set_new(e, "reference", json_string(b));
-            json_object_set_new(e, "coherence_mean", json_real(m));
-            json_object_set_new(e, "coherence_min", json_real(mn));
+            json_object_set_new(e, "response", json_string(u.resp));
+            json_object_set_new(e, "reference", json_string(u.ref));
+            json_object_set_new(e, "coherence_mean", json_real(u.coh_mean));
+            json_object_set_new(e, "coherence_min", json_real(u.coh_min));
             json_array_append_new(fr, e);
         }
     json_object_set_new(root, "frfs", fr);

@@ -91,6 +91,8 @@ static int evaluate(ctx *c, const double *x, double *r, double *f_fe, size_t *fe
     for (size_t j = 0; j < c->np; j++)
         hdd_update_param_set(c->m, &c->par[j], x[j] * c->x0[j]);
     hdd_fe_modes *md = NULL;
+    if (c->fe.cancel && *c->fe.cancel) /* per eigensolution (a dense one polls nothing itself) */
+        return hdd_error_set(c->err, HDD_EINTR, NULL, 0, "interrupted after %zu eigensolutions", c->nevals);
     int rc = hdd_fe_modal(c->m, &c->fe, &md, c->err);
     c->nevals++;
     if (rc) return rc;

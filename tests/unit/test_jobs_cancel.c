@@ -256,10 +256,17 @@ static void test_update(void **state)
     const hdd_update_result *r = hdd_update_job_result(job);
     assert_non_null(r);
     assert_true(fabs(r->final.p[0] / k1 - 1) < 1e-6);
+    const double first = r->final.p[0];
+    size_t evals = r->evaluations;
     hdd_error_clear(&err);
     expect_eintr(hdd_update_job_run(job, &flag, &err), &err);
     assert_null(hdd_update_job_result(job));
     expect_nothing_written(job, update_write, "update2");
+    /* a run after these starts again from the deck's values: the same iterations, the same bits */
+    hdd_error_clear(&err);
+    assert_int_equal(hdd_update_job_run(job, NULL, &err), 0);
+    r = hdd_update_job_result(job);
+    assert_true(r->final.p[0] == first && r->start.p[0] == 12000 && r->evaluations == evals);
     hdd_update_job_free(job);
     hdd_scenario_free(sc);
 }
