@@ -155,22 +155,6 @@ static int on_path(const char *prog)
     return 0;
 }
 
-static run run_hddyn(const char *hddyn, const char *dir, const char *deck, int modes, const char *out,
-                     const char *plots, double *f, int *nf)
-{
-    char mstr[16], deckp[4096], outp[4096], logp[4096], csv[4200];
-    snprintf(mstr, sizeof mstr, "%d", modes);
-    snprintf(deckp, sizeof deckp, "%s/%s", dir, deck);
-    snprintf(outp, sizeof outp, "%s/%s", dir, out);
-    snprintf(logp, sizeof logp, "%s/%s.log", dir, out);
-    char *argv[] = {(char *)hddyn, "modal", deckp, "--modes", mstr, "--plots",
-                    (char *)plots, "--out", outp,  "--quiet", NULL};
-    run r = spawn(argv, NULL, logp);
-    snprintf(csv, sizeof csv, "%s/frequencies.csv", outp);
-    *nf = r.status == 0 ? read_hddyn(csv, f, MAXM) : -1;
-    return r;
-}
-
 /* The converged values (the Richardson limit of N and N/2), hddyn's and ccx's errors against
  * them, and Leissa's upper bounds beside them: on stdout and in bench_modal.csv. */
 static int write_table(hdd_outset *os, const double *fh, const double *fhalf, const double *fc, int modes, int have_c,
@@ -215,107 +199,148 @@ static void write_blas(FILE *js, const char *blas)
     json_decref(bs);
 }
 
+/* The state of one `bench modal` run, shared by its steps below. */
+typedef struct modal_bench {
+    int quick, n, modes;
+    long ndof;
+    hdd_error *err;
+    char hddyn[4096], dir[4096];
+    run rh, rhalf, rp, rc; /* hddyn on N and on N/2, hddyn with its default plots, ccx */
+    double fh[MAXM], fhalf[MAXM], fc[MAXM];
+    int have_ccx, have_c; /* ccx installed; it gave every mode */
+    double eh, ec;        /* largest |error| of hddyn and of ccx, % */
+    double plot_cpu, plot_frac;
+} modal_bench;
+
+/* `hddyn modal DECK` (this executable as a child) into DIR/out: its frequencies into f. The
+ * run fails unless it gives every mode; `what` names it in the message. */
+static int mb_hddyn(modal_bench *b, const char *deck, const char *out, const char *plots, const char *what, double *f,
+                    run *r)
+{
+    char mstr[16], deckp[4200], outp[4200], logp[4300], csv[4300];
+    snprintf(mstr, sizeof mstr, "%d", b->modes);
+    snprintf(deckp, sizeof deckp, "%s/%s", b->dir, deck);
+    snprintf(outp, sizeof outp, "%s/%s", b->dir, out);
+    snprintf(logp, sizeof logp, "%s/%s.log", b->dir, out);
+    char *argv[] = {b->hddyn,      "modal", deckp, "--modes", mstr, "--plots",
+                    (char *)plots, "--out", outp,  "--quiet", NULL};
+    *r = spawn(argv, NULL, logp);
+    snprintf(csv, sizeof csv, "%s/frequencies.csv", outp);
+    if (r->status == 0 && read_hddyn(csv, f, MAXM) >= b->modes) return HDD_OK;
+    return hdd_error_set(b->err, HDD_ESOLVER, NULL, 0, "hddyn modal%s failed (exit %d), see %s", what, r->status, logp);
+}
+
+/* The decks of N x N and N/2 x N/2 elements in DIR, which is made now: the solvers write there. */
+static int mb_decks(modal_bench *b)
+{
+    char deck[4200], half[4200];
+    int rc = hdd_io_mkdir_p(b->dir, NULL, b->err);
+    if (rc) return rc;
+    snprintf(deck, sizeof deck, "%s/plate.inp", b->dir);
+    snprintf(half, sizeof half, "%s/plate_half.inp", b->dir);
+    if (write_deck(deck, b->n, b->modes) != 0 || write_deck(half, b->n / 2, b->modes) != 0)
+        return hdd_error_set(b->err, HDD_EIO, b->dir, 0, "cannot write the decks");
+    printf("bench modal: cantilever plate %d x %d S4 (%ld free DOFs), %d modes%s, in %s\n", b->n, b->n, b->ndof,
+           b->modes, b->quick ? " (--quick: not the benchmark's size)" : "", b->dir);
+    return HDD_OK;
+}
+
+/* hddyn on both meshes, and a user's default run: the same solve with the six default mode
+ * plots (issue 12 item 19: the plots must cost a small fraction of the solve); then ccx when it
+ * is installed. */
+static int mb_solve(modal_bench *b)
+{
+    double fp[MAXM];
+    int rc = mb_hddyn(b, "plate.inp", "hddyn", "0", "", b->fh, &b->rh);
+    if (!rc) rc = mb_hddyn(b, "plate_half.inp", "hddyn_half", "0", " (N/2)", b->fhalf, &b->rhalf);
+    if (!rc) rc = mb_hddyn(b, "plate.inp", "hddyn_plots", "6", " with plots", fp, &b->rp);
+    if (rc) return rc;
+    b->plot_cpu = b->rp.cpu_s - b->rh.cpu_s;
+    b->plot_frac = b->plot_cpu / b->rh.cpu_s;
+    b->rc = (run){0, 0, 0, -1};
+    b->have_ccx = on_path("ccx");
+    if (b->have_ccx) {
+        char logp[4200], datp[4200];
+        char *cargv[] = {"ccx", "-i", "plate", NULL};
+        snprintf(logp, sizeof logp, "%s/ccx.log", b->dir);
+        b->rc = spawn(cargv, b->dir, logp);
+        snprintf(datp, sizeof datp, "%s/plate.dat", b->dir);
+        b->have_c = b->rc.status == 0 && read_ccx(datp, b->fc, MAXM) >= b->modes;
+    }
+    return HDD_OK;
+}
+
+/* bench_modal.json: the load average that was not read is null */
+static int mb_json(const modal_bench *b, hdd_outset *os, double load, const char *blas)
+{
+    FILE *js;
+    char fl[32];
+    int rc = hdd_outset_fopen(os, "bench_modal.json", &js, b->err);
+    if (rc) return rc;
+    fprintf(js, "{\n  \"n\": %d,\n  \"free_dofs\": %ld,\n  \"modes\": %d,\n  \"quick\": %s,\n", b->n, b->ndof, b->modes,
+            b->quick ? "true" : "false");
+    fprintf(js, "  \"load_average_1min\": %s,\n", hdd_bench_figure(fl, sizeof fl, "%.2f", load, 1));
+    write_blas(js, blas);
+    fprintf(js, "  \"hddyn\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"peak_rss_mb\": %.1f, \"max_err_pct\": %.5f}",
+            b->rh.wall_s, b->rh.cpu_s, b->rh.maxrss_mb, b->eh);
+    fprintf(js,
+            ",\n  \"hddyn_default_plots\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"plots\": 6, "
+            "\"plot_cpu_s\": %.3f, \"plot_cpu_fraction_of_solve\": %.4f}",
+            b->rp.wall_s, b->rp.cpu_s, b->plot_cpu, b->plot_frac);
+    if (b->have_c)
+        fprintf(js,
+                ",\n  \"ccx\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"peak_rss_mb\": %.1f, \"max_err_pct\": %.5f}\n}\n",
+                b->rc.wall_s, b->rc.cpu_s, b->rc.maxrss_mb, b->ec);
+    else
+        fprintf(js, ",\n  \"ccx\": null\n}\n");
+    return HDD_OK;
+}
+
+/* the summary on stdout, after the results are committed */
+static void mb_print(const modal_bench *b, double load, const char *blas)
+{
+    char fl[32];
+    const run *rh = &b->rh, *rp = &b->rp, *rc = &b->rc;
+    printf("\nload average %s (wall times compare only on an idle machine; CPU times are less affected)\n",
+           hdd_bench_figure(fl, sizeof fl, "%.2f", load, 0));
+    printf("BLAS (hddyn and ccx): %s\n", blas);
+    printf("hddyn: wall %.2f s, CPU %.2f s, peak RSS %.1f MB, max error %.4f %%\n", rh->wall_s, rh->cpu_s,
+           rh->maxrss_mb, b->eh);
+    printf("hddyn with its 6 default mode plots: wall %.2f s, CPU %.2f s; the plots cost %.2f CPU-s, %.1f %% of the "
+           "solve\n",
+           rp->wall_s, rp->cpu_s, b->plot_cpu, 100 * b->plot_frac);
+    if (b->have_c) {
+        printf("ccx:   wall %.2f s, CPU %.2f s, peak RSS %.1f MB, max error %.4f %%\n", rc->wall_s, rc->cpu_s,
+               rc->maxrss_mb, b->ec);
+        printf("hddyn / ccx: wall %.3f, CPU %.3f, memory %.3f\n", rh->wall_s / rc->wall_s, rh->cpu_s / rc->cpu_s,
+               rh->maxrss_mb / rc->maxrss_mb);
+    } else {
+        printf("ccx: %s\n", b->have_ccx ? "failed" : "not installed (scripts/install-deps --test)");
+    }
+}
 int hdd_bench_modal(const hdd_bench_opts *o, hdd_error *err)
 {
-    const int quick = o->quick, n = quick ? 20 : 120, modes = quick ? 10 : 20;
-    const char *ccx = "ccx";
-    char hddyn[4096], dir[4096];
-    if (hdd_bench_self_exe(hddyn, sizeof hddyn))
+    modal_bench b = {.quick = o->quick, .n = o->quick ? 20 : 120, .modes = o->quick ? 10 : 20, .err = err};
+    b.ndof = 6L * (b.n + 1) * b.n;
+    if (hdd_bench_self_exe(b.hddyn, sizeof b.hddyn))
         return hdd_error_set(err, HDD_EIO, NULL, 0, "cannot find the hddyn executable");
     /* the result files are written atomically (hdd_outset), as every command's are; the decks
      * and the solvers' outputs go into the directory first */
     hdd_outset *os = NULL;
-    int rc = hdd_bench_outset(o, "modal", dir, sizeof dir, &os, err);
-    if (!rc) rc = hdd_io_mkdir_p(dir, NULL, err);
-    char deck[4200], half[4200];
-    snprintf(deck, sizeof deck, "%s/plate.inp", dir);
-    snprintf(half, sizeof half, "%s/plate_half.inp", dir);
-    if (!rc && (write_deck(deck, n, modes) != 0 || write_deck(half, n / 2, modes) != 0))
-        rc = hdd_error_set(err, HDD_EIO, dir, 0, "cannot write the decks");
-    if (rc) goto done;
-    long ndof = 6L * (n + 1) * n;
-    printf("bench modal: cantilever plate %d x %d S4 (%ld free DOFs), %d modes%s, in %s\n", n, n, ndof, modes,
-           quick ? " (--quick: not the benchmark's size)" : "", dir);
-
-    double fh[MAXM], fhalf[MAXM], fc[MAXM];
-    int nh = 0, nhalf = 0, nc = -1;
-    run rh = run_hddyn(hddyn, dir, "plate.inp", modes, "hddyn", "0", fh, &nh);
-    if (rh.status != 0 || nh < modes) {
-        rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "hddyn modal failed (exit %d), see %s/hddyn.log", rh.status, dir);
-        goto done;
-    }
-    run rhalf = run_hddyn(hddyn, dir, "plate_half.inp", modes, "hddyn_half", "0", fhalf, &nhalf);
-    if (rhalf.status != 0 || nhalf < modes) {
-        rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "hddyn modal (N/2) failed, see %s/hddyn_half.log", dir);
-        goto done;
-    }
-    /* a user's default run: the same solve with the six default mode plots (issue 12 item 19:
-     * the plots must cost a small fraction of the solve) */
-    double fp[MAXM];
-    int np = 0;
-    run rp = run_hddyn(hddyn, dir, "plate.inp", modes, "hddyn_plots", "6", fp, &np);
-    if (rp.status != 0 || np < modes) {
-        rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "hddyn modal with plots failed, see %s/hddyn_plots.log", dir);
-        goto done;
-    }
-    const double plot_cpu = rp.cpu_s - rh.cpu_s, plot_frac = plot_cpu / rh.cpu_s;
-    run rc_ccx = {0, 0, 0, -1};
-    char ccx_log[4200];
-    snprintf(ccx_log, sizeof ccx_log, "%s/ccx.log", dir);
-    int have_ccx = on_path(ccx);
-    if (have_ccx) {
-        char datp[4200];
-        char *cargv[] = {(char *)ccx, "-i", "plate", NULL};
-        rc_ccx = spawn(cargv, dir, ccx_log);
-        snprintf(datp, sizeof datp, "%s/plate.dat", dir);
-        nc = rc_ccx.status == 0 ? read_ccx(datp, fc, MAXM) : -1;
-    }
-    const int have_c = nc >= modes;
-    double eh, ec;
-    if ((rc = write_table(os, fh, fhalf, fc, modes, have_c, &eh, &ec, err))) goto done;
-    const double load = hdd_bench_loadavg(); /* not measured: n/a, null */
-    char fl[2][32];
-    FILE *js;
-    if ((rc = hdd_outset_fopen(os, "bench_modal.json", &js, err))) goto done;
-    fprintf(js, "{\n  \"n\": %d,\n  \"free_dofs\": %ld,\n  \"modes\": %d,\n  \"quick\": %s,\n", n, ndof, modes,
-            quick ? "true" : "false");
-    fprintf(js, "  \"load_average_1min\": %s,\n", hdd_bench_figure(fl[0], sizeof fl[0], "%.2f", load, 1));
     char blas[512];
     hdd_blas_describe(blas, sizeof blas);
-    write_blas(js, blas);
-    fprintf(js, "  \"hddyn\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"peak_rss_mb\": %.1f, \"max_err_pct\": %.5f}",
-            rh.wall_s, rh.cpu_s, rh.maxrss_mb, eh);
-    fprintf(js,
-            ",\n  \"hddyn_default_plots\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"plots\": 6, "
-            "\"plot_cpu_s\": %.3f, \"plot_cpu_fraction_of_solve\": %.4f}",
-            rp.wall_s, rp.cpu_s, plot_cpu, plot_frac);
-    if (have_c)
-        fprintf(js,
-                ",\n  \"ccx\": {\"wall_s\": %.3f, \"cpu_s\": %.3f, \"peak_rss_mb\": %.1f, \"max_err_pct\": %.5f}\n}\n",
-                rc_ccx.wall_s, rc_ccx.cpu_s, rc_ccx.maxrss_mb, ec);
-    else
-        fprintf(js, ",\n  \"ccx\": null\n}\n");
-    if ((rc = hdd_outset_commit(os, err))) goto done;
-    printf("\nload average %s (wall times compare only on an idle machine; CPU times are less affected)\n",
-           hdd_bench_figure(fl[1], sizeof fl[1], "%.2f", load, 0));
-    printf("BLAS (hddyn and ccx): %s\n", blas);
-    printf("hddyn: wall %.2f s, CPU %.2f s, peak RSS %.1f MB, max error %.4f %%\n", rh.wall_s, rh.cpu_s, rh.maxrss_mb,
-           eh);
-    printf("hddyn with its 6 default mode plots: wall %.2f s, CPU %.2f s; the plots cost %.2f CPU-s, %.1f %% of the "
-           "solve\n",
-           rp.wall_s, rp.cpu_s, plot_cpu, 100 * plot_frac);
-    if (have_c) {
-        printf("ccx:   wall %.2f s, CPU %.2f s, peak RSS %.1f MB, max error %.4f %%\n", rc_ccx.wall_s, rc_ccx.cpu_s,
-               rc_ccx.maxrss_mb, ec);
-        printf("hddyn / ccx: wall %.3f, CPU %.3f, memory %.3f\n", rh.wall_s / rc_ccx.wall_s, rh.cpu_s / rc_ccx.cpu_s,
-               rh.maxrss_mb / rc_ccx.maxrss_mb);
-    } else {
-        printf("ccx: %s\n", have_ccx ? "failed" : "not installed (scripts/install-deps --test)");
-    }
-    /* the results are written; a ccx that is installed but failed still fails the benchmark */
-    if (have_ccx && !have_c)
-        rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "ccx failed (exit %d), see %s", rc_ccx.status, ccx_log);
-done:
+    int rc = hdd_bench_outset(o, "modal", b.dir, sizeof b.dir, &os, err);
+    if (!rc) rc = mb_decks(&b);
+    if (!rc) rc = mb_solve(&b);
+    if (!rc) rc = write_table(os, b.fh, b.fhalf, b.fc, b.modes, b.have_c, &b.eh, &b.ec, err);
+    const double load = hdd_bench_loadavg(); /* not measured: n/a, null */
+    if (!rc) rc = mb_json(&b, os, load, blas);
+    if (!rc) rc = hdd_outset_commit(os, err);
     hdd_outset_free(os);
-    return rc;
+    if (rc) return rc;
+    mb_print(&b, load, blas);
+    /* the results are written; a ccx that is installed but failed still fails the benchmark */
+    if (b.have_ccx && !b.have_c)
+        return hdd_error_set(err, HDD_ESOLVER, NULL, 0, "ccx failed (exit %d), see %s/ccx.log", b.rc.status, b.dir);
+    return HDD_OK;
 }
