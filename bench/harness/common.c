@@ -77,8 +77,14 @@ int hdd_bench_have_scipy(void)
     return system("/usr/bin/python3 -c 'import numpy, scipy' 2>/dev/null") == 0;
 }
 
-int hdd_bench_peer_cpu(const char *result_json, double *cpu)
+int hdd_bench_python(const char *env, const char *script, const char *const *args, size_t nargs,
+                     const char *result_json, double *cpu)
 {
+    char cmd[32768];
+    size_t len = (size_t)snprintf(cmd, sizeof cmd, "%s%s/usr/bin/python3 '%s'", env, env[0] ? " " : "", script);
+    for (size_t i = 0; i < nargs && len < sizeof cmd; i++)
+        len += (size_t)snprintf(cmd + len, sizeof cmd - len, " '%s'", args[i]);
+    if (len >= sizeof cmd || system(cmd) != 0) return -1;
     json_t *j = json_load_file(result_json, 0, NULL);
     json_t *c = j ? json_object_get(j, "cpu_s") : NULL;
     int rc = json_is_number(c) ? 0 : -1;

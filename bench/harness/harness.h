@@ -58,8 +58,11 @@ int hdd_bench_beside_exe(const char *rel, char *buf, size_t len);
 /* Whether Debian's /usr/bin/python3 imports numpy and scipy, which the Python peers
  * (bench/<name>_peer.py) need; without them a peer is skipped. */
 int hdd_bench_have_scipy(void);
-/* The "cpu_s" number of a peer's result JSON: 0, or -1 when it cannot be read. */
-int hdd_bench_peer_cpu(const char *result_json, double *cpu);
+/* Runs a Python peer, `ENV /usr/bin/python3 SCRIPT ARG...` (env: variable settings such as
+ * "OMP_NUM_THREADS=1", or ""), and reads its CPU seconds, the "cpu_s" of the result JSON it
+ * writes (the path result_json): 0, or -1 when it fails or the figure cannot be read. */
+int hdd_bench_python(const char *env, const char *script, const char *const *args, size_t nargs,
+                     const char *result_json, double *cpu);
 /* n doubles to/from a raw binary file (the peers' arrays): 0, or -1. */
 int hdd_bench_write_raw(const char *path, const double *v, size_t n);
 int hdd_bench_read_raw(const char *path, double *v, size_t n);

@@ -89,30 +89,24 @@ static int run_case(const hdd_rotordyn_model *m, const double *w, rotor_case *rc
     return r;
 }
 
-/* The peer on a model and its speeds: its CPU seconds, the largest |s_peer - s| / |s| and the
- * number of modes whose whirl direction differs. */
-static int run_peer(const char *script, const char *tmpdir, const hdd_rotordyn_model *m, const double *w, size_t ns,
-                    const hdd_rd_campbell *c, double *cpu, double *rel, size_t *whirl_diff)
+/* The peer's inputs: mats (M, G, K0 from hdd_rotordyn_assemble, then the bearings'
+ * coefficients per speed, raw doubles) and spec (sizes, speeds, bearing nodes, fixed DOFs). */
+static int peer_inputs(const hdd_rotordyn_model *m, const double *w, size_t ns, size_t nm, const char *spec,
+                       const char *mats)
 {
-    char spec[4200], mats[4200], sout[4200], res[4200], cmd[20000];
-    snprintf(spec, sizeof spec, "%s/spec.json", tmpdir);
-    snprintf(mats, sizeof mats, "%s/mats.bin", tmpdir);
-    snprintf(sout, sizeof sout, "%s/s.bin", tmpdir);
-    snprintf(res, sizeof res, "%s/result.json", tmpdir);
-    size_t nf = 4 * m->nnodes, nb = m->nbearings, nm = c->nmodes;
-    double *buf = malloc((3 * nf * nf + ns * nb * 8) * sizeof(double));
-    double *s = malloc(ns * nm * 3 * sizeof(double));
-    int rc = -1;
-    if (!buf || !s) goto done;
-    hdd_rotordyn_assemble(m, buf, buf + nf * nf, buf + 2 * nf * nf);
-    for (size_t k = 0; k < ns; k++)
-        for (size_t b = 0; b < nb; b++) {
+    const size_t nf = 4 * m->nnodes, nb = m->nbearings, len = 3 * nf * nf + ns * nb * 8;
+    double *buf = malloc(len * sizeof(double));
+    int rc = buf ? 0 : -1;
+    if (!rc) hdd_rotordyn_assemble(m, buf, buf + nf * nf, buf + 2 * nf * nf);
+    for (size_t k = 0; k < ns && !rc; k++)
+        for (size_t b = 0; b < nb && !rc; b++) {
             double *q = buf + 3 * nf * nf + (k * nb + b) * 8;
-            if (hdd_rotordyn_bearing_at(&m->bearings[b], w[k], q, q + 4)) goto done;
+            rc = hdd_rotordyn_bearing_at(&m->bearings[b], w[k], q, q + 4) ? -1 : 0;
         }
-    if (hdd_bench_write_raw(mats, buf, 3 * nf * nf + ns * nb * 8)) goto done;
-    FILE *f = fopen(spec, "w");
-    if (!f) goto done;
+    if (!rc) rc = hdd_bench_write_raw(mats, buf, len);
+    free(buf);
+    FILE *f = rc ? NULL : fopen(spec, "w");
+    if (!f) return -1;
     fprintf(f, "{\"ndof\": %zu, \"modes\": %zu, \"speeds\": [", nf, nm);
     for (size_t k = 0; k < ns; k++)
         fprintf(f, "%s%.17g", k ? ", " : "", w[k]);
@@ -123,21 +117,23 @@ static int run_peer(const char *script, const char *tmpdir, const hdd_rotordyn_m
     for (size_t i = 0; i < nf; i++)
         fprintf(f, "%s%d", i ? ", " : "", m->fixed[i] ? 1 : 0);
     fprintf(f, "]}\n");
-    if (fclose(f)) goto done;
-    if ((size_t)snprintf(cmd, sizeof cmd,
-                         "OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 /usr/bin/python3 '%s' '%s' '%s' '%s' '%s'", script,
-                         spec, mats, sout, res) >= sizeof cmd ||
-        system(cmd) != 0)
-        goto done;
-    if (hdd_bench_peer_cpu(res, cpu) || hdd_bench_read_raw(sout, s, ns * nm * 3)) goto done;
-    *whirl_diff = 0;
+    return fclose(f) ? -1 : 0;
+}
+
+/* The peer's eigenvalues s (re, im, whirl per speed and mode) against hddyn's: the largest
+ * |s_peer - s| / |s| (INFINITY when the peer found a mode hddyn did not) and the number of
+ * modes whose whirl direction differs. */
+static void peer_compare(const hdd_rd_campbell *c, const double *s, size_t ns, size_t nm, double *rel,
+                         size_t *whirl_diff)
+{
     double worst = 0;
+    *whirl_diff = 0;
     for (size_t k = 0; k < ns; k++) {
         const hdd_rd_modes *md = &c->at[k];
         for (size_t j = 0; j < nm; j++) {
             double pr = s[(k * nm + j) * 3], pi = s[(k * nm + j) * 3 + 1], pw = s[(k * nm + j) * 3 + 2];
             if (j >= md->nmodes) {
-                if (!isnan(pr)) worst = INFINITY; /* the peer found a mode hddyn did not */
+                if (!isnan(pr)) worst = INFINITY;
                 continue;
             }
             worst = fmax(worst, hypot(pr - md->s_re[j], pi - md->s_im[j]) / md->wn[j]);
@@ -146,10 +142,26 @@ static int run_peer(const char *script, const char *tmpdir, const hdd_rotordyn_m
         }
     }
     *rel = worst;
-    rc = 0;
-done:
+}
+
+/* The peer (one BLAS thread) on a model and its speeds, in tmpdir: its CPU seconds and how its
+ * eigenvalues compare with hddyn's (peer_compare). 0, or -1 when it failed. */
+static int run_peer(const char *script, const char *tmpdir, const hdd_rotordyn_model *m, const double *w, size_t ns,
+                    const hdd_rd_campbell *c, double *cpu, double *rel, size_t *whirl_diff)
+{
+    char spec[4200], mats[4200], sout[4200], res[4200];
+    snprintf(spec, sizeof spec, "%s/spec.json", tmpdir);
+    snprintf(mats, sizeof mats, "%s/mats.bin", tmpdir);
+    snprintf(sout, sizeof sout, "%s/s.bin", tmpdir);
+    snprintf(res, sizeof res, "%s/result.json", tmpdir);
+    const size_t nm = c->nmodes;
+    const char *const args[] = {spec, mats, sout, res};
+    double *s = malloc(ns * nm * 3 * sizeof(double));
+    int rc = s ? peer_inputs(m, w, ns, nm, spec, mats) : -1;
+    if (!rc) rc = hdd_bench_python("OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1", script, args, 4, res, cpu);
+    if (!rc) rc = hdd_bench_read_raw(sout, s, ns * nm * 3);
+    if (!rc) peer_compare(c, s, ns, nm, rel, whirl_diff);
     remove(spec), remove(mats), remove(sout), remove(res);
-    free(buf);
     free(s);
     return rc;
 }

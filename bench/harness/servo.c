@@ -35,22 +35,19 @@
 
 #define REPS 3
 
-/* The peer on case 1: writes its inputs into tmpdir, runs it, reads its PES. 0 ok. */
-static int run_peer(const char *script, const char *tmpdir, const hdd_servo_job *job, const hdd_servo_dseq *seq,
-                    const double *pes_ref, double *cpu, double *rel_diff)
+/* The peer's spec: the timing, case 1's plant (modes, input gain, delay, loop gain) and the
+ * controller's blocks as transfer functions. 0, or -1 (a block without one: the peer takes
+ * transfer functions only). */
+static int peer_spec(const hdd_servo_job *job, const char *spec)
 {
     const hdd_servo_plant *p = hdd_servo_job_plant(job);
     const hdd_servo_controller *c = hdd_servo_job_controller(job);
     const hdd_servo_timing *t = hdd_servo_job_timing(job);
-    char spec[4200], dout[4200], force[4200], pes[4200], res[4200], cmd[30000];
-    snprintf(spec, sizeof spec, "%s/spec.json", tmpdir);
-    snprintf(dout, sizeof dout, "%s/dout.bin", tmpdir);
-    snprintf(force, sizeof force, "%s/force.bin", tmpdir);
-    snprintf(pes, sizeof pes, "%s/pes.bin", tmpdir);
-    snprintf(res, sizeof res, "%s/result.json", tmpdir);
     hdd_servo_case cs;
     hdd_servo_mode md[HDD_SERVO_MAX_MODES];
     hdd_servo_family_case(&p->modal, 0, &cs, md);
+    for (size_t k = 0; k < c->nblocks; k++)
+        if (!c->blocks[k].nnum) return -1;
     FILE *f = fopen(spec, "w");
     if (!f) return -1;
     fprintf(f, "{\"ts\": %.17g, \"multirate\": %u, \"kp\": %.17g, \"delay_s\": %.17g, \"loopgain\": %.17g,\n",
@@ -61,10 +58,6 @@ static int run_peer(const char *script, const char *tmpdir, const hdd_servo_job 
     fprintf(f, "],\n \"blocks\": [");
     for (size_t k = 0; k < c->nblocks; k++) {
         const hdd_servo_block *b = &c->blocks[k];
-        if (!b->nnum) {
-            fclose(f);
-            return -1; /* the peer takes transfer functions */
-        }
         fprintf(f, "%s{\"rate\": \"%s\", \"num\": [", k ? ", " : "", b->rate == HDD_SERVO_FAST ? "fast" : "slow");
         for (size_t i = 0; i < b->nnum; i++)
             fprintf(f, "%s%.17g", i ? ", " : "", b->num[i]);
@@ -74,26 +67,31 @@ static int run_peer(const char *script, const char *tmpdir, const hdd_servo_job 
         fprintf(f, "]}");
     }
     fprintf(f, "]}\n");
-    if (fclose(f)) return -1;
+    return fclose(f) ? -1 : 0;
+}
+
+/* The peer on case 1 in tmpdir over the same disturbance sequences (the output disturbances
+ * summed, the force apart): its CPU seconds and the largest difference of its PES from
+ * hddyn's (pes_ref) relative to max |PES|. 0, or -1 when it failed. */
+static int run_peer(const char *script, const char *tmpdir, const hdd_servo_job *job, const hdd_servo_dseq *seq,
+                    const double *pes_ref, double *cpu, double *rel_diff)
+{
+    char spec[4200], dout[4200], force[4200], pes[4200], res[4200];
+    snprintf(spec, sizeof spec, "%s/spec.json", tmpdir);
+    snprintf(dout, sizeof dout, "%s/dout.bin", tmpdir);
+    snprintf(force, sizeof force, "%s/force.bin", tmpdir);
+    snprintf(pes, sizeof pes, "%s/pes.bin", tmpdir);
+    snprintf(res, sizeof res, "%s/result.json", tmpdir);
+    const char *const args[] = {spec, dout, force, pes, res};
     double *d = malloc(seq->n * sizeof(double));
     double *pp = malloc(seq->n * sizeof(double));
-    if (!d || !pp) {
-        free(d), free(pp);
-        return -1;
-    }
-    for (size_t n = 0; n < seq->n; n++)
+    int rc = d && pp ? peer_spec(job, spec) : -1;
+    for (size_t n = 0; n < seq->n && !rc; n++)
         d[n] = seq->src[HDD_SERVO_SRC_RRO][n] + seq->src[HDD_SERVO_SRC_FLUTTER][n] + seq->src[HDD_SERVO_SRC_NOISE][n];
-    int rc = hdd_bench_write_raw(dout, d, seq->n) || hdd_bench_write_raw(force, seq->src[HDD_SERVO_SRC_FORCE], seq->nu)
-                 ? -1
-                 : 0;
-    if (!rc) {
-        if ((size_t)snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s' '%s' '%s' '%s'", script, spec, dout,
-                             force, pes, res) >= sizeof cmd)
-            rc = -1;
-        else
-            rc = system(cmd) == 0 ? 0 : -1;
-    }
-    if (!rc) rc = hdd_bench_peer_cpu(res, cpu) || hdd_bench_read_raw(pes, pp, seq->n) ? -1 : 0;
+    if (!rc) rc = hdd_bench_write_raw(dout, d, seq->n);
+    if (!rc) rc = hdd_bench_write_raw(force, seq->src[HDD_SERVO_SRC_FORCE], seq->nu);
+    if (!rc) rc = hdd_bench_python("", script, args, 5, res, cpu);
+    if (!rc) rc = hdd_bench_read_raw(pes, pp, seq->n);
     if (!rc) {
         double dm = 0, pm = 0;
         for (size_t n = 0; n < seq->n; n++) {
