@@ -30,7 +30,7 @@ FAKE_LIBC = os.path.join(HERE, "..", "fake_libc")
 # the public headers the package binds, in an order that compiles (update.h pulls in fe.h
 # before complex.h's macro I could clash with fe.h's field I)
 HEADERS = ("core.h", "io.h", "actuator.h", "fe.h", "fe_inp.h", "rotor.h", "rotordyn.h", "servo.h", "servo_loop.h",
-           "servo_pivot.h", "sweep.h", "stability.h", "update.h", "frf.h", "ema.h")
+           "servo_pivot.h", "sweep.h", "stability.h", "update.h", "frf.h", "ema.h", "fe_job.h")
 
 PREAMBLE_HEAD = "#include <signal.h>\n" + "".join(f"#include <hddyn/{h}>\n" for h in HEADERS) + r"""
 #include <stdio.h>
@@ -49,7 +49,6 @@ static const hdd_key_spec *hdd_py_spindle_keys(size_t *n)
     *n = hdd_spindle_nkeys;
     return hdd_spindle_keys;
 }
-static void hdd_py_fe_set_cancel(hdd_fe_options *o, const volatile hdd_cancel_flag *cancel) { o->cancel = cancel; }
 """
 
 # a macro whose value is an integer constant expression cffi can take from the compiled C

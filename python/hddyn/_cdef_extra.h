@@ -6,7 +6,6 @@
 size_t hdd_py_fe_model_nnodes(const hdd_fe_model *m);
 long hdd_py_fe_model_node_id(const hdd_fe_model *m, size_t i);
 const hdd_key_spec *hdd_py_spindle_keys(size_t *n);
-void hdd_py_fe_set_cancel(hdd_fe_options *o, const volatile hdd_cancel_flag *cancel);
 
 /* libc, for the text of the updated deck */
 FILE *open_memstream(char **ptr, size_t *sizeloc);
