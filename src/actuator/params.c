@@ -33,28 +33,41 @@ void hdd_actuator_params_default(hdd_actuator_params *p)
     (void)hdd_actuator_params_derive(p, HDD_ACTUATOR_FROM_DIM, NULL);
 }
 
-static int bad(hdd_error *err, const char *what, double v, const char *need)
-{
-    return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: %s = %g must be %s", what, v, need);
-}
+/* One rule on one field of the parameters, checked by check_fields. */
+typedef enum { NEED_POSITIVE, NEED_NONNEGATIVE, NEED_FINITE } need_kind;
+typedef struct {
+    const char *name;
+    double v;
+    need_kind need;
+} field_check;
 
-#define POS(x, name) \
-    if (!(isfinite(x) && (x) > 0)) return bad(err, name, x, "positive and finite")
-#define NONNEG(x, name) \
-    if (!(isfinite(x) && (x) >= 0)) return bad(err, name, x, "non-negative and finite")
+#define NFIELDS(f) (sizeof(f) / sizeof *(f))
+
+/* The first of the n fields that breaks its rule, as HDD_EINVAL with a message naming the field,
+ * its value and the rule; HDD_OK when every field keeps its rule. */
+static int check_fields(const field_check *f, size_t n, hdd_error *err)
+{
+    static const char *const rule[] = {"positive and finite", "non-negative and finite", "finite"};
+    for (size_t i = 0; i < n; i++) {
+        const double v = f[i].v;
+        int ok = isfinite(v) && (f[i].need == NEED_FINITE || v > 0 || (f[i].need == NEED_NONNEGATIVE && v == 0));
+        if (!ok)
+            return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: %s = %g must be %s", f[i].name, v,
+                                 rule[f[i].need]);
+    }
+    return HDD_OK;
+}
 
 int hdd_actuator_params_derive(hdd_actuator_params *p, hdd_actuator_form from, hdd_error *err)
 {
     hdd_actuator_dim *d = &p->dim;
     hdd_actuator_nondim *n = &p->nd;
-    POS(d->M, "M");
-    POS(d->J, "J");
-    POS(d->l1, "l1");
-    POS(d->l, "l");
-    NONNEG(d->l2, "l2");
-    NONNEG(d->l3, "l3");
-    POS(d->rpm, "rpm");
-    POS(d->a, "a");
+    const field_check geometry[] = {{"M", d->M, NEED_POSITIVE},       {"J", d->J, NEED_POSITIVE},
+                                    {"l1", d->l1, NEED_POSITIVE},     {"l", d->l, NEED_POSITIVE},
+                                    {"l2", d->l2, NEED_NONNEGATIVE},  {"l3", d->l3, NEED_NONNEGATIVE},
+                                    {"rpm", d->rpm, NEED_POSITIVE},   {"a", d->a, NEED_POSITIVE}};
+    int rc = check_fields(geometry, NFIELDS(geometry), err);
+    if (rc) return rc;
     if (fabs(d->l2 - d->l3) <= 1e-12 * d->l)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0,
                              "actuator: l2 = l3 makes the bearing carry no load in equilibrium (degenerate model)");
@@ -66,12 +79,10 @@ int hdd_actuator_params_derive(hdd_actuator_params *p, hdd_actuator_form from, h
     n->L2 = d->l2 / d->l;
     n->L3 = d->l3 / d->l;
     if (from == HDD_ACTUATOR_FROM_DIM) {
-        NONNEG(d->k, "k");
-        NONNEG(d->kh, "kh");
-        NONNEG(d->c, "c");
-        NONNEG(d->r, "r");
-        NONNEG(d->K1, "K1");
-        NONNEG(d->K2, "K2");
+        const field_check dim[] = {{"k", d->k, NEED_NONNEGATIVE},   {"kh", d->kh, NEED_NONNEGATIVE},
+                                   {"c", d->c, NEED_NONNEGATIVE},   {"r", d->r, NEED_NONNEGATIVE},
+                                   {"K1", d->K1, NEED_NONNEGATIVE}, {"K2", d->K2, NEED_NONNEGATIVE}};
+        if ((rc = check_fields(dim, NFIELDS(dim), err))) return rc;
         n->Omega1 = sqrt(g * d->k);
         n->Omegah = sqrt(g * d->kh * sqrt(d->a));
         n->eta1 = e * d->c;
@@ -80,12 +91,10 @@ int hdd_actuator_params_derive(hdd_actuator_params *p, hdd_actuator_form from, h
         n->eta2 = e * d->K2;
         n->R = d->r / d->a;
     } else if (from == HDD_ACTUATOR_FROM_NONDIM) {
-        NONNEG(n->Omega1, "Omega1");
-        NONNEG(n->Omegah, "Omegah");
-        NONNEG(n->eta1, "eta1");
-        NONNEG(n->Omega2, "Omega2");
-        NONNEG(n->eta2, "eta2");
-        NONNEG(n->R, "R");
+        const field_check nondim[] = {{"Omega1", n->Omega1, NEED_NONNEGATIVE}, {"Omegah", n->Omegah, NEED_NONNEGATIVE},
+                                      {"eta1", n->eta1, NEED_NONNEGATIVE},     {"Omega2", n->Omega2, NEED_NONNEGATIVE},
+                                      {"eta2", n->eta2, NEED_NONNEGATIVE},     {"R", n->R, NEED_NONNEGATIVE}};
+        if ((rc = check_fields(nondim, NFIELDS(nondim), err))) return rc;
         d->k = n->Omega1 * n->Omega1 / g;
         d->kh = n->Omegah * n->Omegah / (g * sqrt(d->a));
         d->c = n->eta1 / e;
@@ -100,10 +109,10 @@ int hdd_actuator_params_derive(hdd_actuator_params *p, hdd_actuator_form from, h
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: unknown contact model %d", (int)p->contact);
     if (p->contact == HDD_ACTUATOR_CONTACT_HERTZ && !(d->kh > 0))
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "actuator: hertz contact needs bearing.kh > 0");
-    if (!isfinite(p->step)) return bad(err, "step", p->step, "finite");
-    NONNEG(p->seek_interval, "seek_interval");
-    if (!isfinite(p->runout_phase_deg)) return bad(err, "runout_phase_deg", p->runout_phase_deg, "finite");
-    return HDD_OK;
+    const field_check seek[] = {{"step", p->step, NEED_FINITE},
+                                {"seek_interval", p->seek_interval, NEED_NONNEGATIVE},
+                                {"runout_phase_deg", p->runout_phase_deg, NEED_FINITE}};
+    return check_fields(seek, NFIELDS(seek), err);
 }
 
 int hdd_actuator_regime_get(const hdd_actuator_params *p, int side, hdd_actuator_regime *out, hdd_error *err)

@@ -18,51 +18,36 @@ static int same_rate(const hdd_dlti *a, const hdd_dlti *b, hdd_error *err)
     return 0;
 }
 
+/* The system of n1 + n2 states, m inputs and p outputs with the blocks every connection shares:
+ * A = diag(A1, A2), B1 in the first n1 rows and m1 = g1->m columns of B, C2 in the last n2 columns
+ * of C; the rest zero, for the caller's connection to fill. */
+static int connect_begin(const hdd_dlti *g1, const hdd_dlti *g2, size_t m, size_t p, hdd_dlti **out, hdd_error *err)
+{
+    int rc = same_rate(g1, g2, err);
+    if (rc) return rc;
+    size_t n1 = g1->n, n2 = g2->n, N = n1 + n2;
+    rc = hdd_dlti_create(N, m, p, g1->ts, out, err);
+    if (rc) return rc;
+    hdd_dlti *g = *out;
+    hdd_dlti_blockdiag(g->A, g1->A, n1, g2->A, n2);
+    hdd_dlti_copy_block(n1, g1->m, g1->B, n1, g->B, N);
+    hdd_dlti_copy_block(p, n2, g2->C, p, g->C + p * n1, p);
+    return HDD_OK;
+}
+
 int hdd_dlti_series(const hdd_dlti *g1, const hdd_dlti *g2, hdd_dlti **out, hdd_error *err)
 {
     *out = NULL;
     if (g1->p != g2->m)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "dlti: series of %zu outputs into %zu inputs", g1->p, g2->m);
-    int rc = same_rate(g1, g2, err);
-    if (rc) return rc;
     size_t n1 = g1->n, n2 = g2->n, N = n1 + n2, m = g1->m, q = g1->p, p = g2->p;
-    rc = hdd_dlti_create(N, m, p, g1->ts, out, err);
+    int rc = connect_begin(g1, g2, m, p, out, err);
     if (rc) return rc;
     hdd_dlti *g = *out;
-    hdd_dlti_blockdiag(g->A, g1->A, n1, g2->A, n2);
-    for (size_t j = 0; j < n1; j++)
-        for (size_t i = 0; i < n2; i++) {
-            double s = 0;
-            for (size_t k = 0; k < q; k++)
-                s += g2->B[i + n2 * k] * g1->C[k + q * j];
-            g->A[n1 + i + N * j] = s;
-        }
-    for (size_t j = 0; j < m; j++) {
-        for (size_t i = 0; i < n1; i++)
-            g->B[i + N * j] = g1->B[i + n1 * j];
-        for (size_t i = 0; i < n2; i++) {
-            double s = 0;
-            for (size_t k = 0; k < q; k++)
-                s += g2->B[i + n2 * k] * g1->D[k + q * j];
-            g->B[n1 + i + N * j] = s;
-        }
-    }
-    for (size_t i = 0; i < p; i++) {
-        for (size_t j = 0; j < n1; j++) {
-            double s = 0;
-            for (size_t k = 0; k < q; k++)
-                s += g2->D[i + p * k] * g1->C[k + q * j];
-            g->C[i + p * j] = s;
-        }
-        for (size_t j = 0; j < n2; j++)
-            g->C[i + p * (n1 + j)] = g2->C[i + p * j];
-        for (size_t j = 0; j < m; j++) {
-            double s = 0;
-            for (size_t k = 0; k < q; k++)
-                s += g2->D[i + p * k] * g1->D[k + q * j];
-            g->D[i + p * j] = s;
-        }
-    }
+    hdd_dlti_gemm(n2, n1, q, 1.0, g2->B, n2, g1->C, q, 0.0, g->A + n1, N); /* B2 C1 */
+    hdd_dlti_gemm(n2, m, q, 1.0, g2->B, n2, g1->D, q, 0.0, g->B + n1, N);  /* B2 D1 */
+    hdd_dlti_gemm(p, n1, q, 1.0, g2->D, p, g1->C, q, 0.0, g->C, p);        /* D2 C1 */
+    hdd_dlti_gemm(p, m, q, 1.0, g2->D, p, g1->D, q, 0.0, g->D, p);         /* D2 D1 */
     return HDD_OK;
 }
 
@@ -72,17 +57,12 @@ int hdd_dlti_parallel(const hdd_dlti *g1, const hdd_dlti *g2, hdd_dlti **out, hd
     if (g1->m != g2->m || g1->p != g2->p)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "dlti: parallel systems of different sizes (%zux%zu, %zux%zu)",
                              g1->p, g1->m, g2->p, g2->m);
-    int rc = same_rate(g1, g2, err);
-    if (rc) return rc;
     size_t n1 = g1->n, n2 = g2->n, N = n1 + n2, m = g1->m, p = g1->p;
-    rc = hdd_dlti_create(N, m, p, g1->ts, out, err);
+    int rc = connect_begin(g1, g2, m, p, out, err);
     if (rc) return rc;
     hdd_dlti *g = *out;
-    hdd_dlti_blockdiag(g->A, g1->A, n1, g2->A, n2);
-    hdd_dlti_copy_block(n1, m, g1->B, n1, g->B, N);
     hdd_dlti_copy_block(n2, m, g2->B, n2, g->B + n1, N);
     hdd_dlti_copy_block(p, n1, g1->C, p, g->C, p);
-    hdd_dlti_copy_block(p, n2, g2->C, p, g->C + p * n1, p);
     for (size_t j = 0; j < m; j++)
         for (size_t i = 0; i < p; i++)
             g->D[i + p * j] = g1->D[i + p * j] + g2->D[i + p * j];
@@ -94,17 +74,12 @@ int hdd_dlti_join(const hdd_dlti *g1, const hdd_dlti *g2, hdd_dlti **out, hdd_er
     *out = NULL;
     if (g1->p != g2->p)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "dlti: joined systems with %zu and %zu outputs", g1->p, g2->p);
-    int rc = same_rate(g1, g2, err);
-    if (rc) return rc;
     size_t n1 = g1->n, n2 = g2->n, N = n1 + n2, m1 = g1->m, m2 = g2->m, p = g1->p;
-    rc = hdd_dlti_create(N, m1 + m2, p, g1->ts, out, err);
+    int rc = connect_begin(g1, g2, m1 + m2, p, out, err);
     if (rc) return rc;
     hdd_dlti *g = *out;
-    hdd_dlti_blockdiag(g->A, g1->A, n1, g2->A, n2);
-    hdd_dlti_copy_block(n1, m1, g1->B, n1, g->B, N);
     hdd_dlti_copy_block(n2, m2, g2->B, n2, g->B + n1 + N * m1, N);
     hdd_dlti_copy_block(p, n1, g1->C, p, g->C, p);
-    hdd_dlti_copy_block(p, n2, g2->C, p, g->C + p * n1, p);
     hdd_dlti_copy_block(p, m1, g1->D, p, g->D, p);
     hdd_dlti_copy_block(p, m2, g2->D, p, g->D + p * m1, p);
     return HDD_OK;

@@ -145,6 +145,75 @@ static void test_eigenfrequencies(void **state)
     assert_int_equal(nzero, 2);
 }
 
+/* The rule of every field that hdd_actuator_params_derive checks, from its one table: a value that
+ * breaks the rule is refused (HDD_EINVAL) with a message naming the field, the value and the
+ * rule; the edge of each rule is accepted (0 and -0 where the field may be zero), and NaN and
+ * infinity never are (the finite rules take any finite value). */
+static void test_field_rules(void **state)
+{
+    (void)state;
+    enum { POSITIVE, NONNEGATIVE, FINITE };
+    static const struct {
+        const char *name;
+        size_t off;
+        hdd_actuator_form from;
+        int rule;
+    } f[] = {
+        {"M", offsetof(hdd_actuator_params, dim.M), HDD_ACTUATOR_FROM_DIM, POSITIVE},
+        {"J", offsetof(hdd_actuator_params, dim.J), HDD_ACTUATOR_FROM_DIM, POSITIVE},
+        {"l1", offsetof(hdd_actuator_params, dim.l1), HDD_ACTUATOR_FROM_DIM, POSITIVE},
+        {"l", offsetof(hdd_actuator_params, dim.l), HDD_ACTUATOR_FROM_DIM, POSITIVE},
+        {"l2", offsetof(hdd_actuator_params, dim.l2), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"l3", offsetof(hdd_actuator_params, dim.l3), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"rpm", offsetof(hdd_actuator_params, dim.rpm), HDD_ACTUATOR_FROM_DIM, POSITIVE},
+        {"a", offsetof(hdd_actuator_params, dim.a), HDD_ACTUATOR_FROM_DIM, POSITIVE},
+        {"k", offsetof(hdd_actuator_params, dim.k), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"kh", offsetof(hdd_actuator_params, dim.kh), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"c", offsetof(hdd_actuator_params, dim.c), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"r", offsetof(hdd_actuator_params, dim.r), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"K1", offsetof(hdd_actuator_params, dim.K1), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"K2", offsetof(hdd_actuator_params, dim.K2), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"Omega1", offsetof(hdd_actuator_params, nd.Omega1), HDD_ACTUATOR_FROM_NONDIM, NONNEGATIVE},
+        {"Omegah", offsetof(hdd_actuator_params, nd.Omegah), HDD_ACTUATOR_FROM_NONDIM, NONNEGATIVE},
+        {"eta1", offsetof(hdd_actuator_params, nd.eta1), HDD_ACTUATOR_FROM_NONDIM, NONNEGATIVE},
+        {"Omega2", offsetof(hdd_actuator_params, nd.Omega2), HDD_ACTUATOR_FROM_NONDIM, NONNEGATIVE},
+        {"eta2", offsetof(hdd_actuator_params, nd.eta2), HDD_ACTUATOR_FROM_NONDIM, NONNEGATIVE},
+        {"R", offsetof(hdd_actuator_params, nd.R), HDD_ACTUATOR_FROM_NONDIM, NONNEGATIVE},
+        {"step", offsetof(hdd_actuator_params, step), HDD_ACTUATOR_FROM_DIM, FINITE},
+        {"seek_interval", offsetof(hdd_actuator_params, seek_interval), HDD_ACTUATOR_FROM_DIM, NONNEGATIVE},
+        {"runout_phase_deg", offsetof(hdd_actuator_params, runout_phase_deg), HDD_ACTUATOR_FROM_DIM, FINITE},
+    };
+    static const char *const rule[] = {"positive and finite", "non-negative and finite", "finite"};
+    for (size_t i = 0; i < sizeof f / sizeof *f; i++) {
+        /* refused: the first value breaks the rule, then NaN and both infinities */
+        const double bad[] = {f[i].rule == POSITIVE ? 0.0 : -1.0, NAN, INFINITY, -INFINITY};
+        for (size_t b = f[i].rule == FINITE ? 1 : 0; b < 4; b++) {
+            hdd_actuator_params p;
+            hdd_actuator_params_default(&p);
+            *(double *)((char *)&p + f[i].off) = bad[b];
+            hdd_error err;
+            hdd_error_clear(&err);
+            assert_int_equal(hdd_actuator_params_derive(&p, f[i].from, &err), HDD_EINVAL);
+            char want[96];
+            snprintf(want, sizeof want, "actuator: %s = %g must be %s", f[i].name, bad[b], rule[f[i].rule]);
+            if (strcmp(err.msg, want) != 0) fail_msg("%s = %g: '%s', not '%s'", f[i].name, bad[b], err.msg, want);
+        }
+        /* accepted: 0 and -0 where the field may be zero, half its default where it must be
+         * positive, any finite value where it must be finite */
+        hdd_actuator_params p;
+        hdd_actuator_params_default(&p);
+        double *v = (double *)((char *)&p + f[i].off), good[2];
+        if (f[i].rule == POSITIVE) good[0] = good[1] = 0.5 * *v;
+        else if (f[i].rule == NONNEGATIVE) good[0] = 0.0, good[1] = -0.0;
+        else good[0] = 1e300, good[1] = -1e300;
+        for (size_t g = 0; g < 2; g++) {
+            hdd_actuator_params_default(&p);
+            *v = good[g];
+            if (hdd_actuator_params_derive(&p, f[i].from, NULL) != 0) fail_msg("%s = %g refused", f[i].name, good[g]);
+        }
+    }
+}
+
 static void test_bad_params(void **state)
 {
     (void)state;
@@ -328,7 +397,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table_2_1),       cmocka_unit_test(test_field_vs_dimensional),
         cmocka_unit_test(test_regime_vs_field), cmocka_unit_test(test_eigenfrequencies),
-        cmocka_unit_test(test_bad_params),      cmocka_unit_test(test_scenario),
+        cmocka_unit_test(test_bad_params),      cmocka_unit_test(test_field_rules),      cmocka_unit_test(test_scenario),
         cmocka_unit_test(test_history_format),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
