@@ -221,10 +221,17 @@ typedef struct hdd_rotordyn_plan hdd_rotordyn_plan;
 
 /* Eigen-solver of the plan: dense LAPACK on the whole first-order problem, or ARPACK
  * shift-invert about 0 with a banded LU of K(Omega) (the modes of least |s|, then ordered by
- * wd; needs K(Omega) nonsingular: a supported rotor). AUTO: ARPACK above
- * HDD_RD_ARPACK_MIN_DOFS free DOFs. */
+ * wd; needs K(Omega) nonsingular: a supported rotor). AUTO: hdd_rotordyn_auto_arpack. */
 typedef enum hdd_rd_solver { HDD_RD_SOLVER_AUTO = 0, HDD_RD_SOLVER_DENSE = 1, HDD_RD_SOLVER_ARPACK = 2 } hdd_rd_solver;
-#define HDD_RD_ARPACK_MIN_DOFS 400
+/* The AUTO rule (measured crossover, docs/rotor.md): 1 (ARPACK) for n free DOFs and nmodes
+ * modes when n >= HDD_RD_AUTO_MIN_DOFS, n >= 4 nmodes and 3.5 n >= nmodes^2 (the dense path
+ * costs O(n^3) per speed whatever nmodes; ARPACK's cost grows with the eigenvalues it must
+ * compute, about 2 nmodes + 6 and up to 4 times that when the search widens), else 0 (dense:
+ * small systems, and nmodes near n). AUTO also keeps dense when 2 n < 4 nmodes + 16, and for a
+ * rotor that is not supported by its make-up (no clamped DOF and stiff bearings at fewer than
+ * two nodes: a free rotor's K is singular, which the ARPACK path cannot shift about). */
+#define HDD_RD_AUTO_MIN_DOFS 40
+int hdd_rotordyn_auto_arpack(size_t n, size_t nmodes);
 
 typedef struct hdd_rotordyn_opts {
     size_t nmodes;      /* lowest modes reported (default 6) */

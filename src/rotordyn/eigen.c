@@ -10,6 +10,7 @@
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -145,6 +146,36 @@ int hdd_rotordyn_plan_uses_ggev(const hdd_rotordyn_plan *p)
 {
     return !p->banded && p->ggev;
 }
+/* For solver = auto: whether K(Omega) is nonsingular at every speed by the model's make-up, as
+ * the ARPACK path (shift 0) needs: a clamped DOF, or bearings at two nodes or more each with a
+ * film (a fluid-film bearing: stiff at every speed above 0) or direct stiffness in x and y at
+ * every tabulated speed. A free rotor or one on a single bearing takes the dense path. */
+static int rd_supported(const hdd_rotordyn_model *m)
+{
+    for (size_t i = 0; i < 4 * m->nnodes; i++)
+        if (m->fixed[i]) return 1;
+    size_t first = SIZE_MAX;
+    for (size_t b = 0; b < m->nbearings; b++) {
+        const hdd_rd_bearing *br = &m->bearings[b];
+        int stiff = br->kind == HDD_RD_BEARING_SHORT;
+        if (!stiff) {
+            stiff = 1;
+            for (size_t k = 0; k < br->nspeeds; k++)
+                if (br->k[HDD_RD_XX][k] == 0 || br->k[HDD_RD_YY][k] == 0) stiff = 0;
+        }
+        if (!stiff) continue;
+        if (first == SIZE_MAX) first = br->node;
+        else if (br->node != first) return 1;
+    }
+    return 0;
+}
+
+int hdd_rotordyn_auto_arpack(size_t n, size_t nmodes)
+{
+    double m = (double)nmodes;
+    return n >= HDD_RD_AUTO_MIN_DOFS && n >= 4 * nmodes && 3.5 * (double)n >= m * m;
+}
+
 const char *hdd_rotordyn_plan_solver(const hdd_rotordyn_plan *p)
 {
     return p->banded ? "arpack" : p->ggev ? "dggev" : "dgeev";
@@ -221,8 +252,8 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
     }
     hdd_rotordyn_assemble(m, Mf, Gf, Kf);
     size_t nn = n * n, N = 2 * n;
-    p->banded =
-        p->o.solver == HDD_RD_SOLVER_ARPACK || (p->o.solver == HDD_RD_SOLVER_AUTO && n > HDD_RD_ARPACK_MIN_DOFS);
+    p->banded = p->o.solver == HDD_RD_SOLVER_ARPACK ||
+                (p->o.solver == HDD_RD_SOLVER_AUTO && hdd_rotordyn_auto_arpack(n, p->o.nmodes) && rd_supported(m));
     /* ARPACK needs room for the requested pairs and their restart space */
     if (p->banded && 2 * n < 4 * p->o.nmodes + 16) p->banded = 0;
     p->M = hdd_malloc(nn * sizeof(double));

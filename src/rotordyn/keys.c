@@ -88,7 +88,8 @@ const hdd_key_spec hdd_rotordyn_keys[] = {
     {"analysis", "modes", HDD_KEY_INT, "1", "6", 1, 10000, 0, NULL, NULL, "lowest modes reported at each speed", 0, 0},
     {"analysis", "solver", HDD_KEY_ENUM, "", "auto", 0, 0, 0, "auto|dense|arpack", NULL,
      "eigen-solver: dense LAPACK, or ARPACK shift-invert on a banded LU (the modes of least |s|; a supported "
-     "rotor); auto: ARPACK above 400 free DOFs",
+     "rotor); auto: ARPACK when the free DOFs n >= 40, n >= 4 modes and n >= modes^2 / 3.5 (the measured crossover, "
+     "docs/rotor.md) on a supported rotor, else dense",
      0, 0},
     {"analysis", "arpack_zeta", HDD_KEY_REAL, "1", "0.5", 0, 1, 0, NULL, NULL,
      "ARPACK: the search widens (up to 4 times the eigenvalues) until every mode among the lowest by wd with a "

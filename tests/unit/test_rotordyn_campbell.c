@@ -3,7 +3,8 @@
  * unbalance response against a static solve and against the critical speed, eigenvalues
  * against a CVODE time integration, and the lumped limit against the thesis's chain
  * (Table 4.2 and hdd_rotor_modes_solve); the ARPACK path against the dense one on a lightly
- * and on a heavily damped rotor, and the one rule by which both decide which roots are modes. */
+ * and on a heavily damped rotor, and the one rule by which both decide which roots are modes;
+ * which solver `auto` picks. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -661,6 +662,80 @@ static void test_same_modes_heavily_damped(void **state)
     hdd_rotordyn_model_free(m);
 }
 
+/* solver = auto (hdd_rotordyn_auto_arpack): the rule at the measured crossover points of
+ * docs/rotor.md, ARPACK for a rotor of the bench's size (50 elements, 204 free DOFs, 10 modes)
+ * and dense for a tiny one (4 elements, 20 DOFs), and on both the other solver finds the same
+ * modes (eigenvalues to 1e-9 of |s|, whirl, every one a mode by the shared rule). */
+static void test_solver_auto(void **state)
+{
+    (void)state;
+    assert_true(hdd_rotordyn_auto_arpack(204, 10));  /* the bench: 13x faster by ARPACK */
+    assert_true(hdd_rotordyn_auto_arpack(44, 4));    /* 1.7x */
+    assert_true(hdd_rotordyn_auto_arpack(124, 20));  /* 2.8x */
+    assert_true(hdd_rotordyn_auto_arpack(404, 30));  /* 1.7x */
+    assert_false(hdd_rotordyn_auto_arpack(204, 30)); /* ARPACK 2.7x slower */
+    assert_false(hdd_rotordyn_auto_arpack(404, 50)); /* 2.2x slower */
+    assert_true(hdd_rotordyn_auto_arpack(804, 50));  /* 2.7x faster */
+    assert_false(hdd_rotordyn_auto_arpack(84, 20));  /* 1.15x faster, the rule's largest miss */
+    {   /* the bench-sized rotor on bearings without stiffness (singular K): dense */
+        hdd_rotordyn_model *f = friswell_damped(50, 1e2);
+        for (size_t b = 0; b < 2; b++)
+            f->bearings[b].k[HDD_RD_XX][0] = f->bearings[b].k[HDD_RD_YY][0] = 0;
+        hdd_rotordyn_opts o;
+        hdd_rotordyn_opts_default(&o);
+        o.nmodes = 10;
+        hdd_rotordyn_plan *p = NULL;
+        assert_int_equal(hdd_rotordyn_plan_create(f, &o, &p, NULL), HDD_OK);
+        assert_string_equal(hdd_rotordyn_plan_solver(p), "dgeev");
+        hdd_rotordyn_plan_free(p);
+        f->bearings[1].k[HDD_RD_XX][0] = f->bearings[1].k[HDD_RD_YY][0] = 1e6; /* one bearing: still singular */
+        assert_int_equal(hdd_rotordyn_plan_create(f, &o, &p, NULL), HDD_OK);
+        assert_string_equal(hdd_rotordyn_plan_solver(p), "dgeev");
+        hdd_rotordyn_plan_free(p);
+        hdd_rotordyn_model_free(f);
+    }
+    assert_false(hdd_rotordyn_auto_arpack(39, 2));   /* tiny */
+    assert_false(hdd_rotordyn_auto_arpack(100, 26)); /* nmodes near n / 4 */
+    struct {
+        hdd_rotordyn_model *m;
+        size_t nmodes;
+        const char *solver;
+    } c[2] = {{friswell_damped(50, 1e2), 10, "arpack"}, {rigid_rotor(0, 50), 4, "dgeev"}};
+    for (int i = 0; i < 2; i++) {
+        hdd_rotordyn_opts o;
+        hdd_rotordyn_opts_default(&o);
+        o.nmodes = c[i].nmodes;
+        hdd_rotordyn_plan *pa = NULL, *po = NULL;
+        assert_int_equal(hdd_rotordyn_plan_create(c[i].m, &o, &pa, NULL), HDD_OK);
+        assert_string_equal(hdd_rotordyn_plan_solver(pa), c[i].solver);
+        o.solver = i == 0 ? HDD_RD_SOLVER_DENSE : HDD_RD_SOLVER_ARPACK;
+        assert_int_equal(hdd_rotordyn_plan_create(c[i].m, &o, &po, NULL), HDD_OK);
+        assert_string_equal(hdd_rotordyn_plan_solver(po), i == 0 ? "dgeev" : "arpack");
+        size_t n = hdd_rotordyn_plan_nfree(pa), nf = hdd_rotordyn_plan_ndof(pa);
+        assert_int_equal(n, i == 0 ? 204 : 20);
+        hdd_rd_modes *a = NULL, *b = NULL;
+        assert_int_equal(hdd_rd_modes_create(o.nmodes, nf, &a, NULL), HDD_OK);
+        assert_int_equal(hdd_rd_modes_create(o.nmodes, nf, &b, NULL), HDD_OK);
+        for (int k = 0; k < 3; k++) {
+            double w = (500 + 4000.0 * k) * RPM;
+            assert_int_equal(hdd_rotordyn_solve(pa, w, a, NULL), HDD_OK);
+            assert_int_equal(hdd_rotordyn_solve(po, w, b, NULL), HDD_OK);
+            assert_int_equal(a->nmodes, o.nmodes);
+            assert_int_equal(b->nmodes, o.nmodes);
+            for (size_t j = 0; j < a->nmodes; j++) {
+                assert_true(hypot(a->s_re[j] - b->s_re[j], a->s_im[j] - b->s_im[j]) < 1e-9 * b->wn[j]);
+                assert_int_equal(a->whirl[j], b->whirl[j]);
+                assert_true(hdd_rotordyn_root_is_mode(&o, a->s_re[j], a->s_im[j], 0));
+            }
+        }
+        hdd_rd_modes_free(a);
+        hdd_rd_modes_free(b);
+        hdd_rotordyn_plan_free(pa);
+        hdd_rotordyn_plan_free(po);
+        hdd_rotordyn_model_free(c[i].m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -673,6 +748,7 @@ int main(void)
         cmocka_unit_test(test_arpack_heavily_damped),
         cmocka_unit_test(test_root_rule),
         cmocka_unit_test(test_same_modes_heavily_damped),
+        cmocka_unit_test(test_solver_auto),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
