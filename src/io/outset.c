@@ -80,11 +80,13 @@ static int probe_creatable(char *dir, hdd_error *err)
 {
     struct stat st;
     if (stat(dir, &st) == 0) {
-        if (access(dir, W_OK | X_OK) != 0) {
-            int e = errno;
+        if (access(dir, W_OK | X_OK) == 0) return HDD_OK;
+        int e = errno;
+        /* ENOENT: the directory went away between the two calls, which is what another
+         * process's probe of the same new directory does (every MPI rank of a sweep probes
+         * --out): it is probed as a missing one below */
+        if (e != ENOENT)
             return hdd_error_set(err, HDD_EUSAGE, dir, 0, "the output directory is not writable: %s", strerror(e));
-        }
-        return HDD_OK;
     }
     /* the deepest existing ancestor ends at `cut`; the component after it is missing */
     size_t len = strlen(dir), cut = 0;
