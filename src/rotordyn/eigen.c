@@ -10,7 +10,6 @@
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -147,25 +146,36 @@ int hdd_rotordyn_plan_uses_ggev(const hdd_rotordyn_plan *p)
     return !p->banded && p->ggev;
 }
 /* For solver = auto: whether K(Omega) is nonsingular at every speed by the model's make-up, as
- * the ARPACK path (shift 0) needs: a clamped DOF, or bearings at two nodes or more each with a
- * film (a fluid-film bearing: stiff at every speed above 0) or direct stiffness in x and y at
- * every tabulated speed. A free rotor or one on a single bearing takes the dense path. */
-static int rd_supported(const hdd_rotordyn_model *m)
+ * the ARPACK path (shift 0) needs: a clamp (a node with all four DOFs fixed), or two support
+ * points or more at different nodes, a support point being a node with both translations fixed
+ * or a bearing with a film (a fluid-film bearing: stiff at every speed above 0) or direct
+ * stiffness in x and y at every tabulated speed. A free rotor, one on a single support point, or
+ * one held by a single fixed translation takes the dense path. */
+static int rd_pinned(const hdd_rotordyn_model *m, size_t node)
 {
-    for (size_t i = 0; i < 4 * m->nnodes; i++)
-        if (m->fixed[i]) return 1;
-    size_t first = SIZE_MAX;
+    const unsigned char *f = m->fixed + HDD_RD_NDOF_NODE * node;
+    if (f[0] && f[1]) return 1;
     for (size_t b = 0; b < m->nbearings; b++) {
         const hdd_rd_bearing *br = &m->bearings[b];
+        if (br->node != node) continue;
         int stiff = br->kind == HDD_RD_BEARING_SHORT;
         if (!stiff) {
             stiff = 1;
             for (size_t k = 0; k < br->nspeeds; k++)
                 if (br->k[HDD_RD_XX][k] == 0 || br->k[HDD_RD_YY][k] == 0) stiff = 0;
         }
-        if (!stiff) continue;
-        if (first == SIZE_MAX) first = br->node;
-        else if (br->node != first) return 1;
+        if (stiff) return 1;
+    }
+    return 0;
+}
+
+static int rd_supported(const hdd_rotordyn_model *m)
+{
+    size_t points = 0;
+    for (size_t i = 0; i < m->nnodes; i++) {
+        const unsigned char *f = m->fixed + HDD_RD_NDOF_NODE * i;
+        if (f[0] && f[1] && f[2] && f[3]) return 1;
+        if (rd_pinned(m, i) && ++points >= 2) return 1;
     }
     return 0;
 }

@@ -692,6 +692,33 @@ static void test_solver_auto(void **state)
         assert_int_equal(hdd_rotordyn_plan_create(f, &o, &p, NULL), HDD_OK);
         assert_string_equal(hdd_rotordyn_plan_solver(p), "dgeev");
         hdd_rotordyn_plan_free(p);
+        f->bearings[1].k[HDD_RD_XX][0] = f->bearings[1].k[HDD_RD_YY][0] = 0;
+        f->fixed[0] = 1; /* one fixed translation: K still singular (the shaft turns about it): dense */
+        assert_int_equal(hdd_rotordyn_plan_create(f, &o, &p, NULL), HDD_OK);
+        assert_string_equal(hdd_rotordyn_plan_solver(p), "dgeev");
+        hdd_rotordyn_plan_free(p);
+        /* both translations fixed at the two end nodes (pinned-pinned): K nonsingular, ARPACK
+         * runs and its first mode equals the dense path's */
+        size_t last = HDD_RD_NDOF_NODE * (f->nnodes - 1);
+        f->fixed[1] = f->fixed[last] = f->fixed[last + 1] = 1;
+        assert_int_equal(hdd_rotordyn_plan_create(f, &o, &p, NULL), HDD_OK);
+        assert_string_equal(hdd_rotordyn_plan_solver(p), "arpack");
+        hdd_rotordyn_opts od = o;
+        od.solver = HDD_RD_SOLVER_DENSE;
+        hdd_rotordyn_plan *pd = NULL;
+        assert_int_equal(hdd_rotordyn_plan_create(f, &od, &pd, NULL), HDD_OK);
+        size_t nf = hdd_rotordyn_plan_ndof(p);
+        hdd_rd_modes *ma = NULL, *md = NULL;
+        assert_int_equal(hdd_rd_modes_create(o.nmodes, nf, &ma, NULL), HDD_OK);
+        assert_int_equal(hdd_rd_modes_create(o.nmodes, nf, &md, NULL), HDD_OK);
+        assert_int_equal(hdd_rotordyn_solve(p, 1000 * RPM, ma, NULL), HDD_OK);
+        assert_int_equal(hdd_rotordyn_solve(pd, 1000 * RPM, md, NULL), HDD_OK);
+        /* the same tolerance as the supported rotors below: both are backward-stable solves */
+        assert_true(hypot(ma->s_re[0] - md->s_re[0], ma->s_im[0] - md->s_im[0]) < 1e-9 * md->wn[0]);
+        hdd_rd_modes_free(ma);
+        hdd_rd_modes_free(md);
+        hdd_rotordyn_plan_free(pd);
+        hdd_rotordyn_plan_free(p);
         hdd_rotordyn_model_free(f);
     }
     assert_false(hdd_rotordyn_auto_arpack(39, 2));   /* tiny */
