@@ -3,12 +3,19 @@
 # TMPDIR_BASE (a scratch dir) set; exit 0 passes, 77 skips.
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
+# Shared test code (fixtures, the checking allocator): tests/unit/support/*.c, one static
+# library every unit test links; its headers are included as "support/NAME.h".
+file(GLOB HDD_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/support/*.c)
+add_library(hdd_test_support STATIC ${HDD_TEST_SUPPORT})
+target_include_directories(hdd_test_support PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+target_link_libraries(hdd_test_support PUBLIC hddyn PkgConfig::CMOCKA)
+
 file(GLOB HDD_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
 foreach(src ${HDD_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-  target_link_libraries(${name} PRIVATE hddyn PkgConfig::CMOCKA)
+  target_link_libraries(${name} PRIVATE hdd_test_support hddyn PkgConfig::CMOCKA)
   target_compile_definitions(${name} PRIVATE HDD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME unit/${name} COMMAND ${name})
   set_tests_properties(unit/${name} PROPERTIES ENVIRONMENT "HDD_SOURCE_DIR=${CMAKE_SOURCE_DIR}" LABELS unit TIMEOUT 600)

@@ -54,16 +54,48 @@ int hdd_status_exit_code(int code);
 #define HDD_ERROR_FILE_MAX 4096 /* PATH_MAX: a path is kept whole */
 #define HDD_ERROR_MSG_MAX 1024
 
-/* Error context. file[0] == '\0' when the fault has no file; line 0 when it has no line. */
+/* A table of memory functions with a user pointer, as Lua's lua_Alloc: the caller's arena,
+ * a counting or checking allocator. All three functions are set, or none: an all-zero table
+ * (hdd_allocator a = {0}) is the library's default, the C library's malloc/realloc/free with
+ * transparent-huge-page advice for blocks of 4 MiB or more. realloc_fn(NULL, n) must act as
+ * malloc_fn(n); sizes are never 0. The functions may be called from several threads at once
+ * when an analysis runs in parallel (a sweep or stability map with threads > 1). */
+typedef struct hdd_allocator {
+    void *(*malloc_fn)(size_t size, void *ud);
+    void *(*realloc_fn)(void *ptr, size_t size, void *ud);
+    void (*free_fn)(void *ptr, void *ud);
+    void *ud;
+} hdd_allocator;
+
+/* The call context the caller creates and passes to every function that can fail (as Lua's
+ * lua_State and SUNDIALS's SUNContext): the library records the first error in it (code;
+ * file[0] == '\0' when the fault has no file; line 0 when it has no line; message) and takes
+ * the memory of the call from its allocator. An object remembers the allocator of the
+ * context it was created with, allocates its members from it and is freed through it, so
+ * that its _free needs no context (docs/api.md, "Memory"). */
 typedef struct hdd_error {
     int code;
     char file[HDD_ERROR_FILE_MAX];
     long line;
     char msg[HDD_ERROR_MSG_MAX];
+    hdd_allocator alloc; /* set by hdd_error_init; all zero: the default allocator */
 } hdd_error;
 
-/* Resets err (may be NULL). */
+/* Makes err (not NULL) a new context without an error, with allocator a (copied; NULL: the
+ * default). HDD_EINVAL, recorded in err (which then has the default allocator), when a sets
+ * some of its three functions but not all. */
+int hdd_error_init(hdd_error *err, const hdd_allocator *a);
+
+/* Resets err (may be NULL) to a new context with the default allocator, as
+ * hdd_error_init(err, NULL). */
 void hdd_error_clear(hdd_error *err);
+
+/* Forgets the error err holds (may be NULL), keeping its allocator: for a caller that
+ * handled the error and goes on with the same context. */
+void hdd_error_dismiss(hdd_error *err);
+
+/* The allocator of err; the default's (an all-zero table) for err == NULL. Never NULL. */
+const hdd_allocator *hdd_error_allocator(const hdd_error *err);
 
 /* Records code, file (may be NULL), line and a printf-style message in err (may be NULL).
  * Returns code, so that `return hdd_error_set(...)` reads naturally. The first error
@@ -79,30 +111,37 @@ int hdd_error_set(hdd_error *err, int code, const char *file, long line, const c
  * written alone, so the source never appears twice. */
 void hdd_error_format(const hdd_error *err, char *buf, size_t len);
 
-/* Allocator hook: every allocation of the library goes through these. A test can install
- * a counting allocator to prove that hot loops do not allocate. Not thread-safe to change
- * while other threads use the library; install once at start. */
-typedef struct hdd_allocator {
-    void *(*malloc_fn)(size_t size, void *ud);
-    void *(*realloc_fn)(void *ptr, size_t size, void *ud);
-    void (*free_fn)(void *ptr, void *ud);
-    void *ud;
-} hdd_allocator;
+/* Memory through allocator a (NULL or an all-zero table: the default). A block is freed,
+ * and grown, through the allocator that made it. hdd_mem_malloc and hdd_mem_calloc of 0
+ * bytes return a unique block; hdd_mem_calloc checks n * size for overflow (NULL). */
+void *hdd_mem_malloc(const hdd_allocator *a, size_t size);
+void *hdd_mem_calloc(const hdd_allocator *a, size_t n, size_t size);
+void *hdd_mem_realloc(const hdd_allocator *a, void *ptr, size_t size);
+void hdd_mem_free(const hdd_allocator *a, void *ptr);
+char *hdd_mem_strdup(const hdd_allocator *a, const char *s);
+/* A formatted string of any length from a (free it through a), or NULL when out of memory:
+ * for text that no fixed buffer may cut. */
+char *hdd_mem_strdupf(const hdd_allocator *a, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* hdd_mem_strdupf with a va_list (ap is consumed) */
+char *hdd_mem_vstrdupf(const hdd_allocator *a, const char *fmt, va_list ap);
 
+/* Transitional (removed once every module takes its memory from its context): the process-
+ * wide table that an all-zero allocator means until then, and the functions through it. */
 void hdd_set_allocator(const hdd_allocator *a); /* NULL restores the C library's */
 void *hdd_malloc(size_t size);
 void *hdd_calloc(size_t n, size_t size);
 void *hdd_realloc(void *ptr, size_t size);
 void hdd_free(void *ptr);
 char *hdd_strdup(const char *s);
-/* A formatted string of any length on the heap (hdd_free it), or NULL when out of memory:
- * for text that no fixed buffer may cut. */
 char *hdd_strdupf(const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 1, 2)))
 #endif
     ;
-/* hdd_strdupf with a va_list (ap is consumed) */
 char *hdd_vstrdupf(const char *fmt, va_list ap);
 
 /* Writes into buf (at most len bytes, always terminated) which BLAS implementation this

@@ -1,5 +1,4 @@
-/* alloc.c: the allocator hook (see core.h). The hook is process-wide configuration set
- * once at start-up (like a malloc replacement), not analysis state.
+/* alloc.c: memory through a caller's allocator (core.h, docs/api.md "Memory").
  *
  * The default allocator is the C library's, except that a block of 4 MiB or more is marked
  * for transparent huge pages (madvise MADV_HUGEPAGE, Linux) before it is first touched: a
@@ -51,9 +50,70 @@ static void std_free(void *p, void *ud) { (void)ud; free(p); }
 
 static hdd_allocator g_alloc = {std_malloc, std_realloc, std_free, NULL};
 
+/* the table an allocator stands for: its own when set, else the default */
+static const hdd_allocator *use(const hdd_allocator *a) { return (a && a->malloc_fn) ? a : &g_alloc; }
+
+void *hdd_mem_malloc(const hdd_allocator *a, size_t size)
+{
+    a = use(a);
+    return a->malloc_fn(size ? size : 1, a->ud);
+}
+
+void *hdd_mem_calloc(const hdd_allocator *a, size_t n, size_t size)
+{
+    if (size && n > (size_t)-1 / size) return NULL;
+    void *p = hdd_mem_malloc(a, n * size);
+    if (p && n * size > 0) memset(p, 0, n * size);
+    return p;
+}
+
+void *hdd_mem_realloc(const hdd_allocator *a, void *ptr, size_t size)
+{
+    a = use(a);
+    return a->realloc_fn(ptr, size ? size : 1, a->ud);
+}
+
+void hdd_mem_free(const hdd_allocator *a, void *ptr)
+{
+    if (!ptr) return;
+    a = use(a);
+    a->free_fn(ptr, a->ud);
+}
+
+char *hdd_mem_strdup(const hdd_allocator *a, const char *s)
+{
+    if (!s) return NULL;
+    size_t n = strlen(s) + 1;
+    char *d = hdd_mem_malloc(a, n);
+    if (d) memcpy(d, s, n);
+    return d;
+}
+
+char *hdd_mem_vstrdupf(const hdd_allocator *a, const char *fmt, va_list ap)
+{
+    va_list aq;
+    va_copy(aq, ap);
+    int n = vsnprintf(NULL, 0, fmt, aq);
+    va_end(aq);
+    if (n < 0) return NULL;
+    char *d = hdd_mem_malloc(a, (size_t)n + 1);
+    if (d) vsnprintf(d, (size_t)n + 1, fmt, ap);
+    return d;
+}
+
+char *hdd_mem_strdupf(const hdd_allocator *a, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    char *d = hdd_mem_vstrdupf(a, fmt, ap);
+    va_end(ap);
+    return d;
+}
+
+/* transitional: the process-wide table and the functions through it (core.h) */
 void hdd_set_allocator(const hdd_allocator *a)
 {
-    if (a) g_alloc = *a;
+    if (a && a->malloc_fn) g_alloc = *a;
     else {
         g_alloc.malloc_fn = std_malloc;
         g_alloc.realloc_fn = std_realloc;
@@ -62,49 +122,18 @@ void hdd_set_allocator(const hdd_allocator *a)
     }
 }
 
-void *hdd_malloc(size_t size) { return g_alloc.malloc_fn(size ? size : 1, g_alloc.ud); }
-
-void *hdd_calloc(size_t n, size_t size)
-{
-    if (size && n > (size_t)-1 / size) return NULL;
-    void *p = hdd_malloc(n * size);
-    if (p && n * size > 0) memset(p, 0, n * size);
-    return p;
-}
-
-void *hdd_realloc(void *ptr, size_t size) { return g_alloc.realloc_fn(ptr, size ? size : 1, g_alloc.ud); }
-
-void hdd_free(void *ptr)
-{
-    if (ptr) g_alloc.free_fn(ptr, g_alloc.ud);
-}
-
-char *hdd_strdup(const char *s)
-{
-    if (!s) return NULL;
-    size_t n = strlen(s) + 1;
-    char *d = hdd_malloc(n);
-    if (d) memcpy(d, s, n);
-    return d;
-}
-
-char *hdd_vstrdupf(const char *fmt, va_list ap)
-{
-    va_list aq;
-    va_copy(aq, ap);
-    int n = vsnprintf(NULL, 0, fmt, aq);
-    va_end(aq);
-    if (n < 0) return NULL;
-    char *d = hdd_malloc((size_t)n + 1);
-    if (d) vsnprintf(d, (size_t)n + 1, fmt, ap);
-    return d;
-}
+void *hdd_malloc(size_t size) { return hdd_mem_malloc(NULL, size); }
+void *hdd_calloc(size_t n, size_t size) { return hdd_mem_calloc(NULL, n, size); }
+void *hdd_realloc(void *ptr, size_t size) { return hdd_mem_realloc(NULL, ptr, size); }
+void hdd_free(void *ptr) { hdd_mem_free(NULL, ptr); }
+char *hdd_strdup(const char *s) { return hdd_mem_strdup(NULL, s); }
+char *hdd_vstrdupf(const char *fmt, va_list ap) { return hdd_mem_vstrdupf(NULL, fmt, ap); }
 
 char *hdd_strdupf(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    char *d = hdd_vstrdupf(fmt, ap);
+    char *d = hdd_mem_vstrdupf(NULL, fmt, ap);
     va_end(ap);
     return d;
 }

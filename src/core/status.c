@@ -31,9 +31,39 @@ int hdd_status_exit_code(int code)
 #undef HDD_STATUS_EXIT_
 }
 
+int hdd_error_init(hdd_error *err, const hdd_allocator *a)
+{
+    hdd_allocator keep = {0};
+    if (a) keep = *a; /* a may be err's own (re-initialising a context with its allocator) */
+    memset(err, 0, sizeof *err);
+    if (!a) return HDD_OK;
+    a = &keep;
+    int set = (a->malloc_fn != NULL) + (a->realloc_fn != NULL) + (a->free_fn != NULL);
+    if (set == 3) err->alloc = *a;
+    else if (set != 0)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0,
+                             "allocator: malloc_fn, realloc_fn and free_fn must all be set or all be NULL");
+    return HDD_OK;
+}
+
 void hdd_error_clear(hdd_error *err)
 {
     if (err) memset(err, 0, sizeof *err);
+}
+
+void hdd_error_dismiss(hdd_error *err)
+{
+    if (!err) return;
+    err->code = 0;
+    err->file[0] = '\0';
+    err->line = 0;
+    err->msg[0] = '\0';
+}
+
+const hdd_allocator *hdd_error_allocator(const hdd_error *err)
+{
+    static const hdd_allocator dflt; /* all zero: the default; constant, not state */
+    return err ? &err->alloc : &dflt;
 }
 
 int hdd_error_set(hdd_error *err, int code, const char *file, long line, const char *fmt, ...)

@@ -35,13 +35,13 @@ static int decide(const char *dir, const char *identity, int resume, int *fresh,
     }
     if ((rc == HDD_OK || rc == HDD_EPARSE) && present && !file_exists(dir, "results.csv")) {
         int same = rc == HDD_OK;
-        hdd_error_clear(err);
+        hdd_error_dismiss(err);
         return hdd_error_set(err, HDD_EUSAGE, dir, 0,
                              "holds an unfinished sweep%s: %s, or remove %s/sweep.json and %s/journal.* to start over",
                              same ? "" : " with other settings",
                              same ? "continue it with --resume" : "choose another --out", dir, dir);
     }
-    hdd_error_clear(err);
+    hdd_error_dismiss(err);
     return HDD_OK;
 }
 
