@@ -148,7 +148,8 @@ void hdd_outset_free(hdd_outset *os);
 const char *hdd_outset_dir(const hdd_outset *os);
 
 /* ---- Files (src/io/files.c) ---- */
-/* Reads the text file `path` whole into a NUL-terminated buffer (*out, the caller's: hdd_free).
+/* Reads the text file `path` whole into a NUL-terminated buffer (*out, the caller's: free it with
+ * hdd_mem_free(hdd_error_allocator(err), *out), the allocator of the context given here).
  * Errors: HDD_EPARSE (cannot open, a read error such as a directory, a NUL byte: the message
  * gives its line), HDD_ELIMIT (longer than max_size bytes), HDD_ENOMEM; *out NULL then. */
 int hdd_io_read_text(const char *path, size_t max_size, char **out, hdd_error *err);

@@ -19,6 +19,7 @@
 enum { NMAT = 9 };
 
 struct hdd_expm_work {
+    hdd_allocator alloc; /* the creating context's: every block below and the struct */
     size_t nmax;
     double *m[NMAT]; /* nmax*nmax each: scaled A, A2, A4, A6, U, V, T1, T2, augmented input */
     double *aug_out;
@@ -29,15 +30,17 @@ int hdd_expm_work_create(size_t nmax, hdd_expm_work **out, hdd_error *err)
 {
     *out = NULL;
     if (nmax == 0 || nmax > 4096) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "expm: bad workspace size %zu", nmax);
-    hdd_expm_work *w = hdd_calloc(1, sizeof *w);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_expm_work *w = hdd_mem_calloc(a, 1, sizeof *w);
     if (!w) goto fail;
+    w->alloc = *a;
     w->nmax = nmax;
     for (int i = 0; i < NMAT; i++) {
-        w->m[i] = hdd_calloc(nmax * nmax, sizeof(double));
+        w->m[i] = hdd_mem_calloc(a, nmax * nmax, sizeof(double));
         if (!w->m[i]) goto fail;
     }
-    w->aug_out = hdd_calloc(nmax * nmax, sizeof(double));
-    w->ipiv = hdd_calloc(nmax, sizeof(lapack_int));
+    w->aug_out = hdd_mem_calloc(a, nmax * nmax, sizeof(double));
+    w->ipiv = hdd_mem_calloc(a, nmax, sizeof(lapack_int));
     if (!w->aug_out || !w->ipiv) goto fail;
     *out = w;
     return HDD_OK;
@@ -49,10 +52,11 @@ fail:
 void hdd_expm_work_free(hdd_expm_work *w)
 {
     if (!w) return;
-    for (int i = 0; i < NMAT; i++) hdd_free(w->m[i]);
-    hdd_free(w->aug_out);
-    hdd_free(w->ipiv);
-    hdd_free(w);
+    const hdd_allocator a = w->alloc;
+    for (int i = 0; i < NMAT; i++) hdd_mem_free(&a, w->m[i]);
+    hdd_mem_free(&a, w->aug_out);
+    hdd_mem_free(&a, w->ipiv);
+    hdd_mem_free(&a, w);
 }
 
 /* C = A B, all n x n with leading dimension n. */

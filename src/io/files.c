@@ -12,26 +12,27 @@
 int hdd_io_read_text(const char *path, size_t max_size, char **out, hdd_error *err)
 {
     *out = NULL;
+    const hdd_allocator *a = hdd_error_allocator(err);
     FILE *f = fopen(path, "rb");
     if (!f) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
     size_t cap = 4096, len = 0;
-    char *buf = hdd_malloc(cap);
+    char *buf = hdd_mem_malloc(a, cap);
     if (!buf) {
         fclose(f);
         return hdd_error_set(err, HDD_ENOMEM, path, 0, "out of memory");
     }
     for (;;) {
         if (len > max_size) {
-            hdd_free(buf);
+            hdd_mem_free(a, buf);
             fclose(f);
             if (max_size >= ((size_t)1 << 20))
                 return hdd_error_set(err, HDD_ELIMIT, path, 0, "file is larger than %zu MiB", max_size >> 20);
             return hdd_error_set(err, HDD_ELIMIT, path, 0, "file is larger than %zu bytes", max_size);
         }
         if (len + 1 >= cap) {
-            char *nb = hdd_realloc(buf, cap * 2);
+            char *nb = hdd_mem_realloc(a, buf, cap * 2);
             if (!nb) {
-                hdd_free(buf);
+                hdd_mem_free(a, buf);
                 fclose(f);
                 return hdd_error_set(err, HDD_ENOMEM, path, 0, "out of memory");
             }
@@ -45,7 +46,7 @@ int hdd_io_read_text(const char *path, size_t max_size, char **out, hdd_error *e
     int rerr = ferror(f);
     fclose(f);
     if (rerr) {
-        hdd_free(buf);
+        hdd_mem_free(a, buf);
         return hdd_error_set(err, HDD_EPARSE, path, 0, "read error (is it a directory?)");
     }
     buf[len] = '\0';
@@ -53,7 +54,7 @@ int hdd_io_read_text(const char *path, size_t max_size, char **out, hdd_error *e
         long line = 1;
         for (size_t i = 0; i < len && buf[i]; i++)
             if (buf[i] == '\n') line++;
-        hdd_free(buf);
+        hdd_mem_free(a, buf);
         return hdd_error_set(err, HDD_EPARSE, path, line, "file contains a NUL byte (not a text file?)");
     }
     *out = buf;
@@ -64,7 +65,8 @@ int hdd_io_mkdir_p(const char *dir, int *created, hdd_error *err)
 {
     if (created) *created = 0;
     if (!dir || !dir[0]) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "empty directory name");
-    char *p = hdd_strdup(dir);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    char *p = hdd_mem_strdup(a, dir);
     if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     const size_t len = strlen(p);
     for (size_t i = 1; i <= len; i++) {
@@ -76,12 +78,12 @@ int hdd_io_mkdir_p(const char *dir, int *created, hdd_error *err)
         } else if (errno != EEXIST) {
             const int e = errno;
             hdd_error_set(err, HDD_EIO, p, 0, "cannot create directory: %s", strerror(e));
-            hdd_free(p);
+            hdd_mem_free(a, p);
             return HDD_EIO;
         }
         p[i] = c;
     }
-    hdd_free(p);
+    hdd_mem_free(a, p);
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode))
         return hdd_error_set(err, HDD_EIO, dir, 0, "exists and is not a directory");

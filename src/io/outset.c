@@ -23,6 +23,7 @@ typedef struct ofile {
 } ofile;
 
 struct hdd_outset {
+    hdd_allocator alloc; /* the creating context's: the struct and every block it holds */
     char *dir;
     int created;    /* 1 if this outset made DIR */
     int dir_ready;
@@ -48,14 +49,14 @@ static int ensure_subdirs(hdd_outset *os, const char *rel, hdd_error *err)
     size_t dl = strlen(os->dir);
     for (const char *p = strchr(rel, '/'); p && p <= last; p = strchr(p + 1, '/')) {
         size_t n = dl + 1 + (size_t)(p - rel);
-        char *path = hdd_malloc(n + 1);
+        char *path = hdd_mem_malloc(&os->alloc, n + 1);
         if (!path) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         snprintf(path, n + 1, "%s/%.*s", os->dir, (int)(p - rel), rel);
         if (mkdir(path, 0777) == 0) {
-            char **nm = hdd_realloc(os->made, (os->nmade + 1) * sizeof(char *));
+            char **nm = hdd_mem_realloc(&os->alloc, os->made, (os->nmade + 1) * sizeof(char *));
             if (!nm) {
                 rmdir(path);
-                hdd_free(path);
+                hdd_mem_free(&os->alloc, path);
                 return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
             }
             os->made = nm;
@@ -63,10 +64,10 @@ static int ensure_subdirs(hdd_outset *os, const char *rel, hdd_error *err)
         } else if (errno != EEXIST) {
             int e = errno;
             hdd_error_set(err, HDD_EIO, path, 0, "cannot create directory: %s", strerror(e));
-            hdd_free(path);
+            hdd_mem_free(&os->alloc, path);
             return HDD_EIO;
         } else {
-            hdd_free(path);
+            hdd_mem_free(&os->alloc, path);
         }
     }
     return HDD_OK;
@@ -121,11 +122,13 @@ int hdd_outset_create(const char *dir, hdd_outset **out, hdd_error *err)
 {
     *out = NULL;
     if (!dir || !dir[0]) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "empty output directory name");
-    hdd_outset *os = hdd_calloc(1, sizeof *os);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_outset *os = hdd_mem_calloc(a, 1, sizeof *os);
     if (!os) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    os->dir = hdd_strdup(dir);
+    os->alloc = *a;
+    os->dir = hdd_mem_strdup(a, dir);
     if (!os->dir) {
-        hdd_free(os);
+        hdd_mem_free(a, os);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     struct stat st;
@@ -185,18 +188,18 @@ static int add_file(hdd_outset *os, const char *leaf, int open_stream, hdd_error
     if (rc) return rc;
     if (os->n == os->cap) {
         size_t nc = os->cap ? 2 * os->cap : 8;
-        ofile *nf = hdd_realloc(os->files, nc * sizeof *nf);
+        ofile *nf = hdd_mem_realloc(&os->alloc, os->files, nc * sizeof *nf);
         if (!nf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         os->files = nf;
         os->cap = nc;
     }
     size_t dl = strlen(os->dir), nl = strlen(name);
     ofile of = {0};
-    of.name = hdd_malloc(dl + nl + 2);
-    of.tmp = hdd_malloc(dl + nl + 64);
+    of.name = hdd_mem_malloc(&os->alloc, dl + nl + 2);
+    of.tmp = hdd_mem_malloc(&os->alloc, dl + nl + 64);
     if (!of.name || !of.tmp) {
-        hdd_free(of.name);
-        hdd_free(of.tmp);
+        hdd_mem_free(&os->alloc, of.name);
+        hdd_mem_free(&os->alloc, of.tmp);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     snprintf(of.name, dl + nl + 2, "%s/%s", os->dir, name);
@@ -209,8 +212,8 @@ static int add_file(hdd_outset *os, const char *leaf, int open_stream, hdd_error
     int fd = open(of.tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) {
         int e = errno;
-        hdd_free(of.name);
-        hdd_free(of.tmp);
+        hdd_mem_free(&os->alloc, of.name);
+        hdd_mem_free(&os->alloc, of.tmp);
         return hdd_error_set(err, HDD_EIO, os->dir, 0, "cannot create a file for %s: %s", name, strerror(e));
     }
     if (open_stream) {
@@ -218,8 +221,8 @@ static int add_file(hdd_outset *os, const char *leaf, int open_stream, hdd_error
         if (!of.f) {
             close(fd);
             unlink(of.tmp);
-            hdd_free(of.name);
-            hdd_free(of.tmp);
+            hdd_mem_free(&os->alloc, of.name);
+            hdd_mem_free(&os->alloc, of.tmp);
             return hdd_error_set(err, HDD_EIO, os->dir, 0, "cannot open a stream for %s", name);
         }
     } else {
@@ -259,7 +262,7 @@ static int sync_path(const char *path)
 /* Removes temporaries ".NAME.tmp.PID.N" that a killed run (SIGKILL, power loss) left in DIR:
  * those of processes that no longer exist. They are hidden and never read as results; this
  * only keeps them from piling up. */
-static void remove_stale(const char *dir)
+static void remove_stale(const hdd_allocator *a, const char *dir)
 {
     DIR *d = opendir(dir);
     if (!d) return;
@@ -281,11 +284,11 @@ static void remove_stale(const char *dir)
         if (*end != '\0') continue;
         if (pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
         size_t len = dl + strlen(n) + 2;
-        char *path = hdd_malloc(len);
+        char *path = hdd_mem_malloc(a, len);
         if (!path) break;
         snprintf(path, len, "%s/%s", dir, n);
         unlink(path);
-        hdd_free(path);
+        hdd_mem_free(a, path);
     }
     closedir(d);
 }
@@ -313,12 +316,12 @@ int hdd_outset_commit(hdd_outset *os, hdd_error *err)
             int e = errno;
             return hdd_error_set(err, HDD_EIO, of->name, 0, "cannot rename into place: %s", strerror(e));
         }
-        hdd_free(of->tmp);
+        hdd_mem_free(&os->alloc, of->tmp);
         of->tmp = NULL;
     }
     if (os->dir_ready) sync_path(os->dir);
     os->committed = 1;
-    if (os->dir_ready) remove_stale(os->dir);
+    if (os->dir_ready) remove_stale(&os->alloc, os->dir);
     return HDD_OK;
 }
 
@@ -330,37 +333,39 @@ void hdd_outset_free(hdd_outset *os)
         if (of->f) fclose(of->f);
         if (of->tmp) {
             unlink(of->tmp);
-            hdd_free(of->tmp);
+            hdd_mem_free(&os->alloc, of->tmp);
         }
-        hdd_free(of->name);
+        hdd_mem_free(&os->alloc, of->name);
     }
     if (!os->committed)
         for (size_t i = os->nmade; i-- > 0;) rmdir(os->made[i]); /* only succeeds if empty */
-    for (size_t i = 0; i < os->nmade; i++) hdd_free(os->made[i]);
-    hdd_free(os->made);
+    for (size_t i = 0; i < os->nmade; i++) hdd_mem_free(&os->alloc, os->made[i]);
+    hdd_mem_free(&os->alloc, os->made);
     if (!os->committed && os->created) rmdir(os->dir); /* only succeeds if empty */
-    hdd_free(os->files);
-    hdd_free(os->dir);
-    hdd_free(os);
+    hdd_mem_free(&os->alloc, os->files);
+    hdd_mem_free(&os->alloc, os->dir);
+    const hdd_allocator a = os->alloc;
+    hdd_mem_free(&a, os);
 }
 
 int hdd_write_atomic(const char *path, int (*write_fn)(FILE *f, void *ud), void *ud, hdd_error *err)
 {
+    const hdd_allocator *a = hdd_error_allocator(err);
     size_t len = strlen(path);
-    char *tmp = hdd_malloc(len + 64);
+    char *tmp = hdd_mem_malloc(a, len + 64);
     if (!tmp) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     snprintf(tmp, len + 64, "%s.tmp.%ld", path, (long)getpid());
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0) {
         int e = errno;
-        hdd_free(tmp);
+        hdd_mem_free(a, tmp);
         return hdd_error_set(err, HDD_EIO, path, 0, "cannot create: %s", strerror(e));
     }
     FILE *f = fdopen(fd, "w");
     if (!f) {
         close(fd);
         unlink(tmp);
-        hdd_free(tmp);
+        hdd_mem_free(a, tmp);
         return hdd_error_set(err, HDD_EIO, path, 0, "cannot open stream");
     }
     int rc = write_fn(f, ud);
@@ -368,10 +373,10 @@ int hdd_write_atomic(const char *path, int (*write_fn)(FILE *f, void *ud), void 
     if (fclose(f) != 0) bad = 1;
     if (bad || rename(tmp, path) != 0) {
         unlink(tmp);
-        hdd_free(tmp);
+        hdd_mem_free(a, tmp);
         if (rc < 0) return rc;
         return hdd_error_set(err, HDD_EIO, path, 0, "write failed");
     }
-    hdd_free(tmp);
+    hdd_mem_free(a, tmp);
     return HDD_OK;
 }

@@ -25,6 +25,7 @@ typedef struct entry {
 } entry;
 
 struct hdd_scenario {
+    hdd_allocator alloc; /* the creating context's: the struct, its entries and lists */
     const hdd_key_spec *specs;
     size_t nspecs;
     entry *e;
@@ -60,11 +61,11 @@ int hdd_parse_real(const char *text, double *v)
     return HDD_OK;
 }
 
-static void entry_clear(entry *en)
+static void entry_clear(const hdd_allocator *a, entry *en)
 {
-    hdd_free(en->vals);
-    hdd_free(en->text);
-    hdd_free(en->warn);
+    hdd_mem_free(a, en->vals);
+    hdd_mem_free(a, en->text);
+    hdd_mem_free(a, en->warn);
     memset(en, 0, sizeof *en);
 }
 
@@ -77,12 +78,12 @@ static void trim_copy(char *dst, size_t len, const char *src)
 }
 
 /* A fresh copy of src without leading and trailing white space (NULL when out of memory). */
-static char *trim_dup(const char *src)
+static char *trim_dup(const hdd_allocator *a, const char *src)
 {
     while (isspace((unsigned char)*src)) src++;
     size_t n = strlen(src);
     while (n > 0 && isspace((unsigned char)src[n - 1])) n--;
-    char *d = hdd_malloc(n + 1);
+    char *d = hdd_mem_malloc(a, n + 1);
     if (!d) return NULL;
     memcpy(d, src, n);
     d[n] = '\0';
@@ -119,9 +120,9 @@ static void describe_range(const hdd_key_spec *s, char *buf, size_t len)
 }
 
 /* Makes x the entry's one value. Returns 0, or -1 when out of memory. */
-static int store_one(entry *out, double x)
+static int store_one(const hdd_allocator *a, entry *out, double x)
 {
-    out->vals = hdd_malloc(sizeof(double));
+    out->vals = hdd_mem_malloc(a, sizeof(double));
     if (!out->vals) return -1;
     out->vals[0] = x;
     out->n = 1;
@@ -131,7 +132,7 @@ static int store_one(entry *out, double x)
 /* Parses buf (trimmed, modified: list items are cut at their commas) for spec s into the
  * zeroed entry out, which takes a copy of buf as its text. On failure `why` says what is wrong
  * and *bad_item (if not NULL) is the 0-based index of the list item at fault, or SIZE_MAX. */
-static int parse_trimmed(const hdd_key_spec *s, char *buf, entry *out, char *why, size_t whylen,
+static int parse_trimmed(const hdd_allocator *a, const hdd_key_spec *s, char *buf, entry *out, char *why, size_t whylen,
                          size_t *bad_item)
 {
     if (bad_item) *bad_item = SIZE_MAX;
@@ -139,7 +140,7 @@ static int parse_trimmed(const hdd_key_spec *s, char *buf, entry *out, char *why
         snprintf(why, whylen, "empty value");
         return HDD_EPARSE;
     }
-    out->text = hdd_strdup(buf);
+    out->text = hdd_mem_strdup(a, buf);
     if (!out->text) return HDD_ENOMEM;
     switch (s->type) {
     case HDD_KEY_REAL:
@@ -159,14 +160,14 @@ static int parse_trimmed(const hdd_key_spec *s, char *buf, entry *out, char *why
             snprintf(why, whylen, "%.*s%s is out of range (must be %s)", QUOTE(buf), r);
             goto fail;
         }
-        if (store_one(out, x)) goto nomem;
+        if (store_one(a, out, x)) goto nomem;
         return HDD_OK;
     }
     case HDD_KEY_REAL_LIST: {
         size_t cap = 1;
         for (const char *p = buf; *p; p++)
             if (*p == ',') cap++;
-        out->vals = hdd_malloc(cap * sizeof(double));
+        out->vals = hdd_mem_malloc(a, cap * sizeof(double));
         if (!out->vals) goto nomem;
         char *save = NULL;
         size_t k = 0;
@@ -178,10 +179,10 @@ static int parse_trimmed(const hdd_key_spec *s, char *buf, entry *out, char *why
             if (comma) *comma = '\0';
             double x;
             if (hdd_parse_real(p, &x) != HDD_OK) {
-                char *item = trim_dup(p);
+                char *item = trim_dup(a, p);
                 if (!item) goto nomem;
                 snprintf(why, whylen, "item %zu of the list, '%.*s%s', is not a finite number", k + 1, QUOTE(item));
-                hdd_free(item);
+                hdd_mem_free(a, item);
                 if (bad_item) *bad_item = k;
                 goto fail;
             }
@@ -207,11 +208,11 @@ static int parse_trimmed(const hdd_key_spec *s, char *buf, entry *out, char *why
             snprintf(why, whylen, "'%.*s%s' is not a boolean (true/false)", QUOTE(buf));
             goto fail;
         }
-        if (store_one(out, x)) goto nomem;
+        if (store_one(a, out, x)) goto nomem;
         return HDD_OK;
     }
     case HDD_KEY_TEXT:
-        if (store_one(out, 0)) goto nomem;
+        if (store_one(a, out, 0)) goto nomem;
         return HDD_OK;
     case HDD_KEY_ENUM: {
         const char *c = s->choices ? s->choices : "";
@@ -221,7 +222,7 @@ static int parse_trimmed(const hdd_key_spec *s, char *buf, entry *out, char *why
             const char *bar = strchr(c, '|');
             size_t wl = bar ? (size_t)(bar - c) : strlen(c);
             if (wl == len && strncmp(c, buf, len) == 0) {
-                if (store_one(out, idx)) goto nomem;
+                if (store_one(a, out, idx)) goto nomem;
                 return HDD_OK;
             }
             idx++;
@@ -234,27 +235,27 @@ static int parse_trimmed(const hdd_key_spec *s, char *buf, entry *out, char *why
     }
     snprintf(why, whylen, "internal: unknown key type");
 fail:
-    entry_clear(out);
+    entry_clear(a, out);
     return HDD_EPARSE;
 nomem:
-    entry_clear(out);
+    entry_clear(a, out);
     snprintf(why, whylen, "out of memory");
     return HDD_ENOMEM;
 }
 
 /* Parses `value` for spec s into a fresh entry. On failure writes the reason into why. */
-static int parse_value(const hdd_key_spec *s, const char *value, entry *out, char *why, size_t whylen,
+static int parse_value(const hdd_allocator *a, const hdd_key_spec *s, const char *value, entry *out, char *why, size_t whylen,
                        size_t *bad_item)
 {
     if (bad_item) *bad_item = SIZE_MAX;
     memset(out, 0, sizeof *out);
-    char *buf = trim_dup(value);
+    char *buf = trim_dup(a, value);
     if (!buf) {
         snprintf(why, whylen, "out of memory");
         return HDD_ENOMEM;
     }
-    int rc = parse_trimmed(s, buf, out, why, whylen, bad_item);
-    hdd_free(buf);
+    int rc = parse_trimmed(a, s, buf, out, why, whylen, bad_item);
+    hdd_mem_free(a, buf);
     return rc;
 }
 
@@ -262,24 +263,27 @@ void hdd_scenario_free(hdd_scenario *sc)
 {
     if (!sc) return;
     if (sc->e)
-        for (size_t i = 0; i < sc->nspecs; i++) entry_clear(&sc->e[i]);
-    hdd_free(sc->e);
-    for (size_t i = 0; i < sc->nfiles; i++) hdd_free(sc->files[i]);
-    hdd_free(sc->files);
-    hdd_free(sc->own_specs);
-    for (size_t i = 0; i < sc->nown_names; i++) hdd_free(sc->own_names[i]);
-    hdd_free(sc->own_names);
-    hdd_free(sc);
+        for (size_t i = 0; i < sc->nspecs; i++) entry_clear(&sc->alloc, &sc->e[i]);
+    hdd_mem_free(&sc->alloc, sc->e);
+    for (size_t i = 0; i < sc->nfiles; i++) hdd_mem_free(&sc->alloc, sc->files[i]);
+    hdd_mem_free(&sc->alloc, sc->files);
+    hdd_mem_free(&sc->alloc, sc->own_specs);
+    for (size_t i = 0; i < sc->nown_names; i++) hdd_mem_free(&sc->alloc, sc->own_names[i]);
+    hdd_mem_free(&sc->alloc, sc->own_names);
+    const hdd_allocator a = sc->alloc;
+    hdd_mem_free(&a, sc);
 }
 
 int hdd_scenario_create(const hdd_key_spec *specs, size_t n, hdd_scenario **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_scenario *sc = hdd_calloc(1, sizeof *sc);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_scenario *sc = hdd_mem_calloc(a, 1, sizeof *sc);
     if (!sc) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    sc->alloc = *a;
     sc->specs = specs;
     sc->nspecs = n;
-    sc->e = hdd_calloc(n ? n : 1, sizeof(entry));
+    sc->e = hdd_mem_calloc(a, n ? n : 1, sizeof(entry));
     if (!sc->e) {
         hdd_scenario_free(sc);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -287,7 +291,7 @@ int hdd_scenario_create(const hdd_key_spec *specs, size_t n, hdd_scenario **out,
     for (size_t i = 0; i < n; i++) {
         if (!specs[i].def) continue;
         char why[512];
-        int rc = parse_value(&specs[i], specs[i].def, &sc->e[i], why, sizeof why, NULL);
+        int rc = parse_value(&sc->alloc, &specs[i], specs[i].def, &sc->e[i], why, sizeof why, NULL);
         if (rc != HDD_OK) {
             hdd_scenario_free(sc);
             return hdd_error_set(err, rc == HDD_ENOMEM ? HDD_ENOMEM : HDD_EINVAL, NULL, 0,
@@ -302,7 +306,7 @@ int hdd_scenario_create(const hdd_key_spec *specs, size_t n, hdd_scenario **out,
 
 /* The plausibility warning of a value just parsed for spec s (NULL when it is plausible or the
  * key has no range): "file:line: [sec] key = v unit is far outside ..." or "--set sec.key=v: ...". */
-static char *plausibility(const hdd_key_spec *s, const entry *ne, const char *file, long line, hdd_key_source src)
+static char *plausibility(const hdd_allocator *a, const hdd_key_spec *s, const entry *ne, const char *file, long line, hdd_key_source src)
 {
     if (!(s->typ_min < s->typ_max) || (s->type != HDD_KEY_REAL && s->type != HDD_KEY_REAL_LIST && s->type != HDD_KEY_INT))
         return NULL;
@@ -322,7 +326,7 @@ static char *plausibility(const hdd_key_spec *s, const entry *ne, const char *fi
     int len = snprintf(NULL, 0, fmt, where, unit[0] ? " " : "", unit, item, s->typ_min, s->typ_max, unit[0] ? " " : "",
                        unit);
     if (len < 0) return NULL;
-    char *w = hdd_malloc((size_t)len + 1);
+    char *w = hdd_mem_malloc(a, (size_t)len + 1);
     if (w) snprintf(w, (size_t)len + 1, fmt, where, unit[0] ? " " : "", unit, item, s->typ_min, s->typ_max,
                     unit[0] ? " " : "", unit);
     return w;
@@ -350,7 +354,7 @@ static int apply(hdd_scenario *sc, size_t i, const char *value, const char *file
     char why[600];
     entry ne;
     size_t bad = SIZE_MAX;
-    int rc = parse_value(s, value, &ne, why, sizeof why, &bad);
+    int rc = parse_value(&sc->alloc, s, value, &ne, why, sizeof why, &bad);
     if (rc != HDD_OK) {
         if (item_lines && bad < nitems) line = item_lines[bad];
         if (src == HDD_SRC_SET)
@@ -359,7 +363,7 @@ static int apply(hdd_scenario *sc, size_t i, const char *value, const char *file
     }
     if (src == HDD_SRC_FILE && sc->e[i].src == HDD_SRC_FILE && sc->e[i].file == file) {
         long first = sc->e[i].line;
-        entry_clear(&ne);
+        entry_clear(&sc->alloc, &ne);
         return hdd_error_set(err, HDD_EPARSE, file, line, "[%s] %s: duplicate key (first given at line %ld)", s->section,
                              s->key, first);
     }
@@ -369,20 +373,20 @@ static int apply(hdd_scenario *sc, size_t i, const char *value, const char *file
             if (sc->specs[j].section != s->section && strcmp(sc->specs[j].section, s->section) != 0) continue;
             if (src == HDD_SRC_FILE && sc->e[j].src == HDD_SRC_FILE && sc->e[j].file == file) {
                 long first = sc->e[j].line;
-                entry_clear(&ne);
+                entry_clear(&sc->alloc, &ne);
                 return hdd_error_set(err, HDD_EPARSE, file, line,
                                      "[%s] %s conflicts with %s given at line %ld: they are two forms of one "
                                      "parameter, give only one",
                                      s->section, s->key, sc->specs[j].key, first);
             }
-            entry_clear(&sc->e[j]); /* one form replaces the others */
+            entry_clear(&sc->alloc, &sc->e[j]); /* one form replaces the others */
         }
     }
-    entry_clear(&sc->e[i]);
+    entry_clear(&sc->alloc, &sc->e[i]);
     ne.src = src;
     ne.file = file;
     ne.line = line;
-    ne.warn = plausibility(s, &ne, file, line, src); /* (out of memory: no warning, not a failure) */
+    ne.warn = plausibility(&sc->alloc, s, &ne, file, line, src); /* (out of memory: no warning, not a failure) */
     sc->e[i] = ne;
     return HDD_OK;
 }
@@ -446,7 +450,7 @@ static int pend_append(parse_ctx *pc, const char *v, int sep, long line)
     size_t vl = strlen(v);
     if (pc->pend_len + vl + 2 > pc->pend_cap) {
         size_t nc = (pc->pend_len + vl + 2) * 2;
-        char *nt = hdd_realloc(pc->pend_text, nc);
+        char *nt = hdd_mem_realloc(hdd_error_allocator(pc->err), pc->pend_text, nc);
         if (!nt) return HDD_ENOMEM;
         pc->pend_text = nt;
         pc->pend_cap = nc;
@@ -459,7 +463,7 @@ static int pend_append(parse_ctx *pc, const char *v, int sep, long line)
     for (size_t k = 0; k < vl; k++) n += v[k] == ',';
     if (n > pc->items_cap) {
         size_t nc = 2 * n;
-        long *nl = hdd_realloc(pc->item_line, nc * sizeof *nl);
+        long *nl = hdd_mem_realloc(hdd_error_allocator(pc->err), pc->item_line, nc * sizeof *nl);
         if (!nl) return HDD_ENOMEM;
         pc->item_line = nl;
         pc->items_cap = nc;
@@ -621,10 +625,10 @@ static int ini_handler_fn(void *user, const char *section, const char *name, con
 
 int hdd_scenario_load_string(hdd_scenario *sc, const char *name, const char *text, hdd_error *err)
 {
-    char **nf = hdd_realloc(sc->files, (sc->nfiles + 1) * sizeof(char *));
+    char **nf = hdd_mem_realloc(&sc->alloc, sc->files, (sc->nfiles + 1) * sizeof(char *));
     if (!nf) return hdd_error_set(err, HDD_ENOMEM, name, 0, "out of memory");
     sc->files = nf;
-    sc->files[sc->nfiles] = hdd_strdup(name);
+    sc->files[sc->nfiles] = hdd_mem_strdup(&sc->alloc, name);
     if (!sc->files[sc->nfiles]) return hdd_error_set(err, HDD_ENOMEM, name, 0, "out of memory");
     const char *file = sc->files[sc->nfiles++];
 
@@ -636,13 +640,13 @@ int hdd_scenario_load_string(hdd_scenario *sc, const char *name, const char *tex
     pc.rs.text = text;
     pc.file = file;
     hdd_error local;
-    hdd_error_clear(&local);
+    hdd_error_init(&local, hdd_error_allocator(err));
     pc.err = &local;
     pc.pend_i = -1;
     int rc = ini_parse_stream(line_reader, &pc.rs, ini_handler_fn, &pc);
     if (!pc.failed) pend_flush(&pc);
-    hdd_free(pc.pend_text);
-    hdd_free(pc.item_line);
+    hdd_mem_free(hdd_error_allocator(err), pc.pend_text);
+    hdd_mem_free(hdd_error_allocator(err), pc.item_line);
     /* report whichever fault comes first in the file */
     if (pc.rs.too_long && (!pc.failed || pc.rs.too_long <= local.line) && (rc <= 0 || pc.rs.too_long <= rc))
         return hdd_error_set(err, HDD_EPARSE, file, pc.rs.too_long,
@@ -665,7 +669,7 @@ int hdd_scenario_load_file(hdd_scenario *sc, const char *path, hdd_error *err)
     int rc = hdd_io_read_text(path, HDD_IO_SCENARIO_MAX, &buf, err);
     if (rc) return rc;
     rc = hdd_scenario_load_string(sc, path, buf, err);
-    hdd_free(buf);
+    hdd_mem_free(hdd_error_allocator(err), buf);
     return rc;
 }
 
@@ -897,14 +901,14 @@ static int is_instance(const hdd_key_spec *specs, size_t n, const char *section)
     return 0;
 }
 
-static int add_name(char ***names, size_t *n, const char *name, size_t len)
+static int add_name(const hdd_allocator *a, char ***names, size_t *n, const char *name, size_t len)
 {
     for (size_t i = 0; i < *n; i++)
         if (strlen((*names)[i]) == len && strncmp((*names)[i], name, len) == 0) return HDD_OK;
-    char **nn = hdd_realloc(*names, (*n + 1) * sizeof(char *));
+    char **nn = hdd_mem_realloc(a, *names, (*n + 1) * sizeof(char *));
     if (!nn) return HDD_ENOMEM;
     *names = nn;
-    char *c = hdd_malloc(len + 1);
+    char *c = hdd_mem_malloc(a, len + 1);
     if (!c) return HDD_ENOMEM;
     memcpy(c, name, len);
     c[len] = '\0';
@@ -921,9 +925,13 @@ int hdd_scenario_create_families(const hdd_key_spec *specs, size_t n, const char
     int rc = HDD_OK;
     hdd_key_spec *ex = NULL;
     hdd_scenario *sc = NULL;
-    /* instance sections named by the file's headers and by --set, in that order */
+    const hdd_allocator *a = hdd_error_allocator(err);
+    /* instance sections named by the file's headers and by --set, in that order (a file that
+     * cannot be read is reported by the load below) */
     const char *src = text;
-    if (path && !text && hdd_io_read_text(path, HDD_IO_SCENARIO_MAX, &own, NULL) == HDD_OK) src = own;
+    hdd_error quiet;
+    hdd_error_init(&quiet, a);
+    if (path && !text && hdd_io_read_text(path, HDD_IO_SCENARIO_MAX, &own, &quiet) == HDD_OK) src = own;
     if (src) {
         for (const char *l = src; *l;) {
             const char *e = strchr(l, '\n');
@@ -940,7 +948,7 @@ int hdd_scenario_create_families(const hdd_key_spec *specs, size_t n, const char
                         name[len] = '\0';
                         char t[256];
                         trim_copy(t, sizeof t, name);
-                        if (is_instance(specs, n, t) && add_name(&names, &nn, t, strlen(t))) goto nomem;
+                        if (is_instance(specs, n, t) && add_name(a, &names, &nn, t, strlen(t))) goto nomem;
                     }
                 }
             }
@@ -959,7 +967,7 @@ int hdd_scenario_create_families(const hdd_key_spec *specs, size_t n, const char
         memcpy(name, sets[k], (size_t)(last - sets[k]));
         name[last - sets[k]] = '\0';
         trim_copy(t, sizeof t, name);
-        if (is_instance(specs, n, t) && add_name(&names, &nn, t, strlen(t))) goto nomem;
+        if (is_instance(specs, n, t) && add_name(a, &names, &nn, t, strlen(t))) goto nomem;
     }
     /* expanded table: plain keys, then every instance's copy of its template */
     size_t nex = 0;
@@ -970,7 +978,7 @@ int hdd_scenario_create_families(const hdd_key_spec *specs, size_t n, const char
             size_t fl = family_len(specs[i].section);
             if (fl && strncmp(specs[i].section, names[j], fl) == 0 && names[j][fl] == '.') nex++;
         }
-    ex = hdd_malloc((nex ? nex : 1) * sizeof *ex);
+    ex = hdd_mem_malloc(a, (nex ? nex : 1) * sizeof *ex);
     if (!ex) goto nomem;
     size_t w = 0;
     for (size_t i = 0; i < n; i++)
@@ -1001,10 +1009,10 @@ int hdd_scenario_create_families(const hdd_key_spec *specs, size_t n, const char
 nomem:
     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
 done:
-    hdd_free(own);
-    hdd_free(ex);
-    for (size_t j = 0; j < nn; j++) hdd_free(names[j]);
-    hdd_free(names);
+    hdd_mem_free(a, own);
+    hdd_mem_free(a, ex);
+    for (size_t j = 0; j < nn; j++) hdd_mem_free(a, names[j]);
+    hdd_mem_free(a, names);
     hdd_scenario_free(sc);
     return rc;
 }

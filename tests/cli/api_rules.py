@@ -13,7 +13,8 @@ Rules (docs/api.md "The rules every public header follows"):
             arrays of plain structs (the parameter followed by its `size_t *` count, freed with
             hdd_free) and a `_open` object with its `_close` (the journal: closing syncs, and
             can fail)
-  free      every hdd_X_free returns void and takes one hdd_X * (or const hdd_X *)
+  free      every hdd_X_free returns void and takes one hdd_X * (or const hdd_X *); hdd_mem_free
+            (core.h: a block through an allocator, docs/api.md "Memory") is not an object's _free
   cancel    every parameter or field named cancel is `const volatile hdd_cancel_flag *`, and
             every hdd_*_job_run takes one as its second parameter, right after the job (no
             exception; no hdd_*_set_cancel on a job: the flag goes to the run)
@@ -131,7 +132,7 @@ def check(inc):
                 bad.append(f"{n}: function {name} is not hdd_* (names)")
             protos.append((n, ret.strip(), name, args))
             fm = re.fullmatch(r"(hdd_\w+)_free", name)
-            if fm:
+            if fm and name != "hdd_mem_free":  # the allocator's free of a block (core.h), not an object's
                 frees[fm.group(1)] = n
                 if ret.strip() != "void" or len(args) != 1 or not re.fullmatch(
                         r"(const\s+)?(struct\s+)?%s\s*\*\s*\w*" % fm.group(1), args[0]):

@@ -78,11 +78,11 @@ static void test_error_never_cut_silently(void **state)
     hdd_error_clear(&e);
     hdd_error_set(&e, HDD_EPARSE, path, 7, "x");
     assert_string_equal(e.file, path);
-    char *s = hdd_strdupf("%s|%d", big, 42);
+    char *s = hdd_mem_strdupf(NULL, "%s|%d", big, 42);
     assert_non_null(s);
     assert_int_equal(strlen(s), sizeof big - 1 + 3);
     assert_string_equal(s + sizeof big - 1, "|42");
-    hdd_free(s);
+    hdd_mem_free(NULL, s);
 }
 
 /* The report holds text and table cells of any length (the Floquet table's last row was cut

@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "hddyn/expm.h"
+#include "support/tag_alloc.h"
 
 extern void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b, const int *ldb,
                    int *info);
@@ -231,41 +232,32 @@ static void test_errors(void **state)
     hdd_expm_work_free(NULL);
 }
 
-static size_t g_allocs;
-static void *count_malloc(size_t s, void *ud)
-{
-    (void)ud;
-    g_allocs++;
-    return malloc(s);
-}
-static void *count_realloc(void *p, size_t s, void *ud)
-{
-    (void)ud;
-    g_allocs++;
-    return realloc(p, s);
-}
-static void count_free(void *p, void *ud)
-{
-    (void)ud;
-    free(p);
-}
-
+/* the workspace takes its memory from the creating context's allocator, once; the
+ * exponentials allocate nothing, from it or from the context they are given */
 static void test_no_alloc(void **state)
 {
     (void)state;
-    hdd_allocator a = {count_malloc, count_realloc, count_free, NULL};
-    hdd_set_allocator(&a);
+    tag_alloc ta, tb;
+    tag_alloc_init(&ta, 1);
+    tag_alloc_init(&tb, 2);
+    hdd_error ea, eb;
+    tag_alloc_context(&ta, &ea);
+    tag_alloc_context(&tb, &eb);
     hdd_expm_work *w;
-    assert_int_equal(hdd_expm_work_create(8, &w, NULL), 0);
-    size_t before = g_allocs;
+    assert_int_equal(hdd_expm_work_create(8, &w, &ea), 0);
+    long before = atomic_load(&ta.nalloc);
+    assert_true(before >= 12); /* the struct, 9 matrices, the output and the pivots */
     double A[16] = {0, -4, 0, 0.5, 1, -0.3, 0, 0, 0, 1, 0, -9, 0.2, 0, 1, -0.4}, E[16], G[16];
     for (int k = 0; k < 10; k++) {
-        assert_int_equal(hdd_expm(w, 4, A, 4, 0.1 * k, E, 4, NULL), 0);
-        assert_int_equal(hdd_expm_const(w, 4, A, 4, 0.1 * k, E, 4, G, 4, NULL), 0);
+        assert_int_equal(hdd_expm(w, 4, A, 4, 0.1 * k, E, 4, &eb), 0);
+        assert_int_equal(hdd_expm_const(w, 4, A, 4, 0.1 * k, E, 4, G, 4, &eb), 0);
     }
-    assert_int_equal(g_allocs, before);
+    assert_int_equal(atomic_load(&ta.nalloc), before);
+    assert_int_equal(atomic_load(&ta.nrealloc), 0);
+    assert_int_equal(atomic_load(&tb.nalloc), 0);
     hdd_expm_work_free(w);
-    hdd_set_allocator(NULL);
+    assert_int_equal(atomic_load(&ta.live), 0);
+    assert_int_equal(atomic_load(&ta.live_bytes), 0);
 }
 
 int main(void)

@@ -594,7 +594,7 @@ static void test_files_mkdir_and_read(void **state)
     char *text = NULL;
     assert_int_equal(hdd_io_read_text(file, HDD_IO_SCENARIO_MAX, &text, &e), 0);
     assert_string_equal(text, "one\ntwo\n");
-    hdd_free(text);
+    hdd_mem_free(hdd_error_allocator(&e), text);
     assert_int_equal(hdd_io_read_text(file, 4, &text, &e), HDD_ELIMIT);
     assert_null(text);
     hdd_error_clear(&e);
