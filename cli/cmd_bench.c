@@ -2,6 +2,7 @@
  * results go, and the exit code. The benchmarks themselves (timings, never tests) are the harness
  * in bench/harness/ (hddyn_bench.h), one file each. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -46,12 +47,12 @@ int hdd_cmd_bench(int argc, char **argv)
      * them out of argv (not the value of an option), leave the rest to the shared parser,
      * which reports an unknown positional as the "file" */
     int nwant = 0, nrest = 0;
-    int *want = hdd_calloc(nb, sizeof *want);
-    char **rest = hdd_malloc((size_t)(argc + 1) * sizeof *rest);
+    int *want = calloc(nb ? nb : 1, sizeof *want);
+    char **rest = malloc((size_t)(argc + 1) * sizeof *rest);
     if (!want || !rest) {
         fprintf(stderr, "hddyn bench: out of memory\n");
-        hdd_free(want);
-        hdd_free(rest);
+        free(want);
+        free(rest);
         return 1;
     }
     for (int i = 0; i < argc; i++) {
@@ -78,7 +79,7 @@ int hdd_cmd_bench(int argc, char **argv)
     for (size_t i = 0; i < nb && code == 0; i++)
         if (!nwant || want[i]) code = run_one(&benches[i], &o);
     hdd_cli_opts_free(&co);
-    hdd_free(want);
-    hdd_free(rest);
+    free(want);
+    free(rest);
     return code;
 }
