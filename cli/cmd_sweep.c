@@ -223,6 +223,24 @@ static int write_results(const sweep_args *a, const hdd_sweep_job *job)
     return failed ? 1 : 0;
 }
 
+/* The ranks agree on `code` (this rank's exit code so far; hdd_sweep_comm_agree) and the
+ * failure is said once: by rank 0 when it failed (every rank found the same fault), else by
+ * each rank that failed alone, naming itself, and rank 0 says that nothing was run. */
+static int start_agreed(const hdd_sweep_comm *comm, int code, const hdd_error *err, int *lead_code)
+{
+    int all = hdd_sweep_comm_agree(comm, code, lead_code);
+    if (!all) return 0;
+    if (code && err->code && (comm->rank == 0 || *lead_code == 0)) {
+        char who[48];
+        if (comm->rank == 0) snprintf(who, sizeof who, "%s", CMD);
+        else snprintf(who, sizeof who, "%s (rank %d of %d)", CMD, comm->rank, comm->size);
+        hdd_cli_report(who, err);
+    } else if (!code && comm->rank == 0 && *lead_code == 0) {
+        fprintf(stderr, "hddyn %s: another rank could not start (its message above); no point was run\n", CMD);
+    }
+    return all;
+}
+
 static int run_sweep(const sweep_args *a, const hdd_sweep_comm *comm)
 {
     hdd_error err;
@@ -251,9 +269,12 @@ static int run_sweep(const sweep_args *a, const hdd_sweep_comm *comm)
         hdd_servo_sweep_target(servo, &st);
         rc = hdd_sweep_job_create_target(&st, &jo, &job, &err);
     }
-    if (rc) { /* identical on every rank: said once */
+    /* every rank agrees that every one could start before the first collective of the run */
+    int lead_code, all = start_agreed(comm, rc ? hdd_status_exit_code(err.code ? err.code : rc) : 0, &err, &lead_code);
+    if (all) {
+        hdd_sweep_job_free(job);
         hdd_servo_sweep_free(servo);
-        return lead ? hdd_cli_report(CMD, &err) : hdd_status_exit_code(rc);
+        return all;
     }
     progress_ctx pc = {
         1, 0, !a->o.quiet && isatty(2) && lead, lead && a->resume && !a->o.quiet, lead ? a->threads : -1, 0, 0.0};
@@ -286,12 +307,9 @@ int hdd_cmd_sweep(int argc, char **argv)
         return 1;
     }
     sweep_args a;
-    int code = parse_args(argc, argv, &a, &err);
-    if (code) {
-        if (err.code && comm.rank == 0) hdd_cli_report(CMD, &err);
-    } else {
-        code = run_sweep(&a, &comm);
-    }
+    int code = parse_args(argc, argv, &a, &err), lead_code;
+    code = start_agreed(&comm, code, &err, &lead_code);
+    if (!code) code = run_sweep(&a, &comm);
     args_free(&a);
     hdd_sweep_mpi_finalize(on);
     return code;

@@ -311,6 +311,15 @@ typedef struct hdd_sweep_comm {
     int (*gather)(void *ctx, const int *owner, hdd_sweep_results *r, hdd_error *err);
 } hdd_sweep_comm;
 
+/* Collective: the ranks agree on whether all of them could start. `code` is this rank's exit
+ * code so far (0: ready; 2: bad input or usage; 1: any other failure). Returns the largest
+ * code over the ranks (1 if the collective itself fails), so that a rank which failed alone,
+ * before the sweep's first collective (a file or directory that differs between hosts),
+ * stops every rank instead of leaving the others waiting in the next collective. *lead_code
+ * (may be NULL) receives rank 0's code, so that a rank which failed can tell whether rank 0
+ * already reports a failure. c NULL or of one rank: returns code. */
+int hdd_sweep_comm_agree(const hdd_sweep_comm *c, int code, int *lead_code);
+
 /* ---- The sweep job (`hddyn sweep`): plan + target -> points run, resumable -> results.csv
  * and plots ---- */
 typedef struct hdd_sweep_job hdd_sweep_job;

@@ -27,4 +27,18 @@ mpirun --oversubscribe -n 2 "$HDDYN" sweep "${P[@]}" -j 1 --out "$T/part" --resu
 cmp -s "$T/serial/results.csv" "$T/part/results.csv" && ok "MPI resume of a serial sweep: identical" || fail "MPI resume differs"
 total=$(( ( $(cat "$T"/part/journal.* | wc -c) - 64 ) / rec ))
 [ "$total" -eq 21 ] && ok "21 points in the journals, none repeated" || fail "journals hold $total points"
+# a rank that fails alone before the run (here a --set value only rank 1 gets; in practice a
+# file or directory one host lacks) stops every rank at once instead of leaving rank 0 waiting
+# in the run's first collective: both exit 2, rank 1 names itself, rank 0 says nothing ran
+rc=0
+timeout 300 mpirun --oversubscribe -n 2 sh -c 'r=1e-3; [ "${OMPI_COMM_WORLD_RANK:-0}" = 1 ] && r=-1
+  exec "$0" sweep --param bearing.R=$r,2e-3 --set solver.revolutions=5 --set metrics.steady_revs=2 --quiet -j 1 --out "$1"' \
+  "$HDDYN" "$T/alone" >"$T/alone.out" 2>&1 || rc=$?
+[ "$rc" -ne 0 ] && [ "$rc" -ne 124 ] && ok "one rank's bad input: mpirun exits $rc, no hang" \
+  || fail "one rank's bad input: exit $rc ($(cat "$T/alone.out"))"
+grep -q "hddyn sweep (rank 1 of 2): .*bearing.R" "$T/alone.out" && ok "rank 1 names itself and the bad value" \
+  || fail "rank 1's message missing: $(cat "$T/alone.out")"
+grep -q "another rank could not start (its message above); no point was run" "$T/alone.out" \
+  && ok "rank 0 says that no point was run" || fail "rank 0's note missing: $(cat "$T/alone.out")"
+[ ! -e "$T/alone/results.csv" ] && ok "no results.csv" || fail "results.csv written"
 finish
