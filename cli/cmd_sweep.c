@@ -117,13 +117,9 @@ typedef struct sweep_args {
 static int parse_uint(const char *opt, const char *v, unsigned long long max, unsigned long long *out, hdd_error *err)
 {
     if (!v || !*v) return hdd_error_set(err, HDD_EUSAGE, opt, 0, "needs a value");
-    for (const char *c = v; *c; c++)
-        if (*c < '0' || *c > '9')
-            return hdd_error_set(err, HDD_EUSAGE, opt, 0, "'%s' is not a non-negative integer", v);
-    errno = 0;
-    unsigned long long x = strtoull(v, NULL, 10);
-    if (errno || x > max) return hdd_error_set(err, HDD_EUSAGE, opt, 0, "'%s' is too large (at most %llu)", v, max);
-    *out = x;
+    int rc = hdd_parse_unsigned(v, max, out);
+    if (rc == HDD_EPARSE) return hdd_error_set(err, HDD_EUSAGE, opt, 0, "'%s' is not a non-negative integer", v);
+    if (rc) return hdd_error_set(err, HDD_EUSAGE, opt, 0, "'%s' is too large (at most %llu)", v, max);
     return HDD_OK;
 }
 

@@ -124,6 +124,11 @@ void hdd_scenario_write_doc(const hdd_key_spec *specs, size_t n, FILE *f, int ma
 
 /* Parses a real number the way scenario values are parsed (whole string, finite). 0 or HDD_EPARSE. */
 int hdd_parse_real(const char *text, double *v);
+/* Parses a whole non-negative decimal integer (digits only: no sign, space or exponent) of at
+ * most max into *v: 0, HDD_EPARSE (not such an integer; *v untouched) or HDD_ELIMIT (larger
+ * than max, however large). The caller's message names its option and range: the one parser
+ * of the library's and the CLI's integer options (counts, seeds, thread numbers). */
+int hdd_parse_unsigned(const char *text, unsigned long long max, unsigned long long *v);
 
 /* ---- Output set: every result file is written under a temporary name in DIR and renamed
  * into place by hdd_outset_commit(), so a failed or interrupted run leaves earlier results

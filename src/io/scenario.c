@@ -61,6 +61,18 @@ int hdd_parse_real(const char *text, double *v)
     return HDD_OK;
 }
 
+int hdd_parse_unsigned(const char *text, unsigned long long max, unsigned long long *v)
+{
+    if (!text || *text == '\0') return HDD_EPARSE;
+    for (const char *c = text; *c; c++)
+        if (*c < '0' || *c > '9') return HDD_EPARSE;
+    errno = 0;
+    unsigned long long x = strtoull(text, NULL, 10);
+    if (errno == ERANGE || x > max) return HDD_ELIMIT;
+    *v = x;
+    return HDD_OK;
+}
+
 static void entry_clear(const hdd_allocator *a, entry *en)
 {
     hdd_mem_free(a, en->vals);

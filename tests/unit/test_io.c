@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -617,11 +618,34 @@ static void test_files_mkdir_and_read(void **state)
     rmdir(dir);
 }
 
+/* the one integer parser: digits only, at most max; not-a-number and too-large told apart */
+static void test_parse_unsigned(void **state)
+{
+    (void)state;
+    unsigned long long v = 99;
+    assert_int_equal(hdd_parse_unsigned("0", 10, &v), HDD_OK);
+    assert_true(v == 0);
+    assert_int_equal(hdd_parse_unsigned("007", 10, &v), HDD_OK);
+    assert_true(v == 7);
+    assert_int_equal(hdd_parse_unsigned("10", 10, &v), HDD_OK);
+    assert_true(v == 10);
+    assert_int_equal(hdd_parse_unsigned("11", 10, &v), HDD_ELIMIT);
+    assert_int_equal(hdd_parse_unsigned("18446744073709551615", ULLONG_MAX, &v), HDD_OK);
+    assert_true(v == ULLONG_MAX);
+    assert_int_equal(hdd_parse_unsigned("18446744073709551616", ULLONG_MAX, &v), HDD_ELIMIT);
+    assert_int_equal(hdd_parse_unsigned("99999999999999999999999", 5, &v), HDD_ELIMIT);
+    v = 5;
+    const char *bad[] = {"", "+1", "-1", " 1", "1 ", "1e3", "0x10", "1.0", "٣", NULL};
+    for (int k = 0; bad[k]; k++) assert_int_equal(hdd_parse_unsigned(bad[k], ULLONG_MAX, &v), HDD_EPARSE);
+    assert_int_equal(hdd_parse_unsigned(NULL, 1, &v), HDD_EPARSE);
+    assert_true(v == 5); /* untouched on failure */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_defaults_and_values), cmocka_unit_test(test_bad_inputs_name_the_line),
-        cmocka_unit_test(test_comments_on_continued_lists),
+        cmocka_unit_test(test_comments_on_continued_lists), cmocka_unit_test(test_parse_unsigned),
         cmocka_unit_test(test_set_and_forms),       cmocka_unit_test(test_outset_atomic),
         cmocka_unit_test(test_fmt_real_round_trips), cmocka_unit_test(test_fmt_real_matches_definition),
         cmocka_unit_test(test_fmt_real_plain), cmocka_unit_test(test_key_list_elided_visibly), cmocka_unit_test(test_actuator_describe),
