@@ -180,6 +180,43 @@ def write_out(write, job, out, err):
     check(lib.hdd_outset_commit(os_, err), err)
 
 
+def make_run_write(kind, create, out, err, extra=(), lock=None):
+    """The life of a job without a progress callback: create(jobp, err) makes hdd_<kind>_job
+    (owned by the garbage collector from then on), hdd_<kind>_job_run(job, cancel, *extra, err)
+    runs it with Ctrl-C (under `lock` when given), and its files go to `out` (write_out).
+    Returns the job."""
+    jp = ffi.new(f"hdd_{kind}_job **")
+    check(create(jp, err), err)
+    job = ffi.gc(jp[0], getattr(lib, f"hdd_{kind}_job_free"))
+    cancel = cancel_flag()
+    run = getattr(lib, f"hdd_{kind}_job_run")
+    if lock is None:
+        rc = interruptible(lambda: run(job, cancel, *extra, err), cancel, err)
+    else:
+        with lock:
+            rc = interruptible(lambda: run(job, cancel, *extra, err), cancel, err)
+    check(rc, err)
+    write = getattr(lib, f"hdd_{kind}_job_write", None)
+    if write is not None:
+        write_out(write, job, out, err)
+    return job
+
+
+def progress_call(ud, done, total):
+    """The body of every C job's progress callback (the extern "Python" functions of the
+    modules, called on the calling thread or a worker; cffi takes the GIL): calls the user's
+    function, stops the run when it returns False, and keeps an exception to raise after it."""
+    st = ffi.from_handle(ud)
+    if st["error"] is not None:
+        return
+    try:
+        if st["fn"](int(done), int(total)) is False:  # returning False stops the run
+            st["cancel"][0] = 1
+    except BaseException as e:  # kept, the run is stopped, raised after it
+        st["error"] = e
+        st["cancel"][0] = 1
+
+
 def strides_view(ptr, shape, strides_items, owner, dtype="f8"):
     """A view with strides given in items (for the column-major layouts of the C results)."""
     size = np.dtype(dtype).itemsize

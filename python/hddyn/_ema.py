@@ -82,14 +82,9 @@ def frf(data, ref, set=None, text=None, config=None, out=None):
     sc = c.scenario(lib.hdd_frf_keys, lib.hdd_frf_nkeys, config, text, set, err)
     refs = _refs(ref)
     keep = [ffi.new("char[]", r) for r in refs]
-    job = ffi.new("hdd_frf_job **")
-    c.check(lib.hdd_frf_job_create(sc, str(data).encode(), ffi.new("char *[]", keep), len(keep), job, err), err)
-    job = ffi.gc(job[0], lib.hdd_frf_job_free)
-    cancel = c.cancel_flag()
-    with _FFTW_PLANNER:
-        rc = c.interruptible(lambda: lib.hdd_frf_job_run(job, cancel, err), cancel, err)
-    c.check(rc, err)
-    c.write_out(lib.hdd_frf_job_write, job, out, err)
+    refs_c = ffi.new("char *[]", keep)
+    job = c.make_run_write("frf", lambda jp, e: lib.hdd_frf_job_create(sc, str(data).encode(), refs_c, len(keep), jp, e),
+                           out, err, lock=_FFTW_PLANNER)
     s = lib.hdd_frf_job_result(job)
     return FRF(_frf_dict(s, job), s, job)
 
@@ -145,18 +140,13 @@ def identify(frf, set=None, text=None, config=None, out=None):
     H_synth (lines x DOFs x references) and per FRF frac and rel_error."""
     err = c.new_err()
     sc = c.scenario(lib.hdd_identify_keys, lib.hdd_identify_nkeys, config, text, set, err)
-    job = ffi.new("hdd_identify_job **")
     if isinstance(frf, FRF):
-        c.check(lib.hdd_identify_job_create_set(sc, frf._set, b"<hddyn.frf result>", job, err), err)
-        job = ffi.gc(job[0], lib.hdd_identify_job_free)
         keep = frf  # the set must outlive the job: the result holds both
+        create = lambda jp, e: lib.hdd_identify_job_create_set(sc, frf._set, b"<hddyn.frf result>", jp, e)  # noqa: E731
     else:
-        c.check(lib.hdd_identify_job_create(sc, str(frf).encode(), job, err), err)
-        job = ffi.gc(job[0], lib.hdd_identify_job_free)
-        keep = None
-    cancel = c.cancel_flag()
-    c.check(c.interruptible(lambda: lib.hdd_identify_job_run(job, cancel, err), cancel, err), err)
-    c.write_out(lib.hdd_identify_job_write, job, out, err)
+        keep, path = None, str(frf).encode()
+        create = lambda jp, e: lib.hdd_identify_job_create(sc, path, jp, e)  # noqa: E731
+    job = c.make_run_write("identify", create, out, err)
     owner = (job, keep)
     d = _ema_dict(lib.hdd_identify_job_result(job), lib.hdd_identify_job_frf(job), _Owner(owner))
     return d
@@ -190,13 +180,9 @@ def correlate(a, b=None, set=None, text=None, config=None, out=None):
     common DOF, and the mode sets a and b (freq_hz, dof, shapes)."""
     err = c.new_err()
     sc = c.scenario(lib.hdd_correlate_keys, lib.hdd_correlate_nkeys, config, text, set, err)
-    job = ffi.new("hdd_correlate_job **")
     pb = str(b).encode() if b is not None else ffi.NULL
-    c.check(lib.hdd_correlate_job_create(sc, str(a).encode(), pb, job, err), err)
-    job = ffi.gc(job[0], lib.hdd_correlate_job_free)
-    cancel = c.cancel_flag()
-    c.check(c.interruptible(lambda: lib.hdd_correlate_job_run(job, cancel, err), cancel, err), err)
-    c.write_out(lib.hdd_correlate_job_write, job, out, err)
+    job = c.make_run_write("correlate", lambda jp, e: lib.hdd_correlate_job_create(sc, str(a).encode(), pb, jp, e),
+                           out, err)
     r = lib.hdd_correlate_job_result(job)
     A = _modes_dict(lib.hdd_correlate_job_modes(job, 0), job)
     B = _modes_dict(lib.hdd_correlate_job_modes(job, 1), job)

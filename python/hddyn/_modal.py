@@ -53,13 +53,7 @@ def modal(deck, modes=10, dofs=None, solver=None, maxiter=None, units=None, plot
         if t is not None:
             keep.append(ffi.new("char[]", t.encode()))
             setattr(o, name, keep[-1])
-    job = ffi.new("hdd_modal_job **")
-    c.check(lib.hdd_modal_job_create(str(deck).encode(), o, job, err), err)
-    job = ffi.gc(job[0], lib.hdd_modal_job_free)
-    cancel = c.cancel_flag()
-    rc = c.interruptible(lambda: lib.hdd_modal_job_run(job, cancel, err), cancel, err)
-    c.check(rc, err)
-    c.write_out(lib.hdd_modal_job_write, job, out, err)
+    job = c.make_run_write("modal", lambda jp, e: lib.hdd_modal_job_create(str(deck).encode(), o, jp, e), out, err)
     r = lib.hdd_modal_job_modes(job)
     m = lib.hdd_modal_job_model(job)
     nm, nn = r.nmodes, r.nnodes

@@ -72,12 +72,7 @@ def rotor(file=None, set=None, text=None, shapes=False, out=None):
     err = c.new_err()
     default = (ffi.cast("char *", lib.hdd_rotordyn_default_name), lib.hdd_rotordyn_default_text())
     sc = c.family_scenario(lib.hdd_rotordyn_keys, lib.hdd_rotordyn_nkeys, file, text, set, err, default=default)
-    job = ffi.new("hdd_rotordyn_job **")
-    c.check(lib.hdd_rotordyn_job_create(sc, job, err), err)
-    job = ffi.gc(job[0], lib.hdd_rotordyn_job_free)
-    cancel = c.cancel_flag()
-    c.check(c.interruptible(lambda: lib.hdd_rotordyn_job_run(job, cancel, err), cancel, err), err)
-    c.write_out(lib.hdd_rotordyn_job_write, job, out, err)
+    job = c.make_run_write("rotordyn", lambda jp, e: lib.hdd_rotordyn_job_create(sc, jp, e), out, err)
 
     camp = lib.hdd_rotordyn_job_campbell(job)
     n = ffi.new("size_t *")

@@ -90,13 +90,9 @@ def servo(file=None, set=None, text=None, models="nominal", threads=0, out=None)
     err = c.new_err()
     base = (b"built-in thesis scenario", lib.hdd_servo_pivot_default_scenario())
     sc = c.scenario(lib.hdd_servo_keys, lib.hdd_servo_nkeys, file, text, set, err, base=base)
-    job = ffi.new("hdd_servo_job **")
     mo = lib.HDD_SERVO_MODELS_ALL if models == "all" else lib.HDD_SERVO_MODELS_NOMINAL
-    c.check(lib.hdd_servo_job_create(sc, mo, job, err), err)
-    job = ffi.gc(job[0], lib.hdd_servo_job_free)
-    cancel = c.cancel_flag()
-    c.check(c.interruptible(lambda: lib.hdd_servo_job_run(job, cancel, int(threads), err), cancel, err), err)
-    c.write_out(lib.hdd_servo_job_write, job, out, err)
+    job = c.make_run_write("servo", lambda jp, e: lib.hdd_servo_job_create(sc, mo, jp, e), out, err,
+                           extra=(int(threads),))
 
     pitch = lib.hdd_servo_job_track_pitch(job)
     pv = ffi.new("hdd_servo_pes_view *")

@@ -11,11 +11,7 @@ def spindle(file=None, set=None, text=None):
     n = ffi.new("size_t *")
     specs = lib.hdd_py_spindle_keys(n)
     sc = c.scenario(specs, n[0], file, text, set, err)
-    job = ffi.new("hdd_spindle_job **")
-    c.check(lib.hdd_spindle_job_create(sc, job, err), err)
-    job = ffi.gc(job[0], lib.hdd_spindle_job_free)
-    cancel = c.cancel_flag()
-    c.check(c.interruptible(lambda: lib.hdd_spindle_job_run(job, cancel, err), cancel, err), err)
+    job = c.make_run_write("spindle", lambda jp, e: lib.hdd_spindle_job_create(sc, jp, e), None, err)
     out = {}
     for name, chain in (("whirl", lib.HDD_ROTOR_WHIRL), ("torsion", lib.HDD_ROTOR_TORSION)):
         md = lib.hdd_spindle_job_modes(job, chain)

@@ -12,16 +12,7 @@ PARTS = ("modes", "map", "orbit", "bifurcation", "vtype")
 
 @ffi.def_extern()
 def hdd_py_stability_progress(ud, done, total):
-    """The C job's progress callback (the calling thread or a worker; cffi takes the GIL)."""
-    st = ffi.from_handle(ud)
-    if st["error"] is not None:
-        return
-    try:
-        if st["fn"](int(done), int(total)) is False:  # returning False stops the run
-            st["cancel"][0] = 1
-    except BaseException as e:  # kept, the run is stopped, raised after it
-        st["error"] = e
-        st["cancel"][0] = 1
+    c.progress_call(ud, done, total)
 
 
 def _modes(job, side):

@@ -11,16 +11,7 @@ from ._core import ffi, lib
 
 @ffi.def_extern()
 def hdd_py_sweep_progress(ud, done, total):
-    """The C job's progress callback: called on a worker thread (cffi takes the GIL)."""
-    st = ffi.from_handle(ud)
-    if st["error"] is not None:
-        return
-    try:
-        if st["fn"](int(done), int(total)) is False:  # returning False stops the sweep
-            st["cancel"][0] = 1
-    except BaseException as e:  # kept, the sweep is stopped, raised after the run
-        st["error"] = e
-        st["cancel"][0] = 1
+    c.progress_call(ud, done, total)
 
 
 def _table(job, owner):

@@ -55,12 +55,9 @@ def update(deck, target, param=(), set=None, text=None, config=None, out=None):
         param = [param]
     keep = [ffi.new("char[]", p.encode()) for p in param]
     specs = ffi.new("char *[]", keep) if keep else ffi.NULL
-    job = ffi.new("hdd_update_job **")
-    c.check(lib.hdd_update_job_create(sc, str(deck).encode(), str(target).encode(), specs, len(keep), job, err), err)
-    job = ffi.gc(job[0], lib.hdd_update_job_free)
-    cancel = c.cancel_flag()
-    c.check(c.interruptible(lambda: lib.hdd_update_job_run(job, cancel, err), cancel, err), err)
-    c.write_out(lib.hdd_update_job_write, job, out, err)
+    deck_c, target_c = str(deck).encode(), str(target).encode()
+    job = c.make_run_write("update", lambda jp, e: lib.hdd_update_job_create(sc, deck_c, target_c, specs, len(keep), jp, e),
+                           out, err)
     r = lib.hdd_update_job_result(job)
     n = ffi.new("size_t *")
     ps = lib.hdd_update_job_params(job, n)

@@ -5,6 +5,7 @@ import json
 import os
 import shutil
 import subprocess
+import threading
 
 import pytest
 
@@ -54,3 +55,19 @@ def read_json(path):
 def g9(x):
     """A number as summary.json's %.9g prints it, read back."""
     return float(f"{x:.9g}")
+
+
+def on_threads(jobs):
+    """Runs the functions `jobs` at once, each on a thread of its own, and returns their
+    results in order (for the tests that the C code releases the GIL and shares nothing)."""
+    out = [None] * len(jobs)
+
+    def run(i):
+        out[i] = jobs[i]()
+
+    ts = [threading.Thread(target=run, args=(i,)) for i in range(len(jobs))]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+    return out

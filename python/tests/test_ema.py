@@ -4,13 +4,12 @@ them, H1 = Gxy / Gxx; modes recovered from FRFs synthesised from known modes; MA
 shapes; parameters of a perturbed deck updated back to the truth), errors with file and line,
 two analyses on two threads."""
 import math
-import threading
 
 import numpy as np
 import pytest
 
 import hddyn
-from conftest import floats, read_csv, src
+from conftest import floats, on_threads, read_csv, src
 
 # a 3-DOF chain (masses 1, 1.5, 0.8 kg; springs 4e4, 3e4, 2e4 N/m; C = 2 M + 1e-4 K) as
 # examples/ema/simulate_impact.py
@@ -230,15 +229,5 @@ def test_two_threads_give_the_serial_answer(synth, random_test):
     jobs = [lambda: hddyn.identify(synth["path"], set={"output.plots": "none"})["freq_hz"],
             lambda: hddyn.frf(random_test["path"], ref="force@1z", set={"output.plots": "none"})["H"][:, 0, 0]]
     serial = [j() for j in jobs]
-    out = [None, None]
-
-    def run(i):
-        out[i] = jobs[i]()
-
-    ts = [threading.Thread(target=run, args=(i,)) for i in range(2)]
-    for t in ts:
-        t.start()
-    for t in ts:
-        t.join()
-    for a, b in zip(out, serial):
+    for a, b in zip(on_threads(jobs), serial):
         np.testing.assert_array_equal(a, b)

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import hddyn
-from conftest import floats, read_csv, read_json, src
+from conftest import floats, on_threads, read_csv, read_json, src
 
 FRISWELL = src("examples", "rotor", "friswell_5_9_1.ini")
 FDB = src("examples", "rotor", "fdb_spindle.ini")
@@ -126,18 +126,9 @@ def test_errors_name_file_and_line(tmp_path):
 def test_two_threads_give_the_serial_answer():
     sets = [{"analysis.modes": 4, "output.plots": "none"}, dict(FDB_SHORT)]
     files = [FRISWELL, FDB]
-    serial = [hddyn.rotor(f, set=s)["campbell"]["wd_hz"] for f, s in zip(files, sets)]
-    out = [None, None]
-
-    def run(i):
-        out[i] = hddyn.rotor(files[i], set=sets[i])["campbell"]["wd_hz"]
-
-    ts = [threading.Thread(target=run, args=(i,)) for i in range(2)]
-    for t in ts:
-        t.start()
-    for t in ts:
-        t.join()
-    for a, b in zip(out, serial):
+    jobs = [lambda i=i: hddyn.rotor(files[i], set=sets[i])["campbell"]["wd_hz"] for i in range(2)]
+    serial = [j() for j in jobs]
+    for a, b in zip(on_threads(jobs), serial):
         np.testing.assert_array_equal(a, b)
 
 
