@@ -202,6 +202,29 @@ def make_run_write(kind, create, out, err, extra=(), lock=None):
     return job
 
 
+def category_labels(metric):
+    """The labels of a category metric (hdd_sweep_metric), in the order of their indices."""
+    return [text(metric.categories[q]) for q in range(metric.ncategories)]
+
+
+def metric_columns(results, model, owner):
+    """The metric columns of sweep results (an hdd_sweep_results and its hdd_sweep_model) as
+    {name: column}: a read-only view of the C table per metric, a category metric as its
+    labels (None where the point failed or has none). Returns (columns, table)."""
+    n, nm = results.npoints, results.nmetrics
+    table = strides_view(results.metrics, (n, nm), (nm, 1), owner)
+    cols = {}
+    for k in range(nm):
+        mt = model.metrics[k]
+        col = table[:, k]
+        if mt.kind == lib.HDD_METRIC_CATEGORY:
+            cats = category_labels(mt)
+            col = np.array([cats[int(v)] if results.status[i] == 0 and v == v else None for i, v in enumerate(col)],
+                           dtype=object)
+        cols[text(mt.name)] = col
+    return cols, table
+
+
 def progress_call(ud, done, total):
     """The body of every C job's progress callback (the extern "Python" functions of the
     modules, called on the calling thread or a worker; cffi takes the GIL): calls the user's

@@ -91,19 +91,12 @@ def _vibration_map(job):
     keys, (x, y) = _axes(plan)
     r, m = res[0], model[0]
     n, nm = r.npoints, r.nmetrics
-    table = c.strides_view(r.metrics, (n, nm), (nm, 1), job)
-    cats = {}
     points = {keys[0]: np.array([lib.hdd_sweep_plan_value(plan, i, 0) for i in range(n)]),
               keys[1]: np.array([lib.hdd_sweep_plan_value(plan, i, 1) for i in range(n)])}
-    for q in range(nm):
-        mt = m.metrics[q]
-        name = c.text(mt.name)
-        col = table[:, q]
-        if mt.kind == lib.HDD_METRIC_CATEGORY:
-            cats = [c.text(mt.categories[j]) for j in range(mt.ncategories)]
-            col = np.array([cats[int(v)] if r.status[i] == 0 and v == v else None for i, v in enumerate(col)],
-                           dtype=object)
-        points[name] = col
+    cols, _ = c.metric_columns(r, m, job)
+    points.update(cols)
+    cats = [c.category_labels(m.metrics[q]) for q in range(nm) if m.metrics[q].kind == lib.HDD_METRIC_CATEGORY]
+    cats = cats[-1] if cats else []
     points["status"] = np.array(["ok" if r.status[i] == 0 else c.text(lib.hdd_strerror(int(r.status[i])))
                                  for i in range(n)], dtype=object)
     index = _grid(plan, tp[0], job)  # the type's index per grid cell, NAN for a failed point

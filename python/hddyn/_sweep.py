@@ -31,16 +31,9 @@ def _table(job, owner):
                 words.append(ffi.string(buf).decode())
             vals = np.array(words, dtype=object)
         out[key] = vals
-    table = c.strides_view(res.metrics, (n, nm), (nm, 1), owner)
+    cols, table = c.metric_columns(res, model, owner)
+    out.update(cols)
     status = np.array([res.status[i] for i in range(n)])
-    for k in range(nm):
-        mt = model.metrics[k]
-        name = c.text(mt.name)
-        col = table[:, k]
-        if mt.kind == lib.HDD_METRIC_CATEGORY:
-            cats = [c.text(mt.categories[q]) for q in range(mt.ncategories)]
-            col = np.array([cats[int(v)] if s == 0 and v == v else None for v, s in zip(col, status)], dtype=object)
-        out[name] = col
     out["status"] = np.array(["ok" if s == 0 else c.text(lib.hdd_strerror(int(s))) for s in status], dtype=object)
     return out, table, status
 
