@@ -1,9 +1,6 @@
 # actuator_bad_input.sh: bad scenarios and options exit 2, name file:line, write nothing.
 source "$(dirname "$0")/lib/common.bash"
-bad() { # name, needle, ini text
-  printf '%b' "$3" > "$T/bad.ini"
-  expect_bad "$1" "$2" -- "$HDDYN" actuator "$T/bad.ini" --out "$T/out_bad"
-}
+bad() { expect_bad_text "$1" "$2" "$3" "$T/bad.ini" -- "$HDDYN" actuator "$T/bad.ini" --out "$T/out_bad"; } # name, needle, ini text
 bad "two forms of k" "bad.ini:3: [bearing] Omega1 conflicts with k" "[bearing]\nk = 1e7\nOmega1 = 100\n"
 bad "three forms of damping" "bad.ini:3: [bearing] eta1 conflicts with zeta" "[bearing]\nzeta = 0.1\neta1 = 3\n"
 bad "two forms of clearance" "bad.ini:3: [bearing] r conflicts with R" "[bearing]\nR = 1e-3\nr = 1e-9\n"

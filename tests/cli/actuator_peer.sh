@@ -3,8 +3,7 @@
 # field from the nondimensional equations): Y_p and E_h within 1e-9 over 10 revolutions at
 # R = 1e-2 (issue 3's target). Skips when Debian's python3 lacks numpy/scipy.
 source "$(dirname "$0")/lib/common.bash"
-PY=/usr/bin/python3
-$PY -c "import numpy, scipy" 2>/dev/null || { echo "skip: no numpy/scipy"; exit 77; }
+need_numpy scipy
 "$HDDYN" actuator --out "$T/o" --quiet --set output.plots=false || fail "run"
 $PY "$SRC/bench/actuator_peer.py" "$T/o/summary.json" "$T/peer.csv" > "$T/peer.out" || fail "peer"
 d=$($PY -c "

@@ -3,8 +3,7 @@
 # thesis arm against test-like modes taken from it (a subset of DOFs, one sensor mounted the other
 # way round, 2% noise): every FE mode pairs with its own. Bad inputs exit 2. Skips without numpy.
 source "$(dirname "$0")/lib/common.bash"
-PY=/usr/bin/python3
-$PY -c "import numpy" 2>/dev/null || { echo "skip: no numpy for $PY"; exit 77; }
+need_numpy
 "$HDDYN" modal "$SRC/examples/thesis/arm.inp" --plots 0 --out "$T/fe" --quiet || fail "modal"
 $PY - "$T" <<'PYEOF' || { fail "could not make the mode sets"; finish; }
 import sys, numpy as np

@@ -7,8 +7,7 @@
 # A sensor farther than correlate.max_distance from every node, a sensor without coordinates and
 # a missing coordinate table exit 2 naming the file. Skips without numpy.
 source "$(dirname "$0")/lib/common.bash"
-PY=/usr/bin/python3
-$PY -c "import numpy" 2>/dev/null || { echo "skip: no numpy for $PY"; exit 77; }
+need_numpy
 "$HDDYN" modal "$SRC/examples/thesis/arm.inp" --plots 0 --out "$T/fe" --quiet || fail "modal"
 $PY - "$T" <<'PYEOF' || { fail "could not make the mode sets"; finish; }
 import sys, numpy as np

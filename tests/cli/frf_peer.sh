@@ -4,8 +4,7 @@
 # coherence from scipy's spectra; and the same FRFs from the data written as UFF 58 time
 # records (ASCII, as the standard lays them out) instead of CSV. Skips without numpy/scipy.
 source "$(dirname "$0")/lib/common.bash"
-PY=/usr/bin/python3
-$PY -c "import numpy, scipy.signal" 2>/dev/null || { echo "skip: no numpy/scipy for $PY"; exit 77; }
+need_numpy scipy.signal
 $PY - "$T" <<'PYEOF' || { fail "could not generate the data"; finish; }
 import sys, numpy as np, scipy.signal as ss
 T = sys.argv[1]

@@ -5,8 +5,7 @@
 # ratios within 5% of the system's eigenvalues, MAC > 0.99 and mass-normalised shapes within 2%
 # of its modes (after removing the phase that the sampling's half-sample lag puts on the residues). Then identify's bad inputs (exit 2, nothing written). Skips without numpy/scipy.
 source "$(dirname "$0")/lib/common.bash"
-PY=/usr/bin/python3
-$PY -c "import numpy, scipy.signal" 2>/dev/null || { echo "skip: no numpy/scipy for $PY"; exit 77; }
+need_numpy scipy.signal
 $PY - "$T" <<'PYEOF' || { fail "could not simulate the test"; finish; }
 import sys, json, numpy as np, scipy.signal as ss, scipy.linalg as sl
 T = sys.argv[1]

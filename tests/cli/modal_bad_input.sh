@@ -5,10 +5,7 @@ ELEMS='*ELEMENT, TYPE=B31, ELSET=B\n1, 1, 2\n2, 2, 3\n'
 MAT='*MATERIAL, NAME=AL\n*ELASTIC\n7e10, 0.3\n*DENSITY\n2700\n'
 SEC='*BEAM SECTION, ELSET=B, MATERIAL=AL, SECTION=RECT\n0.01, 0.02\n'
 BC='*BOUNDARY\n1, 1, 6\n'
-bad() { # name, needle, deck text
-  printf '%b' "$3" > "$T/bad.inp"
-  expect_bad "$1" "$2" -- "$HDDYN" modal "$T/bad.inp" --out "$T/out_bad"
-}
+bad() { expect_bad_text "$1" "$2" "$3" "$T/bad.inp" -- "$HDDYN" modal "$T/bad.inp" --out "$T/out_bad"; } # name, needle, deck text
 "$HDDYN" help | grep -q "modal" && ok "help lists modal" || fail "help lacks modal"
 "$HDDYN" help modal | grep -q -- "--dofs LIST" && ok "help modal" || fail "help modal"
 printf '%b' "$NODES$ELEMS$MAT$SEC$BC" > "$T/good.inp"
@@ -28,8 +25,7 @@ bad "absurd node id" "bad.inp:2: node id 1000000000000 is out of range" "*NODE\n
 bad "unknown keyword" "bad.inp:17: unknown keyword *STATIC" "$NODES$ELEMS$MAT$SEC$BC*STATIC\n"
 bad "missing include" "bad.inp:17: *INCLUDE: cannot open" "$NODES$ELEMS$MAT$SEC$BC*INCLUDE, INPUT=nothere.inp\n"
 bad "empty deck" "the model has no nodes" ""
-expect_bad "missing deck" "nofile.inp: cannot open" -- "$HDDYN" modal "$T/nofile.inp" --out "$T/out_bad"
-expect_bad "directory as deck" "read error" -- "$HDDYN" modal "$T" --out "$T/out_bad"
+expect_bad_paths modal inp
 expect_bad "no deck" "no deck given" -- "$HDDYN" modal --out "$T/out_bad"
 expect_bad "--modes 0" "--modes wants an integer" -- "$HDDYN" modal "$T/good.inp" --modes 0 --out "$T/out_bad"
 expect_bad "--modes junk" "--modes wants an integer" -- "$HDDYN" modal "$T/good.inp" --modes 3x --out "$T/out_bad"

@@ -10,13 +10,7 @@
 # tests/unit/test_fe_frf.c.) Bad --frf options exit 2 and write nothing. Under valgrind the band
 # identify computes orders up to 16 instead of 30.
 source "$(dirname "$0")/lib/common.bash"
-python3 - "$SRC/examples/modal/cantilever_b31.inp" "$T" <<'PY'
-import sys
-s = open(sys.argv[1]).read()
-s = s.replace("*MATERIAL, NAME=STEEL", "*ELEMENT, TYPE=MASS, ELSET=TIP\n100, 21\n*MASS, ELSET=TIP\n0.5\n*MATERIAL, NAME=STEEL")
-open(sys.argv[2] + "/true.inp", "w").write(s)
-open(sys.argv[2] + "/wrong.inp", "w").write(s.replace("2.1E11, 0.3", "2.5E11, 0.3").replace("TIP\n0.5", "TIP\n0.35"))
-PY
+tip_mass_decks "$T"
 lines=3000 omax=30
 memcheck && omax=16
 "$HDDYN" modal "$T/true.inp" --plots 0 --frf 21z,13y --frf-out 5z,9z,13z,17z,21z,5y,9y,13y,17y,21y --damping 0.01 \

@@ -246,10 +246,7 @@ fi
 
 # bad input
 base='[rotor]\nnodes_z = 0, 0.5, 1\nouter_diameter = 0.05\n[bearing.a]\nnode = 0\nkxx = 1e6\nkyy = 1e6\n[bearing.b]\nnode = 2\nkxx = 1e6\nkyy = 1e6\n[analysis]\nspeed_range_rpm = 0, 3000, 4\n'
-bad() { # name, needle, ini text
-  printf '%b' "$3" > "$T/bad.ini"
-  expect_bad "$1" "$2" -- "$HDDYN" rotor "$T/bad.ini" --out "$T/out_bad"
-}
+bad() { expect_bad_text "$1" "$2" "$3" "$T/bad.ini" -- "$HDDYN" rotor "$T/bad.ini" --out "$T/out_bad"; } # name, needle, ini text
 bad "disk on a missing node" "bad.ini:15: [disk.d] node: node 7 does not exist: the rotor has nodes 0..2" \
   "$base[disk.d]\nnode = 7\nmass = 1\n"
 bad "unknown disk key" "bad.ini:16: unknown key 'massa' in [disk.d]" "$base[disk.d]\nnode = 1\nmassa = 1\n"

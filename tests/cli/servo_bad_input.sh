@@ -3,10 +3,7 @@
 source "$(dirname "$0")/lib/common.bash"
 PLANT="[plant]\nfreq_hz = 90, 4100\nzeta = 0.5, 0.02\ngain = 1, -1\n"
 PID="[tf1]\nrate = slow\nnum = 0.043243243243243246, -0.08525525525525525, 0.042042042042042045\nden = 1, -1, 0\n"
-bad() { # name, needle, ini text
-  printf '%b' "$3" > "$T/bad.ini"
-  expect_bad "$1" "$2" -- "$HDDYN" servo "$T/bad.ini" --out "$T/out_bad" --set servo.revolutions=5
-}
+bad() { expect_bad_text "$1" "$2" "$3" "$T/bad.ini" -- "$HDDYN" servo "$T/bad.ini" --out "$T/out_bad" --set servo.revolutions=5; } # name, needle, ini text
 bad "missing column" "bad.ini:2: [plant] freq_hz: the modal table has no column gain" \
   "[plant]\nfreq_hz = 90, 4100\nzeta = 0.5, 0.02\n$PID"
 bad "column lengths" "bad.ini:4: [plant] gain: the modal table's columns differ in length" \

@@ -46,10 +46,7 @@ print('largest relative difference of the budget figures %.2g' % d)
 assert d < 1e-9, d
 PYEOF
 
-bad() { # name, needle, ini text
-  printf '%b' "$3" > "$T/bad.ini"
-  expect_bad "$1" "$2" -- "$HDDYN" servo "$T/bad.ini" --out "$T/out_bad"
-}
+bad() { expect_bad_text "$1" "$2" "$3" "$T/bad.ini" -- "$HDDYN" servo "$T/bad.ini" --out "$T/out_bad"; } # name, needle, ini text
 printf 'num,den\n0.1,1\nx,-0.5\n' > "$T/badnum.csv"
 bad "tf csv bad number" "badnum.csv:3: 'x' is not a finite number" "$PLANT[tf1]\nrate = slow\ncsv = badnum.csv\n"
 printf 'num,den\n0.1,1\n,-0.5\n0.2,\n' > "$T/gap.csv"

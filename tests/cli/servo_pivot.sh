@@ -165,10 +165,7 @@ grep -q "predicted from the disturbance spectra: 0 (no random disturbance" "$T/p
   && ok "with sensor noise on: nrpe_origin random, a prediction > 0" || fail "noise run origin: $(json_get "$T/pn/summary.json" "j['pes_case']")"
 
 # 4. bad [pivot] input
-bad() { # name, needle, ini text
-  printf '%b' "$3" > "$T/bad.ini"
-  expect_bad "$1" "$2" -- "$HDDYN" servo "$T/bad.ini" --out "$T/out_bad" --set servo.revolutions=5
-}
+bad() { expect_bad_text "$1" "$2" "$3" "$T/bad.ini" -- "$HDDYN" servo "$T/bad.ini" --out "$T/out_bad" --set servo.revolutions=5; } # name, needle, ini text
 PIV="[servo]\nunit = m\n[plant]\nkind = pivot\ndelay_s = 0\n"
 PD="[pd]\nrate = slow\nk1 = 177e3\nk2 = 141\n"
 bad "rigid key on the FE arm" "bad.ini:7: [pivot] M: pivot.M applies to arm = rigid only" "$PIV[pivot]\nM = 0.4\n$PD"

@@ -1,9 +1,6 @@
 # spindle_bad_input.sh: bad scenarios exit 2 with file:line and write nothing.
 source "$(dirname "$0")/lib/common.bash"
-bad() { # name, needle, ini text
-  printf '%b' "$3" > "$T/bad.ini"
-  expect_bad "$1" "$2" -- "$HDDYN" spindle "$T/bad.ini" --out "$T/out_bad"
-}
+bad() { expect_bad_text "$1" "$2" "$3" "$T/bad.ini" -- "$HDDYN" spindle "$T/bad.ini" --out "$T/out_bad"; } # name, needle, ini text
 bad "negative mass" "bad.ini:4: [stations] mass: item 2" "[spindle]\nmodel = stations\n[stations]\nmass = 1, -1\n"
 bad "zero mass" "out of range" "[spindle]\nn = 2\n[stations]\nmass = 1, 0\ninertia = 1,1\nk_whirl = 1,1\nk_torsion = 1,1\n"
 bad "wrong array length" "bad.ini:4: [stations] inertia: has 3 values; the model has 2 stations" \
@@ -23,8 +20,7 @@ bad "too many stations" "out of range" "[spindle]\nn = 100000\n"
 bad "absurd response size" "exceeds the limit" "[spindle]\nn = 4000\n[response]\npoints = 100000\n"
 bad "bad enum" "not one of png|svg|both|none" "[output]\nplots = gif\n"
 bad "syntax" "bad.ini:2: syntax error" "[spindle]\nthis line has no equals sign\n"
-expect_bad "missing file" "nofile.ini: cannot open" -- "$HDDYN" spindle "$T/nofile.ini" --out "$T/out_bad"
-expect_bad "directory as file" "read error" -- "$HDDYN" spindle "$T" --out "$T/out_bad"
+expect_bad_paths spindle ini
 expect_bad "bad --set" "--set spindle.rpm: 'fast' is not a finite number" -- "$HDDYN" spindle --set spindle.rpm=fast --out "$T/out_bad"
 expect_bad "--set unknown" "--set spindle.speed: unknown key" -- "$HDDYN" spindle --set spindle.speed=1 --out "$T/out_bad"
 touch "$T/afile"

@@ -11,13 +11,7 @@
 # (memcheck) only the Levenberg-Marquardt run against the shapes is made (the unit test covers
 # BOBYQA and frequency-only targets there too).
 source "$(dirname "$0")/lib/common.bash"
-python3 - "$SRC/examples/modal/cantilever_b31.inp" "$T" <<'PY'
-import sys
-s = open(sys.argv[1]).read()
-s = s.replace("*MATERIAL, NAME=STEEL", "*ELEMENT, TYPE=MASS, ELSET=TIP\n100, 21\n*MASS, ELSET=TIP\n0.5\n*MATERIAL, NAME=STEEL")
-open(sys.argv[2] + "/true.inp", "w").write(s)
-open(sys.argv[2] + "/wrong.inp", "w").write(s.replace("2.1E11, 0.3", "2.5E11, 0.3").replace("TIP\n0.5", "TIP\n0.35"))
-PY
+tip_mass_decks "$T"
 "$HDDYN" modal "$T/true.inp" --plots 0 --out "$T/truth" --quiet || fail "modal of the true deck"
 # the first four frequencies only: mode,freq_hz
 awk -F, 'NR == 1 {print "mode,freq_hz"} NR > 1 && NR <= 5 {print $1 "," $2}' "$T/truth/frequencies.csv" > "$T/freqs.csv"

@@ -60,3 +60,46 @@ PYEOF
 
 # json_get FILE EXPR: evaluates a python expression on the parsed JSON `j`.
 json_get() { python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print($2)" "$1"; }
+
+# expect_bad_text NAME NEEDLE TEXT FILE -- command...: writes TEXT (printf %b escapes) to FILE,
+# then expect_bad NAME NEEDLE -- command... (the command names FILE). Each *_bad_input test's
+# bad() is this with its command: bad() { expect_bad_text "$1" "$2" "$3" "$T/bad.ini" -- "$HDDYN" CMD "$T/bad.ini" ...; }
+expect_bad_text() {
+  local name=$1 needle=$2 text=$3 file=$4
+  shift 4
+  [ "$1" = "--" ] && shift
+  printf '%b' "$text" > "$file"
+  expect_bad "$name" "$needle" -- "$@"
+}
+
+# expect_bad_paths CMD EXT [ARGS...]: a missing input file and a directory given as the file
+# exit 2 with "cannot open" and "read error" (the one file reader's messages), writing nothing.
+expect_bad_paths() {
+  local cmd=$1 ext=$2
+  shift 2
+  expect_bad "missing file" "nofile.$ext: cannot open" -- "$HDDYN" "$cmd" "$T/nofile.$ext" "$@" --out "$T/out_bad"
+  expect_bad "directory as file" "read error" -- "$HDDYN" "$cmd" "$T" "$@" --out "$T/out_bad"
+}
+
+# need_numpy [MODULE...]: sets PY to Debian's python3 and exits 77 (skip) when it lacks numpy
+# or one of the further modules named ("scipy.signal").
+need_numpy() {
+  PY=/usr/bin/python3
+  local m
+  for m in numpy "$@"; do
+    $PY -c "import $m" 2>/dev/null || { echo "skip: no $m for $PY"; exit 77; }
+  done
+}
+
+# tip_mass_decks DIR: DIR/true.inp, the cantilever example with a 0.5 kg tip mass, and
+# DIR/wrong.inp, the same with E 19% high (2.5e11) and the tip mass 30% low (0.35 kg): the
+# "test article" and the model to be updated of the modal -> identify -> update chain.
+tip_mass_decks() {
+  python3 - "$SRC/examples/modal/cantilever_b31.inp" "$1" <<'PY'
+import sys
+s = open(sys.argv[1]).read()
+s = s.replace("*MATERIAL, NAME=STEEL", "*ELEMENT, TYPE=MASS, ELSET=TIP\n100, 21\n*MASS, ELSET=TIP\n0.5\n*MATERIAL, NAME=STEEL")
+open(sys.argv[2] + "/true.inp", "w").write(s)
+open(sys.argv[2] + "/wrong.inp", "w").write(s.replace("2.1E11, 0.3", "2.5E11, 0.3").replace("TIP\n0.5", "TIP\n0.35"))
+PY
+}
