@@ -8,6 +8,12 @@
  * LDL^T when K - sigma M is not positive definite, i.e. a shift inside the spectrum).
  * Eigenvectors come back M-orthonormal (X^T M X = I).
  *
+ * Memory: the solvers' workspaces come from err's allocator (hdd_error_allocator), except
+ * CHOLMOD's (the shifted matrix, its factor and solve workspace), which has only a
+ * process-wide allocator table: SuiteSparse_config is pointed once at the library's default
+ * allocator (unless the host set functions of its own there), so that memory never comes
+ * from the context's allocator.
+ *
  * Beside them, the eigenvalues of a small real general matrix (hdd_eig_values, LAPACK dgeev):
  * the one wrapper the regime, Floquet and plant analyses share. */
 #ifndef HDDYN_EIG_H

@@ -207,9 +207,12 @@ typedef struct hdd_fe_model {
     size_t nbcs;
     hdd_fe_frequency frequency;
     hdd_fe_model_store *store; /* opaque bookkeeping of model.c; use the functions below */
+    hdd_allocator alloc;       /* the allocator its arrays came from: err's of hdd_fe_model_create,
+                                  also for what later adds grow (set by the library; read-only) */
 } hdd_fe_model;
 
-/* Creates an empty model in *out. HDD_ENOMEM. */
+/* Creates an empty model in *out, whose memory (and that of every later add) comes from
+ * err's allocator. HDD_ENOMEM. */
 int hdd_fe_model_create(hdd_fe_model **out, hdd_error *err);
 /* Frees the model and everything in it; accepts NULL. */
 void hdd_fe_model_free(hdd_fe_model *m);
@@ -347,6 +350,7 @@ typedef struct hdd_fe_modes {
     size_t nmodes_finite;    /* free DOFs that carry mass, the rank bound of M: no more finite
                                 modes exist. When nmodes_requested exceeds it only these are
                                 computed (hdd_fe_modes_limited), which callers must report */
+    hdd_allocator alloc;     /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_fe_modes;
 
 /* 1 when fewer modes were computed than requested because the model has no more finite
@@ -354,8 +358,9 @@ typedef struct hdd_fe_modes {
  * fewer modes is the window's result, not a limit). */
 int hdd_fe_modes_limited(const hdd_fe_modes *r);
 
-/* Validates, assembles and solves. *out receives a new result (free with
- * hdd_fe_modes_free). Codes: HDD_EPARSE (validation, with file:line), HDD_EINVAL (bad
+/* Validates, assembles and solves. *out receives a new result from err's allocator (free with
+ * hdd_fe_modes_free), which also gives the call's temporaries (the sparse solver's CHOLMOD
+ * factor excepted: eig.h). Codes: HDD_EPARSE (validation, with file:line), HDD_EINVAL (bad
  * options), HDD_ESINGULAR (factorisation failed), HDD_ENOCONV, HDD_ELAPACK, HDD_ESOLVER,
  * HDD_ENUMERIC, HDD_EINTR, HDD_ENOMEM. No free DOF left is HDD_EINVAL. */
 int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt, hdd_fe_modes **out, hdd_error *err);
@@ -380,10 +385,12 @@ typedef struct hdd_fe_system {
     unsigned dof_mask;
     hdd_fe_csc K, M;         /* free equations only */
     hdd_fe_csc K_all, M_all; /* all 6*nnodes DOFs, before constraints */
+    hdd_allocator alloc;     /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_fe_system;
 
 /* Validates the model and assembles K and M (both the full 6-DOF-per-node matrices and
- * the constrained, restricted ones). dof_mask 0 means HDD_FE_DOF_ALL. */
+ * the constrained, restricted ones) into a new system from err's allocator. dof_mask 0 means
+ * HDD_FE_DOF_ALL. */
 int hdd_fe_assemble(const hdd_fe_model *m, unsigned dof_mask, hdd_fe_system **out, hdd_error *err);
 void hdd_fe_system_free(hdd_fe_system *s);
 /* y = A x for a symmetric upper-stored CSC matrix. */

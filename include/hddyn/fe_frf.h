@@ -36,12 +36,12 @@ typedef struct hdd_fe_frf_options {
 /* Defaults: no DOFs, zeta NULL (0.01 is used), fmin 0, fmax 0 (automatic), nlines 2000. */
 void hdd_fe_frf_options_default(hdd_fe_frf_options *o);
 
-/* Parses a comma-separated list of DOF labels ("11y,9y,18-y") into *dofs (hdd_malloc'ed, the
- * caller frees with hdd_free). HDD_EUSAGE naming the label that is not one, or an empty list. */
+/* Parses a comma-separated list of DOF labels ("11y,9y,18-y") into *dofs (from err's allocator:
+ * the caller frees it with hdd_mem_free(hdd_error_allocator(err), *dofs)). HDD_EUSAGE naming the label that is not one, or an empty list. */
 int hdd_fe_frf_dofs_parse(const char *list, hdd_dof **dofs, size_t *n, hdd_error *err);
 
 /* The FRF set (nout responses x nin references, DOF labels as names, coherence 1) of the modes r
- * of model m. Errors: HDD_EPARSE when a DOF names a node the model lacks, or one that moves in no
+ * of model m, a new set from err's allocator (as the call's temporaries). Errors: HDD_EPARSE when a DOF names a node the model lacks, or one that moves in no
  * computed mode (constrained, or removed by the DOF mask); HDD_EINVAL for options out of range
  * (no DOFs, zeta outside [0, 1), nlines 0 or over 10^7, an empty band); HDD_ENOMEM. */
 int hdd_fe_frf_synthesise(const hdd_fe_model *m, const hdd_fe_modes *r, const hdd_fe_frf_options *o, hdd_frf_set **out,

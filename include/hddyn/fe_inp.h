@@ -29,12 +29,13 @@ typedef struct hdd_fe_inp_notes {
     char *text[HDD_FE_INP_NOTES_MAX];
     size_t n;
     size_t dropped;
+    hdd_allocator alloc; /* the allocator its texts came from (set by the library; read-only) */
 } hdd_fe_inp_notes;
 
 /* Reads the deck at path (and everything it includes), builds a model and validates it
- * (hdd_fe_model_validate). *out receives the model (the caller frees it with
- * hdd_fe_model_free); notes may be NULL, else it is filled (free with
- * hdd_fe_inp_notes_free). Codes: HDD_EPARSE for every fault of the deck (syntax, unknown
+ * (hdd_fe_model_validate). *out receives the model, from err's allocator as the reading's
+ * temporaries (the caller frees it with hdd_fe_model_free); notes may be NULL, else it is
+ * filled, its texts from err's allocator too (free with hdd_fe_inp_notes_free). Codes: HDD_EPARSE for every fault of the deck (syntax, unknown
  * keyword or parameter, malformed number, id out of range, duplicate id, missing node /
  * material / section / set / include, non-positive thickness, area, density, length...)
  * with file:line in err; HDD_ELIMIT for too many items; HDD_ENOMEM. On failure *out is NULL. */

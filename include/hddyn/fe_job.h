@@ -59,7 +59,10 @@ typedef struct hdd_modal_job hdd_modal_job;
 /* Checks the options (in the order of the fields' groups: the FRF options first, then modes,
  * plots, maxiter, dofs, units, solver; HDD_EUSAGE or HDD_EINVAL naming the option), then reads
  * and validates the deck at `deck` (HDD_EPARSE with file:line, HDD_ELIMIT, HDD_EIO). Nothing is
- * solved yet. o may be NULL (all defaults); its texts and deck are read here, not kept. */
+ * solved yet. o may be NULL (all defaults); its texts and deck are read here, not kept. The job
+ * and everything it holds, the results of later runs included, come from err's allocator and
+ * are freed through it by hdd_modal_job_free; a run's and a write's temporaries come from the
+ * allocator of the context each is given. */
 int hdd_modal_job_create(const char *deck, const hdd_modal_job_opts *o, hdd_modal_job **out, hdd_error *err);
 /* What the deck reader remarked about a deck it read ("arm.inp:40: *NODE FILE (an output
  * request) ignored: ..."), then, after a run, what the user should know of the result ("6 plots

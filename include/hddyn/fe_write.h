@@ -5,7 +5,9 @@
  * The FILE-level writers take an open stream and write one file; hdd_fe_write_results()
  * writes the whole set through an hdd_outset, so that nothing is half-written. Results with
  * a non-finite number are refused (HDD_ENUMERIC) rather than printed. The writers read the
- * model's plain arrays only (nodes, elems, heading), never its private index. */
+ * model's plain arrays only (nodes, elems, heading), never its private index. Their
+ * temporaries come from err's allocator and are freed before they return (PLplot's and
+ * jansson's own memory excepted: those libraries have process-wide allocators). */
 #ifndef HDDYN_FE_WRITE_H
 #define HDDYN_FE_WRITE_H
 

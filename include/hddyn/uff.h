@@ -64,6 +64,8 @@ typedef struct hdd_uff58 {
     /* form on file */
     int binary;     /* 1 for 58b */
     int big_endian; /* 58b: 1 byte order 2 (MSB first) */
+    hdd_allocator alloc; /* the allocator x, re, im (and a record made by hdd_uff58_create) came
+                            from (set by the library; read-only) */
 } hdd_uff58;
 
 typedef struct hdd_uff_file {
@@ -71,9 +73,11 @@ typedef struct hdd_uff_file {
     hdd_uff58 *rec; /* the dataset 58 records, in file order */
     long *line;     /* line of each record's "-1" delimiter */
     size_t *record; /* position of each among all datasets of the file (from 1) */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_uff_file;
 
-/* Reads every dataset 58 record of path. Returns 0, HDD_EPARSE (message names path, record and
+/* Reads every dataset 58 record of path into a new file from err's allocator (as the read's
+ * temporaries). Returns 0, HDD_EPARSE (message names path, record and
  * line), HDD_EIO, HDD_ENOMEM, HDD_ELIMIT (over 2^31 values in a record). */
 int hdd_uff_read(const char *path, hdd_uff_file **out, hdd_error *err);
 /* The same from memory; name is used in messages. */
@@ -82,7 +86,7 @@ void hdd_uff_file_free(hdd_uff_file *f);
 /* 1 when the first non-blank line of buf is a UFF delimiter "-1". */
 int hdd_uff_sniff(const char *buf, size_t len);
 
-/* Makes a record to write (*out, freed with hdd_uff58_free): blank text fields ("NONE" entity
+/* Makes a record to write (*out from err's allocator, as its arrays; freed with hdd_uff58_free): blank text fields ("NONE" entity
  * names as other tools write), zero numbers, an even abscissa (set r->xmin, r->dx; or clear
  * r->even and fill r->x), ordinate type ord_type (HDD_UFF_REAL_SINGLE .. HDD_UFF_COMPLEX_DOUBLE)
  * and its n values zeroed: r->x and r->re of n, r->im of n for a complex type (NULL otherwise),

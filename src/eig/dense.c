@@ -17,9 +17,10 @@ int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double 
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "dense eigensolver: bad sizes (n %zu, nev %zu)", n, nev);
     int rc = HDD_OK;
     lapack_int N = (lapack_int)n, il = (lapack_int)(n - nev + 1), iu = (lapack_int)n, mfound = 0, info = 0, lwork = -1;
-    double *A = hdd_malloc(n * n * sizeof *A), *B = hdd_malloc(n * n * sizeof *B);
-    double *W = hdd_malloc(n * sizeof *W), *Z = hdd_malloc(n * nev * sizeof *Z), *work = NULL;
-    lapack_int *iwork = hdd_malloc(5 * n * sizeof *iwork), *ifail = hdd_malloc(n * sizeof *ifail);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    double *A = hdd_mem_malloc(a, n * n * sizeof *A), *B = hdd_mem_malloc(a, n * n * sizeof *B);
+    double *W = hdd_mem_malloc(a, n * sizeof *W), *Z = hdd_mem_malloc(a, n * nev * sizeof *Z), *work = NULL;
+    lapack_int *iwork = hdd_mem_malloc(a, 5 * n * sizeof *iwork), *ifail = hdd_mem_malloc(a, n * sizeof *ifail);
     if (!A || !B || !W || !Z || !iwork || !ifail) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dense eigensolver: out of memory (n = %zu)", n);
         goto done;
@@ -29,13 +30,13 @@ int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double 
             A[j * n + i] = M[j * ld + i];
             B[j * n + i] = K[j * ld + i] - sigma * M[j * ld + i];
         }
-    /* the _work interface: the workspace is ours (hdd_malloc), LAPACKE allocates nothing */
+    /* the _work interface: the workspace is ours (the context's allocator), LAPACKE allocates nothing */
     double vl = 0, vu = 0, abstol = 2 * LAPACKE_dlamch('S'), wq = 0;
     info = LAPACKE_dsygvx_work(LAPACK_COL_MAJOR, 1, 'V', 'I', 'U', N, A, N, B, N, vl, vu, il, iu, abstol, &mfound, W,
                                Z, N, &wq, lwork, iwork, ifail);
     lwork = (lapack_int)wq;
     if (lwork < 8 * N) lwork = 8 * N;
-    work = hdd_malloc((size_t)lwork * sizeof *work);
+    work = hdd_mem_malloc(a, (size_t)lwork * sizeof *work);
     if (!work) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dense eigensolver: out of memory");
         goto done;
@@ -68,12 +69,12 @@ int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double 
             X[k * ldx + i] = Z[src * n + i] * sc;
     }
 done:
-    hdd_free(A);
-    hdd_free(B);
-    hdd_free(W);
-    hdd_free(Z);
-    hdd_free(work);
-    hdd_free(iwork);
-    hdd_free(ifail);
+    hdd_mem_free(a, A);
+    hdd_mem_free(a, B);
+    hdd_mem_free(a, W);
+    hdd_mem_free(a, Z);
+    hdd_mem_free(a, work);
+    hdd_mem_free(a, iwork);
+    hdd_mem_free(a, ifail);
     return rc;
 }

@@ -3,10 +3,15 @@
  * and Yang, ARPACK Users' Guide, 1998, sec. 3.2.5), with the solves done by a CHOLMOD
  * factorisation of K - sigma M (Chen, Davis, Hager, Rajamanickam, ACM TOMS 35, 2008).
  * All memory, including CHOLMOD's solve workspace (cholmod_l_solve2), is allocated before
- * the Lanczos iteration. CHOLMOD allocates through the library's allocator hook (core.h):
- * SuiteSparse_config, CHOLMOD's process-wide allocator table, is pointed at hdd_malloc and
- * friends once (pthread_once), so the factor also gets the hook's huge-page advice, unless
- * the host program has installed functions of its own there (docs/api.md). */
+ * the Lanczos iteration. The Lanczos basis, ARPACK's work arrays, the ordering and the
+ * compressed mass come from the call context's allocator (hdd_error_allocator(err)).
+ * CHOLMOD has no allocator per call, only a process-wide table (SuiteSparse_config): it is
+ * pointed once (pthread_once) at malloc-compatible wrappers of the library's DEFAULT
+ * allocator (hdd_mem_malloc(NULL, n), ...), so that the factor keeps the default's huge-page
+ * advice, unless the host program has installed functions of its own there. CHOLMOD's
+ * memory (the shifted matrix, the factor, its solve workspace) therefore always comes from
+ * the default allocator (or the host's SuiteSparse table), never from the context's
+ * (docs/api.md, "Process-wide state"). */
 #include "hddyn/eig.h"
 
 #include <arpack/arpack.h>
@@ -26,17 +31,36 @@ void hdd_eig_sparse_opts_default(hdd_eig_sparse_opts *o)
     o->omp_dynamic = 1;
 }
 
+/* SuiteSparse_config's signatures over the library's default allocator (an all-zero table):
+ * the C library's functions with huge-page advice for large blocks (core.h). */
+static void *ss_malloc(size_t size)
+{
+    return hdd_mem_malloc(NULL, size);
+}
+static void *ss_calloc(size_t n, size_t size)
+{
+    return hdd_mem_calloc(NULL, n, size);
+}
+static void *ss_realloc(void *p, size_t size)
+{
+    return hdd_mem_realloc(NULL, p, size);
+}
+static void ss_free(void *p)
+{
+    hdd_mem_free(NULL, p);
+}
+
 /* Only a table that still holds the C library's functions (SuiteSparse's defaults) is
- * pointed at the hook: a host that configured SuiteSparse itself keeps its choice. */
+ * pointed at the wrappers: a host that configured SuiteSparse itself keeps its choice. */
 static void route_suitesparse_allocator(void)
 {
     if (SuiteSparse_config.malloc_func != malloc || SuiteSparse_config.calloc_func != calloc ||
         SuiteSparse_config.realloc_func != realloc || SuiteSparse_config.free_func != free)
         return;
-    SuiteSparse_config.malloc_func = hdd_malloc;
-    SuiteSparse_config.calloc_func = hdd_calloc;
-    SuiteSparse_config.realloc_func = hdd_realloc;
-    SuiteSparse_config.free_func = hdd_free;
+    SuiteSparse_config.malloc_func = ss_malloc;
+    SuiteSparse_config.calloc_func = ss_calloc;
+    SuiteSparse_config.realloc_func = ss_realloc;
+    SuiteSparse_config.free_func = ss_free;
 }
 
 /* cholmod_l_solve2 with a simplicial factor (CHOLMOD 3, real, one right-hand side) allocates
@@ -113,15 +137,16 @@ void hdd_eig_symv(size_t n, const size_t *colptr, const size_t *rowind, const do
  * dissection (NESDIS) then order the graph of the groups, which is block-size^2 times
  * smaller; CHOLMOD keeps the best of the three by its symbolic analysis, and the groups
  * are expanded back to their columns in order. Any grouping gives a valid permutation (a
- * wrong one could only cost fill). Returns an n-permutation (hdd_malloc) or NULL, in which
+ * wrong one could only cost fill). Returns an n-permutation (from al) or NULL, in which
  * case CHOLMOD orders A itself. */
-static SuiteSparse_long *block_ordering(cholmod_sparse *A, cholmod_common *c, size_t *ngroups)
+static SuiteSparse_long *block_ordering(const hdd_allocator *al, cholmod_sparse *A, cholmod_common *c,
+                                        size_t *ngroups)
 {
     size_t n = A->nrow;
     const SuiteSparse_long *Ap = A->p, *Ai = A->i;
-    SuiteSparse_long *gid = hdd_malloc(n * sizeof *gid), *gstart = hdd_malloc((n + 1) * sizeof *gstart),
+    SuiteSparse_long *gid = hdd_mem_malloc(al, n * sizeof *gid), *gstart = hdd_mem_malloc(al, (n + 1) * sizeof *gstart),
                      *P = NULL;
-    unsigned char *cand = hdd_calloc(n, 1);
+    unsigned char *cand = hdd_mem_calloc(al, n, 1);
     cholmod_sparse *G = NULL;
     cholmod_factor *LG = NULL;
     if (!gid || !gstart || !cand) goto out;
@@ -185,7 +210,7 @@ static SuiteSparse_long *block_ordering(cholmod_sparse *A, cholmod_common *c, si
         c->supernodal = sup;
     }
     if (!LG || c->status < CHOLMOD_OK) goto out;
-    P = hdd_malloc(n * sizeof *P);
+    P = hdd_mem_malloc(al, n * sizeof *P);
     if (!P) goto out;
     {
         const SuiteSparse_long *gp = LG->Perm;
@@ -198,9 +223,9 @@ out:
     c->status = CHOLMOD_OK;
     cholmod_l_free_factor(&LG, c);
     cholmod_l_free_sparse(&G, c);
-    hdd_free(gid);
-    hdd_free(gstart);
-    hdd_free(cand);
+    hdd_mem_free(al, gid);
+    hdd_mem_free(al, gstart);
+    hdd_mem_free(al, cand);
     return P;
 }
 
@@ -283,16 +308,17 @@ static int factor_shifted(cholmod_sparse *A, SuiteSparse_long *perm, double sigm
 }
 
 /* M without its explicit zeros (a lumped mass shares K's pattern but is nearly diagonal):
- * every Lanczos step multiplies by it. *cp, *ri, *v are hdd_malloc'd. */
+ * every Lanczos step multiplies by it. *cp, *ri, *v come from err's allocator. */
 static int compress_mass(size_t n, const size_t *colptr, const size_t *rowind, const double *Mval, size_t **cp,
                          size_t **ri, double **v, hdd_error *err)
 {
     size_t nnz = colptr[n], mnz = 0;
     for (size_t p = 0; p < nnz; p++)
         mnz += Mval[p] != 0;
-    size_t *mcp = *cp = hdd_malloc((n + 1) * sizeof *mcp);
-    size_t *mri = *ri = hdd_malloc((mnz + 1) * sizeof *mri);
-    double *mvz = *v = hdd_malloc((mnz + 1) * sizeof *mvz);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    size_t *mcp = *cp = hdd_mem_malloc(a, (n + 1) * sizeof *mcp);
+    size_t *mri = *ri = hdd_mem_malloc(a, (mnz + 1) * sizeof *mri);
+    double *mvz = *v = hdd_mem_malloc(a, (mnz + 1) * sizeof *mvz);
     if (!mcp || !mri || !mvz) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory");
     size_t q = 0;
     for (size_t j = 0; j < n; j++) {
@@ -309,6 +335,7 @@ static int compress_mass(size_t n, const size_t *colptr, const size_t *rowind, c
 
 /* The Lanczos basis and ARPACK's work arrays, allocated before the iteration. */
 typedef struct lanczos_work {
+    const hdd_allocator *a; /* the call's: every array below */
     size_t n, ncv, nev;
     int lworkl;
     double *resid, *V, *workd, *workl, *d, *Z;
@@ -317,29 +344,30 @@ typedef struct lanczos_work {
 
 static void lanczos_free(lanczos_work *w)
 {
-    hdd_free(w->resid);
-    hdd_free(w->V);
-    hdd_free(w->workd);
-    hdd_free(w->workl);
-    hdd_free(w->d);
-    hdd_free(w->Z);
-    hdd_free(w->select);
+    hdd_mem_free(w->a, w->resid);
+    hdd_mem_free(w->a, w->V);
+    hdd_mem_free(w->a, w->workd);
+    hdd_mem_free(w->a, w->workl);
+    hdd_mem_free(w->a, w->d);
+    hdd_mem_free(w->a, w->Z);
+    hdd_mem_free(w->a, w->select);
 }
 
 static int lanczos_alloc(lanczos_work *w, size_t n, size_t ncv, size_t nev, hdd_error *err)
 {
     memset(w, 0, sizeof *w);
+    const hdd_allocator *a = w->a = hdd_error_allocator(err);
     w->n = n;
     w->ncv = ncv;
     w->nev = nev;
     w->lworkl = (int)(ncv * (ncv + 8));
-    w->resid = hdd_calloc(n, sizeof *w->resid);
-    w->V = hdd_malloc(n * ncv * sizeof *w->V);
-    w->workd = hdd_malloc(3 * n * sizeof *w->workd);
-    w->workl = hdd_malloc((size_t)w->lworkl * sizeof *w->workl);
-    w->d = hdd_malloc(ncv * sizeof *w->d);
-    w->Z = hdd_malloc(n * nev * sizeof *w->Z);
-    w->select = hdd_calloc(ncv, sizeof *w->select);
+    w->resid = hdd_mem_calloc(a, n, sizeof *w->resid);
+    w->V = hdd_mem_malloc(a, n * ncv * sizeof *w->V);
+    w->workd = hdd_mem_malloc(a, 3 * n * sizeof *w->workd);
+    w->workl = hdd_mem_malloc(a, (size_t)w->lworkl * sizeof *w->workl);
+    w->d = hdd_mem_malloc(a, ncv * sizeof *w->d);
+    w->Z = hdd_mem_malloc(a, n * nev * sizeof *w->Z);
+    w->select = hdd_mem_calloc(a, ncv, sizeof *w->select);
     if (!w->resid || !w->V || !w->workd || !w->workl || !w->d || !w->Z || !w->select)
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sparse eigensolver: out of memory for the Lanczos basis");
     /* Deterministic pseudo-random start (ARPACK's own random start depends on earlier
@@ -458,8 +486,10 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     c.error_handler = NULL;
     cholmod_sparse *A = NULL;
     factor_solve f = {NULL, NULL, NULL, NULL, NULL};
+    const hdd_allocator *al = hdd_error_allocator(err);
     lanczos_work w;
     memset(&w, 0, sizeof w);
+    w.a = al;
     SuiteSparse_long *perm = NULL;
     size_t *mcp = NULL, *mri = NULL;
     double *mvz = NULL;
@@ -472,7 +502,7 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
         goto done;
     }
     size_t ngroups = 0;
-    perm = block_ordering(A, &c, &ngroups);
+    perm = block_ordering(al, A, &c, &ngroups);
     if ((rc = factor_shifted(A, perm, sigma, opt, &c, &f.L, info, err))) goto done;
     if ((rc = lanczos_alloc(&w, n, ncv, nev, err))) goto done;
     if ((rc = compress_mass(n, colptr, rowind, Mval, &mcp, &mri, &mvz, err))) goto done;
@@ -510,10 +540,10 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
     sorted_pairs(&w, lambda, X, ldx);
     if (!hdd_all_finite(lambda, nev)) rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "sparse eigensolver: NaN");
 done:
-    hdd_free(perm);
-    hdd_free(mcp);
-    hdd_free(mri);
-    hdd_free(mvz);
+    hdd_mem_free(al, perm);
+    hdd_mem_free(al, mcp);
+    hdd_mem_free(al, mri);
+    hdd_mem_free(al, mvz);
     lanczos_free(&w);
     cholmod_l_free_dense(&f.B, &c);
     cholmod_l_free_dense(&f.X, &c);

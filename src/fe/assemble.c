@@ -18,23 +18,24 @@ void hdd_fe_csc_symv(const hdd_fe_csc *A, const double *x, double *y)
     hdd_eig_symv(A->n, A->colptr, A->rowind, A->val, x, y);
 }
 
-static void csc_free(hdd_fe_csc *A)
+static void csc_free(const hdd_allocator *a, hdd_fe_csc *A)
 {
-    hdd_free(A->colptr);
-    hdd_free(A->rowind);
-    hdd_free(A->val);
+    hdd_mem_free(a, A->colptr);
+    hdd_mem_free(a, A->rowind);
+    hdd_mem_free(a, A->val);
     memset(A, 0, sizeof *A);
 }
 
 void hdd_fe_system_free(hdd_fe_system *s)
 {
     if (!s) return;
-    hdd_free(s->eq);
-    csc_free(&s->K);
-    csc_free(&s->M);
-    csc_free(&s->K_all);
-    csc_free(&s->M_all);
-    hdd_free(s);
+    hdd_allocator a = s->alloc; /* s itself is freed through it last */
+    hdd_mem_free(&a, s->eq);
+    csc_free(&a, &s->K);
+    csc_free(&a, &s->M);
+    csc_free(&a, &s->K_all);
+    csc_free(&a, &s->M_all);
+    hdd_mem_free(&a, s);
 }
 
 static int cmp_size(const void *a, const void *b)
@@ -45,10 +46,11 @@ static int cmp_size(const void *a, const void *b)
 
 /* Node graph: for each node c, the sorted distinct nodes r <= c sharing an element with it
  * (always including c). nbr_ptr has nnodes + 1 entries. */
-static int node_graph(const hdd_fe_model *m, const hdd_fe_resolved *r, size_t **nbr_ptr, size_t **nbr)
+static int node_graph(const hdd_allocator *al, const hdd_fe_model *m, const hdd_fe_resolved *r, size_t **nbr_ptr,
+                      size_t **nbr)
 {
     size_t nn = m->nnodes;
-    size_t *cnt = hdd_calloc(nn + 1, sizeof *cnt);
+    size_t *cnt = hdd_mem_calloc(al, nn + 1, sizeof *cnt);
     if (!cnt) return HDD_ENOMEM;
     for (size_t c = 0; c < nn; c++)
         cnt[c + 1] = 1; /* diagonal */
@@ -61,12 +63,12 @@ static int node_graph(const hdd_fe_model *m, const hdd_fe_resolved *r, size_t **
     }
     for (size_t c = 0; c < nn; c++)
         cnt[c + 1] += cnt[c];
-    size_t *list = hdd_malloc((cnt[nn] + 1) * sizeof *list);
-    size_t *fill = hdd_malloc((nn + 1) * sizeof *fill);
+    size_t *list = hdd_mem_malloc(al, (cnt[nn] + 1) * sizeof *list);
+    size_t *fill = hdd_mem_malloc(al, (nn + 1) * sizeof *fill);
     if (!list || !fill) {
-        hdd_free(cnt);
-        hdd_free(list);
-        hdd_free(fill);
+        hdd_mem_free(al, cnt);
+        hdd_mem_free(al, list);
+        hdd_mem_free(al, fill);
         return HDD_ENOMEM;
     }
     memcpy(fill, cnt, nn * sizeof *fill);
@@ -91,7 +93,7 @@ static int node_graph(const hdd_fe_model *m, const hdd_fe_resolved *r, size_t **
         start = end;
     }
     cnt[nn] = out;
-    hdd_free(fill);
+    hdd_mem_free(al, fill);
     *nbr_ptr = cnt;
     *nbr = list;
     return HDD_OK;
@@ -137,12 +139,12 @@ static void scatter(const pattern *p, int nn, const size_t *en, const double *Ke
     }
 }
 
-static int alloc_csc(hdd_fe_csc *A, size_t n, size_t nnz)
+static int alloc_csc(const hdd_allocator *a, hdd_fe_csc *A, size_t n, size_t nnz)
 {
     A->n = n;
-    A->colptr = hdd_calloc(n + 1, sizeof *A->colptr);
-    A->rowind = hdd_malloc((nnz + 1) * sizeof *A->rowind);
-    A->val = hdd_calloc(nnz + 1, sizeof *A->val);
+    A->colptr = hdd_mem_calloc(a, n + 1, sizeof *A->colptr);
+    A->rowind = hdd_mem_malloc(a, (nnz + 1) * sizeof *A->rowind);
+    A->val = hdd_mem_calloc(a, nnz + 1, sizeof *A->val);
     return (A->colptr && A->rowind && A->val) ? HDD_OK : HDD_ENOMEM;
 }
 
@@ -220,7 +222,7 @@ static void apply_bcs(const hdd_fe_model *m, long *eq)
 }
 
 /* Extracts the free-equation submatrix of A (upper CSC) into B. */
-static int extract(const hdd_fe_csc *A, const long *eq, size_t nfree, hdd_fe_csc *B)
+static int extract(const hdd_allocator *a, const hdd_fe_csc *A, const long *eq, size_t nfree, hdd_fe_csc *B)
 {
     size_t nnz = 0;
     for (size_t j = 0; j < A->n; j++) {
@@ -228,7 +230,7 @@ static int extract(const hdd_fe_csc *A, const long *eq, size_t nfree, hdd_fe_csc
         for (size_t p = A->colptr[j]; p < A->colptr[j + 1]; p++)
             if (eq[A->rowind[p]] >= 0) nnz++;
     }
-    if (alloc_csc(B, nfree, nnz) != HDD_OK) return HDD_ENOMEM;
+    if (alloc_csc(a, B, nfree, nnz) != HDD_OK) return HDD_ENOMEM;
     size_t q = 0, c = 0;
     for (size_t j = 0; j < A->n; j++) {
         if (eq[j] < 0) continue;
@@ -253,8 +255,10 @@ int hdd_fe_assemble(const hdd_fe_model *m, unsigned dof_mask, hdd_fe_system **ou
     int rc = hdd_fe_resolve(m, &r, err);
     if (rc != HDD_OK) return rc;
     size_t *nbr_ptr = NULL, *nbr = NULL;
-    hdd_fe_system *s = hdd_calloc(1, sizeof *s);
-    if (!s || node_graph(m, &r, &nbr_ptr, &nbr) != HDD_OK) {
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_fe_system *s = hdd_mem_calloc(a, 1, sizeof *s);
+    if (s) s->alloc = *a;
+    if (!s || node_graph(a, m, &r, &nbr_ptr, &nbr) != HDD_OK) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory assembling the model");
         goto fail;
     }
@@ -268,7 +272,7 @@ int hdd_fe_assemble(const hdd_fe_model *m, unsigned dof_mask, hdd_fe_system **ou
         size_t nb = nbr_ptr[c + 1] - nbr_ptr[c];
         nnz += 36 * (nb - 1) + 21;
     }
-    if (alloc_csc(&s->K_all, nd, nnz) != HDD_OK || alloc_csc(&s->M_all, nd, nnz) != HDD_OK) {
+    if (alloc_csc(a, &s->K_all, nd, nnz) != HDD_OK || alloc_csc(a, &s->M_all, nd, nnz) != HDD_OK) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory: %zu matrix entries", nnz);
         goto fail;
     }
@@ -303,7 +307,7 @@ int hdd_fe_assemble(const hdd_fe_model *m, unsigned dof_mask, hdd_fe_system **ou
         scatter(&pat, el->nnode, &r.enode[4 * e], Ke, Me);
     }
     /* equation numbers */
-    s->eq = hdd_malloc((nd + 1) * sizeof *s->eq);
+    s->eq = hdd_mem_malloc(a, (nd + 1) * sizeof *s->eq);
     if (!s->eq) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto fail;
@@ -323,18 +327,18 @@ int hdd_fe_assemble(const hdd_fe_model *m, unsigned dof_mask, hdd_fe_system **ou
         rc = hdd_error_set(err, HDD_EINVAL, NULL, 0, "no free degree of freedom is left after constraints");
         goto fail;
     }
-    if (extract(&s->K_all, s->eq, nfree, &s->K) != HDD_OK || extract(&s->M_all, s->eq, nfree, &s->M) != HDD_OK) {
+    if (extract(a, &s->K_all, s->eq, nfree, &s->K) != HDD_OK || extract(a, &s->M_all, s->eq, nfree, &s->M) != HDD_OK) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto fail;
     }
-    hdd_free(nbr_ptr);
-    hdd_free(nbr);
+    hdd_mem_free(a, nbr_ptr);
+    hdd_mem_free(a, nbr);
     hdd_fe_resolved_free(&r);
     *out = s;
     return HDD_OK;
 fail:
-    hdd_free(nbr_ptr);
-    hdd_free(nbr);
+    hdd_mem_free(a, nbr_ptr);
+    hdd_mem_free(a, nbr);
     hdd_fe_resolved_free(&r);
     hdd_fe_system_free(s);
     return rc;

@@ -14,6 +14,7 @@
 
 /* The model with every reference resolved to an index (hdd_fe_resolve). */
 typedef struct hdd_fe_resolved {
+    hdd_allocator alloc; /* the allocator of the hdd_fe_resolve call: its arrays */
     size_t nelems;
     size_t *enode; /* 4 per element: node indices */
     long *prop;    /* index into the property array of the element's type */
@@ -53,6 +54,18 @@ int hdd_fe_shell_matrices(int nn, const double (*x)[3], double t, double E, doub
                           double *M);
 /* Area of a shell element (for validation and mass checks). */
 double hdd_fe_shell_area(int nn, const double (*x)[3]);
+
+/* hdd_fe_modal with the result from allocator res (NULL: err's) and the call's temporaries from
+ * err's: for an object (hdd_modal_job) whose results are its members, made from its own
+ * allocator whichever context runs it. */
+int hdd_fe_modal_into(const hdd_fe_model *m, const hdd_fe_options *opt, const hdd_allocator *res, hdd_fe_modes **out,
+                      hdd_error *err);
+
+/* hdd_fe_frf_synthesise likewise: the set (and its names) from res, the temporaries from err's. */
+struct hdd_fe_frf_options;
+struct hdd_frf_set;
+int hdd_fe_frf_synthesise_into(const hdd_fe_model *m, const hdd_fe_modes *r, const struct hdd_fe_frf_options *o,
+                               const hdd_allocator *res, struct hdd_frf_set **out, hdd_error *err);
 
 /* Drilling stiffness factor: k_drill = HDD_FE_DRILL * G * t * area (see theory.md 5.3). */
 #define HDD_FE_DRILL 1e-3

@@ -10,6 +10,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "fe/fe_internal.h"
+
 #define NLINES_MAX 10000000UL
 
 void hdd_fe_frf_options_default(hdd_fe_frf_options *o)
@@ -25,7 +27,8 @@ int hdd_fe_frf_dofs_parse(const char *list, hdd_dof **dofs, size_t *n, hdd_error
     size_t cap = 1;
     for (const char *p = list; *p; p++)
         cap += *p == ',';
-    hdd_dof *d = hdd_malloc(cap * sizeof *d);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_dof *d = hdd_mem_malloc(a, cap * sizeof *d);
     if (!d) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     const char *s = list;
     for (;;) {
@@ -39,13 +42,13 @@ int hdd_fe_frf_dofs_parse(const char *list, hdd_dof **dofs, size_t *n, hdd_error
         while (len && (s[len - 1] == ' ' || s[len - 1] == '\t'))
             len--;
         if (len == 0 || len >= sizeof buf) {
-            hdd_free(d);
+            hdd_mem_free(a, d);
             return hdd_error_set(err, HDD_EUSAGE, NULL, 0, "'%s': an empty or overlong DOF label in the list", list);
         }
         memcpy(buf, s, len);
         buf[len] = '\0';
         if (hdd_dof_parse(buf, &d[*n])) {
-            hdd_free(d);
+            hdd_mem_free(a, d);
             return hdd_error_set(err, HDD_EUSAGE, NULL, 0,
                                  "'%s' is not a DOF label (node number, optional '-', then x, y, z, rx, ry or rz: "
                                  "11y, 7-x)",
@@ -75,6 +78,12 @@ static int dof_row(const hdd_fe_model *m, const hdd_dof *d, size_t *row, double 
 int hdd_fe_frf_synthesise(const hdd_fe_model *m, const hdd_fe_modes *r, const hdd_fe_frf_options *o, hdd_frf_set **out,
                           hdd_error *err)
 {
+    return hdd_fe_frf_synthesise_into(m, r, o, NULL, out, err);
+}
+
+int hdd_fe_frf_synthesise_into(const hdd_fe_model *m, const hdd_fe_modes *r, const hdd_fe_frf_options *o,
+                               const hdd_allocator *res, hdd_frf_set **out, hdd_error *err)
+{
     *out = NULL;
     if (!o->nin || !o->nout || !o->in || !o->out)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "FRF synthesis needs input and output DOFs");
@@ -91,9 +100,10 @@ int hdd_fe_frf_synthesise(const hdd_fe_model *m, const hdd_fe_modes *r, const hd
     if (k0 < 1) k0 = 1;
     if (k0 > o->nlines) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "no line in the band");
     size_t nf = o->nlines - k0 + 1, nd = 6 * m->nnodes, nm = r->nmodes;
-    size_t *rin = hdd_malloc(o->nin * sizeof(size_t)), *rout = hdd_malloc(o->nout * sizeof(size_t));
-    double *sin_ = hdd_malloc(o->nin * sizeof(double)), *sout = hdd_malloc(o->nout * sizeof(double));
-    double *scale = hdd_malloc(nm * sizeof(double));
+    const hdd_allocator *al = hdd_error_allocator(err);
+    size_t *rin = hdd_mem_malloc(al, o->nin * sizeof(size_t)), *rout = hdd_mem_malloc(al, o->nout * sizeof(size_t));
+    double *sin_ = hdd_mem_malloc(al, o->nin * sizeof(double)), *sout = hdd_mem_malloc(al, o->nout * sizeof(double));
+    double *scale = hdd_mem_malloc(al, nm * sizeof(double));
     hdd_frf_set *f = NULL;
     int rc = 0;
     if (!rin || !rout || !sin_ || !sout || !scale) {
@@ -128,13 +138,21 @@ int hdd_fe_frf_synthesise(const hdd_fe_model *m, const hdd_fe_modes *r, const hd
         }
         scale[k] = 1 / r->gen_mass[k]; /* phi_o phi_j of the mass-normalised shapes */
     }
-    if ((rc = hdd_frf_set_create(nf, o->nout, o->nin, 0, &f, err))) goto done;
+    /* the set from res: a context of its own, whose error is reported in err */
+    hdd_error sub;
+    hdd_error_init(&sub, res ? res : al);
+    if ((rc = hdd_frf_set_create(nf, o->nout, o->nin, 0, &f, &sub))) {
+        hdd_error_set(err, rc, sub.file[0] ? sub.file : NULL, sub.line, "%s", sub.msg);
+        goto done;
+    }
     for (size_t i = 0; i < nf; i++)
         f->freq_hz[i] = ftop * (double)(k0 + i) / (double)o->nlines;
     for (int s = 0; s < 2 && !rc; s++)
         for (size_t j = 0; j < cnt[s]; j++) {
             char lab[32];
             hdd_dof_format(&all[s][j], lab, sizeof lab);
+            /* freed by hdd_frf_set_free: the frf module's allocator for names (the process-wide one
+             * until that module records its own) */
             char *nm_ = hdd_strdup(lab);
             if (!nm_) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -171,11 +189,11 @@ int hdd_fe_frf_synthesise(const hdd_fe_model *m, const hdd_fe_modes *r, const hd
     f = NULL;
 done:
     hdd_frf_set_free(f);
-    hdd_free(rin);
-    hdd_free(rout);
-    hdd_free(sin_);
-    hdd_free(sout);
-    hdd_free(scale);
+    hdd_mem_free(al, rin);
+    hdd_mem_free(al, rout);
+    hdd_mem_free(al, sin_);
+    hdd_mem_free(al, sout);
+    hdd_mem_free(al, scale);
     return rc;
 }
 

@@ -22,6 +22,7 @@ typedef struct arena_block {
 } arena_block;
 
 struct hdd_inp_deck {
+    hdd_allocator alloc; /* the reading call's: the arena and the arrays (and the reader's buffers) */
     arena_block *arena;
     hdd_inp_card *cards;
     size_t ncards, capcards;
@@ -37,7 +38,7 @@ static void *arena_alloc(hdd_inp_deck *d, size_t size)
     arena_block *b = d->arena;
     if (!b || b->cap - b->used < size) {
         size_t cap = size > 65536 ? size : 65536;
-        b = hdd_malloc(sizeof *b + cap);
+        b = hdd_mem_malloc(&d->alloc, sizeof *b + cap);
         if (!b) return NULL;
         b->next = d->arena;
         b->used = 0;
@@ -61,14 +62,15 @@ static char *arena_strndup(hdd_inp_deck *d, const char *s, size_t n)
 void hdd_inp_deck_free(hdd_inp_deck *d)
 {
     if (!d) return;
+    hdd_allocator a = d->alloc; /* d itself is freed through it last */
     for (arena_block *b = d->arena, *n; b; b = n) {
         n = b->next;
-        hdd_free(b);
+        hdd_mem_free(&a, b);
     }
-    hdd_free(d->cards);
-    hdd_free(d->dlines);
-    hdd_free(d->card_first);
-    hdd_free(d);
+    hdd_mem_free(&a, d->cards);
+    hdd_mem_free(&a, d->dlines);
+    hdd_mem_free(&a, d->card_first);
+    hdd_mem_free(&a, d);
 }
 
 size_t hdd_inp_deck_ncards(const hdd_inp_deck *d)
@@ -82,6 +84,7 @@ hdd_inp_card *hdd_inp_deck_card(hdd_inp_deck *d, size_t i)
 
 /* ---- line sources: a FILE or a string ---- */
 typedef struct src {
+    const hdd_allocator *a; /* of buf: the deck's */
     FILE *f;
     const char *text; /* when reading from memory */
     size_t pos;
@@ -120,7 +123,7 @@ static int src_getline(src *s, hdd_error *err)
                 return hdd_error_set(err, HDD_EPARSE, s->name, s->line + 1, "line longer than %d characters",
                                      HDD_INP_MAX_LINE);
             size_t cap = s->cap ? 2 * s->cap : 256;
-            char *b = hdd_realloc(s->buf, cap);
+            char *b = hdd_mem_realloc(s->a, s->buf, cap);
             if (!b) return hdd_error_set(err, HDD_ENOMEM, s->name, s->line + 1, "out of memory");
             s->buf = b;
             s->cap = cap;
@@ -132,7 +135,7 @@ static int src_getline(src *s, hdd_error *err)
     while (n > 0 && (s->buf[n - 1] == '\r' || s->buf[n - 1] == '\n'))
         n--;
     if (!s->buf) {
-        s->buf = hdd_malloc(1);
+        s->buf = hdd_mem_malloc(s->a, 1);
         if (!s->buf) return hdd_error_set(err, HDD_ENOMEM, s->name, s->line, "out of memory");
         s->cap = 1;
     }
@@ -209,18 +212,19 @@ static size_t split_commas(const char *p, const char **starts, size_t *lens, siz
     return n;
 }
 
-/* Every piece of split_commas in arrays of their own (*starts, *lens: hdd_free), *total of
- * them. 0, or HDD_ENOMEM with both NULL. */
-static int split_commas_alloc(const char *p, const char ***starts, size_t **lens, size_t *total)
+/* Every piece of split_commas in arrays of their own from a (*starts, *lens: free through a),
+ * *total of them. 0, or HDD_ENOMEM with both NULL. */
+static int split_commas_alloc(const hdd_allocator *a, const char *p, const char ***starts, size_t **lens,
+                              size_t *total)
 {
     const char *st[1];
     size_t ln[1];
     split_commas(p, st, ln, 0, total);
-    *starts = hdd_malloc(*total * sizeof **starts);
-    *lens = hdd_malloc(*total * sizeof **lens);
+    *starts = hdd_mem_malloc(a, *total * sizeof **starts);
+    *lens = hdd_mem_malloc(a, *total * sizeof **lens);
     if (!*starts || !*lens) {
-        hdd_free(*starts);
-        hdd_free(*lens);
+        hdd_mem_free(a, *starts);
+        hdd_mem_free(a, *lens);
         *starts = NULL;
         *lens = NULL;
         return HDD_ENOMEM;
@@ -245,8 +249,8 @@ static int push_card(reader *r, const char *kw, hdd_inp_param *par, size_t npar,
     hdd_inp_deck *d = r->d;
     if (d->ncards == d->capcards) {
         size_t cap = d->capcards ? 2 * d->capcards : 64;
-        hdd_inp_card *c = hdd_realloc(d->cards, cap * sizeof *c);
-        size_t *f = hdd_realloc(d->card_first, cap * sizeof *f);
+        hdd_inp_card *c = hdd_mem_realloc(&d->alloc, d->cards, cap * sizeof *c);
+        size_t *f = hdd_mem_realloc(&d->alloc, d->card_first, cap * sizeof *f);
         if (c) d->cards = c;
         if (f) d->card_first = f;
         if (!c || !f) return hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");
@@ -269,7 +273,7 @@ static int push_dline(reader *r, const char **field, size_t nf, const char *file
     hdd_inp_deck *d = r->d;
     if (d->ndlines == d->capdlines) {
         size_t cap = d->capdlines ? 2 * d->capdlines : 256;
-        hdd_inp_dline *l = hdd_realloc(d->dlines, cap * sizeof *l);
+        hdd_inp_dline *l = hdd_mem_realloc(&d->alloc, d->dlines, cap * sizeof *l);
         if (!l) return hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");
         d->dlines = l;
         d->capdlines = cap;
@@ -300,7 +304,7 @@ static int push_data(reader *r, const char *text, const char *file, long line)
     size_t total;
     const char **starts;
     size_t *lens;
-    if (split_commas_alloc(text, &starts, &lens, &total))
+    if (split_commas_alloc(&d->alloc, text, &starts, &lens, &total))
         return hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");
     size_t nf = total;
     /* a trailing comma (Gmsh writes set lists that way) adds no field */
@@ -312,8 +316,8 @@ static int push_data(reader *r, const char *text, const char *file, long line)
         field[i] = clean_token(d, starts[i], lens[i], 1, 0);
         if (!field[i]) rc = HDD_ENOMEM;
     }
-    hdd_free(starts);
-    hdd_free(lens);
+    hdd_mem_free(&d->alloc, starts);
+    hdd_mem_free(&d->alloc, lens);
     if (rc) return hdd_error_set(r->err, rc, file, line, "out of memory");
     return push_dline(r, field, nf, file, line);
 }
@@ -335,7 +339,7 @@ static int append_join(reader *r, const char *text, const char *file, long line)
     }
     if (r->joinlen + n + 1 > r->joincap) {
         size_t cap = (r->joinlen + n + 1) * 2;
-        char *b = hdd_realloc(r->join, cap);
+        char *b = hdd_mem_realloc(&r->d->alloc, r->join, cap);
         if (!b) return hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");
         r->join = b;
         r->joincap = cap;
@@ -381,13 +385,14 @@ static int do_include(reader *r, const char *file, long line, const char *input)
     if (!f)
         return hdd_error_set(r->err, HDD_EPARSE, file, line, "*INCLUDE: cannot open '%s': %s", path, strerror(errno));
     src s = {0};
+    s.a = &r->d->alloc;
     s.f = f;
     s.name = path;
     r->depth++;
     int rc = read_source(r, &s);
     r->depth--;
     fclose(f);
-    hdd_free(s.buf);
+    hdd_mem_free(s.a, s.buf);
     return rc;
 }
 
@@ -398,7 +403,7 @@ static int keyword_line(reader *r, const char *text, const char *file, long line
     size_t total;
     const char **starts;
     size_t *lens;
-    int rc = split_commas_alloc(text, &starts, &lens, &total);
+    int rc = split_commas_alloc(&d->alloc, text, &starts, &lens, &total);
     hdd_inp_param *par = !rc && total > 1 ? arena_alloc(d, (total - 1) * sizeof *par) : NULL;
     if (rc || (total > 1 && !par)) {
         rc = hdd_error_set(r->err, HDD_ENOMEM, file, line, "out of memory");
@@ -466,8 +471,8 @@ static int keyword_line(reader *r, const char *text, const char *file, long line
     }
     rc = push_card(r, kw, par, np, file, line);
 done:
-    hdd_free(starts);
-    hdd_free(lens);
+    hdd_mem_free(&d->alloc, starts);
+    hdd_mem_free(&d->alloc, lens);
     return rc;
 }
 
@@ -491,7 +496,7 @@ static int read_source(reader *r, src *s)
             size_t n = strlen(p);
             if (kwlen + n + 2 > kwcap) {
                 size_t cap = (kwlen + n + 2) * 2;
-                char *b = hdd_realloc(kwbuf, cap);
+                char *b = hdd_mem_realloc(s->a, kwbuf, cap);
                 if (!b) {
                     rc = hdd_error_set(r->err, HDD_ENOMEM, s->name, s->line, "out of memory");
                     break;
@@ -504,7 +509,7 @@ static int read_source(reader *r, src *s)
             size_t t = trimmed_len(kwbuf, kwlen);
             if (t > 0 && kwbuf[t - 1] == ',') continue; /* continues on the next line */
             rc = keyword_line(r, kwbuf, s->name, kwline);
-            hdd_free(kwbuf);
+            hdd_mem_free(s->a, kwbuf);
             kwbuf = NULL;
             kwlen = kwcap = 0;
             if (rc) break;
@@ -529,7 +534,7 @@ static int read_source(reader *r, src *s)
     }
     if (rc == 0 && kwbuf) rc = keyword_line(r, kwbuf, s->name, kwline); /* ended on a trailing comma */
     if (rc == 0) rc = flush_join(r);
-    hdd_free(kwbuf);
+    hdd_mem_free(s->a, kwbuf);
     return rc < 0 ? rc : 0;
 }
 
@@ -547,18 +552,20 @@ static int finish(hdd_inp_deck *d)
 static int read_common(const char *name, FILE *f, const char *text, hdd_inp_deck **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_inp_deck *d = hdd_calloc(1, sizeof *d);
+    hdd_inp_deck *d = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *d);
     if (!d) return hdd_error_set(err, HDD_ENOMEM, name, 0, "out of memory");
+    d->alloc = *hdd_error_allocator(err);
     reader r = {0};
     r.d = d;
     r.err = err;
     src s = {0};
+    s.a = &d->alloc;
     s.f = f;
     s.text = text;
     s.name = arena_strndup(d, name, strlen(name));
     int rc = s.name ? read_source(&r, &s) : hdd_error_set(err, HDD_ENOMEM, name, 0, "out of memory");
-    hdd_free(s.buf);
-    hdd_free(r.join);
+    hdd_mem_free(&d->alloc, s.buf);
+    hdd_mem_free(&d->alloc, r.join);
     if (rc == 0) rc = finish(d);
     if (rc) {
         hdd_inp_deck_free(d);
@@ -683,7 +690,7 @@ int hdd_inp_generate(const hdd_inp_dline *l, long hi, size_t max_count, long **i
     if (count > max_count)
         return hdd_error_set(err, HDD_EPARSE, l->file, l->line, "GENERATE: %zu ids exceed the limit %zu", count,
                              max_count);
-    long *v = hdd_malloc(count * sizeof *v);
+    long *v = hdd_mem_malloc(hdd_error_allocator(err), count * sizeof *v);
     if (!v) return hdd_error_set(err, HDD_ENOMEM, l->file, l->line, "out of memory");
     for (size_t k = 0; k < count; k++)
         v[k] = a + (long)k * step;

@@ -52,7 +52,8 @@ typedef struct hdd_inp_card {
 
 typedef struct hdd_inp_deck hdd_inp_deck;
 
-/* Reads path and everything it includes. *out is owned by the caller (hdd_inp_deck_free).
+/* Reads path and everything it includes. *out is owned by the caller (hdd_inp_deck_free); it
+ * and the reading's temporaries come from err's allocator.
  * Returns 0, HDD_EPARSE (cannot open or read a file, syntax, a missing include, a
  * line too long; err names file:line), or HDD_ENOMEM. */
 int hdd_inp_deck_read(const char *path, hdd_inp_deck **out, hdd_error *err);
@@ -83,8 +84,8 @@ int hdd_inp_field_is_int(const char *text);
  * (1.5D3), whole string, finite. 0 or HDD_EPARSE. */
 int hdd_inp_parse_real(const char *text, double *v);
 
-/* Expands a GENERATE data line "first, last[, step]" into *n ids written to a buffer the
- * caller frees (hdd_free). Refuses last < first, step <= 0, ids out of [1, hi] and more than
+/* Expands a GENERATE data line "first, last[, step]" into *n ids written to a buffer from
+ * err's allocator (the caller frees it with hdd_mem_free(hdd_error_allocator(err), ids)). Refuses last < first, step <= 0, ids out of [1, hi] and more than
  * max_count ids. */
 int hdd_inp_generate(const hdd_inp_dline *l, long hi, size_t max_count, long **ids, size_t *n, hdd_error *err);
 

@@ -50,7 +50,7 @@ static void note(ctx *c, const char *file, long line, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(buf + k, sizeof buf - (size_t)k, fmt, ap);
     va_end(ap);
-    char *t = hdd_strdup(buf);
+    char *t = hdd_mem_strdup(&c->notes->alloc, buf);
     if (t) c->notes->text[c->notes->n++] = t; /* a note lost to memory shortage is only a note */
 }
 
@@ -58,7 +58,7 @@ void hdd_fe_inp_notes_free(hdd_fe_inp_notes *notes)
 {
     if (!notes) return;
     for (size_t i = 0; i < notes->n; i++)
-        hdd_free(notes->text[i]);
+        hdd_mem_free(&notes->alloc, notes->text[i]);
     notes->n = 0;
     notes->dropped = 0;
 }
@@ -155,7 +155,8 @@ static int kw_heading(ctx *c, hdd_inp_card *k)
     size_t len = 1;
     for (size_t i = 0; i < k->ndata; i++)
         len += strlen(k->data[i].field[0]) + 1;
-    char *t = hdd_malloc(len);
+    const hdd_allocator *a = hdd_error_allocator(c->err);
+    char *t = hdd_mem_malloc(a, len);
     if (!t) return hdd_error_set(c->err, HDD_ENOMEM, k->file, k->line, "out of memory");
     t[0] = '\0';
     for (size_t i = 0; i < k->ndata; i++) {
@@ -163,7 +164,7 @@ static int kw_heading(ctx *c, hdd_inp_card *k)
         strcat(t, k->data[i].field[0]);
     }
     int rc = hdd_fe_model_set_heading(c->m, t, c->err);
-    hdd_free(t);
+    hdd_mem_free(a, t);
     return rc;
 }
 
@@ -217,7 +218,7 @@ static int skip_element(ctx *c, long id, const hdd_inp_dline *l)
 {
     if (c->nskipped == c->capskipped) {
         size_t cap = c->capskipped ? 2 * c->capskipped : 64;
-        long *s = hdd_realloc(c->skipped, cap * sizeof *s);
+        long *s = hdd_mem_realloc(hdd_error_allocator(c->err), c->skipped, cap * sizeof *s);
         if (!s) return hdd_error_set(c->err, HDD_ENOMEM, l->file, l->line, "out of memory");
         c->skipped = s;
         c->capskipped = cap;
@@ -308,13 +309,13 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
         const hdd_fe_set *es = hdd_fe_model_find_set(c->m, HDD_FE_ELSET, of_elset);
         if (!es) return fail(c, k->file, k->line, "*NSET: element set %s is not defined above", of_elset);
         const size_t maxnode = sizeof c->m->elems[0].node / sizeof c->m->elems[0].node[0];
-        long *ids = hdd_malloc((maxnode * es->n + 1) * sizeof *ids);
+        long *ids = hdd_mem_malloc(hdd_error_allocator(c->err), (maxnode * es->n + 1) * sizeof *ids);
         if (!ids) return hdd_error_set(c->err, HDD_ENOMEM, k->file, k->line, "out of memory");
         size_t n = 0;
         for (size_t q = 0; q < es->n; q++) {
             long ei = hdd_fe_model_elem_index(c->m, es->ids[q]);
             if (ei < 0) {
-                hdd_free(ids);
+                hdd_mem_free(hdd_error_allocator(c->err), ids);
                 return fail(c, k->file, k->line, "*NSET: element %ld of set %s is not defined above", es->ids[q],
                             of_elset);
             }
@@ -323,7 +324,7 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
         qsort(ids, n, sizeof *ids, cmp_long); /* each node once, in id order */
         for (size_t q = 0; !rc && q < n; q++)
             if (q == 0 || ids[q] != ids[q - 1]) rc = hdd_fe_model_set_add(c->m, HDD_FE_NSET, name, ids[q], at, c->err);
-        hdd_free(ids);
+        hdd_mem_free(hdd_error_allocator(c->err), ids);
         return rc;
     }
     for (size_t i = 0; i < k->ndata; i++) {
@@ -336,7 +337,7 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
             for (size_t j = 0; !rc && j < n; j++)
                 if (kind == HDD_FE_NSET || !is_skipped(c, ids[j]))
                     rc = hdd_fe_model_set_add(c->m, kind, name, ids[j], at, c->err);
-            hdd_free(ids);
+            hdd_mem_free(hdd_error_allocator(c->err), ids);
             if (rc) return rc;
             continue;
         }
@@ -357,12 +358,12 @@ static int kw_set(ctx *c, hdd_inp_card *k, hdd_fe_set_kind kind)
                 return fail(c, l->file, l->line, "*%s: '%s' is neither an id nor a %s defined above", k->keyword, f,
                             kind == HDD_FE_NSET ? "node set" : "element set");
             size_t n = src->n;
-            long *copy = hdd_malloc((n ? n : 1) * sizeof *copy);
+            long *copy = hdd_mem_malloc(hdd_error_allocator(c->err), (n ? n : 1) * sizeof *copy);
             if (!copy) return hdd_error_set(c->err, HDD_ENOMEM, l->file, l->line, "out of memory");
             if (n) memcpy(copy, src->ids, n * sizeof *copy); /* adding may move src->ids when src is the target */
             for (size_t q = 0; !rc && q < n; q++)
                 rc = hdd_fe_model_set_add(c->m, kind, name, copy[q], at, c->err);
-            hdd_free(copy);
+            hdd_mem_free(hdd_error_allocator(c->err), copy);
             if (rc) return rc;
         }
     }
@@ -796,7 +797,7 @@ static int read_deck(hdd_inp_deck *d, hdd_fe_model **out, hdd_fe_inp_notes *note
     c.material = -1;
     rc = interpret(&c, d);
     if (!rc) rc = hdd_fe_model_validate(m, err);
-    hdd_free(c.skipped);
+    hdd_mem_free(hdd_error_allocator(err), c.skipped);
     if (rc) {
         hdd_fe_model_free(m);
         if (notes) hdd_fe_inp_notes_free(notes);
@@ -809,7 +810,10 @@ static int read_deck(hdd_inp_deck *d, hdd_fe_model **out, hdd_fe_inp_notes *note
 int hdd_fe_inp_read(const char *path, hdd_fe_model **out, hdd_fe_inp_notes *notes, hdd_error *err)
 {
     *out = NULL;
-    if (notes) memset(notes, 0, sizeof *notes);
+    if (notes) {
+        memset(notes, 0, sizeof *notes);
+        notes->alloc = *hdd_error_allocator(err);
+    }
     hdd_inp_deck *d = NULL;
     int rc = hdd_inp_deck_read(path, &d, err);
     if (!rc) rc = read_deck(d, out, notes, err);
@@ -821,7 +825,10 @@ int hdd_fe_inp_read_string(const char *name, const char *text, hdd_fe_model **ou
                            hdd_error *err)
 {
     *out = NULL;
-    if (notes) memset(notes, 0, sizeof *notes);
+    if (notes) {
+        memset(notes, 0, sizeof *notes);
+        notes->alloc = *hdd_error_allocator(err);
+    }
     hdd_inp_deck *d = NULL;
     int rc = hdd_inp_deck_read_string(name, text, &d, err);
     if (!rc) rc = read_deck(d, out, notes, err);

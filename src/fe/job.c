@@ -13,10 +13,13 @@
 #include "hddyn/fe_job.h"
 #include "hddyn/fe_write.h"
 
+#include "fe/fe_internal.h"
+
 /* The deck reader's notes, one more when some were dropped, and the run's: plots fewer than asked. */
 #define NOTES_MAX (HDD_FE_INP_NOTES_MAX + 2)
 
 struct hdd_modal_job {
+    hdd_allocator alloc; /* create's: the job and everything it holds, the results of a run too */
     char *deck;
     hdd_fe_options opt;
     hdd_fe_write_opts wo;
@@ -45,10 +48,11 @@ void hdd_modal_job_free(hdd_modal_job *job)
     hdd_fe_model_free(job->m);
     hdd_fe_inp_notes_free(&job->inp_notes);
     hdd_frf_set_free(job->set);
-    hdd_free(job->in);
-    hdd_free(job->out);
-    hdd_free(job->deck);
-    hdd_free(job);
+    hdd_allocator a = job->alloc; /* job itself is freed through it last */
+    hdd_mem_free(&a, job->in);
+    hdd_mem_free(&a, job->out);
+    hdd_mem_free(&a, job->deck);
+    hdd_mem_free(&a, job);
 }
 
 /* An integer option in [lo, hi]. */
@@ -194,9 +198,11 @@ int hdd_modal_job_create(const char *deck, const hdd_modal_job_opts *o, hdd_moda
         o = &none;
     }
     if (!deck) return hdd_error_set(err, HDD_EUSAGE, NULL, 0, "no deck given");
-    hdd_modal_job *job = hdd_calloc(1, sizeof *job);
-    if (!job || !(job->deck = hdd_strdup(deck))) {
-        hdd_free(job);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_modal_job *job = hdd_mem_calloc(a, 1, sizeof *job);
+    if (job) job->alloc = *a;
+    if (!job || !(job->deck = hdd_mem_strdup(a, deck))) {
+        hdd_mem_free(a, job);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     int rc = frf_options(job, o, err);
@@ -238,10 +244,11 @@ int hdd_modal_job_run(hdd_modal_job *job, const volatile hdd_cancel_flag *cancel
     job->opt.cancel = cancel;
     /* the steps, with the flag polled before each (and by the sparse eigensolver inside hdd_fe_modal) */
     int rc = interrupted(cancel, err);
-    if (!rc && (rc = hdd_fe_modal(job->m, &job->opt, &job->r, err)) && !err->file[0])
+    if (!rc && (rc = hdd_fe_modal_into(job->m, &job->opt, &job->alloc, &job->r, err)) && !err->file[0])
         snprintf(err->file, sizeof err->file, "%s", job->deck); /* a fault of the whole deck */
     if (!rc) rc = interrupted(cancel, err);
-    if (!rc && job->frf && (rc = hdd_fe_frf_synthesise(job->m, job->r, &job->fo, &job->set, err)) && !err->file[0])
+    if (!rc && job->frf && (rc = hdd_fe_frf_synthesise_into(job->m, job->r, &job->fo, &job->alloc, &job->set, err)) &&
+        !err->file[0])
         snprintf(err->file, sizeof err->file, "%s", job->deck);
     if (!rc) rc = interrupted(cancel, err);
     if (rc) {

@@ -64,15 +64,16 @@ int hdd_fe_dofs_parse(const char *list, unsigned *mask, hdd_error *err)
 void hdd_fe_modes_free(hdd_fe_modes *r)
 {
     if (!r) return;
-    hdd_free(r->omega2);
-    hdd_free(r->freq_hz);
-    hdd_free(r->rigid);
-    hdd_free(r->shape);
-    hdd_free(r->gen_mass);
-    hdd_free(r->residual);
-    hdd_free(r->partic);
-    hdd_free(r->eff_mass);
-    hdd_free(r);
+    hdd_allocator a = r->alloc; /* r itself is freed through it last */
+    hdd_mem_free(&a, r->omega2);
+    hdd_mem_free(&a, r->freq_hz);
+    hdd_mem_free(&a, r->rigid);
+    hdd_mem_free(&a, r->shape);
+    hdd_mem_free(&a, r->gen_mass);
+    hdd_mem_free(&a, r->residual);
+    hdd_mem_free(&a, r->partic);
+    hdd_mem_free(&a, r->eff_mass);
+    hdd_mem_free(&a, r);
 }
 
 /* Rigid-body vector d (0..5: ux uy uz rx ry rz about ref) at node DOF (x, dof). */
@@ -89,13 +90,14 @@ static double rigid_value(int d, const double *x, const double *ref, int dof)
 }
 
 /* 6x6 R^T M_all R about ref. */
-static int rigid_mass(const hdd_fe_model *m, const hdd_fe_system *s, const double *ref, double *out)
+static int rigid_mass(const hdd_allocator *al, const hdd_fe_model *m, const hdd_fe_system *s, const double *ref,
+                      double *out)
 {
     size_t nd = s->ndof_all;
-    double *R = hdd_malloc(6 * nd * sizeof *R), *MR = hdd_malloc(nd * sizeof *MR);
+    double *R = hdd_mem_malloc(al, 6 * nd * sizeof *R), *MR = hdd_mem_malloc(al, nd * sizeof *MR);
     if (!R || !MR) {
-        hdd_free(R);
-        hdd_free(MR);
+        hdd_mem_free(al, R);
+        hdd_mem_free(al, MR);
         return HDD_ENOMEM;
     }
     for (int d = 0; d < 6; d++)
@@ -110,12 +112,13 @@ static int rigid_mass(const hdd_fe_model *m, const hdd_fe_system *s, const doubl
             out[b * 6 + a] = sum;
         }
     }
-    hdd_free(R);
-    hdd_free(MR);
+    hdd_mem_free(al, R);
+    hdd_mem_free(al, MR);
     return HDD_OK;
 }
 
-static int choose_ref(const hdd_fe_model *m, const hdd_fe_system *s, const hdd_fe_options *opt, double *ref)
+static int choose_ref(const hdd_allocator *a, const hdd_fe_model *m, const hdd_fe_system *s, const hdd_fe_options *opt,
+                      double *ref)
 {
     if (opt->has_ref) {
         memcpy(ref, opt->ref, 3 * sizeof *ref);
@@ -139,7 +142,7 @@ static int choose_ref(const hdd_fe_model *m, const hdd_fe_system *s, const hdd_f
     }
     /* no constraint: centre of mass */
     double zero[3] = {0, 0, 0}, rb[36];
-    if (rigid_mass(m, s, zero, rb) != HDD_OK) return HDD_ENOMEM;
+    if (rigid_mass(a, m, s, zero, rb) != HDD_OK) return HDD_ENOMEM;
     double mass = (rb[0] + rb[7] + rb[14]) / 3.0;
     if (!(mass > 0)) { /* only rotary inertia: no centre of mass, use the origin */
         ref[0] = ref[1] = ref[2] = 0;
@@ -199,17 +202,18 @@ static int solve(const hdd_fe_system *s, const hdd_fe_options *opt, int dense, d
 {
     size_t n = s->ndof;
     if (dense) {
-        double *Kd = hdd_malloc(n * n * sizeof *Kd), *Md = hdd_malloc(n * n * sizeof *Md);
+        const hdd_allocator *a = hdd_error_allocator(err);
+        double *Kd = hdd_mem_malloc(a, n * n * sizeof *Kd), *Md = hdd_mem_malloc(a, n * n * sizeof *Md);
         if (!Kd || !Md) {
-            hdd_free(Kd);
-            hdd_free(Md);
+            hdd_mem_free(a, Kd);
+            hdd_mem_free(a, Md);
             return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the dense matrices (%zu DOFs)", n);
         }
         to_dense(&s->K, Kd);
         to_dense(&s->M, Md);
         int rc = hdd_eig_dense(n, Kd, Md, n, sigma, nev, lambda, X, n, err);
-        hdd_free(Kd);
-        hdd_free(Md);
+        hdd_mem_free(a, Kd);
+        hdd_mem_free(a, Md);
         return rc;
     }
     hdd_eig_sparse_opts so;
@@ -230,6 +234,7 @@ int hdd_fe_modes_limited(const hdd_fe_modes *r)
 
 /* The state of one modal analysis while its steps run (hdd_fe_modal below). */
 typedef struct modal_run {
+    const hdd_allocator *a; /* the call's allocator: the temporaries */
     const hdd_fe_model *m;
     hdd_fe_options opt;
     hdd_fe_system *s;
@@ -313,13 +318,13 @@ static int choose_solver(modal_run *mr, hdd_error *err)
 static int solve_modes(modal_run *mr, hdd_error *err)
 {
     size_t n = mr->n, nev = mr->nev;
-    mr->lambda = hdd_malloc(nev * sizeof *mr->lambda);
-    mr->X = hdd_malloc(n * nev * sizeof *mr->X);
+    mr->lambda = hdd_mem_malloc(mr->a, nev * sizeof *mr->lambda);
+    mr->X = hdd_mem_malloc(mr->a, n * nev * sizeof *mr->X);
     if (!mr->lambda || !mr->X)
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for %zu modes of %zu DOFs", nev, n);
     for (int attempt = 0;; attempt++) {
         hdd_error e2;
-        hdd_error_clear(&e2);
+        hdd_error_init(&e2, mr->a);
         int rc = solve(mr->s, &mr->opt, mr->dense, mr->sigma, mr->auto_shift, nev, mr->nmass, mr->lambda, mr->X, &e2);
         if (rc == HDD_ESINGULAR && mr->auto_shift && attempt < 3) {
             mr->sigma *= 1e3; /* roundoff made K - sigma M indefinite: move further down */
@@ -349,18 +354,18 @@ static void refine_free_shift(modal_run *mr)
         if (!(fabs(mr->lambda[k]) < mr->opt.zero_tol * mr->lam_ref)) first = k;
     if (!(first > 0 && first < nev)) return;
     hdd_error e2;
-    hdd_error_clear(&e2);
+    hdd_error_init(&e2, mr->a);
     double sigma2 = -mr->lambda[first];
-    double *l2 = hdd_malloc(nev * sizeof *l2), *X2 = hdd_malloc(n * nev * sizeof *X2);
+    double *l2 = hdd_mem_malloc(mr->a, nev * sizeof *l2), *X2 = hdd_mem_malloc(mr->a, n * nev * sizeof *X2);
     if (l2 && X2 && solve(mr->s, &mr->opt, mr->dense, sigma2, 1, nev, mr->nmass, l2, X2, &e2) == HDD_OK) {
-        hdd_free(mr->lambda);
-        hdd_free(mr->X);
+        hdd_mem_free(mr->a, mr->lambda);
+        hdd_mem_free(mr->a, mr->X);
         mr->lambda = l2;
         mr->X = X2;
         mr->sigma = sigma2;
     } else {
-        hdd_free(l2);
-        hdd_free(X2);
+        hdd_mem_free(mr->a, l2);
+        hdd_mem_free(mr->a, X2);
     }
 }
 
@@ -368,9 +373,9 @@ static void refine_free_shift(modal_run *mr)
  * inertia. */
 static int rigid_body_properties(const modal_run *mr, hdd_fe_modes *r, hdd_error *err)
 {
-    int rc = choose_ref(mr->m, mr->s, &mr->opt, r->ref);
+    int rc = choose_ref(mr->a, mr->m, mr->s, &mr->opt, r->ref);
     if (rc != HDD_OK) return hdd_error_set(err, rc, NULL, 0, "cannot place the reference point (no mass?)");
-    if (rigid_mass(mr->m, mr->s, r->ref, r->rigid_mass) != HDD_OK)
+    if (rigid_mass(mr->a, mr->m, mr->s, r->ref, r->rigid_mass) != HDD_OK)
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     const double *rb = r->rigid_mass;
     r->total_mass = (rb[0] + rb[7] + rb[14]) / 3.0;
@@ -403,14 +408,14 @@ static size_t select_modes(const modal_run *mr, size_t *sel)
 /* The result's per-mode arrays for nk modes (at least one entry each). */
 static int modes_alloc(hdd_fe_modes *r, size_t nk, size_t nd)
 {
-    r->omega2 = hdd_calloc(nk, sizeof *r->omega2);
-    r->freq_hz = hdd_calloc(nk, sizeof *r->freq_hz);
-    r->rigid = hdd_calloc(nk, sizeof *r->rigid);
-    r->shape = hdd_calloc(nd * nk, sizeof *r->shape);
-    r->gen_mass = hdd_calloc(nk, sizeof *r->gen_mass);
-    r->residual = hdd_calloc(nk, sizeof *r->residual);
-    r->partic = hdd_calloc(6 * nk, sizeof *r->partic);
-    r->eff_mass = hdd_calloc(6 * nk, sizeof *r->eff_mass);
+    r->omega2 = hdd_mem_calloc(&r->alloc, nk, sizeof *r->omega2);
+    r->freq_hz = hdd_mem_calloc(&r->alloc, nk, sizeof *r->freq_hz);
+    r->rigid = hdd_mem_calloc(&r->alloc, nk, sizeof *r->rigid);
+    r->shape = hdd_mem_calloc(&r->alloc, nd * nk, sizeof *r->shape);
+    r->gen_mass = hdd_mem_calloc(&r->alloc, nk, sizeof *r->gen_mass);
+    r->residual = hdd_mem_calloc(&r->alloc, nk, sizeof *r->residual);
+    r->partic = hdd_mem_calloc(&r->alloc, 6 * nk, sizeof *r->partic);
+    r->eff_mass = hdd_mem_calloc(&r->alloc, 6 * nk, sizeof *r->eff_mass);
     return r->omega2 && r->freq_hz && r->rigid && r->shape && r->gen_mass && r->residual && r->partic && r->eff_mass
                ? HDD_OK
                : HDD_ENOMEM;
@@ -550,9 +555,10 @@ static int build_result(modal_run *mr, hdd_fe_modes *r, hdd_error *err)
     snprintf(r->solver, sizeof r->solver, "%s", mr->dense ? "dense (LAPACK dsygvx)" : "sparse (ARPACK+CHOLMOD)");
     int rc = rigid_body_properties(mr, r, err);
     if (rc) return rc;
-    size_t *sel = hdd_malloc((mr->nev + 1) * sizeof *sel);
-    double *tmp1 = hdd_malloc(n * sizeof *tmp1), *tmp2 = hdd_malloc(n * sizeof *tmp2);
-    double *R = hdd_malloc(6 * n * sizeof *R), *MR = hdd_malloc(6 * n * sizeof *MR);
+    const hdd_allocator *a = mr->a;
+    size_t *sel = hdd_mem_malloc(a, (mr->nev + 1) * sizeof *sel);
+    double *tmp1 = hdd_mem_malloc(a, n * sizeof *tmp1), *tmp2 = hdd_mem_malloc(a, n * sizeof *tmp2);
+    double *R = hdd_mem_malloc(a, 6 * n * sizeof *R), *MR = hdd_mem_malloc(a, 6 * n * sizeof *MR);
     size_t keep = sel ? select_modes(mr, sel) : 0;
     r->nmodes = keep;
     if (!sel || !tmp1 || !tmp2 || !R || !MR || modes_alloc(r, keep ? keep : 1, nd)) {
@@ -566,19 +572,27 @@ static int build_result(modal_run *mr, hdd_fe_modes *r, hdd_error *err)
     for (size_t q = 0; q < keep && !rc; q++)
         rc = mode_result(mr, r, q, sel[q], MR, size, knorm, mnorm, tmp1, tmp2, err);
 done:
-    hdd_free(sel);
-    hdd_free(tmp1);
-    hdd_free(tmp2);
-    hdd_free(R);
-    hdd_free(MR);
+    hdd_mem_free(a, sel);
+    hdd_mem_free(a, tmp1);
+    hdd_mem_free(a, tmp2);
+    hdd_mem_free(a, R);
+    hdd_mem_free(a, MR);
     return rc;
 }
 
 int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_modes **out, hdd_error *err)
 {
+    return hdd_fe_modal_into(m, opt_in, NULL, out, err);
+}
+
+int hdd_fe_modal_into(const hdd_fe_model *m, const hdd_fe_options *opt_in, const hdd_allocator *res, hdd_fe_modes **out,
+                      hdd_error *err)
+{
     *out = NULL;
+    if (!res) res = hdd_error_allocator(err);
     modal_run mr;
     memset(&mr, 0, sizeof mr);
+    mr.a = hdd_error_allocator(err);
     mr.m = m;
     if (opt_in)
         mr.opt = *opt_in;
@@ -594,15 +608,16 @@ int hdd_fe_modal(const hdd_fe_model *m, const hdd_fe_options *opt_in, hdd_fe_mod
     hdd_fe_modes *r = NULL;
     if ((rc = spectrum_scale(&mr, err)) || (rc = choose_solver(&mr, err)) || (rc = solve_modes(&mr, err))) goto done;
     refine_free_shift(&mr);
-    r = hdd_calloc(1, sizeof *r);
+    r = hdd_mem_calloc(res, 1, sizeof *r);
     if (!r) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
     }
+    r->alloc = *res;
     rc = build_result(&mr, r, err);
 done:
-    hdd_free(mr.lambda);
-    hdd_free(mr.X);
+    hdd_mem_free(mr.a, mr.lambda);
+    hdd_mem_free(mr.a, mr.X);
     hdd_fe_system_free(mr.s);
     if (rc) {
         hdd_fe_modes_free(r);

@@ -80,14 +80,14 @@ static long idmap_get(const idmap *m, long id)
     }
 }
 
-static int idmap_grow(idmap *m)
+static int idmap_grow(const hdd_allocator *a, idmap *m)
 {
     size_t ncap = m->cap ? 2 * m->cap : 64;
-    long *nk = hdd_calloc(ncap, sizeof *nk);
-    size_t *nv = hdd_malloc(ncap * sizeof *nv);
+    long *nk = hdd_mem_calloc(a, ncap, sizeof *nk);
+    size_t *nv = hdd_mem_malloc(a, ncap * sizeof *nv);
     if (!nk || !nv) {
-        hdd_free(nk);
-        hdd_free(nv);
+        hdd_mem_free(a, nk);
+        hdd_mem_free(a, nv);
         return HDD_ENOMEM;
     }
     for (size_t i = 0; i < m->cap; i++) {
@@ -98,8 +98,8 @@ static int idmap_grow(idmap *m)
         nk[j] = m->key[i];
         nv[j] = m->val[i];
     }
-    hdd_free(m->key);
-    hdd_free(m->val);
+    hdd_mem_free(a, m->key);
+    hdd_mem_free(a, m->val);
     m->key = nk;
     m->val = nv;
     m->cap = ncap;
@@ -107,9 +107,9 @@ static int idmap_grow(idmap *m)
 }
 
 /* Inserts id -> v; the caller has checked that id is absent. */
-static int idmap_put(idmap *m, long id, size_t v)
+static int idmap_put(const hdd_allocator *a, idmap *m, long id, size_t v)
 {
-    if (2 * (m->n + 1) > m->cap && idmap_grow(m) != HDD_OK) return HDD_ENOMEM;
+    if (2 * (m->n + 1) > m->cap && idmap_grow(a, m) != HDD_OK) return HDD_ENOMEM;
     size_t i = hash_id(id, m->cap);
     while (m->key[i] != 0)
         i = (i + 1) & (m->cap - 1);
@@ -119,10 +119,10 @@ static int idmap_put(idmap *m, long id, size_t v)
     return HDD_OK;
 }
 
-static void idmap_free(idmap *m)
+static void idmap_free(const hdd_allocator *a, idmap *m)
 {
-    hdd_free(m->key);
-    hdd_free(m->val);
+    hdd_mem_free(a, m->key);
+    hdd_mem_free(a, m->val);
 }
 
 /* ---- creation ---------------------------------------------------------------------- */
@@ -130,11 +130,13 @@ static void idmap_free(idmap *m)
 int hdd_fe_model_create(hdd_fe_model **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_fe_model *m = hdd_calloc(1, sizeof *m);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_fe_model *m = hdd_mem_calloc(a, 1, sizeof *m);
     if (!m) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory creating the FE model");
-    m->store = hdd_calloc(1, sizeof *m->store);
+    m->alloc = *a;
+    m->store = hdd_mem_calloc(&m->alloc, 1, sizeof *m->store);
     if (!m->store) {
-        hdd_free(m);
+        hdd_mem_free(&m->alloc, m);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory creating the FE model");
     }
     *out = m;
@@ -144,30 +146,31 @@ int hdd_fe_model_create(hdd_fe_model **out, hdd_error *err)
 void hdd_fe_model_free(hdd_fe_model *m)
 {
     if (!m) return;
-    hdd_free(m->heading);
+    hdd_allocator a = m->alloc; /* m itself is freed through it last */
+    hdd_mem_free(&a, m->heading);
     for (int i = 0; i < m->nsources; i++)
-        hdd_free(m->sources[i]);
-    hdd_free(m->sources);
-    hdd_free(m->nodes);
-    hdd_free(m->elems);
-    hdd_free(m->materials);
-    hdd_free(m->beams);
-    hdd_free(m->shells);
-    hdd_free(m->masses);
-    hdd_free(m->rotary);
-    hdd_free(m->springs);
+        hdd_mem_free(&a, m->sources[i]);
+    hdd_mem_free(&a, m->sources);
+    hdd_mem_free(&a, m->nodes);
+    hdd_mem_free(&a, m->elems);
+    hdd_mem_free(&a, m->materials);
+    hdd_mem_free(&a, m->beams);
+    hdd_mem_free(&a, m->shells);
+    hdd_mem_free(&a, m->masses);
+    hdd_mem_free(&a, m->rotary);
+    hdd_mem_free(&a, m->springs);
     for (size_t i = 0; i < m->nsets; i++) {
-        hdd_free(m->sets[i].ids);
-        hdd_free(m->sets[i].locs);
+        hdd_mem_free(&a, m->sets[i].ids);
+        hdd_mem_free(&a, m->sets[i].locs);
     }
-    hdd_free(m->sets);
-    hdd_free(m->bcs);
+    hdd_mem_free(&a, m->sets);
+    hdd_mem_free(&a, m->bcs);
     if (m->store) {
-        idmap_free(&m->store->nodes);
-        idmap_free(&m->store->elems);
-        hdd_free(m->store);
+        idmap_free(&a, &m->store->nodes);
+        idmap_free(&a, &m->store->elems);
+        hdd_mem_free(&a, m->store);
     }
-    hdd_free(m);
+    hdd_mem_free(&a, m);
 }
 
 const char *hdd_fe_model_source(const hdd_fe_model *m, hdd_fe_loc at)
@@ -184,10 +187,10 @@ int hdd_fe_model_add_source(hdd_fe_model *m, const char *name, int *file, hdd_er
             *file = i;
             return HDD_OK;
         }
-    char **ns = hdd_realloc(m->sources, (size_t)(m->nsources + 1) * sizeof *ns);
+    char **ns = hdd_mem_realloc(&m->alloc, m->sources, (size_t)(m->nsources + 1) * sizeof *ns);
     if (!ns) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     m->sources = ns;
-    ns[m->nsources] = hdd_strdup(name);
+    ns[m->nsources] = hdd_mem_strdup(&m->alloc, name);
     if (!ns[m->nsources]) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     *file = m->nsources++;
     return HDD_OK;
@@ -195,9 +198,9 @@ int hdd_fe_model_add_source(hdd_fe_model *m, const char *name, int *file, hdd_er
 
 int hdd_fe_model_set_heading(hdd_fe_model *m, const char *text, hdd_error *err)
 {
-    char *h = hdd_strdup(text ? text : "");
+    char *h = hdd_mem_strdup(&m->alloc, text ? text : "");
     if (!h) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    hdd_free(m->heading);
+    hdd_mem_free(&m->alloc, m->heading);
     m->heading = h;
     return HDD_OK;
 }
@@ -210,7 +213,7 @@ static int grow(const hdd_fe_model *m, void **p, size_t *cap, size_t n, size_t s
                              "more than %lu items of one kind in the model", (unsigned long)HDD_FE_ITEMS_MAX);
     if (n < *cap) return HDD_OK;
     size_t nc = *cap ? *cap * 2 : 16;
-    void *q = hdd_realloc(*p, nc * sz);
+    void *q = hdd_mem_realloc(&m->alloc, *p, nc * sz);
     if (!q) return hdd_error_set(err, HDD_ENOMEM, hdd_fe_model_source(m, at), at.line, "out of memory");
     *p = q;
     *cap = nc;
@@ -253,7 +256,7 @@ int hdd_fe_model_add_node(hdd_fe_model *m, long id, const double x[3], hdd_fe_lo
                              m->nodes[prev].loc.line);
     if ((rc = grow(m, (void **)&m->nodes, &m->store->cap[CAP_NODES], m->nnodes, sizeof *m->nodes, at, err)) != HDD_OK)
         return rc;
-    if (idmap_put(&m->store->nodes, id, m->nnodes) != HDD_OK)
+    if (idmap_put(&m->alloc, &m->store->nodes, id, m->nnodes) != HDD_OK)
         return hdd_error_set(err, HDD_ENOMEM, SRC(at), "out of memory");
     hdd_fe_node *n = &m->nodes[m->nnodes++];
     n->id = id;
@@ -277,7 +280,7 @@ int hdd_fe_model_add_element(hdd_fe_model *m, long id, hdd_fe_elem_type type, co
                              m->elems[prev].loc.line);
     if ((rc = grow(m, (void **)&m->elems, &m->store->cap[CAP_ELEMS], m->nelems, sizeof *m->elems, at, err)) != HDD_OK)
         return rc;
-    if (idmap_put(&m->store->elems, id, m->nelems) != HDD_OK)
+    if (idmap_put(&m->alloc, &m->store->elems, id, m->nelems) != HDD_OK)
         return hdd_error_set(err, HDD_ENOMEM, SRC(at), "out of memory");
     hdd_fe_element *e = &m->elems[m->nelems++];
     memset(e, 0, sizeof *e);

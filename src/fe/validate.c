@@ -12,10 +12,12 @@
 void hdd_fe_resolved_free(hdd_fe_resolved *r)
 {
     if (!r) return;
-    hdd_free(r->enode);
-    hdd_free(r->prop);
-    hdd_free(r->mat);
+    hdd_allocator a = r->alloc;
+    hdd_mem_free(&a, r->enode);
+    hdd_mem_free(&a, r->prop);
+    hdd_mem_free(&a, r->mat);
     memset(r, 0, sizeof *r);
+    r->alloc = a;
 }
 
 static long find_material(const hdd_fe_model *m, const char *name)
@@ -247,11 +249,13 @@ int hdd_fe_resolve(const hdd_fe_model *m, hdd_fe_resolved *r, hdd_error *err)
 {
     int rc = HDD_OK;
     memset(r, 0, sizeof *r);
+    r->alloc = *hdd_error_allocator(err);
+    const hdd_allocator *a = &r->alloc;
     size_t ne = m->nelems;
     r->nelems = ne;
-    r->enode = hdd_calloc(4 * ne + 1, sizeof *r->enode);
-    r->prop = hdd_malloc((ne + 1) * sizeof *r->prop);
-    r->mat = hdd_malloc((ne + 1) * sizeof *r->mat);
+    r->enode = hdd_mem_calloc(a, 4 * ne + 1, sizeof *r->enode);
+    r->prop = hdd_mem_malloc(a, (ne + 1) * sizeof *r->prop);
+    r->mat = hdd_mem_malloc(a, (ne + 1) * sizeof *r->mat);
     if (!r->enode || !r->prop || !r->mat) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory validating the model");
         goto fail;

@@ -57,12 +57,14 @@ static int cmp_pair(const void *a, const void *b)
 int hdd_fe_idmap_build(const hdd_fe_model *m, hdd_fe_idmap *map, hdd_error *err)
 {
     memset(map, 0, sizeof *map);
+    map->alloc = *hdd_error_allocator(err);
+    const hdd_allocator *a = &map->alloc;
     size_t n = m->nnodes;
-    pair *p = hdd_malloc((n ? n : 1) * sizeof *p);
-    map->id = hdd_malloc((n ? n : 1) * sizeof *map->id);
-    map->index = hdd_malloc((n ? n : 1) * sizeof *map->index);
+    pair *p = hdd_mem_malloc(a, (n ? n : 1) * sizeof *p);
+    map->id = hdd_mem_malloc(a, (n ? n : 1) * sizeof *map->id);
+    map->index = hdd_mem_malloc(a, (n ? n : 1) * sizeof *map->index);
     if (!p || !map->id || !map->index) {
-        hdd_free(p);
+        hdd_mem_free(a, p);
         hdd_fe_idmap_free(map);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
@@ -76,7 +78,7 @@ int hdd_fe_idmap_build(const hdd_fe_model *m, hdd_fe_idmap *map, hdd_error *err)
         map->index[i] = p[i].index;
     }
     map->n = n;
-    hdd_free(p);
+    hdd_mem_free(a, p);
     return 0;
 }
 
@@ -93,9 +95,11 @@ long hdd_fe_idmap_find(const hdd_fe_idmap *map, long id)
 
 void hdd_fe_idmap_free(hdd_fe_idmap *map)
 {
-    hdd_free(map->id);
-    hdd_free(map->index);
+    hdd_allocator a = map->alloc;
+    hdd_mem_free(&a, map->id);
+    hdd_mem_free(&a, map->index);
     memset(map, 0, sizeof *map);
+    map->alloc = a;
 }
 
 int hdd_fe_modes_check_finite(const hdd_fe_modes *r, hdd_error *err)

@@ -7,6 +7,7 @@
 
 /* Node id -> model index map built from the plain node array (sorted pairs). */
 typedef struct hdd_fe_idmap {
+    hdd_allocator alloc; /* of the hdd_fe_idmap_build call: its arrays */
     long *id;
     size_t *index;
     size_t n;

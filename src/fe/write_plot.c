@@ -28,6 +28,7 @@ static const PLINT cb[NCOL] = {255, 0, 175, 178, 0};
  * chained into trails, so that a plot costs one PLplot call per trail rather than one per
  * element side: a 120 x 120 quad mesh is 28,800 edges in a few hundred trails. */
 typedef struct geom {
+    hdd_allocator alloc; /* of the geom_build call: the arrays below */
     size_t ntrail, npt, maxlen;
     size_t *trail_start; /* ntrail + 1 offsets into trail_node */
     size_t *trail_node;  /* node indices along each trail */
@@ -37,11 +38,12 @@ typedef struct geom {
 
 static void geom_free(geom *g)
 {
-    hdd_free(g->trail_start);
-    hdd_free(g->trail_node);
-    hdd_free(g->pt);
-    hdd_free(g->bx);
-    hdd_free(g->by);
+    const hdd_allocator *a = &g->alloc;
+    hdd_mem_free(a, g->trail_start);
+    hdd_mem_free(a, g->trail_node);
+    hdd_mem_free(a, g->pt);
+    hdd_mem_free(a, g->bx);
+    hdd_mem_free(a, g->by);
 }
 
 static int cmp_edge(const void *pa, const void *pb)
@@ -71,10 +73,11 @@ static int collect_edges(const hdd_fe_model *m, int outline, size_t **edge, size
         if (n == 1) np++;
         else ns += n == 2 ? 1 : (size_t)n;
     }
-    size_t *ed = hdd_malloc((3 * ns + 3) * sizeof *ed); /* (a, b, line element?) */
-    g->pt = hdd_malloc((np + 1) * sizeof *g->pt);
+    const hdd_allocator *al = &g->alloc;
+    size_t *ed = hdd_mem_malloc(al, (3 * ns + 3) * sizeof *ed); /* (a, b, line element?) */
+    g->pt = hdd_mem_malloc(al, (np + 1) * sizeof *g->pt);
     if (!ed || !g->pt) {
-        hdd_free(ed);
+        hdd_mem_free(al, ed);
         hdd_fe_idmap_free(&map);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
@@ -85,7 +88,7 @@ static int collect_edges(const hdd_fe_model *m, int outline, size_t **edge, size
         for (int j = 0; j < el->nnode; j++) {
             idx[j] = hdd_fe_idmap_find(&map, el->node[j]);
             if (idx[j] < 0) {
-                hdd_free(ed);
+                hdd_mem_free(al, ed);
                 hdd_fe_idmap_free(&map);
                 return hdd_error_set(err, HDD_EINVAL, NULL, 0, "element %ld names node %ld, which is not defined",
                                      el->id, el->node[j]);
@@ -133,14 +136,19 @@ static int collect_edges(const hdd_fe_model *m, int outline, size_t **edge, size
 static int geom_build(const hdd_fe_model *m, int outline, geom *g, size_t *ntotal, hdd_error *err)
 {
     memset(g, 0, sizeof *g);
+    g->alloc = *hdd_error_allocator(err);
+    const hdd_allocator *a = &g->alloc;
     size_t *ed = NULL, ne = 0, nn = m->nnodes;
     int rc = collect_edges(m, outline, &ed, &ne, ntotal, g, err);
-    if (rc) return rc;
-    size_t *deg = hdd_calloc(nn + 1, sizeof *deg), *adj = hdd_malloc((2 * ne + 1) * sizeof *adj);
-    size_t *fill = hdd_calloc(nn + 1, sizeof *fill), *cur = hdd_malloc((nn + 1) * sizeof *cur);
-    unsigned char *used = hdd_calloc(ne + 1, 1);
-    g->trail_start = hdd_malloc((ne + 2) * sizeof *g->trail_start);
-    g->trail_node = hdd_malloc((2 * ne + 1) * sizeof *g->trail_node);
+    if (rc) {
+        geom_free(g); /* g->pt */
+        return rc;
+    }
+    size_t *deg = hdd_mem_calloc(a, nn + 1, sizeof *deg), *adj = hdd_mem_malloc(a, (2 * ne + 1) * sizeof *adj);
+    size_t *fill = hdd_mem_calloc(a, nn + 1, sizeof *fill), *cur = hdd_mem_malloc(a, (nn + 1) * sizeof *cur);
+    unsigned char *used = hdd_mem_calloc(a, ne + 1, 1);
+    g->trail_start = hdd_mem_malloc(a, (ne + 2) * sizeof *g->trail_start);
+    g->trail_node = hdd_mem_malloc(a, (2 * ne + 1) * sizeof *g->trail_node);
     if (!deg || !adj || !fill || !cur || !used || !g->trail_start || !g->trail_node) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
@@ -185,16 +193,16 @@ static int geom_build(const hdd_fe_model *m, int outline, geom *g, size_t *ntota
     g->trail_start[nt] = w;
     g->ntrail = nt;
     size_t nb = g->maxlen > g->npt ? g->maxlen : g->npt;
-    g->bx = hdd_malloc((nb + 1) * sizeof *g->bx);
-    g->by = hdd_malloc((nb + 1) * sizeof *g->by);
+    g->bx = hdd_mem_malloc(a, (nb + 1) * sizeof *g->bx);
+    g->by = hdd_mem_malloc(a, (nb + 1) * sizeof *g->by);
     if (!g->bx || !g->by) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
 done:
-    hdd_free(ed);
-    hdd_free(deg);
-    hdd_free(adj);
-    hdd_free(fill);
-    hdd_free(cur);
-    hdd_free(used);
+    hdd_mem_free(a, ed);
+    hdd_mem_free(a, deg);
+    hdd_mem_free(a, adj);
+    hdd_mem_free(a, fill);
+    hdd_mem_free(a, cur);
+    hdd_mem_free(a, used);
     if (rc) geom_free(g);
     return rc;
 }

@@ -43,7 +43,7 @@ int hdd_fe_write_vtu(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *r, hdd_
     /* connectivity first, so that a missing node fails before anything is written */
     size_t nconn = 0;
     for (size_t e = 0; e < m->nelems; e++) nconn += (size_t)m->elems[e].nnode;
-    long *conn = hdd_malloc((nconn ? nconn : 1) * sizeof *conn);
+    long *conn = hdd_mem_malloc(hdd_error_allocator(err), (nconn ? nconn : 1) * sizeof *conn);
     if (!conn) {
         hdd_fe_idmap_free(&map);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -53,7 +53,7 @@ int hdd_fe_write_vtu(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *r, hdd_
         for (int j = 0; j < m->elems[e].nnode; j++) {
             long idx = hdd_fe_idmap_find(&map, m->elems[e].node[j]);
             if (idx < 0) {
-                hdd_free(conn);
+                hdd_mem_free(hdd_error_allocator(err), conn);
                 hdd_fe_idmap_free(&map);
                 return hdd_error_set(err, HDD_EINVAL, NULL, 0, "element %ld names node %ld, which is not defined",
                                      m->elems[e].id, m->elems[e].node[j]);
@@ -133,7 +133,7 @@ int hdd_fe_write_vtu(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *r, hdd_
     fprintf(f, "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
     for (size_t e = 0; e < m->nelems; e++) fprintf(f, "          %d\n", vtk_type(m->elems[e].type));
     fprintf(f, "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
-    hdd_free(conn);
+    hdd_mem_free(hdd_error_allocator(err), conn);
     if (ferror(f)) return hdd_error_set(err, HDD_EIO, "modes.vtu", 0, "write error");
     return 0;
 }

@@ -122,10 +122,12 @@ static int want_line(cursor *c, const char **s, size_t *n, const char *what, hdd
     return 0;
 }
 
-/* Blank text fields ("NONE" entity names as other tools write), zero numbers, no arrays. */
-static void record_defaults(hdd_uff58 *r)
+/* Blank text fields ("NONE" entity names as other tools write), zero numbers, no arrays; the
+ * arrays to come from a. */
+static void record_defaults(hdd_uff58 *r, const hdd_allocator *a)
 {
     memset(r, 0, sizeof *r);
+    r->alloc = *a;
     for (int i = 0; i < 5; i++)
         strcpy(r->id[i], "NONE");
     strcpy(r->rsp_entity, "NONE");
@@ -141,9 +143,9 @@ static void record_defaults(hdd_uff58 *r)
 /* Frees r's arrays (not r: the records of a file live in its array). */
 static void record_clear(hdd_uff58 *r)
 {
-    hdd_free(r->x);
-    hdd_free(r->re);
-    hdd_free(r->im);
+    hdd_mem_free(&r->alloc, r->x);
+    hdd_mem_free(&r->alloc, r->re);
+    hdd_mem_free(&r->alloc, r->im);
     r->x = r->re = r->im = NULL;
 }
 
@@ -158,15 +160,16 @@ int hdd_uff58_create(size_t n, int ord_type, hdd_uff58 **out, hdd_error *err)
     if (ord_type != HDD_UFF_REAL_SINGLE && ord_type != HDD_UFF_REAL_DOUBLE && ord_type != HDD_UFF_COMPLEX_SINGLE &&
         ord_type != HDD_UFF_COMPLEX_DOUBLE)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "UFF 58: ordinate data type %d", ord_type);
-    hdd_uff58 *r = hdd_malloc(sizeof *r);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_uff58 *r = hdd_mem_malloc(a, sizeof *r);
     if (!r) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    record_defaults(r);
+    record_defaults(r, a);
     r->ord_type = ord_type;
     r->n = n;
     const size_t m = n ? n : 1;
-    r->x = hdd_calloc(m, sizeof *r->x);
-    r->re = hdd_calloc(m, sizeof *r->re);
-    if (is_complex(ord_type)) r->im = hdd_calloc(m, sizeof *r->im);
+    r->x = hdd_mem_calloc(a, m, sizeof *r->x);
+    r->re = hdd_mem_calloc(a, m, sizeof *r->re);
+    if (is_complex(ord_type)) r->im = hdd_mem_calloc(a, m, sizeof *r->im);
     if (!r->x || !r->re || (is_complex(ord_type) && !r->im)) {
         hdd_uff58_free(r);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -179,18 +182,20 @@ void hdd_uff58_free(hdd_uff58 *r)
 {
     if (!r) return;
     record_clear(r);
-    hdd_free(r);
+    hdd_allocator a = r->alloc;
+    hdd_mem_free(&a, r);
 }
 
 void hdd_uff_file_free(hdd_uff_file *f)
 {
     if (!f) return;
+    hdd_allocator a = f->alloc; /* f itself is freed through it last */
     for (size_t i = 0; i < f->n; i++)
         record_clear(&f->rec[i]);
-    hdd_free(f->rec);
-    hdd_free(f->line);
-    hdd_free(f->record);
-    hdd_free(f);
+    hdd_mem_free(&a, f->rec);
+    hdd_mem_free(&a, f->line);
+    hdd_mem_free(&a, f->record);
+    hdd_mem_free(&a, f);
 }
 
 int hdd_uff_sniff(const char *buf, size_t len)
@@ -445,26 +450,26 @@ static int read58_ascii_values(cursor *c, const hdd_uff58 *r, double *v, size_t 
     return 0;
 }
 
-static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, hdd_error *err)
+static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, const hdd_allocator *a, hdd_error *err)
 {
     const long start_line = c->line;
-    record_defaults(r);
+    record_defaults(r, a);
     size_t nbytes;
     int rc = read58_dataset_line(c, hdr, hn, r, &nbytes, err);
     if (!rc) rc = read58_header(c, r, err);
     if (rc) return rc;
     size_t pp = per_point(r), nv = pp * r->n;
-    r->x = hdd_malloc(r->n * sizeof(double));
-    r->re = hdd_malloc(r->n * sizeof(double));
-    if (is_complex(r->ord_type)) r->im = hdd_malloc(r->n * sizeof(double));
-    double *v = hdd_malloc(nv * sizeof(double));
+    r->x = hdd_mem_malloc(a, r->n * sizeof(double));
+    r->re = hdd_mem_malloc(a, r->n * sizeof(double));
+    if (is_complex(r->ord_type)) r->im = hdd_mem_malloc(a, r->n * sizeof(double));
+    double *v = hdd_mem_malloc(a, nv * sizeof(double));
     if (!r->x || !r->re || (is_complex(r->ord_type) && !r->im) || !v) {
-        hdd_free(v);
+        hdd_mem_free(a, v);
         return hdd_error_set(err, HDD_ENOMEM, c->name, c->line, "out of memory");
     }
     rc = r->binary ? read58_binary_values(c, r, nbytes, start_line, v, nv, err) : read58_ascii_values(c, r, v, nv, err);
     if (!rc) store_values(r, v);
-    hdd_free(v);
+    hdd_mem_free(a, v);
     if (rc) return rc;
     for (size_t k = 0; k < r->n; k++) {
         int finite = isfinite(r->re[k]) && (!r->im || isfinite(r->im[k])) && isfinite(r->x[k]);
@@ -476,8 +481,9 @@ static int read58(cursor *c, const char *hdr, size_t hn, hdd_uff58 *r, hdd_error
 int hdd_uff_read_buffer(const char *name, const char *buf, size_t len, hdd_uff_file **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_uff_file *f = hdd_calloc(1, sizeof *f);
+    hdd_uff_file *f = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *f);
     if (!f) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    f->alloc = *hdd_error_allocator(err);
     cursor c = {name, buf, len, 0, 0, 0};
     const char *s;
     size_t n, cap = 0;
@@ -512,11 +518,11 @@ int hdd_uff_read_buffer(const char *name, const char *buf, size_t len, hdd_uff_f
         if (ds == 58) {
             if (f->n == cap) {
                 size_t nc = cap ? 2 * cap : 16;
-                hdd_uff58 *nr = hdd_realloc(f->rec, nc * sizeof *nr);
+                hdd_uff58 *nr = hdd_mem_realloc(&f->alloc, f->rec, nc * sizeof *nr);
                 if (nr) f->rec = nr;
-                long *nl = hdd_realloc(f->line, nc * sizeof *nl);
+                long *nl = hdd_mem_realloc(&f->alloc, f->line, nc * sizeof *nl);
                 if (nl) f->line = nl;
-                size_t *nd = hdd_realloc(f->record, nc * sizeof *nd);
+                size_t *nd = hdd_mem_realloc(&f->alloc, f->record, nc * sizeof *nd);
                 if (nd) f->record = nd;
                 if (!nr || !nl || !nd) {
                     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -528,7 +534,7 @@ int hdd_uff_read_buffer(const char *name, const char *buf, size_t len, hdd_uff_f
             f->line[f->n] = dline;
             f->record[f->n] = c.record;
             f->n++;
-            if ((rc = read58(&c, s, n, r, err))) goto fail;
+            if ((rc = read58(&c, s, n, r, &f->alloc, err))) goto fail;
             continue;
         }
         int known = 0;
@@ -569,7 +575,8 @@ int hdd_uff_read(const char *path, hdd_uff_file **out, hdd_error *err)
     FILE *fp = fopen(path, "rb");
     if (!fp) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
     size_t cap = 1 << 16, len = 0;
-    char *buf = hdd_malloc(cap);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    char *buf = hdd_mem_malloc(a, cap);
     int rc = 0;
     if (!buf) {
         fclose(fp);
@@ -577,7 +584,7 @@ int hdd_uff_read(const char *path, hdd_uff_file **out, hdd_error *err)
     }
     for (;;) {
         if (len == cap) {
-            char *nb = hdd_realloc(buf, 2 * cap);
+            char *nb = hdd_mem_realloc(a, buf, 2 * cap);
             if (!nb) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
                 break;
@@ -594,7 +601,7 @@ int hdd_uff_read(const char *path, hdd_uff_file **out, hdd_error *err)
     }
     fclose(fp);
     if (!rc) rc = hdd_uff_read_buffer(path, buf, len, out, err);
-    hdd_free(buf);
+    hdd_mem_free(a, buf);
     return rc;
 }
 

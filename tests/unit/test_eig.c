@@ -4,8 +4,10 @@
  * - sparse: the 1D Laplacian pencil with consistent mass, whose eigenvalues are known in
  *   closed form; a shift inside the spectrum (LDL^T) returns the eigenvalues nearest to it;
  *   error paths (strict factorisation, no convergence, interrupt, sizes);
- * - the Lanczos iteration allocates nothing: the allocation count does not depend on the
- *   number of iterations (counting allocator). */
+ * - the Lanczos iteration allocates nothing: the allocation counts of the context's allocator
+ *   (a tag allocator given through the hdd_error) and of CHOLMOD's table do not depend on the
+ *   number of iterations; the dense solver's workspace comes from the context's allocator, and
+ *   a failure of any of its requests is HDD_ENOMEM with nothing kept. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,7 +17,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <stdatomic.h>
+#include <suitesparse/SuiteSparse_config.h>
+
 #include "hddyn/eig.h"
+#include "support/tag_alloc.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -218,32 +224,46 @@ static void test_sparse_chain(void **state)
     free_chain(&c);
 }
 
-static size_t g_allocs;
-static void *cnt_malloc(size_t s, void *ud)
+/* CHOLMOD allocates through SuiteSparse_config, its process-wide table, which the library points
+ * at its default allocator (not the context's; eig.h): counted here by wrapping that table for
+ * the two runs, so that its solve workspace is held to the same rule. */
+static atomic_long g_ss_allocs;
+static void *(*ss_malloc0)(size_t);
+static void *(*ss_calloc0)(size_t, size_t);
+static void *(*ss_realloc0)(void *, size_t);
+static void *cnt_ss_malloc(size_t s)
 {
-    (void)ud;
-    g_allocs++;
-    return malloc(s);
+    atomic_fetch_add(&g_ss_allocs, 1);
+    return ss_malloc0(s);
 }
-static void *cnt_realloc(void *p, size_t s, void *ud)
+static void *cnt_ss_calloc(size_t n, size_t s)
 {
-    (void)ud;
-    g_allocs++;
-    return realloc(p, s);
+    atomic_fetch_add(&g_ss_allocs, 1);
+    return ss_calloc0(n, s);
 }
-static void cnt_free(void *p, void *ud)
+static void *cnt_ss_realloc(void *p, size_t s)
 {
-    (void)ud;
-    free(p);
+    atomic_fetch_add(&g_ss_allocs, 1);
+    return ss_realloc0(p, s);
 }
 
+/* The Lanczos iteration allocates nothing: the same number of allocations from the context's
+ * allocator (a counting tag allocator given through the hdd_error) and from CHOLMOD's table for
+ * a run of few and one of many solves; every block of the context's comes back to it. */
 static void test_no_allocation_in_iteration(void **state)
 {
     (void)state;
     chain c = make_chain(2000);
     double lam[8], *X = malloc(c.n * 8 * sizeof *X);
-    hdd_allocator a = {cnt_malloc, cnt_realloc, cnt_free, NULL};
-    size_t counts[2];
+    /* one solve first, so that the library has set CHOLMOD's table up (once per process) */
+    assert_int_equal(hdd_eig_sparse(c.n, c.cp, c.ri, c.kv, c.mv, 0, 8, NULL, lam, X, c.n, NULL, NULL), HDD_OK);
+    ss_malloc0 = SuiteSparse_config.malloc_func;
+    ss_calloc0 = SuiteSparse_config.calloc_func;
+    ss_realloc0 = SuiteSparse_config.realloc_func;
+    SuiteSparse_config.malloc_func = cnt_ss_malloc;
+    SuiteSparse_config.calloc_func = cnt_ss_calloc;
+    SuiteSparse_config.realloc_func = cnt_ss_realloc;
+    long counts[2], ss_counts[2];
     int iters[2];
     for (int run = 0; run < 2; run++) {
         hdd_eig_sparse_opts o;
@@ -251,16 +271,68 @@ static void test_no_allocation_in_iteration(void **state)
         o.tol = run ? 1e-14 : 1e-3;
         o.ncv = 17;
         hdd_eig_sparse_info info;
-        hdd_set_allocator(&a);
-        g_allocs = 0;
-        int rc = hdd_eig_sparse(c.n, c.cp, c.ri, c.kv, c.mv, 0, 8, &o, lam, X, c.n, &info, NULL);
-        counts[run] = g_allocs;
-        hdd_set_allocator(NULL);
+        tag_alloc t;
+        tag_alloc_init(&t, (unsigned)(1 + run));
+        hdd_error e;
+        tag_alloc_context(&t, &e);
+        atomic_store(&g_ss_allocs, 0);
+        int rc = hdd_eig_sparse(c.n, c.cp, c.ri, c.kv, c.mv, 0, 8, &o, lam, X, c.n, &info, &e);
+        counts[run] = atomic_load(&t.nalloc) + atomic_load(&t.nrealloc);
+        ss_counts[run] = atomic_load(&g_ss_allocs);
         assert_int_equal(rc, HDD_OK);
+        assert_true(counts[run] > 0);               /* the context's allocator is the one used ... */
+        assert_int_equal(atomic_load(&t.live), 0); /* ... and gets every block back */
         iters[run] = info.nop;
     }
-    assert_true(iters[1] > iters[0]);       /* more solves ... */
-    assert_int_equal(counts[0], counts[1]); /* ... and not one allocation more */
+    SuiteSparse_config.malloc_func = ss_malloc0;
+    SuiteSparse_config.calloc_func = ss_calloc0;
+    SuiteSparse_config.realloc_func = ss_realloc0;
+    assert_true(iters[1] > iters[0]);             /* more solves ... */
+    assert_int_equal(counts[0], counts[1]);       /* ... and not one allocation more */
+    assert_true(ss_counts[0] > 0);                /* CHOLMOD's table is the one its factor uses */
+    assert_int_equal(ss_counts[0], ss_counts[1]); /* (its solve workspace included) */
+    free(X);
+    free_chain(&c);
+}
+
+/* The dense solver's workspace comes from the context's allocator and comes back to it. */
+static void test_dense_context_allocator(void **state)
+{
+    (void)state;
+    chain c = make_chain(60);
+    size_t n = c.n;
+    double *K = calloc(n * n, sizeof *K), *M = calloc(n * n, sizeof *M), lam[4], *X = malloc(n * 4 * sizeof *X);
+    for (size_t j = 0; j < n; j++)
+        for (size_t p = c.cp[j]; p < c.cp[j + 1]; p++) {
+            K[j * n + c.ri[p]] = c.kv[p];
+            M[j * n + c.ri[p]] = c.mv[p];
+        }
+    tag_alloc t;
+    tag_alloc_init(&t, 5);
+    hdd_error e;
+    tag_alloc_context(&t, &e);
+    assert_int_equal(hdd_eig_dense(n, K, M, n, 0, 4, lam, X, n, &e), HDD_OK);
+    for (int k = 0; k < 4; k++) /* the closed form of the chain */
+        assert_true(fabs(lam[k] - chain_lambda(&c, k + 1)) <= 1e-10 * chain_lambda(&c, k + 1));
+    assert_true(atomic_load(&t.nalloc) >= 7);
+    assert_int_equal(atomic_load(&t.live), 0);
+    /* out of memory at every one of its requests: HDD_ENOMEM, nothing kept */
+    for (long k = 1;; k++) {
+        atomic_store(&t.fail_after, k);
+        hdd_error_dismiss(&e);
+        int rc = hdd_eig_dense(n, K, M, n, 0, 4, lam, X, n, &e);
+        int consumed = atomic_load(&t.fail_after) == 0;
+        atomic_store(&t.fail_after, 0);
+        assert_int_equal(atomic_load(&t.live), 0);
+        if (!consumed) {
+            assert_int_equal(rc, HDD_OK);
+            assert_true(k > 7);
+            break;
+        }
+        assert_int_equal(rc, HDD_ENOMEM);
+    }
+    free(K);
+    free(M);
     free(X);
     free_chain(&c);
 }
@@ -301,6 +373,7 @@ int main(void)
         cmocka_unit_test(test_dense_singular_mass),
         cmocka_unit_test(test_sparse_chain),
         cmocka_unit_test(test_no_allocation_in_iteration),
+        cmocka_unit_test(test_dense_context_allocator),
         cmocka_unit_test(test_symv),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

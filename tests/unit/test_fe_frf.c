@@ -158,7 +158,7 @@ static void test_bad(void **state)
     assert_int_equal(hdd_fe_frf_dofs_parse("11y, 9-y,18rz", &l, &n, &e), 0);
     assert_int_equal(n, 3);
     assert_true(l[1].node == 9 && l[1].dir == -2 && l[2].dir == 6);
-    hdd_free(l);
+    hdd_mem_free(hdd_error_allocator(&e), l);
     hdd_error_clear(&e);
     assert_int_equal(hdd_fe_frf_dofs_parse("11y,,3z", &l, &n, &e), HDD_EUSAGE);
     hdd_error_clear(&e);

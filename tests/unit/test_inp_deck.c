@@ -316,13 +316,13 @@ static void test_generate(void **state)
     assert_int_equal(n, 4);
     assert_int_equal(ids[0], 1);
     assert_int_equal(ids[3], 10);
-    hdd_free(ids);
+    hdd_mem_free(hdd_error_allocator(&e), ids);
     const char *f2[] = {"5", "8"};
     hdd_inp_dline l2 = {"t.inp", 4, f2, 2};
     assert_int_equal(hdd_inp_generate(&l2, 999999999L, 100, &ids, &n, &e), 0);
     assert_int_equal(n, 4);
     assert_int_equal(ids[3], 8);
-    hdd_free(ids);
+    hdd_mem_free(hdd_error_allocator(&e), ids);
     const char *bad[][3] = {{"8", "5", "1"}, {"1", "5", "0"}, {"1", "1000", "1"}, {"1", "x", "1"},
                             {"0", "5", "1"}, {"1", "1000000000000", "1"}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
