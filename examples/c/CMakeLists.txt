@@ -7,6 +7,8 @@ add_executable(actuator_run actuator_run.c)
 target_link_libraries(actuator_run PRIVATE hddyn::hddyn)
 add_executable(spindle_modes spindle_modes.c)
 target_link_libraries(spindle_modes PRIVATE hddyn::hddyn)
+add_executable(own_allocator own_allocator.c)
+target_link_libraries(own_allocator PRIVATE hddyn::hddyn)
 add_executable(sweep_run sweep_run.c)
 target_link_libraries(sweep_run PRIVATE hddyn::hddyn)
 # the static library: its dependencies come from hddynConfig.cmake

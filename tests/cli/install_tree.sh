@@ -75,6 +75,11 @@ cmake -S "$ex" -B "$T/exb" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_RPATH="$libdir
 "$T/exb/actuator_run" >"$T/a1.out" && check_actuator "$T/a1.out" && ok "CMake hddyn::hddyn: actuator_run" || fail "cmake shared run"
 "$T/exb/actuator_run_static" >"$T/a2.out" && check_actuator "$T/a2.out" && ok "CMake hddyn::hddyn_static: actuator_run" || fail "cmake static run"
 "$T/exb/spindle_modes" >"$T/s1.out" && check_spindle "$T/s1.out" && ok "CMake: spindle_modes" || fail "cmake spindle"
+"$T/exb/own_allocator" >"$T/oa.out" && grep -Eq "^first whirl mode: 193[0-9]{2}(\.[0-9]+)? Hz" "$T/oa.out" \
+  && grep -q "^after the frees: 0 blocks, 0 bytes live" "$T/oa.out" \
+  && [ "$(sed -n 's/^library memory: \([0-9]*\) blocks.*/\1/p' "$T/oa.out")" -gt 20 ] \
+  && ok "CMake: own_allocator (the library's memory from the caller's allocator, every block back)" \
+  || fail "own_allocator: $(cat "$T/oa.out")"
 "$T/exb/sweep_run" >"$T/sw1.out" 2>/dev/null && check_sweep "$T/sw1.out" && cmp -s "$T/sw1.out" "$T/sw_pc.out" \
   && ok "CMake: sweep_run, in memory, as by pkg-config" || fail "cmake sweep_run"
 cmp -s "$T/a1.out" "$T/a2.out" && ok "shared and static give the same numbers" || fail "shared/static differ"
