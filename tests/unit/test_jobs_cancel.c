@@ -328,7 +328,7 @@ static hdd_frf_job *frf_job(const char *dir, hdd_scenario **sc)
     *sc = scenario(hdd_frf_keys, hdd_frf_nkeys, NULL, sets, 3);
     const char *refs[] = {"F@1z"};
     hdd_error err;
-    hdd_error_clear(&err);
+    hdd_error_init(&err, &arm_alloc); /* the job's memory from arm_alloc (unarmed: malloc's) */
     hdd_frf_job *job = NULL;
     int rc = hdd_frf_job_create(*sc, data, refs, 1, &job, &err);
     if (rc) print_error("%s\n", err.msg);
@@ -342,22 +342,23 @@ static void test_frf(void **state)
     hdd_scenario *sc;
     hdd_frf_job *job = frf_job(scratch("frf_in"), &sc);
     hdd_error err;
-    hdd_error_clear(&err);
+    hdd_error_init(&err, &arm_alloc);
     volatile hdd_cancel_flag flag = 1;
     expect_eintr(hdd_frf_job_run(job, &flag, &err), &err);
     assert_null(hdd_frf_job_result(job));
     expect_nothing_written(job, frf_write, "frf");
-    hdd_error_clear(&err);
+    hdd_error_dismiss(&err);
     assert_int_equal(hdd_frf_job_run(job, NULL, &err), 0);
     const hdd_frf_set *s = hdd_frf_job_result(job);
     assert_non_null(s);
     assert_true(s->nresp == 2 && s->nref == 1 && s->navg > 10);
-    hdd_error_clear(&err);
+    hdd_error_dismiss(&err);
     expect_eintr(hdd_frf_job_run(job, &flag, &err), &err);
     assert_null(hdd_frf_job_result(job));
     expect_nothing_written(job, frf_write, "frf2");
-    /* mid-run: the flag set by the estimate's first allocation; the record loop stops at once */
-    hdd_error_clear(&err);
+    /* mid-run: the flag set by the estimate's first allocation (from the job's or the run
+     * context's allocator, arm_alloc both); the record loop stops at once */
+    hdd_error_dismiss(&err);
     g_flag = 0;
     hdd_set_allocator(&arm_alloc);
     g_armed = 1;
@@ -383,7 +384,7 @@ static void test_identify(void **state)
     hdd_scenario *fsc;
     hdd_frf_job *fj = frf_job(scratch("id_in"), &fsc);
     hdd_error err;
-    hdd_error_clear(&err);
+    hdd_error_init(&err, &arm_alloc); /* the identify job's memory too: the run's first block arms the flag */
     assert_int_equal(hdd_frf_job_run(fj, NULL, &err), 0);
     const char *sets[] = {"identify.fmin_hz=5", "identify.fmax_hz=100", "identify.order_max=20", "output.plots=none"};
     hdd_scenario *sc = scenario(hdd_identify_keys, hdd_identify_nkeys, NULL, sets, 4);
@@ -393,19 +394,20 @@ static void test_identify(void **state)
     expect_eintr(hdd_identify_job_run(job, &flag, &err), &err);
     assert_null(hdd_identify_job_result(job));
     expect_nothing_written(job, identify_write, "identify");
-    hdd_error_clear(&err);
+    hdd_error_dismiss(&err);
     int rc = hdd_identify_job_run(job, NULL, &err);
     if (rc) print_error("%s\n", err.msg);
     assert_int_equal(rc, 0);
     const hdd_ema_result *r = hdd_identify_job_result(job);
     assert_non_null(r);
     assert_true(r->norders == 17); /* orders 4..20 */
-    hdd_error_clear(&err);
+    hdd_error_dismiss(&err);
     expect_eintr(hdd_identify_job_run(job, &flag, &err), &err);
     assert_null(hdd_identify_job_result(job));
     expect_nothing_written(job, identify_write, "identify2");
-    /* mid-run: the flag set by the fit's first allocation; the order loop stops at its first order */
-    hdd_error_clear(&err);
+    /* mid-run: the flag set by the fit's first allocation (arm_alloc, as above); the order loop
+     * stops at its first order */
+    hdd_error_dismiss(&err);
     g_flag = 0;
     hdd_set_allocator(&arm_alloc);
     g_armed = 1;
