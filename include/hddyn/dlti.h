@@ -19,7 +19,9 @@
  * inertia array I); the complex arguments are C99's double _Complex.
  *
  * Every function that makes a system returns a new object through *out (the caller frees it
- * with hdd_dlti_free); inputs are const and never kept. Status: 0, HDD_EINVAL (dimensions,
+ * with hdd_dlti_free); inputs are const and never kept. A new object's arrays, and a call's
+ * temporaries, come from the allocator of the call's err (docs/api.md, "Memory"); the object
+ * records it and its _free releases through it. Status: 0, HDD_EINVAL (dimensions,
  * sample times that do not match, a negative delay), HDD_ENOMEM, HDD_ENUMERIC (a value not
  * finite), HDD_ESINGULAR (an algebraic loop that cannot be solved), HDD_ELAPACK, HDD_EUNSTABLE
  * (a variance asked of an unstable system), with detail in err.
@@ -42,6 +44,7 @@ typedef struct hdd_dlti {
     double *B;      /* n x m */
     double *C;      /* p x n */
     double *D;      /* p x m */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_dlti;
 
 /* A zero system of the given size (m, p >= 1). Returns 0, HDD_EINVAL (m or p 0, ts < 0 or not
@@ -169,6 +172,7 @@ typedef struct hdd_margins {
     double pm_deg;        /* the smallest |phase margin| of the gain crossovers, signed; NAN if none */
     double peak_s_db;     /* max over the band of 20 log10 |1 / (1 + L)| */
     double peak_s_w;      /* its angular frequency [rad/s] */
+    hdd_allocator alloc;  /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_margins;
 
 /* Every gain crossover and phase crossover of the SISO loop l in the band, bracketed by sign

@@ -105,8 +105,9 @@ void hdd_stability_bif_opts_default(hdd_stability_bif_opts *o);
 /* Bifurcation diagram: at every point of p, run o->transient_revs revolutions from rest, then
  * take o->nsamples Poincare samples, one per revolution at whole revolutions, of Y_p and E_h:
  * Yp[i * nsamples + k], Eh[...]. status[i] is 0 or the point's failure (its samples NAN); the
- * first failure's message goes to point_err (may be NULL). Returns 0 (failed points are
- * results), HDD_EINTR (cancelled) or HDD_EINVAL (a bad option). */
+ * first failure's message goes to point_err (may be NULL; it keeps its allocator). Returns 0
+ * (failed points are results), HDD_EINTR (cancelled) or HDD_EINVAL (a bad option). The points,
+ * on every thread, take their memory from p's allocator (hdd_sweep_plan_allocator). */
 int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan *p, const hdd_stability_bif_opts *o,
                               double *Yp, double *Eh, int *status, hdd_error *point_err, hdd_error *err);
 

@@ -74,6 +74,10 @@ typedef struct hdd_sweep_plan hdd_sweep_plan;
  * bearing.Omega1) cannot both be swept. Returns 0 or HDD_ENOMEM. */
 int hdd_sweep_plan_create(const hdd_key_spec *specs, size_t n, hdd_sweep_plan **out, hdd_error *err);
 void hdd_sweep_plan_free(hdd_sweep_plan *p);
+/* The allocator the plan was created with (recorded; never NULL). What runs the plan's points
+ * on threads (hdd_sweep_run, hdd_stability_bifurcation) takes the points' memory from it, so
+ * it must be thread-safe when they run with threads > 1. */
+const hdd_allocator *hdd_sweep_plan_allocator(const hdd_sweep_plan *p);
 
 /* Adds "KEY=SPEC". HDD_EPARSE (error file "--param") for a malformed spec, an unknown or
  * repeated key, n < 1, a log range through zero, a value outside the key's range. */
@@ -142,6 +146,7 @@ typedef struct hdd_sweep_results {
     double *metrics;     /* npoints x nmetrics, row-major: metrics[i * nmetrics + k] */
     int *status;         /* per point: 0 ok, negative: the point failed */
     unsigned char *done; /* per point: 1 when evaluated (or loaded from the journal) */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_sweep_results;
 
 /* A table of npoints rows of nmetrics metrics, every point not done (metrics NAN, status 0).
@@ -196,7 +201,7 @@ int hdd_sweep_journal_remove_all(const char *dir, hdd_error *err);
 
 /* Builds the identity text: "hddyn-sweep 1\nmodel <name>\nmetrics ...\n<plan>\nbase:\n<base>".
  * `base` is the canonical text of the base scenario (every key=value). Caller frees with
- * hdd_free. */
+ * hdd_mem_free(hdd_error_allocator(err), *out). */
 int hdd_sweep_identity(const hdd_sweep_plan *p, const hdd_sweep_model *m, const char *base, char **out, hdd_error *err);
 int hdd_sweep_manifest_write(const char *dir, const char *identity, size_t npoints, hdd_error *err);
 /* *present = 0 when DIR/sweep.json does not exist. When it exists and records another
@@ -226,6 +231,9 @@ typedef struct hdd_sweep_run_opts {
 } hdd_sweep_run_opts;
 
 /* Evaluates the points into r (created for the plan's points and the model's metrics) and journals them.
+ * The model's workers and every point's evaluation, on every thread, take their memory from the
+ * plan's allocator (hdd_sweep_plan_allocator: worker_create and eval get a context of it); the
+ * run's own arrays come from err's. *opts->point_error keeps its allocator (the message is copied).
  * Returns 0 when every requested point was evaluated (some may have failed: see r->status),
  * HDD_EINTR when cancelled, or a negative status for a failure of the machinery (worker
  * creation, journal I/O). */

@@ -27,6 +27,7 @@ typedef struct act_cvode {
     int side;
     double S;
     int ready;
+    hdd_allocator alloc; /* the workspace's (the creating context's) */
 } act_cvode;
 
 static int rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud)
@@ -68,14 +69,16 @@ void act_cvode_free(void *p)
     if (cv->J) SUNMatDestroy(cv->J);
     if (cv->y) N_VDestroy(cv->y);
     if (cv->ctx) SUNContext_Free(&cv->ctx);
-    hdd_free(cv);
+    hdd_allocator al = cv->alloc;
+    hdd_mem_free(&al, cv);
 }
 
 int act_cvode_create(const hdd_actuator_plan *pl, void **out, hdd_error *err)
 {
     *out = NULL;
-    act_cvode *cv = hdd_calloc(1, sizeof *cv);
+    act_cvode *cv = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *cv);
     if (!cv) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory");
+    cv->alloc = *hdd_error_allocator(err);
     cv->pl = pl;
     if (SUNContext_Create(NULL, &cv->ctx) != 0) goto fail;
     if (!(cv->y = N_VNew_Serial(4, cv->ctx))) goto fail;

@@ -82,6 +82,7 @@ struct hdd_actuator_plan {
     size_t ntrig;
     hdd_actuator_plan *ref; /* R = 0 companion for eh_amplification (or NULL) */
     int ref_unbounded;      /* its contact regime is unstable: it is not run (no eh_amplification) */
+    hdd_allocator alloc;    /* the creating context's: trig and the plan itself (and ref's) */
 };
 
 /* Recorder: metric accumulators and output storage. */
@@ -116,6 +117,7 @@ struct hdd_actuator_work {
     hdd_actuator_result res;
     hdd_actuator_work *ref;
     void *cvode;          /* cvode method: solver state (cvode.c) */
+    hdd_allocator alloc;  /* the creating context's: every array of rec, cvode, ref and w itself */
 };
 
 /* Field with S held fixed and (sin, cos) of the runout phase given. */

@@ -20,6 +20,7 @@ struct hdd_actuator_job {
     const char *notes[2];
     size_t nnotes;
     int complete;
+    hdd_allocator alloc; /* the creating context's: the job, its warnings, plan and work */
 };
 
 void hdd_actuator_job_free(hdd_actuator_job *job)
@@ -27,10 +28,11 @@ void hdd_actuator_job_free(hdd_actuator_job *job)
     if (!job) return;
     hdd_actuator_work_free(job->work);
     hdd_actuator_plan_free(job->plan);
+    hdd_allocator al = job->alloc;
     for (size_t i = 0; i < job->nwarnings; i++)
-        hdd_free(job->warnings[i]);
-    hdd_free(job->warnings);
-    hdd_free(job);
+        hdd_mem_free(&al, job->warnings[i]);
+    hdd_mem_free(&al, job->warnings);
+    hdd_mem_free(&al, job);
 }
 
 /* copies of the scenario's plausibility warnings (the scenario may go before the job) */
@@ -38,14 +40,15 @@ static int keep_warnings(hdd_actuator_job *job, const hdd_scenario *sc, hdd_erro
 {
     size_t n = hdd_scenario_warnings(sc, NULL, 0);
     if (n == 0) return HDD_OK;
-    const char **w = hdd_calloc(n, sizeof *w);
-    job->warnings = hdd_calloc(n, sizeof *job->warnings);
+    const hdd_allocator *al = &job->alloc, *tmp = hdd_error_allocator(err);
+    const char **w = hdd_mem_calloc(tmp, n, sizeof *w);
+    job->warnings = hdd_mem_calloc(al, n, sizeof *job->warnings);
     int rc = w && job->warnings ? HDD_OK : hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc) hdd_scenario_warnings(sc, w, n);
     for (size_t i = 0; !rc && i < n; i++)
-        if (!(job->warnings[job->nwarnings++] = hdd_strdup(w[i])))
+        if (!(job->warnings[job->nwarnings++] = hdd_mem_strdup(al, w[i])))
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    hdd_free(w);
+    hdd_mem_free(tmp, w);
     return rc;
 }
 
@@ -60,7 +63,7 @@ static int job_setup(hdd_actuator_job *job, const hdd_scenario *sc, hdd_error *e
     if (hdd_actuator_plan_create(&job->p, &job->opt, &job->plan, err) ==
         HDD_ELIMIT) { /* a size the run's keys asked for */
         hdd_error e2;
-        hdd_error_clear(&e2);
+        hdd_error_init(&e2, hdd_error_allocator(err));
         hdd_scenario_fail(sc, "solver", "revolutions", &e2, "%s", err->msg);
         *err = e2;
         return e2.code ? e2.code : HDD_ELIMIT;
@@ -72,8 +75,9 @@ static int job_setup(hdd_actuator_job *job, const hdd_scenario *sc, hdd_error *e
 int hdd_actuator_job_create(const hdd_scenario *sc, hdd_actuator_job **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_actuator_job *job = hdd_calloc(1, sizeof *job);
+    hdd_actuator_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *hdd_error_allocator(err);
     int rc = job_setup(job, sc, err);
     if (rc) {
         hdd_actuator_job_free(job);

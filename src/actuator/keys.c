@@ -154,7 +154,7 @@ int hdd_actuator_params_from_scenario(const hdd_scenario *sc, hdd_actuator_param
     p->seek_interval = hdd_scenario_real(sc, "track", "seek_interval");
     p->runout_phase_deg = hdd_scenario_real(sc, "track", "runout_phase_deg");
     hdd_error e2;
-    hdd_error_clear(&e2);
+    hdd_error_init(&e2, hdd_error_allocator(err));
     if (hdd_actuator_params_derive(p, HDD_ACTUATOR_FROM_DIM, &e2))
         return hdd_error_set(err, HDD_EPARSE, NULL, 0, "%s", e2.msg);
 

@@ -175,8 +175,10 @@ static int plan_build(const hdd_actuator_params *p, const hdd_actuator_options *
     if (rc) return rc;
     if ((rc = check_options(&pc, o, err))) return rc;
     hdd_expm_work *ew = NULL;
-    hdd_actuator_plan *pl = hdd_calloc(1, sizeof *pl);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    hdd_actuator_plan *pl = hdd_mem_calloc(al, 1, sizeof *pl);
     if (!pl) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory");
+    pl->alloc = *al;
     pl->p = pc;
     pl->o = *o;
     pl->nsteps = (size_t)llround(o->revolutions / o->dt);
@@ -224,7 +226,7 @@ static int plan_build(const hdd_actuator_params *p, const hdd_actuator_options *
         goto fail;
     }
     pl->ntrig = pl->steps_per_rev * pl->msub;
-    pl->trig = hdd_malloc(2 * pl->ntrig * sizeof(double));
+    pl->trig = hdd_mem_malloc(al, 2 * pl->ntrig * sizeof(double));
     if (!pl->trig) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory");
         goto fail;
@@ -280,8 +282,9 @@ void hdd_actuator_plan_free(hdd_actuator_plan *pl)
 {
     if (!pl) return;
     hdd_actuator_plan_free(pl->ref);
-    hdd_free(pl->trig);
-    hdd_free(pl);
+    hdd_allocator al = pl->alloc;
+    hdd_mem_free(&al, pl->trig);
+    hdd_mem_free(&al, pl);
 }
 
 const hdd_actuator_params *hdd_actuator_plan_params(const hdd_actuator_plan *pl) { return &pl->p; }
@@ -293,26 +296,28 @@ int hdd_actuator_work_create(const hdd_actuator_plan *pl, hdd_actuator_work **ou
 {
     *out = NULL;
     int rc = HDD_ENOMEM;
-    hdd_actuator_work *w = hdd_calloc(1, sizeof *w);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    hdd_actuator_work *w = hdd_mem_calloc(al, 1, sizeof *w);
     if (!w) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "actuator: out of memory");
+    w->alloc = *al;
     w->plan = pl;
     act_recorder *r = &w->rec;
     r->plan = pl;
     if (pl->o.keep_history) {
         r->cap_history = pl->nsteps + 1;
-        if (!(r->history = hdd_malloc(r->cap_history * HDD_ACTUATOR_HIST_COLS * sizeof(double)))) goto nomem;
+        if (!(r->history = hdd_mem_malloc(al, r->cap_history * HDD_ACTUATOR_HIST_COLS * sizeof(double)))) goto nomem;
     }
-    if (pl->o.max_events > 0 && !(r->events = hdd_malloc(pl->o.max_events * sizeof(hdd_actuator_event))))
+    if (pl->o.max_events > 0 && !(r->events = hdd_mem_malloc(al, pl->o.max_events * sizeof(hdd_actuator_event))))
         goto nomem;
     if (pl->o.sample_every > 0) {
         r->cap_samples = pl->nsteps / pl->o.sample_every + 2;
-        if (!(r->samples = hdd_malloc(r->cap_samples * HDD_ACTUATOR_SAMPLE_COLS * sizeof(double)))) goto nomem;
+        if (!(r->samples = hdd_mem_malloc(al, r->cap_samples * HDD_ACTUATOR_SAMPLE_COLS * sizeof(double)))) goto nomem;
     }
     r->cap_seeks = pl->nseeks + 2;
-    r->settling = hdd_calloc(r->cap_seeks, sizeof(double));
-    r->last_exceed = hdd_calloc(r->cap_seeks, sizeof(double));
+    r->settling = hdd_mem_calloc(al, r->cap_seeks, sizeof(double));
+    r->last_exceed = hdd_mem_calloc(al, r->cap_seeks, sizeof(double));
     r->nring = pl->steps_per_rev;
-    r->ring = hdd_calloc(r->nring, sizeof(double));
+    r->ring = hdd_mem_calloc(al, r->nring, sizeof(double));
     if (!r->settling || !r->last_exceed || !r->ring) goto nomem;
     if (pl->o.method == HDD_ACTUATOR_CVODE && (rc = act_cvode_create(pl, &w->cvode, err))) goto fail;
     if (pl->ref && (rc = hdd_actuator_work_create(pl->ref, &w->ref, err))) goto fail;
@@ -329,15 +334,16 @@ void hdd_actuator_work_free(hdd_actuator_work *w)
 {
     if (!w) return;
     act_recorder *r = &w->rec;
-    hdd_free(r->history);
-    hdd_free(r->events);
-    hdd_free(r->samples);
-    hdd_free(r->settling);
-    hdd_free(r->last_exceed);
-    hdd_free(r->ring);
+    hdd_allocator al = w->alloc;
+    hdd_mem_free(&al, r->history);
+    hdd_mem_free(&al, r->events);
+    hdd_mem_free(&al, r->samples);
+    hdd_mem_free(&al, r->settling);
+    hdd_mem_free(&al, r->last_exceed);
+    hdd_mem_free(&al, r->ring);
     act_cvode_free(w->cvode);
     hdd_actuator_work_free(w->ref);
-    hdd_free(w);
+    hdd_mem_free(&al, w);
 }
 
 static int run_method(const hdd_actuator_plan *pl, hdd_actuator_work *w, size_t i0, double tau0, const double z0[4],
@@ -372,7 +378,7 @@ int hdd_actuator_execute(const hdd_actuator_plan *pl, hdd_actuator_work *w, cons
     int ref_unbounded = pl->ref_unbounded;
     if (pl->ref && !ref_unbounded) {
         hdd_error re;
-        hdd_error_clear(&re);
+        hdd_error_init(&re, hdd_error_allocator(err));
         int rc = pl->ref->reference_run ? act_run_reference(pl->ref, &w->ref->rec, i0, tau0, z0, cancel, &re)
                                      : hdd_actuator_execute(pl->ref, w->ref, start, cancel, &re);
         if (rc == HDD_EUNSTABLE) { /* a Hertz reference that grows without bound: no comparison */

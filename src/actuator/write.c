@@ -210,12 +210,13 @@ int hdd_actuator_write_outputs(hdd_outset *os, const hdd_actuator_plan *pl, cons
     if ((rc = hdd_actuator_write_summary(f, pl, r, warnings, nwarnings, err))) return rc;
     if (plots && r->nhistory > 1) {
         size_t cap = r->nhistory <= 2 * PLOT_BUCKETS ? r->nhistory : 2 * PLOT_BUCKETS;
-        double *xb = hdd_malloc(cap * sizeof(double)), *yb = hdd_malloc(cap * sizeof(double));
+        const hdd_allocator *al = hdd_error_allocator(err);
+        double *xb = hdd_mem_malloc(al, cap * sizeof(double)), *yb = hdd_mem_malloc(al, cap * sizeof(double));
         if (!xb || !yb) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "plots: out of memory");
         if (!rc) rc = plot_column(os, pl, r, 1, "Yp.png", "Y#dp#u = y#dp#u / a", xb, yb, err);
         if (!rc) rc = plot_column(os, pl, r, 2, "Eh.png", "E#dh#u = (y#dtr#u - y#dh#u) / a", xb, yb, err);
-        hdd_free(xb);
-        hdd_free(yb);
+        hdd_mem_free(al, xb);
+        hdd_mem_free(al, yb);
         if (rc) return rc;
     }
     return HDD_OK;

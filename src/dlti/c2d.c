@@ -21,6 +21,7 @@
 
 int hdd_dlti_c2d_zoh(const hdd_dlti *gc, double ts, double delay, hdd_dlti **out, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     *out = NULL;
     if (!gc || gc->ts != 0.0)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "c2d: the system to discretise must be continuous (ts = 0)");
@@ -49,14 +50,14 @@ int hdd_dlti_c2d_zoh(const hdd_dlti *gc, double ts, double delay, hdd_dlti **out
         size_t M = n + m;
         rc = hdd_expm_work_create(M, &w, err);
         if (rc) goto fail;
-        Phi = hdd_calloc(n * n, sizeof *Phi);
-        G0 = hdd_calloc(n * m, sizeof *G0);
-        G1 = hdd_calloc(n * m, sizeof *G1);
-        Eh = hdd_calloc(n * n, sizeof *Eh);
-        Gf = hdd_calloc(n * m, sizeof *Gf);
-        Mb = hdd_calloc(M * M, sizeof *Mb);
-        E = hdd_calloc(M * M, sizeof *E);
-        sc = hdd_calloc(M, sizeof *sc);
+        Phi = hdd_mem_calloc(al, n * n, sizeof *Phi);
+        G0 = hdd_mem_calloc(al, n * m, sizeof *G0);
+        G1 = hdd_mem_calloc(al, n * m, sizeof *G1);
+        Eh = hdd_mem_calloc(al, n * n, sizeof *Eh);
+        Gf = hdd_mem_calloc(al, n * m, sizeof *Gf);
+        Mb = hdd_mem_calloc(al, M * M, sizeof *Mb);
+        E = hdd_mem_calloc(al, M * M, sizeof *E);
+        sc = hdd_mem_calloc(al, M, sizeof *sc);
         if (!Phi || !G0 || !G1 || !Eh || !Gf || !Mb || !E || !sc) {
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "c2d: out of memory");
             goto fail;
@@ -138,14 +139,14 @@ int hdd_dlti_c2d_zoh(const hdd_dlti *gc, double ts, double delay, hdd_dlti **out
     rc = HDD_OK;
 fail:
     hdd_expm_work_free(w);
-    hdd_free(Phi);
-    hdd_free(G0);
-    hdd_free(G1);
-    hdd_free(Eh);
-    hdd_free(Gf);
-    hdd_free(Mb);
-    hdd_free(E);
-    hdd_free(sc);
+    hdd_mem_free(al, Phi);
+    hdd_mem_free(al, G0);
+    hdd_mem_free(al, G1);
+    hdd_mem_free(al, Eh);
+    hdd_mem_free(al, Gf);
+    hdd_mem_free(al, Mb);
+    hdd_mem_free(al, E);
+    hdd_mem_free(al, sc);
     if (rc) {
         hdd_dlti_free(*out);
         *out = NULL;

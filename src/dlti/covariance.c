@@ -129,6 +129,7 @@ static void output_covariance(const hdd_dlti *g, const double *Xs, const double 
 
 int hdd_dlti_covariance(const hdd_dlti *g0, const double *W, double *Y, double *X, double *resid, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     const hdd_dlti *g = g0;
     size_t n = g->n, m = g->m, p = g->p;
     if (!(g->ts > 0)) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "covariance: the system must be discrete");
@@ -143,24 +144,24 @@ int hdd_dlti_covariance(const hdd_dlti *g0, const double *W, double *Y, double *
      * times larger, and the Schur method lost three digits on the benchmark loop without it.
      * Y does not depend on the basis; X = S Xb S. */
     hdd_dlti *gb = NULL;
-    double *sc = hdd_calloc(n + 1, sizeof(double));
+    double *sc = hdd_mem_calloc(al, n + 1, sizeof(double));
     if (!sc) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "covariance: out of memory");
     if ((rc = balance(g0, &gb, sc, err))) {
-        hdd_free(sc);
+        hdd_mem_free(al, sc);
         return rc;
     }
     if (gb) g = gb;
     size_t nn = n * n;
     lyap_work w;
     w.lw = 2 * nn + 3 * n + 16;
-    double *Wm = hdd_calloc(m * m, sizeof(double)), *BW = hdd_calloc(n * m + 1, sizeof(double));
-    double *Q = hdd_calloc(nn + 1, sizeof(double)), *Xs = hdd_calloc(nn + 1, sizeof(double));
-    w.Aw = hdd_calloc(nn + 1, sizeof(double));
-    w.U = hdd_calloc(nn + 1, sizeof(double));
-    w.wr = hdd_calloc(2 * n + 2, sizeof(double));
-    double *T = hdd_calloc(nn + 1, sizeof(double));
-    double *DW = hdd_calloc(p * m, sizeof(double)), *CX = hdd_calloc(p * n + 1, sizeof(double));
-    w.dwork = hdd_calloc(w.lw, sizeof(double));
+    double *Wm = hdd_mem_calloc(al, m * m, sizeof(double)), *BW = hdd_mem_calloc(al, n * m + 1, sizeof(double));
+    double *Q = hdd_mem_calloc(al, nn + 1, sizeof(double)), *Xs = hdd_mem_calloc(al, nn + 1, sizeof(double));
+    w.Aw = hdd_mem_calloc(al, nn + 1, sizeof(double));
+    w.U = hdd_mem_calloc(al, nn + 1, sizeof(double));
+    w.wr = hdd_mem_calloc(al, 2 * n + 2, sizeof(double));
+    double *T = hdd_mem_calloc(al, nn + 1, sizeof(double));
+    double *DW = hdd_mem_calloc(al, p * m, sizeof(double)), *CX = hdd_mem_calloc(al, p * n + 1, sizeof(double));
+    w.dwork = hdd_mem_calloc(al, w.lw, sizeof(double));
     if (!Wm || !BW || !Q || !Xs || !w.Aw || !w.U || !w.wr || !T || !DW || !CX || !w.dwork) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "covariance: out of memory");
         goto done;
@@ -185,17 +186,17 @@ int hdd_dlti_covariance(const hdd_dlti *g0, const double *W, double *Y, double *
     rc = HDD_OK;
 done:
     hdd_dlti_free(gb);
-    hdd_free(sc);
-    hdd_free(Wm);
-    hdd_free(BW);
-    hdd_free(Q);
-    hdd_free(Xs);
-    hdd_free(w.Aw);
-    hdd_free(w.U);
-    hdd_free(w.wr);
-    hdd_free(T);
-    hdd_free(DW);
-    hdd_free(CX);
-    hdd_free(w.dwork);
+    hdd_mem_free(al, sc);
+    hdd_mem_free(al, Wm);
+    hdd_mem_free(al, BW);
+    hdd_mem_free(al, Q);
+    hdd_mem_free(al, Xs);
+    hdd_mem_free(al, w.Aw);
+    hdd_mem_free(al, w.U);
+    hdd_mem_free(al, w.wr);
+    hdd_mem_free(al, T);
+    hdd_mem_free(al, DW);
+    hdd_mem_free(al, CX);
+    hdd_mem_free(al, w.dwork);
     return rc;
 }

@@ -17,6 +17,7 @@
 
 int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     *out = NULL;
     size_t nu = k->p, ny = k->m;
     if (nu > g->m || ny > g->p)
@@ -29,10 +30,10 @@ int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_
     size_t ng = g->n, nk = k->n, N = ng + nk, m = g->m, p = g->p, nw = m - nu, nz = p - ny;
     size_t gp = g->p, kp = k->p;
     /* work: M (ny x ny), Cyc (ny x N), Dyc (ny x m), Cu (nu x N), Du (nu x m) */
-    double *Mw = hdd_calloc(ny * ny + 1, sizeof(double));
-    double *Cyc = hdd_calloc(ny * N + 1, sizeof(double)), *Dyc = hdd_calloc(ny * m + 1, sizeof(double));
-    double *Cu = hdd_calloc(nu * N + 1, sizeof(double)), *Du = hdd_calloc(nu * m + 1, sizeof(double));
-    lapack_int *ipiv = hdd_calloc(ny + 1, sizeof(lapack_int));
+    double *Mw = hdd_mem_calloc(al, ny * ny + 1, sizeof(double));
+    double *Cyc = hdd_mem_calloc(al, ny * N + 1, sizeof(double)), *Dyc = hdd_mem_calloc(al, ny * m + 1, sizeof(double));
+    double *Cu = hdd_mem_calloc(al, nu * N + 1, sizeof(double)), *Du = hdd_mem_calloc(al, nu * m + 1, sizeof(double));
+    lapack_int *ipiv = hdd_mem_calloc(al, ny + 1, sizeof(lapack_int));
     int rc;
     if (!Mw || !Cyc || !Dyc || !Cu || !Du || !ipiv) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dlti: out of memory");
@@ -53,7 +54,7 @@ int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_
     if (ny > 0) {
         const lapack_int in = (lapack_int)ny;
         lapack_int info = 0;
-        double *Mc = hdd_calloc(ny * ny, sizeof(double));
+        double *Mc = hdd_mem_calloc(al, ny * ny, sizeof(double));
         if (!Mc) {
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dlti: out of memory");
             goto done;
@@ -64,7 +65,7 @@ int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_
             memcpy(Mc, Mw, ny * ny * sizeof(double));
             info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, in, (lapack_int)m, Mc, in, ipiv, Dyc, in);
         }
-        hdd_free(Mc);
+        hdd_mem_free(al, Mc);
         if (info != 0) {
             rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
                                "dlti: the feedback loop has no solution (I + D_plant D_controller is singular)");
@@ -110,11 +111,11 @@ int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_
     hdd_dlti_gemm(nz, m, nu, 1.0, g->D + ny, gp, Du, nu, 1.0, c->D + ny, p);
     rc = HDD_OK;
 done:
-    hdd_free(Mw);
-    hdd_free(Cyc);
-    hdd_free(Dyc);
-    hdd_free(Cu);
-    hdd_free(Du);
-    hdd_free(ipiv);
+    hdd_mem_free(al, Mw);
+    hdd_mem_free(al, Cyc);
+    hdd_mem_free(al, Dyc);
+    hdd_mem_free(al, Cu);
+    hdd_mem_free(al, Du);
+    hdd_mem_free(al, ipiv);
     return rc;
 }

@@ -25,30 +25,31 @@
 void hdd_dlti_fr_free(hdd_dlti_fr *f)
 {
     if (!f) return;
-    hdd_free(f->bofs);
-    hdd_free(f->Hs);
-    hdd_free(f->Bt);
-    hdd_free(f->Ct);
-    hdd_free(f->D);
-    hdd_free(f->M);
-    hdd_free(f->X);
-    hdd_free(f->W);
-    hdd_free(f->lm);
-    hdd_free(f->sw);
-    hdd_free(f->mag);
+    hdd_allocator al = f->alloc;
+    hdd_mem_free(&al, f->bofs);
+    hdd_mem_free(&al, f->Hs);
+    hdd_mem_free(&al, f->Bt);
+    hdd_mem_free(&al, f->Ct);
+    hdd_mem_free(&al, f->D);
+    hdd_mem_free(&al, f->M);
+    hdd_mem_free(&al, f->X);
+    hdd_mem_free(&al, f->W);
+    hdd_mem_free(&al, f->lm);
+    hdd_mem_free(&al, f->sw);
+    hdd_mem_free(&al, f->mag);
     hdd_dlti_fr_free(f->exact);
-    hdd_free(f);
+    hdd_mem_free(&al, f);
 }
 
 int hdd_dlti_fr_alloc_work(hdd_dlti_fr *f)
 {
     size_t b = f->maxb, v = f->m > f->p ? f->m : f->p;
-    f->M = hdd_calloc(b * b + 1, sizeof(double complex));
-    f->X = hdd_calloc(b + 1, sizeof(double complex));
-    f->W = hdd_calloc(f->n * v + 1, sizeof(double complex));
-    f->lm = hdd_calloc(b + 1, sizeof(double complex));
-    f->sw = hdd_calloc(b + 1, 1);
-    f->mag = hdd_calloc(f->p * f->m + 1, sizeof(double));
+    f->M = hdd_mem_calloc(&f->alloc, b * b + 1, sizeof(double complex));
+    f->X = hdd_mem_calloc(&f->alloc, b + 1, sizeof(double complex));
+    f->W = hdd_mem_calloc(&f->alloc, f->n * v + 1, sizeof(double complex));
+    f->lm = hdd_mem_calloc(&f->alloc, b + 1, sizeof(double complex));
+    f->sw = hdd_mem_calloc(&f->alloc, b + 1, 1);
+    f->mag = hdd_mem_calloc(&f->alloc, f->p * f->m + 1, sizeof(double));
     return f->M && f->X && f->W && f->lm && f->sw && f->mag ? HDD_OK : HDD_ENOMEM;
 }
 
@@ -66,22 +67,24 @@ int hdd_dlti_fr_create(const hdd_dlti *g, hdd_dlti_fr **out, hdd_error *err)
     if (!hdd_all_finite(g->A, n * n) || !hdd_all_finite(g->B, n * m) || !hdd_all_finite(g->C, p * n) ||
         !hdd_all_finite(g->D, p * m))
         return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "freqresp: system matrix not finite");
-    hdd_dlti_fr *f = hdd_calloc(1, sizeof *f);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    hdd_dlti_fr *f = hdd_mem_calloc(al, 1, sizeof *f);
     if (!f) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "freqresp: out of memory");
+    f->alloc = *al;
     f->n = n;
     f->m = m;
     f->p = p;
     f->ts = g->ts;
     f->nblk = n > 0 ? 1 : 0;
     f->maxb = n;
-    f->bofs = hdd_calloc(2, sizeof(size_t));
-    f->Hs = hdd_calloc(n * n + 1, sizeof(double));
-    f->Bt = hdd_calloc(n * m + 1, sizeof(double));
-    f->Ct = hdd_calloc(p * n + 1, sizeof(double));
-    f->D = hdd_calloc(p * m, sizeof(double));
-    double *tau = hdd_calloc(n + 1, sizeof(double));
+    f->bofs = hdd_mem_calloc(al, 2, sizeof(size_t));
+    f->Hs = hdd_mem_calloc(al, n * n + 1, sizeof(double));
+    f->Bt = hdd_mem_calloc(al, n * m + 1, sizeof(double));
+    f->Ct = hdd_mem_calloc(al, p * n + 1, sizeof(double));
+    f->D = hdd_mem_calloc(al, p * m, sizeof(double));
+    double *tau = hdd_mem_calloc(al, n + 1, sizeof(double));
     if (!f->bofs || !f->Hs || !f->Bt || !f->Ct || !f->D || !tau || hdd_dlti_fr_alloc_work(f)) {
-        hdd_free(tau);
+        hdd_mem_free(al, tau);
         hdd_dlti_fr_free(f);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "freqresp: out of memory");
     }
@@ -108,7 +111,7 @@ int hdd_dlti_fr_create(const hdd_dlti *g, hdd_dlti_fr **out, hdd_error *err)
         if (info == 0) info = LAPACKE_dormhr(LAPACK_COL_MAJOR, 'L', 'T', ln, lm, 1, ln, f->Hs, ln, tau, f->Bt, ln);
         if (info == 0) info = LAPACKE_dormhr(LAPACK_COL_MAJOR, 'R', 'N', lp, ln, 1, ln, f->Hs, ln, tau, f->Ct, lp);
         if (info != 0) {
-            hdd_free(tau);
+            hdd_mem_free(al, tau);
             hdd_dlti_fr_free(f);
             return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "freqresp: Hessenberg reduction failed (info %d)",
                                  (int)info);
@@ -117,7 +120,7 @@ int hdd_dlti_fr_create(const hdd_dlti *g, hdd_dlti_fr **out, hdd_error *err)
             for (size_t i = j + 2; i < n; i++)
                 f->Hs[i + n * j] = 0.0; /* reflectors below the subdiagonal */
     }
-    hdd_free(tau);
+    hdd_mem_free(al, tau);
     hdd_dlti_fr_shift(f);
     *out = f;
     return HDD_OK;

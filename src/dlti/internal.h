@@ -5,6 +5,8 @@
 
 #include <stddef.h>
 
+#include "hddyn/core.h"
+
 /* C (r x c, ldc) = beta C + A (r x k, lda) B (k x c, ldb), through BLAS dgemm. */
 void hdd_dlti_gemm(size_t r, size_t c, size_t k, double alpha, const double *A, size_t lda, const double *B, size_t ldb,
                    double beta, double *C, size_t ldc);
@@ -36,6 +38,7 @@ struct hdd_dlti_fr {
     double rtol;              /* modal: an entry whose estimated error exceeds rtol |G| is recomputed */
     struct hdd_dlti_fr *exact; /* modal: the Hessenberg evaluator of the same system */
     size_t nfallback;         /* modal: evaluations recomputed by exact */
+    hdd_allocator alloc;      /* the allocator of every array above (the creating call's) */
 };
 
 /* A discrete evaluator works with zI - H = (z - 1) I - (H - I): z - 1 = -2 sin^2(w ts / 2) + j sin(w ts)
@@ -44,7 +47,8 @@ struct hdd_dlti_fr {
  * integrator's pole. Subtracts 1 from the diagonal of f->Hs when f->ts > 0. */
 void hdd_dlti_fr_shift(struct hdd_dlti_fr *f);
 
-/* Allocates the block arrays and work of f (n, m, p, nblk, bofs and maxb set). 0 or HDD_ENOMEM. */
+/* Allocates the block arrays and work of f (n, m, p, nblk, bofs, maxb and alloc set) through f->alloc.
+ * 0 or HDD_ENOMEM. */
 int hdd_dlti_fr_alloc_work(struct hdd_dlti_fr *f);
 
 #endif

@@ -16,6 +16,7 @@
 
 int hdd_dlti_lift(const hdd_dlti *g, size_t m, const int *held, hdd_dlti **out, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     *out = NULL;
     if (!g || m == 0 || m > 4096 || !(g->ts > 0))
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "dlti: lifting needs a discrete system and a factor m >= 1");
@@ -27,11 +28,11 @@ int hdd_dlti_lift(const hdd_dlti *g, size_t m, const int *held, hdd_dlti **out, 
     if (rc) return rc;
     hdd_dlti *s = *out;
     /* P[k] = A^k, k = 0..m */
-    double *P = hdd_calloc(n * n * (m + 1) + 1, sizeof(double));
-    double *S = hdd_calloc(n * n + 1, sizeof(double));
+    double *P = hdd_mem_calloc(al, n * n * (m + 1) + 1, sizeof(double));
+    double *S = hdd_mem_calloc(al, n * n + 1, sizeof(double));
     if (!P || !S) {
-        hdd_free(P);
-        hdd_free(S);
+        hdd_mem_free(al, P);
+        hdd_mem_free(al, S);
         hdd_dlti_free(s);
         *out = NULL;
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "dlti: out of memory");
@@ -62,7 +63,7 @@ int hdd_dlti_lift(const hdd_dlti *g, size_t m, const int *held, hdd_dlti **out, 
             }
         }
     }
-    hdd_free(P);
-    hdd_free(S);
+    hdd_mem_free(al, P);
+    hdd_mem_free(al, S);
     return HDD_OK;
 }

@@ -127,9 +127,10 @@ static double golden_max(ctx *c, double a, double b, double xtol)
 void hdd_margins_free(hdd_margins *m)
 {
     if (!m) return;
-    hdd_free(m->gain);
-    hdd_free(m->phase);
-    hdd_free(m);
+    hdd_allocator al = m->alloc;
+    hdd_mem_free(&al, m->gain);
+    hdd_mem_free(&al, m->phase);
+    hdd_mem_free(&al, m);
 }
 
 static void fill(hdd_crossover *x, double w, double complex L, int is_gain, int rising)
@@ -175,9 +176,11 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
     if (at_nyq) o.wmax = wnyq;
 
     size_t N = o.ngrid;
-    hdd_margins *res = hdd_calloc(1, sizeof *res);
-    double *w = hdd_calloc(N, sizeof *w);
-    double complex *L = hdd_calloc(N, sizeof *L);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    hdd_margins *res = hdd_mem_calloc(al, 1, sizeof *res);
+    if (res) res->alloc = *al;
+    double *w = hdd_mem_calloc(al, N, sizeof *w);
+    double complex *L = hdd_mem_calloc(al, N, sizeof *L);
     hdd_dlti_fr *fr = NULL;
     int rc;
     if (!res || !w || !L) {
@@ -204,8 +207,8 @@ int hdd_dlti_margins(const hdd_dlti *l, const hdd_margin_opts *opts, hdd_margins
         if ((a < 0) != (b < 0)) cap_g++;
         if ((cimag(L[k]) < 0) != (cimag(L[k + 1]) < 0)) cap_p++;
     }
-    res->gain = hdd_calloc(cap_g + 1, sizeof(hdd_crossover));
-    res->phase = hdd_calloc(cap_p + 1, sizeof(hdd_crossover));
+    res->gain = hdd_mem_calloc(al, cap_g + 1, sizeof(hdd_crossover));
+    res->phase = hdd_mem_calloc(al, cap_p + 1, sizeof(hdd_crossover));
     if (!res->gain || !res->phase) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "margins: out of memory");
         goto done;
@@ -295,8 +298,8 @@ numfail:
     rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "margins: the loop's response is not finite near a crossover");
 done:
     hdd_dlti_fr_free(fr);
-    hdd_free(w);
-    hdd_free(L);
+    hdd_mem_free(al, w);
+    hdd_mem_free(al, L);
     hdd_margins_free(res);
     return rc;
 }

@@ -51,11 +51,13 @@ int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dl
     int rc = hdd_dlti_fr_create(g, &ex, err); /* checks the matrices are finite */
     if (rc) return rc;
     size_t n = g->n, m = g->m, p = g->p;
-    hdd_dlti_fr *f = hdd_calloc(1, sizeof *f);
-    double *sc = hdd_calloc(n + 1, sizeof(double)), *Z = hdd_calloc(n * n + 1, sizeof(double));
-    double *wr = hdd_calloc(2 * n + 2, sizeof(double)), *dw = hdd_calloc(n + 1, sizeof(double));
-    int *bs = hdd_calloc(n + 1, sizeof(int));
-    lapack_int *ipiv = hdd_calloc(n + 1, sizeof(lapack_int));
+    const hdd_allocator *al = hdd_error_allocator(err);
+    hdd_dlti_fr *f = hdd_mem_calloc(al, 1, sizeof *f);
+    if (f) f->alloc = *al;
+    double *sc = hdd_mem_calloc(al, n + 1, sizeof(double)), *Z = hdd_mem_calloc(al, n * n + 1, sizeof(double));
+    double *wr = hdd_mem_calloc(al, 2 * n + 2, sizeof(double)), *dw = hdd_mem_calloc(al, n + 1, sizeof(double));
+    int *bs = hdd_mem_calloc(al, n + 1, sizeof(int));
+    lapack_int *ipiv = hdd_mem_calloc(al, n + 1, sizeof(lapack_int));
     if (!f || !sc || !Z || !wr || !dw || !bs || !ipiv) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "freqresp: out of memory");
         goto done;
@@ -67,11 +69,11 @@ int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dl
     f->p = p;
     f->ts = g->ts;
     f->rtol = rtol;
-    f->Hs = hdd_calloc(n * n + 1, sizeof(double));
-    f->Bt = hdd_calloc(n * m + 1, sizeof(double));
-    f->Ct = hdd_calloc(p * n + 1, sizeof(double));
-    f->D = hdd_calloc(p * m, sizeof(double));
-    f->bofs = hdd_calloc(n + 2, sizeof(size_t));
+    f->Hs = hdd_mem_calloc(al, n * n + 1, sizeof(double));
+    f->Bt = hdd_mem_calloc(al, n * m + 1, sizeof(double));
+    f->Ct = hdd_mem_calloc(al, p * n + 1, sizeof(double));
+    f->D = hdd_mem_calloc(al, p * m, sizeof(double));
+    f->bofs = hdd_mem_calloc(al, n + 2, sizeof(size_t));
     if (!f->Hs || !f->Bt || !f->Ct || !f->D || !f->bofs) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "freqresp: out of memory");
         goto done;
@@ -137,12 +139,12 @@ int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dl
 done:
     hdd_dlti_fr_free(ex);
     hdd_dlti_fr_free(f);
-    hdd_free(sc);
-    hdd_free(Z);
-    hdd_free(wr);
-    hdd_free(dw);
-    hdd_free(bs);
-    hdd_free(ipiv);
+    hdd_mem_free(al, sc);
+    hdd_mem_free(al, Z);
+    hdd_mem_free(al, wr);
+    hdd_mem_free(al, dw);
+    hdd_mem_free(al, bs);
+    hdd_mem_free(al, ipiv);
     return rc;
 }
 

@@ -14,17 +14,19 @@ int hdd_dlti_create(size_t n, size_t m, size_t p, double ts, hdd_dlti **out, hdd
                              n, m, p, ts);
     if (n > 100000 || m > 100000 || p > 100000)
         return hdd_error_set(err, HDD_ELIMIT, NULL, 0, "dlti: system too large (n %zu, m %zu, p %zu)", n, m, p);
-    hdd_dlti *g = hdd_calloc(1, sizeof *g);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_dlti *g = hdd_mem_calloc(a, 1, sizeof *g);
     if (!g) goto fail;
+    g->alloc = *a;
     g->n = n;
     g->m = m;
     g->p = p;
     g->ts = ts;
     /* n may be 0: allocate at least one element so that the pointers are valid */
-    g->A = hdd_calloc(n * n + 1, sizeof(double));
-    g->B = hdd_calloc(n * m + 1, sizeof(double));
-    g->C = hdd_calloc(p * n + 1, sizeof(double));
-    g->D = hdd_calloc(p * m, sizeof(double));
+    g->A = hdd_mem_calloc(a, n * n + 1, sizeof(double));
+    g->B = hdd_mem_calloc(a, n * m + 1, sizeof(double));
+    g->C = hdd_mem_calloc(a, p * n + 1, sizeof(double));
+    g->D = hdd_mem_calloc(a, p * m, sizeof(double));
     if (!g->A || !g->B || !g->C || !g->D) goto fail;
     *out = g;
     return HDD_OK;
@@ -36,11 +38,12 @@ fail:
 void hdd_dlti_free(hdd_dlti *g)
 {
     if (!g) return;
-    hdd_free(g->A);
-    hdd_free(g->B);
-    hdd_free(g->C);
-    hdd_free(g->D);
-    hdd_free(g);
+    hdd_allocator a = g->alloc;
+    hdd_mem_free(&a, g->A);
+    hdd_mem_free(&a, g->B);
+    hdd_mem_free(&a, g->C);
+    hdd_mem_free(&a, g->D);
+    hdd_mem_free(&a, g);
 }
 
 int hdd_dlti_copy(const hdd_dlti *g, hdd_dlti **out, hdd_error *err)

@@ -11,22 +11,24 @@
 
 int hdd_dlti_poles(const hdd_dlti *g, double *re, double *im, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     size_t n = g->n;
     if (n == 0) return HDD_OK;
     if (!hdd_all_finite(g->A, n * n)) return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "poles: A not finite");
-    double *a = hdd_calloc(n * n, sizeof(double));
+    double *a = hdd_mem_calloc(al, n * n, sizeof(double));
     if (!a) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "poles: out of memory");
     memcpy(a, g->A, n * n * sizeof(double));
     double dummy = 0;
     lapack_int info =
         LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)n, a, (lapack_int)n, re, im, &dummy, 1, &dummy, 1);
-    hdd_free(a);
+    hdd_mem_free(al, a);
     if (info != 0) return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "poles: dgeev failed (info %d)", (int)info);
     return HDD_OK;
 }
 
 int hdd_dlti_stable(const hdd_dlti *g, double tol, int *stable, double *radius, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     size_t n = g->n;
     int disc = g->ts > 0;
     if (n == 0) {
@@ -34,11 +36,11 @@ int hdd_dlti_stable(const hdd_dlti *g, double tol, int *stable, double *radius, 
         if (radius) *radius = disc ? 0.0 : -INFINITY;
         return HDD_OK;
     }
-    double *re = hdd_calloc(2 * n, sizeof(double));
+    double *re = hdd_mem_calloc(al, 2 * n, sizeof(double));
     if (!re) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "poles: out of memory");
     int rc = hdd_dlti_poles(g, re, re + n, err);
     if (rc) {
-        hdd_free(re);
+        hdd_mem_free(al, re);
         return rc;
     }
     double r = disc ? 0.0 : -INFINITY;
@@ -46,7 +48,7 @@ int hdd_dlti_stable(const hdd_dlti *g, double tol, int *stable, double *radius, 
         double v = disc ? hypot(re[i], re[n + i]) : re[i];
         if (v > r) r = v;
     }
-    hdd_free(re);
+    hdd_mem_free(al, re);
     *stable = disc ? (r < 1.0 - tol) : (r < -tol);
     if (radius) *radius = r;
     return HDD_OK;

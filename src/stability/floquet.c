@@ -237,7 +237,7 @@ static int shoot(const hdd_actuator_params *p, const hdd_actuator_options *base,
             for (int i = 0; i < 4; i++)
                 zt[i] = z[i] + lambda * d[i];
             hdd_error e;
-            hdd_error_clear(&e);
+            hdd_error_init(&e, hdd_error_allocator(err));
             int trc = period_map(&r, tau0, zt, Ft, &e);
             if (!trc && norm_inf(Ft, 4) < resid) break;
             lambda *= 0.5;
@@ -311,8 +311,9 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
     hdd_actuator_work_free(r.work);
     hdd_error e;
     rc = HDD_ENOCONV;
+    hdd_error_init(&e, hdd_error_allocator(err));
     if (m_seen) {
-        hdd_error_clear(&e);
+        hdd_error_dismiss(&e);
         rc = shoot(p, &oo, like, fo, m_seen, tau0, z, out, &e);
         if (rc == HDD_OK) out->detected = 1;
     }
@@ -320,7 +321,7 @@ int hdd_stability_floquet(const hdd_actuator_params *p, const hdd_actuator_optio
      * not settled after the transient is usually aperiodic, and each try costs Newton runs) */
     for (size_t m = 1; rc && m <= fo->max_period && m <= 4; m++) {
         if (m == m_seen) continue;
-        hdd_error_clear(&e);
+        hdd_error_dismiss(&e);
         rc = shoot(p, &oo, like, fo, m, tau0, z, out, &e);
     }
     hdd_actuator_plan_free(like);

@@ -42,12 +42,12 @@ int hdd_stability_parts_parse(const char *s, unsigned *parts, hdd_error *err)
 
 int stj_note(hdd_stability_job *job, hdd_error *err, const char *fmt, ...)
 {
-    char **n = hdd_realloc(job->notes, (job->nnotes + 1) * sizeof *n);
+    char **n = hdd_mem_realloc(&job->alloc, job->notes, (job->nnotes + 1) * sizeof *n);
     if (!n) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     job->notes = n;
     va_list ap;
     va_start(ap, fmt);
-    n[job->nnotes] = hdd_vstrdupf(fmt, ap);
+    n[job->nnotes] = hdd_mem_vstrdupf(&job->alloc, fmt, ap);
     va_end(ap);
     if (!n[job->nnotes]) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     job->nnotes++;
@@ -87,20 +87,28 @@ void stj_csv_real(FILE *f, double v, const char *sep)
     fprintf(f, "%s%s", b, sep);
 }
 
-int stj_make_plan(const char *const *specs, size_t n, hdd_sweep_plan **out, hdd_error *err)
+int stj_pass_error(const hdd_error *sub, int rc, hdd_error *err)
 {
+    if (rc) hdd_error_set(err, sub->code ? sub->code : rc, sub->file[0] ? sub->file : NULL, sub->line, "%s", sub->msg);
+    return rc;
+}
+
+int stj_make_plan(const hdd_allocator *a, const char *const *specs, size_t n, hdd_sweep_plan **out, hdd_error *err)
+{
+    hdd_error sub; /* the plan is the job's: made with its allocator */
+    hdd_error_init(&sub, a);
     size_t nk;
     const hdd_key_spec *keys = hdd_actuator_keys(&nk);
-    int rc = hdd_sweep_plan_create(keys, nk, out, err);
+    int rc = hdd_sweep_plan_create(keys, nk, out, &sub);
     for (size_t i = 0; !rc && i < n; i++)
-        rc = hdd_sweep_plan_add(*out, specs[i], err);
-    if (!rc) rc = hdd_sweep_plan_finish(*out, err);
+        rc = hdd_sweep_plan_add(*out, specs[i], &sub);
+    if (!rc) rc = hdd_sweep_plan_finish(*out, &sub);
     for (size_t j = 0; !rc && j < hdd_sweep_plan_nparams(*out); j++)
         if (hdd_sweep_plan_grid_n(*out, j) == 0 || isnan(hdd_sweep_plan_grid_value(*out, j, 0)))
-            rc = hdd_error_set(err, HDD_EUSAGE, "--param", 0,
+            rc = hdd_error_set(&sub, HDD_EUSAGE, "--param", 0,
                                "%s: maps need a numeric grid (lin:, log: or a list of numbers)",
                                hdd_sweep_plan_key(*out, j));
-    return rc;
+    return stj_pass_error(&sub, rc, err);
 }
 
 /* the parts' results of a previous run */
@@ -112,18 +120,19 @@ static void clear_results(hdd_stability_job *job)
     hdd_sweep_plan_free(job->bif_plan);
     hdd_sweep_plan_free(job->vt_plan);
     job->map_plan = job->bif_plan = job->vt_plan = NULL;
-    hdd_free(job->least);
-    hdd_free(job->Yp);
-    hdd_free(job->Eh);
-    hdd_free(job->bif_status);
-    hdd_free(job->vt_type);
+    const hdd_allocator *al = &job->alloc;
+    hdd_mem_free(al, job->least);
+    hdd_mem_free(al, job->Yp);
+    hdd_mem_free(al, job->Eh);
+    hdd_mem_free(al, job->bif_status);
+    hdd_mem_free(al, job->vt_type);
     job->least = job->Yp = job->Eh = job->vt_type = NULL;
     job->bif_status = NULL;
     hdd_sweep_results_free(job->vt_res);
     job->vt_res = NULL;
     for (size_t i = 0; i < job->nnotes; i++)
-        hdd_free(job->notes[i]);
-    hdd_free(job->notes);
+        hdd_mem_free(al, job->notes[i]);
+    hdd_mem_free(al, job->notes);
     job->notes = NULL;
     job->nnotes = 0;
     job->orbit = -1;
@@ -134,10 +143,11 @@ void hdd_stability_job_free(hdd_stability_job *job)
 {
     if (!job) return;
     clear_results(job);
+    hdd_allocator al = job->alloc;
     for (int i = 0; i < STJ_NSPECS; i++)
-        hdd_free(job->spec[i]);
+        hdd_mem_free(&al, job->spec[i]);
     hdd_sweep_actuator_free(job->act);
-    hdd_free(job);
+    hdd_mem_free(&al, job);
 }
 
 /* the options' ranges (the program's messages name its options; these name the fields) */
@@ -166,15 +176,16 @@ static int job_create(const char *file, const char *text, const char *const *set
     *out = NULL;
     int rc = check_opts(o, err);
     if (rc) return rc;
-    hdd_stability_job *job = hdd_calloc(1, sizeof *job);
+    hdd_stability_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *hdd_error_allocator(err);
     job->opt = *o;
     job->orbit = -1;
     const char *given[STJ_NSPECS] = {o->map_x, o->map_y, o->bif, o->vmap_x, o->vmap_y};
     const char *def[STJ_NSPECS] = {HDD_STABILITY_DEF_MAP_X, HDD_STABILITY_DEF_MAP_Y, HDD_STABILITY_DEF_BIF,
                                    HDD_STABILITY_DEF_VMAP_X, HDD_STABILITY_DEF_VMAP_Y};
     for (int i = 0; !rc && i < STJ_NSPECS; i++)
-        if (!(job->spec[i] = hdd_strdup(given[i] ? given[i] : def[i])))
+        if (!(job->spec[i] = hdd_mem_strdup(&job->alloc, given[i] ? given[i] : def[i])))
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     job->opt.map_x = job->opt.map_y = job->opt.bif = job->opt.vmap_x = job->opt.vmap_y = NULL;
     if (!rc)
@@ -184,7 +195,7 @@ static int job_create(const char *file, const char *text, const char *const *set
     /* every grid is checked before anything runs, whether its part is asked for or not */
     for (int i = 0; !rc && i < STJ_NSPECS; i++) {
         hdd_sweep_plan *pl = NULL;
-        rc = stj_make_plan((const char *const *)&job->spec[i], 1, &pl, err);
+        rc = stj_make_plan(hdd_error_allocator(err), (const char *const *)&job->spec[i], 1, &pl, err);
         if (!rc) job->npts[i] = hdd_sweep_plan_npoints(pl);
         hdd_sweep_plan_free(pl);
     }

@@ -11,16 +11,16 @@
 int stj_bif_run(hdd_stability_job *job, hdd_error *err)
 {
     const char *spec = job->spec[STJ_BIF];
-    int rc = stj_make_plan(&spec, 1, &job->bif_plan, err);
+    int rc = stj_make_plan(&job->alloc, &spec, 1, &job->bif_plan, err);
     size_t n = rc ? 0 : hdd_sweep_plan_npoints(job->bif_plan), ns = job->opt.bif_samples;
     if (!rc) {
-        job->Yp = hdd_malloc(n * ns * sizeof *job->Yp);
-        job->Eh = hdd_malloc(n * ns * sizeof *job->Eh);
-        job->bif_status = hdd_malloc(n * sizeof *job->bif_status);
+        job->Yp = hdd_mem_malloc(&job->alloc, n * ns * sizeof *job->Yp);
+        job->Eh = hdd_mem_malloc(&job->alloc, n * ns * sizeof *job->Eh);
+        job->bif_status = hdd_mem_malloc(&job->alloc, n * sizeof *job->bif_status);
         if (!job->Yp || !job->Eh || !job->bif_status) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     hdd_error perr;
-    hdd_error_clear(&perr);
+    hdd_error_init(&perr, hdd_error_allocator(err));
     hdd_stability_bif_opts bo;
     hdd_stability_bif_opts_default(&bo);
     bo.transient_revs = (size_t)job->opt.bif_transient_revs;
@@ -102,11 +102,13 @@ int stj_bif_write(const hdd_stability_job *job, hdd_outset *os, hdd_error *err)
 {
     size_t m = hdd_sweep_plan_npoints(job->bif_plan) * job->opt.bif_samples;
     int rc = write_csv(job, os, err);
-    double *x = rc ? NULL : hdd_malloc((m ? m : 1) * sizeof *x), *y = rc ? NULL : hdd_malloc((m ? m : 1) * sizeof *y);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    double *x = rc ? NULL : hdd_mem_malloc(al, (m ? m : 1) * sizeof *x),
+           *y = rc ? NULL : hdd_mem_malloc(al, (m ? m : 1) * sizeof *y);
     if (!rc && (!x || !y)) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc) rc = plot_samples(job, os, "bifurcation_Yp.png", job->Yp, "Y_p (Poincare)", x, y, err);
     if (!rc) rc = plot_samples(job, os, "bifurcation_Eh.png", job->Eh, "E_h (Poincare)", x, y, err);
-    hdd_free(x);
-    hdd_free(y);
+    hdd_mem_free(al, x);
+    hdd_mem_free(al, y);
     return rc;
 }

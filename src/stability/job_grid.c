@@ -25,7 +25,9 @@ static int plot_grid(hdd_outset *os, const char *name, const hdd_sweep_plan *p, 
                      const char *zlabel, int contour, const char *const *cats, size_t ncat, hdd_error *err)
 {
     size_t nx = hdd_sweep_plan_grid_n(p, 0), ny = hdd_sweep_plan_grid_n(p, 1);
-    double *x = hdd_malloc(nx * sizeof *x), *y = hdd_malloc(ny * sizeof *y), *z = hdd_malloc(nx * ny * sizeof *z);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    double *x = hdd_mem_malloc(al, nx * sizeof *x), *y = hdd_mem_malloc(al, ny * sizeof *y),
+           *z = hdd_mem_malloc(al, nx * ny * sizeof *z);
     int rc = (!x || !y || !z) ? hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory") : HDD_OK;
     const char *path;
     if (!rc) rc = hdd_outset_path(os, name, &path, err);
@@ -44,9 +46,9 @@ static int plot_grid(hdd_outset *os, const char *name, const hdd_sweep_plan *p, 
         ex.ncategories = ncat;
         rc = hdd_plot_map_ex(path, &s, &ex, x, nx, y, ny, z, zlabel, contour, 0.0, err);
     }
-    hdd_free(x);
-    hdd_free(y);
-    hdd_free(z);
+    hdd_mem_free(al, x);
+    hdd_mem_free(al, y);
+    hdd_mem_free(al, z);
     return rc;
 }
 
@@ -65,9 +67,9 @@ static void point_keys(FILE *f, const hdd_sweep_plan *p, size_t i)
 int stj_map_run(hdd_stability_job *job, hdd_error *err)
 {
     const char *specs[2] = {job->spec[STJ_MAP_X], job->spec[STJ_MAP_Y]};
-    int rc = stj_make_plan(specs, 2, &job->map_plan, err);
+    int rc = stj_make_plan(&job->alloc, specs, 2, &job->map_plan, err);
     size_t n = rc ? 0 : hdd_sweep_plan_npoints(job->map_plan);
-    if (!rc && !(job->least = hdd_malloc(n * sizeof *job->least)))
+    if (!rc && !(job->least = hdd_mem_malloc(&job->alloc, n * sizeof *job->least)))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc) rc = hdd_stability_map(job->act, job->map_plan, 1, job->least, err);
     if (rc) return rc;
@@ -139,11 +141,14 @@ int stj_vtype_run(hdd_stability_job *job, hdd_error *err)
 {
     const char *specs[2] = {job->spec[STJ_VMAP_X], job->spec[STJ_VMAP_Y]};
     const hdd_sweep_model *m = hdd_sweep_actuator_model(job->act);
-    int rc = stj_make_plan(specs, 2, &job->vt_plan, err);
+    int rc = stj_make_plan(&job->alloc, specs, 2, &job->vt_plan, err);
     if (!rc) rc = hdd_sweep_actuator_check(job->act, job->vt_plan, err);
-    if (!rc) rc = hdd_sweep_results_create(hdd_sweep_plan_npoints(job->vt_plan), m->nmetrics, &job->vt_res, err);
-    hdd_error perr;
-    hdd_error_clear(&perr);
+    hdd_error perr; /* the table is the job's; later the first point's error */
+    hdd_error_init(&perr, &job->alloc);
+    if (!rc)
+        rc = stj_pass_error(
+            &perr, hdd_sweep_results_create(hdd_sweep_plan_npoints(job->vt_plan), m->nmetrics, &job->vt_res, &perr),
+            err);
     if (!rc) {
         hdd_sweep_run_opts o;
         memset(&o, 0, sizeof o);
@@ -156,7 +161,7 @@ int stj_vtype_run(hdd_stability_job *job, hdd_error *err)
         rc = hdd_sweep_run(job->vt_plan, m, &o, job->vt_res, err);
     }
     size_t n = rc ? 0 : job->vt_res->npoints;
-    if (!rc && !(job->vt_type = hdd_malloc((n ? n : 1) * sizeof *job->vt_type)))
+    if (!rc && !(job->vt_type = hdd_mem_malloc(&job->alloc, (n ? n : 1) * sizeof *job->vt_type)))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (rc) return rc;
     job->vt_kind = metric_index(m, "vibration_type");

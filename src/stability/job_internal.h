@@ -49,6 +49,9 @@ struct hdd_stability_job {
     void *progress_ud;
     size_t pdone, ptotal;  /* points of the parts finished, points of the run */
     double plast;          /* monotonic time of the last report, s */
+    hdd_allocator alloc;   /* the creating context's: the job and everything it keeps, the parts'
+                              plans, arrays and results made by a run included (so the maps'
+                              points, on every thread, allocate from it: hdd_sweep_plan_allocator) */
 };
 
 /* job.c */
@@ -66,8 +69,11 @@ void stj_csv_real(FILE *f, double v, const char *sep);
 void stj_progress(hdd_stability_job *job, size_t part_done, int force);
 /* The same with the hdd_sweep_progress_fn shape (ud: the job; total: unused). */
 void stj_progress_fn(void *ud, size_t done, size_t total);
-/* A finished plan over the actuator keys from KEY=SPEC arguments, numeric grids only. */
-int stj_make_plan(const char *const *specs, size_t n, hdd_sweep_plan **out, hdd_error *err);
+/* A finished plan over the actuator keys from KEY=SPEC arguments, numeric grids only, made
+ * with allocator a (the job's); an error is recorded in err. */
+int stj_make_plan(const hdd_allocator *a, const char *const *specs, size_t n, hdd_sweep_plan **out, hdd_error *err);
+/* rc, after copying the error sub holds (a sub-context's) into err. */
+int stj_pass_error(const hdd_error *sub, int rc, hdd_error *err);
 
 /* job_modes.c */
 int stj_modes_run(hdd_stability_job *job, hdd_error *err);

@@ -97,7 +97,7 @@ int stj_orbit_run(hdd_stability_job *job, hdd_error *err)
     fo.transient_revs = job->opt.orbit_transient_revs;
     fo.max_period = job->opt.orbit_max_period;
     hdd_error e;
-    hdd_error_clear(&e);
+    hdd_error_init(&e, hdd_error_allocator(err));
     int rc = hdd_stability_floquet(&job->p, &job->o, &fo, &job->fr, &e);
     if (rc == HDD_ENOCONV || rc == HDD_ENUMERIC || rc == HDD_ESINGULAR || rc == HDD_EUNSTABLE) {
         /* no periodic orbit: an analysis outcome, reported; the other parts still run. Whether

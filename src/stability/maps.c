@@ -95,6 +95,7 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
     int nt = hdd_sweep_threads(o->threads);
     int have = 0;
     size_t done = 0;
+    const hdd_allocator *pa = hdd_sweep_plan_allocator(p); /* the points' memory, on every thread */
     if (o->progress) o->progress(o->progress_ud, 0, n);
 #pragma omp parallel num_threads(nt)
     {
@@ -102,7 +103,7 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
 #pragma omp for schedule(dynamic, 1)
         for (size_t i = 0; i < n; i++) {
             hdd_error e;
-            hdd_error_clear(&e);
+            hdd_error_init(&e, pa);
             int rc = cancel && *cancel ? HDD_EINTR
                                        : bif_point(a, p, i, transient_revs, nsamples, &last, Yp + i * nsamples,
                                                    Eh + i * nsamples, &e);
@@ -115,7 +116,10 @@ int hdd_stability_bifurcation(const hdd_sweep_actuator *a, const hdd_sweep_plan 
             {
                 if (rc && rc != HDD_EINTR && !have) {
                     have = 1;
-                    if (point_err) *point_err = e;
+                    if (point_err) { /* the message: point_err keeps its allocator */
+                        hdd_error_dismiss(point_err);
+                        hdd_error_set(point_err, e.code ? e.code : rc, e.file[0] ? e.file : NULL, e.line, "%s", e.msg);
+                    }
                 }
                 if (rc != HDD_EINTR && o->progress) o->progress(o->progress_ud, ++done, n);
             }

@@ -59,6 +59,7 @@ struct hdd_sweep_actuator {
     hdd_sweep_model model;
     hdd_sweep_metric metrics[M_COUNT]; /* actuator_metrics with the vibration types' names */
     const char *vib_names[HDD_ACTUATOR_NVIBRATION];
+    hdd_allocator alloc; /* the creating context's: every string and array above, and a itself */
 };
 
 /* The R = 0 reference of eh_amplification depends on every parameter but the clearance, so
@@ -79,6 +80,7 @@ typedef struct actuator_worker {
     ref_entry cache[REF_CACHE];
     size_t next; /* round-robin replacement */
     hdd_actuator_plan *last; /* the last point's plan: what the next one may copy */
+    hdd_allocator alloc;     /* the creating context's (hdd_sweep_run: the sweep plan's) */
 } actuator_worker;
 
 /* A scenario with the base loaded: the file (from memory) and the --set overrides. */
@@ -102,12 +104,13 @@ static int base_scenario(const hdd_sweep_actuator *a, hdd_scenario **out, hdd_er
 static int worker_create(void *ctx, void **w, hdd_error *err)
 {
     *w = NULL;
-    actuator_worker *k = hdd_calloc(1, sizeof *k);
+    actuator_worker *k = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *k);
     if (!k) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    k->alloc = *hdd_error_allocator(err);
     k->a = ctx;
     int rc = base_scenario(k->a, &k->sc, err);
     if (rc) {
-        hdd_free(k);
+        hdd_mem_free(&k->alloc, k);
         return rc;
     }
     *w = k;
@@ -120,7 +123,8 @@ static void worker_free(void *w)
     if (!k) return;
     hdd_scenario_free(k->sc);
     hdd_actuator_plan_free(k->last);
-    hdd_free(k);
+    hdd_allocator al = k->alloc;
+    hdd_mem_free(&al, k);
 }
 
 /* Applies a point's assignments and builds the run's parameters and options. */
@@ -269,7 +273,8 @@ static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
         const char *t = hdd_scenario_text(sc, keys[i].section, keys[i].key);
         cap += strlen(keys[i].section) + strlen(keys[i].key) + (t ? strlen(t) : 8) + 4;
     }
-    if (!rc && !(a->base = hdd_malloc(cap))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    const hdd_allocator *al = &a->alloc, *tmp = hdd_error_allocator(err);
+    if (!rc && !(a->base = hdd_mem_malloc(al, cap))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; !rc && i < nk; i++) {
         const char *t = hdd_scenario_text(sc, keys[i].section, keys[i].key);
         len +=
@@ -277,13 +282,13 @@ static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
     }
     if (!rc && nk == 0) a->base[0] = '\0';
     size_t nw = rc ? 0 : hdd_scenario_warnings(sc, NULL, 0);
-    const char **w = nw ? hdd_calloc(nw, sizeof *w) : NULL;
-    if (nw && (!w || !(a->warnings = hdd_calloc(nw, sizeof *a->warnings))))
+    const char **w = nw ? hdd_mem_calloc(tmp, nw, sizeof *w) : NULL;
+    if (nw && (!w || !(a->warnings = hdd_mem_calloc(al, nw, sizeof *a->warnings))))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc && nw) hdd_scenario_warnings(sc, w, nw);
     for (size_t i = 0; !rc && i < nw; i++)
-        if (!(a->warnings[a->nwarnings++] = hdd_strdup(w[i]))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    hdd_free(w);
+        if (!(a->warnings[a->nwarnings++] = hdd_mem_strdup(al, w[i]))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    hdd_mem_free(tmp, w);
     hdd_scenario_free(sc);
     return rc;
 }
@@ -292,15 +297,17 @@ int hdd_sweep_actuator_create_text(const char *name, const char *text, const cha
                                    hdd_sweep_actuator **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_sweep_actuator *a = hdd_calloc(1, sizeof *a);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    hdd_sweep_actuator *a = hdd_mem_calloc(al, 1, sizeof *a);
     if (!a) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    a->alloc = *al;
     int rc = HDD_OK;
-    if (text && (!(a->file = hdd_strdup(name ? name : "<text>")) || !(a->text = hdd_strdup(text))))
+    if (text && (!(a->file = hdd_mem_strdup(al, name ? name : "<text>")) || !(a->text = hdd_mem_strdup(al, text))))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    if (!rc && nsets && !(a->sets = hdd_calloc(nsets, sizeof *a->sets)))
+    if (!rc && nsets && !(a->sets = hdd_mem_calloc(al, nsets, sizeof *a->sets)))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; !rc && i < nsets; i++) {
-        if (!(a->sets[i] = hdd_strdup(sets[i])))
+        if (!(a->sets[i] = hdd_mem_strdup(al, sets[i])))
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         else
             a->nsets++;
@@ -333,23 +340,24 @@ int hdd_sweep_actuator_create(const char *file, const char *const *sets, size_t 
     char *text = NULL;
     int rc = file ? hdd_io_read_text(file, HDD_IO_SCENARIO_MAX, &text, err) : HDD_OK;
     if (!rc) rc = hdd_sweep_actuator_create_text(file, text, sets, nsets, out, err);
-    hdd_free(text);
+    hdd_mem_free(hdd_error_allocator(err), text); /* a file read whole: the context's (io.h) */
     return rc;
 }
 
 void hdd_sweep_actuator_free(hdd_sweep_actuator *a)
 {
     if (!a) return;
+    hdd_allocator al = a->alloc;
     for (size_t i = 0; i < a->nsets; i++)
-        hdd_free(a->sets[i]);
-    hdd_free(a->sets);
-    hdd_free(a->file);
-    hdd_free(a->text);
-    hdd_free(a->base);
+        hdd_mem_free(&al, a->sets[i]);
+    hdd_mem_free(&al, a->sets);
+    hdd_mem_free(&al, a->file);
+    hdd_mem_free(&al, a->text);
+    hdd_mem_free(&al, a->base);
     for (size_t i = 0; i < a->nwarnings; i++)
-        hdd_free(a->warnings[i]);
-    hdd_free(a->warnings);
-    hdd_free(a);
+        hdd_mem_free(&al, a->warnings[i]);
+    hdd_mem_free(&al, a->warnings);
+    hdd_mem_free(&al, a);
 }
 
 const hdd_sweep_model *hdd_sweep_actuator_model(const hdd_sweep_actuator *a)
@@ -376,7 +384,7 @@ int hdd_sweep_actuator_check(const hdd_sweep_actuator *a, const hdd_sweep_plan *
     char buf[HDD_SWEEP_KEY_MAX + 64];
     for (size_t i = 0; !rc && i < n; i++) {
         hdd_error e;
-        hdd_error_clear(&e);
+        hdd_error_init(&e, hdd_error_allocator(err));
         int prc = HDD_OK;
         for (size_t j = 0; !prc && j < np; j++) {
             const char *key = hdd_sweep_plan_key(p, j);
@@ -400,8 +408,11 @@ int hdd_sweep_actuator_check(const hdd_sweep_actuator *a, const hdd_sweep_plan *
             }
             char detail[HDD_ERROR_FILE_MAX + HDD_ERROR_MSG_MAX + 8];
             hdd_error_format(&e, detail, sizeof detail);
-            rc = hdd_error_set(err, HDD_EPARSE, "--param", 0, "point %zu (%s) is not a valid actuator run: %s", i,
-                               settings, detail);
+            if (prc == HDD_ENOMEM) /* not the point's fault */
+                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "checking point %zu (%s): %s", i, settings, detail);
+            else
+                rc = hdd_error_set(err, HDD_EPARSE, "--param", 0, "point %zu (%s) is not a valid actuator run: %s", i,
+                                   settings, detail);
         }
     }
     hdd_scenario_free(sc);

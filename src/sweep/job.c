@@ -22,13 +22,14 @@ void hdd_sweep_job_opts_default(hdd_sweep_job_opts *o)
 void hdd_sweep_job_free(hdd_sweep_job *job)
 {
     if (!job) return;
+    hdd_allocator al = job->alloc;
     hdd_sweep_results_free(job->res);
-    hdd_free(job->note);
-    hdd_free(job->dir);
-    hdd_free(job->identity);
+    hdd_mem_free(&al, job->note);
+    hdd_mem_free(&al, job->dir);
+    hdd_mem_free(&al, job->identity);
     hdd_sweep_plan_free(job->plan);
     hdd_sweep_actuator_free(job->act);
-    hdd_free(job);
+    hdd_mem_free(&al, job);
 }
 
 /* The plan of opts over the target's keys, finished and checked point by point. */
@@ -62,7 +63,7 @@ static int job_setup(hdd_sweep_job *job, const hdd_sweep_job_opts *o, hdd_error 
     job->resume = o->resume;
     job->threads = o->threads;
     job->sync_interval = o->sync_interval;
-    if (o->dir && !(job->dir = hdd_strdup(o->dir))) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (o->dir && !(job->dir = hdd_mem_strdup(&job->alloc, o->dir))) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     int rc = build_plan(job, o, err);
     if (!rc) rc = sj_plots_setup(job, o->plots, err);
     if (!rc) rc = hdd_sweep_identity(job->plan, job->target.model, job->target.base, &job->identity, err);
@@ -78,8 +79,9 @@ int hdd_sweep_job_create_target(const hdd_sweep_target *t, const hdd_sweep_job_o
                                 hdd_error *err)
 {
     *out = NULL;
-    hdd_sweep_job *job = hdd_calloc(1, sizeof *job);
+    hdd_sweep_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *hdd_error_allocator(err);
     job->target = *t;
     int rc = job_setup(job, o, err);
     if (rc) {
@@ -93,11 +95,12 @@ int hdd_sweep_job_create_target(const hdd_sweep_target *t, const hdd_sweep_job_o
 /* the actuator's job over the base scenario `a` (the job takes it) */
 static int actuator_job(hdd_sweep_actuator *a, const hdd_sweep_job_opts *o, hdd_sweep_job **out, hdd_error *err)
 {
-    hdd_sweep_job *job = hdd_calloc(1, sizeof *job);
+    hdd_sweep_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) {
         hdd_sweep_actuator_free(a);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
+    job->alloc = *hdd_error_allocator(err);
     job->act = a;
     hdd_sweep_actuator_target(job->act, &job->target);
     int rc = job_setup(job, o, err);
@@ -189,7 +192,7 @@ int hdd_sweep_job_run(hdd_sweep_job *job, const volatile hdd_cancel_flag *cancel
 {
     job->complete = 0;
     job->resumed = job->nfailed = 0;
-    hdd_error_clear(&job->point_err);
+    hdd_error_init(&job->point_err, &job->alloc);
     clear_results(job->res);
     /* cancelled before the start: nothing touched */
     int rc =
@@ -199,16 +202,17 @@ int hdd_sweep_job_run(hdd_sweep_job *job, const volatile hdd_cancel_flag *cancel
     size_t npoints = hdd_sweep_plan_npoints(job->plan);
     if (job->dir) rc = sj_dir_prepare(job, err);
     if (rc) return rc;
-    int *owner = hdd_malloc((npoints ? npoints : 1) * sizeof *owner);
-    size_t *todo = hdd_malloc((npoints ? npoints : 1) * sizeof *todo);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    int *owner = hdd_mem_malloc(al, (npoints ? npoints : 1) * sizeof *owner);
+    size_t *todo = hdd_mem_malloc(al, (npoints ? npoints : 1) * sizeof *todo);
     size_t ntodo = 0;
     rc = owner && todo ? HDD_OK : hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     rc = sj_all_status(job, rc);
     if (!rc) rc = sj_all_status(job, sj_deal(job, owner, todo, &ntodo, &job->resumed, err));
     if (!rc) rc = sj_all_status(job, run_points(job, todo, ntodo, job->resumed, cancel, progress, progress_ud, err));
     if (!rc) rc = sj_collect(job, owner, err);
-    hdd_free(owner);
-    hdd_free(todo);
+    hdd_mem_free(al, owner);
+    hdd_mem_free(al, todo);
     job->complete = rc == HDD_OK;
     return rc;
 }

@@ -31,6 +31,8 @@ struct hdd_sweep_job {
     size_t resumed, nfailed;
     hdd_error point_err;
     int complete; /* the last run returned 0 */
+    hdd_allocator alloc; /* the creating context's: the job, dir, identity, note, plan, results, act;
+                            the points' workers on every thread (hdd_sweep_run takes the plan's) */
 };
 
 /* job_comm.c */

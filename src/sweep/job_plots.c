@@ -59,7 +59,7 @@ static int plot_list(const char *arg, const hdd_sweep_model *m, int *idx, size_t
 
 static int set_note(hdd_sweep_job *job, const char *text, hdd_error *err)
 {
-    if (!(job->note = hdd_strdup(text))) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!(job->note = hdd_mem_strdup(&job->alloc, text))) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     return HDD_OK;
 }
 
@@ -154,7 +154,8 @@ int sj_plots_write(const hdd_sweep_job *job, hdd_outset *os, hdd_error *err)
 {
     if (job->shape == SJ_PLOT_NONE) return HDD_OK;
     size_t n = job->res->npoints;
-    double *x = hdd_malloc(n * sizeof *x), *y = hdd_malloc(n * sizeof *y);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    double *x = hdd_mem_malloc(al, n * sizeof *x), *y = hdd_mem_malloc(al, n * sizeof *y);
     int rc = (!x || !y) ? hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory") : HDD_OK;
     for (size_t q = 0; !rc && q < job->nplot; q++) {
         size_t k = (size_t)job->plot_idx[q];
@@ -172,7 +173,7 @@ int sj_plots_write(const hdd_sweep_job *job, hdd_outset *os, hdd_error *err)
         rc = job->shape == SJ_PLOT_LINE ? plot_line(job, path, met, k, x, y, &ex, err)
                                         : plot_map(job, path, met, k, x, y, &ex, err);
     }
-    hdd_free(x);
-    hdd_free(y);
+    hdd_mem_free(al, x);
+    hdd_mem_free(al, y);
     return rc;
 }

@@ -41,6 +41,7 @@ struct hdd_sweep_journal {
     int dirty;
     int failed; /* first error code */
     char failmsg[256];
+    hdd_allocator alloc; /* the opening context's: path, buf and the journal itself */
 };
 
 static double now_s(void)
@@ -144,15 +145,16 @@ int hdd_sweep_journal_open(const char *dir, const char *tag, uint64_t fingerprin
                            double sync_interval, hdd_sweep_journal **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_sweep_journal *j = hdd_calloc(1, sizeof *j);
+    hdd_sweep_journal *j = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *j);
     if (!j) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "journal: out of memory");
+    j->alloc = *hdd_error_allocator(err);
     j->fd = -1;
     j->nmetrics = nmetrics;
     j->recsize = record_size(nmetrics);
     j->sync_interval = sync_interval;
     size_t lp = strlen(dir) + strlen(JPREFIX) + strlen(tag) + 2;
-    j->path = hdd_malloc(lp);
-    j->buf = hdd_malloc(j->recsize);
+    j->path = hdd_mem_malloc(&j->alloc, lp);
+    j->buf = hdd_mem_malloc(&j->alloc, j->recsize);
     int rc = HDD_OK;
     if (!j->path || !j->buf) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "journal: out of memory");
@@ -266,9 +268,10 @@ int hdd_sweep_journal_close(hdd_sweep_journal *j, hdd_error *err)
         if (close(j->fd) != 0 && !rc) rc = hdd_error_set(err, HDD_EIO, j->path, 0, "cannot close the journal");
     }
     if (j->mu_ok) pthread_mutex_destroy(&j->mu);
-    hdd_free(j->buf);
-    hdd_free(j->path);
-    hdd_free(j);
+    hdd_allocator al = j->alloc;
+    hdd_mem_free(&al, j->buf);
+    hdd_mem_free(&al, j->path);
+    hdd_mem_free(&al, j);
     return rc;
 }
 
@@ -313,7 +316,8 @@ int hdd_sweep_journal_load_dir(const char *dir, uint64_t fingerprint, hdd_sweep_
         return hdd_error_set(err, HDD_EIO, dir, 0, "cannot list the directory: %s", strerror(errno));
     }
     size_t recsize = record_size(r->nmetrics);
-    unsigned char *buf = hdd_malloc(recsize);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    unsigned char *buf = hdd_mem_malloc(al, recsize);
     if (!buf) {
         closedir(d);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -324,7 +328,7 @@ int hdd_sweep_journal_load_dir(const char *dir, uint64_t fingerprint, hdd_sweep_
     while (!rc && (e = readdir(d)) != NULL) {
         if (!is_journal_name(e->d_name)) continue;
         size_t lp = strlen(dir) + strlen(e->d_name) + 2;
-        char *path = hdd_malloc(lp);
+        char *path = hdd_mem_malloc(al, lp);
         if (!path) {
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
             break;
@@ -348,10 +352,10 @@ int hdd_sweep_journal_load_dir(const char *dir, uint64_t fingerprint, hdd_sweep_
             }
             close(fd);
         }
-        hdd_free(path);
+        hdd_mem_free(al, path);
     }
     closedir(d);
-    hdd_free(buf);
+    hdd_mem_free(al, buf);
     if (loaded) *loaded = c.loaded;
     return rc;
 }

@@ -18,7 +18,7 @@ int hdd_sweep_identity(const hdd_sweep_plan *p, const hdd_sweep_model *m, const 
     size_t len = 64 + strlen(m->name) + strlen(hdd_sweep_plan_describe(p)) + strlen(base);
     for (size_t k = 0; k < m->nmetrics; k++)
         len += strlen(m->metrics[k].name) + 1;
-    char *s = hdd_malloc(len);
+    char *s = hdd_mem_malloc(hdd_error_allocator(err), len);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     size_t at = (size_t)snprintf(s, len, "hddyn-sweep 1\nmodel %s\nmetrics ", m->name);
     for (size_t k = 0; k < m->nmetrics; k++)

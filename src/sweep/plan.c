@@ -19,6 +19,7 @@ typedef struct sweep_param {
     double *value; /* grid: n values (NAN for words) */
     char **word;   /* list: n words (NULL for numbers) */
     size_t stride; /* grid: points between successive values of this parameter */
+    const hdd_allocator *alloc; /* the plan's (&plan->alloc): value, word and the words */
 } sweep_param;
 
 struct hdd_sweep_plan {
@@ -31,26 +32,33 @@ struct hdd_sweep_plan {
     size_t npoints;
     int finished;
     char *describe;
+    hdd_allocator alloc; /* the creating context's: every array of the plan */
 };
 
 int hdd_sweep_plan_create(const hdd_key_spec *specs, size_t n, hdd_sweep_plan **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_sweep_plan *p = hdd_calloc(1, sizeof *p);
+    hdd_sweep_plan *p = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *p);
     if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sweep plan: out of memory");
+    p->alloc = *hdd_error_allocator(err);
     p->specs = specs;
     p->nspecs = n;
     *out = p;
     return HDD_OK;
 }
 
+const hdd_allocator *hdd_sweep_plan_allocator(const hdd_sweep_plan *p)
+{
+    return &p->alloc;
+}
+
 static void param_free(sweep_param *q)
 {
     if (q->word)
         for (size_t i = 0; i < q->n; i++)
-            hdd_free(q->word[i]);
-    hdd_free(q->word);
-    hdd_free(q->value);
+            hdd_mem_free(q->alloc, q->word[i]);
+    hdd_mem_free(q->alloc, q->word);
+    hdd_mem_free(q->alloc, q->value);
 }
 
 void hdd_sweep_plan_free(hdd_sweep_plan *p)
@@ -58,9 +66,10 @@ void hdd_sweep_plan_free(hdd_sweep_plan *p)
     if (!p) return;
     for (size_t j = 0; j < p->nparams; j++)
         param_free(&p->param[j]);
-    hdd_free(p->param);
-    hdd_free(p->describe);
-    hdd_free(p);
+    hdd_allocator al = p->alloc;
+    hdd_mem_free(&al, p->param);
+    hdd_mem_free(&al, p->describe);
+    hdd_mem_free(&al, p);
 }
 
 static const hdd_key_spec *find_key(const hdd_sweep_plan *p, const char *key)
@@ -158,8 +167,8 @@ static int parse_count(const char *arg, const char *text, size_t *n, hdd_error *
 static int alloc_grid(sweep_param *q, size_t n, int words, hdd_error *err)
 {
     q->n = n;
-    q->value = hdd_calloc(n, sizeof *q->value);
-    if (words) q->word = hdd_calloc(n, sizeof *q->word);
+    q->value = hdd_mem_calloc(q->alloc, n, sizeof *q->value);
+    if (words) q->word = hdd_mem_calloc(q->alloc, n, sizeof *q->word);
     if (!q->value || (words && !q->word)) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sweep plan: out of memory");
     return HDD_OK;
 }
@@ -188,7 +197,7 @@ static int parse_list(const char *arg, const char *text, sweep_param *q, hdd_err
         } else {
             q->value[i] = NAN;
             rc = check_word(arg, q->spec, item, err);
-            if (!rc && !(q->word[i] = hdd_strdup(item))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            if (!rc && !(q->word[i] = hdd_mem_strdup(q->alloc, item))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         }
         if (rc) return rc;
         c = e ? e + 1 : c + len;
@@ -279,6 +288,7 @@ int hdd_sweep_plan_add(hdd_sweep_plan *p, const char *arg, hdd_error *err)
     memset(&q, 0, sizeof q);
     memcpy(q.key, arg, lk);
     q.key[lk] = '\0';
+    q.alloc = &p->alloc;
     q.spec = find_key(p, q.key);
     if (!q.spec)
         return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: unknown scenario key '%s' (see hddyn help sweep)", arg,
@@ -293,17 +303,18 @@ int hdd_sweep_plan_add(hdd_sweep_plan *p, const char *arg, hdd_error *err)
                                  "%s: %s and %s are two forms of one parameter: sweep one of them", arg,
                                  p->param[j].key, q.key);
     }
-    char *text = hdd_strdup(eq + 1);
+    const hdd_allocator *tmp = hdd_error_allocator(err);
+    char *text = hdd_mem_strdup(tmp, eq + 1);
     if (!text) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     int rc = parse_spec(arg, text, &q, err);
-    hdd_free(text);
+    hdd_mem_free(tmp, text);
     if (rc) {
         param_free(&q);
         return rc;
     }
     if (p->nparams == p->cap) {
         size_t cap = p->cap ? 2 * p->cap : 4;
-        sweep_param *np = hdd_realloc(p->param, cap * sizeof *np);
+        sweep_param *np = hdd_mem_realloc(&p->alloc, p->param, cap * sizeof *np);
         if (!np) {
             param_free(&q);
             return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -327,15 +338,15 @@ static int is_random(hdd_sweep_kind k)
     return k == HDD_SWEEP_NORMAL || k == HDD_SWEEP_UNIFORM;
 }
 
-/* Appends to a growing string. */
-static int sappend(char **s, size_t *len, size_t *cap, const char *t)
+/* Appends to a growing string (of allocator a). */
+static int sappend(const hdd_allocator *a, char **s, size_t *len, size_t *cap, const char *t)
 {
     size_t lt = strlen(t);
     if (*len + lt + 1 > *cap) {
         size_t nc = (*cap ? *cap * 2 : 256);
         while (nc < *len + lt + 1)
             nc *= 2;
-        char *n = hdd_realloc(*s, nc);
+        char *n = hdd_mem_realloc(a, *s, nc);
         if (!n) return HDD_ENOMEM;
         *s = n;
         *cap = nc;
@@ -358,17 +369,17 @@ static int build_describe(hdd_sweep_plan *p)
         switch (q->kind) {
         case HDD_SWEEP_LIST:
             snprintf(line, sizeof line, "param %s=list:", q->key);
-            rc = sappend(&s, &len, &cap, line);
+            rc = sappend(&p->alloc, &s, &len, &cap, line);
             for (size_t i = 0; i < q->n && !rc; i++) {
                 char v[40];
                 if (q->word)
                     snprintf(v, sizeof v, "%s", q->word[i]);
                 else
                     hdd_fmt_real(v, sizeof v, q->value[i]);
-                rc = sappend(&s, &len, &cap, i ? "," : "");
-                if (!rc) rc = sappend(&s, &len, &cap, v);
+                rc = sappend(&p->alloc, &s, &len, &cap, i ? "," : "");
+                if (!rc) rc = sappend(&p->alloc, &s, &len, &cap, v);
             }
-            if (!rc) rc = sappend(&s, &len, &cap, "\n");
+            if (!rc) rc = sappend(&p->alloc, &s, &len, &cap, "\n");
             continue;
         case HDD_SWEEP_LIN:
             snprintf(line, sizeof line, "param %s=lin:%s:%s:%zu\n", q->key, a, b, q->n);
@@ -383,17 +394,17 @@ static int build_describe(hdd_sweep_plan *p)
             snprintf(line, sizeof line, "param %s=uniform:%s:%s\n", q->key, a, b);
             break;
         }
-        rc = sappend(&s, &len, &cap, line);
+        rc = sappend(&p->alloc, &s, &len, &cap, line);
     }
     if (!rc) {
         snprintf(line, sizeof line, "samples %zu\nseed %llu\n", p->samples, (unsigned long long)p->seed);
-        rc = sappend(&s, &len, &cap, line);
+        rc = sappend(&p->alloc, &s, &len, &cap, line);
     }
     if (rc) {
-        hdd_free(s);
+        hdd_mem_free(&p->alloc, s);
         return rc;
     }
-    hdd_free(p->describe);
+    hdd_mem_free(&p->alloc, p->describe);
     p->describe = s;
     return HDD_OK;
 }

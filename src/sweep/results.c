@@ -10,13 +10,15 @@
 int hdd_sweep_results_create(size_t npoints, size_t nmetrics, hdd_sweep_results **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_sweep_results *r = hdd_calloc(1, sizeof *r);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    hdd_sweep_results *r = hdd_mem_calloc(al, 1, sizeof *r);
     if (!r) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sweep results: out of memory (%zu points)", npoints);
+    r->alloc = *al;
     r->npoints = npoints;
     r->nmetrics = nmetrics;
-    r->metrics = hdd_malloc((npoints * nmetrics > 0 ? npoints * nmetrics : 1) * sizeof *r->metrics);
-    r->status = hdd_calloc(npoints ? npoints : 1, sizeof *r->status);
-    r->done = hdd_calloc(npoints ? npoints : 1, 1);
+    r->metrics = hdd_mem_malloc(al, (npoints * nmetrics > 0 ? npoints * nmetrics : 1) * sizeof *r->metrics);
+    r->status = hdd_mem_calloc(al, npoints ? npoints : 1, sizeof *r->status);
+    r->done = hdd_mem_calloc(al, npoints ? npoints : 1, 1);
     if (!r->metrics || !r->status || !r->done) {
         hdd_sweep_results_free(r);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "sweep results: out of memory (%zu points)", npoints);
@@ -30,10 +32,11 @@ int hdd_sweep_results_create(size_t npoints, size_t nmetrics, hdd_sweep_results 
 void hdd_sweep_results_free(hdd_sweep_results *r)
 {
     if (!r) return;
-    hdd_free(r->metrics);
-    hdd_free(r->status);
-    hdd_free(r->done);
-    hdd_free(r);
+    hdd_allocator al = r->alloc;
+    hdd_mem_free(&al, r->metrics);
+    hdd_mem_free(&al, r->status);
+    hdd_mem_free(&al, r->done);
+    hdd_mem_free(&al, r);
 }
 
 size_t hdd_sweep_results_count_done(const hdd_sweep_results *r)

@@ -30,6 +30,9 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
                   hdd_sweep_results *r, hdd_error *err)
 {
     size_t np = hdd_sweep_plan_nparams(p), nm = m->nmetrics;
+    /* the run's own arrays from err's allocator; the workers and the points they evaluate, on
+     * every thread, from the plan's (sweep.h) */
+    const hdd_allocator *al = hdd_error_allocator(err), *pa = hdd_sweep_plan_allocator(p);
     if (r->npoints != hdd_sweep_plan_npoints(p) || r->nmetrics != nm)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "sweep results do not match the plan");
     /* the work list */
@@ -41,7 +44,7 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
                 return hdd_error_set(err, HDD_EINVAL, NULL, 0, "point %zu is beyond the sweep", opts->points[k]);
         ntodo = opts->npoints;
     } else {
-        todo = hdd_malloc((r->npoints ? r->npoints : 1) * sizeof *todo);
+        todo = hdd_mem_malloc(al, (r->npoints ? r->npoints : 1) * sizeof *todo);
         if (!todo) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         for (size_t i = 0; i < r->npoints; i++)
             if (!r->done[i]) todo[ntodo++] = i;
@@ -50,16 +53,20 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
 
     int nt = hdd_sweep_threads(opts->threads);
     if ((size_t)nt > ntodo) nt = ntodo ? (int)ntodo : 1;
-    void **workers = hdd_calloc((size_t)nt, sizeof *workers);
-    char *abuf = hdd_malloc((size_t)nt * (np ? np : 1) * ASSIGN_MAX);
-    const char **aptr = hdd_malloc((size_t)nt * (np ? np : 1) * sizeof *aptr);
+    void **workers = hdd_mem_calloc(al, (size_t)nt, sizeof *workers);
+    char *abuf = hdd_mem_malloc(al, (size_t)nt * (np ? np : 1) * ASSIGN_MAX);
+    const char **aptr = hdd_mem_malloc(al, (size_t)nt * (np ? np : 1) * sizeof *aptr);
     int rc = HDD_OK;
     if (!workers || !abuf || !aptr) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
     }
-    for (int t = 0; t < nt && !rc; t++)
-        rc = m->worker_create(m->ctx, &workers[t], err);
+    for (int t = 0; t < nt && !rc; t++) {
+        hdd_error werr;
+        hdd_error_init(&werr, pa);
+        if ((rc = m->worker_create(m->ctx, &workers[t], &werr)))
+            hdd_error_set(err, werr.code ? werr.code : rc, werr.file[0] ? werr.file : NULL, werr.line, "%s", werr.msg);
+    }
     if (rc) goto done;
 
     size_t ndone = 0;
@@ -82,7 +89,7 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
             size_t i = list[k];
             hdd_sweep_plan_assign(p, i, mine, ptrs);
             double *row = r->metrics + i * nm;
-            hdd_error_clear(&perr);
+            hdd_error_init(&perr, pa);
             int st = m->eval(workers[t], ptrs, np, row, &perr);
             if (st) {
                 for (size_t k2 = 0; k2 < nm; k2++)
@@ -90,16 +97,17 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
                 if (opts->point_error) {
 #pragma omp critical(hdd_sweep_point_error)
                     if (!have_point_err) {
-                        have_point_err = 1;
-                        *opts->point_error = perr;
-                        if (!perr.code) opts->point_error->code = st;
+                        have_point_err = 1; /* the message only: the caller's context keeps its allocator */
+                        hdd_error_dismiss(opts->point_error);
+                        hdd_error_set(opts->point_error, perr.code ? perr.code : st, perr.file[0] ? perr.file : NULL,
+                                      perr.line, "%s", perr.msg);
                     }
                 }
             }
             r->status[i] = st;
             int jrc = HDD_OK;
             hdd_error jerr;
-            hdd_error_clear(&jerr);
+            hdd_error_init(&jerr, pa);
             if (opts->journal) jrc = hdd_sweep_journal_append(opts->journal, i, st, row, &jerr);
             if (jrc) {
 #pragma omp critical(hdd_sweep_machine_error)
@@ -134,9 +142,9 @@ done:
     if (workers)
         for (int t = 0; t < nt; t++)
             if (workers[t]) m->worker_free(workers[t]);
-    hdd_free(workers);
-    hdd_free(abuf);
-    hdd_free(aptr);
-    hdd_free(todo);
+    hdd_mem_free(al, workers);
+    hdd_mem_free(al, abuf);
+    hdd_mem_free(al, aptr);
+    hdd_mem_free(al, todo);
     return rc;
 }

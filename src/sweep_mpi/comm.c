@@ -51,22 +51,30 @@ static void store(hdd_sweep_results *r, int tot, const unsigned long long *all_i
 static int mpi_gather(void *ctx, const int *owner, hdd_sweep_results *r, hdd_error *err)
 {
     (void)ctx;
+    const hdd_allocator *al = hdd_error_allocator(err);
     int rank, size;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     size_t nm = r->nmetrics, mine = 0;
     for (size_t i = 0; i < r->npoints; i++)
         mine += owner[i] == rank;
-    unsigned long long *ix = malloc((mine ? mine : 1) * sizeof *ix);
-    int *st = malloc((mine ? mine : 1) * sizeof *st);
-    double *met = malloc((mine ? mine : 1) * nm * sizeof *met);
-    int ok = ix && st && met, all_ok;
+    unsigned long long *ix = hdd_mem_malloc(al, (mine ? mine : 1) * sizeof *ix);
+    int *st = hdd_mem_malloc(al, (mine ? mine : 1) * sizeof *st);
+    double *met = hdd_mem_malloc(al, (mine ? mine : 1) * nm * sizeof *met);
+    int *counts = NULL, *displs = NULL, *mcounts = NULL, *mdispls = NULL;
+    unsigned long long *all_ix = NULL;
+    int *all_st = NULL;
+    double *all_met = NULL;
+    if (rank == 0) {
+        counts = hdd_mem_malloc(al, (size_t)size * sizeof *counts);
+        displs = hdd_mem_malloc(al, (size_t)size * sizeof *displs);
+        mcounts = hdd_mem_malloc(al, (size_t)size * sizeof *mcounts);
+        mdispls = hdd_mem_malloc(al, (size_t)size * sizeof *mdispls);
+    }
+    int ok = ix && st && met && (rank != 0 || (counts && displs && mcounts && mdispls)), all_ok;
     MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     int rc = HDD_OK;
-    if (!all_ok) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory gathering results");
-        goto done;
-    }
+    if (!all_ok) goto nomem;
     size_t k = 0;
     for (size_t i = 0; i < r->npoints; i++) {
         if (owner[i] != rank) continue;
@@ -75,16 +83,7 @@ static int mpi_gather(void *ctx, const int *owner, hdd_sweep_results *r, hdd_err
         memcpy(met + k * nm, r->metrics + i * nm, nm * sizeof *met);
         k++;
     }
-    int cnt = (int)mine, *counts = NULL, *displs = NULL, *mcounts = NULL, *mdispls = NULL;
-    unsigned long long *all_ix = NULL;
-    int *all_st = NULL;
-    double *all_met = NULL;
-    if (rank == 0) {
-        counts = malloc((size_t)size * sizeof *counts);
-        displs = malloc((size_t)size * sizeof *displs);
-        mcounts = malloc((size_t)size * sizeof *mcounts);
-        mdispls = malloc((size_t)size * sizeof *mdispls);
-    }
+    int cnt = (int)mine;
     MPI_Gather(&cnt, 1, MPI_INT, counts, 1, MPI_INT, 0, MPI_COMM_WORLD);
     if (rank == 0) {
         int tot = 0;
@@ -94,25 +93,31 @@ static int mpi_gather(void *ctx, const int *owner, hdd_sweep_results *r, hdd_err
             mdispls[q] = tot * (int)nm;
             tot += counts[q];
         }
-        all_ix = malloc(((size_t)tot + 1) * sizeof *all_ix);
-        all_st = malloc(((size_t)tot + 1) * sizeof *all_st);
-        all_met = malloc(((size_t)tot + 1) * nm * sizeof *all_met);
+        all_ix = hdd_mem_malloc(al, ((size_t)tot + 1) * sizeof *all_ix);
+        all_st = hdd_mem_malloc(al, ((size_t)tot + 1) * sizeof *all_st);
+        all_met = hdd_mem_malloc(al, ((size_t)tot + 1) * nm * sizeof *all_met);
+        all_ok = all_ix && all_st && all_met;
     }
+    MPI_Bcast(&all_ok, 1, MPI_INT, 0, MPI_COMM_WORLD); /* rank 0's receive buffers */
+    if (!all_ok) goto nomem;
     MPI_Gatherv(ix, cnt, MPI_UNSIGNED_LONG_LONG, all_ix, counts, displs, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
     MPI_Gatherv(st, cnt, MPI_INT, all_st, counts, displs, MPI_INT, 0, MPI_COMM_WORLD);
     MPI_Gatherv(met, cnt * (int)nm, MPI_DOUBLE, all_met, mcounts, mdispls, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     if (rank == 0) store(r, displs[size - 1] + counts[size - 1], all_ix, all_st, all_met);
-    free(counts);
-    free(displs);
-    free(mcounts);
-    free(mdispls);
-    free(all_ix);
-    free(all_st);
-    free(all_met);
+    goto done;
+nomem:
+    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory gathering results");
 done:
-    free(ix);
-    free(st);
-    free(met);
+    hdd_mem_free(al, counts);
+    hdd_mem_free(al, displs);
+    hdd_mem_free(al, mcounts);
+    hdd_mem_free(al, mdispls);
+    hdd_mem_free(al, all_ix);
+    hdd_mem_free(al, all_st);
+    hdd_mem_free(al, all_met);
+    hdd_mem_free(al, ix);
+    hdd_mem_free(al, st);
+    hdd_mem_free(al, met);
     return rc;
 }
 

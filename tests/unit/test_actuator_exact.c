@@ -22,6 +22,7 @@
 #include <string.h>
 
 #include "hddyn/actuator.h"
+#include "support/tag_alloc.h"
 
 #define TWO_PI 6.283185307179586
 
@@ -445,32 +446,20 @@ static void test_samples_and_threads(void **state)
     hdd_actuator_plan_free(pl);
 }
 
-static size_t g_allocs;
-static void *count_malloc(size_t s, void *ud)
-{
-    (void)ud;
-    g_allocs++;
-    return malloc(s);
-}
-static void *count_realloc(void *q, size_t s, void *ud)
-{
-    (void)ud;
-    g_allocs++;
-    return realloc(q, s);
-}
-static void count_free(void *q, void *ud)
-{
-    (void)ud;
-    free(q);
-}
-
+/* execute allocates nothing: the plan and workspace are made under a checking allocator A
+ * (the context they record), the run is given a context of A too, and of a second allocator B
+ * for the R = 0 reference's sub-context; neither counts a new block during the run */
 static void test_no_alloc(void **state)
 {
     (void)state;
-    hdd_allocator al = {count_malloc, count_realloc, count_free, NULL};
-    hdd_set_allocator(&al);
     const hdd_actuator_method ms[3] = {HDD_ACTUATOR_EXACT, HDD_ACTUATOR_THESIS, HDD_ACTUATOR_RKGILL};
     for (int k = 0; k < 3; k++) {
+        tag_alloc A, B;
+        tag_alloc_init(&A, 1);
+        tag_alloc_init(&B, 2);
+        hdd_error ea, eb;
+        tag_alloc_context(&A, &ea);
+        tag_alloc_context(&B, &eb);
         hdd_actuator_params p;
         hdd_actuator_options o;
         hdd_actuator_params_default(&p);
@@ -480,16 +469,19 @@ static void test_no_alloc(void **state)
         o.steady_revs = 2;
         hdd_actuator_plan *pl;
         hdd_actuator_work *w;
-        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, NULL), 0);
-        assert_int_equal(hdd_actuator_work_create(pl, &w, NULL), 0);
-        size_t before = g_allocs;
-        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, NULL), 0);
+        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &ea), 0);
+        assert_int_equal(hdd_actuator_work_create(pl, &w, &ea), 0);
+        long before = atomic_load(&A.nalloc) + atomic_load(&A.nrealloc);
+        assert_true(before > 0); /* the counter sees the plan's and workspace's blocks */
+        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &ea), 0);
+        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &eb), 0);
         assert_true(hdd_actuator_work_result(w)->summary.events > 0);
-        assert_int_equal(g_allocs, before);
+        assert_int_equal(atomic_load(&A.nalloc) + atomic_load(&A.nrealloc), before);
+        assert_int_equal(atomic_load(&B.nalloc) + atomic_load(&B.nrealloc), 0);
         hdd_actuator_work_free(w);
         hdd_actuator_plan_free(pl);
+        assert_int_equal(atomic_load(&A.live), 0);
     }
-    hdd_set_allocator(NULL);
 }
 
 /* Section 2.4.1 with one seek: R = 0 sinusoidal, 1e-4 and 1e-3 fundamental impact,

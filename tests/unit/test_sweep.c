@@ -448,8 +448,8 @@ static void test_manifest(void **state)
     assert_int_equal(hdd_sweep_manifest_check(dir, id2, &present, &err), HDD_EPARSE);
     assert_non_null(strstr(err.msg, "different sweep"));
     assert_non_null(strstr(err.msg, "bearing.zeta=0.05"));
-    hdd_free(id);
-    hdd_free(id2);
+    hdd_mem_free(hdd_error_allocator(&err), id);
+    hdd_mem_free(hdd_error_allocator(&err), id2);
     char path[600];
     snprintf(path, sizeof path, "%s/sweep.json", dir);
     unlink(path);
