@@ -300,8 +300,9 @@ int hdd_bench_rotor(const hdd_bench_opts *o, hdd_error *err)
     char dir[4200];
     hdd_outset *os = NULL;
     int rc = hdd_bench_outset(o, "rotor", dir, sizeof dir, &os, err);
-    b.wa = hdd_malloc(b.A.nspeeds * sizeof(double));
-    b.wb = hdd_malloc(b.B.nspeeds * sizeof(double));
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the speed lists: this call's temporaries */
+    b.wa = hdd_mem_malloc(ta, b.A.nspeeds * sizeof(double));
+    b.wb = hdd_mem_malloc(ta, b.B.nspeeds * sizeof(double));
     if (!rc && (!b.wa || !b.wb)) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc) rc = rb_case_a(&b);
     if (!rc) rc = rb_peer(&b);
@@ -314,7 +315,7 @@ int hdd_bench_rotor(const hdd_bench_opts *o, hdd_error *err)
     hdd_rd_campbell_free(b.B.camp);
     hdd_rotordyn_job_free(b.ja);
     hdd_rotordyn_job_free(b.jb);
-    hdd_free(b.wa);
-    hdd_free(b.wb);
+    hdd_mem_free(ta, b.wa);
+    hdd_mem_free(ta, b.wb);
     return rc;
 }

@@ -46,9 +46,10 @@ typedef struct hdd_rotor_model {
     double *z;        /* axial position of each station from the support, m (for plots) */
     double k9_whirl;  /* free-end stiffness to ground at station n, N/m (default 0) */
     double k9_torsion;/* N m/rad */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_rotor_model;
 
-/* Allocates a model of n stations with zeroed arrays. */
+/* Allocates a model of n stations with zeroed arrays, from err's allocator (m->alloc). */
 int hdd_rotor_model_create(size_t n, hdd_rotor_model **out, hdd_error *err);
 /* Builds the model from geometry (disk m = rho pi R^2 t, I = m R^2 / 2, torsion segment
  * G J / L with J = pi D^4 / 32, whirl segment 12 E I / L^3 with I = pi D^4 / 64). */
@@ -69,10 +70,11 @@ typedef struct hdd_rotor_modes {
     double *shapes;
     double residual;    /* max_j |K x_j - w_j^2 M x_j|_inf / (|K|_inf |x_j|_inf) */
     double orth_error;  /* max |phi^T M phi - I| */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_rotor_modes;
 
-/* Solves one chain; *out receives a new result (NULL on failure), freed with
- * hdd_rotor_modes_free. Codes: HDD_EINVAL (invalid model, message names the field),
+/* Solves one chain; *out receives a new result (NULL on failure) from err's allocator, freed
+ * with hdd_rotor_modes_free. Codes: HDD_EINVAL (invalid model, message names the field),
  * HDD_ESINGULAR (a chain not restrained, or mass not positive definite), HDD_ELAPACK,
  * HDD_ENOMEM. */
 int hdd_rotor_modes_solve(const hdd_rotor_model *m, hdd_rotor_chain chain, hdd_rotor_modes **out, hdd_error *err);
@@ -100,7 +102,8 @@ typedef struct hdd_rotor_response_point {
 /* Plan, workspace, execute (docs/api.md rule 4). The plan holds both chains' modes, matrices
  * and forcing patterns; it is immutable once created, so any number of threads may compute
  * responses from one plan, each with its own workspace (hdd_rotor_work_create; the plan must
- * outlive it). A response call allocates nothing. Codes of the create functions: HDD_ENOMEM,
+ * outlive it). The plan and each workspace come from the allocator of the context they are
+ * created with. A response call allocates nothing. Codes of the create functions: HDD_ENOMEM,
  * HDD_EINVAL (a damping ratio, unbalance or torque that is negative or not finite), and those
  * of hdd_rotor_modes_solve. */
 typedef struct hdd_rotor_plan hdd_rotor_plan;
@@ -143,7 +146,9 @@ extern const size_t hdd_spindle_nkeys;
 typedef struct hdd_spindle_job hdd_spindle_job;
 
 /* Builds and validates the model and excitation from a scenario; every error names the key's
- * file and line (HDD_EPARSE). Computes nothing yet. */
+ * file and line (HDD_EPARSE). Computes nothing yet. The job records err's allocator: all it
+ * holds, the results of later runs included, comes from it and is freed through it by
+ * hdd_spindle_job_free; a later call's temporaries come from that call's context. */
 int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_error *err);
 /* Solves both chains, the margins and the response over the speed range. cancel (caller-owned,
  * may be NULL: never) is polled before the eigensolution and at each speed of the response:

@@ -88,13 +88,18 @@ typedef struct hdd_rotordyn_model {
     unsigned char *fixed;    /* 4 nnodes flags: 1 = DOF clamped (removed) */
     unsigned char *clamp_ta; /* nnodes flags: 1 = the node's twist and axial displacement are clamped
                                 (hdd_rotordyn_chain_modes; a support with fixed = all) */
+    hdd_allocator alloc;     /* the allocator of the model and its arrays, the bearing tables included (set
+                                by the library; read-only) */
 } hdd_rotordyn_model;
 
 /* Allocates a model of nnodes nodes, ndisks disks and nbearings bearings with zeroed arrays
- * (bearings get nspeeds = 0 and no tables: see hdd_rotordyn_bearing_alloc). Flags default to
- * shear, rotary inertia and gyroscopic on. HDD_EINVAL for nnodes < 2, HDD_ENOMEM. */
+ * (bearings get nspeeds = 0 and no tables: see hdd_rotordyn_bearing_alloc), all from err's
+ * allocator, which the model records (alloc). Flags default to shear, rotary inertia and
+ * gyroscopic on. HDD_EINVAL for nnodes < 2, HDD_ENOMEM. */
 int hdd_rotordyn_model_create(size_t nnodes, size_t ndisks, size_t nbearings, hdd_rotordyn_model **out, hdd_error *err);
-/* Gives bearing b tables of nspeeds entries (zeroed). */
+/* Gives bearing b tables of nspeeds entries (zeroed), from the model's allocator (m->alloc);
+ * tables the bearing had are freed (replaced). HDD_EINVAL (b, nspeeds < 1), HDD_ENOMEM (the
+ * bearing is then left without tables). */
 int hdd_rotordyn_bearing_alloc(hdd_rotordyn_model *m, size_t b, size_t nspeeds, hdd_error *err);
 /* Checks sizes, positions, materials, nodes of disks and bearings, finite values.
  * HDD_EINVAL with the reason. */
@@ -183,6 +188,7 @@ typedef struct hdd_rd_modes {
                              highest wd reported, R the largest |s| computed (a root it did not compute has
                              |s| > R, so with wd <= W its damping ratio exceeds this); 0 when fewer modes than
                              asked came back */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_rd_modes;
 
 /* The whirl orbits of one mode at every node: what the 3D mode pictures (whirl_modes_3d.png)
@@ -198,8 +204,9 @@ typedef struct hdd_rd_orbits {
     double *x, *y;         /* nnodes * npts */
     double *major, *minor; /* nnodes */
     int *dir;              /* nnodes */
+    hdd_allocator alloc;   /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_rd_orbits;
-/* Room for nnodes orbits of npts >= 3 points. HDD_EINVAL, HDD_ENOMEM. */
+/* Room for nnodes orbits of npts >= 3 points, from err's allocator. HDD_EINVAL, HDD_ENOMEM. */
 int hdd_rd_orbits_create(size_t nnodes, size_t npts, hdd_rd_orbits **out, hdd_error *err);
 void hdd_rd_orbits_free(hdd_rd_orbits *o); /* NULL is fine */
 /* Fills o (made for md's nodes: md->ndof = 4 o->nnodes) with mode k's orbits, scaled so that
@@ -216,12 +223,17 @@ int hdd_rotordyn_plot_orbits(const char *path, const char *format_hint, const hd
                              const hdd_rd_modes *md, size_t nplot, hdd_error *err);
 
 /* A plan: the reduced speed-independent matrices and all workspaces for one model and one
- * number of modes. Solving at a speed allocates nothing. The model must outlive the plan. */
+ * number of modes, from the allocator of the context it is created with (which it records and
+ * frees through). Solving at a speed allocates nothing. The model must outlive the plan. */
 typedef struct hdd_rotordyn_plan hdd_rotordyn_plan;
 
 /* Eigen-solver of the plan: dense LAPACK on the whole first-order problem, or ARPACK
  * shift-invert about 0 with a banded LU of K(Omega) (the modes of least |s|, then ordered by
- * wd; needs K(Omega) nonsingular: a supported rotor). AUTO: hdd_rotordyn_auto_arpack. */
+ * wd; needs K(Omega) nonsingular: a supported rotor). AUTO: hdd_rotordyn_auto_arpack.
+ * The ARPACK path is not reentrant: ARPACK (arpack-ng 3.8) keeps the state of its reverse
+ * communication in static (SAVE) variables, so two ARPACK solves must not run at the same time
+ * in one process (two threads that do fail to converge or fail the residual check); dense
+ * plans may solve in any number of threads at once. */
 typedef enum hdd_rd_solver { HDD_RD_SOLVER_AUTO = 0, HDD_RD_SOLVER_DENSE = 1, HDD_RD_SOLVER_ARPACK = 2 } hdd_rd_solver;
 /* The AUTO rule (measured crossover, docs/rotor.md): 1 (ARPACK) for n free DOFs and nmodes
  * modes when n >= HDD_RD_AUTO_MIN_DOFS, n >= 4 nmodes and 3.5 n >= nmodes^2 (the dense path
@@ -277,7 +289,8 @@ const char *hdd_rotordyn_plan_solver(const hdd_rotordyn_plan *p);
 size_t hdd_rotordyn_plan_nmodes(const hdd_rotordyn_plan *p);
 size_t hdd_rotordyn_plan_ndof(const hdd_rotordyn_plan *p);
 
-/* A modes object with room for nmodes modes of ndof DOFs (for hdd_rotordyn_solve). */
+/* A modes object with room for nmodes modes of ndof DOFs (for hdd_rotordyn_solve), from err's
+ * allocator (md->alloc). */
 int hdd_rd_modes_create(size_t nmodes, size_t ndof, hdd_rd_modes **out, hdd_error *err);
 void hdd_rd_modes_free(hdd_rd_modes *md); /* frees the object and its arrays; NULL is fine */
 
@@ -329,6 +342,8 @@ typedef struct hdd_rd_campbell {
                                  best match, not a decision); undecided[0] = 0 */
     size_t nundecided;        /* how many steps are flagged */
     size_t nrefine;           /* solves at bisection midpoints (not in `at`) */
+    hdd_allocator alloc; /* the allocator it and its arrays (those of `at` too) came from (set by the library;
+                            read-only) */
 } hdd_rd_campbell;
 
 /* Solves at each of the nspeeds speeds (rad/s, increasing) and tracks the modes: mode j at
@@ -339,7 +354,8 @@ typedef struct hdd_rd_campbell {
  * and flagged in undecided[] when that does not resolve it either; an unmatched mode
  * starts a new branch (a mode that enters the reported set, such as a whirl mode that was
  * overdamped at the previous speed) and an unmatched branch ends. Codes as
- * hdd_rotordyn_solve, HDD_ENOMEM, HDD_EINTR (cancel, may be NULL, polled per speed). */
+ * hdd_rotordyn_solve, HDD_ENOMEM, HDD_EINTR (cancel, may be NULL, polled per speed). The
+ * diagram and its workspace come from err's allocator (the diagram records it). */
 int hdd_rotordyn_campbell(hdd_rotordyn_plan *p, const double *omega, size_t nspeeds,
                           const volatile hdd_cancel_flag *cancel, hdd_rd_campbell **out, hdd_error *err);
 void hdd_rd_campbell_free(hdd_rd_campbell *c); /* the object and everything it holds; NULL is fine */
@@ -353,8 +369,9 @@ typedef struct hdd_rd_critical {
 } hdd_rd_critical;
 
 /* Crossings of every branch with each of nh harmonics h (wd - h Omega changes sign between
- * neighbouring speeds). *out (owned by the caller, hdd_free) holds *ncrit entries sorted by
- * speed. HDD_ENOMEM. */
+ * neighbouring speeds). *out (a raw array owned by the caller, from err's allocator: free it
+ * with hdd_mem_free(hdd_error_allocator(err), *out)) holds *ncrit entries sorted by speed.
+ * HDD_ENOMEM. */
 int hdd_rotordyn_criticals(const hdd_rd_campbell *c, const double *h, size_t nh, hdd_rd_critical **out, size_t *ncrit,
                            hdd_error *err);
 
@@ -377,14 +394,18 @@ const char *hdd_rotordyn_default_text(void);
 typedef struct hdd_rotordyn_job hdd_rotordyn_job;
 
 /* Reads the scenario from path (NULL: the built-in thesis spindle) with the --set
- * assignments, builds and validates the model. Every error names file and line (HDD_EPARSE). */
+ * assignments, builds and validates the model. Every error names file and line (HDD_EPARSE).
+ * The job records err's allocator: everything it holds, the results of later runs included,
+ * comes from it and is freed through it by hdd_rotordyn_job_free; a later call's temporaries
+ * come from that call's context. */
 int hdd_rotordyn_job_load(const char *path, const char *const *sets, size_t nsets, hdd_rotordyn_job **out,
                           hdd_error *err);
 /* The same from a scenario made by hdd_scenario_create_families over hdd_rotordyn_keys. */
 int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_error *err);
-/* Campbell diagram, critical speeds, onset of instability, unbalance response. An
- * unsupported rotor (singular stiffness) is HDD_EPARSE; numerical trouble HDD_ENOCONV,
- * HDD_ESINGULAR, HDD_ENUMERIC; cancel (may be NULL) gives HDD_EINTR. */
+/* Campbell diagram, critical speeds, onset of instability, unbalance response (the results of
+ * an earlier run are dropped first). An unsupported rotor (singular stiffness) is HDD_EPARSE;
+ * numerical trouble HDD_ENOCONV, HDD_ESINGULAR, HDD_ENUMERIC; cancel (may be NULL) gives
+ * HDD_EINTR. */
 int hdd_rotordyn_job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err);
 /* campbell.csv, critical_speeds.csv, unbalance.csv (with unbalance), summary.json, plots. */
 int hdd_rotordyn_job_write(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *err);

@@ -94,11 +94,12 @@ static int station_list(const hdd_scenario *sc, const char *sec, const char *key
 /* Frees what a run made (the job is as created again: no result to write). */
 static void drop_results(hdd_spindle_job *job)
 {
+    const hdd_allocator *a = &job->alloc;
     hdd_rotor_plan_free(job->plan);
-    hdd_free(job->speeds);
-    hdd_free(job->resp);
-    hdd_free(job->margin[0]);
-    hdd_free(job->margin[1]);
+    hdd_mem_free(a, job->speeds);
+    hdd_mem_free(a, job->resp);
+    hdd_mem_free(a, job->margin[0]);
+    hdd_mem_free(a, job->margin[1]);
     job->plan = NULL;
     job->speeds = job->resp = NULL;
     job->margin[0] = job->margin[1] = NULL;
@@ -107,23 +108,27 @@ static void drop_results(hdd_spindle_job *job)
 void hdd_spindle_job_free(hdd_spindle_job *job)
 {
     if (!job) return;
+    const hdd_allocator a = job->alloc;
     hdd_rotor_model_free(job->model);
     drop_results(job);
-    hdd_free(job->me);
-    hdd_free(job->phase);
-    hdd_free(job->zw);
-    hdd_free(job->zt);
+    hdd_mem_free(&a, job->me);
+    hdd_mem_free(&a, job->phase);
+    hdd_mem_free(&a, job->zw);
+    hdd_mem_free(&a, job->zt);
     for (size_t i = 0; i < job->nwarnings; i++)
-        hdd_free(job->warnings[i]);
-    hdd_free(job->warnings);
-    hdd_free(job);
+        hdd_mem_free(&a, job->warnings[i]);
+    hdd_mem_free(&a, job->warnings);
+    hdd_mem_free(&a, job);
 }
 
 int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_spindle_job *job = hdd_calloc(1, sizeof *job);
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
+    hdd_spindle_job *job = hdd_mem_calloc(ta, 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *ta;
+    const hdd_allocator *a = &job->alloc; /* what the job keeps */
     int rc = HDD_OK;
     size_t n = (size_t)hdd_scenario_real(sc, "spindle", "n");
     const char *model = hdd_scenario_text(sc, "spindle", "model");
@@ -181,10 +186,10 @@ int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_er
     job->model->k9_whirl = hdd_scenario_real(sc, "spindle", "k9_whirl");
     job->model->k9_torsion = hdd_scenario_real(sc, "spindle", "k9_torsion");
 
-    job->me = hdd_malloc(n * sizeof(double));
-    job->phase = hdd_malloc(n * sizeof(double));
-    job->zw = hdd_malloc(n * sizeof(double));
-    job->zt = hdd_malloc(n * sizeof(double));
+    job->me = hdd_mem_malloc(a, n * sizeof(double));
+    job->phase = hdd_mem_malloc(a, n * sizeof(double));
+    job->zw = hdd_mem_malloc(a, n * sizeof(double));
+    job->zt = hdd_mem_malloc(a, n * sizeof(double));
     if (!job->me || !job->phase || !job->zw || !job->zt) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto fail;
@@ -235,18 +240,18 @@ int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_er
     /* plausibility warnings (values far outside real drives) go into summary.json */
     size_t nw = hdd_scenario_warnings(sc, NULL, 0);
     if (nw) {
-        const char **w = hdd_calloc(nw, sizeof *w);
-        job->warnings = hdd_calloc(nw, sizeof *job->warnings);
+        const char **w = hdd_mem_calloc(ta, nw, sizeof *w);
+        job->warnings = hdd_mem_calloc(a, nw, sizeof *job->warnings);
         if (!w || !job->warnings) {
-            hdd_free(w);
+            hdd_mem_free(ta, w);
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
             goto fail;
         }
         hdd_scenario_warnings(sc, w, nw);
         for (size_t i = 0; i < nw && rc == HDD_OK; i++)
-            if (!(job->warnings[job->nwarnings++] = hdd_strdup(w[i])))
+            if (!(job->warnings[job->nwarnings++] = hdd_mem_strdup(a, w[i])))
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-        hdd_free(w);
+        hdd_mem_free(ta, w);
         if (rc) goto fail;
     }
     *out = job;
@@ -258,12 +263,16 @@ fail:
 
 #define INTERRUPTED(err) hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted")
 
-static int spindle_solve(hdd_spindle_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
+/* The run: what it keeps in the job comes from the job's allocator (the plan through the context
+ * own), the temporaries (the direct solve's vector and the workspace) from the caller's err. */
+static int spindle_solve(hdd_spindle_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *own,
+                         hdd_error *err)
 {
     size_t n = job->model->n;
+    const hdd_allocator *a = &job->alloc, *ta = hdd_error_allocator(err);
     if (cancel && *cancel) return INTERRUPTED(err);
-    int rc = hdd_rotor_plan_create(job->model, &job->ex, &job->plan, err);
-    if (rc) return rc;
+    int rc = hdd_rotor_plan_create(job->model, &job->ex, &job->plan, own);
+    if (rc) return hdd_error_set(err, rc, own->file[0] ? own->file : NULL, own->line, "%s", own->msg);
     const hdd_rotor_modes *mw = hdd_rotor_plan_modes(job->plan, HDD_ROTOR_WHIRL);
     const hdd_rotor_modes *mt = hdd_rotor_plan_modes(job->plan, HDD_ROTOR_TORSION);
     /* Verification the user can see: residuals at round-off, M-orthonormal modes. */
@@ -272,25 +281,25 @@ static int spindle_solve(hdd_spindle_job *job, const volatile hdd_cancel_flag *c
         return hdd_error_set(err, HDD_ENOCONV, NULL, 0,
                              "eigen solution failed its check: residual %.3g / %.3g, orthonormality %.3g / %.3g",
                              mw->residual, mt->residual, mw->orth_error, mt->orth_error);
-    job->margin[0] = hdd_malloc(n * sizeof(hdd_rotor_margin));
-    job->margin[1] = hdd_malloc(n * sizeof(hdd_rotor_margin));
+    job->margin[0] = hdd_mem_malloc(a, n * sizeof(hdd_rotor_margin));
+    job->margin[1] = hdd_mem_malloc(a, n * sizeof(hdd_rotor_margin));
     if (!job->margin[0] || !job->margin[1]) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t k = 0; k < n; k++) {
         hdd_rotor_margin_compute(mw->freq_hz[k], job->rpm, &job->margin[0][k]);
         hdd_rotor_margin_compute(mt->freq_hz[k], job->rpm, &job->margin[1][k]);
     }
-    job->speeds = hdd_malloc(job->npoints * sizeof(double));
-    job->resp = hdd_malloc(job->npoints * n * 4 * sizeof(double));
-    double *d = hdd_malloc(4 * n * sizeof(double));
+    job->speeds = hdd_mem_malloc(a, job->npoints * sizeof(double));
+    job->resp = hdd_mem_malloc(a, job->npoints * n * 4 * sizeof(double));
+    double *d = hdd_mem_malloc(ta, 4 * n * sizeof(double));
     hdd_rotor_work *w = NULL;
     if (!job->speeds || !job->resp || !d || hdd_rotor_work_create(job->plan, &w, err)) {
-        hdd_free(d);
+        hdd_mem_free(ta, d);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the response");
     }
     job->modal_direct_diff = 0;
     for (size_t p = 0; p < job->npoints; p++) {
         if (cancel && *cancel) { /* per speed of the response */
-            hdd_free(d);
+            hdd_mem_free(ta, d);
             hdd_rotor_work_free(w);
             return INTERRUPTED(err);
         }
@@ -301,7 +310,7 @@ static int spindle_solve(hdd_spindle_job *job, const volatile hdd_cancel_flag *c
         double *r = job->resp + p * n * 4;
         rc = hdd_rotor_response_modal(job->plan, w, s, r, r + n, r + 2 * n, r + 3 * n);
         if (rc) {
-            hdd_free(d);
+            hdd_mem_free(ta, d);
             hdd_rotor_work_free(w);
             if (rc == HDD_ESINGULAR)
                 return hdd_error_set(err, rc, NULL, 0,
@@ -327,7 +336,7 @@ static int spindle_solve(hdd_spindle_job *job, const volatile hdd_cancel_flag *c
         }
         rc = HDD_OK;
     }
-    hdd_free(d);
+    hdd_mem_free(ta, d);
     hdd_rotor_work_free(w);
     return HDD_OK;
 }
@@ -335,7 +344,9 @@ static int spindle_solve(hdd_spindle_job *job, const volatile hdd_cancel_flag *c
 int hdd_spindle_job_run(hdd_spindle_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
     drop_results(job);
-    int rc = spindle_solve(job, cancel, err);
+    hdd_error own;
+    hdd_error_init(&own, &job->alloc);
+    int rc = spindle_solve(job, cancel, &own, err);
     if (rc) drop_results(job);
     return rc;
 }

@@ -5,6 +5,7 @@
 #include "hddyn/rotor.h"
 
 struct hdd_spindle_job {
+    hdd_allocator alloc; /* of the context it was created with: the job, its model, inputs and results */
     hdd_rotor_model *model;
     int from_geometry;
     hdd_rotor_geometry geometry;

@@ -12,12 +12,13 @@
 void hdd_rotor_model_free(hdd_rotor_model *m)
 {
     if (!m) return;
-    hdd_free(m->mass);
-    hdd_free(m->inertia);
-    hdd_free(m->k_whirl);
-    hdd_free(m->k_torsion);
-    hdd_free(m->z);
-    hdd_free(m);
+    const hdd_allocator a = m->alloc;
+    hdd_mem_free(&a, m->mass);
+    hdd_mem_free(&a, m->inertia);
+    hdd_mem_free(&a, m->k_whirl);
+    hdd_mem_free(&a, m->k_torsion);
+    hdd_mem_free(&a, m->z);
+    hdd_mem_free(&a, m);
 }
 
 int hdd_rotor_model_create(size_t n, hdd_rotor_model **out, hdd_error *err)
@@ -26,14 +27,17 @@ int hdd_rotor_model_create(size_t n, hdd_rotor_model **out, hdd_error *err)
     if (n < 1 || n > HDD_ROTOR_MAX_STATIONS)
         return hdd_error_set(err, HDD_ELIMIT, NULL, 0, "number of stations %zu is outside 1..%d", n,
                              HDD_ROTOR_MAX_STATIONS);
-    hdd_rotor_model *m = hdd_calloc(1, sizeof *m);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_rotor_model *m = hdd_mem_calloc(a, 1, sizeof *m);
     if (!m) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    m->alloc = *a;
+    a = &m->alloc;
     m->n = n;
-    m->mass = hdd_calloc(n, sizeof(double));
-    m->inertia = hdd_calloc(n, sizeof(double));
-    m->k_whirl = hdd_calloc(n, sizeof(double));
-    m->k_torsion = hdd_calloc(n, sizeof(double));
-    m->z = hdd_calloc(n, sizeof(double));
+    m->mass = hdd_mem_calloc(a, n, sizeof(double));
+    m->inertia = hdd_mem_calloc(a, n, sizeof(double));
+    m->k_whirl = hdd_mem_calloc(a, n, sizeof(double));
+    m->k_torsion = hdd_mem_calloc(a, n, sizeof(double));
+    m->z = hdd_mem_calloc(a, n, sizeof(double));
     if (!m->mass || !m->inertia || !m->k_whirl || !m->k_torsion || !m->z) {
         hdd_rotor_model_free(m);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");

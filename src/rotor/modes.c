@@ -10,10 +10,11 @@
 void hdd_rotor_modes_free(hdd_rotor_modes *modes)
 {
     if (!modes) return;
-    hdd_free(modes->omega);
-    hdd_free(modes->freq_hz);
-    hdd_free(modes->shapes);
-    hdd_free(modes);
+    const hdd_allocator a = modes->alloc;
+    hdd_mem_free(&a, modes->omega);
+    hdd_mem_free(&a, modes->freq_hz);
+    hdd_mem_free(&a, modes->shapes);
+    hdd_mem_free(&a, modes);
 }
 
 int hdd_rotor_modes_solve(const hdd_rotor_model *m, hdd_rotor_chain chain, hdd_rotor_modes **result, hdd_error *err)
@@ -21,14 +22,17 @@ int hdd_rotor_modes_solve(const hdd_rotor_model *m, hdd_rotor_chain chain, hdd_r
     *result = NULL;
     int rc = hdd_rotor_model_validate(m, err);
     if (rc) return rc;
-    hdd_rotor_modes *out = hdd_calloc(1, sizeof *out);
+    /* the result and the call's temporaries from err's allocator (the work matrix A becomes the shapes) */
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_rotor_modes *out = hdd_mem_calloc(a, 1, sizeof *out);
     if (!out) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    out->alloc = *a;
     size_t n = m->n;
-    double *M = hdd_malloc(n * n * sizeof(double)), *K = hdd_malloc(n * n * sizeof(double));
-    double *A = hdd_malloc(n * n * sizeof(double)), *B = hdd_malloc(n * n * sizeof(double));
-    double *w = hdd_malloc(n * sizeof(double));
-    out->omega = hdd_malloc(n * sizeof(double));
-    out->freq_hz = hdd_malloc(n * sizeof(double));
+    double *M = hdd_mem_malloc(a, n * n * sizeof(double)), *K = hdd_mem_malloc(a, n * n * sizeof(double));
+    double *A = hdd_mem_malloc(a, n * n * sizeof(double)), *B = hdd_mem_malloc(a, n * n * sizeof(double));
+    double *w = hdd_mem_malloc(a, n * sizeof(double));
+    out->omega = hdd_mem_malloc(a, n * sizeof(double));
+    out->freq_hz = hdd_mem_malloc(a, n * sizeof(double));
     if (!M || !K || !A || !B || !w || !out->omega || !out->freq_hz) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto fail;
@@ -98,11 +102,11 @@ int hdd_rotor_modes_solve(const hdd_rotor_model *m, hdd_rotor_chain chain, hdd_r
     A = NULL;
     rc = HDD_OK;
 fail:
-    hdd_free(M);
-    hdd_free(K);
-    hdd_free(A);
-    hdd_free(B);
-    hdd_free(w);
+    hdd_mem_free(a, M);
+    hdd_mem_free(a, K);
+    hdd_mem_free(a, A);
+    hdd_mem_free(a, B);
+    hdd_mem_free(a, w);
     if (rc)
         hdd_rotor_modes_free(out);
     else

@@ -23,6 +23,7 @@ typedef struct chain_plan {
 } chain_plan;
 
 struct hdd_rotor_plan {
+    hdd_allocator alloc; /* of the context it was made with: everything it holds */
     size_t n;
     chain_plan ch[2];
     double torque_amp, torque_order, torque_freq_hz;
@@ -36,49 +37,55 @@ typedef struct chain_work {
 } chain_work;
 
 struct hdd_rotor_work {
+    hdd_allocator alloc; /* of the context it was made with */
     size_t n;
     chain_work ch[2];
 };
 
-static void chain_free(chain_plan *c)
+static void chain_free(const hdd_allocator *a, chain_plan *c)
 {
     hdd_rotor_modes_free(c->modes);
-    hdd_free(c->M);
-    hdd_free(c->K);
-    hdd_free(c->C);
-    hdd_free(c->zeta);
-    hdd_free(c->F0);
+    hdd_mem_free(a, c->M);
+    hdd_mem_free(a, c->K);
+    hdd_mem_free(a, c->C);
+    hdd_mem_free(a, c->zeta);
+    hdd_mem_free(a, c->F0);
 }
 
 void hdd_rotor_plan_free(hdd_rotor_plan *p)
 {
     if (!p) return;
-    chain_free(&p->ch[0]);
-    chain_free(&p->ch[1]);
-    hdd_free(p);
+    const hdd_allocator a = p->alloc;
+    chain_free(&a, &p->ch[0]);
+    chain_free(&a, &p->ch[1]);
+    hdd_mem_free(&a, p);
 }
 
 void hdd_rotor_work_free(hdd_rotor_work *w)
 {
     if (!w) return;
+    const hdd_allocator a = w->alloc;
     for (int c = 0; c < 2; c++) {
-        hdd_free(w->ch[c].P);
-        hdd_free(w->ch[c].D);
-        hdd_free(w->ch[c].ipiv);
+        hdd_mem_free(&a, w->ch[c].P);
+        hdd_mem_free(&a, w->ch[c].D);
+        hdd_mem_free(&a, w->ch[c].ipiv);
     }
-    hdd_free(w);
+    hdd_mem_free(&a, w);
 }
 
 int hdd_rotor_work_create(const hdd_rotor_plan *p, hdd_rotor_work **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_rotor_work *w = hdd_calloc(1, sizeof *w);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_rotor_work *w = hdd_mem_calloc(a, 1, sizeof *w);
     if (!w) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    w->alloc = *a;
+    a = &w->alloc;
     size_t n = w->n = p->n;
     for (int c = 0; c < 2; c++) {
-        w->ch[c].P = hdd_calloc(n, sizeof(double complex));
-        w->ch[c].D = hdd_calloc(n * n, sizeof(double complex));
-        w->ch[c].ipiv = hdd_calloc(n, sizeof(lapack_int));
+        w->ch[c].P = hdd_mem_calloc(a, n, sizeof(double complex));
+        w->ch[c].D = hdd_mem_calloc(a, n * n, sizeof(double complex));
+        w->ch[c].ipiv = hdd_mem_calloc(a, n, sizeof(lapack_int));
         if (!w->ch[c].P || !w->ch[c].D || !w->ch[c].ipiv) {
             hdd_rotor_work_free(w);
             return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -93,17 +100,18 @@ const hdd_rotor_modes *hdd_rotor_plan_modes(const hdd_rotor_plan *p, hdd_rotor_c
     return p->ch[chain].modes;
 }
 
-static int chain_init(chain_plan *c, const hdd_rotor_model *m, hdd_rotor_chain chain, const double *zeta,
-                      hdd_error *err)
+/* One chain of the plan, its arrays from a (the plan's allocator, err's: the modes come from it) */
+static int chain_init(const hdd_allocator *a, chain_plan *c, const hdd_rotor_model *m, hdd_rotor_chain chain,
+                      const double *zeta, hdd_error *err)
 {
     size_t n = m->n;
     int rc = hdd_rotor_modes_solve(m, chain, &c->modes, err);
     if (rc) return rc;
-    c->M = hdd_malloc(n * n * sizeof(double));
-    c->K = hdd_malloc(n * n * sizeof(double));
-    c->C = hdd_calloc(n * n, sizeof(double));
-    c->zeta = hdd_malloc(n * sizeof(double));
-    c->F0 = hdd_calloc(n, sizeof(double complex));
+    c->M = hdd_mem_malloc(a, n * n * sizeof(double));
+    c->K = hdd_mem_malloc(a, n * n * sizeof(double));
+    c->C = hdd_mem_calloc(a, n * n, sizeof(double));
+    c->zeta = hdd_mem_malloc(a, n * sizeof(double));
+    c->F0 = hdd_mem_calloc(a, n, sizeof(double complex));
     if (!c->M || !c->K || !c->C || !c->zeta || !c->F0)
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     hdd_rotor_assemble(m, chain, c->M, c->K);
@@ -135,11 +143,14 @@ int hdd_rotor_plan_create(const hdd_rotor_model *m, const hdd_rotor_excitation *
                           hdd_error *err)
 {
     *out = NULL;
-    hdd_rotor_plan *p = hdd_calloc(1, sizeof *p);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_rotor_plan *p = hdd_mem_calloc(a, 1, sizeof *p);
     if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    p->alloc = *a;
+    a = &p->alloc;
     p->n = m->n;
-    int rc = chain_init(&p->ch[0], m, HDD_ROTOR_WHIRL, ex ? ex->zeta_whirl : NULL, err);
-    if (!rc) rc = chain_init(&p->ch[1], m, HDD_ROTOR_TORSION, ex ? ex->zeta_torsion : NULL, err);
+    int rc = chain_init(a, &p->ch[0], m, HDD_ROTOR_WHIRL, ex ? ex->zeta_whirl : NULL, err);
+    if (!rc) rc = chain_init(a, &p->ch[1], m, HDD_ROTOR_TORSION, ex ? ex->zeta_torsion : NULL, err);
     if (rc) {
         hdd_rotor_plan_free(p);
         return rc;

@@ -249,7 +249,8 @@ static int write_plots(const hdd_spindle_job *job, hdd_outset *os, hdd_error *er
     }
     /* response against speed: up to 8 stations, evenly chosen */
     size_t nsel = n < 8 ? n : 8;
-    double *amp = hdd_malloc(nsel * job->npoints * sizeof(double));
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
+    double *amp = hdd_mem_malloc(ta, nsel * job->npoints * sizeof(double));
     if (!amp) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     char labels[8][32];
     hdd_series s[8];
@@ -282,11 +283,11 @@ static int write_plots(const hdd_spindle_job *job, hdd_outset *os, hdd_error *er
                               0, positive, 0, 0};
         int rc = plot_both(job, os, c == 0 ? "response_whirl" : "response_torsion", &spec, s, nsel, err);
         if (rc) {
-            hdd_free(amp);
+            hdd_mem_free(ta, amp);
             return rc;
         }
     }
-    hdd_free(amp);
+    hdd_mem_free(ta, amp);
     return HDD_OK;
 }
 

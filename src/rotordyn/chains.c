@@ -24,13 +24,16 @@ int hdd_rotordyn_chain_modes(const hdd_rotordyn_model *m, hdd_rd_chain kind, siz
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "unknown chain %d", (int)kind);
     int rc = hdd_rotordyn_model_validate(m, err);
     if (rc) return rc;
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
     size_t nn = m->nnodes, n = 0;
-    long *red = hdd_malloc(nn * sizeof(long));
+    long *red = hdd_mem_malloc(ta, nn * sizeof(long));
     if (!red) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; i < nn; i++)
         red[i] = m->clamp_ta[i] ? -1 : (long)n++;
-    double *K = n ? hdd_calloc(n * n, sizeof(double)) : NULL, *M = n ? hdd_calloc(n * n, sizeof(double)) : NULL;
-    double *lam = n ? hdd_malloc(n * sizeof(double)) : NULL, *X = n ? hdd_malloc(n * n * sizeof(double)) : NULL;
+    double *K = n ? hdd_mem_calloc(ta, n * n, sizeof(double)) : NULL;
+    double *M = n ? hdd_mem_calloc(ta, n * n, sizeof(double)) : NULL;
+    double *lam = n ? hdd_mem_malloc(ta, n * sizeof(double)) : NULL;
+    double *X = n ? hdd_mem_malloc(ta, n * n * sizeof(double)) : NULL;
     if (n == 0) goto done; /* everything clamped: no modes */
     if (!K || !M || !lam || !X) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -77,10 +80,10 @@ int hdd_rotordyn_chain_modes(const hdd_rotordyn_model *m, hdd_rd_chain kind, siz
         freq_hz[(*nfound)++] = sqrt(lam[j]) / (2 * M_PI);
     }
 done:
-    hdd_free(red);
-    hdd_free(K);
-    hdd_free(M);
-    hdd_free(lam);
-    hdd_free(X);
+    hdd_mem_free(ta, red);
+    hdd_mem_free(ta, K);
+    hdd_mem_free(ta, M);
+    hdd_mem_free(ta, lam);
+    hdd_mem_free(ta, X);
     return rc;
 }

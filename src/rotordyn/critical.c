@@ -26,8 +26,9 @@ int hdd_rotordyn_criticals(const hdd_rd_campbell *c, const double *h, size_t nh,
 {
     *out = NULL;
     *ncrit = 0;
+    const hdd_allocator *a = hdd_error_allocator(err); /* the caller frees *out through it */
     size_t cap = 16, n = 0;
-    hdd_rd_critical *v = hdd_malloc(cap * sizeof *v);
+    hdd_rd_critical *v = hdd_mem_malloc(a, cap * sizeof *v);
     if (!v) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t q = 0; q < nh; q++)
         for (size_t b = 0; b < c->nbranches; b++)
@@ -40,9 +41,9 @@ int hdd_rotordyn_criticals(const hdd_rd_campbell *c, const double *h, size_t nh,
                 if (g1 == 0 && k + 1 < c->nspeeds) continue; /* counted at the next interval */
                 double t = g0 / (g0 - g1);
                 if (n == cap) {
-                    hdd_rd_critical *nv = hdd_realloc(v, 2 * cap * sizeof *v);
+                    hdd_rd_critical *nv = hdd_mem_realloc(a, v, 2 * cap * sizeof *v);
                     if (!nv) {
-                        hdd_free(v);
+                        hdd_mem_free(a, v);
                         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
                     }
                     v = nv;

@@ -53,54 +53,60 @@ int hdd_rotordyn_orbit(double Ure, double Uim, double Vre, double Vim, double *m
     return 0;
 }
 
-/* frees the arrays of md, not md */
+/* frees the arrays of md (through md->alloc), not md */
 void rd_modes_clear(hdd_rd_modes *md)
 {
     if (!md) return;
-    hdd_free(md->s_re);
-    hdd_free(md->s_im);
-    hdd_free(md->wn);
-    hdd_free(md->wd);
-    hdd_free(md->zeta);
-    hdd_free(md->logdec);
-    hdd_free(md->whirl);
-    hdd_free(md->shape_re);
-    hdd_free(md->shape_im);
+    const hdd_allocator *a = &md->alloc;
+    hdd_mem_free(a, md->s_re);
+    hdd_mem_free(a, md->s_im);
+    hdd_mem_free(a, md->wn);
+    hdd_mem_free(a, md->wd);
+    hdd_mem_free(a, md->zeta);
+    hdd_mem_free(a, md->logdec);
+    hdd_mem_free(a, md->whirl);
+    hdd_mem_free(a, md->shape_re);
+    hdd_mem_free(a, md->shape_im);
     memset(md, 0, sizeof *md);
 }
 
 void hdd_rd_modes_free(hdd_rd_modes *md)
 {
+    if (!md) return;
+    const hdd_allocator a = md->alloc;
     rd_modes_clear(md);
-    hdd_free(md);
+    hdd_mem_free(&a, md);
 }
 
 int hdd_rd_modes_create(size_t nmodes, size_t ndof, hdd_rd_modes **out, hdd_error *err)
 {
-    *out = hdd_malloc(sizeof **out);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    *out = hdd_mem_malloc(a, sizeof **out);
     if (!*out) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    int rc = rd_modes_init(nmodes, ndof, *out, err);
+    int rc = rd_modes_init(a, nmodes, ndof, *out, err);
     if (rc) {
-        hdd_free(*out);
+        hdd_mem_free(a, *out);
         *out = NULL;
     }
     return rc;
 }
 
-int rd_modes_init(size_t nmodes, size_t ndof, hdd_rd_modes *md, hdd_error *err)
+int rd_modes_init(const hdd_allocator *alloc, size_t nmodes, size_t ndof, hdd_rd_modes *md, hdd_error *err)
 {
     memset(md, 0, sizeof *md);
+    md->alloc = *alloc;
+    const hdd_allocator *a = &md->alloc;
     size_t k = nmodes ? nmodes : 1;
     md->ndof = ndof;
-    md->s_re = hdd_calloc(k, sizeof(double));
-    md->s_im = hdd_calloc(k, sizeof(double));
-    md->wn = hdd_calloc(k, sizeof(double));
-    md->wd = hdd_calloc(k, sizeof(double));
-    md->zeta = hdd_calloc(k, sizeof(double));
-    md->logdec = hdd_calloc(k, sizeof(double));
-    md->whirl = hdd_calloc(k, sizeof(int));
-    md->shape_re = hdd_calloc(k * ndof, sizeof(double));
-    md->shape_im = hdd_calloc(k * ndof, sizeof(double));
+    md->s_re = hdd_mem_calloc(a, k, sizeof(double));
+    md->s_im = hdd_mem_calloc(a, k, sizeof(double));
+    md->wn = hdd_mem_calloc(a, k, sizeof(double));
+    md->wd = hdd_mem_calloc(a, k, sizeof(double));
+    md->zeta = hdd_mem_calloc(a, k, sizeof(double));
+    md->logdec = hdd_mem_calloc(a, k, sizeof(double));
+    md->whirl = hdd_mem_calloc(a, k, sizeof(int));
+    md->shape_re = hdd_mem_calloc(a, k * ndof, sizeof(double));
+    md->shape_im = hdd_mem_calloc(a, k * ndof, sizeof(double));
     if (!md->s_re || !md->s_im || !md->wn || !md->wd || !md->zeta || !md->logdec || !md->whirl || !md->shape_re ||
         !md->shape_im) {
         rd_modes_clear(md);
@@ -112,29 +118,30 @@ int rd_modes_init(size_t nmodes, size_t ndof, hdd_rd_modes *md, hdd_error *err)
 void hdd_rotordyn_plan_free(hdd_rotordyn_plan *p)
 {
     if (!p) return;
-    hdd_free(p->free_of);
-    hdd_free(p->red);
-    hdd_free(p->M);
-    hdd_free(p->G);
-    hdd_free(p->K0);
-    hdd_free(p->L);
-    hdd_free(p->K);
-    hdd_free(p->D);
-    hdd_free(p->T);
-    hdd_free(p->A);
-    hdd_free(p->B);
-    hdd_free(p->VR);
-    hdd_free(p->wr);
-    hdd_free(p->wi);
-    hdd_free(p->beta);
-    hdd_free(p->work);
-    hdd_free(p->c);
-    hdd_free(p->x);
-    hdd_free(p->r);
-    hdd_free(p->Z);
-    hdd_free(p->ipiv);
+    const hdd_allocator a = p->alloc;
+    hdd_mem_free(&a, p->free_of);
+    hdd_mem_free(&a, p->red);
+    hdd_mem_free(&a, p->M);
+    hdd_mem_free(&a, p->G);
+    hdd_mem_free(&a, p->K0);
+    hdd_mem_free(&a, p->L);
+    hdd_mem_free(&a, p->K);
+    hdd_mem_free(&a, p->D);
+    hdd_mem_free(&a, p->T);
+    hdd_mem_free(&a, p->A);
+    hdd_mem_free(&a, p->B);
+    hdd_mem_free(&a, p->VR);
+    hdd_mem_free(&a, p->wr);
+    hdd_mem_free(&a, p->wi);
+    hdd_mem_free(&a, p->beta);
+    hdd_mem_free(&a, p->work);
+    hdd_mem_free(&a, p->c);
+    hdd_mem_free(&a, p->x);
+    hdd_mem_free(&a, p->r);
+    hdd_mem_free(&a, p->Z);
+    hdd_mem_free(&a, p->ipiv);
     rd_banded_free(p);
-    hdd_free(p);
+    hdd_mem_free(&a, p);
 }
 
 size_t hdd_rotordyn_plan_nfree(const hdd_rotordyn_plan *p)
@@ -229,8 +236,11 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
             o->track_resolved, o->track_refine);
     if (o && !(o->wd_tol >= 0 && o->wd_tol < 1))
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "wd_tol %g: a value in [0, 1) is needed", o->wd_tol);
-    hdd_rotordyn_plan *p = hdd_calloc(1, sizeof *p);
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
+    hdd_rotordyn_plan *p = hdd_mem_calloc(ta, 1, sizeof *p);
     if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    p->alloc = *ta;
+    const hdd_allocator *a = &p->alloc; /* the plan's arrays */
     p->m = m;
     if (o)
         p->o = *o;
@@ -238,10 +248,10 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
         hdd_rotordyn_opts_default(&p->o);
     size_t nf = HDD_RD_NDOF_NODE * m->nnodes;
     p->nfull = nf;
-    p->red = hdd_malloc(nf * sizeof(long));
-    p->free_of = hdd_malloc(nf * sizeof(size_t));
-    double *Mf = hdd_malloc(nf * nf * sizeof(double)), *Gf = hdd_malloc(nf * nf * sizeof(double)),
-           *Kf = hdd_malloc(nf * nf * sizeof(double));
+    p->red = hdd_mem_malloc(a, nf * sizeof(long));
+    p->free_of = hdd_mem_malloc(a, nf * sizeof(size_t));
+    double *Mf = hdd_mem_malloc(ta, nf * nf * sizeof(double)), *Gf = hdd_mem_malloc(ta, nf * nf * sizeof(double)),
+           *Kf = hdd_mem_malloc(ta, nf * nf * sizeof(double));
     if (!p->red || !p->free_of || !Mf || !Gf || !Kf) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for %zu DOFs", nf);
         goto fail;
@@ -266,25 +276,25 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
                 (p->o.solver == HDD_RD_SOLVER_AUTO && hdd_rotordyn_auto_arpack(n, p->o.nmodes) && rd_supported(m));
     /* ARPACK needs room for the requested pairs and their restart space */
     if (p->banded && 2 * n < 4 * p->o.nmodes + 16) p->banded = 0;
-    p->M = hdd_malloc(nn * sizeof(double));
-    p->G = hdd_malloc(nn * sizeof(double));
-    p->K0 = hdd_malloc(nn * sizeof(double));
-    p->K = hdd_malloc(nn * sizeof(double));
-    p->D = hdd_malloc(nn * sizeof(double));
+    p->M = hdd_mem_malloc(a, nn * sizeof(double));
+    p->G = hdd_mem_malloc(a, nn * sizeof(double));
+    p->K0 = hdd_mem_malloc(a, nn * sizeof(double));
+    p->K = hdd_mem_malloc(a, nn * sizeof(double));
+    p->D = hdd_mem_malloc(a, nn * sizeof(double));
     size_t dn = p->banded ? 1 : nn, dN = p->banded ? 1 : N * N; /* the dense path's own arrays */
-    p->L = hdd_malloc(dn * sizeof(double));
-    p->T = hdd_malloc(dn * sizeof(double));
-    p->A = hdd_malloc(dN * sizeof(double));
-    p->B = hdd_malloc(dN * sizeof(double));
-    p->VR = hdd_malloc(dN * sizeof(double));
-    p->wr = hdd_malloc(N * sizeof(double));
-    p->wi = hdd_malloc(N * sizeof(double));
-    p->beta = hdd_malloc(N * sizeof(double));
-    p->c = hdd_malloc(N * sizeof(cand));
-    p->x = hdd_malloc(n * sizeof(double complex));
-    p->r = hdd_malloc(n * sizeof(double complex));
-    p->Z = hdd_malloc((p->banded ? 1 : nn) * sizeof(double complex)); /* banded: p->Zb */
-    p->ipiv = hdd_malloc(n * sizeof(lapack_int));
+    p->L = hdd_mem_malloc(a, dn * sizeof(double));
+    p->T = hdd_mem_malloc(a, dn * sizeof(double));
+    p->A = hdd_mem_malloc(a, dN * sizeof(double));
+    p->B = hdd_mem_malloc(a, dN * sizeof(double));
+    p->VR = hdd_mem_malloc(a, dN * sizeof(double));
+    p->wr = hdd_mem_malloc(a, N * sizeof(double));
+    p->wi = hdd_mem_malloc(a, N * sizeof(double));
+    p->beta = hdd_mem_malloc(a, N * sizeof(double));
+    p->c = hdd_mem_malloc(a, N * sizeof(cand));
+    p->x = hdd_mem_malloc(a, n * sizeof(double complex));
+    p->r = hdd_mem_malloc(a, n * sizeof(double complex));
+    p->Z = hdd_mem_malloc(a, (p->banded ? 1 : nn) * sizeof(double complex)); /* banded: p->Zb */
+    p->ipiv = hdd_mem_malloc(a, n * sizeof(lapack_int));
     if (!p->Z || !p->ipiv || !p->M || !p->G || !p->K0 || !p->L || !p->K || !p->D || !p->T || !p->A || !p->B || !p->VR ||
         !p->wr || !p->wi || !p->beta || !p->c || !p->x || !p->r) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for %zu free DOFs", n);
@@ -299,9 +309,9 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
         }
     p->Mnorm = norm_inf(p->M, n);
     if (p->banded) {
-        hdd_free(Mf);
-        hdd_free(Gf);
-        hdd_free(Kf);
+        hdd_mem_free(ta, Mf);
+        hdd_mem_free(ta, Gf);
+        hdd_mem_free(ta, Kf);
         Mf = Gf = Kf = NULL;
         if ((rc = rd_banded_setup(p, err))) goto fail;
         *out = p;
@@ -334,20 +344,20 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
         goto fail;
     }
     p->lwork = (lapack_int)wq;
-    p->work = hdd_malloc((size_t)p->lwork * sizeof(double));
+    p->work = hdd_mem_malloc(a, (size_t)p->lwork * sizeof(double));
     if (!p->work) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto fail;
     }
-    hdd_free(Mf);
-    hdd_free(Gf);
-    hdd_free(Kf);
+    hdd_mem_free(ta, Mf);
+    hdd_mem_free(ta, Gf);
+    hdd_mem_free(ta, Kf);
     *out = p;
     return HDD_OK;
 fail:
-    hdd_free(Mf);
-    hdd_free(Gf);
-    hdd_free(Kf);
+    hdd_mem_free(ta, Mf);
+    hdd_mem_free(ta, Gf);
+    hdd_mem_free(ta, Kf);
     hdd_rotordyn_plan_free(p);
     return rc;
 }

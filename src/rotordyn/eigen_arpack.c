@@ -30,13 +30,14 @@ void rd_banded_free(hdd_rotordyn_plan *p)
 {
     double **d[] = {&p->Mb,    &p->Gb,    &p->K0b,    &p->Kb, &p->Db, &p->LU, &p->resid, &p->V,
                     &p->workd, &p->workl, &p->workev, &p->Zr, &p->dr, &p->di, &p->tmp};
+    const hdd_allocator *a = &p->alloc;
     for (size_t i = 0; i < sizeof d / sizeof d[0]; i++) {
-        hdd_free(*d[i]);
+        hdd_mem_free(a, *d[i]);
         *d[i] = NULL;
     }
-    hdd_free(p->bpiv);
-    hdd_free(p->select);
-    hdd_free(p->Zb);
+    hdd_mem_free(a, p->bpiv);
+    hdd_mem_free(a, p->select);
+    hdd_mem_free(a, p->Zb);
     p->Zb = NULL;
     p->bpiv = NULL;
     p->select = NULL;
@@ -66,24 +67,25 @@ int rd_banded_setup(hdd_rotordyn_plan *p, hdd_error *err)
     p->nev_max = 4 * p->nev < Nop - 3 ? 4 * p->nev : Nop - 3;
     p->ncv_max = arpack_ncv(p->nev_max, Nop);
     size_t ncv = p->ncv_max, nev = p->nev_max;
-    p->Mb = hdd_calloc(ld * n, sizeof(double));
-    p->Gb = hdd_calloc(ld * n, sizeof(double));
-    p->K0b = hdd_calloc(ld * n, sizeof(double));
-    p->Kb = hdd_calloc(ld * n, sizeof(double));
-    p->Db = hdd_calloc(ld * n, sizeof(double));
-    p->LU = hdd_calloc((3 * bw + 1) * n, sizeof(double));
-    p->bpiv = hdd_calloc(n, sizeof(lapack_int));
-    p->resid = hdd_calloc(Nop, sizeof(double));
-    p->V = hdd_calloc(Nop * ncv, sizeof(double));
-    p->workd = hdd_calloc(3 * Nop, sizeof(double));
-    p->workl = hdd_calloc(3 * ncv * ncv + 6 * ncv, sizeof(double));
-    p->workev = hdd_calloc(3 * ncv, sizeof(double));
-    p->Zr = hdd_calloc(Nop * (nev + 1), sizeof(double));
-    p->dr = hdd_calloc(nev + 1, sizeof(double));
-    p->di = hdd_calloc(nev + 1, sizeof(double));
-    p->tmp = hdd_calloc(n, sizeof(double));
-    p->select = hdd_calloc(ncv, sizeof(int));
-    p->Zb = hdd_calloc((3 * bw + 1) * n, sizeof(double complex));
+    const hdd_allocator *a = &p->alloc;
+    p->Mb = hdd_mem_calloc(a, ld * n, sizeof(double));
+    p->Gb = hdd_mem_calloc(a, ld * n, sizeof(double));
+    p->K0b = hdd_mem_calloc(a, ld * n, sizeof(double));
+    p->Kb = hdd_mem_calloc(a, ld * n, sizeof(double));
+    p->Db = hdd_mem_calloc(a, ld * n, sizeof(double));
+    p->LU = hdd_mem_calloc(a, (3 * bw + 1) * n, sizeof(double));
+    p->bpiv = hdd_mem_calloc(a, n, sizeof(lapack_int));
+    p->resid = hdd_mem_calloc(a, Nop, sizeof(double));
+    p->V = hdd_mem_calloc(a, Nop * ncv, sizeof(double));
+    p->workd = hdd_mem_calloc(a, 3 * Nop, sizeof(double));
+    p->workl = hdd_mem_calloc(a, 3 * ncv * ncv + 6 * ncv, sizeof(double));
+    p->workev = hdd_mem_calloc(a, 3 * ncv, sizeof(double));
+    p->Zr = hdd_mem_calloc(a, Nop * (nev + 1), sizeof(double));
+    p->dr = hdd_mem_calloc(a, nev + 1, sizeof(double));
+    p->di = hdd_mem_calloc(a, nev + 1, sizeof(double));
+    p->tmp = hdd_mem_calloc(a, n, sizeof(double));
+    p->select = hdd_mem_calloc(a, ncv, sizeof(int));
+    p->Zb = hdd_mem_calloc(a, (3 * bw + 1) * n, sizeof(double complex));
     if (!p->Mb || !p->Gb || !p->K0b || !p->Kb || !p->Db || !p->LU || !p->bpiv || !p->resid || !p->V || !p->workd ||
         !p->workl || !p->workev || !p->Zr || !p->dr || !p->di || !p->tmp || !p->select || !p->Zb)
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the banded eigensolver (%zu DOFs)", n);

@@ -14,6 +14,7 @@ typedef struct cand {
 } cand;
 
 struct hdd_rotordyn_plan {
+    hdd_allocator alloc; /* of the context it was made with: every array below comes from it */
     const hdd_rotordyn_model *m;
     hdd_rotordyn_opts o;
     size_t nfull, n;    /* full and free DOFs */
@@ -64,8 +65,9 @@ int rd_collect(hdd_rotordyn_plan *p, double omega, size_t N, const double *VR, s
                hdd_error *err);
 
 /* The arrays of a modes struct the caller holds (the Campbell diagram's array of them):
- * init allocates them (zeroed), clear frees them and zeroes md. */
-int rd_modes_init(size_t nmodes, size_t ndof, hdd_rd_modes *md, hdd_error *err);
+ * init allocates them (zeroed) from a, which md records; clear frees them through md->alloc
+ * and zeroes md. */
+int rd_modes_init(const hdd_allocator *a, size_t nmodes, size_t ndof, hdd_rd_modes *md, hdd_error *err);
 void rd_modes_clear(hdd_rd_modes *md);
 
 /* Bearing b's coefficients at omega [rad/s] (hdd_rotordyn_bearing_at); HDD_EINVAL where it has

@@ -18,22 +18,46 @@ const char *hdd_rotordyn_default_text(void)
     return (const char *)rd_thesis_spindle_ini;
 }
 
+/* Frees what a run made (through the job's allocator), leaving the job as created. */
+static void drop_results(hdd_rotordyn_job *job)
+{
+    const hdd_allocator *a = &job->alloc;
+    hdd_rotordyn_plan_free(job->plan);
+    hdd_rd_campbell_free(job->camp);
+    hdd_mem_free(a, job->crit);
+    hdd_mem_free(a, job->resp_re);
+    hdd_mem_free(a, job->resp_im);
+    hdd_mem_free(a, job->chain_hz[0]);
+    hdd_mem_free(a, job->chain_hz[1]);
+    job->plan = NULL;
+    job->camp = NULL;
+    job->crit = NULL;
+    job->ncrit = 0;
+    job->resp_re = job->resp_im = NULL;
+    job->chain_hz[0] = job->chain_hz[1] = NULL;
+    job->nchain[0] = job->nchain[1] = 0;
+    job->unstable = 0;
+}
+
 void hdd_rotordyn_job_free(hdd_rotordyn_job *job)
 {
     if (!job) return;
+    const hdd_allocator a = job->alloc;
+    drop_results(job);
     hdd_rotordyn_model_free(job->model);
-    hdd_rotordyn_plan_free(job->plan);
-    hdd_free(job->speeds);
-    hdd_free(job->harmonics);
-    hdd_free(job->unb);
-    hdd_free(job->rspeeds);
-    hdd_rd_campbell_free(job->camp);
-    hdd_free(job->crit);
-    hdd_free(job->resp_re);
-    hdd_free(job->resp_im);
-    hdd_free(job->chain_hz[0]);
-    hdd_free(job->chain_hz[1]);
-    hdd_free(job);
+    hdd_mem_free(&a, job->speeds);
+    hdd_mem_free(&a, job->harmonics);
+    hdd_mem_free(&a, job->unb);
+    hdd_mem_free(&a, job->rspeeds);
+    hdd_mem_free(&a, job);
+}
+
+/* rc from a call made with a context of the job's allocator (sub: for what the job keeps), its
+ * error recorded in the caller's err */
+static int take_error(int rc, const hdd_error *sub, hdd_error *err)
+{
+    if (rc) hdd_error_set(err, rc, sub->file[0] ? sub->file : NULL, sub->line, "%s", sub->msg);
+    return rc;
 }
 
 static int nomem(hdd_error *err)
@@ -41,8 +65,10 @@ static int nomem(hdd_error *err)
     return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
 }
 
-/* A list of speeds from `sec`.speeds_rpm or `sec`.speed_range_rpm (first, last, count), in rad/s. */
-static int speed_list(const hdd_scenario *sc, const char *sec, double **out, size_t *n, hdd_error *err)
+/* A list of speeds from `sec`.speeds_rpm or `sec`.speed_range_rpm (first, last, count), in rad/s,
+ * allocated from a. */
+static int speed_list(const hdd_scenario *sc, const char *sec, const hdd_allocator *a, double **out, size_t *n,
+                      hdd_error *err)
 {
     const double *v;
     size_t k;
@@ -55,7 +81,7 @@ static int speed_list(const hdd_scenario *sc, const char *sec, double **out, siz
             if (!(v[i] > v[i - 1]))
                 return hdd_scenario_fail(sc, sec, "speeds_rpm", err, "speeds must increase (%g follows %g)", v[i],
                                          v[i - 1]);
-        *out = hdd_malloc(k * sizeof(double));
+        *out = hdd_mem_malloc(a, k * sizeof(double));
         if (!*out) return nomem(err);
         for (size_t i = 0; i < k; i++)
             (*out)[i] = v[i] * RPM;
@@ -74,7 +100,7 @@ static int speed_list(const hdd_scenario *sc, const char *sec, double **out, siz
         return hdd_scenario_fail(sc, sec, "speed_range_rpm", err,
                                  "last speed %g and count %zu do not make an increasing range from %g", v[1], cnt,
                                  v[0]);
-    *out = hdd_malloc(cnt * sizeof(double));
+    *out = hdd_mem_malloc(a, cnt * sizeof(double));
     if (!*out) return nomem(err);
     for (size_t i = 0; i < cnt; i++)
         (*out)[i] = (cnt == 1 ? v[0] : v[0] + (v[1] - v[0]) * (double)i / (double)(cnt - 1)) * RPM;
@@ -256,9 +282,12 @@ static int build_bearings(hdd_rotordyn_job *job, const hdd_scenario *sc, const c
 int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_rotordyn_job *job = hdd_calloc(1, sizeof *job);
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
+    hdd_rotordyn_job *job = hdd_mem_calloc(ta, 1, sizeof *job);
     const char **dn = NULL, **bn = NULL, **sn = NULL, **un = NULL;
     if (!job) return nomem(err);
+    job->alloc = *ta;
+    const hdd_allocator *a = &job->alloc; /* what the job keeps */
     int rc = HDD_OK;
     const char *file;
     long line;
@@ -295,10 +324,10 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     }
     size_t ndisk = hdd_scenario_family(sc, "disk", NULL, 0), nbr = hdd_scenario_family(sc, "bearing", NULL, 0);
     size_t nsup = hdd_scenario_family(sc, "support", NULL, 0), nunb = hdd_scenario_family(sc, "unbalance", NULL, 0);
-    dn = hdd_calloc(ndisk + 1, sizeof *dn);
-    bn = hdd_calloc(nbr + 1, sizeof *bn);
-    sn = hdd_calloc(nsup + 1, sizeof *sn);
-    un = hdd_calloc(nunb + 1, sizeof *un);
+    dn = hdd_mem_calloc(ta, ndisk + 1, sizeof *dn);
+    bn = hdd_mem_calloc(ta, nbr + 1, sizeof *bn);
+    sn = hdd_mem_calloc(ta, nsup + 1, sizeof *sn);
+    un = hdd_mem_calloc(ta, nunb + 1, sizeof *un);
     if (!dn || !bn || !sn || !un) {
         rc = nomem(err);
         goto fail;
@@ -314,10 +343,10 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
         for (size_t q = 0; q < r; q++)
             m->z[i * r + q] = z[i] + (z[i + 1] - z[i]) * (double)q / (double)r;
     m->z[nn - 1] = z[nz - 1];
-    double *od = hdd_malloc((nz - 1) * sizeof(double)), *id = hdd_malloc((nz - 1) * sizeof(double));
+    double *od = hdd_mem_malloc(ta, (nz - 1) * sizeof(double)), *id = hdd_mem_malloc(ta, (nz - 1) * sizeof(double));
     if (!od || !id) {
-        hdd_free(od);
-        hdd_free(id);
+        hdd_mem_free(ta, od);
+        hdd_mem_free(ta, id);
         rc = nomem(err);
         goto fail;
     }
@@ -332,8 +361,8 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
             m->id[e * r + q] = id[e];
         }
     }
-    hdd_free(od);
-    hdd_free(id);
+    hdd_mem_free(ta, od);
+    hdd_mem_free(ta, id);
     if (rc) goto fail;
     m->E = hdd_scenario_real(sc, "rotor", "E");
     m->G = hdd_scenario_source(sc, "rotor", "nu") != HDD_SRC_NONE
@@ -354,8 +383,8 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
         for (size_t i = 0; i < nn; i++)
             m->fixed[4 * i + 2] = m->fixed[4 * i + 3] = 1;
     /* analysis */
-    if ((rc = speed_list(sc, "analysis", &job->speeds, &job->nspeeds, err))) goto fail;
-    if ((rc = speed_list(sc, "response", &job->rspeeds, &job->nresp, err))) goto fail;
+    if ((rc = speed_list(sc, "analysis", a, &job->speeds, &job->nspeeds, err))) goto fail;
+    if ((rc = speed_list(sc, "response", a, &job->rspeeds, &job->nresp, err))) goto fail;
     hdd_rotordyn_opts_default(&job->opts);
     job->opts.nmodes = (size_t)hdd_scenario_real(sc, "analysis", "modes");
     {
@@ -384,7 +413,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     {
         const double *h;
         hdd_scenario_list(sc, "analysis", "harmonics", &h, &job->nh);
-        job->harmonics = hdd_malloc((job->nh ? job->nh : 1) * sizeof(double));
+        job->harmonics = hdd_mem_malloc(a, (job->nh ? job->nh : 1) * sizeof(double));
         if (!job->harmonics) {
             rc = nomem(err);
             goto fail;
@@ -411,7 +440,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
         if (tr && ti) m->clamp_ta[node] = 1; /* a clamped end also holds twist and axial motion */
     }
     job->nunb = nunb;
-    job->unb = hdd_calloc(nunb + 1, sizeof *job->unb);
+    job->unb = hdd_mem_calloc(a, nunb + 1, sizeof *job->unb);
     if (!job->unb) {
         rc = nomem(err);
         goto fail;
@@ -427,7 +456,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     }
     if (nunb && job->nresp == 0) {
         /* default response speeds: the Campbell speeds above 0 */
-        job->rspeeds = hdd_malloc(job->nspeeds * sizeof(double));
+        job->rspeeds = hdd_mem_malloc(a, job->nspeeds * sizeof(double));
         if (!job->rspeeds) {
             rc = nomem(err);
             goto fail;
@@ -445,22 +474,22 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     job->plot_png = strcmp(plots, "png") == 0 || strcmp(plots, "both") == 0;
     job->plot_svg = strcmp(plots, "svg") == 0 || strcmp(plots, "both") == 0;
     hdd_error local;
-    hdd_error_clear(&local);
+    hdd_error_init(&local, ta);
     if (hdd_rotordyn_model_validate(m, &local)) {
         rc = hdd_error_set(err, HDD_EPARSE, job->source, 0, "%s", local.msg);
         goto fail;
     }
-    hdd_free(dn);
-    hdd_free(bn);
-    hdd_free(sn);
-    hdd_free(un);
+    hdd_mem_free(ta, dn);
+    hdd_mem_free(ta, bn);
+    hdd_mem_free(ta, sn);
+    hdd_mem_free(ta, un);
     *out = job;
     return HDD_OK;
 fail:
-    hdd_free(dn);
-    hdd_free(bn);
-    hdd_free(sn);
-    hdd_free(un);
+    hdd_mem_free(ta, dn);
+    hdd_mem_free(ta, bn);
+    hdd_mem_free(ta, sn);
+    hdd_mem_free(ta, un);
     hdd_rotordyn_job_free(job);
     return rc;
 }
@@ -478,25 +507,28 @@ int hdd_rotordyn_job_load(const char *path, const char *const *sets, size_t nset
     return rc;
 }
 
-int hdd_rotordyn_job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
+/* The run's steps: what they make for the job comes from its allocator (through the context own),
+ * the temporaries from the caller's (err). */
+static int job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *own, hdd_error *err)
 {
     const hdd_rotordyn_model *m = job->model;
-    int rc = hdd_rotordyn_plan_create(m, &job->opts, &job->plan, err);
+    const hdd_allocator *a = &job->alloc, *ta = hdd_error_allocator(err);
+    int rc = take_error(hdd_rotordyn_plan_create(m, &job->opts, &job->plan, own), own, err);
     if (rc) return rc;
     size_t nf = 4 * m->nnodes;
     /* an unsupported rotor (rigid-body motion): its stiffness is singular */
     {
-        double *F = hdd_calloc(2 * nf, sizeof(double)), *X = hdd_malloc(2 * nf * sizeof(double));
+        double *F = hdd_mem_calloc(ta, 2 * nf, sizeof(double)), *X = hdd_mem_malloc(ta, 2 * nf * sizeof(double));
         if (!F || !X) {
-            hdd_free(F);
-            hdd_free(X);
+            hdd_mem_free(ta, F);
+            hdd_mem_free(ta, X);
             return nomem(err);
         }
         hdd_error local;
-        hdd_error_clear(&local);
+        hdd_error_init(&local, ta);
         rc = hdd_rotordyn_static(job->plan, job->speeds[0], F, F + nf, X, X + nf, &local);
-        hdd_free(F);
-        hdd_free(X);
+        hdd_mem_free(ta, F);
+        hdd_mem_free(ta, X);
         if (rc == HDD_ESINGULAR)
             return hdd_error_set(err, HDD_EPARSE, job->source, 0,
                                  "the rotor is not supported: its stiffness at %g rpm is singular (rigid-body motion); "
@@ -504,7 +536,8 @@ int hdd_rotordyn_job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *
                                  job->speeds[0] / RPM);
         if (rc) return hdd_error_set(err, rc, NULL, 0, "%s", local.msg);
     }
-    if ((rc = hdd_rotordyn_campbell(job->plan, job->speeds, job->nspeeds, cancel, &job->camp, err))) return rc;
+    rc = hdd_rotordyn_campbell(job->plan, job->speeds, job->nspeeds, cancel, &job->camp, own);
+    if ((rc = take_error(rc, own, err))) return rc;
     job->max_residual = 0;
     job->complete_zeta = 1;
     job->complete_zeta_rpm = job->speeds[0] / RPM;
@@ -519,13 +552,14 @@ int hdd_rotordyn_job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *
     if (job->max_residual > tol)
         return hdd_error_set(err, HDD_ENOCONV, NULL, 0, "eigen solution failed its check: residual %.3g",
                              job->max_residual);
-    if ((rc = hdd_rotordyn_criticals(job->camp, job->harmonics, job->nh, &job->crit, &job->ncrit, err))) return rc;
+    rc = hdd_rotordyn_criticals(job->camp, job->harmonics, job->nh, &job->crit, &job->ncrit, own);
+    if ((rc = take_error(rc, own, err))) return rc;
     job->unstable = hdd_rotordyn_onset(job->camp, job->zeta_tol, &job->onset, &job->onset_branch);
     for (int q = 0; q < 2 && job->torsion; q++) {
-        job->chain_hz[q] = hdd_malloc(job->opts.nmodes * sizeof(double));
+        job->chain_hz[q] = hdd_mem_malloc(a, job->opts.nmodes * sizeof(double));
         if (!job->chain_hz[q]) return nomem(err);
         hdd_error local;
-        hdd_error_clear(&local);
+        hdd_error_init(&local, ta);
         rc = hdd_rotordyn_chain_modes(m, q ? HDD_RD_AXIAL : HDD_RD_TORSION, job->opts.nmodes, job->chain_hz[q],
                                       &job->nchain[q], &local);
         if (rc)
@@ -533,8 +567,8 @@ int hdd_rotordyn_job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *
                                  local.msg);
     }
     if (job->nunb && job->nresp) {
-        job->resp_re = hdd_malloc(job->nresp * nf * sizeof(double));
-        job->resp_im = hdd_malloc(job->nresp * nf * sizeof(double));
+        job->resp_re = hdd_mem_malloc(a, job->nresp * nf * sizeof(double));
+        job->resp_im = hdd_mem_malloc(a, job->nresp * nf * sizeof(double));
         if (!job->resp_re || !job->resp_im) return nomem(err);
         for (size_t k = 0; k < job->nresp; k++) {
             if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
@@ -544,6 +578,14 @@ int hdd_rotordyn_job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *
         }
     }
     return HDD_OK;
+}
+
+int hdd_rotordyn_job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
+{
+    drop_results(job);
+    hdd_error own;
+    hdd_error_init(&own, &job->alloc);
+    return job_run(job, cancel, &own, err);
 }
 
 const hdd_rotordyn_model *hdd_rotordyn_job_model(const hdd_rotordyn_job *job)

@@ -8,6 +8,7 @@
 #include "hddyn/rotordyn.h"
 
 struct hdd_rotordyn_job {
+    hdd_allocator alloc; /* of the context it was created with: the job, its model, inputs and results */
     char source[512]; /* the scenario's name, for summary.json */
     hdd_rotordyn_model *model;
     hdd_rotordyn_opts opts;

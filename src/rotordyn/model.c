@@ -5,25 +5,34 @@
 
 #include "hddyn/rotordyn.h"
 
+/* frees bearing br's tables (through the model's allocator a) and marks it without any */
+static void bearing_tables_free(const hdd_allocator *a, hdd_rd_bearing *br)
+{
+    hdd_mem_free(a, br->speeds);
+    br->speeds = NULL;
+    for (int j = 0; j < 4; j++) {
+        hdd_mem_free(a, br->k[j]);
+        hdd_mem_free(a, br->c[j]);
+        br->k[j] = br->c[j] = NULL;
+    }
+    br->nspeeds = 0;
+}
+
 void hdd_rotordyn_model_free(hdd_rotordyn_model *m)
 {
     if (!m) return;
-    hdd_free(m->z);
-    hdd_free(m->od);
-    hdd_free(m->id);
-    hdd_free(m->disks);
+    const hdd_allocator a = m->alloc; /* m itself is freed through it last */
+    hdd_mem_free(&a, m->z);
+    hdd_mem_free(&a, m->od);
+    hdd_mem_free(&a, m->id);
+    hdd_mem_free(&a, m->disks);
     if (m->bearings)
-        for (size_t b = 0; b < m->nbearings; b++) {
-            hdd_free(m->bearings[b].speeds);
-            for (int j = 0; j < 4; j++) {
-                hdd_free(m->bearings[b].k[j]);
-                hdd_free(m->bearings[b].c[j]);
-            }
-        }
-    hdd_free(m->bearings);
-    hdd_free(m->fixed);
-    hdd_free(m->clamp_ta);
-    hdd_free(m);
+        for (size_t b = 0; b < m->nbearings; b++)
+            bearing_tables_free(&a, &m->bearings[b]);
+    hdd_mem_free(&a, m->bearings);
+    hdd_mem_free(&a, m->fixed);
+    hdd_mem_free(&a, m->clamp_ta);
+    hdd_mem_free(&a, m);
 }
 
 int hdd_rotordyn_model_create(size_t nnodes, size_t ndisks, size_t nbearings, hdd_rotordyn_model **out, hdd_error *err)
@@ -32,19 +41,22 @@ int hdd_rotordyn_model_create(size_t nnodes, size_t ndisks, size_t nbearings, hd
     if (nnodes < 2 || nnodes > HDD_RD_MAX_NODES)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "a rotor needs 2 to %d nodes, not %zu", HDD_RD_MAX_NODES,
                              nnodes);
-    hdd_rotordyn_model *m = hdd_calloc(1, sizeof *m);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_rotordyn_model *m = hdd_mem_calloc(a, 1, sizeof *m);
     if (!m) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    m->alloc = *a;
+    a = &m->alloc;
     m->nnodes = nnodes;
     m->ndisks = ndisks;
     m->nbearings = nbearings;
     m->shear = m->rotary_inertia = m->gyroscopic = 1;
-    m->z = hdd_calloc(nnodes, sizeof(double));
-    m->od = hdd_calloc(nnodes - 1, sizeof(double));
-    m->id = hdd_calloc(nnodes - 1, sizeof(double));
-    m->fixed = hdd_calloc(HDD_RD_NDOF_NODE * nnodes, 1);
-    m->clamp_ta = hdd_calloc(nnodes, 1);
-    m->disks = hdd_calloc(ndisks ? ndisks : 1, sizeof(hdd_rd_disk));
-    m->bearings = hdd_calloc(nbearings ? nbearings : 1, sizeof(hdd_rd_bearing));
+    m->z = hdd_mem_calloc(a, nnodes, sizeof(double));
+    m->od = hdd_mem_calloc(a, nnodes - 1, sizeof(double));
+    m->id = hdd_mem_calloc(a, nnodes - 1, sizeof(double));
+    m->fixed = hdd_mem_calloc(a, HDD_RD_NDOF_NODE * nnodes, 1);
+    m->clamp_ta = hdd_mem_calloc(a, nnodes, 1);
+    m->disks = hdd_mem_calloc(a, ndisks ? ndisks : 1, sizeof(hdd_rd_disk));
+    m->bearings = hdd_mem_calloc(a, nbearings ? nbearings : 1, sizeof(hdd_rd_bearing));
     if (!m->z || !m->od || !m->id || !m->fixed || !m->clamp_ta || !m->disks || !m->bearings) {
         hdd_rotordyn_model_free(m);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -55,17 +67,23 @@ int hdd_rotordyn_model_create(size_t nnodes, size_t ndisks, size_t nbearings, hd
 
 int hdd_rotordyn_bearing_alloc(hdd_rotordyn_model *m, size_t b, size_t nspeeds, hdd_error *err)
 {
+    if (b >= m->nbearings)
+        return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bearing %zu of a model with %zu bearings", b, m->nbearings);
     hdd_rd_bearing *br = &m->bearings[b];
     if (nspeeds < 1) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "a bearing table needs at least one speed");
+    const hdd_allocator *a = &m->alloc;
+    bearing_tables_free(a, br); /* tables given before are replaced */
     br->nspeeds = nspeeds;
-    br->speeds = hdd_calloc(nspeeds, sizeof(double));
+    br->speeds = hdd_mem_calloc(a, nspeeds, sizeof(double));
     int ok = br->speeds != NULL;
     for (int j = 0; j < 4; j++) {
-        br->k[j] = hdd_calloc(nspeeds, sizeof(double));
-        br->c[j] = hdd_calloc(nspeeds, sizeof(double));
+        br->k[j] = hdd_mem_calloc(a, nspeeds, sizeof(double));
+        br->c[j] = hdd_mem_calloc(a, nspeeds, sizeof(double));
         ok = ok && br->k[j] && br->c[j];
     }
-    return ok ? HDD_OK : hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (ok) return HDD_OK;
+    bearing_tables_free(a, br);
+    return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
 }
 
 static int finite_all(const double *v, size_t n)

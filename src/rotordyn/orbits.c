@@ -14,12 +14,13 @@
 void hdd_rd_orbits_free(hdd_rd_orbits *o)
 {
     if (!o) return;
-    hdd_free(o->x);
-    hdd_free(o->y);
-    hdd_free(o->major);
-    hdd_free(o->minor);
-    hdd_free(o->dir);
-    hdd_free(o);
+    const hdd_allocator a = o->alloc;
+    hdd_mem_free(&a, o->x);
+    hdd_mem_free(&a, o->y);
+    hdd_mem_free(&a, o->major);
+    hdd_mem_free(&a, o->minor);
+    hdd_mem_free(&a, o->dir);
+    hdd_mem_free(&a, o);
 }
 
 int hdd_rd_orbits_create(size_t nnodes, size_t npts, hdd_rd_orbits **out, hdd_error *err)
@@ -28,15 +29,18 @@ int hdd_rd_orbits_create(size_t nnodes, size_t npts, hdd_rd_orbits **out, hdd_er
     if (nnodes == 0 || npts < 3)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "orbits of %zu nodes with %zu points (>= 1, >= 3 needed)",
                              nnodes, npts);
-    hdd_rd_orbits *o = hdd_calloc(1, sizeof *o);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_rd_orbits *o = hdd_mem_calloc(a, 1, sizeof *o);
     if (!o) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    o->alloc = *a;
+    a = &o->alloc;
     o->nnodes = nnodes;
     o->npts = npts;
-    o->x = hdd_malloc(nnodes * npts * sizeof(double));
-    o->y = hdd_malloc(nnodes * npts * sizeof(double));
-    o->major = hdd_malloc(nnodes * sizeof(double));
-    o->minor = hdd_malloc(nnodes * sizeof(double));
-    o->dir = hdd_malloc(nnodes * sizeof(int));
+    o->x = hdd_mem_malloc(a, nnodes * npts * sizeof(double));
+    o->y = hdd_mem_malloc(a, nnodes * npts * sizeof(double));
+    o->major = hdd_mem_malloc(a, nnodes * sizeof(double));
+    o->minor = hdd_mem_malloc(a, nnodes * sizeof(double));
+    o->dir = hdd_mem_malloc(a, nnodes * sizeof(int));
     if (!o->x || !o->y || !o->major || !o->minor || !o->dir) {
         hdd_rd_orbits_free(o);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");

@@ -32,13 +32,14 @@ double hdd_rotordyn_mac(size_t n, const double *are, const double *aim, const do
 void hdd_rd_campbell_free(hdd_rd_campbell *c)
 {
     if (!c) return;
+    const hdd_allocator a = c->alloc;
     if (c->at)
         for (size_t k = 0; k < c->nspeeds; k++)
             rd_modes_clear(&c->at[k]);
-    hdd_free(c->at);
-    hdd_free(c->branch);
-    hdd_free(c->undecided);
-    hdd_free(c);
+    hdd_mem_free(&a, c->at);
+    hdd_mem_free(&a, c->branch);
+    hdd_mem_free(&a, c->undecided);
+    hdd_mem_free(&a, c);
 }
 
 /* the tracker's workspace, made once per Campbell diagram */
@@ -149,23 +150,25 @@ int hdd_rotordyn_campbell(hdd_rotordyn_plan *p, const double *omega, size_t nspe
                           const volatile hdd_cancel_flag *cancel, hdd_rd_campbell **outp, hdd_error *err)
 {
     *outp = NULL;
-    hdd_rd_campbell *out = hdd_calloc(1, sizeof *out);
+    const hdd_allocator *a = hdd_error_allocator(err); /* the diagram and the tracker's workspace */
+    hdd_rd_campbell *out = hdd_mem_calloc(a, 1, sizeof *out);
     if (!out) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    out->alloc = *a;
     size_t nm = hdd_rotordyn_plan_nmodes(p), ndof = hdd_rotordyn_plan_ndof(p), nmx = nm ? nm : 1;
     track_ws w = {.p = p, .nm = nm, .ndof = ndof, .depth_max = p->o.track_refine, .mac_min = 1};
     out->nspeeds = nspeeds;
     out->nmodes = nm;
-    out->at = hdd_calloc(nspeeds ? nspeeds : 1, sizeof(hdd_rd_modes));
-    out->branch = hdd_calloc((nspeeds ? nspeeds : 1) * nmx, sizeof(size_t));
-    out->undecided = hdd_calloc(nspeeds ? nspeeds : 1, 1);
-    w.mac = hdd_malloc(nmx * nmx * sizeof(double));
-    w.used_a = hdd_malloc(nmx);
-    w.used_b = hdd_malloc(nmx);
-    w.deg_a = hdd_malloc(nmx);
-    w.deg_b = hdd_malloc(nmx);
-    w.mid = hdd_calloc(w.depth_max ? w.depth_max : 1, sizeof(hdd_rd_modes));
-    w.maps = hdd_malloc((w.depth_max ? 2 * w.depth_max : 1) * nmx * sizeof(long));
-    long *map = hdd_malloc(nmx * sizeof(long));
+    out->at = hdd_mem_calloc(a, nspeeds ? nspeeds : 1, sizeof(hdd_rd_modes));
+    out->branch = hdd_mem_calloc(a, (nspeeds ? nspeeds : 1) * nmx, sizeof(size_t));
+    out->undecided = hdd_mem_calloc(a, nspeeds ? nspeeds : 1, 1);
+    w.mac = hdd_mem_malloc(a, nmx * nmx * sizeof(double));
+    w.used_a = hdd_mem_malloc(a, nmx);
+    w.used_b = hdd_mem_malloc(a, nmx);
+    w.deg_a = hdd_mem_malloc(a, nmx);
+    w.deg_b = hdd_mem_malloc(a, nmx);
+    w.mid = hdd_mem_calloc(a, w.depth_max ? w.depth_max : 1, sizeof(hdd_rd_modes));
+    w.maps = hdd_mem_malloc(a, (w.depth_max ? 2 * w.depth_max : 1) * nmx * sizeof(long));
+    long *map = hdd_mem_malloc(a, nmx * sizeof(long));
     int rc = HDD_OK;
     if (!out->at || !out->branch || !out->undecided || !w.mac || !w.used_a || !w.used_b || !w.deg_a || !w.deg_b ||
         !w.mid || !w.maps || !map) {
@@ -173,9 +176,9 @@ int hdd_rotordyn_campbell(hdd_rotordyn_plan *p, const double *omega, size_t nspe
         goto done;
     }
     for (size_t d = 0; d < w.depth_max; d++)
-        if ((rc = rd_modes_init(nm, ndof, &w.mid[d], err))) goto done;
+        if ((rc = rd_modes_init(a, nm, ndof, &w.mid[d], err))) goto done;
     for (size_t k = 0; k < nspeeds; k++)
-        if ((rc = rd_modes_init(nm, ndof, &out->at[k], err))) goto done;
+        if ((rc = rd_modes_init(&out->alloc, nm, ndof, &out->at[k], err))) goto done;
     for (size_t k = 0; k < nspeeds; k++) {
         if (cancel && *cancel) {
             rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
@@ -206,14 +209,14 @@ done:
     if (w.mid)
         for (size_t d = 0; d < w.depth_max; d++)
             rd_modes_clear(&w.mid[d]);
-    hdd_free(w.mid);
-    hdd_free(w.maps);
-    hdd_free(w.mac);
-    hdd_free(w.used_a);
-    hdd_free(w.used_b);
-    hdd_free(w.deg_a);
-    hdd_free(w.deg_b);
-    hdd_free(map);
+    hdd_mem_free(a, w.mid);
+    hdd_mem_free(a, w.maps);
+    hdd_mem_free(a, w.mac);
+    hdd_mem_free(a, w.used_a);
+    hdd_mem_free(a, w.used_b);
+    hdd_mem_free(a, w.deg_a);
+    hdd_mem_free(a, w.deg_b);
+    hdd_mem_free(a, map);
     if (rc)
         hdd_rd_campbell_free(out);
     else

@@ -218,7 +218,8 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
     for (size_t k = 0; k < c->nspeeds; k++)
         np += c->at[k].nmodes;
     /* x: speed (rpm), y: frequency (Hz) or damping ratio; forward / backward / mixed */
-    double *buf = hdd_malloc((6 * np + 4 * MAX_LINES + 2 * job->ncrit + 8) * sizeof(double));
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
+    double *buf = hdd_mem_malloc(ta, (6 * np + 4 * MAX_LINES + 2 * job->ncrit + 8) * sizeof(double));
     if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     double *xs[3], *ys[3], *zs[3];
     size_t cnt[3] = {0, 0, 0};
@@ -226,9 +227,9 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
         xs[w] = buf + 2 * np * (size_t)w;
         ys[w] = xs[w] + np;
     }
-    double *zb = hdd_malloc((3 * np + 1) * sizeof(double));
+    double *zb = hdd_mem_malloc(ta, (3 * np + 1) * sizeof(double));
     if (!zb) {
-        hdd_free(buf);
+        hdd_mem_free(ta, buf);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     for (int w = 0; w < 3; w++)
@@ -285,8 +286,8 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
             "Damping ratio of the modes (below 0: unstable)", "speed (rpm)", "damping ratio", 0, 0, 900, 600};
         rc = plot_both(job, os, "damping", &sd, s, ns, err);
     }
-    hdd_free(zb);
-    hdd_free(buf);
+    hdd_mem_free(ta, zb);
+    hdd_mem_free(ta, buf);
     if (rc || job->nresp == 0) return rc;
     /* unbalance Bode plot: orbit major semi-axis at the disks' and unbalances' nodes */
     const hdd_rotordyn_model *m = job->model;
@@ -297,7 +298,7 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
             dup |= sel[q] == node;
         if (!dup) sel[nsel++] = node;
     }
-    double *bx = hdd_malloc(job->nresp * (1 + 2 * nsel) * sizeof(double));
+    double *bx = hdd_mem_malloc(ta, job->nresp * (1 + 2 * nsel) * sizeof(double));
     if (!bx) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     char lab[MAX_LINES][32];
     hdd_series bs[MAX_LINES], ps[MAX_LINES];
@@ -321,7 +322,7 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
     hdd_plot_spec sp = {
         "Unbalance response: phase of x against the unbalance", "speed (rpm)", "phase (deg)", 0, 0, 900, 600};
     if (!rc) rc = plot_both(job, os, "unbalance_phase", &sp, ps, nsel, err);
-    hdd_free(bx);
+    hdd_mem_free(ta, bx);
     return rc;
 }
 
@@ -335,7 +336,8 @@ static int write_orbit_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_er
     const hdd_rotordyn_model *m = job->model;
     const hdd_rd_modes *md = &job->camp->at[rd_vtu_speed(job)];
     size_t nn = m->nnodes, nf = 4 * nn, nm = md->nmodes < MAX_LINES ? md->nmodes : MAX_LINES;
-    double *buf = hdd_malloc((nn * (1 + nm) + 2 * MAX_LINES * 73) * sizeof(double));
+    const hdd_allocator *ta = hdd_error_allocator(err);
+    double *buf = hdd_mem_malloc(ta, (nn * (1 + nm) + 2 * MAX_LINES * 73) * sizeof(double));
     if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     hdd_series s[MAX_LINES];
     char lab[MAX_LINES][48];
@@ -396,7 +398,7 @@ static int write_orbit_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_er
         hdd_plot_spec so = {title, "x (m)", "y (m)", 0, 0, 700, 700};
         rc = plot_both(job, os, "unbalance_orbits", &so, s, nsel, err);
     }
-    hdd_free(buf);
+    hdd_mem_free(ta, buf);
     return rc;
 }
 

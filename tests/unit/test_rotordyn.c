@@ -362,12 +362,7 @@ static void test_bearing_table_and_validation(void **state)
     (void)state;
     hdd_rotordyn_model *m = friswell_591(1);
     hdd_rd_bearing *b = &m->bearings[1];
-    hdd_free(b->speeds);
-    for (int j = 0; j < 4; j++) {
-        hdd_free(b->k[j]);
-        hdd_free(b->c[j]);
-    }
-    assert_int_equal(hdd_rotordyn_bearing_alloc(m, 1, 3, NULL), HDD_OK);
+    assert_int_equal(hdd_rotordyn_bearing_alloc(m, 1, 3, NULL), HDD_OK); /* replaces its constant table */
     const double sp[3] = {100, 200, 400};
     for (int p = 0; p < 3; p++) {
         b->speeds[p] = sp[p];

@@ -116,7 +116,7 @@ static void test_tracking_through_crossing(void **state)
             k++;
         assert_true(cr[i].omega >= w[k] && cr[i].omega <= w[k + 1]);
     }
-    hdd_free(cr);
+    hdd_mem_free(hdd_error_allocator(NULL), cr); /* made with the context NULL: the default */
     double on;
     size_t ob;
     assert_int_equal(hdd_rotordyn_onset(c, 1e-9, &on, &ob), 0); /* undamped, no cross-coupling */
@@ -224,7 +224,7 @@ static void test_unbalance(void **state)
         }
     }
     assert_true(fabs(wbest - wc) < 1.5 * (w[1] - w[0]) + 0.01 * wc);
-    hdd_free(cr);
+    hdd_mem_free(hdd_error_allocator(NULL), cr); /* made with the context NULL: the default */
     hdd_rd_campbell_free(c);
     hdd_rotordyn_plan_free(p);
     hdd_rotordyn_model_free(m);
