@@ -14,6 +14,11 @@
  * allocator (unless the host set functions of its own there), so that memory never comes
  * from the context's allocator.
  *
+ * Threads: sparse solves may run in several threads at once, but their ARPACK iterations take
+ * turns under one process-wide lock (ARPACK keeps the state of a run in static variables; two
+ * runs at once corrupt memory), while their factorisations run concurrently. A host program
+ * must not call ARPACK itself while a sparse solve of this library runs.
+ *
  * Beside them, the eigenvalues of a small real general matrix (hdd_eig_values, LAPACK dgeev):
  * the one wrapper the regime, Floquet and plant analyses share. */
 #ifndef HDDYN_EIG_H

@@ -14,6 +14,8 @@
  * (docs/api.md, "Process-wide state"). */
 #include "hddyn/eig.h"
 
+#include "eig/eig_internal.h"
+
 #include <arpack/arpack.h>
 #include <cholmod.h>
 #include <math.h>
@@ -21,6 +23,17 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* The process's one ARPACK run at a time (eig_internal.h). */
+static pthread_mutex_t arpack_mutex = PTHREAD_MUTEX_INITIALIZER;
+void hdd_arpack_lock(void)
+{
+    pthread_mutex_lock(&arpack_mutex);
+}
+void hdd_arpack_unlock(void)
+{
+    pthread_mutex_unlock(&arpack_mutex);
+}
 
 void hdd_eig_sparse_opts_default(hdd_eig_sparse_opts *o)
 {
@@ -513,9 +526,18 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
         goto done;
     }
     const cholmod_sparse Mfull = csc_view(n, colptr, rowind, Mval), Mnz = csc_view(n, mcp, mri, mvz);
-    a_int iparam[11] = {0}, ipntr[14] = {0}, ainfo = 1;
+    a_int iparam[11] = {0}, ipntr[14] = {0}, ainfo = 1, einfo = 0;
     int nop = 0;
-    if ((rc = lanczos_iterate(&w, &f, &Mfull, &Mnz, opt, iparam, ipntr, &nop, &ainfo, &c, err))) goto done;
+    /* ARPACK keeps its iteration state in Fortran SAVE variables (dsaupd and the routines under
+     * it, dgetv0 shared with the nonsymmetric driver): one reverse-communication run at a time
+     * in the process (the factorisation above runs concurrently) */
+    hdd_arpack_lock();
+    rc = lanczos_iterate(&w, &f, &Mfull, &Mnz, opt, iparam, ipntr, &nop, &ainfo, &c, err);
+    if (!rc && ainfo == 0 && iparam[4] >= (a_int)nev)
+        dseupd_c(1, "A", w.select, w.d, w.Z, (a_int)n, sigma, "G", (a_int)n, "LM", (a_int)nev, opt->tol, w.resid,
+                 (a_int)ncv, w.V, (a_int)n, iparam, ipntr, w.workd, w.workl, w.lworkl, &einfo);
+    hdd_arpack_unlock();
+    if (rc) goto done;
     if (info) {
         info->iterations = (int)iparam[2];
         info->nop = nop;
@@ -530,9 +552,6 @@ int hdd_eig_sparse(size_t n, const size_t *colptr, const size_t *rowind, const d
         rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "sparse eigensolver: ARPACK dsaupd info %d", (int)ainfo);
         goto done;
     }
-    a_int einfo = 0;
-    dseupd_c(1, "A", w.select, w.d, w.Z, (a_int)n, sigma, "G", (a_int)n, "LM", (a_int)nev, opt->tol, w.resid,
-             (a_int)ncv, w.V, (a_int)n, iparam, ipntr, w.workd, w.workl, w.lworkl, &einfo);
     if (einfo != 0) {
         rc = hdd_error_set(err, HDD_ESOLVER, NULL, 0, "sparse eigensolver: ARPACK dseupd info %d", (int)einfo);
         goto done;

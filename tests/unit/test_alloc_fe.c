@@ -13,7 +13,7 @@
  * - the modal job: created under A, run under B, written under C, run again under C, freed:
  *   the results are A's (the job's), B and C hold nothing after their calls, A nothing after
  *   the free; failing requests of create (A) and of a run's temporaries (B) and results (A);
- *   two threads running jobs at once with their own allocators;
+ *   two threads running jobs at once (dense and sparse in turn) with their own allocators;
  * - FRF synthesis (the set equal to the modal sum computed here) and the DOF list parser;
  * - UFF 58: a record made under A, written under B, read back under C (to the 13 digits of
  *   E20.12 in ASCII, bit-identical in 58b),
@@ -426,10 +426,11 @@ static void test_job(void **state)
     remove_dir();
 }
 
-/* Two threads run a job each at once, each with its own allocator. */
+/* Two threads run jobs at once, each with its own allocator: dense and sparse in turn (the
+ * sparse solves' ARPACK runs take turns under the library's lock, their factorisations not). */
 typedef struct job_thread {
     tag_alloc t;
-    double f[4];
+    double f[2][4];
     long nalloc;
     int rc;
 } job_thread;
@@ -439,15 +440,17 @@ static void *run_job_thread(void *p)
     job_thread *jt = p;
     hdd_error e;
     tag_alloc_context(&jt->t, &e);
-    hdd_modal_job_opts o;
-    hdd_modal_job_opts_default(&o);
-    o.modes = "4";
-    o.solver = "dense"; /* ARPACK keeps its state in static variables: one sparse solve at a time */
     hdd_modal_job *job = NULL;
-    for (int rep = 0; rep < 3; rep++) {
+    for (int rep = 0; rep < 8; rep++) {
+        hdd_modal_job_opts o;
+        hdd_modal_job_opts_default(&o);
+        o.modes = "4";
+        o.solver = rep % 2 ? "sparse" : "dense";
         jt->rc = hdd_modal_job_create(g_deck, &o, &job, &e);
         if (!jt->rc) jt->rc = hdd_modal_job_run(job, NULL, &e);
-        if (!jt->rc) memcpy(jt->f, hdd_modal_job_modes(job)->freq_hz, sizeof jt->f);
+        if (!jt->rc && rep < 2) memcpy(jt->f[rep], hdd_modal_job_modes(job)->freq_hz, sizeof jt->f[rep]);
+        if (!jt->rc && rep >= 2 && memcmp(jt->f[rep % 2], hdd_modal_job_modes(job)->freq_hz, sizeof jt->f[0]))
+            jt->rc = -100; /* the same job gave other numbers */
         hdd_modal_job_free(job);
         job = NULL;
         if (jt->rc) break;
@@ -479,7 +482,9 @@ static void test_job_threads(void **state)
         assert_int_equal(LIVE(jt[i].t), 0);
     }
     assert_memory_equal(jt[0].f, jt[1].f, sizeof jt[0].f);
-    assert_true(fabs(jt[0].f[0] / beam_f1() - 1) < 5e-3);
+    for (int k = 0; k < 4; k++) /* dense and sparse agree */
+        assert_true(fabs(jt[0].f[1][k] - jt[0].f[0][k]) <= 1e-8 * jt[0].f[0][k]);
+    assert_true(fabs(jt[0].f[0][0] / beam_f1() - 1) < 5e-3);
     remove_dir();
 }
 

@@ -7,13 +7,16 @@
  * - the Lanczos iteration allocates nothing: the allocation counts of the context's allocator
  *   (a tag allocator given through the hdd_error) and of CHOLMOD's table do not depend on the
  *   number of iterations; the dense solver's workspace comes from the context's allocator, and
- *   a failure of any of its requests is HDD_ENOMEM with nothing kept. */
+ *   a failure of any of its requests is HDD_ENOMEM with nothing kept;
+ * - sparse solves in two threads at once give the closed-form eigenvalues every time (the
+ *   library serialises ARPACK, which keeps static state). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -337,6 +340,54 @@ static void test_dense_context_allocator(void **state)
     free_chain(&c);
 }
 
+/* Sparse solves in two threads at once: ARPACK keeps its iteration state in static (SAVE)
+ * variables, so the library runs one ARPACK iteration at a time (eig_internal.h); without that
+ * lock this test corrupts the heap or the eigenvalues within a few dozen solves. */
+typedef struct solve_thread {
+    const chain *c;
+    const double *ref;
+    int bad;
+} solve_thread;
+
+static void *solve_many(void *p)
+{
+    solve_thread *st = p;
+    const chain *c = st->c;
+    double lam[8], *X = malloc(c->n * 8 * sizeof *X);
+    for (int r = 0; r < 100 && X; r++) {
+        hdd_eig_sparse_opts o;
+        hdd_eig_sparse_opts_default(&o);
+        o.ncv = 17;
+        if (hdd_eig_sparse(c->n, c->cp, c->ri, c->kv, c->mv, 0, 8, &o, lam, X, c->n, NULL, NULL) != HDD_OK) {
+            st->bad++;
+            continue;
+        }
+        for (int k = 0; k < 8; k++)
+            if (fabs(lam[k] - st->ref[k]) > 1e-8 * st->ref[k]) {
+                st->bad++;
+                break;
+            }
+    }
+    if (!X) st->bad = -1;
+    free(X);
+    return NULL;
+}
+
+static void test_sparse_threads(void **state)
+{
+    (void)state;
+    chain c = make_chain(300);
+    double ref[8];
+    for (int k = 0; k < 8; k++) ref[k] = chain_lambda(&c, k + 1);
+    solve_thread st[2] = {{&c, ref, 0}, {&c, ref, 0}};
+    pthread_t th[2];
+    for (int i = 0; i < 2; i++) assert_int_equal(pthread_create(&th[i], NULL, solve_many, &st[i]), 0);
+    for (int i = 0; i < 2; i++) assert_int_equal(pthread_join(th[i], NULL), 0);
+    assert_int_equal(st[0].bad, 0);
+    assert_int_equal(st[1].bad, 0);
+    free_chain(&c);
+}
+
 /* hdd_eig_symv (CHOLMOD's sdmult on the upper triangle) against the full symmetric product
  * written out, on a 5x5 matrix with an empty column and off-diagonal entries in both halves. */
 static void test_symv(void **state)
@@ -374,6 +425,7 @@ int main(void)
         cmocka_unit_test(test_sparse_chain),
         cmocka_unit_test(test_no_allocation_in_iteration),
         cmocka_unit_test(test_dense_context_allocator),
+        cmocka_unit_test(test_sparse_threads),
         cmocka_unit_test(test_symv),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
