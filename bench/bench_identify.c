@@ -56,12 +56,12 @@ static hdd_frf_set *make(size_t nresp, size_t nf, double df)
     for (size_t o = 0; o < nresp; o++) {
         char b[32];
         snprintf(b, sizeof b, "%zuz", o + 1);
-        f->resp_name[o] = hdd_strdup(b);
+        f->resp_name[o] = hdd_mem_strdup(&f->alloc, b);
         f->resp_has_dof[o] = 1;
         f->resp_dof[o].node = (long)o + 1;
         f->resp_dof[o].dir = 3;
     }
-    f->ref_name[0] = hdd_strdup("7z");
+    f->ref_name[0] = hdd_mem_strdup(&f->alloc, "7z");
     f->ref_has_dof[0] = 1;
     f->ref_dof[0].node = (long)ref + 1;
     f->ref_dof[0].dir = 3;
@@ -78,7 +78,7 @@ static hdd_frf_set *make(size_t nresp, size_t nf, double df)
             h[k] = s * (1 + 0.01 * (gauss(&st) + I * gauss(&st)) / sqrt(2.0));
         }
     }
-    hdd_free(f->coh);
+    hdd_mem_free(&f->alloc, f->coh);
     f->coh = NULL;
     return f;
 }

@@ -100,13 +100,14 @@ typedef struct hdd_ema_result {
     double *rel_error;                  /* per FRF: |H_s - H_m| / |H_m| (2-norms over the band) */
     size_t line0;                       /* index of the first fitted line in the FRF set */
     double seconds_poles, seconds_lsfd; /* CPU time (for the benchmark) */
+    hdd_allocator alloc;                /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_ema_result;
 
-/* Identifies the modes of frf. Errors: HDD_EINVAL (options: orders, tolerances, bands),
- * HDD_EPARSE-class HDD_ELIMIT when the highest order exceeds the data (more coefficients than
- * spectral lines: the message says how many lines the band holds), HDD_ESINGULAR (normal
- * equations or LSFD singular), HDD_ENOCONV (no physical pole found, or a manual band without
- * one: the message names it), HDD_ELAPACK. */
+/* Identifies the modes of frf (the result and the temporaries from err's allocator). Errors:
+ * HDD_EINVAL (options: orders, tolerances, bands), HDD_EPARSE-class HDD_ELIMIT when the highest
+ * order exceeds the data (more coefficients than spectral lines: the message says how many lines
+ * the band holds), HDD_ESINGULAR (normal equations or LSFD singular), HDD_ENOCONV (no physical
+ * pole found, or a manual band without one: the message names it), HDD_ELAPACK. */
 int hdd_ema_identify(const hdd_frf_set *frf, const hdd_ema_options *o, hdd_ema_result **out, hdd_error *err);
 void hdd_ema_result_free(hdd_ema_result *r);
 
@@ -150,11 +151,13 @@ typedef struct hdd_mode_set {
     double *freq_hz;
     hdd_dof *dof;          /* ndof */
     double _Complex *shape; /* shape[d + ndof * k] */
+    hdd_allocator alloc;    /* the allocator its arrays came from (set by the library; read-only; all zero, the
+                               default, in a set a program fills in itself with hdd_mem_*(NULL, ...)) */
 } hdd_mode_set;
 
 /* Reads modes.csv (mode,freq_hz[,damping_ratio], then <dof>_re,<dof>_im or <dof> columns) or, when
  * path is a directory, the mode_shapes.csv of `hddyn modal` (node translations and rotations as
- * DOFs node+ux..rz). Errors name the file and line: HDD_EPARSE. */
+ * DOFs node+ux..rz); the set from err's allocator. Errors name the file and line: HDD_EPARSE. */
 int hdd_mode_set_read(const char *path, hdd_mode_set **out, hdd_error *err);
 void hdd_mode_set_free(hdd_mode_set *s);
 
@@ -166,12 +169,13 @@ typedef struct hdd_correlation {
     size_t *pa, *pb;                  /* pairs (0-based), each A and B mode at most once, in A's order */
     double *pair_mac, *freq_diff_pct; /* 100 (f_b - f_a) / f_a */
     double *comac;                    /* per common DOF, over the pairs */
+    hdd_allocator alloc;              /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_correlation;
 
 /* MAC matrix on the DOFs of A that B also has (same node and axis; an opposite sense flips B's
  * component), pairs chosen greedily by decreasing MAC down to min_mac, COMAC over the pairs.
- * b == NULL gives A's auto-MAC. Errors: HDD_EINVAL (fewer than 2 common DOFs: the message says
- * how many), HDD_ENOMEM. */
+ * b == NULL gives A's auto-MAC. The correlation comes from err's allocator. Errors: HDD_EINVAL
+ * (fewer than 2 common DOFs: the message says how many), HDD_ENOMEM. */
 int hdd_correlate(const hdd_mode_set *a, const hdd_mode_set *b, double min_mac, hdd_correlation **out, hdd_error *err);
 /* The same with A's DOFs taken at other nodes of B: a_node[i] (A's ndof values) is the B node that
  * A's DOF i is compared with (hdd_correlate_nearest); NULL: A's own nodes. The labels of c->dof
@@ -186,8 +190,10 @@ typedef struct hdd_node_table {
     size_t n;
     long *id;
     double *x; /* x[3 q + k] */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_node_table;
-/* Errors with file and line: HDD_EPARSE (header, fields, numbers, a node twice, no nodes), HDD_EIO. */
+/* The table from err's allocator. Errors with file and line: HDD_EPARSE (header, fields, numbers, a node twice,
+ * no nodes), HDD_EIO. */
 int hdd_node_table_read(const char *path, hdd_node_table **out, hdd_error *err);
 void hdd_node_table_free(hdd_node_table *t);
 /* DOF matching by nearest coordinates: for each of A's DOFs, b_node[i] is the node of B's DOFs

@@ -7,7 +7,9 @@
  * Data; Ewins, Modal Testing); user documentation in docs/ema.md.
  *
  * FFTs are FFTW3 real-to-complex transforms: one plan per estimate, made with
- * fftw_plan_dft_r2c_1d(FFTW_ESTIMATE) on arrays owned by the estimate and destroyed with it.
+ * fftw_plan_dft_r2c_1d(FFTW_ESTIMATE) on arrays owned by the estimate and destroyed with it
+ * (those two arrays come from fftw_alloc_real/_complex, for FFTW's SIMD alignment, and FFTW's
+ * planner allocates its own memory: neither goes through the context's allocator).
  * No wisdom is imported or exported and nothing global of FFTW is changed, so a host
  * program's own FFTW use is not disturbed. FFTW's rule applies: its planner (plan creation
  * and destruction) is not thread-safe, executing a plan is; a host that plans FFTW
@@ -65,14 +67,15 @@ typedef struct hdd_frf_signals {
     int *has_dof;   /* 1 when name is a DOF label (then dof[c] holds it) */
     hdd_dof *dof;
     double *x; /* x[i + ns * c]: sample i of channel c */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_frf_signals;
 
-/* Reads time histories: a CSV file whose first column is time_s (uniform: every interval
- * within 1e-6 of the mean interval, relative) and whose other columns are channels, or a
- * Universal File Format file of dataset 58 time records (function type 1, every record the
- * same length and sampling). The format is recognised from the content. Errors name the
- * file and the line (CSV) or the record and line (UFF): HDD_EPARSE; HDD_ELIMIT for sizes over
- * the limits above; HDD_EIO when the file cannot be read. */
+/* Reads time histories (the set and its arrays from err's allocator): a CSV file whose first
+ * column is time_s (uniform: every interval within 1e-6 of the mean interval, relative) and whose
+ * other columns are channels, or a Universal File Format file of dataset 58 time records (function
+ * type 1, every record the same length and sampling). The format is recognised from the content.
+ * Errors name the file and the line (CSV) or the record and line (UFF): HDD_EPARSE; HDD_ELIMIT for
+ * sizes over the limits above; HDD_EIO when the file cannot be read. */
 int hdd_frf_signals_read(const char *path, hdd_frf_signals **out, hdd_error *err);
 void hdd_frf_signals_free(hdd_frf_signals *s);
 /* Index of the channel called name, or -1. */
@@ -122,6 +125,7 @@ typedef struct hdd_frf_set {
     double exp_tau_s;     /* exponential window time constant used (0: none) */
     size_t rejected_hits; /* impact: double hits left out */
     size_t skipped_hits;  /* impact: hits without a complete record */
+    hdd_allocator alloc;  /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_frf_set;
 
 /* Estimates the FRFs of the responses resp[0..nresp-1] on the references ref[0..nref-1]
@@ -130,14 +134,17 @@ typedef struct hdd_frf_set {
  * or a record longer than the data, H2 with several references (use H1 or Hv), no hit found
  * in impact mode (HDD_EPARSE, naming the channel); HDD_ESINGULAR when the references'
  * cross-spectral matrix is singular at a line (references not independent: the message names
- * the frequency); HDD_ENUMERIC for data that are not finite. */
+ * the frequency); HDD_ENUMERIC for data that are not finite. The set and the temporaries come
+ * from err's allocator, except the FFT's two arrays (top of this header). */
 int hdd_frf_estimate(const hdd_frf_signals *s, const size_t *ref, const hdd_dof *ref_dof, const int *ref_has_dof,
                      size_t nref, const size_t *resp, size_t nresp, const hdd_frf_options *o, hdd_frf_set **out,
                      hdd_error *err);
 void hdd_frf_set_free(hdd_frf_set *f);
 /* Creates a zeroed set of nf lines, nresp x nref (names NULL, has_dof 0, coh allocated), with the
- * spectra arrays when with_spectra: for FRFs made by a program (synthesis, tests). Names are
- * hdd_malloc'ed strings owned by the set. Returns 0 or HDD_ENOMEM. */
+ * spectra arrays when with_spectra, from err's allocator: for FRFs made by a program (synthesis,
+ * tests). Names are strings owned by the set, from its allocator: set them with
+ * hdd_mem_strdup(&set->alloc, ...); an array replaced or dropped (coh = NULL) is freed with
+ * hdd_mem_free(&set->alloc, ...). Returns 0 or HDD_ENOMEM. */
 int hdd_frf_set_create(size_t nf, size_t nresp, size_t nref, int with_spectra, hdd_frf_set **out, hdd_error *err);
 
 /* Window value of w for sample i of n (periodic Hann: 0.5 - 0.5 cos(2 pi i / n)). */
@@ -156,10 +163,10 @@ int hdd_frf_write_spectra_csv(FILE *f, const hdd_frf_set *set);
  * `single`), ASCII or binary 58b in the chosen byte order. An exponential window's time
  * constant is kept in ID line 4 as "exp_window_tau_s=<value>". */
 int hdd_frf_write_uff(FILE *f, const hdd_frf_set *set, int binary, int single, int big_endian, hdd_error *err);
-/* Reads FRFs from frf.csv (the layout above; coherence columns optional) or a UFF file of
- * dataset 58 records of function type 4 (FRF). Errors with file and line or record:
- * HDD_EPARSE; HDD_EIO. Lines must be uniform or not, as given; the frequency column must
- * increase. */
+/* Reads FRFs (the set from err's allocator) from frf.csv (the layout above; coherence columns
+ * optional) or a UFF file of dataset 58 records of function type 4 (FRF). Errors with file and
+ * line or record: HDD_EPARSE; HDD_EIO. Lines must be uniform or not, as given; the frequency
+ * column must increase. */
 int hdd_frf_set_read(const char *path, hdd_frf_set **out, hdd_error *err);
 
 /* ---- The `hddyn frf` job: scenario keys -> read -> estimate -> write. ---- */

@@ -109,9 +109,11 @@ typedef struct hdd_update_result {
     int at_bound;                   /* number of parameters on a bound at the end */
     char stop[160];                 /* why the iteration stopped */
     char method[64];
+    hdd_allocator alloc; /* the allocator its arrays (the states' too) came from (set by the library; read-only) */
 } hdd_update_result;
 
-/* Updates m (its parameters are left at the final values) against the target modes. Pairs at the
+/* Updates m (its parameters are left at the final values) against the target modes (the result and
+ * the temporaries from err's allocator). Pairs at the
  * start: by MAC (hdd_correlate, down to min_mac) when the target has shapes at two or more DOFs
  * of the model's nodes, else target mode k with the k-th elastic FE mode; during the iteration
  * each pair follows its FE mode by MAC to the previous iterate. Codes: HDD_EINVAL (options, no

@@ -11,19 +11,20 @@
 
 #include "core/swap.h"
 #include "frf/frf_internal.h"
-#include "hddyn/ema.h"
+#include "ema_internal.h"
 
 void hdd_correlation_free(hdd_correlation *c)
 {
     if (!c) return;
-    hdd_free(c->dof);
-    hdd_free(c->mac);
-    hdd_free(c->pa);
-    hdd_free(c->pb);
-    hdd_free(c->pair_mac);
-    hdd_free(c->freq_diff_pct);
-    hdd_free(c->comac);
-    hdd_free(c);
+    const hdd_allocator a = c->alloc;
+    hdd_mem_free(&a, c->dof);
+    hdd_mem_free(&a, c->mac);
+    hdd_mem_free(&a, c->pa);
+    hdd_mem_free(&a, c->pb);
+    hdd_mem_free(&a, c->pair_mac);
+    hdd_mem_free(&a, c->freq_diff_pct);
+    hdd_mem_free(&a, c->comac);
+    hdd_mem_free(&a, c);
 }
 
 int hdd_correlate(const hdd_mode_set *a, const hdd_mode_set *b, double min_mac, hdd_correlation **out, hdd_error *err)
@@ -34,11 +35,21 @@ int hdd_correlate(const hdd_mode_set *a, const hdd_mode_set *b, double min_mac, 
 int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_set *b, double min_mac,
                       const volatile hdd_cancel_flag *cancel, hdd_correlation **out, hdd_error *err)
 {
+    return ema_correlate_map(a, a_node, b, min_mac, cancel, hdd_error_allocator(err), out, err);
+}
+
+int ema_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_set *b, double min_mac,
+                      const volatile hdd_cancel_flag *cancel, const hdd_allocator *ra, hdd_correlation **out,
+                      hdd_error *err)
+{
     *out = NULL;
     const hdd_mode_set *B = b ? b : a;
-    hdd_correlation *c = hdd_calloc(1, sizeof *c);
-    size_t *ia = hdd_malloc((a->ndof + 1) * sizeof(size_t)), *ib = hdd_malloc((a->ndof + 1) * sizeof(size_t));
-    int *sg = hdd_malloc((a->ndof + 1) * sizeof(int));
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the temporaries; the correlation is ra's */
+    hdd_correlation *c = hdd_mem_calloc(ra, 1, sizeof *c);
+    if (c) c->alloc = *ra;
+    size_t *ia = hdd_mem_malloc(ta, (a->ndof + 1) * sizeof(size_t)),
+           *ib = hdd_mem_malloc(ta, (a->ndof + 1) * sizeof(size_t));
+    int *sg = hdd_mem_malloc(ta, (a->ndof + 1) * sizeof(int));
     int rc = 0;
     if (!c || !ia || !ib || !sg) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -66,19 +77,19 @@ int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
     c->na = a->nmodes;
     c->nb = B->nmodes;
     c->ndof = nd;
-    c->dof = hdd_malloc(nd * sizeof(hdd_dof));
-    c->mac = hdd_malloc(c->na * c->nb * sizeof(double));
+    c->dof = hdd_mem_malloc(&c->alloc, nd * sizeof(hdd_dof));
+    c->mac = hdd_mem_malloc(&c->alloc, c->na * c->nb * sizeof(double));
     size_t np = c->na < c->nb ? c->na : c->nb;
-    c->pa = hdd_malloc((np + 1) * sizeof(size_t));
-    c->pb = hdd_malloc((np + 1) * sizeof(size_t));
-    c->pair_mac = hdd_malloc((np + 1) * sizeof(double));
-    c->freq_diff_pct = hdd_malloc((np + 1) * sizeof(double));
-    c->comac = hdd_calloc(nd, sizeof(double));
-    unsigned char *used_a = hdd_calloc(c->na + 1, 1), *used_b = hdd_calloc(c->nb + 1, 1);
+    c->pa = hdd_mem_malloc(&c->alloc, (np + 1) * sizeof(size_t));
+    c->pb = hdd_mem_malloc(&c->alloc, (np + 1) * sizeof(size_t));
+    c->pair_mac = hdd_mem_malloc(&c->alloc, (np + 1) * sizeof(double));
+    c->freq_diff_pct = hdd_mem_malloc(&c->alloc, (np + 1) * sizeof(double));
+    c->comac = hdd_mem_calloc(&c->alloc, nd, sizeof(double));
+    unsigned char *used_a = hdd_mem_calloc(ta, c->na + 1, 1), *used_b = hdd_mem_calloc(ta, c->nb + 1, 1);
     if (!c->dof || !c->mac || !c->pa || !c->pb || !c->pair_mac || !c->freq_diff_pct || !c->comac || !used_a ||
         !used_b) {
-        hdd_free(used_a);
-        hdd_free(used_b);
+        hdd_mem_free(ta, used_a);
+        hdd_mem_free(ta, used_b);
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
     }
@@ -105,8 +116,8 @@ int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
     /* pairs: largest remaining MAC first */
     for (;;) {
         if (stop || (cancel && *cancel)) { /* per pair */
-            hdd_free(used_a);
-            hdd_free(used_b);
+            hdd_mem_free(ta, used_a);
+            hdd_mem_free(ta, used_b);
             rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
             goto done;
         }
@@ -127,8 +138,8 @@ int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
         c->freq_diff_pct[c->npairs] = 100 * (B->freq_hz[bj] - a->freq_hz[bi]) / a->freq_hz[bi];
         c->npairs++;
     }
-    hdd_free(used_a);
-    hdd_free(used_b);
+    hdd_mem_free(ta, used_a);
+    hdd_mem_free(ta, used_b);
     /* pairs in A's order */
     for (size_t p = 1; p < c->npairs; p++)
         for (size_t q = p; q > 0 && c->pa[q - 1] > c->pa[q]; q--) {
@@ -156,9 +167,9 @@ int hdd_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
         c->comac[d] = sa > 0 && sb > 0 ? s * s / (sa * sb) : 0;
     }
 done:
-    hdd_free(ia);
-    hdd_free(ib);
-    hdd_free(sg);
+    hdd_mem_free(ta, ia);
+    hdd_mem_free(ta, ib);
+    hdd_mem_free(ta, sg);
     if (rc) {
         hdd_correlation_free(c);
         return rc;
@@ -186,6 +197,7 @@ const hdd_key_spec hdd_correlate_keys[] = {
 const size_t hdd_correlate_nkeys = sizeof hdd_correlate_keys / sizeof hdd_correlate_keys[0];
 
 struct hdd_correlate_job {
+    hdd_allocator alloc; /* the creating context's: the job, its members and its result */
     char *pa, *pb;
     double min_mac;
     int plot_png, plot_svg;
@@ -203,32 +215,35 @@ struct hdd_correlate_job {
 void hdd_correlate_job_free(hdd_correlate_job *job)
 {
     if (!job) return;
-    hdd_free(job->pa);
-    hdd_free(job->pb);
+    const hdd_allocator a = job->alloc;
+    hdd_mem_free(&a, job->pa);
+    hdd_mem_free(&a, job->pb);
     hdd_mode_set_free(job->a);
     hdd_mode_set_free(job->b);
     hdd_correlation_free(job->c);
-    hdd_free(job->na);
-    hdd_free(job->nb);
+    hdd_mem_free(&a, job->na);
+    hdd_mem_free(&a, job->nb);
     hdd_node_table_free(job->ta);
     hdd_node_table_free(job->tb);
-    hdd_free(job->a_node);
-    hdd_free(job->dist);
-    hdd_free(job);
+    hdd_mem_free(&a, job->a_node);
+    hdd_mem_free(&a, job->dist);
+    hdd_mem_free(&a, job);
 }
 
 int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const char *path_b, hdd_correlate_job **out,
                              hdd_error *err)
 {
     *out = NULL;
-    hdd_correlate_job *job = hdd_calloc(1, sizeof *job);
+    hdd_correlate_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *hdd_error_allocator(err);
+    const hdd_allocator *al = &job->alloc;
     job->min_mac = hdd_scenario_real(sc, "correlate", "min_mac");
     const char *pl = hdd_scenario_text(sc, "output", "plots");
     job->plot_png = strcmp(pl, "png") == 0 || strcmp(pl, "both") == 0;
     job->plot_svg = strcmp(pl, "svg") == 0 || strcmp(pl, "both") == 0;
     int rc = 0;
-    if (!(job->pa = hdd_strdup(path_a)) || (path_b && !(job->pb = hdd_strdup(path_b))))
+    if (!(job->pa = hdd_mem_strdup(al, path_a)) || (path_b && !(job->pb = hdd_mem_strdup(al, path_b))))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc) rc = hdd_mode_set_read(path_a, &job->a, err);
     if (!rc && path_b) rc = hdd_mode_set_read(path_b, &job->b, err);
@@ -253,12 +268,13 @@ int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const c
                                        "match = coordinates: give the coordinates of %s's nodes (node,x_m,y_m,z_m)",
                                        k ? "B" : "A");
             if (rc == HDD_ELIMIT) rc = hdd_scenario_fail(sc, "correlate", key[k], err, "path too long");
-            if (!rc && !(*name[k] = hdd_strdup(buf))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            if (!rc && !(*name[k] = hdd_mem_strdup(al, buf)))
+                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
             if (!rc) rc = hdd_node_table_read(buf, tab[k], err);
         }
         if (!rc) {
-            job->a_node = hdd_malloc((job->a->ndof + 1) * sizeof(long));
-            job->dist = hdd_malloc((job->a->ndof + 1) * sizeof(double));
+            job->a_node = hdd_mem_malloc(al, (job->a->ndof + 1) * sizeof(long));
+            job->dist = hdd_mem_malloc(al, (job->a->ndof + 1) * sizeof(double));
             if (!job->a_node || !job->dist) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         }
         if (!rc)
@@ -276,7 +292,8 @@ int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const c
 int hdd_correlate_job_run(hdd_correlate_job *job, const volatile hdd_cancel_flag *cancel, hdd_error *err)
 {
     hdd_correlation *c = NULL;
-    int rc = hdd_correlate_map(job->a, job->a_node, job->b, job->min_mac, cancel, &c, err);
+    /* the correlation is the job's (its allocator), the run's temporaries err's */
+    int rc = ema_correlate_map(job->a, job->a_node, job->b, job->min_mac, cancel, &job->alloc, &c, err);
     hdd_correlation_free(job->c);
     job->c = c; /* NULL after a failed or cancelled run: nothing to write */
     if (rc == HDD_EINVAL) err->code = HDD_EPARSE; /* the inputs do not fit together: bad input */
@@ -385,7 +402,7 @@ int hdd_correlate_job_write(const hdd_correlate_job *job, hdd_outset *os, hdd_er
     rc = hdd_outset_write_json(os, "summary.json", root, err);
     json_decref(root);
     if (rc || (!job->plot_png && !job->plot_svg)) return rc;
-    double *xa = hdd_malloc((c->na + c->nb) * sizeof(double));
+    double *xa = hdd_mem_malloc(hdd_error_allocator(err), (c->na + c->nb) * sizeof(double));
     if (!xa) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; i < c->na; i++)
         xa[i] = (double)(i + 1);
@@ -403,6 +420,6 @@ int hdd_correlate_job_write(const hdd_correlate_job *job, hdd_outset *os, hdd_er
             job->b ? "MAC matrix" : "auto-MAC matrix", "mode of A", job->b ? "mode of B" : "mode of A", 0, 0, 700, 600};
         if (!rc) rc = hdd_plot_map(tmp, &spec, xa, c->na, xa + c->na, c->nb, c->mac, "MAC", 0, 0, err);
     }
-    hdd_free(xa);
+    hdd_mem_free(hdd_error_allocator(err), xa);
     return rc;
 }

@@ -8,6 +8,15 @@
  * equations (orders above what noise-free data hold). */
 #define HDD_EMA_RCOND 1e-13
 
+/* hdd_ema_identify with the result (and every array it owns) from ra, the temporaries from
+ * err's allocator: for the job, whose result belongs to the job's allocator (identify.c). In the
+ * steps below, the result's arrays come from r->alloc and the temporaries from err's. */
+int ema_identify(const hdd_frf_set *f, const hdd_ema_options *o, const hdd_allocator *ra, hdd_ema_result **out,
+                 hdd_error *err);
+/* hdd_correlate_map with the correlation from ra (correlate.c). */
+int ema_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_set *b, double min_mac,
+                      const volatile hdd_cancel_flag *cancel, const hdd_allocator *ra, hdd_correlation **out,
+                      hdd_error *err);
 /* pLSCF poles of every order on the lines k0..k0+nf-1 (plscf.c): appends to r->poles and
  * r->participation, labels each order against the previous one. */
 int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_options *o, hdd_ema_result *r,
@@ -18,7 +27,8 @@ void hdd_ema_pole_finish(hdd_ema_pole *p, const hdd_ema_options *o);
 void hdd_ema_label(hdd_ema_result *r, size_t first, size_t end, size_t pfirst, size_t pend, size_t m,
                    const hdd_ema_options *o);
 /* Chooses the modes (automatic clustering or the manual bands/frequencies): sets r->nmodes,
- * the fitted lambda of each (*lam_fit, nmodes, allocated), participation (*part, m x nmodes),
+ * the fitted lambda of each (*lam_fit, nmodes) and participation (*part, m x nmodes), both from
+ * err's allocator,
  * r->cluster_size and the poles' cluster index (stabilise.c). */
 int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex **lam_fit, double complex **part,
                    hdd_error *err);

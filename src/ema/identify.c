@@ -27,24 +27,31 @@ void hdd_ema_options_default(hdd_ema_options *o)
 void hdd_ema_result_free(hdd_ema_result *r)
 {
     if (!r) return;
-    hdd_free(r->poles);
-    hdd_free(r->participation);
-    hdd_free(r->freq_hz);
-    hdd_free(r->damping);
-    hdd_free(r->lambda);
-    hdd_free(r->shape);
-    hdd_free(r->cluster_size);
-    hdd_free(r->residue);
-    hdd_free(r->lower);
-    hdd_free(r->upper);
-    hdd_free(r->freq_fit_hz);
-    hdd_free(r->H_synth);
-    hdd_free(r->frac);
-    hdd_free(r->rel_error);
-    hdd_free(r);
+    const hdd_allocator a = r->alloc;
+    hdd_mem_free(&a, r->poles);
+    hdd_mem_free(&a, r->participation);
+    hdd_mem_free(&a, r->freq_hz);
+    hdd_mem_free(&a, r->damping);
+    hdd_mem_free(&a, r->lambda);
+    hdd_mem_free(&a, r->shape);
+    hdd_mem_free(&a, r->cluster_size);
+    hdd_mem_free(&a, r->residue);
+    hdd_mem_free(&a, r->lower);
+    hdd_mem_free(&a, r->upper);
+    hdd_mem_free(&a, r->freq_fit_hz);
+    hdd_mem_free(&a, r->H_synth);
+    hdd_mem_free(&a, r->frac);
+    hdd_mem_free(&a, r->rel_error);
+    hdd_mem_free(&a, r);
 }
 
 int hdd_ema_identify(const hdd_frf_set *f, const hdd_ema_options *o, hdd_ema_result **out, hdd_error *err)
+{
+    return ema_identify(f, o, hdd_error_allocator(err), out, err);
+}
+
+int ema_identify(const hdd_frf_set *f, const hdd_ema_options *o, const hdd_allocator *ra, hdd_ema_result **out,
+                 hdd_error *err)
 {
     *out = NULL;
     if (o->order_min < 1 || o->order_step < 1 || o->order_max < o->order_min || o->order_max > HDD_EMA_MAX_ORDER)
@@ -73,15 +80,16 @@ int hdd_ema_identify(const hdd_frf_set *f, const hdd_ema_options *o, hdd_ema_res
                              "model order %zu exceeds the data: the band holds %zu spectral lines, at least %zu are "
                              "needed (lower identify.order_max or widen the band)",
                              o->order_max, nf, o->order_max + 1);
-    hdd_ema_result *r = hdd_calloc(1, sizeof *r);
+    hdd_ema_result *r = hdd_mem_calloc(ra, 1, sizeof *r);
     if (!r) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    r->alloc = *ra;
     double complex *lam = NULL, *part = NULL;
     int rc = hdd_ema_poles(f, k0, nf, o, r, err);
     if (!rc) rc = hdd_ema_select(r, o, &lam, &part, err);
     if (!rc && o->cancel && *o->cancel) rc = hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted before LSFD");
     if (!rc) rc = hdd_ema_lsfd(f, k0, nf, o, lam, part, r, err);
-    hdd_free(lam);
-    hdd_free(part);
+    hdd_mem_free(hdd_error_allocator(err), lam);
+    hdd_mem_free(hdd_error_allocator(err), part);
     if (rc) {
         hdd_ema_result_free(r);
         return rc;

@@ -4,18 +4,19 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "hddyn/ema.h"
+#include "ema_internal.h"
 #include "job_internal.h"
 
 void hdd_identify_job_free(hdd_identify_job *job)
 {
     if (!job) return;
+    const hdd_allocator a = job->alloc;
     hdd_frf_set_free(job->frf_owned);
     hdd_ema_result_free(job->res);
-    hdd_free(job->bands);
-    hdd_free(job->poles);
-    hdd_free(job->path);
-    hdd_free(job);
+    hdd_mem_free(&a, job->bands);
+    hdd_mem_free(&a, job->poles);
+    hdd_mem_free(&a, job->path);
+    hdd_mem_free(&a, job);
 }
 
 /* The options of the scenario into job->opt (everything but the data). */
@@ -65,14 +66,14 @@ static int job_options(const hdd_scenario *sc, hdd_identify_job *job, hdd_error 
                                        v[b + 1]);
                 goto fail;
             }
-        if (!(job->bands = hdd_malloc(n * sizeof(double)))) goto nomem;
+        if (!(job->bands = hdd_mem_malloc(&job->alloc, n * sizeof(double)))) goto nomem;
         memcpy(job->bands, v, n * sizeof(double));
         o->bands_hz = job->bands;
         o->nbands = n / 2;
     }
     if (hdd_scenario_source(sc, "selection", "poles_hz") != HDD_SRC_NONE) {
         hdd_scenario_list(sc, "selection", "poles_hz", &v, &n);
-        if (!(job->poles = hdd_malloc(n * sizeof(double)))) goto nomem;
+        if (!(job->poles = hdd_mem_malloc(&job->alloc, n * sizeof(double)))) goto nomem;
         memcpy(job->poles, v, n * sizeof(double));
         o->poles_hz = job->poles;
         o->npoles = n;
@@ -117,10 +118,12 @@ fail:
 int hdd_identify_job_create(const hdd_scenario *sc, const char *frf_path, hdd_identify_job **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_identify_job *job = hdd_calloc(1, sizeof *job);
+    hdd_identify_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *hdd_error_allocator(err);
     int rc = job_options(sc, job, err);
-    if (!rc && !(job->path = hdd_strdup(frf_path))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc && !(job->path = hdd_mem_strdup(&job->alloc, frf_path)))
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc && !(rc = hdd_frf_set_read(frf_path, &job->frf_owned, err))) job->frf = job->frf_owned;
     if (!rc) rc = job_data(sc, job, frf_path, err);
     if (rc) {
@@ -135,10 +138,12 @@ int hdd_identify_job_create_set(const hdd_scenario *sc, const hdd_frf_set *frf, 
                                 hdd_identify_job **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_identify_job *job = hdd_calloc(1, sizeof *job);
+    hdd_identify_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *hdd_error_allocator(err);
     int rc = job_options(sc, job, err);
-    if (!rc && !(job->path = hdd_strdup(name))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc && !(job->path = hdd_mem_strdup(&job->alloc, name)))
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     job->frf = frf;
     if (!rc) rc = job_data(sc, job, name, err);
     if (rc) {
@@ -160,7 +165,7 @@ int hdd_identify_job_run(hdd_identify_job *job, const volatile hdd_cancel_flag *
     o.cancel = cancel;
     hdd_ema_result *res = NULL;
     int rc = cancel && *cancel ? hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted")
-                               : hdd_ema_identify(job->frf, &o, &res, err);
+                               : ema_identify(job->frf, &o, &job->alloc, &res, err); /* the result: the job's */
     hdd_ema_result_free(job->res);
     job->res = res; /* NULL after a failed or cancelled run: nothing to write */
     return rc;

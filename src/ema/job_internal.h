@@ -5,6 +5,7 @@
 #include "hddyn/ema.h"
 
 struct hdd_identify_job {
+    hdd_allocator alloc; /* the creating context's: the job, its members and its result */
     char *path;
     hdd_ema_options opt;
     double *bands, *poles; /* owned copies of the manual selection */

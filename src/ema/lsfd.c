@@ -44,20 +44,21 @@ int hdd_ema_lsfd(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_optio
                              "equations",
                              nm, ncol, nrow);
     int rc = 0;
-    double *A = hdd_calloc(nrow * ncol, sizeof(double)), *B = hdd_malloc(nrow * l * sizeof(double));
-    double *scale = hdd_malloc(ncol * sizeof(double));
-    double complex *lp = hdd_malloc(nm * m * sizeof(double complex));
-    r->residue = hdd_calloc(l * m * nm, sizeof(double complex));
-    r->lower = hdd_calloc(l * m, sizeof(double));
-    r->upper = hdd_calloc(l * m, sizeof(double));
-    r->shape = hdd_calloc(l * nm, sizeof(double complex));
-    r->H_synth = hdd_malloc(nf * l * m * sizeof(double complex));
-    r->frac = hdd_malloc(l * m * sizeof(double));
-    r->rel_error = hdd_malloc(l * m * sizeof(double));
-    r->freq_fit_hz = hdd_malloc(nf * sizeof(double));
-    r->lambda = hdd_malloc(nm * sizeof(double complex));
-    r->freq_hz = hdd_malloc(nm * sizeof(double));
-    r->damping = hdd_malloc(nm * sizeof(double));
+    const hdd_allocator *ta = hdd_error_allocator(err), *ra = &r->alloc; /* temporaries; the result's */
+    double *A = hdd_mem_calloc(ta, nrow * ncol, sizeof(double)), *B = hdd_mem_malloc(ta, nrow * l * sizeof(double));
+    double *scale = hdd_mem_malloc(ta, ncol * sizeof(double));
+    double complex *lp = hdd_mem_malloc(ta, nm * m * sizeof(double complex));
+    r->residue = hdd_mem_calloc(ra, l * m * nm, sizeof(double complex));
+    r->lower = hdd_mem_calloc(ra, l * m, sizeof(double));
+    r->upper = hdd_mem_calloc(ra, l * m, sizeof(double));
+    r->shape = hdd_mem_calloc(ra, l * nm, sizeof(double complex));
+    r->H_synth = hdd_mem_malloc(ra, nf * l * m * sizeof(double complex));
+    r->frac = hdd_mem_malloc(ra, l * m * sizeof(double));
+    r->rel_error = hdd_mem_malloc(ra, l * m * sizeof(double));
+    r->freq_fit_hz = hdd_mem_malloc(ra, nf * sizeof(double));
+    r->lambda = hdd_mem_malloc(ra, nm * sizeof(double complex));
+    r->freq_hz = hdd_mem_malloc(ra, nm * sizeof(double));
+    r->damping = hdd_mem_malloc(ra, nm * sizeof(double));
     if (!A || !B || !scale || !lp || !r->residue || !r->lower || !r->upper || !r->shape || !r->H_synth || !r->frac ||
         !r->rel_error || !r->freq_fit_hz || !r->lambda || !r->freq_hz || !r->damping) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -213,10 +214,10 @@ int hdd_ema_lsfd(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_optio
         !hdd_all_finite((const double *)r->residue, 2 * l * m * nm))
         rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "LSFD: the residues are not finite");
 done:
-    hdd_free(A);
-    hdd_free(B);
-    hdd_free(scale);
-    hdd_free(lp);
+    hdd_mem_free(ta, A);
+    hdd_mem_free(ta, B);
+    hdd_mem_free(ta, scale);
+    hdd_mem_free(ta, lp);
     r->seconds_lsfd = (double)clock() / CLOCKS_PER_SEC - t0;
     return rc;
 }

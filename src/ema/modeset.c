@@ -12,10 +12,11 @@
 void hdd_mode_set_free(hdd_mode_set *s)
 {
     if (!s) return;
-    hdd_free(s->freq_hz);
-    hdd_free(s->dof);
-    hdd_free(s->shape);
-    hdd_free(s);
+    const hdd_allocator a = s->alloc;
+    hdd_mem_free(&a, s->freq_hz);
+    hdd_mem_free(&a, s->dof);
+    hdd_mem_free(&a, s->shape);
+    hdd_mem_free(&a, s);
 }
 
 static size_t split(char *line, char **f, size_t max)
@@ -62,7 +63,8 @@ static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
 {
     FILE *fp = fopen(path, "r");
     if (!fp) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
-    char *line = NULL, **f = hdd_malloc(MAXCOL * sizeof(char *));
+    const hdd_allocator *ta = hdd_error_allocator(err), *a = &s->alloc; /* temporaries; the set's */
+    char *line = NULL, **f = hdd_mem_malloc(ta, MAXCOL * sizeof(char *));
     size_t cap = 0, ncol = 0, cap_m = 0;
     long ln = 0;
     int rc = 0, *kind = NULL, *col_dof = NULL;
@@ -82,9 +84,9 @@ static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
                 break;
             }
             ncol = n;
-            kind = hdd_calloc(n, sizeof(int));
-            col_dof = hdd_calloc(n, sizeof(int));
-            s->dof = hdd_calloc(n, sizeof(hdd_dof));
+            kind = hdd_mem_calloc(ta, n, sizeof(int));
+            col_dof = hdd_mem_calloc(ta, n, sizeof(int));
+            s->dof = hdd_mem_calloc(a, n, sizeof(hdd_dof));
             if (!kind || !col_dof || !s->dof) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
                 break;
@@ -127,9 +129,9 @@ static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
         }
         if (s->nmodes == cap_m) {
             size_t nc = cap_m ? 2 * cap_m : 16;
-            double *nf = hdd_realloc(s->freq_hz, nc * sizeof(double));
+            double *nf = hdd_mem_realloc(a, s->freq_hz, nc * sizeof(double));
             if (nf) s->freq_hz = nf;
-            double complex *ns = hdd_realloc(s->shape, (nc * s->ndof + 1) * sizeof(double complex));
+            double complex *ns = hdd_mem_realloc(a, s->shape, (nc * s->ndof + 1) * sizeof(double complex));
             if (ns) s->shape = ns;
             if (!nf || !ns) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -158,10 +160,10 @@ static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
     }
     if (!rc && ferror(fp)) rc = hdd_error_set(err, HDD_EIO, path, 0, "read error");
     if (!rc && !s->nmodes) rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no modes");
-    free(line);
-    hdd_free(f);
-    hdd_free(kind);
-    hdd_free(col_dof);
+    free(line); /* getline's, from the C library */
+    hdd_mem_free(ta, f);
+    hdd_mem_free(ta, kind);
+    hdd_mem_free(ta, col_dof);
     fclose(fp);
     return rc;
 }
@@ -179,6 +181,7 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
     size_t cap = 0, rows = 0, rcap = 0;
     long ln = 0;
     int rc = 0;
+    const hdd_allocator *ta = hdd_error_allocator(err), *a = &s->alloc; /* temporaries; the set's */
     double *v = NULL; /* rows x 9 */
     size_t n;
     while (next_record(fp, &line, &cap, &ln, f, 16, &n)) {
@@ -195,7 +198,7 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
         }
         if (rows == rcap) {
             size_t nc = rcap ? 2 * rcap : 1024;
-            double *nv = hdd_realloc(v, nc * 9 * sizeof(double));
+            double *nv = hdd_mem_realloc(ta, v, nc * 9 * sizeof(double));
             if (!nv) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
                 break;
@@ -209,11 +212,11 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
         if (rc) break;
         rows++;
     }
-    free(line);
+    free(line); /* getline's */
     fclose(fp);
     if (!rc && !rows) rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no mode shapes");
     if (rc) {
-        hdd_free(v);
+        hdd_mem_free(ta, v);
         return rc;
     }
     /* nodes of mode 1, in order; every mode lists the same nodes */
@@ -222,16 +225,16 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
         nn++;
     size_t nm = rows / nn;
     if (nm * nn != rows) {
-        hdd_free(v);
+        hdd_mem_free(ta, v);
         return hdd_error_set(err, HDD_EPARSE, path, 0, "%zu rows are not %zu nodes per mode", rows, nn);
     }
     s->nmodes = nm;
     s->ndof = 6 * nn;
-    s->freq_hz = hdd_malloc(nm * sizeof(double));
-    s->dof = hdd_malloc(s->ndof * sizeof(hdd_dof));
-    s->shape = hdd_malloc(s->ndof * nm * sizeof(double complex));
+    s->freq_hz = hdd_mem_malloc(a, nm * sizeof(double));
+    s->dof = hdd_mem_malloc(a, s->ndof * sizeof(hdd_dof));
+    s->shape = hdd_mem_malloc(a, s->ndof * nm * sizeof(double complex));
     if (!s->freq_hz || !s->dof || !s->shape) {
-        hdd_free(v);
+        hdd_mem_free(ta, v);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     for (size_t i = 0; i < nn; i++)
@@ -243,7 +246,7 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
         s->freq_hz[k] = v[9 * k * nn + 1];
         for (size_t i = 0; i < nn; i++) {
             if ((long)v[9 * (k * nn + i) + 2] != s->dof[6 * i].node) {
-                hdd_free(v);
+                hdd_mem_free(ta, v);
                 return hdd_error_set(err, HDD_EPARSE, path, (long)(k * nn + i + 2),
                                      "mode %zu lists node %ld where mode 1 lists %ld", k + 1,
                                      (long)v[9 * (k * nn + i) + 2], s->dof[6 * i].node);
@@ -252,15 +255,16 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
                 s->shape[6 * i + (size_t)d + s->ndof * k] = v[9 * (k * nn + i) + 3 + (size_t)d];
         }
     }
-    hdd_free(v);
+    hdd_mem_free(ta, v);
     return 0;
 }
 
 int hdd_mode_set_read(const char *path, hdd_mode_set **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_mode_set *s = hdd_calloc(1, sizeof *s);
+    hdd_mode_set *s = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *s);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    s->alloc = *hdd_error_allocator(err);
     struct stat st;
     int rc = stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? read_modal_dir(path, s, err) : read_modes_csv(path, s, err);
     if (rc) {

@@ -13,9 +13,10 @@
 void hdd_node_table_free(hdd_node_table *t)
 {
     if (!t) return;
-    hdd_free(t->id);
-    hdd_free(t->x);
-    hdd_free(t);
+    const hdd_allocator a = t->alloc;
+    hdd_mem_free(&a, t->id);
+    hdd_mem_free(&a, t->x);
+    hdd_mem_free(&a, t);
 }
 
 int hdd_node_table_read(const char *path, hdd_node_table **out, hdd_error *err)
@@ -23,12 +24,14 @@ int hdd_node_table_read(const char *path, hdd_node_table **out, hdd_error *err)
     *out = NULL;
     FILE *fp = fopen(path, "r");
     if (!fp) return hdd_error_set(err, HDD_EPARSE, path, 0, "cannot open: %s", strerror(errno));
-    hdd_node_table *t = hdd_calloc(1, sizeof *t);
+    hdd_node_table *t = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *t);
     char *line = NULL;
     size_t cap = 0, tcap = 0;
     long ln = 0;
     int rc = 0, header = 0;
     if (!t) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    else
+        t->alloc = *hdd_error_allocator(err);
     while (!rc && getline(&line, &cap, fp) >= 0) {
         ln++;
         char *p = line;
@@ -65,9 +68,9 @@ int hdd_node_table_read(const char *path, hdd_node_table **out, hdd_error *err)
         }
         if (t->n == tcap) {
             size_t nc = tcap ? 2 * tcap : 64;
-            long *ni = hdd_realloc(t->id, nc * sizeof(long));
+            long *ni = hdd_mem_realloc(&t->alloc, t->id, nc * sizeof(long));
             if (ni) t->id = ni;
-            double *nx = hdd_realloc(t->x, 3 * nc * sizeof(double));
+            double *nx = hdd_mem_realloc(&t->alloc, t->x, 3 * nc * sizeof(double));
             if (nx) t->x = nx;
             if (!ni || !nx) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -117,12 +120,12 @@ int hdd_correlate_nearest(const hdd_mode_set *a, const hdd_node_table *ta, const
 {
     /* the candidates: B's DOF nodes that have coordinates */
     size_t nc = 0;
-    long *cand = hdd_malloc((b->ndof + 1) * sizeof(long));
+    long *cand = hdd_mem_malloc(hdd_error_allocator(err), (b->ndof + 1) * sizeof(long));
     if (!cand) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t j = 0; j < b->ndof; j++) {
         long q = find(tb, b->dof[j].node);
         if (q < 0) {
-            hdd_free(cand);
+            hdd_mem_free(hdd_error_allocator(err), cand);
             return hdd_error_set(err, HDD_EPARSE, tb_name, 0, "node %ld of B's DOFs has no coordinates here",
                                  b->dof[j].node);
         }
@@ -164,6 +167,6 @@ int hdd_correlate_nearest(const hdd_mode_set *a, const hdd_node_table *ta, const
         b_node[i] = tb->id[bq];
         dist[i] = best;
     }
-    hdd_free(cand);
+    hdd_mem_free(hdd_error_allocator(err), cand);
     return rc;
 }

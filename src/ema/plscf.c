@@ -37,21 +37,24 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
     const size_t l = f->nresp, m = f->nref, N = o->order_max, K = (N + 1) * m, D = 2 * N + 1;
     const double fmax = f->freq_hz[k0 + nf - 1], dt = 1.0 / (2.0 * fmax), twopi = 2.0 * acos(-1.0);
     int rc = 0;
-    double complex *Zp = hdd_malloc(nf * D * sizeof(double complex));
-    double complex *sig = hdd_malloc(D * l * m * sizeof(double complex));
-    double complex *G = hdd_malloc(nf * m * m * sizeof(double complex));
-    double complex *tau = hdd_malloc(D * m * m * sizeof(double complex));
-    double *w2 = hdd_malloc(l * sizeof(double)), *gw = hdd_malloc(nf * sizeof(double));
-    double complex *Hw = hdd_malloc(nf * l * m * sizeof(double complex));
-    double *R = hdd_malloc((N + 1) * (N + 1) * sizeof(double));
-    double *Q = hdd_malloc((N + 1) * K * l * sizeof(double));
-    double *T = hdd_malloc(K * K * sizeof(double)), *P = hdd_calloc(K * K, sizeof(double));
-    double *Rn = hdd_malloc(l * K * sizeof(double));
-    double *M = hdd_malloc(K * K * sizeof(double)), *X = hdd_malloc(K * m * sizeof(double));
-    double *C = hdd_malloc(N * m * N * m * sizeof(double)), *VR = hdd_malloc(N * m * N * m * sizeof(double));
-    double *wr = hdd_malloc(N * m * sizeof(double)), *wi = hdd_malloc(N * m * sizeof(double));
-    double *Mc = hdd_malloc(N * m * N * m * sizeof(double)), *Xc = hdd_malloc(N * m * m * sizeof(double));
-    lapack_int *jpvt = hdd_malloc(N * m * sizeof(lapack_int));
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the temporaries; the poles are r's */
+    double complex *Zp = hdd_mem_malloc(ta, nf * D * sizeof(double complex));
+    double complex *sig = hdd_mem_malloc(ta, D * l * m * sizeof(double complex));
+    double complex *G = hdd_mem_malloc(ta, nf * m * m * sizeof(double complex));
+    double complex *tau = hdd_mem_malloc(ta, D * m * m * sizeof(double complex));
+    double *w2 = hdd_mem_malloc(ta, l * sizeof(double)), *gw = hdd_mem_malloc(ta, nf * sizeof(double));
+    double complex *Hw = hdd_mem_malloc(ta, nf * l * m * sizeof(double complex));
+    double *R = hdd_mem_malloc(ta, (N + 1) * (N + 1) * sizeof(double));
+    double *Q = hdd_mem_malloc(ta, (N + 1) * K * l * sizeof(double));
+    double *T = hdd_mem_malloc(ta, K * K * sizeof(double)), *P = hdd_mem_calloc(ta, K * K, sizeof(double));
+    double *Rn = hdd_mem_malloc(ta, l * K * sizeof(double));
+    double *M = hdd_mem_malloc(ta, K * K * sizeof(double)), *X = hdd_mem_malloc(ta, K * m * sizeof(double));
+    double *C = hdd_mem_malloc(ta, N * m * N * m * sizeof(double)),
+           *VR = hdd_mem_malloc(ta, N * m * N * m * sizeof(double));
+    double *wr = hdd_mem_malloc(ta, N * m * sizeof(double)), *wi = hdd_mem_malloc(ta, N * m * sizeof(double));
+    double *Mc = hdd_mem_malloc(ta, N * m * N * m * sizeof(double)),
+           *Xc = hdd_mem_malloc(ta, N * m * m * sizeof(double));
+    lapack_int *jpvt = hdd_mem_malloc(ta, N * m * sizeof(lapack_int));
     size_t cap = 0;
     if (!Zp || !sig || !G || !tau || !w2 || !gw || !Hw || !R || !Q || !T || !P || !Rn || !M || !X || !C || !VR || !wr ||
         !wi || !Mc || !Xc || !jpvt) {
@@ -212,9 +215,9 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
             if (fr < f->freq_hz[k0] || fr > fmax) continue;
             if (r->npoles == cap) {
                 size_t nc = cap ? 2 * cap : 256;
-                hdd_ema_pole *np = hdd_realloc(r->poles, nc * sizeof *np);
+                hdd_ema_pole *np = hdd_mem_realloc(&r->alloc, r->poles, nc * sizeof *np);
                 if (np) r->poles = np;
-                double complex *pp = hdd_realloc(r->participation, nc * m * sizeof *pp);
+                double complex *pp = hdd_mem_realloc(&r->alloc, r->participation, nc * m * sizeof *pp);
                 if (pp) r->participation = pp;
                 if (!np || !pp) {
                     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -247,27 +250,27 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
         r->norders++;
     }
 done:
-    hdd_free(Zp);
-    hdd_free(sig);
-    hdd_free(G);
-    hdd_free(tau);
-    hdd_free(w2);
-    hdd_free(gw);
-    hdd_free(Hw);
-    hdd_free(R);
-    hdd_free(Q);
-    hdd_free(T);
-    hdd_free(P);
-    hdd_free(Rn);
-    hdd_free(M);
-    hdd_free(X);
-    hdd_free(C);
-    hdd_free(VR);
-    hdd_free(wr);
-    hdd_free(wi);
-    hdd_free(Mc);
-    hdd_free(Xc);
-    hdd_free(jpvt);
+    hdd_mem_free(ta, Zp);
+    hdd_mem_free(ta, sig);
+    hdd_mem_free(ta, G);
+    hdd_mem_free(ta, tau);
+    hdd_mem_free(ta, w2);
+    hdd_mem_free(ta, gw);
+    hdd_mem_free(ta, Hw);
+    hdd_mem_free(ta, R);
+    hdd_mem_free(ta, Q);
+    hdd_mem_free(ta, T);
+    hdd_mem_free(ta, P);
+    hdd_mem_free(ta, Rn);
+    hdd_mem_free(ta, M);
+    hdd_mem_free(ta, X);
+    hdd_mem_free(ta, C);
+    hdd_mem_free(ta, VR);
+    hdd_mem_free(ta, wr);
+    hdd_mem_free(ta, wi);
+    hdd_mem_free(ta, Mc);
+    hdd_mem_free(ta, Xc);
+    hdd_mem_free(ta, jpvt);
     r->seconds_poles = cpu_seconds() - t_start;
     return rc;
 }

@@ -113,9 +113,10 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
     *lam_fit = NULL;
     *part = NULL;
     const size_t m = r->nref;
-    size_t *idx = hdd_malloc((r->npoles + 1) * sizeof(size_t));
-    cl *cls = hdd_malloc((r->npoles + 1) * sizeof(cl));
-    double *tmp = hdd_malloc((r->npoles + 1) * sizeof(double));
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the temporaries and *lam_fit, *part */
+    size_t *idx = hdd_mem_malloc(ta, (r->npoles + 1) * sizeof(size_t));
+    cl *cls = hdd_mem_malloc(ta, (r->npoles + 1) * sizeof(cl));
+    double *tmp = hdd_mem_malloc(ta, (r->npoles + 1) * sizeof(double));
     size_t nc = 0, n = 0;
     int rc = 0;
     if (!idx || !cls || !tmp) {
@@ -174,7 +175,7 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
         i = j;
     }
     /* choose */
-    size_t *chosen = hdd_malloc((nc + o->nbands + o->npoles + 1) * sizeof(size_t));
+    size_t *chosen = hdd_mem_malloc(ta, (nc + o->nbands + o->npoles + 1) * sizeof(size_t));
     size_t nch = 0;
     if (!chosen) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -188,7 +189,7 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
                 if (cls[c].fmed >= lo && cls[c].fmed <= hi && (best == (size_t)-1 || cls[c].orders > cls[best].orders))
                     best = c;
             if (best == (size_t)-1) {
-                hdd_free(chosen);
+                hdd_mem_free(ta, chosen);
                 rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0, "no stable physical pole in the band %g-%g Hz", lo, hi);
                 goto done;
             }
@@ -209,7 +210,7 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
                 }
             }
             if (best == (size_t)-1) {
-                hdd_free(chosen);
+                hdd_mem_free(ta, chosen);
                 rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0, "no stable physical pole within 10%% of %g Hz", fq);
                 goto done;
             }
@@ -220,7 +221,7 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
         for (size_t c = 0; c < nc; c++)
             if ((double)cls[c].orders >= need && cls[c].orders >= 2) chosen[nch++] = c;
         if (!nch) {
-            hdd_free(chosen);
+            hdd_mem_free(ta, chosen);
             rc = hdd_error_set(err, HDD_ENOCONV, NULL, 0,
                                "no physical pole is stable over %.0f%% of the %zu orders (raise identify.order_max, "
                                "or give poles.bands_hz)",
@@ -240,11 +241,11 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
         if (!u || chosen[u - 1] != chosen[a]) chosen[u++] = chosen[a];
     nch = u;
     r->nmodes = nch;
-    r->cluster_size = hdd_calloc(nch, sizeof(size_t));
-    *lam_fit = hdd_malloc(nch * sizeof(double complex));
-    *part = hdd_malloc(nch * m * sizeof(double complex));
+    r->cluster_size = hdd_mem_calloc(&r->alloc, nch, sizeof(size_t));
+    *lam_fit = hdd_mem_malloc(ta, nch * sizeof(double complex));
+    *part = hdd_mem_malloc(ta, nch * m * sizeof(double complex));
     if (!r->cluster_size || !*lam_fit || !*part) {
-        hdd_free(chosen);
+        hdd_mem_free(ta, chosen);
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
     }
@@ -271,14 +272,14 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
         }
         memcpy(*part + m * k, r->participation + m * near, m * sizeof(double complex));
     }
-    hdd_free(chosen);
+    hdd_mem_free(ta, chosen);
 done:
-    hdd_free(idx);
-    hdd_free(cls);
-    hdd_free(tmp);
+    hdd_mem_free(ta, idx);
+    hdd_mem_free(ta, cls);
+    hdd_mem_free(ta, tmp);
     if (rc) {
-        hdd_free(*lam_fit);
-        hdd_free(*part);
+        hdd_mem_free(ta, *lam_fit);
+        hdd_mem_free(ta, *part);
         *lam_fit = *part = NULL;
     }
     return rc;

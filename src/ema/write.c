@@ -109,7 +109,8 @@ static int write_plots(const hdd_identify_job *job, hdd_outset *os, hdd_error *e
     const hdd_ema_result *r = job->res;
     const hdd_frf_set *f = job->frf;
     const size_t np = r->npoles, nf = r->nf, nfrf = f->nresp * f->nref;
-    double *buf = hdd_malloc((4 * np + 2 * nf + 2 * r->nmodes + 8) * sizeof(double));
+    const hdd_allocator *ta = hdd_error_allocator(err);
+    double *buf = hdd_mem_malloc(ta, (4 * np + 2 * nf + 2 * r->nmodes + 8) * sizeof(double));
     if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     /* stabilisation: new / frequency-stable / fully stable / chosen, over the mode indicator */
     double *x[3];
@@ -117,9 +118,9 @@ static int write_plots(const hdd_identify_job *job, hdd_outset *os, hdd_error *e
     for (int c = 0; c < 3; c++)
         x[c] = buf + (size_t)c * np;
     /* each class contiguously: frequencies in x[c], orders in ord + c np */
-    double *ord = hdd_malloc(3 * np * sizeof(double) + 1);
+    double *ord = hdd_mem_malloc(ta, 3 * np * sizeof(double) + 1);
     if (!ord) {
-        hdd_free(buf);
+        hdd_mem_free(ta, buf);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     for (size_t p = 0; p < np; p++) {
@@ -157,11 +158,11 @@ static int write_plots(const hdd_identify_job *job, hdd_outset *os, hdd_error *e
              job->opt.order_min, job->opt.order_max, r->nmodes);
     hdd_plot_spec spec = {title, "frequency (Hz)", "model order", 0, 0, 1000, 650};
     int rc = hdd_plot_lines_formats(os, "stabilisation", job->plot_png, job->plot_svg, &spec, s, 5, err);
-    hdd_free(ord);
+    hdd_mem_free(ta, ord);
     /* synthesis against measured for up to 4 FRFs */
     if (!rc) {
         size_t ns = nfrf < 4 ? nfrf : 4;
-        double *mag = hdd_malloc(2 * ns * nf * sizeof(double));
+        double *mag = hdd_mem_malloc(ta, 2 * ns * nf * sizeof(double));
         if (!mag) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         hdd_series ss[8];
         char lab[8][96];
@@ -186,9 +187,9 @@ static int write_plots(const hdd_identify_job *job, hdd_outset *os, hdd_error *e
                 "Synthesised (modes + residuals) against measured FRFs", "frequency (Hz)", "|H|", 0, pos, 1000, 650};
             rc = hdd_plot_lines_formats(os, "synthesis", job->plot_png, job->plot_svg, &sp, ss, 2 * ns, err);
         }
-        hdd_free(mag);
+        hdd_mem_free(ta, mag);
     }
-    hdd_free(buf);
+    hdd_mem_free(ta, buf);
     return rc;
 }
 

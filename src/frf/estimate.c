@@ -33,30 +33,31 @@ double hdd_frf_window_value(hdd_frf_window w, size_t i, size_t n)
     return 1.0;
 }
 
-void frf_free_names(char **v, size_t n)
+void frf_free_names(const hdd_allocator *a, char **v, size_t n)
 {
     if (!v) return;
     for (size_t k = 0; k < n; k++)
-        hdd_free(v[k]);
-    hdd_free(v);
+        hdd_mem_free(a, v[k]);
+    hdd_mem_free(a, v);
 }
 
 void hdd_frf_set_free(hdd_frf_set *f)
 {
     if (!f) return;
-    hdd_free(f->freq_hz);
-    frf_free_names(f->resp_name, f->nresp);
-    frf_free_names(f->ref_name, f->nref);
-    hdd_free(f->resp_has_dof);
-    hdd_free(f->ref_has_dof);
-    hdd_free(f->resp_dof);
-    hdd_free(f->ref_dof);
-    hdd_free(f->H);
-    hdd_free(f->coh);
-    hdd_free(f->Gxx);
-    hdd_free(f->Gxy);
-    hdd_free(f->Gyy);
-    hdd_free(f);
+    const hdd_allocator a = f->alloc;
+    hdd_mem_free(&a, f->freq_hz);
+    frf_free_names(&a, f->resp_name, f->nresp);
+    frf_free_names(&a, f->ref_name, f->nref);
+    hdd_mem_free(&a, f->resp_has_dof);
+    hdd_mem_free(&a, f->ref_has_dof);
+    hdd_mem_free(&a, f->resp_dof);
+    hdd_mem_free(&a, f->ref_dof);
+    hdd_mem_free(&a, f->H);
+    hdd_mem_free(&a, f->coh);
+    hdd_mem_free(&a, f->Gxx);
+    hdd_mem_free(&a, f->Gxy);
+    hdd_mem_free(&a, f->Gyy);
+    hdd_mem_free(&a, f);
 }
 
 void frf_summarise(const hdd_frf_set *s, size_t o, size_t i, frf_summary *out)
@@ -86,27 +87,35 @@ void hdd_frf_set_label(const hdd_frf_set *f, int ref, size_t k, char *buf, size_
 
 int hdd_frf_set_create(size_t nf, size_t nresp, size_t nref, int with_spectra, hdd_frf_set **out, hdd_error *err)
 {
+    return frf_set_create(nf, nresp, nref, with_spectra, hdd_error_allocator(err), out, err);
+}
+
+int frf_set_create(size_t nf, size_t nresp, size_t nref, int with_spectra, const hdd_allocator *ra, hdd_frf_set **out,
+                   hdd_error *err)
+{
     *out = NULL;
-    hdd_frf_set *f = hdd_calloc(1, sizeof *f);
+    hdd_frf_set *f = hdd_mem_calloc(ra, 1, sizeof *f);
     if (!f) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    f->alloc = *ra;
+    const hdd_allocator *a = &f->alloc;
     f->nf = nf;
     f->nresp = nresp;
     f->nref = nref;
-    f->freq_hz = hdd_calloc(nf, sizeof(double));
-    f->resp_name = hdd_calloc(nresp, sizeof(char *));
-    f->ref_name = hdd_calloc(nref, sizeof(char *));
-    f->resp_has_dof = hdd_calloc(nresp, sizeof(int));
-    f->ref_has_dof = hdd_calloc(nref, sizeof(int));
-    f->resp_dof = hdd_calloc(nresp, sizeof(hdd_dof));
-    f->ref_dof = hdd_calloc(nref, sizeof(hdd_dof));
-    f->H = hdd_calloc(nf * nresp * nref, sizeof(double complex));
-    f->coh = hdd_calloc(nf * nresp * nref, sizeof(double));
+    f->freq_hz = hdd_mem_calloc(a, nf, sizeof(double));
+    f->resp_name = hdd_mem_calloc(a, nresp, sizeof(char *));
+    f->ref_name = hdd_mem_calloc(a, nref, sizeof(char *));
+    f->resp_has_dof = hdd_mem_calloc(a, nresp, sizeof(int));
+    f->ref_has_dof = hdd_mem_calloc(a, nref, sizeof(int));
+    f->resp_dof = hdd_mem_calloc(a, nresp, sizeof(hdd_dof));
+    f->ref_dof = hdd_mem_calloc(a, nref, sizeof(hdd_dof));
+    f->H = hdd_mem_calloc(a, nf * nresp * nref, sizeof(double complex));
+    f->coh = hdd_mem_calloc(a, nf * nresp * nref, sizeof(double));
     int ok = f->freq_hz && f->resp_name && f->ref_name && f->resp_has_dof && f->ref_has_dof && f->resp_dof &&
              f->ref_dof && f->H && f->coh;
     if (ok && with_spectra) {
-        f->Gxx = hdd_calloc(nf * nref * nref, sizeof(double complex));
-        f->Gxy = hdd_calloc(nf * nref * nresp, sizeof(double complex));
-        f->Gyy = hdd_calloc(nf * nresp, sizeof(double));
+        f->Gxx = hdd_mem_calloc(a, nf * nref * nref, sizeof(double complex));
+        f->Gxy = hdd_mem_calloc(a, nf * nref * nresp, sizeof(double complex));
+        f->Gyy = hdd_mem_calloc(a, nf * nresp, sizeof(double));
         ok = f->Gxx && f->Gxy && f->Gyy;
     }
     if (!ok) {
@@ -208,7 +217,7 @@ static int band_lines(const hdd_frf_signals *s, const hdd_frf_options *o, size_t
     return HDD_OK;
 }
 
-/* The records' first samples (*starts, the caller's: hdd_free): Welch segments every
+/* The records' first samples (*starts, the caller's: from err's allocator): Welch segments every
  * N - round(overlap N) samples, or one record per usable hit of the first reference. */
 static int record_starts(const hdd_frf_signals *s, size_t ref0, const hdd_frf_options *o, size_t **starts,
                          size_t *nrec, size_t *rejected, size_t *skipped, hdd_error *err)
@@ -219,7 +228,7 @@ static int record_starts(const hdd_frf_signals *s, size_t ref0, const hdd_frf_op
     if (step < 1) step = 1;
     if (!o->impact) maxrec = (ns - N) / step + 1;
     *nrec = *rejected = *skipped = 0;
-    *starts = hdd_malloc(maxrec * sizeof(size_t));
+    *starts = hdd_mem_malloc(hdd_error_allocator(err), maxrec * sizeof(size_t));
     if (!*starts) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!o->impact) {
         for (size_t st = 0; st + N <= ns; st += step)
@@ -229,7 +238,7 @@ static int record_starts(const hdd_frf_signals *s, size_t ref0, const hdd_frf_op
     double pre = o->pretrigger_s > 0 ? floor(o->pretrigger_s / s->dt + 0.5) : 0;
     *nrec = find_hits(s->x + ns * ref0, ns, N, (size_t)pre, o->trigger, *starts, maxrec, rejected, skipped);
     if (*nrec) return HDD_OK;
-    hdd_free(*starts);
+    hdd_mem_free(hdd_error_allocator(err), *starts);
     *starts = NULL;
     return hdd_error_set(err, HDD_EPARSE, NULL, 0,
                          "no usable hit in reference channel '%s' (trigger %g x max|force|, records of %zu "
@@ -240,6 +249,7 @@ static int record_starts(const hdd_frf_signals *s, size_t ref0, const hdd_frf_op
 /* Every array of one estimate, made before the record loop: the FFT's input, output and plan,
  * the two windows, the band spectra of the record's channels, and the per-line LAPACK work. */
 typedef struct est_work {
+    const hdd_allocator *a; /* the call's */
     size_t N, nf, nref, nr1;
     double *in;
     double complex *spec;
@@ -257,19 +267,19 @@ static void est_work_free(est_work *w)
     if (w->plan) fftw_destroy_plan(w->plan);
     fftw_free(w->in);
     fftw_free(w->spec);
-    hdd_free(w->wref);
-    hdd_free(w->wresp);
-    hdd_free(w->X);
-    hdd_free(w->A);
-    hdd_free(w->B);
-    hdd_free(w->ev);
-    hdd_free(w->rwork);
-    hdd_free(w->work);
+    hdd_mem_free(w->a, w->wref);
+    hdd_mem_free(w->a, w->wresp);
+    hdd_mem_free(w->a, w->X);
+    hdd_mem_free(w->a, w->A);
+    hdd_mem_free(w->a, w->B);
+    hdd_mem_free(w->a, w->ev);
+    hdd_mem_free(w->a, w->rwork);
+    hdd_mem_free(w->a, w->work);
 }
 
+/* w must be zeroed with w->a set (est_work_free is then safe whatever this returns) */
 static int est_work_init(est_work *w, size_t N, size_t nf, size_t nref, size_t nresp, hdd_error *err)
 {
-    memset(w, 0, sizeof *w);
     const size_t nc = nref + nresp, nr1 = nref + 1;
     w->N = N;
     w->nf = nf;
@@ -277,15 +287,15 @@ static int est_work_init(est_work *w, size_t N, size_t nf, size_t nref, size_t n
     w->nr1 = nr1;
     w->in = fftw_alloc_real(N);
     w->spec = (double complex *)fftw_alloc_complex(N / 2 + 1);
-    w->wref = hdd_malloc(N * sizeof(double));
-    w->wresp = hdd_malloc(N * sizeof(double));
-    w->X = hdd_malloc(nc * nf * sizeof(double complex));
-    w->A = hdd_malloc(nr1 * nr1 * sizeof(double complex));
-    w->B = hdd_malloc(nref * nresp * sizeof(double complex));
-    w->ev = hdd_malloc(nr1 * sizeof(double));
-    w->rwork = hdd_malloc((3 * nr1) * sizeof(double));
+    w->wref = hdd_mem_malloc(w->a, N * sizeof(double));
+    w->wresp = hdd_mem_malloc(w->a, N * sizeof(double));
+    w->X = hdd_mem_malloc(w->a, nc * nf * sizeof(double complex));
+    w->A = hdd_mem_malloc(w->a, nr1 * nr1 * sizeof(double complex));
+    w->B = hdd_mem_malloc(w->a, nref * nresp * sizeof(double complex));
+    w->ev = hdd_mem_malloc(w->a, nr1 * sizeof(double));
+    w->rwork = hdd_mem_malloc(w->a, (3 * nr1) * sizeof(double));
     w->lwork = (lapack_int)(4 * nr1 + 64);
-    w->work = hdd_malloc((size_t)w->lwork * sizeof(double complex));
+    w->work = hdd_mem_malloc(w->a, (size_t)w->lwork * sizeof(double complex));
     if (!w->in || !w->spec || !w->wref || !w->wresp || !w->X || !w->A || !w->B || !w->ev || !w->rwork || !w->work)
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     w->plan = fftw_plan_dft_r2c_1d((int)N, w->in, (fftw_complex *)w->spec, FFTW_ESTIMATE);
@@ -463,7 +473,7 @@ static int name_channels(hdd_frf_set *f, const hdd_frf_signals *s, const size_t 
                          const int *ref_has_dof, const size_t *resp, hdd_error *err)
 {
     for (size_t i = 0; i < f->nref; i++) {
-        if (!(f->ref_name[i] = hdd_strdup(s->name[ref[i]])))
+        if (!(f->ref_name[i] = hdd_mem_strdup(&f->alloc, s->name[ref[i]])))
             return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         if (ref_has_dof && ref_has_dof[i]) {
             f->ref_has_dof[i] = 1;
@@ -474,7 +484,7 @@ static int name_channels(hdd_frf_set *f, const hdd_frf_signals *s, const size_t 
         }
     }
     for (size_t q = 0; q < f->nresp; q++) {
-        if (!(f->resp_name[q] = hdd_strdup(s->name[resp[q]])))
+        if (!(f->resp_name[q] = hdd_mem_strdup(&f->alloc, s->name[resp[q]])))
             return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         f->resp_has_dof[q] = s->has_dof[resp[q]];
         f->resp_dof[q] = s->dof[resp[q]];
@@ -485,6 +495,13 @@ static int name_channels(hdd_frf_set *f, const hdd_frf_signals *s, const size_t 
 int hdd_frf_estimate(const hdd_frf_signals *s, const size_t *ref, const hdd_dof *ref_dof, const int *ref_has_dof,
                      size_t nref, const size_t *resp, size_t nresp, const hdd_frf_options *o, hdd_frf_set **out,
                      hdd_error *err)
+{
+    return frf_estimate(s, ref, ref_dof, ref_has_dof, nref, resp, nresp, o, hdd_error_allocator(err), out, err);
+}
+
+int frf_estimate(const hdd_frf_signals *s, const size_t *ref, const hdd_dof *ref_dof, const int *ref_has_dof,
+                 size_t nref, const size_t *resp, size_t nresp, const hdd_frf_options *o, const hdd_allocator *ra,
+                 hdd_frf_set **out, hdd_error *err)
 {
     *out = NULL;
     const size_t N = o->nfft;
@@ -497,9 +514,10 @@ int hdd_frf_estimate(const hdd_frf_signals *s, const size_t *ref, const hdd_dof 
     const size_t nf = kmax - kmin + 1;
     hdd_frf_set *f = NULL;
     est_work w;
-    rc = hdd_frf_set_create(nf, nresp, nref, 1, &f, err);
-    int wrc = est_work_init(&w, N, nf, nref, nresp, rc ? NULL : err);
-    if (!rc) rc = wrc;
+    memset(&w, 0, sizeof w);
+    w.a = hdd_error_allocator(err);
+    rc = frf_set_create(nf, nresp, nref, 1, ra, &f, err);
+    if (!rc) rc = est_work_init(&w, N, nf, nref, nresp, err);
     if (!rc) {
         const double s2 = fill_windows(&w, s, o);
         for (size_t r = 0; !rc && r < nrec; r++) {
@@ -528,7 +546,7 @@ int hdd_frf_estimate(const hdd_frf_signals *s, const size_t *ref, const hdd_dof 
             rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "the FRF estimate is not finite");
     }
     est_work_free(&w);
-    hdd_free(starts);
+    hdd_mem_free(hdd_error_allocator(err), starts);
     if (rc) {
         hdd_frf_set_free(f);
         return rc;

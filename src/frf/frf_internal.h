@@ -21,9 +21,15 @@ typedef struct frf_summary {
     double coh_mean, coh_min;
 } frf_summary;
 void frf_summarise(const hdd_frf_set *s, size_t o, size_t i, frf_summary *out);
-/* Frees n strings and their array (estimate.c); v may be NULL. */
-void frf_free_names(char **v, size_t n);
+/* Frees n strings and their array, all from a (estimate.c); v may be NULL. */
+void frf_free_names(const hdd_allocator *a, char **v, size_t n);
+/* hdd_frf_set_create and hdd_frf_estimate with the set (and every array it owns) from ra, the
+ * temporaries from err's allocator: for a job, whose result belongs to the job's allocator
+ * whichever context runs it (estimate.c). */
+int frf_set_create(size_t nf, size_t nresp, size_t nref, int with_spectra, const hdd_allocator *ra, hdd_frf_set **out,
+                   hdd_error *err);
+int frf_estimate(const hdd_frf_signals *s, const size_t *ref, const hdd_dof *ref_dof, const int *ref_has_dof,
+                 size_t nref, const size_t *resp, size_t nresp, const hdd_frf_options *o, const hdd_allocator *ra,
+                 hdd_frf_set **out, hdd_error *err);
 
-
-/* Writes one line plot as stem.png and/or stem.svg into the output set. */
 #endif

@@ -160,14 +160,16 @@ static int find_label(char **v, size_t n, const char *s)
     return -1;
 }
 
-static int add_label(char ***v, size_t *n, const char *s)
+/* The index of label s in *v (n of them, the array and the strings from a), added if new; -1 when
+ * out of memory. */
+static int add_label(const hdd_allocator *a, char ***v, size_t *n, const char *s)
 {
     int k = find_label(*v, *n, s);
     if (k >= 0) return k;
-    char **nv = hdd_realloc(*v, (*n + 1) * sizeof(char *));
+    char **nv = hdd_mem_realloc(a, *v, (*n + 1) * sizeof(char *));
     if (!nv) return -1;
     *v = nv;
-    if (!(nv[*n] = hdd_strdup(s))) return -1;
+    if (!(nv[*n] = hdd_mem_strdup(a, s))) return -1;
     return (int)(*n)++;
 }
 
@@ -192,6 +194,7 @@ typedef struct col {
 typedef struct csv_reader {
     const char *path;
     hdd_error *err;
+    const hdd_allocator *a; /* err's: the temporaries, the labels and the set they move into */
     char **resp, **ref; /* labels (owned), NULL until the header is read */
     size_t nresp, nref, ncol, nrow, rcap;
     col *cols;    /* per column (from 1) */
@@ -238,8 +241,8 @@ static int csv_split(csv_reader *r, char *p, long ln)
         n += *q == ',';
     if (!r->ncol) {
         r->ncol = n;
-        r->cols = hdd_calloc(n, sizeof *r->cols);
-        r->fld = hdd_calloc(n, sizeof *r->fld);
+        r->cols = hdd_mem_calloc(r->a, n, sizeof *r->cols);
+        r->fld = hdd_mem_calloc(r->a, n, sizeof *r->fld);
         if (!r->cols || !r->fld) return csv_nomem(r);
     } else if (n != r->ncol) {
         return hdd_error_set(r->err, HDD_EPARSE, r->path, ln, "%zu fields; the header has %zu", n, r->ncol);
@@ -291,7 +294,7 @@ static int csv_header_column(csv_reader *r, size_t c, long ln)
         return hdd_error_set(r->err, HDD_EPARSE, r->path, ln,
                              "column %zu '%s': the response '%s' is not a DOF label (node and direction, e.g. 3z)",
                              c + 1, h, body);
-    int o = add_label(&r->resp, &r->nresp, body), i = add_label(&r->ref, &r->nref, us + 1);
+    int o = add_label(r->a, &r->resp, &r->nresp, body), i = add_label(r->a, &r->ref, &r->nref, us + 1);
     if (o < 0 || i < 0) return csv_nomem(r);
     r->cols[c].kind = kind;
     r->cols[c].o = o;
@@ -316,7 +319,7 @@ static int csv_row(csv_reader *r, long ln)
     const size_t ncol = r->ncol;
     if (r->nrow == r->rcap) {
         size_t nc = r->rcap ? 2 * r->rcap : 1024;
-        double *nr = hdd_realloc(r->rows, nc * ncol * sizeof(double));
+        double *nr = hdd_mem_realloc(r->a, r->rows, nc * ncol * sizeof(double));
         if (!nr) return csv_nomem(r);
         r->rows = nr;
         r->rcap = nc;
@@ -336,7 +339,7 @@ static int csv_row(csv_reader *r, long ln)
 static int csv_check_matrix(csv_reader *r)
 {
     const size_t nresp = r->nresp, nref = r->nref;
-    unsigned char *seen = hdd_calloc(nresp * nref * 3, 1);
+    unsigned char *seen = hdd_mem_calloc(r->a, nresp * nref * 3, 1);
     if (!seen) return csv_nomem(r);
     for (size_t c = 1; c < r->ncol; c++)
         seen[3 * ((size_t)r->cols[c].o + nresp * (size_t)r->cols[c].i) + (size_t)r->cols[c].kind]++;
@@ -351,7 +354,7 @@ static int csv_check_matrix(csv_reader *r)
                 break;
             }
         }
-    hdd_free(seen);
+    hdd_mem_free(r->a, seen);
     return rc;
 }
 
@@ -363,7 +366,7 @@ static int csv_build(csv_reader *r, hdd_frf_set **out)
     int rc = hdd_frf_set_create(nrow, nresp, r->nref, 0, &f, r->err);
     if (rc) return rc;
     if (!r->have_coh) {
-        hdd_free(f->coh);
+        hdd_mem_free(&f->alloc, f->coh);
         f->coh = NULL;
     }
     for (size_t k = 0; k < nrow; k++) {
@@ -380,9 +383,9 @@ static int csv_build(csv_reader *r, hdd_frf_set **out)
         }
     }
     f->exp_tau_s = r->tau;
-    set_labels(f, r->resp, r->ref);
-    hdd_free(r->resp);
-    hdd_free(r->ref);
+    set_labels(f, r->resp, r->ref); /* the strings (r->a's, the set's allocator) move */
+    hdd_mem_free(r->a, r->resp);
+    hdd_mem_free(r->a, r->ref);
     r->resp = r->ref = NULL;
     r->nresp = r->nref = 0;
     *out = f;
@@ -407,6 +410,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_set **out, hdd_error *er
     csv_reader r = {0};
     r.path = path;
     r.err = err;
+    r.a = hdd_error_allocator(err);
     char *line = NULL;
     size_t cap = 0;
     long ln = 0;
@@ -417,12 +421,12 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_set **out, hdd_error *er
     if (!rc && !r.nrow) rc = hdd_error_set(err, HDD_EPARSE, path, ln, "no spectral lines");
     if (!rc) rc = csv_check_matrix(&r);
     if (!rc) rc = csv_build(&r, out);
-    free(line);
-    frf_free_names(r.resp, r.nresp);
-    frf_free_names(r.ref, r.nref);
-    hdd_free(r.cols);
-    hdd_free(r.fld);
-    hdd_free(r.rows);
+    free(line); /* getline's, from the C library */
+    frf_free_names(r.a, r.resp, r.nresp);
+    frf_free_names(r.a, r.ref, r.nref);
+    hdd_mem_free(r.a, r.cols);
+    hdd_mem_free(r.a, r.fld);
+    hdd_mem_free(r.a, r.rows);
     return rc;
 }
 
@@ -440,6 +444,7 @@ static void uff_labels(const hdd_uff58 *r, char a[64], char b[96])
 
 static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err); /* the labels, the temporaries and the set */
     char **resp = NULL, **ref = NULL;
     size_t nresp = 0, nref = 0, first = (size_t)-1;
     int rc = 0;
@@ -469,7 +474,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
         }
         char a[64], b[96];
         uff_labels(r, a, b);
-        if (add_label(&resp, &nresp, a) < 0 || add_label(&ref, &nref, b) < 0) {
+        if (add_label(al, &resp, &nresp, a) < 0 || add_label(al, &ref, &nref, b) < 0) {
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
             goto done;
         }
@@ -482,7 +487,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
     }
     const hdd_uff58 *r0 = &u->rec[first];
     if ((rc = hdd_frf_set_create(r0->n, nresp, nref, 0, &f, err))) goto done;
-    unsigned char *seen = hdd_calloc(nresp * nref, 1);
+    unsigned char *seen = hdd_mem_calloc(al, nresp * nref, 1);
     if (!seen) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
@@ -498,7 +503,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
         size_t q = (size_t)o + nresp * (size_t)i;
         if (r->func_type == HDD_UFF_FRF) {
             if (seen[q]++) {
-                hdd_free(seen);
+                hdd_mem_free(al, seen);
                 rc = hdd_error_set(err, HDD_EPARSE, path, u->line[k], "UFF record %zu: FRF %s/%s given twice",
                                    u->record[k], a, b);
                 goto done;
@@ -519,10 +524,10 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
                                resp[q % nresp], ref[q / nresp], nresp, nref);
             break;
         }
-    hdd_free(seen);
+    hdd_mem_free(al, seen);
     if (rc) goto done;
     if (ncoh < nresp * nref) {
-        hdd_free(f->coh);
+        hdd_mem_free(&f->alloc, f->coh);
         f->coh = NULL;
     }
     memcpy(f->freq_hz, r0->x, r0->n * sizeof(double));
@@ -533,16 +538,16 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
             goto done;
         }
     f->exp_tau_s = tau;
-    set_labels(f, resp, ref);
-    hdd_free(resp);
-    hdd_free(ref);
+    set_labels(f, resp, ref); /* the strings (al's, the set's allocator) move */
+    hdd_mem_free(al, resp);
+    hdd_mem_free(al, ref);
     resp = ref = NULL;
     nresp = nref = 0;
     *out = f;
     f = NULL;
 done:
-    frf_free_names(resp, nresp);
-    frf_free_names(ref, nref);
+    frf_free_names(al, resp, nresp);
+    frf_free_names(al, ref, nref);
     hdd_frf_set_free(f);
     return rc;
 }
@@ -577,7 +582,11 @@ int hdd_frf_set_read(const char *path, hdd_frf_set **out, hdd_error *err)
         return rc;
     }
     rc = read_csv(path, fp, out, err);
-    if (!rc && ferror(fp)) rc = hdd_error_set(err, HDD_EIO, path, 0, "read error");
+    if (!rc && ferror(fp)) {
+        rc = hdd_error_set(err, HDD_EIO, path, 0, "read error");
+        hdd_frf_set_free(*out);
+        *out = NULL;
+    }
     fclose(fp);
     return rc;
 }

@@ -49,14 +49,15 @@ const size_t hdd_frf_nkeys = sizeof hdd_frf_keys / sizeof hdd_frf_keys[0];
 void hdd_frf_job_free(hdd_frf_job *job)
 {
     if (!job) return;
+    const hdd_allocator a = job->alloc;
     hdd_frf_signals_free(job->sig);
     hdd_frf_set_free(job->set);
-    hdd_free(job->ref);
-    hdd_free(job->ref_dof);
-    hdd_free(job->ref_has_dof);
-    hdd_free(job->resp);
-    hdd_free(job->data_path);
-    hdd_free(job);
+    hdd_mem_free(&a, job->ref);
+    hdd_mem_free(&a, job->ref_dof);
+    hdd_mem_free(&a, job->ref_has_dof);
+    hdd_mem_free(&a, job->resp);
+    hdd_mem_free(&a, job->data_path);
+    hdd_mem_free(&a, job);
 }
 
 static int is_word(const hdd_scenario *sc, const char *sec, const char *key, const char *w)
@@ -69,8 +70,10 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
                        hdd_frf_job **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_frf_job *job = hdd_calloc(1, sizeof *job);
+    hdd_frf_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *hdd_error_allocator(err);
+    const hdd_allocator *a = &job->alloc;
     int rc = 0;
     hdd_frf_options *o = &job->opt;
     hdd_frf_options_default(o);
@@ -113,7 +116,7 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
                                "H2 is defined for one reference; with %zu references use h1 or hv", nrefs);
         goto fail;
     }
-    if (!(job->data_path = hdd_strdup(data_path))) {
+    if (!(job->data_path = hdd_mem_strdup(a, data_path))) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto fail;
     }
@@ -124,10 +127,10 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
                                s->ns);
         goto fail;
     }
-    job->ref = hdd_calloc(nrefs, sizeof(size_t));
-    job->ref_dof = hdd_calloc(nrefs, sizeof(hdd_dof));
-    job->ref_has_dof = hdd_calloc(nrefs, sizeof(int));
-    job->resp = hdd_calloc(s->nch, sizeof(size_t));
+    job->ref = hdd_mem_calloc(a, nrefs, sizeof(size_t));
+    job->ref_dof = hdd_mem_calloc(a, nrefs, sizeof(hdd_dof));
+    job->ref_has_dof = hdd_mem_calloc(a, nrefs, sizeof(int));
+    job->resp = hdd_mem_calloc(a, s->nch, sizeof(size_t));
     if (!job->ref || !job->ref_dof || !job->ref_has_dof || !job->resp) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto fail;
@@ -150,7 +153,7 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
             /* every channel (a test file may hold hundreds; the message elides visibly past 1 kB) */
             size_t need = 1;
             for (size_t k = 0; k < s->nch; k++) need += strlen(s->name[k]) + 2;
-            char *list = hdd_malloc(need);
+            char *list = hdd_mem_malloc(a, need);
             if (!list) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
                 goto fail;
@@ -161,7 +164,7 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
                 l += (size_t)snprintf(list + l, need - l, "%s%s", k ? ", " : "", s->name[k]);
             rc = hdd_error_set(err, HDD_EPARSE, "--ref", 0, "'%s': no channel '%s' in %s (channels: %s)", refs[i], name,
                                data_path, list);
-            hdd_free(list);
+            hdd_mem_free(a, list);
             goto fail;
         }
         for (size_t k = 0; k < i; k++)
@@ -199,8 +202,9 @@ int hdd_frf_job_run(hdd_frf_job *job, const volatile hdd_cancel_flag *cancel, hd
     hdd_frf_options o = job->opt;
     o.cancel = cancel;
     hdd_frf_set *set = NULL;
-    int rc = hdd_frf_estimate(job->sig, job->ref, job->ref_dof, job->ref_has_dof, job->nref, job->resp, job->nresp,
-                              &o, &set, err);
+    /* the set is the job's (its allocator), the run's temporaries err's */
+    int rc = frf_estimate(job->sig, job->ref, job->ref_dof, job->ref_has_dof, job->nref, job->resp, job->nresp, &o,
+                          &job->alloc, &set, err);
     hdd_frf_set_free(job->set);
     job->set = set; /* NULL after a failed or cancelled run: nothing to write */
     if (rc && !err->file[0] && rc == HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->data_path);

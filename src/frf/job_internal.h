@@ -5,6 +5,7 @@
 #include "hddyn/frf.h"
 
 struct hdd_frf_job {
+    hdd_allocator alloc; /* the creating context's: the job, its members and its result */
     char *data_path;
     hdd_frf_options opt;
     hdd_frf_signals *sig;

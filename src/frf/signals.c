@@ -22,14 +22,15 @@ static int cmp_double(const void *a, const void *b)
 void hdd_frf_signals_free(hdd_frf_signals *s)
 {
     if (!s) return;
+    const hdd_allocator a = s->alloc;
     if (s->name)
         for (size_t c = 0; c < s->nch; c++)
-            hdd_free(s->name[c]);
-    hdd_free(s->name);
-    hdd_free(s->has_dof);
-    hdd_free(s->dof);
-    hdd_free(s->x);
-    hdd_free(s);
+            hdd_mem_free(&a, s->name[c]);
+    hdd_mem_free(&a, s->name);
+    hdd_mem_free(&a, s->has_dof);
+    hdd_mem_free(&a, s->dof);
+    hdd_mem_free(&a, s->x);
+    hdd_mem_free(&a, s);
 }
 
 long hdd_frf_signals_find(const hdd_frf_signals *s, const char *name)
@@ -42,9 +43,9 @@ long hdd_frf_signals_find(const hdd_frf_signals *s, const char *name)
 static int alloc_channels(hdd_frf_signals *s, size_t nch, hdd_error *err)
 {
     s->nch = nch;
-    s->name = hdd_calloc(nch, sizeof *s->name);
-    s->has_dof = hdd_calloc(nch, sizeof *s->has_dof);
-    s->dof = hdd_calloc(nch, sizeof *s->dof);
+    s->name = hdd_mem_calloc(&s->alloc, nch, sizeof *s->name);
+    s->has_dof = hdd_mem_calloc(&s->alloc, nch, sizeof *s->has_dof);
+    s->dof = hdd_mem_calloc(&s->alloc, nch, sizeof *s->dof);
     if (!s->name || !s->has_dof || !s->dof) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     return 0;
 }
@@ -81,6 +82,7 @@ static size_t split(char *line, char **f, size_t max)
 
 static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *err)
 {
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
     char *line = NULL;
     size_t cap = 0;
     ssize_t got;
@@ -108,7 +110,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
                                    HDD_FRF_MAX_CHANNELS);
                 goto done;
             }
-            f = hdd_malloc(n * sizeof *f);
+            f = hdd_mem_malloc(ta, n * sizeof *f);
             if (!f || (rc = alloc_channels(s, n - 1, err))) {
                 if (!rc) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
                 goto done;
@@ -128,7 +130,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
                         rc = hdd_error_set(err, HDD_EPARSE, path, ln, "channel '%s' appears twice", f[c + 1]);
                         goto done;
                     }
-                if (!(s->name[c] = hdd_strdup(f[c + 1]))) {
+                if (!(s->name[c] = hdd_mem_strdup(&s->alloc, f[c + 1]))) {
                     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
                     goto done;
                 }
@@ -144,9 +146,9 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
                 rc = hdd_error_set(err, HDD_ELIMIT, path, ln, "over %zu samples", (size_t)HDD_FRF_MAX_SAMPLES);
                 goto done;
             }
-            double *nr = hdd_realloc(rows, nc * ncol * sizeof(double));
+            double *nr = hdd_mem_realloc(ta, rows, nc * ncol * sizeof(double));
             if (nr) rows = nr;
-            long *nl = hdd_realloc(lines, nc * sizeof(long));
+            long *nl = hdd_mem_realloc(ta, lines, nc * sizeof(long));
             if (nl) lines = nl;
             if (!nr || !nl) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -188,7 +190,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
     }
     /* uniformity: every interval against the median interval, naming the first line that breaks it */
     {
-        double *d = hdd_malloc((nrow - 1) * sizeof(double));
+        double *d = hdd_mem_malloc(ta, (nrow - 1) * sizeof(double));
         if (!d) {
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
             goto done;
@@ -197,7 +199,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
             d[i - 1] = rows[i * ncol] - rows[(i - 1) * ncol];
         qsort(d, nrow - 1, sizeof(double), cmp_double);
         double med = d[(nrow - 1) / 2];
-        hdd_free(d);
+        hdd_mem_free(ta, d);
         for (size_t i = 1; i < nrow; i++) {
             double di = rows[i * ncol] - rows[(i - 1) * ncol];
             if (fabs(di - med) > HDD_FRF_TIME_RTOL * med) {
@@ -212,7 +214,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
         s->dt = (rows[(nrow - 1) * ncol] - rows[0]) / (double)(nrow - 1);
         s->t0 = rows[0];
     }
-    s->x = hdd_malloc(nrow * (ncol - 1) * sizeof(double));
+    s->x = hdd_mem_malloc(&s->alloc, nrow * (ncol - 1) * sizeof(double));
     if (!s->x) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
@@ -221,10 +223,10 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
         for (size_t c = 0; c + 1 < ncol; c++)
             s->x[i + nrow * c] = rows[i * ncol + c + 1];
 done:
-    free(line);
-    hdd_free(f);
-    hdd_free(rows);
-    hdd_free(lines);
+    free(line); /* getline's, from the C library */
+    hdd_mem_free(ta, f);
+    hdd_mem_free(ta, rows);
+    hdd_mem_free(ta, lines);
     return rc;
 }
 
@@ -254,7 +256,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_signals *s,
             if (r->n < 2)
                 return hdd_error_set(err, HDD_EPARSE, path, u->line[k], "UFF record %zu: %zu samples", u->record[k],
                                      r->n);
-            if (!(s->x = hdd_malloc(s->ns * nt * sizeof(double))))
+            if (!(s->x = hdd_mem_malloc(&s->alloc, s->ns * nt * sizeof(double))))
                 return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         } else if (r->n != s->ns || r->dx != s->dt) {
             return hdd_error_set(err, HDD_EPARSE, path, u->line[k],
@@ -273,7 +275,8 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_signals *s,
             if (strcmp(s->name[q], label) == 0)
                 return hdd_error_set(err, HDD_EPARSE, path, u->line[k], "UFF record %zu: channel '%s' appears twice",
                                      u->record[k], label);
-        if (!(s->name[c] = hdd_strdup(label))) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!(s->name[c] = hdd_mem_strdup(&s->alloc, label)))
+            return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         memcpy(s->x + s->ns * c, r->re, s->ns * sizeof(double));
         c++;
     }
@@ -283,8 +286,9 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_signals *s,
 int hdd_frf_signals_read(const char *path, hdd_frf_signals **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_frf_signals *s = hdd_calloc(1, sizeof *s);
+    hdd_frf_signals *s = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *s);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    s->alloc = *hdd_error_allocator(err);
     FILE *fp;
     hdd_uff_file *u;
     int rc = frf_input_open(path, &fp, &u, err);

@@ -16,7 +16,7 @@ static int write_plots(const hdd_frf_job *job, hdd_outset *os, hdd_error *err)
     if (!job->plot_png && !job->plot_svg) return 0;
     const hdd_frf_set *s = job->set;
     size_t nfrf = s->nresp * s->nref, np = nfrf < MAX_PLOTTED ? nfrf : MAX_PLOTTED, nf = s->nf;
-    double *buf = hdd_malloc(3 * np * nf * sizeof(double));
+    double *buf = hdd_mem_malloc(hdd_error_allocator(err), 3 * np * nf * sizeof(double));
     if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     char labels[MAX_PLOTTED][136];
     hdd_series mag[MAX_PLOTTED], ph[MAX_PLOTTED], co[MAX_PLOTTED];
@@ -56,7 +56,7 @@ static int write_plots(const hdd_frf_job *job, hdd_outset *os, hdd_error *err)
         hdd_plot_spec sp = {title, "frequency (Hz)", "coherence", 0, 0, 0, 0};
         rc = hdd_plot_lines_formats(os, "coherence", job->plot_png, job->plot_svg, &sp, co, np, err);
     }
-    hdd_free(buf);
+    hdd_mem_free(hdd_error_allocator(err), buf);
     return rc;
 }
 

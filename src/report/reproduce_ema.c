@@ -113,7 +113,7 @@ int hdd_repro_ema(hdd_report *r, hdd_outset *os, hdd_error *err)
     if (!rc) rc = solve(m, mask_ip, nfe, &deck_ip, err);
     for (int c = 0; c < 2 && !rc; c++) {
         memcpy(tf[c], fits[c].target, sizeof tf[c]);
-        tset[c] = (hdd_mode_set){NT, 0, tf[c], NULL, NULL}; /* frequencies only: pairs in order */
+        tset[c] = (hdd_mode_set){.nmodes = NT, .freq_hz = tf[c]}; /* frequencies only: pairs in order */
         o.fe.dof_mask = fits[c].mask;
         rc = hdd_update_run(m, &tset[c], c ? "Table 3.1, in-plane" : "Table 3.1, 6 DOF", p, NP, &o, &fits[c].res,
                             err);

@@ -8,18 +8,20 @@
 
 #include "job_internal.h" /* fe.h before ema.h's <complex.h> */
 #include "hddyn/ema.h"
+#include "update_internal.h"
 
 void hdd_update_job_free(hdd_update_job *job)
 {
     if (!job) return;
-    hdd_free(job->deck);
-    hdd_free(job->target_path);
-    hdd_free(job->target_name);
+    const hdd_allocator a = job->alloc;
+    hdd_mem_free(&a, job->deck);
+    hdd_mem_free(&a, job->target_path);
+    hdd_mem_free(&a, job->target_name);
     hdd_fe_model_free(job->m);
     hdd_fe_inp_notes_free(&job->notes);
     hdd_mode_set_free(job->t);
     hdd_update_result_free(job->res);
-    hdd_free(job);
+    hdd_mem_free(&a, job);
 }
 
 /* Adds one parameter spec; errors are re-stated at `file:line` (line 0: none) or at the key. */
@@ -27,8 +29,8 @@ static int add_param(hdd_update_job *job, const hdd_scenario *sc, const char *sp
 {
     if (job->np == HDD_UPDATE_MAX_PARAMS)
         return hdd_error_set(err, HDD_EPARSE, job->deck, 0, "more than %d parameters", HDD_UPDATE_MAX_PARAMS);
-    hdd_error e;
-    hdd_error_clear(&e);
+    hdd_error e; /* re-stated into err below */
+    hdd_error_init(&e, hdd_error_allocator(err));
     hdd_update_param *p = &job->p[job->np];
     int rc = hdd_update_param_parse(job->m, spec, job->bound_factor, p, &e);
     if (!rc)
@@ -48,8 +50,10 @@ int hdd_update_job_create(const hdd_scenario *sc, const char *deck, const char *
                           size_t nspecs, hdd_update_job **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_update_job *job = hdd_calloc(1, sizeof *job);
+    hdd_update_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    job->alloc = *hdd_error_allocator(err);
+    const hdd_allocator *a = &job->alloc;
     int rc = 0;
     hdd_update_options *o = &job->opt;
     hdd_update_options_default(o);
@@ -64,7 +68,7 @@ int hdd_update_job_create(const hdd_scenario *sc, const char *deck, const char *
     o->fd_step = hdd_scenario_real(sc, "update", "fd_step");
     o->fe_modes = (size_t)hdd_scenario_real(sc, "update", "fe_modes");
     hdd_error de;
-    hdd_error_clear(&de);
+    hdd_error_init(&de, hdd_error_allocator(err));
     if (hdd_fe_dofs_parse(hdd_scenario_text(sc, "update", "dofs"), &o->fe.dof_mask, &de)) {
         rc = hdd_scenario_fail(sc, "update", "dofs", err, "%s", de.msg);
         goto fail;
@@ -72,12 +76,12 @@ int hdd_update_job_create(const hdd_scenario *sc, const char *deck, const char *
     const char *pl = hdd_scenario_text(sc, "output", "plots");
     job->plot_png = strcmp(pl, "png") == 0 || strcmp(pl, "both") == 0;
     job->plot_svg = strcmp(pl, "svg") == 0 || strcmp(pl, "both") == 0;
-    if (!(job->deck = hdd_strdup(deck)) || !(job->target_path = hdd_strdup(target))) goto nomem;
+    if (!(job->deck = hdd_mem_strdup(a, deck)) || !(job->target_path = hdd_mem_strdup(a, target))) goto nomem;
     struct stat st;
     char name[4096];
     snprintf(name, sizeof name, "%s%s", target,
              stat(target, &st) == 0 && S_ISDIR(st.st_mode) ? "/mode_shapes.csv" : "");
-    if (!(job->target_name = hdd_strdup(name))) goto nomem;
+    if (!(job->target_name = hdd_mem_strdup(a, name))) goto nomem;
     if ((rc = hdd_fe_inp_read(deck, &job->m, &job->notes, err))) goto fail;
     if ((rc = hdd_mode_set_read(target, &job->t, err))) goto fail;
     for (size_t i = 0; i < nspecs; i++)
@@ -120,7 +124,8 @@ int hdd_update_job_run(hdd_update_job *job, const volatile hdd_cancel_flag *canc
     hdd_update_options o = job->opt;
     o.fe.cancel = cancel; /* polled before every eigensolution (and in its iterations) */
     hdd_update_result *res = NULL;
-    int rc = hdd_update_run(job->m, job->t, job->target_name, job->p, job->np, &o, &res, err);
+    /* the result is the job's (its allocator), the run's temporaries err's */
+    int rc = update_run(job->m, job->t, job->target_name, job->p, job->np, &o, &job->alloc, &res, err);
     hdd_update_result_free(job->res);
     job->res = res; /* NULL after a failed or cancelled run: nothing to write */
     if (rc && !err->file[0] && rc != HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->deck);

@@ -6,6 +6,7 @@
 #include "hddyn/update.h"
 
 struct hdd_update_job {
+    hdd_allocator alloc;                    /* the creating context's: the job, its members and its result */
     char *deck, *target_path, *target_name; /* target_name: the file (DIR/mode_shapes.csv for a directory) */
     hdd_update_options opt;
     double bound_factor;

@@ -25,6 +25,7 @@
 #include <string.h>
 
 #include "hddyn/ema.h"
+#include "update_internal.h"
 
 void hdd_update_options_default(hdd_update_options *o)
 {
@@ -41,24 +42,25 @@ void hdd_update_options_default(hdd_update_options *o)
     hdd_fe_options_default(&o->fe);
 }
 
-static void state_free(hdd_update_state *s)
+static void state_free(const hdd_allocator *a, hdd_update_state *s)
 {
-    hdd_free(s->p);
-    hdd_free(s->f_fe);
-    hdd_free(s->fe_mode);
-    hdd_free(s->mac);
-    hdd_free(s->sens);
+    hdd_mem_free(a, s->p);
+    hdd_mem_free(a, s->f_fe);
+    hdd_mem_free(a, s->fe_mode);
+    hdd_mem_free(a, s->mac);
+    hdd_mem_free(a, s->sens);
 }
 
 void hdd_update_result_free(hdd_update_result *r)
 {
     if (!r) return;
-    hdd_free(r->target_mode);
-    hdd_free(r->f_target);
-    state_free(&r->start);
-    state_free(&r->final);
-    hdd_free(r->history);
-    hdd_free(r);
+    const hdd_allocator a = r->alloc;
+    hdd_mem_free(&a, r->target_mode);
+    hdd_mem_free(&a, r->f_target);
+    state_free(&a, &r->start);
+    state_free(&a, &r->final);
+    hdd_mem_free(&a, r->history);
+    hdd_mem_free(&a, r);
 }
 
 typedef struct ctx {
@@ -80,6 +82,7 @@ typedef struct ctx {
     double *xl, *xu;     /* scaled bounds */
     size_t nevals;
     hdd_error *err;
+    const hdd_allocator *ta; /* err's: the temporaries (the result's arrays come from its own) */
     int rc; /* first failure inside an NLopt callback */
 } ctx;
 
@@ -192,19 +195,20 @@ static int jacobian(ctx *c, const double *x, double *J, double *xt, double *r1, 
     return 0;
 }
 
-/* A state from an evaluation at x and the Jacobian J there. */
-static int fill_state(ctx *c, hdd_update_state *s, const double *x, const double *r, const double *J)
+/* A state (its arrays from a, the result's allocator) from an evaluation at x and the Jacobian J there. */
+static int fill_state(ctx *c, const hdd_allocator *a, hdd_update_state *s, const double *x, const double *r,
+                      const double *J)
 {
-    s->p = hdd_malloc(c->np * sizeof(double));
-    s->f_fe = hdd_malloc(c->npairs * sizeof(double));
-    s->fe_mode = hdd_malloc(c->npairs * sizeof(size_t));
-    s->mac = hdd_malloc(c->npairs * sizeof(double));
-    s->sens = hdd_malloc(c->npairs * c->np * sizeof(double));
+    s->p = hdd_mem_malloc(a, c->np * sizeof(double));
+    s->f_fe = hdd_mem_malloc(a, c->npairs * sizeof(double));
+    s->fe_mode = hdd_mem_malloc(a, c->npairs * sizeof(size_t));
+    s->mac = hdd_mem_malloc(a, c->npairs * sizeof(double));
+    s->sens = hdd_mem_malloc(a, c->npairs * c->np * sizeof(double));
     if (!s->p || !s->f_fe || !s->fe_mode || !s->mac || !s->sens)
         return hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t j = 0; j < c->np; j++)
         s->p[j] = x[j] * c->x0[j];
-    double *rr = hdd_malloc(c->nres * sizeof(double));
+    double *rr = hdd_mem_malloc(c->ta, c->nres * sizeof(double));
     if (!rr) return hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
     int rc = evaluate(c, x, rr, s->f_fe, s->fe_mode, s->mac, NULL);
     if (!rc) {
@@ -214,7 +218,7 @@ static int fill_state(ctx *c, hdd_update_state *s, const double *x, const double
             for (size_t i = 0; i < c->npairs; i++)
                 s->sens[i + c->npairs * j] = x[j] / (1 + r[i]) * J[i + c->nres * j]; /* f / f_t = 1 + r */
     }
-    hdd_free(rr);
+    hdd_mem_free(c->ta, rr);
     return rc;
 }
 
@@ -245,11 +249,11 @@ static double nl_cost(unsigned n, const double *x, double *grad, void *ud)
 
 static int run_bobyqa(ctx *c, double *x, hdd_update_result *res)
 {
-    nl_data d = {c, hdd_malloc(c->nres * sizeof(double)), hdd_malloc(c->npairs * c->ndof_all * sizeof(double)),
-                 HUGE_VAL};
+    nl_data d = {c, hdd_mem_malloc(c->ta, c->nres * sizeof(double)),
+                 hdd_mem_malloc(c->ta, c->npairs * c->ndof_all * sizeof(double)), HUGE_VAL};
     if (!d.r || !d.shapes) {
-        hdd_free(d.r);
-        hdd_free(d.shapes);
+        hdd_mem_free(c->ta, d.r);
+        hdd_mem_free(c->ta, d.shapes);
         return hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     /* BOBYQA needs two variables or more; one is searched by COBYLA, also bounded and derivative-free */
@@ -306,22 +310,23 @@ static int run_bobyqa(ctx *c, double *x, hdd_update_result *res)
     }
 done:
     nlopt_destroy(opt);
-    hdd_free(d.r);
-    hdd_free(d.shapes);
+    hdd_mem_free(c->ta, d.r);
+    hdd_mem_free(c->ta, d.shapes);
     return rc;
 }
 
 /* ---- Levenberg-Marquardt ---- */
+/* *hist (*hcap rows) is the result's: grown through res->alloc */
 static int run_lm(ctx *c, double *x, double *r, double *J, hdd_update_result *res, double **hist, size_t *hcap)
 {
     size_t np = c->np, nr = c->nres, nd = c->ndof_all;
-    double *A = hdd_malloc(np * np * sizeof(double)), *g = hdd_malloc(np * sizeof(double)),
-           *dx = hdd_malloc(np * sizeof(double)), *xn = hdd_malloc(np * sizeof(double)),
-           *rn = hdd_malloc(nr * sizeof(double)), *t1 = hdd_malloc(nr * sizeof(double)),
-           *t2 = hdd_malloc(nr * sizeof(double)), *xt = hdd_malloc(np * sizeof(double)),
-           *sh = hdd_malloc(c->npairs * nd * sizeof(double)), *JJ = hdd_malloc(np * np * sizeof(double)),
-           *d = hdd_malloc(np * sizeof(double));
-    size_t *fr = hdd_malloc(np * sizeof(size_t)), *ff = hdd_malloc(np * sizeof(size_t));
+    double *A = hdd_mem_malloc(c->ta, np * np * sizeof(double)), *g = hdd_mem_malloc(c->ta, np * sizeof(double)),
+           *dx = hdd_mem_malloc(c->ta, np * sizeof(double)), *xn = hdd_mem_malloc(c->ta, np * sizeof(double)),
+           *rn = hdd_mem_malloc(c->ta, nr * sizeof(double)), *t1 = hdd_mem_malloc(c->ta, nr * sizeof(double)),
+           *t2 = hdd_mem_malloc(c->ta, nr * sizeof(double)), *xt = hdd_mem_malloc(c->ta, np * sizeof(double)),
+           *sh = hdd_mem_malloc(c->ta, c->npairs * nd * sizeof(double)),
+           *JJ = hdd_mem_malloc(c->ta, np * np * sizeof(double)), *d = hdd_mem_malloc(c->ta, np * sizeof(double));
+    size_t *fr = hdd_mem_malloc(c->ta, np * sizeof(size_t)), *ff = hdd_mem_malloc(c->ta, np * sizeof(size_t));
     int rc = 0;
     if (!A || !g || !dx || !xn || !rn || !t1 || !t2 || !xt || !sh || !fr || !JJ || !d || !ff) {
         rc = hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -456,7 +461,7 @@ static int run_lm(ctx *c, double *x, double *r, double *J, hdd_update_result *re
                 res->iterations = it;
                 if (it + 1 > *hcap) {
                     size_t ncap = 2 * *hcap;
-                    double *h = hdd_realloc(*hist, ncap * (1 + np) * sizeof(double));
+                    double *h = hdd_mem_realloc(&res->alloc, *hist, ncap * (1 + np) * sizeof(double));
                     if (!h) {
                         rc = hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
                         goto done;
@@ -491,23 +496,24 @@ static int run_lm(ctx *c, double *x, double *r, double *J, hdd_update_result *re
     }
 converged:
 done:
-    hdd_free(A);
-    hdd_free(g);
-    hdd_free(dx);
-    hdd_free(xn);
-    hdd_free(rn);
-    hdd_free(t1);
-    hdd_free(t2);
-    hdd_free(xt);
-    hdd_free(sh);
-    hdd_free(fr);
-    hdd_free(JJ);
-    hdd_free(d);
-    hdd_free(ff);
+    hdd_mem_free(c->ta, A);
+    hdd_mem_free(c->ta, g);
+    hdd_mem_free(c->ta, dx);
+    hdd_mem_free(c->ta, xn);
+    hdd_mem_free(c->ta, rn);
+    hdd_mem_free(c->ta, t1);
+    hdd_mem_free(c->ta, t2);
+    hdd_mem_free(c->ta, xt);
+    hdd_mem_free(c->ta, sh);
+    hdd_mem_free(c->ta, fr);
+    hdd_mem_free(c->ta, JJ);
+    hdd_mem_free(c->ta, d);
+    hdd_mem_free(c->ta, ff);
     return rc;
 }
 
-/* The FE modes as a mode set on every node DOF (elastic modes only), for the first pairing. */
+/* The FE modes as a mode set on every node DOF (elastic modes only), for the first pairing; its
+ * arrays from s->alloc. */
 static int fe_mode_set(const hdd_fe_model *m, const hdd_fe_modes *md, hdd_mode_set *s, size_t *index)
 {
     size_t nd = 6 * m->nnodes, ne = 0;
@@ -515,9 +521,9 @@ static int fe_mode_set(const hdd_fe_model *m, const hdd_fe_modes *md, hdd_mode_s
         ne += !md->rigid[k];
     s->nmodes = ne;
     s->ndof = nd;
-    s->freq_hz = hdd_malloc((ne + 1) * sizeof(double));
-    s->dof = hdd_malloc(nd * sizeof(hdd_dof));
-    s->shape = hdd_malloc((ne * nd + 1) * sizeof(double complex));
+    s->freq_hz = hdd_mem_malloc(&s->alloc, (ne + 1) * sizeof(double));
+    s->dof = hdd_mem_malloc(&s->alloc, nd * sizeof(hdd_dof));
+    s->shape = hdd_mem_malloc(&s->alloc, (ne * nd + 1) * sizeof(double complex));
     if (!s->freq_hz || !s->dof || !s->shape) return HDD_ENOMEM;
     for (size_t i = 0; i < m->nnodes; i++)
         for (int d = 0; d < 6; d++) {
@@ -539,6 +545,12 @@ static int fe_mode_set(const hdd_fe_model *m, const hdd_fe_modes *md, hdd_mode_s
 int hdd_update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *target_name, const hdd_update_param *p,
                    size_t np, const hdd_update_options *o, hdd_update_result **out, hdd_error *err)
 {
+    return update_run(m, target, target_name, p, np, o, hdd_error_allocator(err), out, err);
+}
+
+int update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *target_name, const hdd_update_param *p,
+               size_t np, const hdd_update_options *o, const hdd_allocator *ra, hdd_update_result **out, hdd_error *err)
+{
     *out = NULL;
     if (np == 0 || np > HDD_UPDATE_MAX_PARAMS)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "%zu parameters: 1 to %d can be updated", np,
@@ -554,30 +566,34 @@ int hdd_update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *targ
     c.t = target;
     c.o = o;
     c.err = err;
+    const hdd_allocator *ta = c.ta = hdd_error_allocator(err);
     c.fe = o->fe;
     size_t want = o->fe_modes ? o->fe_modes : target->nmodes + 6;
     if (want < 10 && !o->fe_modes) want = 10;
     c.fe.nmodes = (int)want;
     c.ndof_all = 6 * m->nnodes;
-    hdd_update_result *res = hdd_calloc(1, sizeof *res);
+    hdd_update_result *res = hdd_mem_calloc(ra, 1, sizeof *res);
     hdd_fe_modes *md = NULL;
-    hdd_mode_set fs;
+    hdd_mode_set fs; /* the FE modes, a temporary */
     memset(&fs, 0, sizeof fs);
+    fs.alloc = *ta;
     hdd_correlation *cor = NULL;
     size_t *index = NULL, *tmode = NULL;
     double *ft = NULL, *x = NULL, *r = NULL, *J = NULL, *xt = NULL, *t1 = NULL, *t2 = NULL, *hist = NULL;
     size_t hcap = 16;
     int rc = 0;
     if (!res) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    res->alloc = *ra;
+    ra = &res->alloc; /* the result's arrays: target_mode, f_target, history, the states */
     res->nparam = np;
-    c.x0 = hdd_malloc(np * sizeof(double));
-    c.xl = hdd_malloc(np * sizeof(double));
-    c.xu = hdd_malloc(np * sizeof(double));
-    c.trow = hdd_malloc((target->ndof + 1) * sizeof(size_t));
-    c.frow = hdd_malloc((target->ndof + 1) * sizeof(size_t));
-    c.tsg = hdd_malloc((target->ndof + 1) * sizeof(double));
-    x = hdd_malloc(np * sizeof(double));
-    hist = hdd_malloc(hcap * (1 + np) * sizeof(double));
+    c.x0 = hdd_mem_malloc(ta, np * sizeof(double));
+    c.xl = hdd_mem_malloc(ta, np * sizeof(double));
+    c.xu = hdd_mem_malloc(ta, np * sizeof(double));
+    c.trow = hdd_mem_malloc(ta, (target->ndof + 1) * sizeof(size_t));
+    c.frow = hdd_mem_malloc(ta, (target->ndof + 1) * sizeof(size_t));
+    c.tsg = hdd_mem_malloc(ta, (target->ndof + 1) * sizeof(double));
+    x = hdd_mem_malloc(ta, np * sizeof(double));
+    hist = hdd_mem_malloc(ra, hcap * (1 + np) * sizeof(double));
     if (!c.x0 || !c.xl || !c.xu || !c.trow || !c.frow || !c.tsg || !x || !hist) goto nomem;
     for (size_t j = 0; j < np; j++) {
         c.x0[j] = p[j].start;
@@ -610,19 +626,19 @@ int hdd_update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *targ
     /* the start: eigensolution at the deck's values and the pairs */
     if ((rc = hdd_fe_modal(m, &c.fe, &md, err))) goto fail;
     c.nevals++;
-    if (!(index = hdd_malloc((md->nmodes + 1) * sizeof(size_t)))) goto nomem;
+    if (!(index = hdd_mem_malloc(ta, (md->nmodes + 1) * sizeof(size_t)))) goto nomem;
     if (fe_mode_set(m, md, &fs, index)) goto nomem;
     size_t npmax = target->nmodes < fs.nmodes ? target->nmodes : fs.nmodes;
-    tmode = hdd_malloc((npmax + 1) * sizeof(size_t));
-    ft = hdd_malloc((npmax + 1) * sizeof(double));
-    size_t *fmode = hdd_malloc((npmax + 1) * sizeof(size_t));
+    tmode = hdd_mem_malloc(ra, (npmax + 1) * sizeof(size_t)); /* they become the result's */
+    ft = hdd_mem_malloc(ra, (npmax + 1) * sizeof(double));
+    size_t *fmode = hdd_mem_malloc(ta, (npmax + 1) * sizeof(size_t));
     if (!tmode || !ft || !fmode) {
-        hdd_free(fmode);
+        hdd_mem_free(ta, fmode);
         goto nomem;
     }
     if (c.shapes) {
         if ((rc = hdd_correlate(target, &fs, o->min_mac, &cor, err))) {
-            hdd_free(fmode);
+            hdd_mem_free(ta, fmode);
             goto fail;
         }
         for (size_t q = 0; q < cor->npairs; q++) {
@@ -649,7 +665,7 @@ int hdd_update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *targ
                            "common DOFs): nothing to update against",
                            o->min_mac, c.ncommon);
     if (rc) {
-        hdd_free(fmode);
+        hdd_mem_free(ta, fmode);
         goto fail;
     }
     c.tmode = tmode;
@@ -657,14 +673,14 @@ int hdd_update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *targ
     /* the MAC rows are there whenever the target has shapes; with update.mac_weight = 0 they are 0 and add
        nothing to the cost, but the MAC is still computed and reported */
     c.nres = c.npairs * (c.shapes ? 2 : 1) + (o->regularisation > 0 ? np : 0);
-    c.ref = hdd_malloc(c.npairs * c.ndof_all * sizeof(double));
+    c.ref = hdd_mem_malloc(ta, c.npairs * c.ndof_all * sizeof(double));
     if (!c.ref) {
-        hdd_free(fmode);
+        hdd_mem_free(ta, fmode);
         goto nomem;
     }
     for (size_t q = 0; q < c.npairs; q++)
         memcpy(c.ref + c.ndof_all * q, md->shape + c.ndof_all * fmode[q], c.ndof_all * sizeof(double));
-    hdd_free(fmode);
+    hdd_mem_free(ta, fmode);
     hdd_fe_modes_free(md);
     md = NULL;
     res->npairs = c.npairs;
@@ -672,15 +688,15 @@ int hdd_update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *targ
     res->f_target = ft;
     tmode = NULL;
     ft = NULL;
-    r = hdd_malloc(c.nres * sizeof(double));
-    J = hdd_malloc(c.nres * np * sizeof(double));
-    xt = hdd_malloc(np * sizeof(double));
-    t1 = hdd_malloc(c.nres * sizeof(double));
-    t2 = hdd_malloc(c.nres * sizeof(double));
+    r = hdd_mem_malloc(ta, c.nres * sizeof(double));
+    J = hdd_mem_malloc(ta, c.nres * np * sizeof(double));
+    xt = hdd_mem_malloc(ta, np * sizeof(double));
+    t1 = hdd_mem_malloc(ta, c.nres * sizeof(double));
+    t2 = hdd_mem_malloc(ta, c.nres * sizeof(double));
     if (!r || !J || !xt || !t1 || !t2) goto nomem;
     if ((rc = evaluate(&c, x, r, NULL, NULL, NULL, NULL))) goto fail;
     if ((rc = jacobian(&c, x, J, xt, t1, t2))) goto fail;
-    if ((rc = fill_state(&c, &res->start, x, r, J))) goto fail;
+    if ((rc = fill_state(&c, ra, &res->start, x, r, J))) goto fail;
     hist[0] = res->start.cost;
     for (size_t j = 0; j < np; j++)
         hist[1 + j] = p[j].start;
@@ -698,7 +714,7 @@ int hdd_update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *targ
         }
     }
     if (rc) goto fail;
-    if ((rc = fill_state(&c, &res->final, x, r, J))) goto fail;
+    if ((rc = fill_state(&c, ra, &res->final, x, r, J))) goto fail;
     for (size_t j = 0; j < np; j++) {
         hdd_update_param_set(m, &p[j], x[j] * c.x0[j]);
         res->at_bound += x[j] <= c.xl[j] || x[j] >= c.xu[j];
@@ -711,31 +727,32 @@ int hdd_update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *targ
 nomem:
     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
 fail:
-    hdd_update_result_free(res);
     for (size_t j = 0; j < np; j++) /* the deck's values back */
         hdd_update_param_set(m, &p[j], p[j].start);
 done:
+    /* the result's allocator's blocks not handed over (after a failure) */
+    hdd_mem_free(ra, tmode);
+    hdd_mem_free(ra, ft);
+    hdd_mem_free(ra, hist);
+    if (rc) hdd_update_result_free(res); /* ra points into res: last */
     hdd_fe_modes_free(md);
     hdd_correlation_free(cor);
-    hdd_free(fs.freq_hz);
-    hdd_free(fs.dof);
-    hdd_free(fs.shape);
-    hdd_free(index);
-    hdd_free(tmode);
-    hdd_free(ft);
-    hdd_free(x);
-    hdd_free(r);
-    hdd_free(J);
-    hdd_free(xt);
-    hdd_free(t1);
-    hdd_free(t2);
-    hdd_free(hist);
-    hdd_free(c.x0);
-    hdd_free(c.xl);
-    hdd_free(c.xu);
-    hdd_free(c.trow);
-    hdd_free(c.frow);
-    hdd_free(c.tsg);
-    hdd_free(c.ref);
+    hdd_mem_free(ta, fs.freq_hz);
+    hdd_mem_free(ta, fs.dof);
+    hdd_mem_free(ta, fs.shape);
+    hdd_mem_free(ta, index);
+    hdd_mem_free(ta, x);
+    hdd_mem_free(ta, r);
+    hdd_mem_free(ta, J);
+    hdd_mem_free(ta, xt);
+    hdd_mem_free(ta, t1);
+    hdd_mem_free(ta, t2);
+    hdd_mem_free(ta, c.x0);
+    hdd_mem_free(ta, c.xl);
+    hdd_mem_free(ta, c.xu);
+    hdd_mem_free(ta, c.trow);
+    hdd_mem_free(ta, c.frow);
+    hdd_mem_free(ta, c.tsg);
+    hdd_mem_free(ta, c.ref);
     return rc;
 }

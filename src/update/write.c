@@ -115,7 +115,7 @@ int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *e
     if (rc) return rc;
     if (!job->plot_png && !job->plot_svg) return 0;
     /* the frequency differences per pair, before and after */
-    double *buf = hdd_malloc(3 * r->npairs * sizeof(double) + 1);
+    double *buf = hdd_mem_malloc(hdd_error_allocator(err), 3 * r->npairs * sizeof(double) + 1);
     if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     double *x = buf, *y0 = buf + r->npairs, *y1 = buf + 2 * r->npairs;
     for (size_t i = 0; i < r->npairs; i++) {
@@ -132,6 +132,6 @@ int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *e
                           900,
                           550};
     rc = hdd_plot_lines_formats(os, "frequencies", job->plot_png, job->plot_svg, &spec, s, 2, err);
-    hdd_free(buf);
+    hdd_mem_free(hdd_error_allocator(err), buf);
     return rc;
 }

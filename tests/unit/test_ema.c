@@ -63,7 +63,7 @@ static hdd_frf_set *synth(const model *m, const int *refs, size_t nref, double d
     for (size_t o = 0; o < m->ndof; o++) {
         char b[32];
         snprintf(b, sizeof b, "%zuz", o + 1);
-        f->resp_name[o] = hdd_strdup(b);
+        f->resp_name[o] = hdd_mem_strdup(&f->alloc, b);
         f->resp_has_dof[o] = 1;
         f->resp_dof[o].node = (long)o + 1;
         f->resp_dof[o].dir = 3;
@@ -71,7 +71,7 @@ static hdd_frf_set *synth(const model *m, const int *refs, size_t nref, double d
     for (size_t j = 0; j < nref; j++) {
         char b[32];
         snprintf(b, sizeof b, "%dz", refs[j]);
-        f->ref_name[j] = hdd_strdup(b);
+        f->ref_name[j] = hdd_mem_strdup(&f->alloc, b);
         f->ref_has_dof[j] = 1;
         f->ref_dof[j].node = refs[j];
         f->ref_dof[j].dir = 3;
@@ -100,7 +100,7 @@ static hdd_frf_set *synth(const model *m, const int *refs, size_t nref, double d
                 for (size_t k = 0; k < nf; k++)
                     h[k] += rms / snr * (gauss(&st) + I * gauss(&st)) / sqrt(2.0);
         }
-    hdd_free(f->coh);
+    hdd_mem_free(&f->alloc, f->coh);
     f->coh = NULL;
     return f;
 }

@@ -131,17 +131,18 @@ static double gauss(unsigned long long *st)
     return sqrt(-2 * log(u[0])) * cos(2 * acos(-1.0) * u[1]);
 }
 
-/* Signals: channels F0..F(nin-1) then responses 1x..3x (DOF labels "1x", "2x", "3x"). */
+/* Signals: channels F0..F(nin-1) then responses 1x..3x (DOF labels "1x", "2x", "3x"), filled in
+ * by the program (alloc all zero: the default allocator's arrays). */
 static hdd_frf_signals *make_signals(size_t ns, double dt, int nin, const double *u, const double *y)
 {
     hdd_frf_signals *s = calloc(1, sizeof *s);
     s->nch = (size_t)nin + NDOF;
     s->ns = ns;
     s->dt = dt;
-    s->name = hdd_calloc(s->nch, sizeof(char *));
-    s->has_dof = hdd_calloc(s->nch, sizeof(int));
-    s->dof = hdd_calloc(s->nch, sizeof(hdd_dof));
-    s->x = hdd_malloc(ns * s->nch * sizeof(double));
+    s->name = hdd_mem_calloc(NULL, s->nch, sizeof(char *));
+    s->has_dof = hdd_mem_calloc(NULL, s->nch, sizeof(int));
+    s->dof = hdd_mem_calloc(NULL, s->nch, sizeof(hdd_dof));
+    s->x = hdd_mem_malloc(NULL, ns * s->nch * sizeof(double));
     for (size_t c = 0; c < s->nch; c++) {
         char b[16];
         if (c < (size_t)nin)
@@ -152,7 +153,7 @@ static hdd_frf_signals *make_signals(size_t ns, double dt, int nin, const double
             s->dof[c].node = (long)(c - (size_t)nin + 1);
             s->dof[c].dir = 1;
         }
-        s->name[c] = hdd_strdup(b);
+        s->name[c] = hdd_mem_strdup(NULL, b);
         memcpy(s->x + ns * c, c < (size_t)nin ? u + ns * c : y + ns * (c - (size_t)nin), ns * sizeof(double));
     }
     return s;
@@ -161,11 +162,11 @@ static hdd_frf_signals *make_signals(size_t ns, double dt, int nin, const double
 static void free_signals(hdd_frf_signals *s)
 {
     for (size_t c = 0; c < s->nch; c++)
-        hdd_free(s->name[c]);
-    hdd_free(s->name);
-    hdd_free(s->has_dof);
-    hdd_free(s->dof);
-    hdd_free(s->x);
+        hdd_mem_free(NULL, s->name[c]);
+    hdd_mem_free(NULL, s->name);
+    hdd_mem_free(NULL, s->has_dof);
+    hdd_mem_free(NULL, s->dof);
+    hdd_mem_free(NULL, s->x);
     free(s);
 }
 
@@ -718,8 +719,8 @@ static void test_csv_frf_tau(void **state)
     hdd_error e;
     hdd_error_clear(&e);
     assert_int_equal(hdd_frf_set_create(3, 1, 1, 0, &a, &e), 0);
-    a->resp_name[0] = hdd_strdup("3z");
-    a->ref_name[0] = hdd_strdup("1z");
+    a->resp_name[0] = hdd_mem_strdup(&a->alloc, "3z");
+    a->ref_name[0] = hdd_mem_strdup(&a->alloc, "1z");
     a->resp_has_dof[0] = a->ref_has_dof[0] = 1;
     a->resp_dof[0] = (hdd_dof){3, 3};
     a->ref_dof[0] = (hdd_dof){1, 3};

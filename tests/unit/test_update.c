@@ -103,12 +103,12 @@ static hdd_mode_set *fe_target(const hdd_fe_model *m, const hdd_dof *dofs, size_
     hdd_error e;
     hdd_error_clear(&e);
     assert_int_equal(hdd_fe_modal(m, &o, &r, &e), 0);
-    hdd_mode_set *s = hdd_calloc(1, sizeof *s);
+    hdd_mode_set *s = hdd_mem_calloc(NULL, 1, sizeof *s); /* alloc all zero: the default's arrays */
     s->nmodes = r->nmodes;
     s->ndof = nd;
-    s->freq_hz = hdd_malloc(r->nmodes * sizeof(double));
-    s->dof = hdd_malloc((nd + 1) * sizeof(hdd_dof));
-    s->shape = hdd_malloc((nd * r->nmodes + 1) * sizeof(double complex));
+    s->freq_hz = hdd_mem_malloc(NULL, r->nmodes * sizeof(double));
+    s->dof = hdd_mem_malloc(NULL, (nd + 1) * sizeof(hdd_dof));
+    s->shape = hdd_mem_malloc(NULL, (nd * r->nmodes + 1) * sizeof(double complex));
     for (size_t d = 0; d < nd; d++)
         s->dof[d] = dofs[d];
     for (size_t k = 0; k < r->nmodes; k++) {
@@ -180,7 +180,7 @@ static void chain_case(hdd_update_method method, double tol, double s1, double s
     double r1 = (S + sqrt(S * S - 4 * c * m2 * P)) / (2 * c), r2 = (S - sqrt(S * S - 4 * c * m2 * P)) / (2 * c);
     double k2x = fabs(r1 - k2) > fabs(r2 - k2) ? r1 : r2, k1x = m1 * m2 * P / k2x;
     double want1 = other ? k1x : k1, want2 = other ? k2x : k2;
-    hdd_mode_set t = {2, 0, (double[2]){sqrt(w2[0]) / (2 * M_PI), sqrt(w2[1]) / (2 * M_PI)}, NULL, NULL};
+    hdd_mode_set t = {.nmodes = 2, .freq_hz = (double[2]){sqrt(w2[0]) / (2 * M_PI), sqrt(w2[1]) / (2 * M_PI)}};
     char *path = write_tmp(chain(s1 * k1, s2 * k2, m1, m2));
     hdd_fe_model *m = read_deck(path);
     hdd_update_param p[2] = {param(m, "spring.K1.k=1000:9000"), param(m, "spring.K2.k=1000:5000")};
