@@ -151,9 +151,8 @@ int hdd_fe_frf_synthesise_into(const hdd_fe_model *m, const hdd_fe_modes *r, con
         for (size_t j = 0; j < cnt[s]; j++) {
             char lab[32];
             hdd_dof_format(&all[s][j], lab, sizeof lab);
-            /* freed by hdd_frf_set_free: the frf module's allocator for names (the process-wide one
-             * until that module records its own) */
-            char *nm_ = hdd_strdup(lab);
+            /* freed by hdd_frf_set_free, through the set's allocator */
+            char *nm_ = hdd_mem_strdup(&f->alloc, lab);
             if (!nm_) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
                 break;
