@@ -230,10 +230,10 @@ typedef struct hdd_rotordyn_plan hdd_rotordyn_plan;
 /* Eigen-solver of the plan: dense LAPACK on the whole first-order problem, or ARPACK
  * shift-invert about 0 with a banded LU of K(Omega) (the modes of least |s|, then ordered by
  * wd; needs K(Omega) nonsingular: a supported rotor). AUTO: hdd_rotordyn_auto_arpack.
- * The ARPACK path is not reentrant: ARPACK (arpack-ng 3.8) keeps the state of its reverse
- * communication in static (SAVE) variables, so two ARPACK solves must not run at the same time
- * in one process (two threads that do fail to converge or fail the residual check); dense
- * plans may solve in any number of threads at once. */
+ * ARPACK (arpack-ng 3.8) keeps the state of its reverse communication in static (SAVE)
+ * variables, so the library's ARPACK runs (these and the sparse modal solver's) take turns on
+ * one lock: ARPACK plans may be solved from several threads, one at a time; dense plans solve
+ * in any number of threads at once. */
 typedef enum hdd_rd_solver { HDD_RD_SOLVER_AUTO = 0, HDD_RD_SOLVER_DENSE = 1, HDD_RD_SOLVER_ARPACK = 2 } hdd_rd_solver;
 /* The AUTO rule (measured crossover, docs/rotor.md): 1 (ARPACK) for n free DOFs and nmodes
  * modes when n >= HDD_RD_AUTO_MIN_DOFS, n >= 4 nmodes and 3.5 n >= nmodes^2 (the dense path

@@ -22,6 +22,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "eig/eig_internal.h"
 #include "internal.h"
 
 #define BREF(Ab, ld, bw, i, j) ((Ab)[((bw) + (i) - (j)) + (ld) * (j)])
@@ -156,8 +157,8 @@ int rd_band_speed(hdd_rotordyn_plan *p, double omega, hdd_error *err)
 
 /* One ARPACK run for nev roots of least |s| with the LU of K in p->LU and the scale c; then
  * the modes into md. *rmax: the largest |s| computed (HUGE_VAL when every root was). */
-static int arpack_run(hdd_rotordyn_plan *p, double omega, double c, size_t nev, hdd_rd_modes *md, double *rmax,
-                      hdd_error *err)
+static int arpack_run_locked(hdd_rotordyn_plan *p, double omega, double c, size_t nev, hdd_rd_modes *md,
+                             double *rmax, hdd_error *err)
 {
     size_t n = p->n, bw = p->bw, ldlu = 3 * bw + 1, Nop = 2 * n, ncv = arpack_ncv(nev, Nop);
     /* a fixed starting vector: the same speed gives the same result */
@@ -234,6 +235,17 @@ static int arpack_run(hdd_rotordyn_plan *p, double omega, double c, size_t nev, 
         if (p->beta[j] != 0) r = fmax(r, hypot(p->wr[j], p->wi[j]));
     *rmax = nconv >= Nop ? HUGE_VAL : r;
     return rd_collect(p, omega, nconv, p->Zr, Nop, md, err);
+}
+
+/* arpack_run_locked under the library's ARPACK lock (eig/eig_internal.h): dnaupd's saved state
+ * is one per process, so runs in two threads take turns */
+static int arpack_run(hdd_rotordyn_plan *p, double omega, double c, size_t nev, hdd_rd_modes *md, double *rmax,
+                      hdd_error *err)
+{
+    hdd_arpack_lock();
+    int rc = arpack_run_locked(p, omega, c, nev, md, rmax, err);
+    hdd_arpack_unlock();
+    return rc;
 }
 
 int rd_solve_arpack(hdd_rotordyn_plan *p, double omega, hdd_rd_modes *md, hdd_error *err)

@@ -487,24 +487,35 @@ static void test_rotor_jobs_in_two_threads(void **state)
 {
     (void)state;
     if (!hdd_blas_thread_safe()) skip(); /* LAPACK may not be called from two threads at once here */
-    /* the dense path: ARPACK keeps its state in static variables (rotordyn.h, hdd_rd_solver) */
-    const char *sets[] = {thesis_small[0], thesis_small[1], "analysis.solver=dense"};
-    hdd_scenario *sc = rotor_scenario("thesis_spindle.ini", sets, 3);
-    job_thread j[2] = {{.sc = sc}, {.sc = sc}};
-    tag_alloc_init(&j[0].t, 5);
-    tag_alloc_init(&j[1].t, 6);
-    pthread_t th[2];
-    for (int k = 0; k < 2; k++)
-        assert_int_equal(pthread_create(&th[k], NULL, run_job_thread, &j[k]), 0);
-    for (int k = 0; k < 2; k++)
-        assert_int_equal(pthread_join(th[k], NULL), 0);
-    for (int k = 0; k < 2; k++) {
-        assert_int_equal(j[k].rc, HDD_OK);
-        assert_true(made(&j[k].t) > 0);
-        assert_int_equal(live(&j[k].t), 0);
+    /* both paths: the ARPACK runs take turns on the library's ARPACK lock (ARPACK keeps its
+     * state in static variables: without the lock two such jobs failed to converge or failed
+     * the residual check in every try), the dense ones run at once; each thread's numbers
+     * equal a run alone, bit for bit */
+    for (int arp = 0; arp < 2; arp++) {
+        const char *sets[] = {thesis_small[0], thesis_small[1], arp ? "analysis.solver=arpack" : "analysis.solver=dense"};
+        hdd_scenario *sc = rotor_scenario("thesis_spindle.ini", sets, 3);
+        job_thread alone = {.sc = sc};
+        tag_alloc_init(&alone.t, 4);
+        run_job_thread(&alone);
+        assert_int_equal(alone.rc, HDD_OK);
+        for (int rep = 0; rep < 3; rep++) {
+            job_thread j[2] = {{.sc = sc}, {.sc = sc}};
+            tag_alloc_init(&j[0].t, 5);
+            tag_alloc_init(&j[1].t, 6);
+            pthread_t th[2];
+            for (int k = 0; k < 2; k++)
+                assert_int_equal(pthread_create(&th[k], NULL, run_job_thread, &j[k]), 0);
+            for (int k = 0; k < 2; k++)
+                assert_int_equal(pthread_join(th[k], NULL), 0);
+            for (int k = 0; k < 2; k++) {
+                assert_int_equal(j[k].rc, HDD_OK);
+                assert_true(made(&j[k].t) > 0);
+                assert_int_equal(live(&j[k].t), 0);
+                assert_true(j[k].wd == alone.wd && j[k].crit == alone.crit);
+            }
+        }
+        hdd_scenario_free(sc);
     }
-    assert_true(j[0].wd == j[1].wd && j[0].crit == j[1].crit);
-    hdd_scenario_free(sc);
 }
 
 /* ---- rotor.h: the lumped spindle ---- */
