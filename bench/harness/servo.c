@@ -207,8 +207,8 @@ static int sb_cases(servo_bench *b)
     int rc = hdd_servo_dseq_create(hdd_servo_job_dist(b->job), b->t, &b->seq, b->err);
     if (rc) return rc;
     b->dseq_cpu = hdd_bench_clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
-    b->bud = hdd_malloc(b->ncases * sizeof *b->bud);
-    b->pes = hdd_malloc(b->seq->n * sizeof(double));
+    b->bud = hdd_mem_malloc(hdd_error_allocator(b->err), b->ncases * sizeof *b->bud);
+    b->pes = hdd_mem_malloc(hdd_error_allocator(b->err), b->seq->n * sizeof(double));
     if (!b->bud || !b->pes) return hdd_error_set(b->err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (int r = 0; r < b->reps; r++) {
         double a = hdd_bench_clock_s(CLOCK_PROCESS_CPUTIME_ID);
@@ -384,8 +384,8 @@ int hdd_bench_servo(const hdd_bench_opts *o, hdd_error *err)
     if (!rc) rc = sb_json(&b, os);
     if (!rc) rc = hdd_bench_commit(os, NULL, err);
     hdd_outset_free(os);
-    hdd_free(b.pes);
-    hdd_free(b.bud);
+    hdd_mem_free(hdd_error_allocator(err), b.pes);
+    hdd_mem_free(hdd_error_allocator(err), b.bud);
     hdd_servo_dseq_free(b.seq);
     hdd_servo_job_free(b.job);
     hdd_scenario_free(b.sc);

@@ -80,6 +80,8 @@ typedef struct hdd_servo_modal {
     double *dF, *dZ, *dG;  /* nf x nmodes, nz x nmodes, ng x nmodes, row-major as above */
     size_t ngains;         /* loop-gain perturbations (>= 1) */
     double *loopgain;      /* multipliers of the plant input, e.g. 1, 1.1, 0.9 */
+    hdd_allocator alloc;   /* the allocator its arrays came from (set by the library when it builds
+                              the table; a caller that builds one allocates through it; read-only) */
 } hdd_servo_modal;
 
 /* One member of the family: the perturbed modes (caller-owned array of nmodes) and its gain. */
@@ -134,7 +136,7 @@ int hdd_servo_family_case(const hdd_servo_modal *m, size_t c, hdd_servo_case *cs
 /* Checks the modal table: 1 <= nmodes <= HDD_SERVO_MAX_MODES, finite f >= 0, 0 <= zeta, zeta > 0 unless f = 0,
  * kp > 0 finite, 0 <= delay, every perturbed frequency >= 0 and damping >= 0, gains finite. HDD_EINVAL. */
 int hdd_servo_modal_validate(const hdd_servo_modal *m, hdd_error *err);
-/* Frees the arrays of a modal table built with hdd_malloc (not the struct); zeroes it. */
+/* Frees the arrays of a modal table (not the struct) through m->alloc; zeroes it. */
 void hdd_servo_modal_clear(hdd_servo_modal *m);
 
 /* The exact discretisation of one case of the modal plant at input period tu with zero-order
@@ -152,6 +154,7 @@ typedef struct hdd_servo_dplant {
     double tau;        /* fractional part of the delay, s (0 <= tau < tu) */
     double *phi;       /* 4 per mode, column-major 2x2: phi[4 i + r + 2 c] */
     double *g0, *g1;   /* 2 per mode */
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_servo_dplant;
 
 /* One mode's Phi = exp(A t) (2x2 column-major) and G = int_0^t exp(A s) ds (0, bgain) for
@@ -192,6 +195,8 @@ typedef struct hdd_servo_controller {
     size_t nblocks;
     hdd_servo_block *blocks;
     unsigned multirate; /* m >= 1: FAST blocks run at Ts/m; with m = 1 FAST equals SLOW */
+    hdd_allocator alloc; /* the allocator its blocks came from (set by the library: the first add takes
+                            the allocator of its context, later adds grow the chain through it; read-only) */
 } hdd_servo_controller;
 
 /* Appends a block from a transfer function in z^-1 (num nb coefficients, den na coefficients,
@@ -201,7 +206,7 @@ int hdd_servo_controller_add_tf(hdd_servo_controller *c, const char *name, hdd_s
 /* Appends a block from a state space (A n x n column-major, B, C n, D). Copies. */
 int hdd_servo_controller_add_ss(hdd_servo_controller *c, const char *name, hdd_servo_rate rate, size_t n,
                                 const double *A, const double *B, const double *C, double D, hdd_error *err);
-/* Frees every block (not the struct); zeroes it. */
+/* Frees every block (not the struct) through c->alloc; zeroes it. */
 void hdd_servo_controller_clear(hdd_servo_controller *c);
 /* Checks order (SLOW before FAST), finiteness, and that every block is stable (spectral radius
  * of A below 1, LAPACK dgeev; a pole on the unit circle, as the PID's integrator, is allowed
@@ -260,9 +265,11 @@ typedef struct hdd_servo_dist {
     /* Sensor noise: white, per-sample sigma, at Ts */
     double noise_sigma;
     uint64_t noise_seed;
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library when it builds the
+                            description; a caller that builds one allocates through it; read-only) */
 } hdd_servo_dist;
 
-void hdd_servo_dist_clear(hdd_servo_dist *d); /* frees arrays, zeroes */
+void hdd_servo_dist_clear(hdd_servo_dist *d); /* frees the arrays through d->alloc, zeroes */
 
 /* Standard normal numbers of stream `stream` under `seed`, count n starting at index 0: pair j is
  * Box-Muller on hdd_sweep_uniform2(seed, j, stream) (Philox4x32-10), both outputs used
@@ -300,6 +307,7 @@ double hdd_servo_ts(const hdd_servo_timing *t); /* 60 / (rpm sectors) */
 typedef struct hdd_servo_dseq {
     size_t n, nu;
     double *src[HDD_SERVO_NSRC]; /* force has nu values, the others n */
+    hdd_allocator alloc;         /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_servo_dseq;
 
 int hdd_servo_dseq_create(const hdd_servo_dist *d, const hdd_servo_timing *t, hdd_servo_dseq **out, hdd_error *err);

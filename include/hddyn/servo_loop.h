@@ -86,6 +86,7 @@ typedef struct hdd_servo_loop {
      * (trapezoid on nspectral intervals; NAN when opts.no_spectral). Zero when the loop is unstable. */
     double nrpe3_lyap[HDD_SERVO_NSRC], nrpe3_spec[HDD_SERVO_NSRC];
     double nrpe3_lyap_total, nrpe3_spec_total;
+    hdd_allocator alloc; /* the allocator its members came from (set by the library; read-only) */
 } hdd_servo_loop;
 
 /* Analyses one case: plant_c is the continuous SISO plant (ts = 0, without the loop gain),
@@ -118,6 +119,7 @@ typedef struct hdd_servo_loop_fr {
     size_t n;
     double *freq_hz;
     double _Complex *plant, *controller, *open_loop, *sens, *comp;
+    hdd_allocator alloc; /* the allocator its arrays came from (set by the library; read-only) */
 } hdd_servo_loop_fr;
 
 int hdd_servo_loop_freqresp(const hdd_servo_loop *l, const hdd_servo_loop_opts *opts, hdd_servo_loop_fr **out,

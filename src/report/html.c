@@ -17,17 +17,19 @@ struct hdd_report {
     char **strs; /* hdd_report_strf's strings */
     size_t nstrs, cap_strs;
     int quick;
+    hdd_allocator alloc; /* of the context that created it: every buffer comes from it */
 };
 
-static void put_to(char **buf, size_t *len, size_t *cap, int *oom, const char *s, size_t n)
+/* Appends n bytes of s to one of r's buffers (grown through r's allocator). */
+static void put_to(hdd_report *r, char **buf, size_t *len, size_t *cap, const char *s, size_t n)
 {
-    if (*oom) return;
+    if (r->oom) return;
     if (*len + n + 1 > *cap) {
         size_t nc = (*cap ? *cap : 4096);
         while (nc < *len + n + 1) nc *= 2;
-        char *nb = hdd_realloc(*buf, nc);
+        char *nb = hdd_mem_realloc(&r->alloc, *buf, nc);
         if (!nb) {
-            *oom = 1;
+            r->oom = 1;
             return;
         }
         *buf = nb;
@@ -38,9 +40,9 @@ static void put_to(char **buf, size_t *len, size_t *cap, int *oom, const char *s
     (*buf)[*len] = '\0';
 }
 
-static void put(hdd_report *r, const char *s) { put_to(&r->buf, &r->len, &r->cap, &r->oom, s, strlen(s)); }
+static void put(hdd_report *r, const char *s) { put_to(r, &r->buf, &r->len, &r->cap, s, strlen(s)); }
 
-static void put_esc_to(char **buf, size_t *len, size_t *cap, int *oom, const char *s)
+static void put_esc_to(hdd_report *r, char **buf, size_t *len, size_t *cap, const char *s)
 {
     for (const char *p = s; *p; p++) {
         const char *e = NULL;
@@ -51,19 +53,21 @@ static void put_esc_to(char **buf, size_t *len, size_t *cap, int *oom, const cha
         case '"': e = "&quot;"; break;
         default: break;
         }
-        if (e) put_to(buf, len, cap, oom, e, strlen(e));
-        else put_to(buf, len, cap, oom, p, 1);
+        if (e) put_to(r, buf, len, cap, e, strlen(e));
+        else put_to(r, buf, len, cap, p, 1);
     }
 }
 
-static void esc(hdd_report *r, const char *s) { put_esc_to(&r->buf, &r->len, &r->cap, &r->oom, s ? s : ""); }
+static void esc(hdd_report *r, const char *s) { put_esc_to(r, &r->buf, &r->len, &r->cap, s ? s : ""); }
 
 int hdd_report_create(const char *title, hdd_report **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_report *r = hdd_calloc(1, sizeof *r);
-    if (!r || !(r->title = hdd_strdup(title))) {
-        hdd_free(r);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_report *r = hdd_mem_calloc(a, 1, sizeof *r);
+    if (r) r->alloc = *a;
+    if (!r || !(r->title = hdd_mem_strdup(a, title))) {
+        hdd_mem_free(a, r);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     *out = r;
@@ -73,18 +77,19 @@ int hdd_report_create(const char *title, hdd_report **out, hdd_error *err)
 void hdd_report_free(hdd_report *r)
 {
     if (!r) return;
-    hdd_free(r->buf);
-    hdd_free(r->title);
-    hdd_free(r->toc);
-    for (size_t i = 0; i < r->nstrs; i++) hdd_free(r->strs[i]);
-    hdd_free(r->strs);
-    hdd_free(r);
+    const hdd_allocator a = r->alloc;
+    hdd_mem_free(&a, r->buf);
+    hdd_mem_free(&a, r->title);
+    hdd_mem_free(&a, r->toc);
+    for (size_t i = 0; i < r->nstrs; i++) hdd_mem_free(&a, r->strs[i]);
+    hdd_mem_free(&a, r->strs);
+    hdd_mem_free(&a, r);
 }
 
-/* The formatted string (the caller frees it), or NULL with the report marked out of memory. */
+/* The formatted string (the caller frees it through r->alloc), or NULL with the report marked out of memory. */
 static char *vformat(hdd_report *r, const char *fmt, va_list ap)
 {
-    char *s = hdd_vstrdupf(fmt, ap);
+    char *s = hdd_mem_vstrdupf(&r->alloc, fmt, ap);
     if (!s) r->oom = 1;
     return s;
 }
@@ -94,7 +99,7 @@ const char *hdd_report_strf(hdd_report *r, const char *fmt, ...)
     if (r->oom) return "";
     if (r->nstrs == r->cap_strs) {
         size_t nc = r->cap_strs ? 2 * r->cap_strs : 64;
-        char **ns = hdd_realloc(r->strs, nc * sizeof *ns);
+        char **ns = hdd_mem_realloc(&r->alloc, r->strs, nc * sizeof *ns);
         if (!ns) {
             r->oom = 1;
             return "";
@@ -125,11 +130,11 @@ void hdd_report_section(hdd_report *r, const char *id, const char *title)
     esc(r, title);
     put(r, "</h2>\n");
     const char *a = "<li><a href=\"#";
-    put_to(&r->toc, &r->toc_len, &r->toc_cap, &r->oom, a, strlen(a));
-    put_esc_to(&r->toc, &r->toc_len, &r->toc_cap, &r->oom, id);
-    put_to(&r->toc, &r->toc_len, &r->toc_cap, &r->oom, "\">", 2);
-    put_esc_to(&r->toc, &r->toc_len, &r->toc_cap, &r->oom, title);
-    put_to(&r->toc, &r->toc_len, &r->toc_cap, &r->oom, "</a></li>\n", 10);
+    put_to(r, &r->toc, &r->toc_len, &r->toc_cap, a, strlen(a));
+    put_esc_to(r, &r->toc, &r->toc_len, &r->toc_cap, id);
+    put_to(r, &r->toc, &r->toc_len, &r->toc_cap, "\">", 2);
+    put_esc_to(r, &r->toc, &r->toc_len, &r->toc_cap, title);
+    put_to(r, &r->toc, &r->toc_len, &r->toc_cap, "</a></li>\n", 10);
 }
 
 void hdd_report_subsection(hdd_report *r, const char *title)
@@ -149,7 +154,7 @@ void hdd_report_text(hdd_report *r, const char *fmt, ...)
     put(r, "<p>");
     esc(r, tmp);
     put(r, "</p>\n");
-    hdd_free(tmp);
+    hdd_mem_free(&r->alloc, tmp);
 }
 
 void hdd_report_table(hdd_report *r, const char *caption, size_t ncols, const char *const *header, size_t nrows,

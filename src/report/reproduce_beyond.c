@@ -46,7 +46,7 @@ static int wp_run(const hdd_actuator_params *p, hdd_actuator_method m, double dt
     for (int rep = 0; !rc && rep < 50 && (rep < 2 || spent < 0.05); rep++) {
         double t0 = cpu_now();
         hdd_error ex;
-        hdd_error_clear(&ex);
+        hdd_error_init(&ex, hdd_error_allocator(err));
         rc = hdd_actuator_execute(plan, w, NULL, NULL, &ex);
         if (rc == HDD_EUNSTABLE) {
             out->unstable = 1;

@@ -95,7 +95,7 @@ static int run_set(const figset *fs, double base_zeta, figrun *out, hdd_actuator
     out->unstable = 0;
     rc = contact_freqs(&p, &out->f_bearing_hz, &out->f_servo_hz, err);
     hdd_error ex;
-    hdd_error_clear(&ex);
+    hdd_error_init(&ex, hdd_error_allocator(err));
     if (!rc) rc = hdd_actuator_plan_create(&p, &o, pout, err);
     if (!rc) rc = hdd_actuator_work_create(*pout, wout, err);
     if (!rc) rc = hdd_actuator_execute(*pout, *wout, NULL, NULL, &ex);
@@ -134,11 +134,12 @@ static void check_runs(hdd_report *r, const figrun *runs, const size_t *ix, size
 static int plot_fig(hdd_outset *os, const hdd_actuator_result *res, int fig, int col, const figset *fs,
                     const figrun *fr, hdd_report *r, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     size_t n = res->nhistory;
-    double *x = hdd_malloc(n * sizeof(double)), *y = hdd_malloc(n * sizeof(double));
+    double *x = hdd_mem_malloc(al, n * sizeof(double)), *y = hdd_mem_malloc(al, n * sizeof(double));
     if (!x || !y) {
-        hdd_free(x);
-        hdd_free(y);
+        hdd_mem_free(al, x);
+        hdd_mem_free(al, y);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     for (size_t i = 0; i < n; i++) {
@@ -156,8 +157,8 @@ static int plot_fig(hdd_outset *os, const hdd_actuator_result *res, int fig, int
     const char *tmp;
     int rc = hdd_outset_path(os, file, &tmp, err);
     if (!rc) rc = hdd_plot_lines(tmp, &spec, &s, 1, err);
-    hdd_free(x);
-    hdd_free(y);
+    hdd_mem_free(al, x);
+    hdd_mem_free(al, y);
     if (rc) return rc;
     snprintf(cap, sizeof cap,
              "Fig. 2.%d: %s variation with time (R = %g, Omega1 = %.2f, Omega2 = %.2f, zeta = %.3g, eta2 = %.2f%s). "

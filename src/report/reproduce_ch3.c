@@ -19,13 +19,14 @@ static const double table31_all[5] = {597, 805, 911, 1217, 1457};
 /* Plan view of the model: beams and spring lines, shell outlines, masses as points. */
 static int draw_model(hdd_outset *os, const hdd_fe_model *m, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     size_t cap = 6 * m->nelems + 1;
     double *x[3], *y[3];
     size_t n[3] = {0, 0, 0};
     int rc = HDD_OK;
     for (int k = 0; k < 3; k++) {
-        x[k] = hdd_malloc(cap * sizeof(double));
-        y[k] = hdd_malloc(cap * sizeof(double));
+        x[k] = hdd_mem_malloc(al, cap * sizeof(double));
+        y[k] = hdd_mem_malloc(al, cap * sizeof(double));
         if (!x[k] || !y[k]) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     for (size_t e = 0; !rc && e < m->nelems; e++) {
@@ -56,8 +57,8 @@ static int draw_model(hdd_outset *os, const hdd_fe_model *m, hdd_error *err)
         rc = hdd_plot_lines(tmp, &spec, s, 3, err);
     }
     for (int k = 0; k < 3; k++) {
-        hdd_free(x[k]);
-        hdd_free(y[k]);
+        hdd_mem_free(al, x[k]);
+        hdd_mem_free(al, y[k]);
     }
     return rc;
 }

@@ -136,12 +136,12 @@ static int thesis_part(hdd_report *r, hdd_outset *os, hdd_error *err)
     return HDD_OK;
 }
 
-/* the 220 values of the benchmark's RRO sequence as an rro.sequence assignment (allocated) */
-static char *rro_sequence_set(void)
+/* the 220 values of the benchmark's RRO sequence as an rro.sequence assignment (from a) */
+static char *rro_sequence_set(const hdd_allocator *a)
 {
     const char *t = (const char *)hdd_ieej_rro_csv;
     size_t cap = strlen(t) + 32, at = 0;
-    char *s = hdd_malloc(cap);
+    char *s = hdd_mem_malloc(a, cap);
     if (!s) return NULL;
     at += (size_t)snprintf(s, cap, "rro.sequence=");
     const char *line = strchr(t, '\n'); /* after the header */
@@ -165,6 +165,7 @@ static char *rro_sequence_set(void)
 
 static int ieej_part(hdd_report *r, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     hdd_report_subsection(r, "The IEEJ/NSS HDD benchmark: the 30-model table");
     hdd_report_text(r,
                     "The benchmark's version-1 plant (rigid body and six resonances with a 10 us input delay), its "
@@ -177,7 +178,7 @@ static int ieej_part(hdd_report *r, hdd_error *err)
                     REVS_IEEJ);
     char revs[48];
     snprintf(revs, sizeof revs, "servo.revolutions=%d", REVS_IEEJ);
-    char *seq = rro_sequence_set();
+    char *seq = rro_sequence_set(al);
     if (!seq) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     const char *sets[] = {revs, seq, "servo.nrpe_spectral_points=0", "output.pes_csv=false", "output.plots=none"};
     hdd_servo_job *job = NULL;
@@ -187,7 +188,7 @@ static int ieej_part(hdd_report *r, hdd_error *err)
     const int reduced = hdd_report_quick(r);
     int rc = servo_run("built-in examples/servo/ieej_v1.ini", (const char *)hdd_ieej_v1_ini, sets, 5,
                        reduced ? HDD_SERVO_MODELS_NOMINAL : HDD_SERVO_MODELS_ALL, &job, err);
-    hdd_free(seq);
+    hdd_mem_free(al, seq);
     if (rc) return rc;
     size_t nc = hdd_servo_job_ncases(job);
     if (reduced) {

@@ -50,13 +50,14 @@ static int modes_table(hdd_report *r, hdd_error *err)
 
 static int stability_map(hdd_report *r, hdd_outset *os, const hdd_sweep_actuator *act, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     const char *specs[2] = {"servo.Omega2=lin:1:40:79", "servo.eta2=lin:0:30:61"};
     hdd_sweep_plan *p = NULL;
     int rc = make_plan(specs, 2, &p, err);
     if (rc) return rc;
     size_t nx = hdd_sweep_plan_grid_n(p, 0), ny = hdd_sweep_plan_grid_n(p, 1), n = nx * ny;
-    double *least = hdd_malloc(n * sizeof(double)), *z = hdd_malloc(n * sizeof(double));
-    double *x = hdd_malloc(nx * sizeof(double)), *y = hdd_malloc(ny * sizeof(double));
+    double *least = hdd_mem_malloc(al, n * sizeof(double)), *z = hdd_mem_malloc(al, n * sizeof(double));
+    double *x = hdd_mem_malloc(al, nx * sizeof(double)), *y = hdd_mem_malloc(al, ny * sizeof(double));
     if (!least || !z || !x || !y) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc) rc = hdd_stability_map(act, p, 1, least, err);
     size_t unstable = 0;
@@ -86,28 +87,29 @@ static int stability_map(hdd_report *r, hdd_outset *os, const hdd_sweep_actuator
         hdd_report_figure(r, "beyond/stability_map.png",
                           "Servo stability map: least damping ratio of the contact regime over the servo gains");
     }
-    hdd_free(least);
-    hdd_free(z);
-    hdd_free(x);
-    hdd_free(y);
+    hdd_mem_free(al, least);
+    hdd_mem_free(al, z);
+    hdd_mem_free(al, x);
+    hdd_mem_free(al, y);
     hdd_sweep_plan_free(p);
     return rc;
 }
 
 static int bifurcation(hdd_report *r, hdd_outset *os, const hdd_sweep_actuator *act, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     const char *spec = "bearing.R=log:1e-5:1e-1:81";
     const size_t transient = 60, ns = 16;
     hdd_sweep_plan *p = NULL;
     int rc = make_plan(&spec, 1, &p, err);
     if (rc) return rc;
     size_t n = hdd_sweep_plan_npoints(p);
-    double *Yp = hdd_malloc(n * ns * sizeof(double)), *Eh = hdd_malloc(n * ns * sizeof(double));
-    double *x = hdd_malloc(n * ns * sizeof(double)), *yy = hdd_malloc(n * ns * sizeof(double));
-    int *st = hdd_malloc(n * sizeof(int));
+    double *Yp = hdd_mem_malloc(al, n * ns * sizeof(double)), *Eh = hdd_mem_malloc(al, n * ns * sizeof(double));
+    double *x = hdd_mem_malloc(al, n * ns * sizeof(double)), *yy = hdd_mem_malloc(al, n * ns * sizeof(double));
+    int *st = hdd_mem_malloc(al, n * sizeof(int));
     if (!Yp || !Eh || !x || !yy || !st) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     hdd_error perr;
-    hdd_error_clear(&perr);
+    hdd_error_init(&perr, hdd_error_allocator(err));
     hdd_stability_bif_opts bo;
     hdd_stability_bif_opts_default(&bo);
     bo.transient_revs = transient;
@@ -143,11 +145,11 @@ static int bifurcation(hdd_report *r, hdd_outset *os, const hdd_sweep_actuator *
         hdd_report_figure(r, "beyond/bifurcation_Yp.png", "Bifurcation diagram: Poincare samples of Y_p against R");
         hdd_report_figure(r, "beyond/bifurcation_Eh.png", "Bifurcation diagram: Poincare samples of E_h against R");
     }
-    hdd_free(Yp);
-    hdd_free(Eh);
-    hdd_free(x);
-    hdd_free(yy);
-    hdd_free(st);
+    hdd_mem_free(al, Yp);
+    hdd_mem_free(al, Eh);
+    hdd_mem_free(al, x);
+    hdd_mem_free(al, yy);
+    hdd_mem_free(al, st);
     hdd_sweep_plan_free(p);
     return rc;
 }
@@ -171,7 +173,7 @@ static int floquet(hdd_report *r, hdd_error *err)
         hdd_floquet_opts_default(&fo);
         hdd_floquet_result fr;
         hdd_error e2;
-        hdd_error_clear(&e2);
+        hdd_error_init(&e2, hdd_error_allocator(err));
         snprintf(c[i][0], 96, "%g", Rs[i]);
         rc = hdd_stability_floquet(&p, &o, &fo, &fr, &e2);
         if (rc == HDD_OK) {

@@ -16,15 +16,17 @@ int hdd_servo_run_cases(const hdd_servo_plant *p, const hdd_servo_controller *c,
     int nt = threads > 0 ? threads : omp_get_max_threads();
     int rc_all = HDD_OK;
     long bad = -1;
+    /* the workers' temporaries come from the call's allocator (thread-safe, core.h) */
+    const hdd_allocator *a = hdd_error_allocator(err);
     hdd_error e_bad;
-    hdd_error_clear(&e_bad);
+    hdd_error_init(&e_bad, a);
 #pragma omp parallel num_threads(nt)
     {
-        double *pes = hdd_malloc(seq->n * sizeof(double));
+        double *pes = hdd_mem_malloc(a, seq->n * sizeof(double));
 #pragma omp for schedule(dynamic, 1)
         for (long i = 0; i < (long)ncases; i++) {
             hdd_error e;
-            hdd_error_clear(&e);
+            hdd_error_init(&e, a);
             hdd_servo_sim *s = NULL;
             int rc = pes ? hdd_servo_sim_create(p, (size_t)i, c, t, &s, &e)
                          : hdd_error_set(&e, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -40,7 +42,7 @@ int hdd_servo_run_cases(const hdd_servo_plant *p, const hdd_servo_controller *c,
                 }
             }
         }
-        hdd_free(pes);
+        hdd_mem_free(a, pes);
     }
     if (bad >= 0)
         return hdd_error_set(err, rc_all, NULL, 0, "case %ld: %s", bad + 1, e_bad.msg);

@@ -18,23 +18,24 @@
  * few ulps of |A|, far below it. */
 #define HDD_SERVO_MARGINAL_TOL 1e-9
 
-static void block_free(hdd_servo_block *b)
+static void block_free(const hdd_allocator *a, hdd_servo_block *b)
 {
-    hdd_free(b->A);
-    hdd_free(b->B);
-    hdd_free(b->C);
-    hdd_free(b->num);
-    hdd_free(b->den);
+    hdd_mem_free(a, b->A);
+    hdd_mem_free(a, b->B);
+    hdd_mem_free(a, b->C);
+    hdd_mem_free(a, b->num);
+    hdd_mem_free(a, b->den);
     memset(b, 0, sizeof *b);
 }
 
 void hdd_servo_controller_clear(hdd_servo_controller *c)
 {
     if (!c) return;
-    for (size_t i = 0; i < c->nblocks; i++) block_free(&c->blocks[i]);
-    hdd_free(c->blocks);
+    for (size_t i = 0; i < c->nblocks; i++) block_free(&c->alloc, &c->blocks[i]);
+    hdd_mem_free(&c->alloc, c->blocks);
     c->blocks = NULL;
     c->nblocks = 0;
+    memset(&c->alloc, 0, sizeof c->alloc);
 }
 
 static int push_block(hdd_servo_controller *c, const char *name, hdd_servo_rate rate, size_t n, hdd_servo_block **out,
@@ -45,7 +46,11 @@ static int push_block(hdd_servo_controller *c, const char *name, hdd_servo_rate 
     if (n > HDD_SERVO_MAX_ORDER)
         return hdd_error_set(err, HDD_ELIMIT, NULL, 0, "block %s has order %zu; at most %d", name, n,
                              HDD_SERVO_MAX_ORDER);
-    hdd_servo_block *nb = hdd_realloc(c->blocks, (c->nblocks + 1) * sizeof *nb);
+    /* the first block takes the allocator of the call's context; later ones grow the chain
+     * through the allocator it records */
+    if (!c->blocks) c->alloc = *hdd_error_allocator(err);
+    const hdd_allocator *a = &c->alloc;
+    hdd_servo_block *nb = hdd_mem_realloc(a, c->blocks, (c->nblocks + 1) * sizeof *nb);
     if (!nb) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     c->blocks = nb;
     hdd_servo_block *b = &nb[c->nblocks];
@@ -54,11 +59,11 @@ static int push_block(hdd_servo_controller *c, const char *name, hdd_servo_rate 
     b->rate = rate;
     b->n = n;
     size_t nn = n ? n : 1;
-    b->A = hdd_calloc(nn * nn, sizeof(double));
-    b->B = hdd_calloc(nn, sizeof(double));
-    b->C = hdd_calloc(nn, sizeof(double));
+    b->A = hdd_mem_calloc(a, nn * nn, sizeof(double));
+    b->B = hdd_mem_calloc(a, nn, sizeof(double));
+    b->C = hdd_mem_calloc(a, nn, sizeof(double));
     if (!b->A || !b->B || !b->C) {
-        block_free(b);
+        block_free(a, b);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     c->nblocks++;
@@ -87,10 +92,10 @@ int hdd_servo_controller_add_tf(hdd_servo_controller *c, const char *name, hdd_s
     hdd_servo_block *b;
     int rc = push_block(c, name, rate, n, &b, err);
     if (rc) return rc;
-    b->num = hdd_malloc((n + 1) * sizeof(double));
-    b->den = hdd_malloc((n + 1) * sizeof(double));
+    b->num = hdd_mem_malloc(&c->alloc, (n + 1) * sizeof(double));
+    b->den = hdd_mem_malloc(&c->alloc, (n + 1) * sizeof(double));
     if (!b->num || !b->den) {
-        block_free(b);
+        block_free(&c->alloc, b);
         c->nblocks--;
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }

@@ -87,6 +87,7 @@ int hdd_servo_read_tf_csv(const char *path, double **num, size_t *nb, double **d
     if (rc) return rc;
     size_t cap = 0, nc;
     char *cell[3];
+    const hdd_allocator *al = hdd_error_allocator(err); /* the arrays handed to the caller */
     while (table_row(&t, cell, 3, &nc)) {
         if (nc != 2) {
             rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "expected 'num,den' (two cells, one may be empty), got %zu",
@@ -95,7 +96,8 @@ int hdd_servo_read_tf_csv(const char *path, double **num, size_t *nb, double **d
         }
         if (*nb + 1 > cap) {
             size_t nc2 = cap ? 2 * cap : 16;
-            double *a = hdd_realloc(*num, nc2 * sizeof **num), *b = a ? hdd_realloc(*den, nc2 * sizeof **den) : NULL;
+            double *a = hdd_mem_realloc(al, *num, nc2 * sizeof **num),
+                   *b = a ? hdd_mem_realloc(al, *den, nc2 * sizeof **den) : NULL;
             if (a) *num = a;
             if (b) *den = b;
             if (!a || !b) {
@@ -126,8 +128,8 @@ int hdd_servo_read_tf_csv(const char *path, double **num, size_t *nb, double **d
         rc = hdd_error_set(err, HDD_EPARSE, path, t.ln, "no %s coefficients (a header line, then rows 'num,den')",
                            *nb == 0 ? "num" : "den");
     if (rc) {
-        hdd_free(*num);
-        hdd_free(*den);
+        hdd_mem_free(al, *num);
+        hdd_mem_free(al, *den);
         *num = *den = NULL;
         *nb = *na = 0;
     }

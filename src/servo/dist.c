@@ -27,13 +27,14 @@ double hdd_servo_ts(const hdd_servo_timing *t)
 void hdd_servo_dist_clear(hdd_servo_dist *d)
 {
     if (!d) return;
-    hdd_free(d->harm_order);
-    hdd_free(d->harm_amp);
-    hdd_free(d->harm_phase);
-    hdd_free(d->rro_seq);
-    hdd_free(d->force_num);
-    hdd_free(d->force_den);
-    hdd_free(d->flutter);
+    const hdd_allocator a = d->alloc;
+    hdd_mem_free(&a, d->harm_order);
+    hdd_mem_free(&a, d->harm_amp);
+    hdd_mem_free(&a, d->harm_phase);
+    hdd_mem_free(&a, d->rro_seq);
+    hdd_mem_free(&a, d->force_num);
+    hdd_mem_free(&a, d->force_den);
+    hdd_mem_free(&a, d->flutter);
     memset(d, 0, sizeof *d);
 }
 
@@ -58,8 +59,9 @@ static uint64_t stream_id(hdd_servo_source s, size_t k)
 void hdd_servo_dseq_free(hdd_servo_dseq *s)
 {
     if (!s) return;
-    for (int k = 0; k < HDD_SERVO_NSRC; k++) hdd_free(s->src[k]);
-    hdd_free(s);
+    const hdd_allocator a = s->alloc;
+    for (int k = 0; k < HDD_SERVO_NSRC; k++) hdd_mem_free(&a, s->src[k]);
+    hdd_mem_free(&a, s);
 }
 
 int hdd_servo_dseq_create(const hdd_servo_dist *d, const hdd_servo_timing *t, hdd_servo_dseq **out, hdd_error *err)
@@ -69,18 +71,20 @@ int hdd_servo_dseq_create(const hdd_servo_dist *d, const hdd_servo_timing *t, hd
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "bad timing (rpm %g, %zu sectors, m %u, %zu revolutions)",
                              t->rpm, t->sectors, t->multirate, t->revolutions);
     double ts = hdd_servo_ts(t), tu = ts / t->multirate, frot = t->rpm / 60.0;
-    hdd_servo_dseq *s = hdd_calloc(1, sizeof *s);
+    const hdd_allocator *al = hdd_error_allocator(err);
+    hdd_servo_dseq *s = hdd_mem_calloc(al, 1, sizeof *s);
     hdd_expm_work *w = NULL;
     double *z = NULL;
     int rc = HDD_OK;
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    s->alloc = *al;
     s->n = t->revolutions * t->sectors;
     s->nu = s->n * t->multirate;
     for (int k = 0; k < HDD_SERVO_NSRC; k++) {
-        s->src[k] = hdd_calloc(k == HDD_SERVO_SRC_FORCE ? s->nu : s->n, sizeof(double));
+        s->src[k] = hdd_mem_calloc(al, k == HDD_SERVO_SRC_FORCE ? s->nu : s->n, sizeof(double));
         if (!s->src[k]) goto nomem;
     }
-    z = hdd_malloc(s->nu * sizeof(double));
+    z = hdd_mem_malloc(al, s->nu * sizeof(double));
     if (!z) goto nomem;
 
     /* RRO: one revolution, repeated exactly */
@@ -150,14 +154,14 @@ int hdd_servo_dseq_create(const hdd_servo_dist *d, const hdd_servo_timing *t, hd
                                hdd_servo_source_name((hdd_servo_source)k));
             goto fail;
         }
-    hdd_free(z);
+    hdd_mem_free(al, z);
     hdd_expm_work_free(w);
     *out = s;
     return HDD_OK;
 nomem:
     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for %zu disturbance samples", s->n);
 fail:
-    hdd_free(z);
+    hdd_mem_free(al, z);
     hdd_expm_work_free(w);
     hdd_servo_dseq_free(s);
     return rc;

@@ -19,10 +19,11 @@
 void hdd_servo_dplant_free(hdd_servo_dplant *dp)
 {
     if (!dp) return;
-    hdd_free(dp->phi);
-    hdd_free(dp->g0);
-    hdd_free(dp->g1);
-    hdd_free(dp);
+    const hdd_allocator a = dp->alloc;
+    hdd_mem_free(&a, dp->phi);
+    hdd_mem_free(&a, dp->g0);
+    hdd_mem_free(&a, dp->g1);
+    hdd_mem_free(&a, dp);
 }
 
 /* Phi = exp(A t) and G = int_0^t exp(A s) ds b of one mode. The exponential is taken in the
@@ -78,17 +79,19 @@ int hdd_servo_dplant_create(const hdd_servo_modal *m, size_t icase, double tu, h
     if (hdd_servo_family_case(m, icase, &cs, md))
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "case %zu is outside the family of %zu", icase + 1,
                              hdd_servo_family_size(m));
-    hdd_servo_dplant *dp = hdd_calloc(1, sizeof *dp);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_servo_dplant *dp = hdd_mem_calloc(a, 1, sizeof *dp);
     hdd_expm_work *w = NULL;
     if (!dp) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    dp->alloc = *a;
     size_t n = m->nmodes;
     dp->nmodes = n;
     dp->tu = tu;
     dp->delay_int = (size_t)dfl;
     dp->tau = tau;
-    dp->phi = hdd_malloc(4 * n * sizeof(double));
-    dp->g0 = hdd_malloc(2 * n * sizeof(double));
-    dp->g1 = hdd_malloc(2 * n * sizeof(double));
+    dp->phi = hdd_mem_malloc(a, 4 * n * sizeof(double));
+    dp->g0 = hdd_mem_malloc(a, 2 * n * sizeof(double));
+    dp->g1 = hdd_mem_malloc(a, 2 * n * sizeof(double));
     if (!dp->phi || !dp->g0 || !dp->g1) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto fail;
@@ -118,29 +121,33 @@ fail:
 
 typedef struct modal_state {
     hdd_servo_dplant *dp;
-    double *x; /* 2 per mode */
+    double *x;           /* 2 per mode */
+    hdd_allocator alloc; /* of the context that created it (destroy has none) */
 } modal_state;
 
 static int modal_create(const hdd_servo_plant *p, size_t icase, double tu, double tau, void **state, hdd_error *err)
 {
     *state = NULL;
-    modal_state *s = hdd_calloc(1, sizeof *s);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    modal_state *s = hdd_mem_calloc(a, 1, sizeof *s);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    s->alloc = *a;
     int rc = hdd_servo_dplant_create(&p->modal, icase, tu, &s->dp, err);
     if (rc) {
-        hdd_free(s);
+        hdd_mem_free(a, s);
         return rc;
     }
     if (fabs(s->dp->tau - tau) > 1e-9 * tu) {
+        const double dtau = s->dp->tau;
         hdd_servo_dplant_free(s->dp);
-        hdd_free(s);
+        hdd_mem_free(a, s);
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "delay split %g s does not match the plant's %g s", tau,
-                             s->dp->tau);
+                             dtau);
     }
-    s->x = hdd_calloc(2 * p->modal.nmodes, sizeof(double));
+    s->x = hdd_mem_calloc(a, 2 * p->modal.nmodes, sizeof(double));
     if (!s->x) {
         hdd_servo_dplant_free(s->dp);
-        hdd_free(s);
+        hdd_mem_free(a, s);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     *state = s;
@@ -185,9 +192,10 @@ static void modal_destroy(void *state)
 {
     modal_state *s = state;
     if (!s) return;
+    const hdd_allocator a = s->alloc;
     hdd_servo_dplant_free(s->dp);
-    hdd_free(s->x);
-    hdd_free(s);
+    hdd_mem_free(&a, s->x);
+    hdd_mem_free(&a, s);
 }
 
 const hdd_servo_plant_ops hdd_servo_modal_ops = {"modal", modal_create, modal_reset, modal_step,

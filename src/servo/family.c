@@ -72,10 +72,11 @@ int hdd_servo_modal_validate(const hdd_servo_modal *m, hdd_error *err)
 void hdd_servo_modal_clear(hdd_servo_modal *m)
 {
     if (!m) return;
-    hdd_free(m->modes);
-    hdd_free(m->dF);
-    hdd_free(m->dZ);
-    hdd_free(m->dG);
-    hdd_free(m->loopgain);
+    const hdd_allocator a = m->alloc;
+    hdd_mem_free(&a, m->modes);
+    hdd_mem_free(&a, m->dF);
+    hdd_mem_free(&a, m->dZ);
+    hdd_mem_free(&a, m->dG);
+    hdd_mem_free(&a, m->loopgain);
     memset(m, 0, sizeof *m);
 }

@@ -18,16 +18,17 @@
 /* Frees what a run made (the job is as created again: no result to write). */
 static void drop_results(hdd_servo_job *job)
 {
+    const hdd_allocator *a = &job->alloc;
     for (size_t i = 0; job->res && i < job->ncases; i++) {
         hdd_servo_loop_free(job->res[i].loop);
         hdd_servo_loop_free(job->res[i].loop_free);
     }
-    hdd_free(job->res);
+    hdd_mem_free(a, job->res);
     hdd_servo_dseq_free(job->seq);
-    hdd_free(job->pes);
-    hdd_free(job->u);
-    hdd_free(job->y);
-    hdd_free(job->rpe);
+    hdd_mem_free(a, job->pes);
+    hdd_mem_free(a, job->u);
+    hdd_mem_free(a, job->y);
+    hdd_mem_free(a, job->rpe);
     job->res = NULL;
     job->seq = NULL;
     job->pes = job->u = job->y = job->rpe = NULL;
@@ -41,12 +42,13 @@ void hdd_servo_job_free(hdd_servo_job *job)
     hdd_servo_controller_clear(&job->ctrl);
     hdd_servo_dist_clear(&job->dist);
     drop_results(job);
-    hdd_free(job);
+    const hdd_allocator a = job->alloc;
+    hdd_mem_free(&a, job);
 }
 
-static double *dup_list(const double *v, size_t n, double scale)
+static double *dup_list(const hdd_allocator *a, const double *v, size_t n, double scale)
 {
-    double *d = hdd_malloc((n ? n : 1) * sizeof(double));
+    double *d = hdd_mem_malloc(a, (n ? n : 1) * sizeof(double));
     if (d)
         for (size_t i = 0; i < n; i++) d[i] = v[i] * scale;
     return d;
@@ -70,14 +72,14 @@ static const double *list_of(const hdd_scenario *sc, const char *sec, const char
 }
 
 /* A perturbation table: a multiple of nmodes values; rows = len / nmodes. */
-static int perturb_table(const hdd_scenario *sc, const char *key, size_t nmodes, double **out, size_t *rows,
-                         hdd_error *err)
+static int perturb_table(const hdd_scenario *sc, const hdd_allocator *a, const char *key, size_t nmodes, double **out,
+                         size_t *rows, hdd_error *err)
 {
     size_t n = list_len(sc, "plant", key);
     const double *v = list_of(sc, "plant", key);
     if (n == 1 && v[0] == 0) { /* the default: no perturbation */
         *rows = 1;
-        *out = hdd_calloc(nmodes, sizeof(double));
+        *out = hdd_mem_calloc(a, nmodes, sizeof(double));
         return *out ? HDD_OK : NOMEM(err);
     }
     if (n == 0 || n % nmodes)
@@ -85,7 +87,7 @@ static int perturb_table(const hdd_scenario *sc, const char *key, size_t nmodes,
                                  "has %zu values: give whole rows of %zu values (one per mode), row after row", n,
                                  nmodes);
     *rows = n / nmodes;
-    *out = dup_list(v, n, 0.01);
+    *out = dup_list(a, v, n, 0.01);
     return *out ? HDD_OK : NOMEM(err);
 }
 
@@ -135,8 +137,9 @@ static int build_plant(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *er
     if (nm > HDD_SERVO_MAX_MODES)
         return hdd_scenario_fail(sc, "plant", "freq_hz", err, "%zu modes; at most %d", nm, HDD_SERVO_MAX_MODES);
     hdd_servo_modal *m = &job->plant.modal;
+    m->alloc = job->alloc;
     m->nmodes = nm;
-    m->modes = hdd_calloc(nm, sizeof *m->modes);
+    m->modes = hdd_mem_calloc(&m->alloc, nm, sizeof *m->modes);
     if (!m->modes) return NOMEM(err);
     const double *f = list_of(sc, "plant", "freq_hz"), *z = list_of(sc, "plant", "zeta"),
                  *g = list_of(sc, "plant", "gain");
@@ -151,18 +154,18 @@ static int build_plant(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *er
     m->kp = hdd_scenario_real(sc, "plant", "kp");
     m->delay_s = hdd_scenario_real(sc, "plant", "delay_s");
     int rc;
-    if ((rc = perturb_table(sc, "dF_pct", nm, &m->dF, &m->nf, err)) ||
-        (rc = perturb_table(sc, "dZ_pct", nm, &m->dZ, &m->nz, err)) ||
-        (rc = perturb_table(sc, "dG_pct", nm, &m->dG, &m->ng, err)))
+    if ((rc = perturb_table(sc, &m->alloc, "dF_pct", nm, &m->dF, &m->nf, err)) ||
+        (rc = perturb_table(sc, &m->alloc, "dZ_pct", nm, &m->dZ, &m->nz, err)) ||
+        (rc = perturb_table(sc, &m->alloc, "dG_pct", nm, &m->dG, &m->ng, err)))
         return rc;
     m->ngains = list_len(sc, "plant", "loopgain");
-    m->loopgain = dup_list(list_of(sc, "plant", "loopgain"), m->ngains, 1.0);
+    m->loopgain = dup_list(&m->alloc, list_of(sc, "plant", "loopgain"), m->ngains, 1.0);
     if (!m->loopgain) return NOMEM(err);
     job->plant.ops = &hdd_servo_modal_ops;
     job->plant.kind_data = NULL;
     job->plant.linear = 1;
     hdd_error e2;
-    hdd_error_clear(&e2);
+    hdd_error_init(&e2, hdd_error_allocator(err));
     if (hdd_servo_modal_validate(m, &e2))
         return hdd_scenario_fail(sc, "plant", "dF_pct", err, "%s", e2.msg);
     return check_delay(sc, job, err);
@@ -194,8 +197,8 @@ static int add_designed(const hdd_scenario *sc, hdd_servo_job *job, const char *
                         const double *den, size_t na, hdd_error *err)
 {
     if (rc_design) return hdd_scenario_fail(sc, sec, key, err, "%s", de->msg);
-    hdd_error e2;
-    hdd_error_clear(&e2);
+    hdd_error e2; /* the job's allocator: the first block sets the chain's (servo.h) */
+    hdd_error_init(&e2, &job->alloc);
     int rc = hdd_servo_controller_add_tf(&job->ctrl, name, rate, num, nb, den, na, &e2);
     if (rc == HDD_ENOMEM) return NOMEM(err);
     if (rc) return hdd_scenario_fail(sc, sec, key, err, "%s", e2.msg);
@@ -212,7 +215,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
 
     r = block_rate(sc, "pid", &on);
     if (on) {
-        hdd_error_clear(&de);
+        hdd_error_init(&de, hdd_error_allocator(err));
         rc = hdd_servo_design_pid(hdd_scenario_real(sc, "pid", "kp"), hdd_scenario_real(sc, "pid", "ki"),
                                   hdd_scenario_real(sc, "pid", "kd"), hdd_scenario_real(sc, "pid", "fd_hz"),
                                   rate_period(job, r), num, den, &de);
@@ -226,7 +229,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
     }
     r = block_rate(sc, "leadlag", &on);
     if (on) {
-        hdd_error_clear(&de);
+        hdd_error_init(&de, hdd_error_allocator(err));
         rc = hdd_servo_design_leadlag(hdd_scenario_real(sc, "leadlag", "k"), hdd_scenario_real(sc, "leadlag", "fz_hz"),
                                       hdd_scenario_real(sc, "leadlag", "fp_hz"), rate_period(job, r), num, den, &de);
         if ((rc = add_designed(sc, job, "leadlag", "fp_hz", "leadlag", r, rc, &de, num, 2, den, 2, err))) return rc;
@@ -246,8 +249,8 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
             double *cn, *cd;
             if ((rc = hdd_servo_read_tf_csv(path, &cn, &nb, &cd, &na, err))) return rc;
             rc = add_designed(sc, job, sec, "csv", sec, r, 0, NULL, cn, nb, cd, na, err);
-            hdd_free(cn);
-            hdd_free(cd);
+            hdd_mem_free(hdd_error_allocator(err), cn);
+            hdd_mem_free(hdd_error_allocator(err), cd);
             if (rc) return rc;
             continue;
         }
@@ -271,7 +274,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
                 return hdd_scenario_fail(sc, sec, "csv", err, "path too long");
             double A[HDD_SERVO_MAX_ORDER * HDD_SERVO_MAX_ORDER], B[HDD_SERVO_MAX_ORDER], C[HDD_SERVO_MAX_ORDER], D = 0;
             if ((rc = hdd_servo_read_ss_csv(path, HDD_SERVO_MAX_ORDER, &n, A, B, C, &D, err))) return rc;
-            hdd_error_clear(&de);
+            hdd_error_init(&de, &job->alloc);
             rc = hdd_servo_controller_add_ss(&job->ctrl, sec, r, n, A, B, C, D, &de);
             if (rc == HDD_ENOMEM) return NOMEM(err);
             if (rc) return hdd_scenario_fail(sc, sec, "csv", err, "%s", de.msg);
@@ -289,7 +292,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
         const double *Ar = list_of(sc, sec, "A");
         for (size_t i = 0; i < n; i++)
             for (size_t j = 0; j < n; j++) A[i + j * n] = Ar[i * n + j];
-        hdd_error_clear(&de);
+        hdd_error_init(&de, &job->alloc);
         rc = hdd_servo_controller_add_ss(&job->ctrl, sec, r, n, A, list_of(sc, sec, "B"), list_of(sc, sec, "C"),
                                          hdd_scenario_real(sc, sec, "D"), &de);
         if (rc == HDD_ENOMEM) return NOMEM(err);
@@ -297,7 +300,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
     }
     r = block_rate(sc, "lowpass", &on);
     if (on) {
-        hdd_error_clear(&de);
+        hdd_error_init(&de, hdd_error_allocator(err));
         rc = hdd_servo_design_lowpass(hdd_scenario_real(sc, "lowpass", "freq_hz"),
                                       hdd_scenario_real(sc, "lowpass", "zeta"), rate_period(job, r), num, den, &de);
         if ((rc = add_designed(sc, job, "lowpass", "freq_hz", "lowpass", r, rc, &de, num, 3, den, 3, err))) return rc;
@@ -319,7 +322,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
         for (size_t i = 0; i < nn; i++) {
             char name[32];
             snprintf(name, sizeof name, "notch%zu", i + 1);
-            hdd_error_clear(&de);
+            hdd_error_init(&de, hdd_error_allocator(err));
             rc = hdd_servo_design_notch(f[i], d[nd == 1 ? 0 : i], w[nw == 1 ? 0 : i], rate_period(job, r), num, den,
                                         &de);
             if ((rc = add_designed(sc, job, "notch", "freq_hz", name, r, rc, &de, num, 3, den, 3, err))) return rc;
@@ -330,7 +333,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
                                  "no controller block is switched on (set rate = slow or fast in [pid], [pd], "
                                  "[leadlag], [tf1]..[tf8], [ss1]..[ss4], [lowpass] or [notch])");
     /* order and stability of each block, reported at the block's section */
-    hdd_error_clear(&de);
+    hdd_error_init(&de, hdd_error_allocator(err));
     rc = hdd_servo_controller_validate(&job->ctrl, 1, &de);
     if (rc == HDD_ELAPACK) return hdd_error_set(err, rc, NULL, 0, "%s", de.msg);
     if (rc) {
@@ -355,7 +358,7 @@ static int read_rro_csv(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *e
     FILE *f = fopen(path, "r");
     if (!f) return hdd_scenario_fail(sc, "rro", "sequence_csv", err, "cannot open %s: %s", path, strerror(errno));
     size_t ns = job->timing.sectors, got = 0;
-    job->dist.rro_seq = hdd_calloc(ns, sizeof(double));
+    job->dist.rro_seq = hdd_mem_calloc(&job->dist.alloc, ns, sizeof(double));
     if (!job->dist.rro_seq) {
         fclose(f);
         return NOMEM(err);
@@ -416,7 +419,7 @@ static int add_whirl(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
                                n);
         goto done;
     }
-    buf = hdd_malloc(8 * n * sizeof(double));
+    buf = hdd_mem_malloc(hdd_error_allocator(err), 8 * n * sizeof(double));
     if (!buf) {
         rc = NOMEM(err);
         goto done;
@@ -440,11 +443,11 @@ static int add_whirl(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
     job->whirl_phase = atan2(im, re);
     hdd_servo_dist *d = &job->dist;
     size_t k = d->nharm;
-    double *o = hdd_realloc(d->harm_order, (k + 1) * sizeof(double));
+    double *o = hdd_mem_realloc(&d->alloc, d->harm_order, (k + 1) * sizeof(double));
     if (o) d->harm_order = o;
-    double *a = hdd_realloc(d->harm_amp, (k + 1) * sizeof(double));
+    double *a = hdd_mem_realloc(&d->alloc, d->harm_amp, (k + 1) * sizeof(double));
     if (a) d->harm_amp = a;
-    double *p = hdd_realloc(d->harm_phase, (k + 1) * sizeof(double));
+    double *p = hdd_mem_realloc(&d->alloc, d->harm_phase, (k + 1) * sizeof(double));
     if (p) d->harm_phase = p;
     if (!o || !a || !p) {
         rc = NOMEM(err);
@@ -455,7 +458,7 @@ static int add_whirl(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
     d->harm_phase[k] = job->whirl_phase;
     d->nharm = k + 1;
 done:
-    hdd_free(buf);
+    hdd_mem_free(hdd_error_allocator(err), buf);
     hdd_rotor_work_free(work);
     hdd_rotor_plan_free(plan);
     hdd_spindle_job_free(sj);
@@ -466,6 +469,7 @@ done:
 static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
 {
     hdd_servo_dist *d = &job->dist;
+    const hdd_allocator *a = &d->alloc; /* the job's */
     size_t no = list_len(sc, "rro", "order"), na = list_len(sc, "rro", "amp"), np = list_len(sc, "rro", "phase_rad");
     if (no || na || np) {
         if (na != no)
@@ -475,9 +479,9 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
             return hdd_scenario_fail(sc, "rro", np ? "phase_rad" : "order", err,
                                      "rro.phase_rad has %zu values, rro.order %zu", np, no);
         d->nharm = no;
-        d->harm_order = dup_list(list_of(sc, "rro", "order"), no, 1);
-        d->harm_amp = dup_list(list_of(sc, "rro", "amp"), no, 1);
-        d->harm_phase = dup_list(list_of(sc, "rro", "phase_rad"), no, 1);
+        d->harm_order = dup_list(a, list_of(sc, "rro", "order"), no, 1);
+        d->harm_amp = dup_list(a, list_of(sc, "rro", "amp"), no, 1);
+        d->harm_phase = dup_list(a, list_of(sc, "rro", "phase_rad"), no, 1);
         if (!d->harm_order || !d->harm_amp || !d->harm_phase) return NOMEM(err);
         for (size_t k = 0; k < no; k++)
             if (d->harm_order[k] * job->timing.rpm / 60.0 >= 0.5 / hdd_servo_ts(&job->timing))
@@ -491,7 +495,7 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
         if (n != job->timing.sectors)
             return hdd_scenario_fail(sc, "rro", "sequence", err, "has %zu values; servo.sectors is %zu", n,
                                      job->timing.sectors);
-        d->rro_seq = dup_list(list_of(sc, "rro", "sequence"), n, 1);
+        d->rro_seq = dup_list(a, list_of(sc, "rro", "sequence"), n, 1);
         if (!d->rro_seq) return NOMEM(err);
     } else if (hdd_scenario_source(sc, "rro", "sequence_csv") != HDD_SRC_NONE) {
         if ((rc = read_rro_csv(sc, job, err))) return rc;
@@ -511,12 +515,12 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
             return hdd_scenario_fail(sc, "force", "den", err, "den[0] = 0: not causal");
         d->force_nnum = fn;
         d->force_nden = fd;
-        d->force_num = dup_list(list_of(sc, "force", "num"), fn, 1);
-        d->force_den = dup_list(list_of(sc, "force", "den"), fd, 1);
+        d->force_num = dup_list(a, list_of(sc, "force", "num"), fn, 1);
+        d->force_den = dup_list(a, list_of(sc, "force", "den"), fd, 1);
         if (!d->force_num || !d->force_den) return NOMEM(err);
-        hdd_servo_controller tmp = {0, NULL, 1};
+        hdd_servo_controller tmp = {.multirate = 1};
         hdd_error de;
-        hdd_error_clear(&de);
+        hdd_error_init(&de, hdd_error_allocator(err));
         rc = hdd_servo_controller_add_tf(&tmp, "force shaping filter", HDD_SERVO_SLOW, d->force_num, fn, d->force_den,
                                          fd, &de);
         if (!rc) rc = hdd_servo_controller_validate(&tmp, 0, &de);
@@ -532,7 +536,7 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
                                      "flutter.freq_hz, zeta and asd need one value per mode each (%zu, %zu, %zu)", mf,
                                      mz, ma);
         d->nflutter = mf;
-        d->flutter = hdd_calloc(mf, sizeof *d->flutter);
+        d->flutter = hdd_mem_calloc(a, mf, sizeof *d->flutter);
         if (!d->flutter) return NOMEM(err);
         for (size_t k = 0; k < mf; k++) {
             d->flutter[k].freq_hz = list_of(sc, "flutter", "freq_hz")[k];
@@ -549,8 +553,14 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
 int hdd_servo_job_create(const hdd_scenario *sc, hdd_servo_models models, hdd_servo_job **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_servo_job *job = hdd_calloc(1, sizeof *job);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_servo_job *job = hdd_mem_calloc(a, 1, sizeof *job);
     if (!job) return NOMEM(err);
+    /* the job and everything it owns (plant table, controller chain, disturbances, results) */
+    job->alloc = *a;
+    job->plant.modal.alloc = *a;
+    job->ctrl.alloc = *a;
+    job->dist.alloc = *a;
     int rc;
     job->models = models;
     hdd_servo_timing *t = &job->timing;
@@ -649,7 +659,7 @@ static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *
     }
     if (job->plant.linear) {
         size_t N = hdd_servo_sim_nstate(s);
-        double *re = hdd_malloc(2 * N * sizeof(double));
+        double *re = hdd_mem_malloc(hdd_error_allocator(err), 2 * N * sizeof(double));
         if (!re) {
             hdd_servo_sim_free(s);
             return NOMEM(err);
@@ -665,7 +675,7 @@ static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *
             r->rho = rho;
             r->stable = rho < 1.0;
         }
-        hdd_free(re);
+        hdd_mem_free(hdd_error_allocator(err), re);
         if (rc || !r->stable) {
             hdd_servo_sim_free(s);
             return rc;
@@ -693,33 +703,38 @@ int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel
 {
     drop_results(job);
     if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
-    int rc = hdd_servo_dseq_create(&job->dist, &job->timing, &job->seq, err);
-    if (rc) return rc;
+    /* the results are the job's: they come from its allocator, whatever err's is; so do the
+     * workers' temporaries (the threads allocate from the job's recorded allocator) */
+    const hdd_allocator *a = &job->alloc;
+    hdd_error je;
+    hdd_error_init(&je, a);
+    int rc = hdd_servo_dseq_create(&job->dist, &job->timing, &job->seq, &je);
+    if (rc) return hdd_servo_error_forward(err, &je, rc);
     size_t total = hdd_servo_family_size(&job->plant.modal);
     job->ncases = job->models == HDD_SERVO_MODELS_ALL ? total : 1;
     job->pes_index = job->models == HDD_SERVO_MODELS_ALL ? job->pes_case : 0;
     size_t n = job->seq->n;
-    job->res = hdd_calloc(job->ncases, sizeof *job->res);
-    job->pes = hdd_malloc(n * sizeof(double));
-    job->y = hdd_malloc(n * sizeof(double));
-    job->u = hdd_malloc(job->seq->nu * sizeof(double));
-    job->rpe = hdd_malloc(job->timing.sectors * sizeof(double));
+    job->res = hdd_mem_calloc(a, job->ncases, sizeof *job->res);
+    job->pes = hdd_mem_malloc(a, n * sizeof(double));
+    job->y = hdd_mem_malloc(a, n * sizeof(double));
+    job->u = hdd_mem_malloc(a, job->seq->nu * sizeof(double));
+    job->rpe = hdd_mem_malloc(a, job->timing.sectors * sizeof(double));
     if (!job->res || !job->pes || !job->y || !job->u || !job->rpe) return NOMEM(err);
     int nth = threads > 0 ? threads : 0;
     int first_bad = -1;
     hdd_error e_first;
-    hdd_error_clear(&e_first);
+    hdd_error_init(&e_first, a);
     int rc_first = HDD_OK;
     int interrupted = 0; /* a case stopped on the flag: no result at all, whatever the other cases found */
     hdd_error e_intr;
-    hdd_error_clear(&e_intr);
+    hdd_error_init(&e_intr, a);
 #pragma omp parallel num_threads(nth > 0 ? nth : omp_get_max_threads()) if (job->ncases > 1)
     {
-        double *buf = hdd_malloc(n * sizeof(double));
+        double *buf = hdd_mem_malloc(a, n * sizeof(double));
 #pragma omp for schedule(dynamic, 1)
         for (long i = 0; i < (long)job->ncases; i++) {
             hdd_error e;
-            hdd_error_clear(&e);
+            hdd_error_init(&e, a);
             size_t c = (size_t)i;
             int keep = c == job->pes_index;
             int r = buf ? run_case(job, c, &job->res[c], keep ? job->pes : buf, keep, cancel, &e) : HDD_ENOMEM;
@@ -738,7 +753,7 @@ int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel
                 }
             }
         }
-        hdd_free(buf);
+        hdd_mem_free(a, buf);
     }
     if (interrupted) {
         drop_results(job);

@@ -76,12 +76,12 @@ static int chain_of(const hdd_servo_controller *c, hdd_servo_rate rate, double T
 static int tf_zinv(const double *num, size_t nb, const double *den, size_t na, double T, hdd_dlti **out, hdd_error *err)
 {
     size_t L = nb > na ? nb : na;
-    double *nn = hdd_calloc(2 * L, sizeof(double));
+    double *nn = hdd_mem_calloc(hdd_error_allocator(err), 2 * L, sizeof(double));
     if (!nn) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
     memcpy(nn, num, nb * sizeof(double));
     memcpy(nn + L, den, na * sizeof(double));
     int rc = hdd_dlti_from_tf(nn, L, nn + L, L, T, out, err);
-    hdd_free(nn);
+    hdd_mem_free(hdd_error_allocator(err), nn);
     return rc;
 }
 
@@ -95,7 +95,8 @@ void hdd_servo_loop_free(hdd_servo_loop *l)
     hdd_dlti_free(l->open_loop);
     hdd_dlti_free(l->closed);
     hdd_margins_free(l->margins);
-    hdd_free(l);
+    const hdd_allocator a = l->alloc;
+    hdd_mem_free(&a, l);
 }
 
 #include "loop_internal.h"
@@ -120,8 +121,11 @@ int hdd_servo_loop_create(const hdd_dlti *plant_c, double delay_s, double loopga
                              t->sectors);
     unsigned m = t->multirate;
     double tu = ts / m;
-    hdd_servo_loop *l = hdd_calloc(1, sizeof *l);
+    /* the loop and its systems come from err's allocator (the systems record it themselves) */
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_servo_loop *l = hdd_mem_calloc(a, 1, sizeof *l);
     if (!l) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
+    l->alloc = *a;
     l->ts = ts;
     l->tu = tu;
     l->m = m;
@@ -197,14 +201,14 @@ int hdd_servo_loop_create(const hdd_dlti *plant_c, double delay_s, double loopga
     /* stability from the closed-loop poles */
     {
         size_t n = l->closed->n;
-        double *re = hdd_calloc(2 * n + 2, sizeof(double));
+        double *re = hdd_mem_calloc(a, 2 * n + 2, sizeof(double));
         if (!re) {
             rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
             goto fail;
         }
         rc = hdd_dlti_poles(l->closed, re, re + n, err);
         if (rc) {
-            hdd_free(re);
+            hdd_mem_free(a, re);
             goto fail;
         }
         l->pole_radius = 0;
@@ -216,7 +220,7 @@ int hdd_servo_loop_create(const hdd_dlti *plant_c, double delay_s, double loopga
                 l->pole_im = re[n + i];
             }
         }
-        hdd_free(re);
+        hdd_mem_free(a, re);
         l->stable = l->pole_radius < 1.0 - HDD_DLTI_STABLE_TOL;
     }
     /* margins: every crossover of L on (0, pi / Ts] */

@@ -94,7 +94,7 @@ int hdd_servo_job_loop_write(const hdd_servo_job *job, hdd_outset *os, hdd_error
                 rc = hdd_servo_loop_write_crossovers(f, i == 0, job->res[i].cs.model, job->res[i].loop_free, err);
     const hdd_servo_loop **loops = NULL;
     if (!rc) {
-        loops = hdd_calloc(job->ncases, sizeof *loops);
+        loops = hdd_mem_calloc(hdd_error_allocator(err), job->ncases, sizeof *loops);
         if (!loops) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     }
     size_t nl = 0;
@@ -104,7 +104,7 @@ int hdd_servo_job_loop_write(const hdd_servo_job *job, hdd_outset *os, hdd_error
         static const char *stems[4] = {"bode", "nyquist", "sensitivity", "margins"};
         rc = plot_to(job, os, stems[kind], fr, (const hdd_servo_loop *const *)loops, nl, kind, err);
     }
-    hdd_free(loops);
+    hdd_mem_free(hdd_error_allocator(err), loops);
     hdd_servo_loop_fr_free(fr);
     return rc;
 }

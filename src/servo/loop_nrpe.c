@@ -27,14 +27,15 @@ typedef struct nrpe_inputs {
     double *Wd;
     double complex *H;
     hdd_dlti_fr *fr;
+    hdd_allocator alloc; /* of the call that made them (temporaries) */
 } nrpe_inputs;
 
 static void inputs_free(nrpe_inputs *in)
 {
     hdd_dlti_fr_free(in->fr);
-    hdd_free(in->src);
-    hdd_free(in->Wd);
-    hdd_free(in->H);
+    hdd_mem_free(&in->alloc, in->src);
+    hdd_mem_free(&in->alloc, in->Wd);
+    hdd_mem_free(&in->alloc, in->H);
 }
 
 static int inputs_create(const hdd_servo_loop *l, nrpe_inputs *in, hdd_error *err)
@@ -42,9 +43,10 @@ static int inputs_create(const hdd_servo_loop *l, nrpe_inputs *in, hdd_error *er
     memset(in, 0, sizeof *in);
     size_t M = l->closed->m, m = l->m;
     in->M = M;
-    in->Wd = hdd_calloc(M, sizeof(double));
-    in->src = hdd_calloc(M, sizeof(int));
-    in->H = hdd_calloc(M, sizeof(double complex));
+    in->alloc = *hdd_error_allocator(err);
+    in->Wd = hdd_mem_calloc(&in->alloc, M, sizeof(double));
+    in->src = hdd_mem_calloc(&in->alloc, M, sizeof(int));
+    in->H = hdd_mem_calloc(&in->alloc, M, sizeof(double complex));
     if (!in->Wd || !in->src || !in->H) {
         inputs_free(in);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
@@ -99,7 +101,7 @@ int hdd_servo_loop_nrpe(hdd_servo_loop *l, const hdd_servo_loop_opts *opts, hdd_
     nrpe_inputs in;
     int rc = inputs_create(l, &in, err);
     if (rc) return rc;
-    double *W = hdd_calloc(M * M, sizeof(double));
+    double *W = hdd_mem_calloc(hdd_error_allocator(err), M * M, sizeof(double));
     if (!W) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
         goto done;
@@ -147,7 +149,7 @@ int hdd_servo_loop_nrpe(hdd_servo_loop *l, const hdd_servo_loop_opts *opts, hdd_
     if (!rc && !isfinite(l->nrpe3_lyap_total))
         rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "servo loop: the NRPE prediction is not finite");
 done:
-    hdd_free(W);
+    hdd_mem_free(hdd_error_allocator(err), W);
     inputs_free(&in);
     return rc;
 }

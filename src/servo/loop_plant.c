@@ -11,17 +11,18 @@
 
 int hdd_servo_loop_modal_plant(const hdd_servo_modal *m, size_t icase, hdd_dlti **out, double *loopgain, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     *out = NULL;
     int rc = hdd_servo_modal_validate(m, err);
     if (rc) return rc;
     size_t nm = m->nmodes, n = 2 * nm;
-    hdd_servo_mode *modes = hdd_calloc(nm, sizeof *modes);
+    hdd_servo_mode *modes = hdd_mem_calloc(al, nm, sizeof *modes);
     if (!modes) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
     hdd_servo_case cs;
     rc = hdd_servo_family_case(m, icase, &cs, modes);
     if (rc == 0) rc = hdd_dlti_create(n, 1, 1, 0.0, out, err);
     if (rc) {
-        hdd_free(modes);
+        hdd_mem_free(al, modes);
         return rc;
     }
     hdd_dlti *g = *out;
@@ -35,7 +36,7 @@ int hdd_servo_loop_modal_plant(const hdd_servo_modal *m, size_t icase, hdd_dlti 
         g->C[a] = 1.0;
     }
     if (loopgain) *loopgain = cs.loopgain;
-    hdd_free(modes);
+    hdd_mem_free(al, modes);
     return HDD_OK;
 }
 
@@ -70,13 +71,14 @@ int hdd_servo_loop_pivot_plant(const struct hdd_servo_pivot_params *p, hdd_dlti 
  * double pole at z = 1 that the clearance bounds. */
 int hdd_servo_loop_pivot_free_plant(const struct hdd_servo_pivot_params *p, hdd_dlti **out, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     *out = NULL;
     hdd_servo_pivot_params q = *p;
     q.k = q.c = q.r = 0.0;
     int rc = hdd_servo_pivot_params_check(&q, err);
     if (rc) return rc;
     const size_t d = 2 + q.nmodes, n = 2 * d, dr = d - 1, nr = 2 * dr;
-    double *buf = hdd_calloc(n * n + d * d + 3 * n + d * dr, sizeof(double));
+    double *buf = hdd_mem_calloc(al, n * n + d * d + 3 * n + d * dr, sizeof(double));
     if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
     double *A = buf, *Mf = A + n * n, *B = Mf + d * d, *C = B + n, *m = C + n, *T = m + n;
     if ((rc = hdd_servo_pivot_linear(&q, A, B, C, err))) goto done;
@@ -119,6 +121,6 @@ int hdd_servo_loop_pivot_free_plant(const struct hdd_servo_pivot_params *p, hdd_
         s->C[dr + k] = c2;
     }
 done:
-    hdd_free(buf);
+    hdd_mem_free(al, buf);
     return rc;
 }

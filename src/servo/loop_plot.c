@@ -18,8 +18,9 @@ static int db_series(const hdd_servo_loop_fr *fr, const double complex *h, doubl
 
 int hdd_servo_loop_plot_bode(const char *path, const hdd_servo_loop_fr *fr, const char *title, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     size_t n = fr->n;
-    double *y = hdd_calloc(3 * n, sizeof(double));
+    double *y = hdd_mem_calloc(al, 3 * n, sizeof(double));
     if (!y) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo plot: out of memory");
     db_series(fr, fr->plant, y);
     db_series(fr, fr->controller, y + n);
@@ -29,14 +30,15 @@ int hdd_servo_loop_plot_bode(const char *path, const hdd_servo_loop_fr *fr, cons
                        {fr->freq_hz, y + 2 * n, n, "open loop L", 0}};
     hdd_plot_spec sp = {title ? title : "Bode magnitude", "frequency [Hz]", "magnitude [dB]", 1, 0, 900, 550};
     int rc = hdd_plot_lines(path, &sp, s, 3, err);
-    hdd_free(y);
+    hdd_mem_free(al, y);
     return rc;
 }
 
 int hdd_servo_loop_plot_nyquist(const char *path, const hdd_servo_loop_fr *fr, const char *title, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     size_t n = fr->n, nc = 361;
-    double *x = hdd_calloc(2 * n + 2 * nc + 2, sizeof(double));
+    double *x = hdd_mem_calloc(al, 2 * n + 2 * nc + 2, sizeof(double));
     if (!x) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo plot: out of memory");
     double *y = x + n, *cx = x + 2 * n, *cy = cx + nc, *px = cy + nc, *py = px + 1;
     /* L clipped to |L| <= 4 so that the neighbourhood of -1 stays readable */
@@ -56,27 +58,29 @@ int hdd_servo_loop_plot_nyquist(const char *path, const hdd_servo_loop_fr *fr, c
     hdd_series s[3] = {{x, y, n, "L (|L| clipped at 4)", 0}, {cx, cy, nc, "unit circle", 0}, {px, py, 1, "-1", 3}};
     hdd_plot_spec sp = {title ? title : "Nyquist", "Re L", "Im L", 0, 0, 700, 700};
     int rc = hdd_plot_lines(path, &sp, s, 3, err);
-    hdd_free(x);
+    hdd_mem_free(al, x);
     return rc;
 }
 
 int hdd_servo_loop_plot_sensitivity(const char *path, const hdd_servo_loop_fr *fr, const char *title, hdd_error *err)
 {
+    const hdd_allocator *al = hdd_error_allocator(err);
     size_t n = fr->n;
-    double *y = hdd_calloc(2 * n, sizeof(double));
+    double *y = hdd_mem_calloc(al, 2 * n, sizeof(double));
     if (!y) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo plot: out of memory");
     db_series(fr, fr->sens, y);
     db_series(fr, fr->comp, y + n);
     hdd_series s[2] = {{fr->freq_hz, y, n, "|S| = |1/(1+L)|", 0}, {fr->freq_hz, y + n, n, "|T| = |L/(1+L)|", 0}};
     hdd_plot_spec sp = {title ? title : "Sensitivity", "frequency [Hz]", "magnitude [dB]", 1, 0, 900, 550};
     int rc = hdd_plot_lines(path, &sp, s, 2, err);
-    hdd_free(y);
+    hdd_mem_free(al, y);
     return rc;
 }
 
 int hdd_servo_loop_plot_margins(const char *path, const hdd_servo_loop *const *loops, size_t nloops, hdd_error *err)
 {
-    double *x = hdd_calloc(3 * nloops + 1, sizeof(double));
+    const hdd_allocator *al = hdd_error_allocator(err);
+    double *x = hdd_mem_calloc(al, 3 * nloops + 1, sizeof(double));
     if (!x) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo plot: out of memory");
     double *pm = x + nloops, *gm = pm + nloops;
     for (size_t i = 0; i < nloops; i++) {
@@ -91,6 +95,6 @@ int hdd_servo_loop_plot_margins(const char *path, const hdd_servo_loop *const *l
     snprintf(title, sizeof title, "Margins of %zu models", nloops);
     hdd_plot_spec sp = {title, "model", "margin [deg] / [dB]", 0, 0, 900, 550};
     int rc = hdd_plot_lines(path, &sp, s, 2, err);
-    hdd_free(x);
+    hdd_mem_free(al, x);
     return rc;
 }

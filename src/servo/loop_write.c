@@ -9,13 +9,14 @@
 void hdd_servo_loop_fr_free(hdd_servo_loop_fr *fr)
 {
     if (!fr) return;
-    hdd_free(fr->freq_hz);
-    hdd_free(fr->plant);
-    hdd_free(fr->controller);
-    hdd_free(fr->open_loop);
-    hdd_free(fr->sens);
-    hdd_free(fr->comp);
-    hdd_free(fr);
+    const hdd_allocator a = fr->alloc;
+    hdd_mem_free(&a, fr->freq_hz);
+    hdd_mem_free(&a, fr->plant);
+    hdd_mem_free(&a, fr->controller);
+    hdd_mem_free(&a, fr->open_loop);
+    hdd_mem_free(&a, fr->sens);
+    hdd_mem_free(&a, fr->comp);
+    hdd_mem_free(&a, fr);
 }
 
 int hdd_servo_loop_freqresp(const hdd_servo_loop *l, const hdd_servo_loop_opts *opts, hdd_servo_loop_fr **out,
@@ -29,18 +30,20 @@ int hdd_servo_loop_freqresp(const hdd_servo_loop *l, const hdd_servo_loop_opts *
         return hdd_error_set(err, HDD_EINVAL, NULL, 0,
                              "servo loop: response grid of %zu points from %g Hz to the Nyquist frequency %g Hz", n,
                              fmin, fny);
-    hdd_servo_loop_fr *fr = hdd_calloc(1, sizeof *fr);
-    double *w = hdd_calloc(n, sizeof(double));
-    double complex *cf = hdd_calloc(n, sizeof(double complex));
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_servo_loop_fr *fr = hdd_mem_calloc(a, 1, sizeof *fr);
+    if (fr) fr->alloc = *a;
+    double *w = hdd_mem_calloc(a, n, sizeof(double));
+    double complex *cf = hdd_mem_calloc(a, n, sizeof(double complex));
     int rc = HDD_OK;
     if (!fr || !w || !cf) goto nomem;
     fr->n = n;
-    fr->freq_hz = hdd_calloc(n, sizeof(double));
-    fr->plant = hdd_calloc(n, sizeof(double complex));
-    fr->controller = hdd_calloc(n, sizeof(double complex));
-    fr->open_loop = hdd_calloc(n, sizeof(double complex));
-    fr->sens = hdd_calloc(n, sizeof(double complex));
-    fr->comp = hdd_calloc(n, sizeof(double complex));
+    fr->freq_hz = hdd_mem_calloc(a, n, sizeof(double));
+    fr->plant = hdd_mem_calloc(a, n, sizeof(double complex));
+    fr->controller = hdd_mem_calloc(a, n, sizeof(double complex));
+    fr->open_loop = hdd_mem_calloc(a, n, sizeof(double complex));
+    fr->sens = hdd_mem_calloc(a, n, sizeof(double complex));
+    fr->comp = hdd_mem_calloc(a, n, sizeof(double complex));
     if (!fr->freq_hz || !fr->plant || !fr->controller || !fr->open_loop || !fr->sens || !fr->comp) goto nomem;
     for (size_t k = 0; k < n; k++) {
         fr->freq_hz[k] = fmin * pow(fny / fmin, (double)k / (double)(n - 1));
@@ -63,8 +66,8 @@ int hdd_servo_loop_freqresp(const hdd_servo_loop *l, const hdd_servo_loop_opts *
 nomem:
     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "servo loop: out of memory");
 done:
-    hdd_free(w);
-    hdd_free(cf);
+    hdd_mem_free(a, w);
+    hdd_mem_free(a, cf);
     hdd_servo_loop_fr_free(fr);
     return rc;
 }

@@ -103,7 +103,8 @@ int hdd_servo_pivot_from_fe(const hdd_fe_model *m, const hdd_fe_modes *r, const 
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "pivot plant: node %ld is not in the FE model",
                              ii < 0 ? spec->in_node : spec->out_node);
     const size_t nm = r->nmodes, ld = 6 * r->nnodes;
-    double *buf = hdd_calloc(5 * (nm + 1), sizeof *buf);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    double *buf = hdd_mem_calloc(a, 5 * (nm + 1), sizeof *buf);
     if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
     double *pin = buf, *pout = buf + nm + 1, *puy = pout + nm + 1, *prz = puy + nm + 1;
     for (size_t j = 0; j < nm; j++) {
@@ -112,9 +113,9 @@ int hdd_servo_pivot_from_fe(const hdd_fe_model *m, const hdd_fe_modes *r, const 
         puy[j] = r->partic[6 * j + 1];
         prz[j] = r->partic[6 * j + 5];
     }
-    int *zeros = hdd_calloc(nm + 1, sizeof *zeros);
+    int *zeros = hdd_mem_calloc(a, nm + 1, sizeof *zeros);
     if (!zeros) {
-        hdd_free(buf);
+        hdd_mem_free(a, buf);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
     }
     fe_data f = {.nmodes = nm,
@@ -132,8 +133,8 @@ int hdd_servo_pivot_from_fe(const hdd_fe_model *m, const hdd_fe_modes *r, const 
                  .Jp = r->rigid_mass[5 + 6 * 5],
                  .src = NULL};
     rc = from_data(&f, spec, p, err);
-    hdd_free(zeros);
-    hdd_free(buf);
+    hdd_mem_free(a, zeros);
+    hdd_mem_free(a, buf);
     return rc;
 }
 
@@ -205,12 +206,13 @@ static int grow(fe_files *F, hdd_error *err)
     if (F->nmodes < F->cap) return HDD_OK;
     size_t cap = F->cap ? 2 * F->cap : 32;
     double **arr[6] = {&F->freq, &F->gm, &F->puy, &F->prz, &F->pin, &F->pout};
+    const hdd_allocator *a = hdd_error_allocator(err); /* the temporaries of hdd_servo_pivot_read_fe */
     for (int i = 0; i < 6; i++) {
-        double *q = hdd_realloc(*arr[i], cap * sizeof **arr[i]);
+        double *q = hdd_mem_realloc(a, *arr[i], cap * sizeof **arr[i]);
         if (!q) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
         *arr[i] = q;
     }
-    int *q = hdd_realloc(F->rigid, cap * sizeof *F->rigid);
+    int *q = hdd_mem_realloc(a, F->rigid, cap * sizeof *F->rigid);
     if (!q) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
     F->rigid = q;
     F->cap = cap;
@@ -356,7 +358,8 @@ int hdd_servo_pivot_read_fe(const char *dir, const hdd_servo_pivot_fe_spec *spec
 {
     int rc = check_spec(spec, err);
     if (rc) return rc;
-    fe_files F = {0};
+    fe_files F = {0}; /* grown by grow() through the allocator of err */
+    const hdd_allocator *a = hdd_error_allocator(err);
     double x_in = NAN, x_out = NAN, M = NAN, Mxg = NAN, Jp = NAN, ref_x = NAN;
     char src[1024];
     snprintf(src, sizeof src, "%s/frequencies.csv", dir);
@@ -379,7 +382,7 @@ int hdd_servo_pivot_read_fe(const char *dir, const hdd_servo_pivot_fe_spec *spec
                  .src = src};
     rc = from_data(&f, spec, p, err);
 done:
-    hdd_free(F.freq), hdd_free(F.gm), hdd_free(F.puy), hdd_free(F.prz), hdd_free(F.pin), hdd_free(F.pout);
-    hdd_free(F.rigid);
+    hdd_mem_free(a, F.freq), hdd_mem_free(a, F.gm), hdd_mem_free(a, F.puy), hdd_mem_free(a, F.prz);
+    hdd_mem_free(a, F.pin), hdd_mem_free(a, F.pout), hdd_mem_free(a, F.rigid);
     return rc;
 }

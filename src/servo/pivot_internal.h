@@ -52,6 +52,7 @@ struct hdd_servo_pivot_plan {
     double rho;        /* largest eigenvalue modulus over the regimes, 1/s */
     double out[64];    /* output row c: y_h = c . x (first n entries; n <= 2 (2 + MAX) = 52) */
     sp_segment seg[2];
+    hdd_allocator alloc; /* of the context that created it: every member comes from it */
 };
 
 struct hdd_servo_pivot_work {
@@ -67,6 +68,7 @@ struct hdd_servo_pivot_work {
     size_t events, onsets;
     hdd_servo_pivot_event *ev; /* max_events_per_step */
     size_t nev, nev_step;      /* stored this step, found this step */
+    hdd_allocator alloc;       /* of the context that created it: every member comes from it */
 };
 
 #endif

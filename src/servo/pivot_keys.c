@@ -54,7 +54,7 @@ int hdd_servo_pivot_from_scenario(const hdd_scenario *sc, hdd_servo_pivot_kind *
                                         (long)hdd_scenario_real(sc, "pivot", "output_node"), 2, zeta,
                                         hdd_scenario_real(sc, "pivot", "max_freq_hz"), 1e-9};
         hdd_error fe;
-        hdd_error_clear(&fe);
+        hdd_error_init(&fe, hdd_error_allocator(err));
         int rc = hdd_servo_pivot_read_fe(dir, &spec, p, &fe);
         if (rc) {
             char buf[HDD_ERROR_MSG_MAX + HDD_ERROR_FILE_MAX + 32];
@@ -69,7 +69,7 @@ int hdd_servo_pivot_from_scenario(const hdd_scenario *sc, hdd_servo_pivot_kind *
     p->c = hdd_scenario_real(sc, "pivot", "c");
     p->r = hdd_scenario_real(sc, "pivot", "r");
     hdd_error pe;
-    hdd_error_clear(&pe);
+    hdd_error_init(&pe, hdd_error_allocator(err));
     if (hdd_servo_pivot_params_check(p, &pe))
         return hdd_scenario_fail(sc, "pivot", is_rigid ? "J" : "arm", err, "%s", pe.msg);
     return HDD_OK;

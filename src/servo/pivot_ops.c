@@ -14,6 +14,7 @@
 typedef struct pivot_state {
     hdd_servo_pivot_plan *pl;
     hdd_servo_pivot_work *w;
+    hdd_allocator alloc; /* of the context that created it (destroy has none) */
 } pivot_state;
 
 static void pv_destroy(void *s)
@@ -22,7 +23,8 @@ static void pv_destroy(void *s)
     if (!ps) return;
     hdd_servo_pivot_work_free(ps->w);
     hdd_servo_pivot_plan_free(ps->pl);
-    hdd_free(ps);
+    const hdd_allocator a = ps->alloc;
+    hdd_mem_free(&a, ps);
 }
 
 static int pv_create(const hdd_servo_plant *p, size_t icase, double tu, double tau, void **state, hdd_error *err)
@@ -31,8 +33,9 @@ static int pv_create(const hdd_servo_plant *p, size_t icase, double tu, double t
     *state = NULL;
     const hdd_servo_pivot_kind *k = p->kind_data;
     if (!k) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "pivot plant: no parameters");
-    pivot_state *ps = hdd_calloc(1, sizeof *ps);
+    pivot_state *ps = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *ps);
     if (!ps) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
+    ps->alloc = *hdd_error_allocator(err);
     int rc = hdd_servo_pivot_plan_create(&k->params, tu, tau, &k->options, &ps->pl, err);
     if (!rc) rc = hdd_servo_pivot_work_create(ps->pl, &ps->w, err);
     if (rc) {
@@ -107,13 +110,14 @@ int hdd_servo_pivot_build_plant(const hdd_scenario *sc, hdd_servo_plant *plant, 
     if (rc) return rc;
     hdd_servo_modal *m = &plant->modal;
     memset(m, 0, sizeof *m);
+    m->alloc = *hdd_error_allocator(err);
     m->kp = 1.0;
     m->delay_s = hdd_scenario_real(sc, "plant", "delay_s");
     m->nf = m->nz = m->ng = 1;
     const double *g;
     size_t ng;
     hdd_scenario_list(sc, "plant", "loopgain", &g, &ng);
-    m->loopgain = hdd_malloc(ng * sizeof *m->loopgain);
+    m->loopgain = hdd_mem_malloc(&m->alloc, ng * sizeof *m->loopgain);
     if (!m->loopgain) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     memcpy(m->loopgain, g, ng * sizeof *g);
     m->ngains = ng;

@@ -27,13 +27,14 @@ void hdd_servo_pivot_options_default(hdd_servo_pivot_options *o)
 void hdd_servo_pivot_plan_free(hdd_servo_pivot_plan *pl)
 {
     if (!pl) return;
+    const hdd_allocator a = pl->alloc;
     for (int g = 0; g < 2; g++)
         for (int q = 0; q < 3; q++) {
-            hdd_free(pl->seg[g].reg[q].E);
-            hdd_free(pl->seg[g].reg[q].T);
-            hdd_free(pl->seg[g].reg[q].Ty);
+            hdd_mem_free(&a, pl->seg[g].reg[q].E);
+            hdd_mem_free(&a, pl->seg[g].reg[q].T);
+            hdd_mem_free(&a, pl->seg[g].reg[q].Ty);
         }
-    hdd_free(pl);
+    hdd_mem_free(&a, pl);
 }
 
 /* Largest eigenvalue modulus of A (n x n; A is copied). */
@@ -76,10 +77,12 @@ int hdd_servo_pivot_plan_create(const hdd_servo_pivot_params *p, double T, doubl
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "pivot plant: rho_h = %g must be in (0, 1]", o->rho_h);
     if (o->max_events_per_step < 1)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "pivot plant: max_events_per_step must be at least 1");
-    hdd_servo_pivot_plan *pl = hdd_calloc(1, sizeof *pl);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_servo_pivot_plan *pl = hdd_mem_calloc(a, 1, sizeof *pl);
     hdd_expm_work *ew = NULL;
     double *Maug = NULL, *E = NULL, *Ms = NULL;
     if (!pl) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
+    pl->alloc = *a;
     pl->p = *p;
     pl->o = *o;
     pl->d = 2 + p->nmodes;
@@ -91,8 +94,8 @@ int hdd_servo_pivot_plan_create(const hdd_servo_pivot_params *p, double T, doubl
     pl->linear = p->r == 0.0;
     const size_t n = pl->n, na = n + 2;
     sp_output_row(p, pl->out);
-    Maug = hdd_calloc(3 * na * na, sizeof *Maug);
-    E = hdd_calloc(na * na, sizeof *E);
+    Maug = hdd_mem_calloc(a, 3 * na * na, sizeof *Maug);
+    E = hdd_mem_calloc(a, na * na, sizeof *E);
     if (!Maug || !E) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
         goto fail;
@@ -129,7 +132,7 @@ int hdd_servo_pivot_plan_create(const hdd_servo_pivot_params *p, double T, doubl
     }
     const int K = taylor_terms(pl->rho * hmax);
     const double sg = pl->rho > 0 ? ldexp(1.0, (int)lround(log2(pl->rho))) : 1.0;
-    Ms = hdd_calloc(na * na, sizeof *Ms);
+    Ms = hdd_mem_calloc(a, na * na, sizeof *Ms);
     if (!Ms) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
         goto fail;
@@ -139,7 +142,7 @@ int hdd_servo_pivot_plan_create(const hdd_servo_pivot_params *p, double T, doubl
         for (int q = pl->linear ? 2 : 0; q < 3; q++) {
             const double *Mq = Maug + (size_t)q * na * na;
             sp_regime *rg = &pl->seg[g].reg[q];
-            rg->E = hdd_malloc(n * na * sizeof *rg->E);
+            rg->E = hdd_mem_malloc(a, n * na * sizeof *rg->E);
             if (!rg->E) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
                 goto fail;
@@ -167,7 +170,7 @@ int hdd_servo_pivot_plan_create(const hdd_servo_pivot_params *p, double T, doubl
             /* Taylor terms: T_0 = [I 0], T_k = T_{k-1} [Maug h]_{1..n} / k (the rows of Maug below n
              * are zero) */
             rg->nterms = K;
-            rg->T = hdd_calloc((size_t)K * n * na, sizeof *rg->T);
+            rg->T = hdd_mem_calloc(a, (size_t)K * n * na, sizeof *rg->T);
             if (!rg->T) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
                 goto fail;
@@ -184,7 +187,7 @@ int hdd_servo_pivot_plan_create(const hdd_servo_pivot_params *p, double T, doubl
                         for (size_t i = 0; i < n; i++) Tk[i + j * n] += Tp[i + l * n] * mlj;
                     }
             }
-            rg->Ty = hdd_malloc((size_t)K * na * sizeof *rg->Ty);
+            rg->Ty = hdd_mem_malloc(a, (size_t)K * na * sizeof *rg->Ty);
             if (!rg->Ty) {
                 rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
                 goto fail;
@@ -194,16 +197,16 @@ int hdd_servo_pivot_plan_create(const hdd_servo_pivot_params *p, double T, doubl
         }
     }
     hdd_expm_work_free(ew);
-    hdd_free(Maug);
-    hdd_free(E);
-    hdd_free(Ms);
+    hdd_mem_free(a, Maug);
+    hdd_mem_free(a, E);
+    hdd_mem_free(a, Ms);
     *out = pl;
     return HDD_OK;
 fail:
     hdd_expm_work_free(ew);
-    hdd_free(Maug);
-    hdd_free(E);
-    hdd_free(Ms);
+    hdd_mem_free(a, Maug);
+    hdd_mem_free(a, E);
+    hdd_mem_free(a, Ms);
     hdd_servo_pivot_plan_free(pl);
     return rc;
 }

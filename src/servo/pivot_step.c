@@ -21,16 +21,18 @@
 int hdd_servo_pivot_work_create(const hdd_servo_pivot_plan *pl, hdd_servo_pivot_work **out, hdd_error *err)
 {
     *out = NULL;
-    hdd_servo_pivot_work *w = hdd_calloc(1, sizeof *w);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_servo_pivot_work *w = hdd_mem_calloc(a, 1, sizeof *w);
     if (!w) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
+    w->alloc = *a;
     const size_t n = pl->n;
     w->pl = pl;
-    w->x = hdd_calloc(n, sizeof *w->x);
-    w->w = hdd_calloc(n + 2, sizeof *w->w);
-    w->coef = hdd_calloc((size_t)SP_TAYLOR_MAX * n, sizeof *w->coef);
-    w->ycoef = hdd_calloc((size_t)SP_TAYLOR_MAX, sizeof *w->ycoef);
-    w->tmp = hdd_calloc(n, sizeof *w->tmp);
-    w->ev = hdd_calloc(pl->o.max_events_per_step, sizeof *w->ev);
+    w->x = hdd_mem_calloc(a, n, sizeof *w->x);
+    w->w = hdd_mem_calloc(a, n + 2, sizeof *w->w);
+    w->coef = hdd_mem_calloc(a, (size_t)SP_TAYLOR_MAX * n, sizeof *w->coef);
+    w->ycoef = hdd_mem_calloc(a, (size_t)SP_TAYLOR_MAX, sizeof *w->ycoef);
+    w->tmp = hdd_mem_calloc(a, n, sizeof *w->tmp);
+    w->ev = hdd_mem_calloc(a, pl->o.max_events_per_step, sizeof *w->ev);
     if (!w->x || !w->w || !w->coef || !w->ycoef || !w->tmp || !w->ev) {
         hdd_servo_pivot_work_free(w);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "pivot plant: out of memory");
@@ -43,13 +45,14 @@ int hdd_servo_pivot_work_create(const hdd_servo_pivot_plan *pl, hdd_servo_pivot_
 void hdd_servo_pivot_work_free(hdd_servo_pivot_work *w)
 {
     if (!w) return;
-    hdd_free(w->x);
-    hdd_free(w->w);
-    hdd_free(w->coef);
-    hdd_free(w->ycoef);
-    hdd_free(w->tmp);
-    hdd_free(w->ev);
-    hdd_free(w);
+    const hdd_allocator a = w->alloc;
+    hdd_mem_free(&a, w->x);
+    hdd_mem_free(&a, w->w);
+    hdd_mem_free(&a, w->coef);
+    hdd_mem_free(&a, w->ycoef);
+    hdd_mem_free(&a, w->tmp);
+    hdd_mem_free(&a, w->ev);
+    hdd_mem_free(&a, w);
 }
 
 static int side_of(const hdd_servo_pivot_plan *pl, const double *x)

@@ -23,6 +23,7 @@ typedef struct servo_case_result {
 } servo_case_result;
 
 struct hdd_servo_job {
+    hdd_allocator alloc;    /* of the context that created it: every member comes from it */
     hdd_servo_plant plant;
     hdd_servo_pivot_kind pivot; /* servo-pivot: plant.kind = pivot (plant.kind_data points here) */
     hdd_servo_controller ctrl;
@@ -55,7 +56,7 @@ size_t hdd_servo_welch(const double *x, size_t n, double T, size_t nfft, double 
 /* A user's controller block from a CSV file (ctrl_csv.c; keys tfN.csv, ssN.csv): a header line,
  * then rows "num_k,den_k" (coefficients of z^-k; an empty cell ends a shorter list), or the n + 1
  * rows of [[A, B], [C, D]] (n <= nmax; A column-major n x n). HDD_EPARSE with the file and line;
- * the tf arrays are allocated (hdd_free). */
+ * the tf arrays come from the allocator of err (free them with hdd_mem_free(hdd_error_allocator(err), p)). */
 int hdd_servo_read_tf_csv(const char *path, double **num, size_t *nb, double **den, size_t *na, hdd_error *err);
 int hdd_servo_read_ss_csv(const char *path, size_t nmax, size_t *n, double *A, double *B, double *C, double *D,
                           hdd_error *err);
@@ -76,5 +77,13 @@ void hdd_servo_job_loop_print(const hdd_servo_job *job, FILE *f);
  * linear prediction, 0, does not describe), "none" (none is on and the plant is linear: what remains
  * is the transient after the skipped time). */
 const char *hdd_servo_job_nrpe_origin(const hdd_servo_job *job);
+
+/* Records in err the error that a sub-call recorded in sub (a context with another allocator):
+ * its code rc, file, line and message. Returns rc. */
+static inline int hdd_servo_error_forward(hdd_error *err, const hdd_error *sub, int rc)
+{
+    if (!rc) return rc;
+    return hdd_error_set(err, rc, sub->file[0] ? sub->file : NULL, sub->line, "%s", sub->msg);
+}
 
 #endif

@@ -28,6 +28,7 @@ struct hdd_servo_sim {
     double y;           /* plant output at the current PES instant */
     double *M, *wr, *wi; /* poles workspace (linear kinds) */
     const volatile hdd_cancel_flag *cancel; /* polled once per revolution (NULL: never) */
+    hdd_allocator alloc; /* of the context that created it: every member comes from it */
 };
 
 size_t hdd_servo_sim_nstate(const hdd_servo_sim *s)
@@ -38,15 +39,16 @@ size_t hdd_servo_sim_nstate(const hdd_servo_sim *s)
 void hdd_servo_sim_free(hdd_servo_sim *s)
 {
     if (!s) return;
+    const hdd_allocator a = s->alloc;
     if (s->pstate) s->plant->ops->destroy(s->pstate);
-    hdd_free(s->hist);
-    hdd_free(s->cx);
-    hdd_free(s->coff);
-    hdd_free(s->tmp);
-    hdd_free(s->M);
-    hdd_free(s->wr);
-    hdd_free(s->wi);
-    hdd_free(s);
+    hdd_mem_free(&a, s->hist);
+    hdd_mem_free(&a, s->cx);
+    hdd_mem_free(&a, s->coff);
+    hdd_mem_free(&a, s->tmp);
+    hdd_mem_free(&a, s->M);
+    hdd_mem_free(&a, s->wr);
+    hdd_mem_free(&a, s->wi);
+    hdd_mem_free(&a, s);
 }
 
 int hdd_servo_sim_create(const hdd_servo_plant *p, size_t icase, const hdd_servo_controller *c,
@@ -58,8 +60,10 @@ int hdd_servo_sim_create(const hdd_servo_plant *p, size_t icase, const hdd_servo
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "controller multirate %u differs from the timing's %u",
                              c->multirate, t->multirate);
     if ((rc = hdd_servo_controller_validate(c, 1, err))) return rc;
-    hdd_servo_sim *s = hdd_calloc(1, sizeof *s);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_servo_sim *s = hdd_mem_calloc(a, 1, sizeof *s);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    s->alloc = *a;
     s->plant = p;
     s->ctrl = c;
     s->m = t->multirate;
@@ -84,9 +88,9 @@ int hdd_servo_sim_create(const hdd_servo_plant *p, size_t icase, const hdd_servo
     s->d = (size_t)dfl;
     if ((rc = p->ops->create(p, icase, tu, tau, &s->pstate, err))) goto fail;
     s->np = p->ops->nstate ? p->ops->nstate(s->pstate) : 0;
-    s->hist = hdd_calloc(s->d + 1, sizeof(double));
-    s->coff = hdd_calloc(c->nblocks + 1, sizeof(size_t));
-    s->tmp = hdd_calloc(HDD_SERVO_MAX_ORDER, sizeof(double));
+    s->hist = hdd_mem_calloc(a, s->d + 1, sizeof(double));
+    s->coff = hdd_mem_calloc(a, c->nblocks + 1, sizeof(size_t));
+    s->tmp = hdd_mem_calloc(a, HDD_SERVO_MAX_ORDER, sizeof(double));
     if (!s->hist || !s->coff || !s->tmp) goto nomem;
     for (size_t k = 0; k < c->nblocks; k++) {
         s->coff[k] = s->ncx;
@@ -94,13 +98,13 @@ int hdd_servo_sim_create(const hdd_servo_plant *p, size_t icase, const hdd_servo
         if (c->blocks[k].rate == HDD_SERVO_SLOW) s->nslow = k + 1;
     }
     s->coff[c->nblocks] = s->ncx;
-    s->cx = hdd_calloc(s->ncx ? s->ncx : 1, sizeof(double));
+    s->cx = hdd_mem_calloc(a, s->ncx ? s->ncx : 1, sizeof(double));
     if (!s->cx) goto nomem;
     if (p->linear && p->ops->state_vector && p->ops->output) {
         size_t N = hdd_servo_sim_nstate(s);
-        s->M = hdd_malloc(N * N * sizeof(double));
-        s->wr = hdd_malloc(N * sizeof(double));
-        s->wi = hdd_malloc(N * sizeof(double));
+        s->M = hdd_mem_malloc(a, N * N * sizeof(double));
+        s->wr = hdd_mem_malloc(a, N * sizeof(double));
+        s->wi = hdd_mem_malloc(a, N * sizeof(double));
         if (!s->M || !s->wr || !s->wi) goto nomem;
     }
     *out = s;

@@ -106,11 +106,13 @@ struct hdd_servo_sweep {
     size_t nsets;
     char *base; /* canonical text: one section.key=value line per key */
     hdd_sweep_model model;
+    hdd_allocator alloc; /* of the context that created it: file, sets and base come from it */
 };
 
 typedef struct servo_worker {
     const hdd_servo_sweep *s;
     hdd_scenario *sc;
+    hdd_allocator alloc; /* of the context that created the worker (its scenario records its own) */
 } servo_worker;
 
 /* A scenario with the base loaded: the file (the built-in thesis scenario when there is none) and
@@ -134,12 +136,14 @@ static int base_scenario(const hdd_servo_sweep *s, hdd_scenario **out, hdd_error
 static int worker_create(void *ctx, void **w, hdd_error *err)
 {
     *w = NULL;
-    servo_worker *k = hdd_calloc(1, sizeof *k);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    servo_worker *k = hdd_mem_calloc(a, 1, sizeof *k);
     if (!k) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    k->alloc = *a;
     k->s = ctx;
     int rc = base_scenario(k->s, &k->sc, err);
     if (rc) {
-        hdd_free(k);
+        hdd_mem_free(a, k);
         return rc;
     }
     *w = k;
@@ -151,7 +155,8 @@ static void worker_free(void *w)
     servo_worker *k = w;
     if (!k) return;
     hdd_scenario_free(k->sc);
-    hdd_free(k);
+    const hdd_allocator a = k->alloc;
+    hdd_mem_free(&a, k);
 }
 
 static void fill_metrics(const hdd_servo_job *job, double *m)
@@ -262,7 +267,8 @@ static int build_base_text(hdd_servo_sweep *s, hdd_error *err)
         const char *t = hdd_scenario_text(sc, hdd_servo_keys[i].section, hdd_servo_keys[i].key);
         cap += strlen(hdd_servo_keys[i].section) + strlen(hdd_servo_keys[i].key) + (t ? strlen(t) : 8) + 4;
     }
-    if (!rc && !(s->base = hdd_malloc(cap))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc && !(s->base = hdd_mem_malloc(&s->alloc, cap)))
+        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     if (!rc) s->base[0] = '\0';
     for (size_t i = 0; !rc && i < hdd_servo_nkeys; i++) {
         const char *t = hdd_scenario_text(sc, hdd_servo_keys[i].section, hdd_servo_keys[i].key);
@@ -277,14 +283,16 @@ int hdd_servo_sweep_create(const char *file, const char *const *sets, size_t nse
                            hdd_error *err)
 {
     *out = NULL;
-    hdd_servo_sweep *s = hdd_calloc(1, sizeof *s);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    hdd_servo_sweep *s = hdd_mem_calloc(a, 1, sizeof *s);
     if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    s->alloc = *a;
     int rc = HDD_OK;
-    if (file && !(s->file = hdd_strdup(file))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    if (!rc && nsets && !(s->sets = hdd_calloc(nsets, sizeof *s->sets)))
+    if (file && !(s->file = hdd_mem_strdup(a, file))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc && nsets && !(s->sets = hdd_mem_calloc(a, nsets, sizeof *s->sets)))
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; !rc && i < nsets; i++) {
-        if (!(s->sets[i] = hdd_strdup(sets[i]))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!(s->sets[i] = hdd_mem_strdup(a, sets[i]))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         else s->nsets++;
     }
     if (!rc) rc = build_base_text(s, err);
@@ -306,11 +314,12 @@ int hdd_servo_sweep_create(const char *file, const char *const *sets, size_t nse
 void hdd_servo_sweep_free(hdd_servo_sweep *s)
 {
     if (!s) return;
-    for (size_t i = 0; i < s->nsets; i++) hdd_free(s->sets[i]);
-    hdd_free(s->sets);
-    hdd_free(s->file);
-    hdd_free(s->base);
-    hdd_free(s);
+    const hdd_allocator a = s->alloc;
+    for (size_t i = 0; i < s->nsets; i++) hdd_mem_free(&a, s->sets[i]);
+    hdd_mem_free(&a, s->sets);
+    hdd_mem_free(&a, s->file);
+    hdd_mem_free(&a, s->base);
+    hdd_mem_free(&a, s);
 }
 
 int hdd_servo_sweep_set_models(hdd_servo_sweep *s, hdd_servo_models models, hdd_error *err)
@@ -321,11 +330,11 @@ int hdd_servo_sweep_set_models(hdd_servo_sweep *s, hdd_servo_models models, hdd_
     static const char tag[] = "models=all\n"; /* in the base text: a sweep's identity for --resume */
     size_t len = strlen(s->base);
     if (models == HDD_SERVO_MODELS_ALL) {
-        char *b = hdd_malloc(len + sizeof tag);
+        char *b = hdd_mem_malloc(&s->alloc, len + sizeof tag);
         if (!b) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         memcpy(b, s->base, len);
         memcpy(b + len, tag, sizeof tag);
-        hdd_free(s->base);
+        hdd_mem_free(&s->alloc, s->base);
         s->base = b;
         s->model.metrics = servo_metrics_all;
         s->model.nmetrics = A_COUNT;
@@ -347,12 +356,13 @@ int hdd_servo_sweep_check(const hdd_servo_sweep *s, const struct hdd_sweep_plan 
     hdd_scenario *sc;
     int rc = base_scenario(s, &sc, err);
     if (rc) return rc;
-    char *buf = hdd_malloc((np ? np : 1) * HDD_SWEEP_ASSIGN_MAX);
-    const char **asg = hdd_calloc(np ? np : 1, sizeof *asg);
+    const hdd_allocator *a = hdd_error_allocator(err);
+    char *buf = hdd_mem_malloc(a, (np ? np : 1) * HDD_SWEEP_ASSIGN_MAX);
+    const char **asg = hdd_mem_calloc(a, np ? np : 1, sizeof *asg);
     if (!buf || !asg) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     for (size_t i = 0; !rc && i < n; i++) {
         hdd_error e;
-        hdd_error_clear(&e);
+        hdd_error_init(&e, a);
         hdd_sweep_plan_assign(p, i, buf, asg);
         int prc = HDD_OK;
         for (size_t j = 0; !prc && j < np; j++) prc = hdd_scenario_set(sc, asg[j], &e);
@@ -370,8 +380,8 @@ int hdd_servo_sweep_check(const hdd_servo_sweep *s, const struct hdd_sweep_plan 
                                settings, detail);
         }
     }
-    hdd_free(buf);
-    hdd_free(asg);
+    hdd_mem_free(a, buf);
+    hdd_mem_free(a, asg);
     hdd_scenario_free(sc);
     return rc;
 }

@@ -147,11 +147,11 @@ typedef struct nrpe_spectrum {
     double *fr, *psd, *pred;
 } nrpe_spectrum;
 
-static void spectrum_free(nrpe_spectrum *sp)
+static void spectrum_free(const hdd_allocator *a, nrpe_spectrum *sp)
 {
-    hdd_free(sp->fr);
-    hdd_free(sp->psd);
-    hdd_free(sp->pred);
+    hdd_mem_free(a, sp->fr);
+    hdd_mem_free(a, sp->psd);
+    hdd_mem_free(a, sp->pred);
     memset(sp, 0, sizeof *sp);
 }
 
@@ -163,10 +163,11 @@ static int spectrum(const hdd_servo_job *job, nrpe_spectrum *sp, hdd_error *err)
     if (n < NFFT) return HDD_OK;
     const hdd_servo_loop *l = job->res[job->pes_index].loop;
     int want_pred = l && l->stable && l->nrpe3_lyap_total > 0;
-    double *x = hdd_malloc(n * sizeof(double)), *w = hdd_malloc(2 * NFFT * sizeof(double));
-    sp->psd = hdd_malloc((NFFT / 2 + 1) * sizeof(double));
-    sp->fr = hdd_malloc((NFFT / 2 + 1) * sizeof(double));
-    if (want_pred) sp->pred = hdd_malloc((NFFT / 2 + 1) * sizeof(double));
+    const hdd_allocator *a = hdd_error_allocator(err);
+    double *x = hdd_mem_malloc(a, n * sizeof(double)), *w = hdd_mem_malloc(a, 2 * NFFT * sizeof(double));
+    sp->psd = hdd_mem_malloc(a, (NFFT / 2 + 1) * sizeof(double));
+    sp->fr = hdd_mem_malloc(a, (NFFT / 2 + 1) * sizeof(double));
+    if (want_pred) sp->pred = hdd_mem_malloc(a, (NFFT / 2 + 1) * sizeof(double));
     int rc = HDD_OK;
     if (!x || !w || !sp->psd || !sp->fr || (want_pred && !sp->pred)) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -184,9 +185,9 @@ static int spectrum(const hdd_servo_job *job, nrpe_spectrum *sp, hdd_error *err)
         for (size_t k = 0; !rc && k < sp->nb; k++) sp->pred[k] *= to_pct * to_pct;
     }
 done:
-    hdd_free(x);
-    hdd_free(w);
-    if (rc) spectrum_free(sp);
+    hdd_mem_free(a, x);
+    hdd_mem_free(a, w);
+    if (rc) spectrum_free(a, sp);
     return rc;
 }
 
@@ -309,7 +310,7 @@ static int write_plots(const hdd_servo_job *job, const nrpe_spectrum *sp, hdd_ou
     /* PES trace: the first 5 revolutions after the transient, and the RPE repeated */
     size_t k0 = job->skip, len = 5 * ns;
     if (k0 + len > n) len = n - k0;
-    double *buf = hdd_malloc(3 * len * sizeof(double));
+    double *buf = hdd_mem_malloc(hdd_error_allocator(err), 3 * len * sizeof(double));
     if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
     double *tx = buf, *py = buf + len, *ry = buf + 2 * len;
     for (size_t i = 0; i < len; i++) {
@@ -348,7 +349,7 @@ static int write_plots(const hdd_servo_job *job, const nrpe_spectrum *sp, hdd_ou
         if (!sp->pred) a[0].label = NULL;
         rc = plot_one(job, os, "pes_spectrum", &s3, a, sp->pred ? 2 : 1, err);
     }
-    hdd_free(buf);
+    hdd_mem_free(hdd_error_allocator(err), buf);
     return rc;
 }
 
@@ -363,7 +364,7 @@ int hdd_servo_job_write(const hdd_servo_job *job, hdd_outset *os, hdd_error *err
         (rc = write_rpe(job, os, err)) || (rc = write_summary(job, os, err)) || (rc = spectrum(job, &sp, err)) ||
         (sp.nb && (rc = write_spectrum(&sp, os, err))) || (rc = write_plots(job, &sp, os, err))) {
     }
-    spectrum_free(&sp);
+    spectrum_free(hdd_error_allocator(err), &sp);
     return rc;
 }
 

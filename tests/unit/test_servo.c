@@ -15,12 +15,13 @@
 #include <lapacke.h>
 
 #include "hddyn/servo.h"
+#include "support/tag_alloc.h"
 
 /* A one-mode modal table (no perturbations). The arrays are static: the table is not cleared. */
 static hdd_servo_modal one_mode(hdd_servo_mode *md, double kp, double delay)
 {
     static double zero[HDD_SERVO_MAX_MODES], one = 1;
-    hdd_servo_modal m = {1, md, kp, delay, 1, 1, 1, zero, zero, zero, 1, &one};
+    hdd_servo_modal m = {1, md, kp, delay, 1, 1, 1, zero, zero, zero, 1, &one, {0}};
     return m;
 }
 
@@ -159,7 +160,7 @@ static void test_family_order(void **state)
     hdd_servo_mode md[2] = {{90, 0.5, 1}, {4100, 0.02, -1}};
     double dF[10] = {0, 0, 0, .15, 0, -.15, 0, .15, 0, -.15}, dZ[2] = {0, 0}, dG[4] = {0, 0, 0, -2};
     double lg[3] = {1, 1.1, 0.9};
-    hdd_servo_modal m = {2, md, 1, 0, 5, 1, 2, dF, dZ, dG, 3, lg};
+    hdd_servo_modal m = {2, md, 1, 0, 5, 1, 2, dF, dZ, dG, 3, lg, {0}};
     assert_int_equal(hdd_servo_family_size(&m), 30);
     for (size_t c = 0; c < 30; c++) {
         hdd_servo_case cs;
@@ -177,7 +178,7 @@ static void test_family_order(void **state)
 static void test_tf_realisation(void **state)
 {
     (void)state;
-    hdd_servo_controller c = {0, NULL, 2};
+    hdd_servo_controller c = {.multirate = 2};
     const double num[3] = {72 / 1665., -141.95 / 1665., 70 / 1665.}, den[3] = {1, -1, 0};
     assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, NULL), HDD_OK);
     const hdd_servo_block *b = &c.blocks[0];
@@ -231,7 +232,7 @@ static void test_notch_matches_benchmark(void **state)
         for (int k = 0; k < 3; k++) assert_true(fabs(den[k] - tab[i][3 + k]) < 5e-4);
         assert_true(fabs((num[0] + num[1] + num[2]) / (den[0] + den[1] + den[2]) - 1) < 1e-12);
         /* depth at the notch frequency: |N/D| at w = 2 pi f is close to the continuous depth */
-        hdd_servo_controller c = {0, NULL, 1};
+        hdd_servo_controller c = {.multirate = 1};
         assert_int_equal(hdd_servo_controller_add_tf(&c, "n", HDD_SERVO_FAST, num, 3, den, 3, NULL), HDD_OK);
         double re, im;
         hdd_servo_block_freqresp(&c.blocks[0], 2 * M_PI * tab[i][0] * T, &re, &im);
@@ -253,7 +254,7 @@ static void test_pid_tustin(void **state)
     const double T = 3.7878e-5, kp = 0.2, ki = 300, kd = 1e-4, fd = 4000;
     double num[3], den[3];
     assert_int_equal(hdd_servo_design_pid(kp, ki, kd, fd, T, num, den, NULL), HDD_OK);
-    hdd_servo_controller c = {0, NULL, 1};
+    hdd_servo_controller c = {.multirate = 1};
     assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, NULL), HDD_OK);
     for (double th = 0.05; th < 3; th += 0.3) {
         double w = 2 / T * tan(th / 2), wd = 2 * M_PI * fd;
@@ -359,7 +360,7 @@ static void test_nrpe_against_lyapunov(void **state)
     hdd_servo_mode md = {90, 0.5, 1};
     hdd_servo_modal m = one_mode(&md, kp, 0.4 * ts); /* fractional delay: one history state */
     hdd_servo_plant p = {&hdd_servo_modal_ops, m, HDD_SERVO_UNIT_TRACK, NULL, 1};
-    hdd_servo_controller c = {0, NULL, 1};
+    hdd_servo_controller c = {.multirate = 1};
     const double num[3] = {72 / 1665., -141.95 / 1665., 70 / 1665.}, den[3] = {1, -1, 0};
     assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, NULL), HDD_OK);
     hdd_servo_timing t = {7200, 220, 1, 2000, 0.01};
@@ -460,58 +461,44 @@ static void test_nrpe_against_lyapunov(void **state)
     hdd_servo_controller_clear(&c);
 }
 
-static size_t g_allocs;
-static void *count_malloc(size_t n, void *ud)
-{
-    (void)ud;
-    g_allocs++;
-    return malloc(n);
-}
-static void *count_realloc(void *q, size_t n, void *ud)
-{
-    (void)ud;
-    g_allocs++;
-    return realloc(q, n);
-}
-static void count_free(void *q, void *ud)
-{
-    (void)ud;
-    free(q);
-}
-
 /* The time loop allocates nothing: a multirate loop with a fractional delay, slow and fast blocks and
- * every disturbance, run under a counting allocator. */
+ * every disturbance. The controller, disturbances and simulation are made under the checking
+ * allocator A; the run gets a context of another, B: neither may make a block during it. */
 static void test_sim_no_alloc(void **state)
 {
     (void)state;
     hdd_servo_mode md[2] = {{90, 0.5, 1}, {4100, 0.02, -1}};
     static double zero[2], one = 1;
-    hdd_servo_modal m = {2, md, 3.744882e9, 10e-6, 1, 1, 1, zero, zero, zero, 1, &one};
+    hdd_servo_modal m = {2, md, 3.744882e9, 10e-6, 1, 1, 1, zero, zero, zero, 1, &one, {0}};
     hdd_servo_plant p = {&hdd_servo_modal_ops, m, HDD_SERVO_UNIT_TRACK, NULL, 1};
-    hdd_servo_controller c = {0, NULL, 2};
+    hdd_servo_controller c = {.multirate = 2};
+    tag_alloc A, B;
+    tag_alloc_init(&A, 1);
+    tag_alloc_init(&B, 2);
+    hdd_error ea, eb;
+    tag_alloc_context(&A, &ea);
+    tag_alloc_context(&B, &eb);
     const double num[3] = {72 / 1665., -141.95 / 1665., 70 / 1665.}, den[3] = {1, -1, 0};
     double nn[3], nd[3];
-    assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, NULL), HDD_OK);
+    assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, &ea), HDD_OK);
     assert_int_equal(hdd_servo_design_notch(4100, -20, 0.2, 60.0 / (7200 * 220) / 2, nn, nd, NULL), HDD_OK);
-    assert_int_equal(hdd_servo_controller_add_tf(&c, "notch", HDD_SERVO_FAST, nn, 3, nd, 3, NULL), HDD_OK);
+    assert_int_equal(hdd_servo_controller_add_tf(&c, "notch", HDD_SERVO_FAST, nn, 3, nd, 3, &ea), HDD_OK);
     hdd_servo_timing t = {7200, 220, 2, 5, 0.001};
     hdd_servo_flutter_mode fm = {900, 0.01, 1e-3};
     double order = 1, amp = 0.1, ph = 0.3;
-    hdd_servo_dist d = {1, &order, &amp, &ph, NULL, 1e-6, 0, 0, NULL, NULL, 1, 1, &fm, 3, 0.01, 2};
+    hdd_servo_dist d = {1, &order, &amp, &ph, NULL, 1e-6, 0, 0, NULL, NULL, 1, 1, &fm, 3, 0.01, 2, {0}};
     hdd_servo_dseq *seq = NULL;
     hdd_servo_sim *sim = NULL;
-    assert_int_equal(hdd_servo_dseq_create(&d, &t, &seq, NULL), HDD_OK);
-    assert_int_equal(hdd_servo_sim_create(&p, 0, &c, &t, &sim, NULL), HDD_OK);
+    assert_int_equal(hdd_servo_dseq_create(&d, &t, &seq, &ea), HDD_OK);
+    assert_int_equal(hdd_servo_sim_create(&p, 0, &c, &t, &sim, &ea), HDD_OK);
+    assert_true(atomic_load(&A.nalloc) > 0);
     double *pes = malloc(seq->n * sizeof(double)), *u = malloc(seq->nu * sizeof(double)),
            *y = malloc(seq->n * sizeof(double));
-    hdd_allocator al = {count_malloc, count_realloc, count_free, NULL};
-    hdd_set_allocator(&al);
-    g_allocs = 0;
-    int rc = hdd_servo_sim_run(sim, seq, (1u << HDD_SERVO_NSRC) - 1, pes, u, y, NULL);
-    size_t n_run = g_allocs;
-    hdd_set_allocator(NULL);
+    const long made = atomic_load(&A.nalloc) + atomic_load(&A.nrealloc);
+    int rc = hdd_servo_sim_run(sim, seq, (1u << HDD_SERVO_NSRC) - 1, pes, u, y, &eb);
     assert_int_equal(rc, HDD_OK);
-    assert_int_equal(n_run, 0);
+    assert_int_equal(atomic_load(&A.nalloc) + atomic_load(&A.nrealloc), made);
+    assert_int_equal(atomic_load(&B.nalloc) + atomic_load(&B.nrealloc), 0);
     /* two runs from zero state give the same PES */
     double *pes2 = malloc(seq->n * sizeof(double));
     assert_int_equal(hdd_servo_sim_run(sim, seq, (1u << HDD_SERVO_NSRC) - 1, pes2, NULL, NULL, NULL), HDD_OK);
@@ -532,6 +519,7 @@ static void test_sim_no_alloc(void **state)
     hdd_servo_sim_free(sim);
     hdd_servo_dseq_free(seq);
     hdd_servo_controller_clear(&c);
+    assert_int_equal(atomic_load(&A.live), 0);
 }
 
 int main(void)

@@ -37,6 +37,7 @@
 #include "hddyn/fe_write.h"
 #include "hddyn/io.h"
 #include "hddyn/servo_pivot.h"
+#include "support/tag_alloc.h"
 #include "servo/pivot_internal.h"
 
 #define TWO_PI 6.283185307179586
@@ -714,11 +715,8 @@ static void test_bad_params(void **state)
 
 /* ---- no allocation in the step; chattering bound ----------------------------------------- */
 
-static size_t n_alloc;
-static void *c_malloc(size_t s, void *ud) { (void)ud; n_alloc++; return malloc(s); }
-static void *c_realloc(void *p, size_t s, void *ud) { (void)ud; n_alloc++; return realloc(p, s); }
-static void c_free(void *p, void *ud) { (void)ud; free(p); }
-
+/* plan and work are made under the checking allocator A, the steps get a context of another, B:
+ * neither may make a block while stepping */
 static void test_no_alloc_and_chatter(void **state)
 {
     (void)state;
@@ -726,20 +724,26 @@ static void test_no_alloc_and_chatter(void **state)
     hdd_servo_pivot_thesis_arm(&p, 1e-8, 0.02);
     hdd_servo_pivot_plan *pl;
     hdd_servo_pivot_work *w;
-    assert_int_equal(hdd_servo_pivot_plan_create(&p, 5e-5, 0.0, NULL, &pl, NULL), 0);
-    assert_int_equal(hdd_servo_pivot_work_create(pl, &w, NULL), 0);
-    const hdd_allocator a = {c_malloc, c_realloc, c_free, NULL};
-    hdd_set_allocator(&a);
-    n_alloc = 0;
+    tag_alloc A, B;
+    tag_alloc_init(&A, 1);
+    tag_alloc_init(&B, 2);
+    hdd_error ea, eb;
+    tag_alloc_context(&A, &ea);
+    tag_alloc_context(&B, &eb);
+    assert_int_equal(hdd_servo_pivot_plan_create(&p, 5e-5, 0.0, NULL, &pl, &ea), 0);
+    assert_int_equal(hdd_servo_pivot_work_create(pl, &w, &ea), 0);
+    const long made = atomic_load(&A.nalloc) + atomic_load(&A.nrealloc);
+    assert_true(made > 0);
     for (int k = 0; k < 400; k++) {
         const double u = k < 200 ? 2.0 : -2.0;
-        assert_int_equal(hdd_servo_pivot_step(pl, w, u, u, NULL), 0);
+        assert_int_equal(hdd_servo_pivot_step(pl, w, u, u, &eb), 0);
     }
-    hdd_set_allocator(NULL);
-    assert_int_equal(n_alloc, 0);
+    assert_int_equal(atomic_load(&A.nalloc) + atomic_load(&A.nrealloc), made);
+    assert_int_equal(atomic_load(&B.nalloc) + atomic_load(&B.nrealloc), 0);
     assert_true(hdd_servo_pivot_events_total(w) > 0);
     hdd_servo_pivot_work_free(w);
     hdd_servo_pivot_plan_free(pl);
+    assert_int_equal(atomic_load(&A.live), 0);
     /* a bound of one transition per period: the first period with two fails, naming the time */
     hdd_servo_pivot_options o;
     hdd_servo_pivot_options_default(&o);
