@@ -129,21 +129,6 @@ char *hdd_mem_strdupf(const hdd_allocator *a, const char *fmt, ...)
 /* hdd_mem_strdupf with a va_list (ap is consumed) */
 char *hdd_mem_vstrdupf(const hdd_allocator *a, const char *fmt, va_list ap);
 
-/* Transitional (removed once every module takes its memory from its context): the process-
- * wide table that an all-zero allocator means until then, and the functions through it. */
-void hdd_set_allocator(const hdd_allocator *a); /* NULL restores the C library's */
-void *hdd_malloc(size_t size);
-void *hdd_calloc(size_t n, size_t size);
-void *hdd_realloc(void *ptr, size_t size);
-void hdd_free(void *ptr);
-char *hdd_strdup(const char *s);
-char *hdd_strdupf(const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 1, 2)))
-#endif
-    ;
-char *hdd_vstrdupf(const char *fmt, va_list ap);
-
 /* Writes into buf (at most len bytes, always terminated) which BLAS implementation this
  * process runs with: the file that provides cblas_dgemm (symlinks resolved, e.g. Debian's
  * alternatives) and, for OpenBLAS, its build configuration and the kernel chosen for this CPU. */

@@ -48,10 +48,11 @@ static void *std_realloc(void *p, size_t size, void *ud)
 }
 static void std_free(void *p, void *ud) { (void)ud; free(p); }
 
-static hdd_allocator g_alloc = {std_malloc, std_realloc, std_free, NULL};
+/* the default table: constant, not state */
+static const hdd_allocator std_alloc = {std_malloc, std_realloc, std_free, NULL};
 
 /* the table an allocator stands for: its own when set, else the default */
-static const hdd_allocator *use(const hdd_allocator *a) { return (a && a->malloc_fn) ? a : &g_alloc; }
+static const hdd_allocator *use(const hdd_allocator *a) { return (a && a->malloc_fn) ? a : &std_alloc; }
 
 void *hdd_mem_malloc(const hdd_allocator *a, size_t size)
 {
@@ -106,34 +107,6 @@ char *hdd_mem_strdupf(const hdd_allocator *a, const char *fmt, ...)
     va_list ap;
     va_start(ap, fmt);
     char *d = hdd_mem_vstrdupf(a, fmt, ap);
-    va_end(ap);
-    return d;
-}
-
-/* transitional: the process-wide table and the functions through it (core.h) */
-void hdd_set_allocator(const hdd_allocator *a)
-{
-    if (a && a->malloc_fn) g_alloc = *a;
-    else {
-        g_alloc.malloc_fn = std_malloc;
-        g_alloc.realloc_fn = std_realloc;
-        g_alloc.free_fn = std_free;
-        g_alloc.ud = NULL;
-    }
-}
-
-void *hdd_malloc(size_t size) { return hdd_mem_malloc(NULL, size); }
-void *hdd_calloc(size_t n, size_t size) { return hdd_mem_calloc(NULL, n, size); }
-void *hdd_realloc(void *ptr, size_t size) { return hdd_mem_realloc(NULL, ptr, size); }
-void hdd_free(void *ptr) { hdd_mem_free(NULL, ptr); }
-char *hdd_strdup(const char *s) { return hdd_mem_strdup(NULL, s); }
-char *hdd_vstrdupf(const char *fmt, va_list ap) { return hdd_mem_vstrdupf(NULL, fmt, ap); }
-
-char *hdd_strdupf(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    char *d = hdd_mem_vstrdupf(NULL, fmt, ap);
     va_end(ap);
     return d;
 }

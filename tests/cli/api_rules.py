@@ -11,7 +11,7 @@ Rules (docs/api.md "The rules every public header follows"):
   out       every object handed out through a non-const `hdd_T **` parameter has a
             void hdd_T_free(hdd_T *) in the public headers; the two documented exceptions are
             arrays of plain structs (the parameter followed by its `size_t *` count, freed with
-            hdd_free) and a `_open` object with its `_close` (the journal: closing syncs, and
+            hdd_mem_free through the context's allocator) and a `_open` object with its `_close` (the journal: closing syncs, and
             can fail)
   free      every hdd_X_free returns void and takes one hdd_X * (or const hdd_X *); hdd_mem_free
             (core.h: a block through an allocator, docs/api.md "Memory") is not an object's _free
@@ -148,7 +148,7 @@ def check(inc):
             if t in frees:
                 continue
             if i + 1 < len(args) and re.match(r"^size_t\s*\*", args[i + 1]):
-                continue  # an array of plain structs and its count (hdd_free)
+                continue  # an array of plain structs and its count (hdd_mem_free)
             if name == t + "_open" and any(q[2] == t + "_close" for q in protos):
                 continue
             bad.append(f"{n}: {name} hands out a {t} (parameter '{a}'), which has no {t}_free (out)")

@@ -360,11 +360,9 @@ static void test_frf(void **state)
      * context's allocator, arm_alloc both); the record loop stops at once */
     hdd_error_dismiss(&err);
     g_flag = 0;
-    hdd_set_allocator(&arm_alloc);
     g_armed = 1;
     int rc = hdd_frf_job_run(job, &g_flag, &err);
     g_armed = 0;
-    hdd_set_allocator(NULL);
     expect_eintr(rc, &err);
     assert_non_null(strstr(err.msg, "interrupted at record 1 of"));
     assert_null(hdd_frf_job_result(job));
@@ -409,11 +407,9 @@ static void test_identify(void **state)
      * stops at its first order */
     hdd_error_dismiss(&err);
     g_flag = 0;
-    hdd_set_allocator(&arm_alloc);
     g_armed = 1;
     rc = hdd_identify_job_run(job, &g_flag, &err);
     g_armed = 0;
-    hdd_set_allocator(NULL);
     expect_eintr(rc, &err);
     assert_non_null(strstr(err.msg, "interrupted at model order 4 of 20"));
     assert_null(hdd_identify_job_result(job));
@@ -452,7 +448,7 @@ static void test_identify_thread(void **state)
     for (size_t o = 0; o < nresp; o++) {
         char b[32];
         snprintf(b, sizeof b, "%zuz", o + 1);
-        f->resp_name[o] = hdd_strdup(b);
+        f->resp_name[o] = hdd_mem_strdup(&f->alloc, b);
         f->resp_has_dof[o] = 1;
         f->resp_dof[o] = (hdd_dof){(long)o + 1, 3};
         for (size_t k = 0; k < nf; k++) {
@@ -466,10 +462,10 @@ static void test_identify_thread(void **state)
             f->H[k + nf * o] = s;
         }
     }
-    f->ref_name[0] = hdd_strdup("1z");
+    f->ref_name[0] = hdd_mem_strdup(&f->alloc, "1z");
     f->ref_has_dof[0] = 1;
     f->ref_dof[0] = (hdd_dof){1, 3};
-    hdd_free(f->coh);
+    hdd_mem_free(&f->alloc, f->coh);
     f->coh = NULL;
     const char *sets[] = {"identify.order_min=1", "identify.order_max=400", "output.plots=none"};
     hdd_scenario *sc = scenario(hdd_identify_keys, hdd_identify_nkeys, NULL, sets, 3);
