@@ -118,6 +118,11 @@ void *hdd_mem_malloc(const hdd_allocator *a, size_t size);
 void *hdd_mem_calloc(const hdd_allocator *a, size_t n, size_t size);
 void *hdd_mem_realloc(const hdd_allocator *a, void *ptr, size_t size);
 void hdd_mem_free(const hdd_allocator *a, void *ptr);
+/* Frees the n blocks (NULL entries allowed) through a: a function's temporaries in one call.
+ * HDD_MEM_FREE_ALL(a, p, q, ...) lists them in place (C only: a compound literal). */
+void hdd_mem_free_each(const hdd_allocator *a, void *const *blocks, size_t n);
+#define HDD_MEM_FREE_ALL(a, ...)                                                                   \
+    hdd_mem_free_each((a), (void *const[]){__VA_ARGS__}, sizeof((void *const[]){__VA_ARGS__}) / sizeof(void *))
 char *hdd_mem_strdup(const hdd_allocator *a, const char *s);
 /* A formatted string of any length from a (free it through a), or NULL when out of memory:
  * for text that no fixed buffer may cut. */

@@ -81,6 +81,11 @@ void hdd_mem_free(const hdd_allocator *a, void *ptr)
     a->free_fn(ptr, a->ud);
 }
 
+void hdd_mem_free_each(const hdd_allocator *a, void *const *blocks, size_t n)
+{
+    for (size_t i = 0; i < n; i++) hdd_mem_free(a, blocks[i]);
+}
+
 char *hdd_mem_strdup(const hdd_allocator *a, const char *s)
 {
     if (!s) return NULL;

@@ -186,17 +186,6 @@ int hdd_dlti_covariance(const hdd_dlti *g0, const double *W, double *Y, double *
     rc = HDD_OK;
 done:
     hdd_dlti_free(gb);
-    hdd_mem_free(al, sc);
-    hdd_mem_free(al, Wm);
-    hdd_mem_free(al, BW);
-    hdd_mem_free(al, Q);
-    hdd_mem_free(al, Xs);
-    hdd_mem_free(al, w.Aw);
-    hdd_mem_free(al, w.U);
-    hdd_mem_free(al, w.wr);
-    hdd_mem_free(al, T);
-    hdd_mem_free(al, DW);
-    hdd_mem_free(al, CX);
-    hdd_mem_free(al, w.dwork);
+    HDD_MEM_FREE_ALL(al, sc, Wm, BW, Q, Xs, w.Aw, w.U, w.wr, T, DW, CX, w.dwork);
     return rc;
 }

@@ -209,14 +209,7 @@ done:
     if (w.mid)
         for (size_t d = 0; d < w.depth_max; d++)
             rd_modes_clear(&w.mid[d]);
-    hdd_mem_free(a, w.mid);
-    hdd_mem_free(a, w.maps);
-    hdd_mem_free(a, w.mac);
-    hdd_mem_free(a, w.used_a);
-    hdd_mem_free(a, w.used_b);
-    hdd_mem_free(a, w.deg_a);
-    hdd_mem_free(a, w.deg_b);
-    hdd_mem_free(a, map);
+    HDD_MEM_FREE_ALL(a, w.mid, w.maps, w.mac, w.used_a, w.used_b, w.deg_a, w.deg_b, map);
     if (rc)
         hdd_rd_campbell_free(out);
     else

@@ -108,16 +108,7 @@ static int mpi_gather(void *ctx, const int *owner, hdd_sweep_results *r, hdd_err
 nomem:
     rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory gathering results");
 done:
-    hdd_mem_free(al, counts);
-    hdd_mem_free(al, displs);
-    hdd_mem_free(al, mcounts);
-    hdd_mem_free(al, mdispls);
-    hdd_mem_free(al, all_ix);
-    hdd_mem_free(al, all_st);
-    hdd_mem_free(al, all_met);
-    hdd_mem_free(al, ix);
-    hdd_mem_free(al, st);
-    hdd_mem_free(al, met);
+    HDD_MEM_FREE_ALL(al, counts, displs, mcounts, mdispls, all_ix, all_st, all_met, ix, st, met);
     return rc;
 }
 

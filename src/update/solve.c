@@ -283,31 +283,28 @@ static int run_bobyqa(ctx *c, double *x, hdd_update_result *res)
         goto done;
     }
     snprintf(res->method, sizeof res->method, "NLopt %s", alg == NLOPT_LN_BOBYQA ? "BOBYQA" : "COBYLA");
-    switch (nr) {
-    case NLOPT_STOPVAL_REACHED:
-        snprintf(res->stop, sizeof res->stop, "cost below 1e-30");
-        break;
-    case NLOPT_FTOL_REACHED:
-        snprintf(res->stop, sizeof res->stop, "relative cost change below update.ftol");
-        break;
-    case NLOPT_XTOL_REACHED:
-        snprintf(res->stop, sizeof res->stop, "relative step below update.xtol");
-        break;
-    case NLOPT_ROUNDOFF_LIMITED:
-        snprintf(res->stop, sizeof res->stop, "round-off limited");
-        break;
-    case NLOPT_MAXEVAL_REACHED:
+    /* the successful stops, worded for the user */
+    static const struct {
+        nlopt_result code;
+        const char *text;
+    } stops[] = {{NLOPT_STOPVAL_REACHED, "cost below 1e-30"},
+                 {NLOPT_FTOL_REACHED, "relative cost change below update.ftol"},
+                 {NLOPT_XTOL_REACHED, "relative step below update.xtol"},
+                 {NLOPT_ROUNDOFF_LIMITED, "round-off limited"}};
+    const char *stop = NULL;
+    for (size_t k = 0; k < sizeof stops / sizeof stops[0]; k++)
+        if (stops[k].code == nr) stop = stops[k].text;
+    if (stop)
+        snprintf(res->stop, sizeof res->stop, "%s", stop);
+    else if (nr == NLOPT_MAXEVAL_REACHED)
         rc = hdd_error_set(c->err, HDD_ENOCONV, NULL, 0,
                            "%s did not converge within %d evaluations (cost %.3g); raise update.max_iter", res->method,
                            nlopt_get_maxeval(opt), fmin_);
-        break;
-    default:
-        if (nr < 0)
-            rc = hdd_error_set(c->err, HDD_ESOLVER, NULL, 0, "NLopt failed (code %d): %s", (int)nr,
-                               nlopt_get_errmsg(opt) ? nlopt_get_errmsg(opt) : nlopt_result_to_string(nr));
-        else
-            snprintf(res->stop, sizeof res->stop, "%s", nlopt_result_to_string(nr));
-    }
+    else if (nr < 0)
+        rc = hdd_error_set(c->err, HDD_ESOLVER, NULL, 0, "NLopt failed (code %d): %s", (int)nr,
+                           nlopt_get_errmsg(opt) ? nlopt_get_errmsg(opt) : nlopt_result_to_string(nr));
+    else
+        snprintf(res->stop, sizeof res->stop, "%s", nlopt_result_to_string(nr));
 done:
     nlopt_destroy(opt);
     hdd_mem_free(c->ta, d.r);
@@ -741,18 +738,6 @@ done:
     hdd_mem_free(ta, fs.dof);
     hdd_mem_free(ta, fs.shape);
     hdd_mem_free(ta, index);
-    hdd_mem_free(ta, x);
-    hdd_mem_free(ta, r);
-    hdd_mem_free(ta, J);
-    hdd_mem_free(ta, xt);
-    hdd_mem_free(ta, t1);
-    hdd_mem_free(ta, t2);
-    hdd_mem_free(ta, c.x0);
-    hdd_mem_free(ta, c.xl);
-    hdd_mem_free(ta, c.xu);
-    hdd_mem_free(ta, c.trow);
-    hdd_mem_free(ta, c.frow);
-    hdd_mem_free(ta, c.tsg);
-    hdd_mem_free(ta, c.ref);
+    HDD_MEM_FREE_ALL(ta, x, r, J, xt, t1, t2, c.x0, c.xl, c.xu, c.trow, c.frow, c.tsg, c.ref);
     return rc;
 }
