@@ -493,19 +493,7 @@ static int run_lm(ctx *c, double *x, double *r, double *J, hdd_update_result *re
     }
 converged:
 done:
-    hdd_mem_free(c->ta, A);
-    hdd_mem_free(c->ta, g);
-    hdd_mem_free(c->ta, dx);
-    hdd_mem_free(c->ta, xn);
-    hdd_mem_free(c->ta, rn);
-    hdd_mem_free(c->ta, t1);
-    hdd_mem_free(c->ta, t2);
-    hdd_mem_free(c->ta, xt);
-    hdd_mem_free(c->ta, sh);
-    hdd_mem_free(c->ta, fr);
-    hdd_mem_free(c->ta, JJ);
-    hdd_mem_free(c->ta, d);
-    hdd_mem_free(c->ta, ff);
+    HDD_MEM_FREE_ALL(c->ta, A, g, dx, xn, rn, t1, t2, xt, sh, fr, JJ, d, ff);
     return rc;
 }
 
