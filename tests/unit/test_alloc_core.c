@@ -118,9 +118,9 @@ static void test_mem_through_table(void **state)
     hdd_mem_free(NULL, d);
 }
 
-/* the checking allocator aborts on a wrong pairing: a block freed through another allocator,
- * freed twice, or made by the C library */
-static int child_aborts(int which)
+/* the checking allocator stops the process on a wrong pairing: a block freed or grown
+ * through another allocator, or freed twice */
+static int child_status(int which)
 {
     fflush(NULL);
     pid_t pid = fork();
@@ -141,16 +141,22 @@ static int child_aborts(int which)
     }
     int st = 0;
     waitpid(pid, &st, 0);
-    return WIFSIGNALED(st) && WTERMSIG(st) == SIGABRT;
+    return st;
 }
+
+static int aborted(int st) { return WIFSIGNALED(st) && WTERMSIG(st) == SIGABRT; }
 
 static void test_wrong_pairing_aborts(void **state)
 {
     (void)state;
-    assert_true(child_aborts(0));
-    assert_true(child_aborts(1));
-    assert_true(child_aborts(2));
-    assert_false(child_aborts(3));
+    assert_true(aborted(child_status(0))); /* freed through another allocator */
+    /* freed twice: tag_alloc aborts; under AddressSanitizer its second look at the freed
+     * header is ASan's report first (heap-use-after-free, exit 1): loud either way */
+    int st = child_status(1);
+    assert_true(aborted(st) || (WIFEXITED(st) && WEXITSTATUS(st) != 0));
+    assert_true(aborted(child_status(2))); /* grown through another allocator */
+    st = child_status(3);                  /* the right pairing */
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
 }
 
 int main(void)
