@@ -246,10 +246,11 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
         s->freq_hz[k] = v[9 * k * nn + 1];
         for (size_t i = 0; i < nn; i++) {
             if ((long)v[9 * (k * nn + i) + 2] != s->dof[6 * i].node) {
-                hdd_mem_free(ta, v);
-                return hdd_error_set(err, HDD_EPARSE, path, (long)(k * nn + i + 2),
-                                     "mode %zu lists node %ld where mode 1 lists %ld", k + 1,
-                                     (long)v[9 * (k * nn + i) + 2], s->dof[6 * i].node);
+                int e = hdd_error_set(err, HDD_EPARSE, path, (long)(k * nn + i + 2),
+                                      "mode %zu lists node %ld where mode 1 lists %ld", k + 1,
+                                      (long)v[9 * (k * nn + i) + 2], s->dof[6 * i].node);
+                hdd_mem_free(ta, v); /* after the message, which quotes it */
+                return e;
             }
             for (int d = 0; d < 6; d++)
                 s->shape[6 * i + (size_t)d + s->ndof * k] = v[9 * (k * nn + i) + 3 + (size_t)d];
