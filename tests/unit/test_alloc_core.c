@@ -150,10 +150,14 @@ static void test_wrong_pairing_aborts(void **state)
 {
     (void)state;
     assert_true(aborted(child_status(0))); /* freed through another allocator */
-    /* freed twice: tag_alloc aborts; under AddressSanitizer its second look at the freed
-     * header is ASan's report first (heap-use-after-free, exit 1): loud either way */
-    int st = child_status(1);
-    assert_true(aborted(st) || (WIFEXITED(st) && WEXITSTATUS(st) != 0));
+    int st;
+#if !defined(__SANITIZE_ADDRESS__)
+    /* freed twice: tag_alloc aborts (under AddressSanitizer its second look at the freed
+     * header would be ASan's report, which the asan stage counts as a failure: ASan itself
+     * catches a double free there) */
+    st = child_status(1);
+    assert_true(aborted(st));
+#endif
     assert_true(aborted(child_status(2))); /* grown through another allocator */
     st = child_status(3);                  /* the right pairing */
     assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
