@@ -94,6 +94,8 @@ static void test_mem_through_table(void **state)
     assert_int_equal(atomic_load(&t.live), 4);
     assert_int_equal(atomic_load(&t.nalloc), 4);
     assert_int_equal(atomic_load(&t.nrealloc), 1);
+    /* exact: x grown to 1000 doubles, "pivot" and its NUL (6), the 28 characters of f and
+     * its NUL (29), and the 0-byte request, which asks the table for 1 byte */
     assert_int_equal(atomic_load(&t.live_bytes), 1000 * (long)sizeof(double) + 6 + 29 + 1);
     hdd_mem_free(a, x);
     hdd_mem_free(a, s);
