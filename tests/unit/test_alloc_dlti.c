@@ -112,76 +112,70 @@ static void same_margins(const hdd_margins *a, const hdd_margins *b)
 static void test_dlti_objects(void **state)
 {
     (void)state;
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
 
     /* created under A: the object and its arrays are A's, and it records A */
     hdd_dlti *gc = NULL, *k = NULL, *ks = NULL;
-    assert_int_equal(make_plant(&gc, &ea), 0);
-    assert_int_equal(make_controller(&k, &ea), 0);
-    assert_int_equal(make_small_gain(&ks, &ea), 0);
-    assert_true(NALLOC(A) > 0);
+    assert_int_equal(make_plant(&gc, &al.ea), 0);
+    assert_int_equal(make_controller(&k, &al.ea), 0);
+    assert_int_equal(make_small_gain(&ks, &al.ea), 0);
+    assert_true(NALLOC(al.A) > 0);
     assert_int_equal(tag_alloc_owner(gc), 1);
     assert_int_equal(tag_alloc_owner(gc->A), 1);
-    assert_ptr_equal(gc->alloc.ud, &A);
-    const long a_live = LIVE(A);
+    assert_ptr_equal(gc->alloc.ud, &al.A);
+    const long a_live = LIVE(al.A);
 
     /* c2d under B: a new object of B's; its temporaries (and expm's) came back */
     hdd_dlti *gd = NULL;
-    assert_int_equal(hdd_dlti_c2d_zoh(gc, TS, 0.3 * TS, &gd, &eb), 0);
+    assert_int_equal(hdd_dlti_c2d_zoh(gc, TS, 0.3 * TS, &gd, &al.eb), 0);
     assert_int_equal(gd->n, 3); /* two states and the fractional delay's held input */
     assert_int_equal(tag_alloc_owner(gd), 2);
     assert_int_equal(tag_alloc_owner(gd->D), 2);
-    assert_ptr_equal(gd->alloc.ud, &B);
-    const long b_gd = LIVE(B);
+    assert_ptr_equal(gd->alloc.ud, &al.B);
+    const long b_gd = LIVE(al.B);
     assert_int_equal(b_gd, 5); /* the struct and its four arrays */
-    assert_int_equal(LIVE(A), a_live);
+    assert_int_equal(LIVE(al.A), a_live);
 
     /* connections under C: new objects of C's, freed through C */
     hdd_dlti *l = NULL, *par = NULL, *join = NULL, *cl = NULL, *lift = NULL, *cp = NULL;
-    assert_int_equal(hdd_dlti_series(gd, k, &l, &ec), 0);
-    assert_int_equal(hdd_dlti_parallel(gd, gd, &par, &ec), 0);
-    assert_int_equal(hdd_dlti_join(gd, k, &join, &ec), 0);
-    assert_int_equal(hdd_dlti_feedback(gd, ks, &cl, &ec), 0);
-    assert_int_equal(hdd_dlti_lift(gd, 4, NULL, &lift, &ec), 0);
-    assert_int_equal(hdd_dlti_copy(l, &cp, &ec), 0);
-    assert_int_equal(LIVE(C), 6 * 5); /* six systems; feedback's temporaries came back */
+    assert_int_equal(hdd_dlti_series(gd, k, &l, &al.ec), 0);
+    assert_int_equal(hdd_dlti_parallel(gd, gd, &par, &al.ec), 0);
+    assert_int_equal(hdd_dlti_join(gd, k, &join, &al.ec), 0);
+    assert_int_equal(hdd_dlti_feedback(gd, ks, &cl, &al.ec), 0);
+    assert_int_equal(hdd_dlti_lift(gd, 4, NULL, &lift, &al.ec), 0);
+    assert_int_equal(hdd_dlti_copy(l, &cp, &al.ec), 0);
+    assert_int_equal(LIVE(al.C), 6 * 5); /* six systems; feedback's temporaries came back */
     assert_int_equal(tag_alloc_owner(cl->A), 3);
-    assert_int_equal(LIVE(B), b_gd);
+    assert_int_equal(LIVE(al.B), b_gd);
 
     /* calls that return no object: every block they made is back when they return */
     double w[5] = {10, 100, 1000, 3000, 9000};
     double _Complex H[5];
-    assert_int_equal(hdd_dlti_freqresp(l, w, 5, H, &eb), 0);
-    assert_int_equal(LIVE(B), b_gd);
+    assert_int_equal(hdd_dlti_freqresp(l, w, 5, H, &al.eb), 0);
+    assert_int_equal(LIVE(al.B), b_gd);
     double re[8], im[8], Y[1], X[16], resid;
     int stable;
     double rad;
-    assert_int_equal(hdd_dlti_poles(cl, re, im, &eb), 0);
-    assert_int_equal(hdd_dlti_stable(cl, HDD_DLTI_STABLE_TOL, &stable, &rad, &eb), 0);
+    assert_int_equal(hdd_dlti_poles(cl, re, im, &al.eb), 0);
+    assert_int_equal(hdd_dlti_stable(cl, HDD_DLTI_STABLE_TOL, &stable, &rad, &al.eb), 0);
     assert_true(stable);
-    assert_int_equal(hdd_dlti_covariance(cl, NULL, Y, X, &resid, &eb), 0);
+    assert_int_equal(hdd_dlti_covariance(cl, NULL, Y, X, &resid, &al.eb), 0);
     assert_true(resid < 1e-10);
     assert_true(Y[0] > 0);
-    assert_int_equal(LIVE(B), b_gd);
-    assert_true(NALLOC(B) > b_gd); /* they did allocate, through B */
+    assert_int_equal(LIVE(al.B), b_gd);
+    assert_true(NALLOC(al.B) > b_gd); /* they did allocate, through B */
 
     /* margins under B: a result of B's, the same as the default allocator's */
     hdd_margins *m = NULL;
     hdd_margin_opts mo = {0};
     mo.ngrid = 2000;
-    assert_int_equal(hdd_dlti_margins(l, &mo, &m, &eb), 0);
-    assert_ptr_equal(m->alloc.ud, &B);
+    assert_int_equal(hdd_dlti_margins(l, &mo, &m, &al.eb), 0);
+    assert_ptr_equal(m->alloc.ud, &al.B);
     assert_int_equal(tag_alloc_owner(m), 2);
     assert_int_equal(tag_alloc_owner(m->gain), 2);
     assert_true(m->ngain >= 2); /* the resonance peak crosses |L| = 1 twice */
-    assert_int_equal(LIVE(B), b_gd + 3);
+    assert_int_equal(LIVE(al.B), b_gd + 3);
     hdd_margins *md = NULL;
     hdd_error e0;
     hdd_error_init(&e0, NULL);
@@ -189,15 +183,15 @@ static void test_dlti_objects(void **state)
     same_margins(m, md);
     hdd_margins_free(md);
     hdd_margins_free(m);
-    assert_int_equal(LIVE(B), b_gd);
+    assert_int_equal(LIVE(al.B), b_gd);
 
     /* evaluators under C; evaluating allocates nothing */
     hdd_dlti_fr *fh = NULL, *fm = NULL;
-    const long c0 = LIVE(C);
-    assert_int_equal(hdd_dlti_fr_create(l, &fh, &ec), 0);
-    assert_int_equal(hdd_dlti_fr_create_modal(l, 0, 0, &fm, &ec), 0);
-    assert_true(LIVE(C) > c0);
-    long na = NALLOC(A), nb = NALLOC(B), nc = NALLOC(C);
+    const long c0 = LIVE(al.C);
+    assert_int_equal(hdd_dlti_fr_create(l, &fh, &al.ec), 0);
+    assert_int_equal(hdd_dlti_fr_create_modal(l, 0, 0, &fm, &al.ec), 0);
+    assert_true(LIVE(al.C) > c0);
+    long na = NALLOC(al.A), nb = NALLOC(al.B), nc = NALLOC(al.C);
     for (int i = 0; i < 5; i++) {
         double _Complex h1, h2;
         assert_int_equal(hdd_dlti_fr_eval(fh, w[i], &h1), 0);
@@ -205,10 +199,10 @@ static void test_dlti_objects(void **state)
         assert_true(h1 == H[i]);
         assert_true(cabs(h2 - h1) <= 1e-9 * cabs(h1));
     }
-    assert_true(NALLOC(A) == na && NALLOC(B) == nb && NALLOC(C) == nc);
+    assert_true(NALLOC(al.A) == na && NALLOC(al.B) == nb && NALLOC(al.C) == nc);
     hdd_dlti_fr_free(fh);
     hdd_dlti_fr_free(fm);
-    assert_int_equal(LIVE(C), c0);
+    assert_int_equal(LIVE(al.C), c0);
 
     hdd_dlti_free(l);
     hdd_dlti_free(par);
@@ -220,9 +214,7 @@ static void test_dlti_objects(void **state)
     hdd_dlti_free(gc);
     hdd_dlti_free(k);
     hdd_dlti_free(ks);
-    assert_int_equal(LIVE(A), 0);
-    assert_int_equal(LIVE(B), 0);
-    assert_int_equal(LIVE(C), 0);
+    tag_three_assert_empty(&al);
 }
 
 /* one dlti operation under context err; *obj receives what it made (freed by drop) */
@@ -284,33 +276,39 @@ static int op_margins(const hdd_dlti *g, const hdd_dlti *k, void **obj, hdd_erro
     return rc;
 }
 
-/* the n-th block request of D fails, n = 1, 2, ... until op succeeds: every failure is
- * HDD_ENOMEM, leaves no object and no block of D's */
+/* one operation with the n-th block request of its context failing, n = 1, 2, ...
+ * (tag_alloc_fail_each): every failure is HDD_ENOMEM and leaves no object and no block */
+typedef struct op_arg {
+    dlti_op op;
+    int kind; /* what op makes: 0 a system, 1 an evaluator, 2 margins */
+    const hdd_dlti *g, *k;
+    void *obj;
+} op_arg;
+
+static int op_call(void *ud, hdd_error *err)
+{
+    op_arg *a = ud;
+    a->obj = NULL;
+    int rc = a->op(a->g, a->k, &a->obj, err);
+    if (rc) assert_null(a->obj);
+    return rc;
+}
+
+static void op_undo(void *ud)
+{
+    op_arg *a = ud;
+    if (a->kind == 0) hdd_dlti_free(a->obj);
+    if (a->kind == 1) hdd_dlti_fr_free(a->obj);
+    if (a->kind == 2) hdd_margins_free(a->obj);
+    a->obj = NULL;
+}
+
 static void fail_each(dlti_op op, int kind, const hdd_dlti *g, const hdd_dlti *k)
 {
-    int n = 1;
-    for (;; n++) {
-        assert_true(n < 1000);
-        tag_alloc D;
-        tag_alloc_init(&D, 4);
-        hdd_error ed;
-        tag_alloc_context(&D, &ed);
-        atomic_store(&D.fail_after, n);
-        void *obj = NULL;
-        int rc = op(g, k, &obj, &ed);
-        if (rc == HDD_OK) {
-            if (kind == 0) hdd_dlti_free(obj);
-            if (kind == 1) hdd_dlti_fr_free(obj);
-            if (kind == 2) hdd_margins_free(obj);
-            assert_int_equal(LIVE(D), 0);
-            break;
-        }
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_int_equal(ed.code, HDD_ENOMEM);
-        assert_null(obj);
-        assert_int_equal(LIVE(D), 0);
-    }
-    assert_true(n > 1); /* the call allocates: failures were injected */
+    tag_alloc D;
+    tag_alloc_init(&D, 4);
+    op_arg a = {op, kind, g, k, NULL};
+    assert_true(tag_alloc_fail_each(&D, op_call, op_undo, &a) > 0); /* the call allocates: failures were injected */
 }
 
 static void test_dlti_out_of_memory(void **state)
@@ -346,14 +344,8 @@ static void test_actuator_plan_work(void **state)
     const hdd_actuator_method ms[4] = {HDD_ACTUATOR_EXACT, HDD_ACTUATOR_THESIS, HDD_ACTUATOR_RKGILL,
                                        HDD_ACTUATOR_CVODE};
     for (int q = 0; q < 4; q++) {
-        tag_alloc A, B, C;
-        tag_alloc_init(&A, 1);
-        tag_alloc_init(&B, 2);
-        tag_alloc_init(&C, 3);
-        hdd_error ea, eb, ec;
-        tag_alloc_context(&A, &ea);
-        tag_alloc_context(&B, &eb);
-        tag_alloc_context(&C, &ec);
+        tag_three al;
+        tag_three_init(&al);
         hdd_actuator_params p;
         hdd_actuator_options o;
         hdd_actuator_params_default(&p);
@@ -365,28 +357,28 @@ static void test_actuator_plan_work(void **state)
         o.sample_every = 100;
         hdd_actuator_plan *pl = NULL;
         hdd_actuator_work *w = NULL;
-        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &ea), 0);
-        assert_int_equal(hdd_actuator_work_create(pl, &w, &ea), 0);
-        assert_true(NALLOC(A) > 0);
-        const long a_live = LIVE(A);
+        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &al.ea), 0);
+        assert_int_equal(hdd_actuator_work_create(pl, &w, &al.ea), 0);
+        assert_true(NALLOC(al.A) > 0);
+        const long a_live = LIVE(al.A);
         /* executed under B, twice: nothing allocated, the result is the workspace's (A's) */
-        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &eb), 0);
-        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &ec), 0);
-        assert_int_equal(NALLOC(B), 0);
-        assert_int_equal(NALLOC(C), 0);
-        assert_int_equal(LIVE(A), a_live);
+        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &al.eb), 0);
+        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &al.ec), 0);
+        assert_int_equal(NALLOC(al.B), 0);
+        assert_int_equal(NALLOC(al.C), 0);
+        assert_int_equal(LIVE(al.A), a_live);
         const hdd_actuator_result *r = hdd_actuator_work_result(w);
         assert_true(r->nhistory > 0);
         assert_int_equal(tag_alloc_owner(r->history), 1);
         /* a plan made like pl under B: B's, the same plan (its run equals pl's) */
         hdd_actuator_plan *p2 = NULL;
         hdd_actuator_work *w2 = NULL;
-        assert_int_equal(hdd_actuator_plan_create_like(&p, &o, pl, &p2, &eb), 0);
-        assert_int_equal(hdd_actuator_work_create(p2, &w2, &eb), 0);
-        assert_true(LIVE(B) > 0);
-        assert_int_equal(LIVE(A), a_live);
-        assert_int_equal(hdd_actuator_execute(p2, w2, NULL, NULL, &ec), 0);
-        assert_int_equal(NALLOC(C), 0);
+        assert_int_equal(hdd_actuator_plan_create_like(&p, &o, pl, &p2, &al.eb), 0);
+        assert_int_equal(hdd_actuator_work_create(p2, &w2, &al.eb), 0);
+        assert_true(LIVE(al.B) > 0);
+        assert_int_equal(LIVE(al.A), a_live);
+        assert_int_equal(hdd_actuator_execute(p2, w2, NULL, NULL, &al.ec), 0);
+        assert_int_equal(NALLOC(al.C), 0);
         const hdd_actuator_result *r2 = hdd_actuator_work_result(w2);
         assert_true(r2->summary.max_abs_Eh == r->summary.max_abs_Eh);
         assert_int_equal(r2->summary.events, r->summary.events);
@@ -394,11 +386,38 @@ static void test_actuator_plan_work(void **state)
         assert_memory_equal(r2->history, r->history, r->nhistory * HDD_ACTUATOR_HIST_COLS * sizeof(double));
         hdd_actuator_work_free(w2);
         hdd_actuator_plan_free(p2);
-        assert_int_equal(LIVE(B), 0);
+        assert_int_equal(LIVE(al.B), 0);
         hdd_actuator_work_free(w);
         hdd_actuator_plan_free(pl);
-        assert_int_equal(LIVE(A), 0);
+        assert_int_equal(LIVE(al.A), 0);
     }
+}
+
+/* an actuator run from scratch: plan, workspace, execution */
+typedef struct act_arg {
+    const hdd_actuator_params *p;
+    const hdd_actuator_options *o;
+    hdd_actuator_plan *pl;
+    hdd_actuator_work *w;
+} act_arg;
+
+static int act_call(void *ud, hdd_error *e)
+{
+    act_arg *a = ud;
+    int rc = hdd_actuator_plan_create(a->p, a->o, &a->pl, e);
+    if (!rc) rc = hdd_actuator_work_create(a->pl, &a->w, e);
+    if (!rc) rc = hdd_actuator_execute(a->pl, a->w, NULL, NULL, e);
+    if (rc) assert_null(a->w);
+    return rc;
+}
+
+static void act_undo(void *ud)
+{
+    act_arg *a = ud;
+    hdd_actuator_work_free(a->w);
+    hdd_actuator_plan_free(a->pl);
+    a->w = NULL;
+    a->pl = NULL;
 }
 
 static void test_actuator_out_of_memory(void **state)
@@ -415,27 +434,10 @@ static void test_actuator_out_of_memory(void **state)
         o.steady_revs = 1;
         o.keep_history = 1;
         o.sample_every = 50;
-        int n = 1;
-        for (;; n++) {
-            assert_true(n < 200);
-            tag_alloc D;
-            tag_alloc_init(&D, 4);
-            hdd_error ed;
-            tag_alloc_context(&D, &ed);
-            atomic_store(&D.fail_after, n);
-            hdd_actuator_plan *pl = NULL;
-            hdd_actuator_work *w = NULL;
-            int rc = hdd_actuator_plan_create(&p, &o, &pl, &ed);
-            if (!rc) rc = hdd_actuator_work_create(pl, &w, &ed);
-            if (!rc) rc = hdd_actuator_execute(pl, w, NULL, NULL, &ed);
-            hdd_actuator_work_free(w);
-            hdd_actuator_plan_free(pl);
-            assert_int_equal(LIVE(D), 0);
-            if (rc == HDD_OK) break;
-            assert_int_equal(rc, HDD_ENOMEM);
-            assert_null(w);
-        }
-        assert_true(n > 3); /* plan, trig table, workspace arrays */
+        tag_alloc D;
+        tag_alloc_init(&D, 4);
+        act_arg a = {&p, &o, NULL, NULL};
+        assert_true(tag_alloc_fail_each(&D, act_call, act_undo, &a) > 2); /* plan, trig table, workspace arrays */
     }
 }
 
@@ -457,61 +459,62 @@ static int exists(const char *dir, const char *name)
     return stat(path, &st) == 0 && st.st_size > 0;
 }
 
+typedef struct job_arg {
+    const hdd_scenario *sc;
+    void *job;
+} job_arg;
+
+static int act_job_create(void *ud, hdd_error *e)
+{
+    job_arg *a = ud;
+    int rc = hdd_actuator_job_create(a->sc, (hdd_actuator_job **)&a->job, e);
+    if (rc) assert_null(a->job);
+    return rc;
+}
+
+static void act_job_free(void *ud)
+{
+    job_arg *a = ud;
+    hdd_actuator_job_free(a->job);
+    a->job = NULL;
+}
+
 static void test_actuator_job(void **state)
 {
     (void)state;
     const char *sets[] = {"solver.revolutions=4", "metrics.steady_revs=2", "bearing.R=1e-3", "output.plots=true"};
     hdd_scenario *sc = actuator_scenario(sets, 4);
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_actuator_job *job = NULL;
-    assert_int_equal(hdd_actuator_job_create(sc, &job, &ea), 0);
+    assert_int_equal(hdd_actuator_job_create(sc, &job, &al.ea), 0);
     hdd_scenario_free(sc); /* the job keeps what it needs */
-    assert_true(NALLOC(A) > 0);
-    const long a_live = LIVE(A);
-    assert_int_equal(hdd_actuator_job_run(job, NULL, &eb), 0);
-    assert_int_equal(LIVE(B), 0);
-    assert_int_equal(LIVE(A), a_live);
+    assert_true(NALLOC(al.A) > 0);
+    const long a_live = LIVE(al.A);
+    assert_int_equal(hdd_actuator_job_run(job, NULL, &al.eb), 0);
+    assert_int_equal(LIVE(al.B), 0);
+    assert_int_equal(LIVE(al.A), a_live);
     const char *dir = scratch("act");
     hdd_error e0;
     hdd_error_init(&e0, NULL);
     hdd_outset *os = NULL;
     assert_int_equal(hdd_outset_create(dir, &os, &e0), 0);
-    assert_int_equal(hdd_actuator_job_write(job, os, &ec), 0);
-    assert_true(NALLOC(C) > 0); /* the plots' buckets */
-    assert_int_equal(LIVE(C), 0);
+    assert_int_equal(hdd_actuator_job_write(job, os, &al.ec), 0);
+    assert_true(NALLOC(al.C) > 0); /* the plots' buckets */
+    assert_int_equal(LIVE(al.C), 0);
     assert_int_equal(hdd_outset_commit(os, &e0), 0);
     hdd_outset_free(os);
     assert_true(exists(dir, "summary.json") && exists(dir, "history.csv") && exists(dir, "Yp.png"));
     rm_dir(dir);
     hdd_actuator_job_free(job);
-    assert_int_equal(LIVE(A), 0);
+    assert_int_equal(LIVE(al.A), 0);
 
     /* creation failing at every block: HDD_ENOMEM, nothing left */
     sc = actuator_scenario(sets, 4);
-    int n = 1;
-    for (;; n++) {
-        assert_true(n < 200);
-        tag_alloc D;
-        tag_alloc_init(&D, 4);
-        hdd_error ed;
-        tag_alloc_context(&D, &ed);
-        atomic_store(&D.fail_after, n);
-        job = NULL;
-        int rc = hdd_actuator_job_create(sc, &job, &ed);
-        hdd_actuator_job_free(job);
-        assert_int_equal(LIVE(D), 0);
-        if (rc == HDD_OK) break;
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_null(job);
-    }
-    assert_true(n > 3);
+    tag_alloc D;
+    tag_alloc_init(&D, 4);
+    job_arg ja = {sc, NULL};
+    assert_true(tag_alloc_fail_each(&D, act_job_create, act_job_free, &ja) > 2);
     hdd_scenario_free(sc);
 }
 
@@ -617,6 +620,32 @@ static hdd_sweep_job *sweep_job(const hdd_sweep_target *t, const char *dir, int 
     return job;
 }
 
+typedef struct sweep_arg {
+    const hdd_sweep_job_opts *o;
+    hdd_sweep_job *job;
+} sweep_arg;
+
+static int sweep_create(void *ud, hdd_error *e)
+{
+    sweep_arg *a = ud;
+    int rc = hdd_sweep_job_create(NULL, sweep_sets, 2, a->o, &a->job, e);
+    if (rc) assert_null(a->job);
+    return rc;
+}
+
+static void sweep_free(void *ud)
+{
+    sweep_arg *a = ud;
+    hdd_sweep_job_free(a->job);
+    a->job = NULL;
+}
+
+static int sweep_run(void *ud, hdd_error *e)
+{
+    sweep_arg *a = ud;
+    return hdd_sweep_job_run(a->job, NULL, NULL, NULL, e);
+}
+
 static void test_sweep_job(void **state)
 {
     (void)state;
@@ -634,16 +663,10 @@ static void test_sweep_job(void **state)
     assert_int_equal(hdd_sweep_job_run(ref, NULL, NULL, NULL, &e0), 0);
     const hdd_sweep_results *rr = hdd_sweep_job_results(ref);
 
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_sweep_actuator *act = NULL;
-    assert_int_equal(hdd_sweep_actuator_create(NULL, sweep_sets, 2, &act, &ea), 0);
+    assert_int_equal(hdd_sweep_actuator_create(NULL, sweep_sets, 2, &act, &al.ea), 0);
     hdd_sweep_target t;
     hdd_sweep_actuator_target(act, &t);
     hdd_sweep_model wm = *t.model;
@@ -663,26 +686,26 @@ static void test_sweep_job(void **state)
 
     /* created under A, run under B on two threads, stopped midway: every block the points
      * made (plans, workspaces, on both threads) is A's, the run's own came back to B */
-    hdd_sweep_job *job = sweep_job(&t, dirc, 0, &ea);
-    assert_ptr_equal(hdd_sweep_plan_allocator(hdd_sweep_job_plan(job))->ud, &A);
+    hdd_sweep_job *job = sweep_job(&t, dirc, 0, &al.ea);
+    assert_ptr_equal(hdd_sweep_plan_allocator(hdd_sweep_job_plan(job))->ud, &al.A);
     assert_int_equal(tag_alloc_owner(hdd_sweep_job_results(job)->metrics), 1);
-    long a_live = LIVE(A), a_n = NALLOC(A);
-    assert_int_equal(hdd_sweep_job_run(job, &flag, NULL, NULL, &eb), HDD_EINTR);
-    assert_int_equal(LIVE(B), 0);
-    assert_true(NALLOC(B) > 0);
-    assert_int_equal(LIVE(A), a_live);
-    assert_true(NALLOC(A) > a_n + 5); /* the points' plans and workspaces */
+    long a_live = LIVE(al.A), a_n = NALLOC(al.A);
+    assert_int_equal(hdd_sweep_job_run(job, &flag, NULL, NULL, &al.eb), HDD_EINTR);
+    assert_int_equal(LIVE(al.B), 0);
+    assert_true(NALLOC(al.B) > 0);
+    assert_int_equal(LIVE(al.A), a_live);
+    assert_true(NALLOC(al.A) > a_n + 5); /* the points' plans and workspaces */
     hdd_sweep_job_free(job);
 
     /* resumed under C by a job created under A: the journal's points are kept, the rest run */
     flag = 0;
     g_wrap.cancel = NULL;
     g_wrap.evals = 0;
-    job = sweep_job(&t, dirc, 1, &ea);
-    a_live = LIVE(A);
-    assert_int_equal(hdd_sweep_job_run(job, NULL, NULL, NULL, &ec), 0);
-    assert_int_equal(LIVE(C), 0);
-    assert_int_equal(LIVE(A), a_live);
+    job = sweep_job(&t, dirc, 1, &al.ea);
+    a_live = LIVE(al.A);
+    assert_int_equal(hdd_sweep_job_run(job, NULL, NULL, NULL, &al.ec), 0);
+    assert_int_equal(LIVE(al.C), 0);
+    assert_int_equal(LIVE(al.A), a_live);
     size_t resumed = hdd_sweep_job_resumed(job);
     assert_true(resumed >= 5 && resumed < 12);
     assert_int_equal((size_t)g_wrap.evals, 12 - resumed);
@@ -696,16 +719,14 @@ static void test_sweep_job(void **state)
     char out[800];
     snprintf(out, sizeof out, "%s/out", dirc);
     assert_int_equal(hdd_outset_create(out, &os, &e0), 0);
-    assert_int_equal(hdd_sweep_job_write(job, os, &eb), 0);
+    assert_int_equal(hdd_sweep_job_write(job, os, &al.eb), 0);
     assert_int_equal(hdd_outset_commit(os, &e0), 0);
     hdd_outset_free(os);
-    assert_int_equal(LIVE(B), 0);
+    assert_int_equal(LIVE(al.B), 0);
     assert_true(exists(out, "results.csv") && exists(out, "max_abs_Eh.png"));
     hdd_sweep_job_free(job);
     hdd_sweep_actuator_free(act);
-    assert_int_equal(LIVE(A), 0);
-    assert_int_equal(LIVE(B), 0);
-    assert_int_equal(LIVE(C), 0);
+    tag_three_assert_empty(&al);
     rm_dir(dirc);
     hdd_sweep_job_free(ref);
 
@@ -713,39 +734,13 @@ static void test_sweep_job(void **state)
      * context: HDD_ENOMEM (or a point that failed, recorded), nothing left */
     hdd_sweep_job_opts om = o;
     om.threads = 2;
-    int n = 1;
-    for (;; n++) {
-        assert_true(n < 400);
-        tag_alloc D;
-        tag_alloc_init(&D, 4);
-        hdd_error ed;
-        tag_alloc_context(&D, &ed);
-        atomic_store(&D.fail_after, n);
-        hdd_sweep_job *fj = NULL;
-        int rc = hdd_sweep_job_create(NULL, sweep_sets, 2, &om, &fj, &ed);
-        hdd_sweep_job_free(fj);
-        assert_int_equal(LIVE(D), 0);
-        if (rc == HDD_OK) break;
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_null(fj);
-    }
-    assert_true(n > 5);
-    hdd_sweep_job *fj = NULL;
-    assert_int_equal(hdd_sweep_job_create(NULL, sweep_sets, 2, &om, &fj, &e0), 0);
-    for (n = 1;; n++) {
-        assert_true(n < 100);
-        tag_alloc D;
-        tag_alloc_init(&D, 4);
-        hdd_error ed;
-        tag_alloc_context(&D, &ed);
-        atomic_store(&D.fail_after, n);
-        int rc = hdd_sweep_job_run(fj, NULL, NULL, NULL, &ed);
-        assert_int_equal(LIVE(D), 0);
-        if (rc == HDD_OK) break;
-        assert_int_equal(rc, HDD_ENOMEM);
-    }
-    assert_true(n > 1);
-    hdd_sweep_job_free(fj);
+    tag_alloc D;
+    tag_alloc_init(&D, 4);
+    sweep_arg sa = {&om, NULL};
+    assert_true(tag_alloc_fail_each(&D, sweep_create, sweep_free, &sa) > 4);
+    assert_int_equal(hdd_sweep_job_create(NULL, sweep_sets, 2, &om, &sa.job, &e0), 0);
+    assert_true(tag_alloc_fail_each(&D, sweep_run, NULL, &sa) > 0);
+    hdd_sweep_job_free(sa.job);
 }
 
 /* ---- stability ---- */
@@ -765,6 +760,26 @@ static void stability_opts(hdd_stability_job_opts *o)
     o->threads = 2;
 }
 
+typedef struct stab_arg {
+    const hdd_stability_job_opts *o;
+    hdd_stability_job *job;
+} stab_arg;
+
+static int stab_create(void *ud, hdd_error *e)
+{
+    stab_arg *a = ud;
+    int rc = hdd_stability_job_create(NULL, NULL, 0, a->o, &a->job, e);
+    if (rc) assert_null(a->job);
+    return rc;
+}
+
+static void stab_free(void *ud)
+{
+    stab_arg *a = ud;
+    hdd_stability_job_free(a->job);
+    a->job = NULL;
+}
+
 static void test_stability_job(void **state)
 {
     (void)state;
@@ -776,24 +791,18 @@ static void test_stability_job(void **state)
     assert_int_equal(hdd_stability_job_create(NULL, NULL, 0, &o, &ref, &e0), 0);
     assert_int_equal(hdd_stability_job_run(ref, NULL, NULL, NULL, &e0), 0);
 
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_stability_job *job = NULL;
-    assert_int_equal(hdd_stability_job_create(NULL, NULL, 0, &o, &job, &ea), 0);
-    assert_true(NALLOC(A) > 0);
-    const long a_n = NALLOC(A);
+    assert_int_equal(hdd_stability_job_create(NULL, NULL, 0, &o, &job, &al.ea), 0);
+    assert_true(NALLOC(al.A) > 0);
+    const long a_n = NALLOC(al.A);
     /* run under B on two threads: what the job keeps (the parts' plans, arrays, the
      * vibration map's table) and the points' memory are A's; B's temporaries came back */
-    assert_int_equal(hdd_stability_job_run(job, NULL, NULL, NULL, &eb), 0);
-    assert_int_equal(LIVE(B), 0);
-    assert_true(NALLOC(B) > 0);
-    assert_true(NALLOC(A) > a_n + 10);
+    assert_int_equal(hdd_stability_job_run(job, NULL, NULL, NULL, &al.eb), 0);
+    assert_int_equal(LIVE(al.B), 0);
+    assert_true(NALLOC(al.B) > 0);
+    assert_true(NALLOC(al.A) > a_n + 10);
     const double *least, *lref, *Yp, *Eh, *Ypr, *Ehr, *type, *typer;
     const int *st, *str;
     size_t ns, nsr;
@@ -801,7 +810,7 @@ static void test_stability_job(void **state)
     const hdd_sweep_model *model;
     const hdd_sweep_plan *mp = hdd_stability_job_map(job, &least);
     assert_non_null(mp);
-    assert_ptr_equal(hdd_sweep_plan_allocator(mp)->ud, &A);
+    assert_ptr_equal(hdd_sweep_plan_allocator(mp)->ud, &al.A);
     assert_int_equal(tag_alloc_owner(least), 1);
     hdd_stability_job_map(ref, &lref);
     assert_memory_equal(least, lref, 6 * sizeof *least);
@@ -818,37 +827,24 @@ static void test_stability_job(void **state)
     const char *dir = scratch("stab");
     hdd_outset *os = NULL;
     assert_int_equal(hdd_outset_create(dir, &os, &e0), 0);
-    assert_int_equal(hdd_stability_job_write(job, os, &ec), 0);
+    assert_int_equal(hdd_stability_job_write(job, os, &al.ec), 0);
     assert_int_equal(hdd_outset_commit(os, &e0), 0);
     hdd_outset_free(os);
-    assert_int_equal(LIVE(C), 0);
+    assert_int_equal(LIVE(al.C), 0);
     assert_true(exists(dir, "summary.json") && exists(dir, "stability_map.png") && exists(dir, "bifurcation.csv"));
     rm_dir(dir);
     /* a second run under C replaces the parts' results: still A's, nothing of C's kept */
-    assert_int_equal(hdd_stability_job_run(job, NULL, NULL, NULL, &ec), 0);
-    assert_int_equal(LIVE(C), 0);
+    assert_int_equal(hdd_stability_job_run(job, NULL, NULL, NULL, &al.ec), 0);
+    assert_int_equal(LIVE(al.C), 0);
     hdd_stability_job_free(job);
-    assert_int_equal(LIVE(A), 0);
+    assert_int_equal(LIVE(al.A), 0);
     hdd_stability_job_free(ref);
 
     /* creation failing at every block: HDD_ENOMEM, nothing left */
-    int n = 1;
-    for (;; n++) {
-        assert_true(n < 400);
-        tag_alloc D;
-        tag_alloc_init(&D, 4);
-        hdd_error ed;
-        tag_alloc_context(&D, &ed);
-        atomic_store(&D.fail_after, n);
-        hdd_stability_job *fj = NULL;
-        int rc = hdd_stability_job_create(NULL, NULL, 0, &o, &fj, &ed);
-        hdd_stability_job_free(fj);
-        assert_int_equal(LIVE(D), 0);
-        if (rc == HDD_OK) break;
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_null(fj);
-    }
-    assert_true(n > 5);
+    tag_alloc D;
+    tag_alloc_init(&D, 4);
+    stab_arg sa = {&o, NULL};
+    assert_true(tag_alloc_fail_each(&D, stab_create, stab_free, &sa) > 4);
 }
 
 int main(void)

@@ -96,30 +96,16 @@ static int write_into(const char *dir, write_fn write, const void *job, hdd_erro
     return rc;
 }
 
-/* The sweep: run(err, ud) with a context of a fresh allocator whose n-th request fails, for
- * n = 1, 2, ... until a run succeeds. Every failing run must say HDD_ENOMEM (in its status and
- * in err) and leave the allocator holding nothing; the successful one too (run frees what it
- * made). Returns the number of failing runs (the allocation points met). */
-static size_t sweep(const char *what, int (*run)(hdd_error *err, void *ud), void *ud)
+/* The sweep: run(ud, err) with a context of a fresh allocator whose n-th request fails, for
+ * n = 1, 2, ... until a run succeeds (tag_alloc_fail_each): every failing run must say
+ * HDD_ENOMEM (in its status and in err) and leave the allocator holding nothing; the
+ * successful one too (run frees what it made). Returns the number of allocation points met. */
+static long sweep(const char *what, int (*run)(void *ud, hdd_error *err), void *ud)
 {
-    for (long n = 1;; n++) {
-        tag_alloc t;
-        tag_alloc_init(&t, 9);
-        hdd_error err;
-        tag_alloc_context(&t, &err);
-        atomic_store(&t.fail_after, n);
-        int rc = run(&err, ud);
-        if (live(&t) != 0) print_error("%s: %ld blocks leaked when request %ld failed\n", what, live(&t), n);
-        assert_int_equal(live(&t), 0);
-        if (rc == 0) {
-            assert_true(atomic_load(&t.fail_after) > 0); /* it ran through without meeting request n */
-            print_message("%s: %ld allocation points, each failure HDD_ENOMEM without a leak\n", what, n - 1);
-            return (size_t)(n - 1);
-        }
-        if (rc != HDD_ENOMEM) print_error("%s: request %ld failed: status %d (%s)\n", what, n, rc, err.msg);
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_int_equal(err.code, HDD_ENOMEM);
-    }
+    tag_alloc t;
+    tag_alloc_init(&t, 9);
+    tag_fail f = {.call = run, .ud = ud, .what = what};
+    return tag_alloc_fail_each_with(&t, &f);
 }
 
 /* ---- inputs ---- */
@@ -276,98 +262,92 @@ static void test_frf_job(void **state)
     snprintf(out, sizeof out, "%s/out", dir);
     write_signals(data);
     hdd_scenario *sc = scenario(hdd_frf_keys, hdd_frf_nkeys, frf_sets, 5);
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     const char *refs[] = {"F1@1z", "F2@2z"};
     hdd_frf_job *job = NULL;
-    int rc = hdd_frf_job_create(sc, data, refs, 2, &job, &ea);
-    if (rc) print_error("%s\n", ea.msg);
+    int rc = hdd_frf_job_create(sc, data, refs, 2, &job, &al.ea);
+    if (rc) print_error("%s\n", al.ea.msg);
     assert_int_equal(rc, 0);
-    assert_true(atomic_load(&A.nalloc) > 0);
+    assert_true(atomic_load(&al.A.nalloc) > 0);
     assert_int_equal(tag_alloc_owner(job), 1);
-    const long a_created = live(&A);
+    const long a_created = live(&al.A);
     /* the run's temporaries are B's, the result the job keeps is A's */
-    rc = hdd_frf_job_run(job, NULL, &eb);
-    if (rc) print_error("%s\n", eb.msg);
+    rc = hdd_frf_job_run(job, NULL, &al.eb);
+    if (rc) print_error("%s\n", al.eb.msg);
     assert_int_equal(rc, 0);
-    assert_true(atomic_load(&B.nalloc) > 0);
-    assert_int_equal(live(&B), 0);
+    assert_true(atomic_load(&al.B.nalloc) > 0);
+    assert_int_equal(live(&al.B), 0);
     const hdd_frf_set *s = hdd_frf_job_result(job);
     assert_true(s->nref == 2 && s->nresp == 2 && s->navg > 10 && s->Gxx);
-    assert_ptr_equal(s->alloc.ud, &A);
+    assert_ptr_equal(s->alloc.ud, &al.A);
     assert_int_equal(tag_alloc_owner(s), 1);
     assert_int_equal(tag_alloc_owner(s->H), 1);
     assert_int_equal(tag_alloc_owner(s->ref_name[1]), 1);
-    const long a_run = live(&A);
+    const long a_run = live(&al.A);
     assert_true(a_run > a_created);
     /* a second run (C) replaces the result: A holds as much as before */
-    assert_int_equal(hdd_frf_job_run(job, NULL, &ec), 0);
-    assert_int_equal(live(&C), 0);
-    assert_int_equal(live(&A), a_run);
+    assert_int_equal(hdd_frf_job_run(job, NULL, &al.ec), 0);
+    assert_int_equal(live(&al.C), 0);
+    assert_int_equal(live(&al.A), a_run);
     /* the write's temporaries (the plot buffers) are C's */
-    const long c_before = atomic_load(&C.nalloc);
-    rc = write_into(out, frf_write, job, &ec);
-    if (rc) print_error("%s\n", ec.msg);
+    const long c_before = atomic_load(&al.C.nalloc);
+    rc = write_into(out, frf_write, job, &al.ec);
+    if (rc) print_error("%s\n", al.ec.msg);
     assert_int_equal(rc, 0);
-    assert_true(atomic_load(&C.nalloc) > c_before);
-    assert_int_equal(live(&C), 0);
+    assert_true(atomic_load(&al.C.nalloc) > c_before);
+    assert_int_equal(live(&al.C), 0);
     assert_true(exists(out, "frf.csv") && exists(out, "frf.uff") && exists(out, "spectra.csv") &&
                 exists(out, "frf_mag.png"));
-    assert_int_equal(live(&A), a_run);
+    assert_int_equal(live(&al.A), a_run);
     hdd_frf_job_free(job);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.A), 0);
 
     /* the objects the module hands out: each from the allocator of the call that made it */
     hdd_frf_signals *sig = NULL;
-    assert_int_equal(hdd_frf_signals_read(data, &sig, &eb), 0);
+    assert_int_equal(hdd_frf_signals_read(data, &sig, &al.eb), 0);
     assert_int_equal(tag_alloc_owner(sig), 2);
     assert_int_equal(tag_alloc_owner(sig->x), 2);
-    const long b_sig = live(&B);
+    const long b_sig = live(&al.B);
     hdd_frf_options o;
     hdd_frf_options_default(&o);
     o.nfft = 512;
     const size_t ref[1] = {0}, resp[2] = {2, 3};
     hdd_frf_set *set = NULL;
-    assert_int_equal(hdd_frf_estimate(sig, ref, NULL, NULL, 1, resp, 2, &o, &set, &ec), 0);
+    assert_int_equal(hdd_frf_estimate(sig, ref, NULL, NULL, 1, resp, 2, &o, &set, &al.ec), 0);
     assert_int_equal(tag_alloc_owner(set), 3);
     assert_int_equal(tag_alloc_owner(set->resp_name[0]), 3);
-    assert_int_equal(live(&B), b_sig); /* the signals' allocator is not the call's */
+    assert_int_equal(live(&al.B), b_sig); /* the signals' allocator is not the call's */
     hdd_frf_set_free(set);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     hdd_frf_signals_free(sig);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     /* the set read back from frf.csv and frf.uff, and one made by a program */
     const char *files[2] = {"frf.csv", "frf.uff"};
     for (int k = 0; k < 2; k++) {
         char p[800];
         snprintf(p, sizeof p, "%s/%s", out, files[k]);
-        assert_int_equal(hdd_frf_set_read(p, &set, &eb), 0);
+        assert_int_equal(hdd_frf_set_read(p, &set, &al.eb), 0);
         assert_true(set->nresp == 2 && set->nref == 2);
         assert_int_equal(tag_alloc_owner(set->ref_name[0]), 2);
         hdd_frf_set_free(set);
-        assert_int_equal(live(&B), 0);
+        assert_int_equal(live(&al.B), 0);
     }
-    assert_int_equal(hdd_frf_set_create(10, 3, 2, 1, &set, &ec), 0);
+    assert_int_equal(hdd_frf_set_create(10, 3, 2, 1, &set, &al.ec), 0);
     assert_int_equal(tag_alloc_owner(set->Gxy), 3);
     set->ref_name[0] = hdd_mem_strdup(&set->alloc, "F");
     hdd_frf_set_free(set);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     /* a bad input's error path returns every block */
     char bad[700];
     snprintf(bad, sizeof bad, "%s/bad.csv", dir);
     write_text(bad, "time_s,F,1z\n0,1,2\n0.1,1,2\n0.2,1\n");
-    assert_int_equal(hdd_frf_signals_read(bad, &sig, &eb), HDD_EPARSE);
+    assert_int_equal(hdd_frf_signals_read(bad, &sig, &al.eb), HDD_EPARSE);
     assert_null(sig);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     write_text(bad, "freq_hz,H_1z_F_re,H_1z_F_im\n1,2,3\n2,x,1\n");
-    assert_int_equal(hdd_frf_set_read(bad, &set, &eb), HDD_EPARSE);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(hdd_frf_set_read(bad, &set, &al.eb), HDD_EPARSE);
+    assert_int_equal(live(&al.B), 0);
     hdd_scenario_free(sc);
 }
 
@@ -376,7 +356,7 @@ typedef struct frf_in {
     hdd_scenario *sc;
 } frf_in;
 
-static int frf_sweep_run(hdd_error *err, void *ud)
+static int frf_sweep_run(void *ud, hdd_error *err)
 {
     const frf_in *in = ud;
     const char *refs[] = {"F1@1z", "F2@2z"};
@@ -418,88 +398,82 @@ static void test_identify_job(void **state)
     write_frf_csv(frf);
     const char *sets[] = {"identify.order_max=12", "identify.fmin_hz=5", "output.plots=png"};
     hdd_scenario *sc = scenario(hdd_identify_keys, hdd_identify_nkeys, sets, 3);
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_identify_job *job = NULL;
-    int rc = hdd_identify_job_create(sc, frf, &job, &ea);
-    if (rc) print_error("%s\n", ea.msg);
+    int rc = hdd_identify_job_create(sc, frf, &job, &al.ea);
+    if (rc) print_error("%s\n", al.ea.msg);
     assert_int_equal(rc, 0);
-    assert_true(atomic_load(&A.nalloc) > 0);
+    assert_true(atomic_load(&al.A.nalloc) > 0);
     assert_int_equal(tag_alloc_owner(hdd_identify_job_frf(job)->H), 1);
-    const long a_created = live(&A);
-    rc = hdd_identify_job_run(job, NULL, &eb);
-    if (rc) print_error("%s\n", eb.msg);
+    const long a_created = live(&al.A);
+    rc = hdd_identify_job_run(job, NULL, &al.eb);
+    if (rc) print_error("%s\n", al.eb.msg);
     assert_int_equal(rc, 0);
-    assert_true(atomic_load(&B.nalloc) > 0);
-    assert_int_equal(live(&B), 0);
+    assert_true(atomic_load(&al.B.nalloc) > 0);
+    assert_int_equal(live(&al.B), 0);
     const hdd_ema_result *r = hdd_identify_job_result(job);
     assert_int_equal(r->nmodes, 2);
     assert_true(fabs(r->freq_hz[0] / 20 - 1) < 1e-3 && fabs(r->freq_hz[1] / 55 - 1) < 1e-3);
-    assert_ptr_equal(r->alloc.ud, &A);
+    assert_ptr_equal(r->alloc.ud, &al.A);
     assert_int_equal(tag_alloc_owner(r), 1);
     assert_int_equal(tag_alloc_owner(r->poles), 1);
     assert_int_equal(tag_alloc_owner(r->shape), 1);
     assert_int_equal(tag_alloc_owner(r->cluster_size), 1);
-    const long a_run = live(&A);
+    const long a_run = live(&al.A);
     assert_true(a_run > a_created);
-    assert_int_equal(hdd_identify_job_run(job, NULL, &ec), 0);
-    assert_int_equal(live(&C), 0);
-    assert_int_equal(live(&A), a_run);
-    const long c_before = atomic_load(&C.nalloc);
-    rc = write_into(out, identify_write, job, &ec);
-    if (rc) print_error("%s\n", ec.msg);
+    assert_int_equal(hdd_identify_job_run(job, NULL, &al.ec), 0);
+    assert_int_equal(live(&al.C), 0);
+    assert_int_equal(live(&al.A), a_run);
+    const long c_before = atomic_load(&al.C.nalloc);
+    rc = write_into(out, identify_write, job, &al.ec);
+    if (rc) print_error("%s\n", al.ec.msg);
     assert_int_equal(rc, 0);
-    assert_true(atomic_load(&C.nalloc) > c_before); /* the plots' buffers */
-    assert_int_equal(live(&C), 0);
+    assert_true(atomic_load(&al.C.nalloc) > c_before); /* the plots' buffers */
+    assert_int_equal(live(&al.C), 0);
     assert_true(exists(out, "modes.csv") && exists(out, "stabilisation.png") && exists(out, "synthesis.png"));
     /* a write whose first allocation fails: HDD_ENOMEM, nothing kept, nothing committed */
     char out2[800];
     snprintf(out2, sizeof out2, "%s/out_nomem", dir);
-    atomic_store(&C.fail_after, 1);
-    assert_int_equal(write_into(out2, identify_write, job, &ec), HDD_ENOMEM);
-    assert_int_equal(live(&C), 0);
+    atomic_store(&al.C.fail_after, 1);
+    assert_int_equal(write_into(out2, identify_write, job, &al.ec), HDD_ENOMEM);
+    assert_int_equal(live(&al.C), 0);
     assert_false(exists(out2, "modes.csv"));
-    hdd_error_dismiss(&ec);
-    assert_int_equal(live(&A), a_run);
+    hdd_error_dismiss(&al.ec);
+    assert_int_equal(live(&al.A), a_run);
     hdd_identify_job_free(job);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.A), 0);
 
     /* hdd_ema_identify itself: the result is the call's (C's), whoever made the FRFs (B) */
     hdd_frf_set *f = NULL;
-    assert_int_equal(hdd_frf_set_read(frf, &f, &eb), 0);
-    const long b_set = live(&B);
+    assert_int_equal(hdd_frf_set_read(frf, &f, &al.eb), 0);
+    const long b_set = live(&al.B);
     hdd_ema_options o;
     hdd_ema_options_default(&o);
     o.order_max = 12;
     o.fmin_hz = 5;
     hdd_ema_result *res = NULL;
-    assert_int_equal(hdd_ema_identify(f, &o, &res, &ec), 0);
+    assert_int_equal(hdd_ema_identify(f, &o, &res, &al.ec), 0);
     assert_int_equal(tag_alloc_owner(res->residue), 3);
-    assert_int_equal(live(&B), b_set);
+    assert_int_equal(live(&al.B), b_set);
     hdd_ema_result_free(res);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     /* a job on FRFs held in memory (create_set): the FRFs stay the caller's */
     hdd_scenario *sc2 = scenario(hdd_identify_keys, hdd_identify_nkeys, id_sets, 3);
-    assert_int_equal(hdd_identify_job_create_set(sc2, f, "<in memory>", &job, &ea), 0);
-    assert_int_equal(hdd_identify_job_run(job, NULL, &ec), 0);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(hdd_identify_job_create_set(sc2, f, "<in memory>", &job, &al.ea), 0);
+    assert_int_equal(hdd_identify_job_run(job, NULL, &al.ec), 0);
+    assert_int_equal(live(&al.C), 0);
     hdd_identify_job_free(job);
-    assert_int_equal(live(&A), 0);
-    assert_int_equal(live(&B), b_set);
+    assert_int_equal(live(&al.A), 0);
+    assert_int_equal(live(&al.B), b_set);
     /* an option that fails after the poles (a band without a stable pole): every block back */
     o.bands_hz = (const double[2]){70, 90};
     o.nbands = 1;
-    assert_int_equal(hdd_ema_identify(f, &o, &res, &ec), HDD_ENOCONV);
+    assert_int_equal(hdd_ema_identify(f, &o, &res, &al.ec), HDD_ENOCONV);
     assert_null(res);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     hdd_frf_set_free(f);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     hdd_scenario_free(sc2);
     hdd_scenario_free(sc);
 }
@@ -509,7 +483,7 @@ typedef struct id_in {
     hdd_scenario *sc;
 } id_in;
 
-static int identify_sweep_run(hdd_error *err, void *ud)
+static int identify_sweep_run(void *ud, hdd_error *err)
 {
     const id_in *in = ud;
     hdd_identify_job *job = NULL;
@@ -615,97 +589,91 @@ static void test_correlate_job(void **state)
     snprintf(sa, sizeof sa, "correlate.a_nodes=%s", ta);
     snprintf(sb, sizeof sb, "correlate.b_nodes=%s", tb);
     const char *sets[] = {"correlate.match=coordinates", sa, sb, "output.plots=png"};
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     for (int coords = 0; coords < 2; coords++) {
         /* by coordinates (B's own node numbers differ), then A's auto-MAC */
         hdd_scenario *sc = scenario(hdd_correlate_keys, hdd_correlate_nkeys, coords ? sets : sets + 3, coords ? 4 : 1);
         hdd_correlate_job *job = NULL;
-        int rc = hdd_correlate_job_create(sc, a, coords ? b : NULL, &job, &ea);
-        if (rc) print_error("%s\n", ea.msg);
+        int rc = hdd_correlate_job_create(sc, a, coords ? b : NULL, &job, &al.ea);
+        if (rc) print_error("%s\n", al.ea.msg);
         assert_int_equal(rc, 0);
-        assert_true(atomic_load(&A.nalloc) > 0);
+        assert_true(atomic_load(&al.A.nalloc) > 0);
         assert_int_equal(tag_alloc_owner(hdd_correlate_job_modes(job, 0)->shape), 1);
-        const long a_created = live(&A);
-        assert_int_equal(hdd_correlate_job_run(job, NULL, &eb), 0);
-        assert_int_equal(live(&B), 0);
+        const long a_created = live(&al.A);
+        assert_int_equal(hdd_correlate_job_run(job, NULL, &al.eb), 0);
+        assert_int_equal(live(&al.B), 0);
         const hdd_correlation *c = hdd_correlate_job_result(job);
         assert_int_equal(c->npairs, 3);
         for (size_t p = 0; p < 3; p++)
             assert_true(fabs(c->pair_mac[p] - 1) < 1e-12);
         assert_int_equal(tag_alloc_owner(c), 1);
         assert_int_equal(tag_alloc_owner(c->comac), 1);
-        const long a_run = live(&A);
+        const long a_run = live(&al.A);
         assert_true(a_run > a_created);
-        assert_int_equal(hdd_correlate_job_run(job, NULL, &ec), 0);
-        assert_int_equal(live(&C), 0);
-        assert_int_equal(live(&A), a_run);
+        assert_int_equal(hdd_correlate_job_run(job, NULL, &al.ec), 0);
+        assert_int_equal(live(&al.C), 0);
+        assert_int_equal(live(&al.A), a_run);
         char out[800];
         snprintf(out, sizeof out, "%s/out%d", dir, coords);
-        rc = write_into(out, correlate_write, job, &ec);
-        if (rc) print_error("%s\n", ec.msg);
+        rc = write_into(out, correlate_write, job, &al.ec);
+        if (rc) print_error("%s\n", al.ec.msg);
         assert_int_equal(rc, 0);
-        assert_int_equal(live(&C), 0);
+        assert_int_equal(live(&al.C), 0);
         assert_true(exists(out, "mac.csv") && exists(out, "mac.png"));
         assert_true(!coords || exists(out, "matched.csv"));
         hdd_correlate_job_free(job);
-        assert_int_equal(live(&A), 0);
+        assert_int_equal(live(&al.A), 0);
         hdd_scenario_free(sc);
     }
     /* the module's objects: mode sets (modes.csv and a hddyn modal directory), node tables,
      * the nearest-node matching and the correlation */
     hdd_mode_set *ma = NULL, *mb = NULL;
     hdd_node_table *na = NULL, *nb = NULL;
-    assert_int_equal(hdd_mode_set_read(a, &ma, &eb), 0);
-    assert_int_equal(hdd_mode_set_read(b, &mb, &eb), 0);
-    assert_int_equal(hdd_node_table_read(ta, &na, &eb), 0);
-    assert_int_equal(hdd_node_table_read(tb, &nb, &eb), 0);
+    assert_int_equal(hdd_mode_set_read(a, &ma, &al.eb), 0);
+    assert_int_equal(hdd_mode_set_read(b, &mb, &al.eb), 0);
+    assert_int_equal(hdd_node_table_read(ta, &na, &al.eb), 0);
+    assert_int_equal(hdd_node_table_read(tb, &nb, &al.eb), 0);
     assert_int_equal(tag_alloc_owner(ma->dof), 2);
     assert_int_equal(tag_alloc_owner(nb->x), 2);
-    const long b_objects = live(&B);
+    const long b_objects = live(&al.B);
     long bnode[5];
     double dist[5];
-    assert_int_equal(hdd_correlate_nearest(ma, na, ta, mb, nb, tb, -1, bnode, dist, &ec), 0);
+    assert_int_equal(hdd_correlate_nearest(ma, na, ta, mb, nb, tb, -1, bnode, dist, &al.ec), 0);
     assert_true(bnode[0] == 11 && bnode[4] == 15 && fabs(dist[2] - 1e-4) < 1e-12);
-    assert_true(atomic_load(&C.nalloc) > 0);
-    assert_int_equal(live(&C), 0);
+    assert_true(atomic_load(&al.C.nalloc) > 0);
+    assert_int_equal(live(&al.C), 0);
     hdd_correlation *cor = NULL;
-    assert_int_equal(hdd_correlate_map(ma, bnode, mb, 0.5, NULL, &cor, &ec), 0);
+    assert_int_equal(hdd_correlate_map(ma, bnode, mb, 0.5, NULL, &cor, &al.ec), 0);
     assert_int_equal(cor->npairs, 3);
     assert_int_equal(tag_alloc_owner(cor->mac), 3);
     hdd_correlation_free(cor);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     /* no common DOF (B's own node numbers): HDD_EINVAL, every block back */
-    assert_int_equal(hdd_correlate(ma, mb, 0.5, &cor, &ec), HDD_EINVAL);
+    assert_int_equal(hdd_correlate(ma, mb, 0.5, &cor, &al.ec), HDD_EINVAL);
     assert_null(cor);
-    assert_int_equal(live(&C), 0);
-    assert_int_equal(live(&B), b_objects);
+    assert_int_equal(live(&al.C), 0);
+    assert_int_equal(live(&al.B), b_objects);
     hdd_mode_set_free(ma);
     hdd_mode_set_free(mb);
     hdd_node_table_free(na);
     hdd_node_table_free(nb);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     char modal[700], shapes[800];
     snprintf(modal, sizeof modal, "%s/modal", dir);
     snprintf(shapes, sizeof shapes, "%s/mode_shapes.csv", modal);
     assert_int_equal(mkdir(modal, 0755), 0);
     write_text(shapes, "mode,freq_hz,node,ux,uy,uz,rx,ry,rz\n1,10,1,0,0,0.5,0,0,0\n1,10,2,0,0,0.9,0,0,0\n"
                        "2,40,1,0,0,0.9,0,0,0\n2,40,2,0,0,-0.5,0,0,0\n");
-    assert_int_equal(hdd_mode_set_read(modal, &ma, &eb), 0);
+    assert_int_equal(hdd_mode_set_read(modal, &ma, &al.eb), 0);
     assert_true(ma->nmodes == 2 && ma->ndof == 12);
     assert_int_equal(tag_alloc_owner(ma->shape), 2);
     hdd_mode_set_free(ma);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     write_text(shapes, "mode,freq_hz,node,ux,uy,uz,rx,ry,rz\n1,10,1,0,0,0.5,0,0,0\n1,10,2,0,0,0.9,0,0,0\n"
                        "2,40,1,0,0,0.9,0,0,0\n2,40,3,0,0,-0.5,0,0,0\n");
-    assert_int_equal(hdd_mode_set_read(modal, &ma, &eb), HDD_EPARSE); /* mode 2 lists node 3 */
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(hdd_mode_set_read(modal, &ma, &al.eb), HDD_EPARSE); /* mode 2 lists node 3 */
+    assert_int_equal(live(&al.B), 0);
 }
 
 typedef struct cor_in {
@@ -713,7 +681,7 @@ typedef struct cor_in {
     hdd_scenario *sc;
 } cor_in;
 
-static int correlate_sweep_run(hdd_error *err, void *ud)
+static int correlate_sweep_run(void *ud, hdd_error *err)
 {
     const cor_in *in = ud;
     hdd_correlate_job *job = NULL;
@@ -755,85 +723,79 @@ static void test_update_job(void **state)
     write_update_inputs(dir, deck, target, sizeof deck);
     snprintf(out, sizeof out, "%s/out", dir);
     const char *sets[] = {"update.fe_modes=2", "output.plots=png", "update.method=bobyqa"};
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     for (int method = 0; method < 2; method++) { /* Levenberg-Marquardt, BOBYQA */
         hdd_scenario *scm = scenario(hdd_update_keys, hdd_update_nkeys, sets, method ? 3 : 2);
         hdd_update_job *job = NULL;
-        int rc = hdd_update_job_create(scm, deck, target, up_specs, 2, &job, &ea);
+        int rc = hdd_update_job_create(scm, deck, target, up_specs, 2, &job, &al.ea);
         hdd_scenario_free(scm); /* the job keeps nothing of it */
-        if (rc) print_error("%s\n", ea.msg);
+        if (rc) print_error("%s\n", al.ea.msg);
         assert_int_equal(rc, 0);
-        assert_true(atomic_load(&A.nalloc) > 0);
-        const long a_created = live(&A);
-        rc = hdd_update_job_run(job, NULL, &eb);
-        if (rc) print_error("%s\n", eb.msg);
+        assert_true(atomic_load(&al.A.nalloc) > 0);
+        const long a_created = live(&al.A);
+        rc = hdd_update_job_run(job, NULL, &al.eb);
+        if (rc) print_error("%s\n", al.eb.msg);
         assert_int_equal(rc, 0);
-        assert_true(atomic_load(&B.nalloc) > 0);
-        assert_int_equal(live(&B), 0);
+        assert_true(atomic_load(&al.B.nalloc) > 0);
+        assert_int_equal(live(&al.B), 0);
         const hdd_update_result *r = hdd_update_job_result(job);
         assert_true(r->shapes && r->npairs == 2);
         assert_true(fabs(r->final.p[0] / 1e4 - 1) < 1e-5 && fabs(r->final.p[1] / 5e3 - 1) < 1e-5);
-        assert_ptr_equal(r->alloc.ud, &A);
+        assert_ptr_equal(r->alloc.ud, &al.A);
         assert_int_equal(tag_alloc_owner(r), 1);
         assert_int_equal(tag_alloc_owner(r->history), 1);
         assert_int_equal(tag_alloc_owner(r->final.sens), 1);
         assert_int_equal(tag_alloc_owner(r->target_mode), 1);
-        const long a_run = live(&A);
+        const long a_run = live(&al.A);
         assert_true(a_run > a_created);
-        assert_int_equal(hdd_update_job_run(job, NULL, &ec), 0);
-        assert_int_equal(live(&C), 0);
-        assert_int_equal(live(&A), a_run);
-        rc = write_into(out, update_write, job, &ec);
-        if (rc) print_error("%s\n", ec.msg);
+        assert_int_equal(hdd_update_job_run(job, NULL, &al.ec), 0);
+        assert_int_equal(live(&al.C), 0);
+        assert_int_equal(live(&al.A), a_run);
+        rc = write_into(out, update_write, job, &al.ec);
+        if (rc) print_error("%s\n", al.ec.msg);
         assert_int_equal(rc, 0);
-        assert_int_equal(live(&C), 0);
+        assert_int_equal(live(&al.C), 0);
         assert_true(exists(out, "updated.inp") && exists(out, "frequencies.png"));
         hdd_update_job_free(job);
-        assert_int_equal(live(&A), 0);
+        assert_int_equal(live(&al.A), 0);
     }
     /* hdd_update_run itself: the result is the call's (C's); the target mode set B's */
     hdd_mode_set *t = NULL;
-    assert_int_equal(hdd_mode_set_read(target, &t, &eb), 0);
-    const long b_t = live(&B);
+    assert_int_equal(hdd_mode_set_read(target, &t, &al.eb), 0);
+    const long b_t = live(&al.B);
     hdd_scenario *sc = scenario(hdd_update_keys, hdd_update_nkeys, sets, 2);
     hdd_update_job *job = NULL;
-    assert_int_equal(hdd_update_job_create(sc, deck, target, up_specs, 2, &job, &ea), 0);
+    assert_int_equal(hdd_update_job_create(sc, deck, target, up_specs, 2, &job, &al.ea), 0);
     size_t np = 0;
     const hdd_update_param *p = hdd_update_job_params(job, &np);
     hdd_fe_model *m = NULL;
     hdd_fe_inp_notes notes;
     memset(&notes, 0, sizeof notes);
-    assert_int_equal(hdd_fe_inp_read(deck, &m, &notes, &ea), 0);
+    assert_int_equal(hdd_fe_inp_read(deck, &m, &notes, &al.ea), 0);
     hdd_update_options o;
     hdd_update_options_default(&o);
     o.fe_modes = 2;
     hdd_update_result *res = NULL;
-    int rc = hdd_update_run(m, t, target, p, np, &o, &res, &ec);
-    if (rc) print_error("%s\n", ec.msg);
+    int rc = hdd_update_run(m, t, target, p, np, &o, &res, &al.ec);
+    if (rc) print_error("%s\n", al.ec.msg);
     assert_int_equal(rc, 0);
     assert_int_equal(tag_alloc_owner(res->start.p), 3);
-    assert_int_equal(live(&B), b_t);
+    assert_int_equal(live(&al.B), b_t);
     hdd_update_result_free(res);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     /* a failure after the first eigensolution (too few iterations): every block back */
     o.max_iter = 1;
     o.xtol = o.ftol = 1e-300;
-    assert_int_equal(hdd_update_run(m, t, target, p, np, &o, &res, &ec), HDD_ENOCONV);
+    assert_int_equal(hdd_update_run(m, t, target, p, np, &o, &res, &al.ec), HDD_ENOCONV);
     assert_null(res);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     hdd_fe_model_free(m);
     hdd_fe_inp_notes_free(&notes);
     hdd_update_job_free(job);
     hdd_mode_set_free(t);
-    assert_int_equal(live(&B), 0);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.B), 0);
+    assert_int_equal(live(&al.A), 0);
     hdd_scenario_free(sc);
 }
 
@@ -842,7 +804,7 @@ typedef struct up_in {
     hdd_scenario *sc;
 } up_in;
 
-static int update_sweep_run(hdd_error *err, void *ud)
+static int update_sweep_run(void *ud, hdd_error *err)
 {
     const up_in *in = ud;
     hdd_update_job *job = NULL;

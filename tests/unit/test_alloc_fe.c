@@ -8,11 +8,15 @@
  *   frequencies equal bit for bit those computed with the default allocator and the
  *   Euler-Bernoulli closed form to 0.5 %; the writers and the plot under C hold nothing after,
  *   also when one of their requests fails;
- * - every one of the requests of the deck reader and of both modal paths failing in turn:
- *   HDD_ENOMEM (or the run succeeds when the request was one it may go without), nothing kept;
+ * - every one of the requests of the deck reader and of both modal paths failing in turn
+ *   (support/tag_alloc.h tag_alloc_fail_each): HDD_ENOMEM, nothing kept, or the run succeeds
+ *   when the request was one it may go without (the sparse path's block ordering in
+ *   eig/sparse.c, a note of the deck reader, which it then counts as dropped); the writers
+ *   may go without none;
  * - the modal job: created under A, run under B, written under C, run again under C, freed:
  *   the results are A's (the job's), B and C hold nothing after their calls, A nothing after
- *   the free; failing requests of create (A) and of a run's temporaries (B) and results (A);
+ *   the free; failing requests of create (A) and of a run's temporaries (B) and results (A;
+ *   the run replacing a run's results, and the run after a failed run);
  *   two threads running jobs at once (dense and sparse in turn) with their own allocators;
  * - FRF synthesis (the set equal to the modal sum computed here) and the DOF list parser;
  * - UFF 58: a record made under A, written under B, read back under C (to the 13 digits of
@@ -107,17 +111,11 @@ static void test_model(void **state)
 {
     (void)state;
     write_deck();
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_fe_inp_notes notes;
-    hdd_fe_model *m = read_model(&ea, &notes);
-    assert_true(atomic_load(&A.nalloc) > 0);
+    hdd_fe_model *m = read_model(&al.ea, &notes);
+    assert_true(atomic_load(&al.A.nalloc) > 0);
     assert_int_equal(tag_alloc_owner(m), 1);
     assert_int_equal(tag_alloc_owner(m->nodes), 1);
     assert_int_equal(tag_alloc_owner(m->heading), 1);
@@ -125,74 +123,48 @@ static void test_model(void **state)
     assert_int_equal(hdd_fe_model_find_set(m, HDD_FE_NSET, "TIP")->n, 21);
     assert_int_equal(notes.n, 1); /* the *NODE FILE request */
     assert_int_equal(tag_alloc_owner(notes.text[0]), 1);
-    long base = LIVE(A);
+    long base = LIVE(al.A);
     /* validation and assembly under other contexts */
-    assert_int_equal(hdd_fe_model_validate(m, &eb), 0);
-    assert_true(atomic_load(&B.nalloc) > 0);
-    assert_int_equal(LIVE(B), 0);
+    assert_int_equal(hdd_fe_model_validate(m, &al.eb), 0);
+    assert_true(atomic_load(&al.B.nalloc) > 0);
+    assert_int_equal(LIVE(al.B), 0);
     hdd_fe_system *s = NULL;
-    assert_int_equal(hdd_fe_assemble(m, 0, &s, &ec), 0);
+    assert_int_equal(hdd_fe_assemble(m, 0, &s, &al.ec), 0);
     assert_int_equal(tag_alloc_owner(s), 3);
     assert_int_equal(tag_alloc_owner(s->K.val), 3);
     assert_int_equal(s->ndof, 120);
     hdd_fe_system_free(s);
-    assert_int_equal(LIVE(C), 0);
-    assert_int_equal(LIVE(A), base);
+    assert_int_equal(LIVE(al.C), 0);
+    assert_int_equal(LIVE(al.A), base);
     /* a model grown under B: its arrays and index maps stay A's */
     hdd_fe_model *g = NULL;
-    assert_int_equal(hdd_fe_model_create(&g, &ea), 0);
-    long before = atomic_load(&A.nalloc) + atomic_load(&A.nrealloc);
+    assert_int_equal(hdd_fe_model_create(&g, &al.ea), 0);
+    long before = atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc);
     int src;
-    assert_int_equal(hdd_fe_model_add_source(g, "grown.inp", &src, &eb), 0);
-    assert_int_equal(hdd_fe_model_set_heading(g, "grown", &eb), 0);
+    assert_int_equal(hdd_fe_model_add_source(g, "grown.inp", &src, &al.eb), 0);
+    assert_int_equal(hdd_fe_model_set_heading(g, "grown", &al.eb), 0);
     for (long id = 1; id <= 300; id++) {
         hdd_fe_loc at = {src, id};
-        assert_int_equal(hdd_fe_model_add_node(g, id, (double[3]){(double)id, 0, 0}, at, &eb), 0);
-        assert_int_equal(hdd_fe_model_set_add(g, HDD_FE_NSET, "ALL", id, at, &eb), 0);
-        if (id > 1) assert_int_equal(hdd_fe_model_add_element(g, id, HDD_FE_B31, (long[2]){id - 1, id}, at, &eb), 0);
+        assert_int_equal(hdd_fe_model_add_node(g, id, (double[3]){(double)id, 0, 0}, at, &al.eb), 0);
+        assert_int_equal(hdd_fe_model_set_add(g, HDD_FE_NSET, "ALL", id, at, &al.eb), 0);
+        if (id > 1) assert_int_equal(hdd_fe_model_add_element(g, id, HDD_FE_B31, (long[2]){id - 1, id}, at, &al.eb), 0);
     }
     size_t mi;
     hdd_fe_loc at = {src, 400};
-    assert_int_equal(hdd_fe_model_add_material(g, "AL", at, &mi, &eb), 0);
-    assert_int_equal(hdd_fe_model_add_boundary(g, "ALL", 0, 1, 3, at, &eb), 0);
+    assert_int_equal(hdd_fe_model_add_material(g, "AL", at, &mi, &al.eb), 0);
+    assert_int_equal(hdd_fe_model_add_boundary(g, "ALL", 0, 1, 3, at, &al.eb), 0);
     assert_int_equal(hdd_fe_model_node_index(g, 250), 249);
-    assert_int_equal(LIVE(B), 0);
-    assert_true(atomic_load(&A.nalloc) + atomic_load(&A.nrealloc) > before + 20);
+    assert_int_equal(LIVE(al.B), 0);
+    assert_true(atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc) > before + 20);
     assert_int_equal(tag_alloc_owner(g->nodes), 1);
     assert_int_equal(tag_alloc_owner(g->sets[0].ids), 1);
     hdd_fe_model_free(g);
-    assert_int_equal(LIVE(A), base);
+    assert_int_equal(LIVE(al.A), base);
     hdd_fe_model_free(m);
     hdd_fe_inp_notes_free(&notes);
-    assert_int_equal(LIVE(A), 0);
-    assert_int_equal(LIVE(B), 0);
+    assert_int_equal(LIVE(al.A), 0);
+    assert_int_equal(LIVE(al.B), 0);
     remove_dir();
-}
-
-/* Runs fn with allocator t failing at its k-th request, k = 1, 2, ... until a run makes fewer
- * than k requests: every run must end with `ok(rc)` and leave t with nothing. Returns the number
- * of requests of the complete run. */
-typedef int (*attempt_fn)(void *arg, hdd_error *e);
-static long fail_each(tag_alloc *t, attempt_fn fn, void *arg, long max)
-{
-    for (long k = 1; k <= max; k++) {
-        atomic_store(&t->fail_after, k);
-        hdd_error e;
-        tag_alloc_context(t, &e);
-        int rc = fn(arg, &e);
-        int consumed = atomic_load(&t->fail_after) == 0;
-        atomic_store(&t->fail_after, 0);
-        if (LIVE(*t) != 0) fprintf(stderr, "request %ld failing: %ld blocks kept (rc %d: %s)\n", k, LIVE(*t), rc, e.msg);
-        assert_int_equal(LIVE(*t), 0);
-        if (!consumed) {
-            assert_int_equal(rc, 0);
-            return k - 1;
-        }
-        if (rc != 0 && rc != HDD_ENOMEM) fprintf(stderr, "request %ld failing: rc %d: %s\n", k, rc, e.msg);
-        assert_true(rc == 0 || rc == HDD_ENOMEM);
-    }
-    fail();
-    return 0;
 }
 
 static int try_read(void *arg, hdd_error *e)
@@ -259,18 +231,14 @@ static void test_modal(void **state)
 {
     (void)state;
     write_deck();
-    tag_alloc A, B, C, F;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
+    tag_three al;
+    tag_three_init(&al);
+    tag_alloc F;
     tag_alloc_init(&F, 4);
-    hdd_error ea, eb, ec, e0;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    hdd_error e0;
     hdd_error_init(&e0, NULL);
-    hdd_fe_model *m = read_model(&ea, NULL);
-    long base = LIVE(A);
+    hdd_fe_model *m = read_model(&al.ea, NULL);
+    long base = LIVE(al.A);
     for (int sparse = 0; sparse < 2; sparse++) {
         hdd_fe_options opt;
         hdd_fe_options_default(&opt);
@@ -278,38 +246,42 @@ static void test_modal(void **state)
         opt.solver = sparse ? HDD_FE_SOLVER_SPARSE : HDD_FE_SOLVER_DENSE;
         hdd_fe_modes *r0 = NULL, *r = NULL;
         assert_int_equal(hdd_fe_modal(m, &opt, &r0, &e0), 0); /* the default allocator */
-        assert_int_equal(hdd_fe_modal(m, &opt, &r, &eb), 0);
+        assert_int_equal(hdd_fe_modal(m, &opt, &r, &al.eb), 0);
         assert_non_null(strstr(r->solver, sparse ? "sparse" : "dense"));
         assert_int_equal(tag_alloc_owner(r), 2);
         assert_int_equal(tag_alloc_owner(r->shape), 2);
         assert_int_equal(tag_alloc_owner(r->eff_mass), 2);
-        assert_ptr_equal(r->alloc.ud, &B);
-        assert_true(LIVE(B) > 0);
+        assert_ptr_equal(r->alloc.ud, &al.B);
+        assert_true(LIVE(al.B) > 0);
         assert_int_equal(r->nmodes, 6);
         /* the allocator changes no number */
         assert_memory_equal(r->freq_hz, r0->freq_hz, 6 * sizeof *r->freq_hz);
         assert_memory_equal(r->shape, r0->shape, 6 * 6 * r->nnodes * sizeof *r->shape);
         assert_true(fabs(r->freq_hz[0] / beam_f1() - 1) < 5e-3);
         assert_true(fabs(r->freq_hz[1] / (2 * beam_f1()) - 1) < 5e-3); /* strong axis: twice as stiff */
-        assert_int_equal(write_all(m, r, &ec), 0);
-        assert_true(atomic_load(&C.nalloc) > 0);
-        assert_int_equal(LIVE(C), 0);
+        assert_int_equal(write_all(m, r, &al.ec), 0);
+        assert_true(atomic_load(&al.C.nalloc) > 0);
+        assert_int_equal(LIVE(al.C), 0);
         if (!sparse) {
             write_arg wa = {m, r};
-            assert_true(fail_each(&F, try_write, &wa, 10000) > 5);
+            tag_fail f = {.call = try_write, .ud = &wa, .what = "writers"};
+            assert_true(tag_alloc_fail_each_with(&F, &f) > 5);
         }
         hdd_fe_modes_free(r);
         hdd_fe_modes_free(r0);
-        assert_int_equal(LIVE(B), 0);
+        assert_int_equal(LIVE(al.B), 0);
         /* out of memory at each request in turn */
         modal_arg arg = {m, opt};
-        long n = fail_each(&F, try_modal, &arg, 100000);
+        tag_fail f = {.call = try_modal, .ud = &arg, .may_survive = 1};
+        f.what = sparse ? "hdd_fe_modal, sparse" : "hdd_fe_modal, dense";
+        long n = tag_alloc_fail_each_with(&F, &f);
         assert_true(n > 20);
     }
-    assert_int_equal(LIVE(A), base);
+    assert_int_equal(LIVE(al.A), base);
     hdd_fe_model_free(m);
-    assert_int_equal(LIVE(A), 0);
-    long n = fail_each(&F, try_read, NULL, 100000);
+    assert_int_equal(LIVE(al.A), 0);
+    tag_fail f = {.call = try_read, .may_survive = 1, .what = "deck reader"};
+    long n = tag_alloc_fail_each_with(&F, &f);
     assert_true(n > 20);
     remove_dir();
 }
@@ -346,32 +318,68 @@ static int try_job_run(void *arg, hdd_error *e)
     return rc;
 }
 
+/* a run whose results' requests (the job's allocator A) fail: a failed run leaves the job
+ * without results, A holding what the creation made */
+typedef struct results_arg {
+    hdd_modal_job *job;
+    tag_alloc *A;
+    long created;
+} results_arg;
+
+static int try_job_run_results(void *arg, hdd_error *e)
+{
+    results_arg *a = arg;
+    int rc = hdd_modal_job_run(a->job, NULL, e);
+    if (rc) {
+        assert_null(hdd_modal_job_modes(a->job));
+        assert_int_equal(LIVE(*a->A), a->created);
+    }
+    return rc;
+}
+
+/* a run without failures gives the job its results back */
+static void restore_results(void *arg)
+{
+    results_arg *a = arg;
+    hdd_error e0;
+    hdd_error_init(&e0, NULL);
+    if (!hdd_modal_job_modes(a->job)) assert_int_equal(hdd_modal_job_run(a->job, NULL, &e0), 0);
+}
+
+/* a run whose first request of A fails: the job as created */
+static void drop_results(void *arg)
+{
+    results_arg *a = arg;
+    hdd_error e0;
+    hdd_error_init(&e0, NULL);
+    atomic_store(&a->A->fail_after, 1);
+    assert_int_equal(hdd_modal_job_run(a->job, NULL, &e0), HDD_ENOMEM);
+    assert_int_equal(atomic_load(&a->A->fail_after), 0);
+    assert_null(hdd_modal_job_modes(a->job));
+    assert_int_equal(LIVE(*a->A), a->created);
+}
+
 static void test_job(void **state)
 {
     (void)state;
     write_deck();
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec, e0;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
+    hdd_error e0;
     hdd_error_init(&e0, NULL);
     hdd_modal_job_opts o = job_opts();
     hdd_modal_job *job = NULL;
-    assert_int_equal(hdd_modal_job_create(g_deck, &o, &job, &ea), 0);
+    assert_int_equal(hdd_modal_job_create(g_deck, &o, &job, &al.ea), 0);
     assert_int_equal(tag_alloc_owner(job), 1);
     assert_int_equal(tag_alloc_owner(hdd_modal_job_model(job)), 1);
-    long created = LIVE(A);
-    assert_int_equal(hdd_modal_job_run(job, NULL, &eb), 0);
-    assert_true(atomic_load(&B.nalloc) > 0);
-    assert_int_equal(LIVE(B), 0);
+    long created = LIVE(al.A);
+    assert_int_equal(hdd_modal_job_run(job, NULL, &al.eb), 0);
+    assert_true(atomic_load(&al.B.nalloc) > 0);
+    assert_int_equal(LIVE(al.B), 0);
     const hdd_fe_modes *r = hdd_modal_job_modes(job);
     assert_int_equal(tag_alloc_owner(r), 1); /* the job's results are the job's */
     assert_int_equal(tag_alloc_owner(r->shape), 1);
-    assert_true(LIVE(A) > created);
+    assert_true(LIVE(al.A) > created);
     assert_true(fabs(r->freq_hz[0] / beam_f1() - 1) < 5e-3);
     assert_non_null(hdd_modal_job_frf(job));
     /* write under C into an output set of the default allocator's */
@@ -379,9 +387,9 @@ static void test_job(void **state)
     snprintf(out, sizeof out, "%s/out", g_dir);
     hdd_outset *os = NULL;
     assert_int_equal(hdd_outset_create(out, &os, &e0), 0);
-    assert_int_equal(hdd_modal_job_write(job, os, &ec), 0);
-    assert_true(atomic_load(&C.nalloc) > 0);
-    assert_int_equal(LIVE(C), 0);
+    assert_int_equal(hdd_modal_job_write(job, os, &al.ec), 0);
+    assert_true(atomic_load(&al.C.nalloc) > 0);
+    assert_int_equal(LIVE(al.C), 0);
     assert_int_equal(hdd_outset_commit(os, &e0), 0);
     hdd_outset_free(os);
     FILE *devnull = fopen("/dev/null", "w");
@@ -389,39 +397,31 @@ static void test_job(void **state)
     fclose(devnull);
     /* a second run under C replaces the results: the old ones go back to A, the new come from A */
     double f0 = r->freq_hz[0];
-    long after_run = LIVE(A);
-    assert_int_equal(hdd_modal_job_run(job, NULL, &ec), 0);
-    assert_int_equal(LIVE(C), 0);
-    assert_int_equal(LIVE(A), after_run);
+    long after_run = LIVE(al.A);
+    assert_int_equal(hdd_modal_job_run(job, NULL, &al.ec), 0);
+    assert_int_equal(LIVE(al.C), 0);
+    assert_int_equal(LIVE(al.A), after_run);
     assert_true(hdd_modal_job_modes(job)->freq_hz[0] == f0);
     /* a run's requests failing in turn, those of its temporaries (B) ... */
-    long n = fail_each(&B, try_job_run, job, 100000);
+    tag_fail f = {.call = try_job_run, .ud = job, .what = "modal job run, temporaries"};
+    long n = tag_alloc_fail_each_with(&al.B, &f);
     assert_true(n > 20);
-    assert_int_equal(LIVE(A), after_run);
-    /* ... and of its results (the job's A): every failed run leaves the job as created */
-    for (long k = 1;; k++) {
-        atomic_store(&A.fail_after, k);
-        hdd_error_dismiss(&eb);
-        int rc = hdd_modal_job_run(job, NULL, &eb);
-        int consumed = atomic_load(&A.fail_after) == 0;
-        atomic_store(&A.fail_after, 0);
-        assert_int_equal(LIVE(B), 0);
-        if (!consumed) {
-            assert_int_equal(rc, 0);
-            assert_int_equal(LIVE(A), after_run);
-            assert_true(k > 5);
-            break;
-        }
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_null(hdd_modal_job_modes(job));
-        assert_int_equal(LIVE(A), created);
-    }
+    assert_int_equal(LIVE(al.A), after_run);
+    /* ... and of its results (the job's A): every failed run leaves the job as created; once
+     * replacing the results of a run, once after a failed run */
+    results_arg ra = {job, &al.A, created};
+    tag_fail fr = {.call = try_job_run_results, .undo = restore_results, .ud = &ra, .ctx = &al.B};
+    assert_true(tag_alloc_fail_each_with(&al.A, &fr) > 5);
+    fr.setup = drop_results;
+    assert_true(tag_alloc_fail_each_with(&al.A, &fr) > 5);
+    assert_int_equal(LIVE(al.A), after_run);
     hdd_modal_job_free(job);
-    assert_int_equal(LIVE(A), 0);
+    assert_int_equal(LIVE(al.A), 0);
     /* create's requests failing in turn */
     tag_alloc F;
     tag_alloc_init(&F, 4);
-    n = fail_each(&F, try_job_create, NULL, 100000);
+    tag_fail fc = {.call = try_job_create, .may_survive = 1, .what = "modal job create"};
+    n = tag_alloc_fail_each_with(&F, &fc);
     assert_true(n > 20);
     remove_dir();
 }
@@ -494,22 +494,18 @@ static void test_frf(void **state)
 {
     (void)state;
     write_deck();
-    tag_alloc A, B;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    hdd_error ea, eb;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    hdd_fe_model *m = read_model(&ea, NULL);
+    tag_three al;
+    tag_three_init(&al);
+    hdd_fe_model *m = read_model(&al.ea, NULL);
     hdd_fe_options opt;
     hdd_fe_options_default(&opt);
     opt.nmodes = 4;
     hdd_fe_modes *r = NULL;
-    assert_int_equal(hdd_fe_modal(m, &opt, &r, &ea), 0);
-    long base = LIVE(A);
+    assert_int_equal(hdd_fe_modal(m, &opt, &r, &al.ea), 0);
+    long base = LIVE(al.A);
     hdd_dof *in = NULL;
     size_t nin = 0;
-    assert_int_equal(hdd_fe_frf_dofs_parse("21z, 11-z", &in, &nin, &eb), 0);
+    assert_int_equal(hdd_fe_frf_dofs_parse("21z, 11-z", &in, &nin, &al.eb), 0);
     assert_int_equal(nin, 2);
     assert_int_equal(tag_alloc_owner(in), 2);
     hdd_fe_frf_options o;
@@ -523,7 +519,7 @@ static void test_frf(void **state)
     o.zeta = &z;
     o.nzeta = 1;
     hdd_frf_set *s = NULL;
-    assert_int_equal(hdd_fe_frf_synthesise(m, r, &o, &s, &eb), 0);
+    assert_int_equal(hdd_fe_frf_synthesise(m, r, &o, &s, &al.eb), 0);
     /* H(tip z / node 11 -z) at line 10 by the modal sum, written out here */
     size_t i = 9, tip = 6 * 20 + 2, mid = 6 * 10 + 2, nd = 6 * r->nnodes;
     double w = 2 * M_PI * s->freq_hz[i];
@@ -541,14 +537,14 @@ static void test_frf(void **state)
     o.in = &root;
     o.nin = 1;
     s = NULL;
-    assert_int_equal(hdd_fe_frf_synthesise(m, r, &o, &s, &eb), HDD_EPARSE);
+    assert_int_equal(hdd_fe_frf_synthesise(m, r, &o, &s, &al.eb), HDD_EPARSE);
     assert_null(s);
-    hdd_mem_free(hdd_error_allocator(&eb), in);
-    assert_int_equal(LIVE(B), 0);
-    assert_int_equal(LIVE(A), base);
+    hdd_mem_free(hdd_error_allocator(&al.eb), in);
+    assert_int_equal(LIVE(al.B), 0);
+    assert_int_equal(LIVE(al.A), base);
     hdd_fe_modes_free(r);
     hdd_fe_model_free(m);
-    assert_int_equal(LIVE(A), 0);
+    assert_int_equal(LIVE(al.A), 0);
     remove_dir();
 }
 
@@ -570,16 +566,10 @@ static int try_uff_read(void *arg, hdd_error *e)
 static void test_uff(void **state)
 {
     (void)state;
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_uff58 *r = NULL;
-    assert_int_equal(hdd_uff58_create(40, HDD_UFF_COMPLEX_DOUBLE, &r, &ea), 0);
+    assert_int_equal(hdd_uff58_create(40, HDD_UFF_COMPLEX_DOUBLE, &r, &al.ea), 0);
     assert_int_equal(tag_alloc_owner(r), 1);
     assert_int_equal(tag_alloc_owner(r->x), 1);
     assert_int_equal(tag_alloc_owner(r->im), 1);
@@ -597,13 +587,13 @@ static void test_uff(void **state)
     }
     FILE *f = open_memstream(&g_uff, &g_uff_len);
     assert_non_null(f);
-    for (int q = 0; q < 3; q++) assert_int_equal(hdd_uff58_write(f, r, &eb), 0);
+    for (int q = 0; q < 3; q++) assert_int_equal(hdd_uff58_write(f, r, &al.eb), 0);
     r->binary = 1;
-    assert_int_equal(hdd_uff58_write(f, r, &eb), 0);
+    assert_int_equal(hdd_uff58_write(f, r, &al.eb), 0);
     assert_int_equal(fclose(f), 0);
-    assert_int_equal(LIVE(B), 0);
+    assert_int_equal(LIVE(al.B), 0);
     hdd_uff_file *u = NULL;
-    assert_int_equal(hdd_uff_read_buffer("mem.uff", g_uff, g_uff_len, &u, &ec), 0);
+    assert_int_equal(hdd_uff_read_buffer("mem.uff", g_uff, g_uff_len, &u, &al.ec), 0);
     assert_int_equal(u->n, 4);
     assert_int_equal(tag_alloc_owner(u), 3);
     assert_int_equal(tag_alloc_owner(u->rec), 3);
@@ -619,7 +609,7 @@ static void test_uff(void **state)
     assert_memory_equal(u->rec[3].im, r->im, 40 * sizeof(double));
     assert_int_equal(u->rec[3].binary, 1);
     hdd_uff_file_free(u);
-    assert_int_equal(LIVE(C), 0);
+    assert_int_equal(LIVE(al.C), 0);
     /* a file read whole */
     char path[600];
     const char *base = getenv("TMPDIR");
@@ -628,14 +618,15 @@ static void test_uff(void **state)
     assert_non_null(f);
     assert_int_equal(fwrite(g_uff, 1, g_uff_len, f), g_uff_len);
     assert_int_equal(fclose(f), 0);
-    assert_int_equal(hdd_uff_read(path, &u, &ec), 0);
+    assert_int_equal(hdd_uff_read(path, &u, &al.ec), 0);
     assert_int_equal(u->n, 4);
     hdd_uff_file_free(u);
-    assert_int_equal(LIVE(C), 0);
+    assert_int_equal(LIVE(al.C), 0);
     remove(path);
     hdd_uff58_free(r);
-    assert_int_equal(LIVE(A), 0);
-    long n = fail_each(&C, try_uff_read, NULL, 10000);
+    assert_int_equal(LIVE(al.A), 0);
+    tag_fail fu = {.call = try_uff_read, .what = "UFF reader"};
+    long n = tag_alloc_fail_each_with(&al.C, &fu);
     assert_true(n >= 4 * 4 + 4);
     free(g_uff);
 }

@@ -26,43 +26,28 @@ static const hdd_key_spec specs[] = {
 
 static const char *TEXT = "[bearing]\nk = 1e12\n[disk]\nme = 4,\n  5, 6\n[arm.a]\nmass = 0.02\n[arm.b]\nmass = 0.03\n";
 
-typedef struct three {
-    tag_alloc a, b, c;
-    hdd_error ea, eb, ec;
-} three;
-
-static void three_init(three *t)
-{
-    tag_alloc_init(&t->a, 1);
-    tag_alloc_init(&t->b, 2);
-    tag_alloc_init(&t->c, 3);
-    tag_alloc_context(&t->a, &t->ea);
-    tag_alloc_context(&t->b, &t->eb);
-    tag_alloc_context(&t->c, &t->ec);
-}
-
 /* a scenario made under A, loaded under B and set under C: its entries are A's (they live
  * until the free), B and C hold nothing once their calls return */
 static void test_scenario(void **state)
 {
     (void)state;
-    three t;
-    three_init(&t);
+    tag_three t;
+    tag_three_init(&t);
     hdd_scenario *sc = NULL;
     assert_int_equal(hdd_scenario_create_families(specs, NSPECS, NULL, NULL, NULL, 0, &sc, &t.ea), HDD_OK);
     hdd_scenario_free(sc);
-    assert_int_equal(atomic_load(&t.a.live), 0);
+    assert_int_equal(atomic_load(&t.A.live), 0);
     const char *sets[] = {"arm.c.mass=0.04"};
     assert_int_equal(hdd_scenario_create_families(specs, NSPECS, "deck.ini", TEXT, sets, 1, &sc, &t.ea), HDD_OK);
-    assert_true(atomic_load(&t.a.nalloc) > 10);
+    assert_true(atomic_load(&t.A.nalloc) > 10);
     assert_int_equal(hdd_scenario_load_string(sc, "more.ini", "[disk]\nme = 7, 8, 9, 10\n", &t.eb), HDD_OK);
-    assert_int_equal(atomic_load(&t.b.live), 0);
+    assert_int_equal(atomic_load(&t.B.live), 0);
     assert_int_equal(hdd_scenario_set(sc, "bearing.k=2e6", &t.ec), HDD_OK);
-    assert_int_equal(atomic_load(&t.c.live), 0);
+    assert_int_equal(atomic_load(&t.C.live), 0);
     /* a failing load leaves nothing behind in its context either */
     assert_int_not_equal(hdd_scenario_load_string(sc, "bad.ini", "[disk]\nme = 1, x\n", &t.eb), HDD_OK);
     hdd_error_dismiss(&t.eb);
-    assert_int_equal(atomic_load(&t.b.live), 0);
+    assert_int_equal(atomic_load(&t.B.live), 0);
     const double *v;
     size_t n;
     assert_int_equal(hdd_scenario_list(sc, "disk", "me", &v, &n), HDD_OK);
@@ -72,35 +57,38 @@ static void test_scenario(void **state)
     const char *w[4];
     assert_int_equal(hdd_scenario_warnings(sc, w, 4), 0); /* the 1e12 warning went with its value */
     hdd_scenario_free(sc);
-    assert_int_equal(atomic_load(&t.a.live), 0);
-    assert_int_equal(atomic_load(&t.a.live_bytes), 0);
-    assert_true(atomic_load(&t.b.nalloc) > 0);
+    tag_three_assert_empty(&t);
+    assert_true(atomic_load(&t.B.nalloc) > 0);
 }
 
 /* every allocation of a scenario's construction may fail: each failure is HDD_ENOMEM and
- * leaves no block behind */
+ * leaves no block behind, but for the one of the plausibility warning on bearing.k = 1e12
+ * (scenario.c's plausibility()), which the construction goes without */
+static int create_scenario(void *ud, hdd_error *e)
+{
+    hdd_scenario **sc = ud;
+    const char *sets[] = {"arm.c.mass=0.04"};
+    int rc = hdd_scenario_create_families(specs, NSPECS, "deck.ini", TEXT, sets, 1, sc, e);
+    if (rc) assert_null(*sc);
+    return rc;
+}
+
+static void free_scenario(void *ud)
+{
+    hdd_scenario **sc = ud;
+    hdd_scenario_free(*sc);
+    *sc = NULL;
+}
+
 static void test_scenario_out_of_memory(void **state)
 {
     (void)state;
-    long n = 1, failures = 0;
-    for (;; n++) {
-        tag_alloc a;
-        tag_alloc_init(&a, 1);
-        hdd_error e;
-        tag_alloc_context(&a, &e);
-        atomic_store(&a.fail_after, n);
-        hdd_scenario *sc = NULL;
-        const char *sets[] = {"arm.c.mass=0.04"};
-        int rc = hdd_scenario_create_families(specs, NSPECS, "deck.ini", TEXT, sets, 1, &sc, &e);
-        hdd_scenario_free(sc);
-        assert_int_equal(atomic_load(&a.live), 0);
-        if (rc == HDD_OK) break;
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_null(sc);
-        failures++;
-        assert_true(n < 10000);
-    }
-    assert_true(failures > 10);
+    tag_alloc a;
+    tag_alloc_init(&a, 1);
+    hdd_scenario *sc = NULL;
+    tag_fail f = {.call = create_scenario, .undo = free_scenario, .ud = &sc, .may_survive = 1};
+    assert_true(tag_alloc_fail_each_with(&a, &f) > 10);
+    assert_true(f.failed > 10);
 }
 
 static char *scratch(const char *leaf)
@@ -114,8 +102,8 @@ static char *scratch(const char *leaf)
 static void test_outset_and_files(void **state)
 {
     (void)state;
-    three t;
-    three_init(&t);
+    tag_three t;
+    tag_three_init(&t);
     char *dir = scratch("out/sub");
     hdd_outset *os = NULL;
     assert_int_equal(hdd_outset_create(dir, &os, &t.ea), HDD_OK);
@@ -127,12 +115,11 @@ static void test_outset_and_files(void **state)
     FILE *g = fopen(tmp, "w");
     fputs("hello\n", g);
     fclose(g);
-    assert_int_equal(atomic_load(&t.b.live), 0);
-    assert_int_equal(atomic_load(&t.c.live), 0);
+    tag_three_assert_bc_empty(&t);
     assert_int_equal(hdd_outset_commit(os, &t.eb), HDD_OK);
-    assert_int_equal(atomic_load(&t.b.live), 0);
+    assert_int_equal(atomic_load(&t.B.live), 0);
     hdd_outset_free(os);
-    assert_int_equal(atomic_load(&t.a.live), 0);
+    assert_int_equal(atomic_load(&t.A.live), 0);
     /* the file reader's buffer is the context's: freed through it */
     char *path = hdd_mem_strdupf(NULL, "%s/deep/er/a.csv", dir);
     char *text = NULL;
@@ -143,13 +130,13 @@ static void test_outset_and_files(void **state)
     /* a refused read frees its buffer */
     assert_int_equal(hdd_io_read_text(path, 4, &text, &t.ec), HDD_ELIMIT);
     assert_null(text);
-    assert_int_equal(atomic_load(&t.c.live), 0);
+    assert_int_equal(atomic_load(&t.C.live), 0);
     /* mkdir -p and the atomic writer: temporaries only */
     char *made = scratch("mk/a/b/c");
     int created = 0;
     assert_int_equal(hdd_io_mkdir_p(made, &created, &t.eb), HDD_OK);
     assert_int_equal(created, 1);
-    assert_int_equal(atomic_load(&t.b.live), 0);
+    assert_int_equal(atomic_load(&t.B.live), 0);
     char *cmd = hdd_mem_strdupf(NULL, "rm -rf '%s' '%s'", dir, made);
     char *top = scratch("out");
     char *top2 = scratch("mk");

@@ -20,31 +20,25 @@
 static void test_reproduce_quick(void **state)
 {
     (void)state;
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three t;
+    tag_three_init(&t);
     const char *base = getenv("TMPDIR");
     char dir[512];
     snprintf(dir, sizeof dir, "%s/hdd_alloc_report_%ld", base ? base : "/tmp", (long)getpid());
     hdd_outset *os = NULL;
-    assert_int_equal(hdd_outset_create(dir, &os, &ea), HDD_OK);
+    assert_int_equal(hdd_outset_create(dir, &os, &t.ea), HDD_OK);
     hdd_reproduce_options o = {"test_alloc_report", NULL, NULL, NULL, 1};
-    int rc = hdd_reproduce_run(os, &o, &eb);
-    if (rc) fprintf(stderr, "%s\n", eb.msg);
+    int rc = hdd_reproduce_run(os, &o, &t.eb);
+    if (rc) fprintf(stderr, "%s\n", t.eb.msg);
     assert_int_equal(rc, HDD_OK);
     /* the whole run's memory came through B (thousands of blocks) and went back to it */
-    assert_true(atomic_load(&B.nalloc) > 1000);
-    assert_int_equal(atomic_load(&B.live), 0);
-    assert_int_equal(atomic_load(&B.live_bytes), 0);
-    assert_int_equal(hdd_outset_commit(os, &ec), HDD_OK);
-    assert_int_equal(atomic_load(&C.live), 0);
+    assert_true(atomic_load(&t.B.nalloc) > 1000);
+    assert_int_equal(atomic_load(&t.B.live), 0);
+    assert_int_equal(atomic_load(&t.B.live_bytes), 0);
+    assert_int_equal(hdd_outset_commit(os, &t.ec), HDD_OK);
+    assert_int_equal(atomic_load(&t.C.live), 0);
     hdd_outset_free(os);
-    assert_int_equal(atomic_load(&A.live), 0);
+    tag_three_assert_empty(&t);
     char path[600];
     snprintf(path, sizeof path, "%s/index.html", dir);
     struct stat st;

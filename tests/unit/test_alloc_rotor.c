@@ -79,30 +79,24 @@ static void remove_tree(const char *dir)
  * and frees one rotor job. */
 static void rotor_job_cycle(const char *file, const char *const *sets, size_t nsets)
 {
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_scenario *sc = rotor_scenario(file, sets, nsets);
     hdd_rotordyn_job *job = NULL;
-    assert_int_equal(hdd_rotordyn_job_create(sc, &job, &ea), HDD_OK);
+    assert_int_equal(hdd_rotordyn_job_create(sc, &job, &al.ea), HDD_OK);
     hdd_scenario_free(sc);
-    assert_true(made(&A) > 0);
+    assert_true(made(&al.A) > 0);
     assert_int_equal(tag_alloc_owner(job), 1);
     assert_int_equal(tag_alloc_owner(hdd_rotordyn_job_model(job)), 1);
     assert_int_equal(tag_alloc_owner(hdd_rotordyn_job_model(job)->z), 1);
-    long a_created = live(&A);
+    long a_created = live(&al.A);
 
-    int rc = hdd_rotordyn_job_run(job, NULL, &eb);
-    if (rc) fprintf(stderr, "%s\n", eb.msg);
+    int rc = hdd_rotordyn_job_run(job, NULL, &al.eb);
+    if (rc) fprintf(stderr, "%s\n", al.eb.msg);
     assert_int_equal(rc, HDD_OK);
-    assert_int_equal(live(&B), 0);
-    assert_true(made(&B) > 0); /* the run's temporaries came from B ... */
-    long a_run = live(&A);
+    assert_int_equal(live(&al.B), 0);
+    assert_true(made(&al.B) > 0); /* the run's temporaries came from B ... */
+    long a_run = live(&al.A);
     assert_true(a_run > a_created); /* ... and its results from A */
     const hdd_rd_campbell *camp = hdd_rotordyn_job_campbell(job);
     assert_int_equal(tag_alloc_owner(camp), 1);
@@ -119,9 +113,9 @@ static void rotor_job_cycle(const char *file, const char *const *sets, size_t ns
     double w0 = camp->at[1].wd[0], c0 = crit[0].omega;
 
     /* a second run drops the first's results (through A) and makes the same again */
-    assert_int_equal(hdd_rotordyn_job_run(job, NULL, &ec), HDD_OK);
-    assert_int_equal(live(&C), 0);
-    assert_int_equal(live(&A), a_run);
+    assert_int_equal(hdd_rotordyn_job_run(job, NULL, &al.ec), HDD_OK);
+    assert_int_equal(live(&al.C), 0);
+    assert_int_equal(live(&al.A), a_run);
     camp = hdd_rotordyn_job_campbell(job);
     crit = hdd_rotordyn_job_criticals(job, &ncrit);
     assert_true(camp->at[1].wd[0] == w0 && crit[0].omega == c0);
@@ -133,24 +127,22 @@ static void rotor_job_cycle(const char *file, const char *const *sets, size_t ns
     hdd_error_init(&d, NULL);
     hdd_outset *os = NULL;
     assert_int_equal(hdd_outset_create(dir, &os, &d), HDD_OK);
-    long a_before = made(&A), b_before = made(&B);
-    rc = hdd_rotordyn_job_write(job, os, &ec);
-    if (rc) fprintf(stderr, "%s\n", ec.msg);
+    long a_before = made(&al.A), b_before = made(&al.B);
+    rc = hdd_rotordyn_job_write(job, os, &al.ec);
+    if (rc) fprintf(stderr, "%s\n", al.ec.msg);
     assert_int_equal(rc, HDD_OK);
     assert_int_equal(hdd_outset_commit(os, &d), HDD_OK);
     hdd_outset_free(os);
-    assert_int_equal(live(&C), 0);
-    assert_int_equal(made(&A), a_before); /* a const job: nothing added to it */
-    assert_int_equal(made(&B), b_before);
+    assert_int_equal(live(&al.C), 0);
+    assert_int_equal(made(&al.A), a_before); /* a const job: nothing added to it */
+    assert_int_equal(made(&al.B), b_before);
     FILE *f = fopen("/dev/null", "w");
     assert_non_null(f);
     hdd_rotordyn_job_print(job, f);
     fclose(f);
     remove_tree(dir);
     hdd_rotordyn_job_free(job);
-    assert_int_equal(live(&A), 0);
-    assert_int_equal(live(&B), 0);
-    assert_int_equal(live(&C), 0);
+    tag_three_assert_empty(&al);
 }
 
 static void test_rotor_job_dense(void **state)
@@ -213,33 +205,27 @@ static hdd_rotordyn_model *shaft_on_bearings(size_t ne, hdd_error *e, hdd_error 
 
 static void rotordyn_objects(int solver)
 {
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
-    hdd_rotordyn_model *m = shaft_on_bearings(20, &ea, &eb);
-    assert_int_equal(live(&B), 0);
+    tag_three al;
+    tag_three_init(&al);
+    hdd_rotordyn_model *m = shaft_on_bearings(20, &al.ea, &al.eb);
+    assert_int_equal(live(&al.B), 0);
     hdd_rotordyn_opts o;
     hdd_rotordyn_opts_default(&o);
     o.nmodes = 4;
     o.solver = solver;
     hdd_rotordyn_plan *p = NULL;
-    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, &ea), HDD_OK);
+    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, &al.ea), HDD_OK);
     assert_string_equal(hdd_rotordyn_plan_solver(p), solver == HDD_RD_SOLVER_ARPACK ? "arpack" : "dgeev");
     assert_int_equal(tag_alloc_owner(p), 1);
     size_t nf = hdd_rotordyn_plan_ndof(p);
 
     /* a modes object of C; solving (B) allocates nothing anywhere */
     hdd_rd_modes *md = NULL;
-    assert_int_equal(hdd_rd_modes_create(4, nf, &md, &ec), HDD_OK);
+    assert_int_equal(hdd_rd_modes_create(4, nf, &md, &al.ec), HDD_OK);
     assert_int_equal(tag_alloc_owner(md), 3);
     assert_int_equal(tag_alloc_owner(md->shape_re), 3);
-    long na = made(&A), nb = made(&B), nc = made(&C);
-    assert_int_equal(hdd_rotordyn_solve(p, 500, md, &eb), HDD_OK);
+    long na = made(&al.A), nb = made(&al.B), nc = made(&al.C);
+    assert_int_equal(hdd_rotordyn_solve(p, 500, md, &al.eb), HDD_OK);
     assert_int_equal(md->nmodes, 4);
     assert_true(md->residual < 1e-10);
     /* the unbalance and static responses: no allocation either */
@@ -247,83 +233,82 @@ static void rotordyn_objects(int solver)
     assert_non_null(X);
     assert_non_null(F);
     hdd_rd_unbalance u = {10, 1e-4, 0};
-    assert_int_equal(hdd_rotordyn_unbalance(p, 300, 1, &u, X, X + nf, &eb), HDD_OK);
+    assert_int_equal(hdd_rotordyn_unbalance(p, 300, 1, &u, X, X + nf, &al.eb), HDD_OK);
     F[4 * 10 + 1] = -1000;
-    assert_int_equal(hdd_rotordyn_static(p, 0, F, F + nf, X + 2 * nf, X + 3 * nf, &eb), HDD_OK);
+    assert_int_equal(hdd_rotordyn_static(p, 0, F, F + nf, X + 2 * nf, X + 3 * nf, &al.eb), HDD_OK);
     assert_true(X[2 * nf + 4 * 10 + 1] < 0); /* the shaft sags under a downward load */
-    assert_int_equal(made(&A), na);
-    assert_int_equal(made(&B), nb);
-    assert_int_equal(made(&C), nc);
+    assert_int_equal(made(&al.A), na);
+    assert_int_equal(made(&al.B), nb);
+    assert_int_equal(made(&al.C), nc);
 
     /* orbits of C, filled with B's context (no allocation), freed through C */
     hdd_rd_orbits *ob = NULL;
-    assert_int_equal(hdd_rd_orbits_create(21, 16, &ob, &ec), HDD_OK);
+    assert_int_equal(hdd_rd_orbits_create(21, 16, &ob, &al.ec), HDD_OK);
     assert_int_equal(tag_alloc_owner(ob->x), 3);
-    nc = made(&C);
-    assert_int_equal(hdd_rotordyn_mode_orbits(md, 0, 1.0, ob, &eb), HDD_OK);
-    assert_int_equal(made(&B), nb);
-    assert_int_equal(made(&C), nc);
+    nc = made(&al.C);
+    assert_int_equal(hdd_rotordyn_mode_orbits(md, 0, 1.0, ob, &al.eb), HDD_OK);
+    assert_int_equal(made(&al.B), nb);
+    assert_int_equal(made(&al.C), nc);
     hdd_rd_orbits_free(ob);
     hdd_rd_modes_free(md);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
 
     /* the Campbell diagram: a new object from the call's allocator (B); the plan allocates nothing */
     double w[11];
     for (int k = 0; k < 11; k++)
         w[k] = 300.0 * k;
     hdd_rd_campbell *camp = NULL;
-    na = made(&A);
-    assert_int_equal(hdd_rotordyn_campbell(p, w, 11, NULL, &camp, &eb), HDD_OK);
-    assert_int_equal(made(&A), na);
+    na = made(&al.A);
+    assert_int_equal(hdd_rotordyn_campbell(p, w, 11, NULL, &camp, &al.eb), HDD_OK);
+    assert_int_equal(made(&al.A), na);
     assert_int_equal(tag_alloc_owner(camp), 2);
     assert_int_equal(tag_alloc_owner(camp->at[5].shape_im), 2);
-    long b_camp = live(&B);
+    long b_camp = live(&al.B);
     assert_true(b_camp > 0);
     /* critical speeds: a raw array of C's, freed through it */
     double h[2] = {1, 2};
     hdd_rd_critical *cr = NULL;
     size_t ncr = 0;
-    assert_int_equal(hdd_rotordyn_criticals(camp, h, 2, &cr, &ncr, &ec), HDD_OK);
+    assert_int_equal(hdd_rotordyn_criticals(camp, h, 2, &cr, &ncr, &al.ec), HDD_OK);
     assert_true(ncr > 0);
     assert_int_equal(tag_alloc_owner(cr), 3);
-    assert_int_equal(live(&C), 1);
+    assert_int_equal(live(&al.C), 1);
     for (size_t i = 1; i < ncr; i++)
         assert_true(cr[i].omega >= cr[i - 1].omega);
-    hdd_mem_free(hdd_error_allocator(&ec), cr);
-    assert_int_equal(live(&C), 0);
-    assert_int_equal(live(&B), b_camp);
+    hdd_mem_free(hdd_error_allocator(&al.ec), cr);
+    assert_int_equal(live(&al.C), 0);
+    assert_int_equal(live(&al.B), b_camp);
 
     /* the mode pictures drawn with C's context from B's diagram */
     char dir[4200], png[4300];
     temp_dir(dir, sizeof dir);
     snprintf(png, sizeof png, "%s/orbits.png", dir);
-    int rc = hdd_rotordyn_plot_orbits(png, NULL, m, &camp->at[3], 4, &ec);
-    if (rc) fprintf(stderr, "%s\n", ec.msg);
+    int rc = hdd_rotordyn_plot_orbits(png, NULL, m, &camp->at[3], 4, &al.ec);
+    if (rc) fprintf(stderr, "%s\n", al.ec.msg);
     assert_int_equal(rc, HDD_OK);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     assert_int_equal(access(png, F_OK), 0);
     remove_tree(dir);
     hdd_rd_campbell_free(camp);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
 
     /* the torsional and axial chains: temporaries of the call's context only */
     double fz[4];
     size_t nfound = 0;
     m->clamp_ta[0] = 1;
-    assert_int_equal(hdd_rotordyn_chain_modes(m, HDD_RD_TORSION, 4, fz, &nfound, &eb), HDD_OK);
+    assert_int_equal(hdd_rotordyn_chain_modes(m, HDD_RD_TORSION, 4, fz, &nfound, &al.eb), HDD_OK);
     assert_int_equal(nfound, 4);
-    assert_int_equal(hdd_rotordyn_chain_modes(m, HDD_RD_AXIAL, 4, fz, &nfound, &ec), HDD_OK);
-    assert_int_equal(live(&B), 0);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(hdd_rotordyn_chain_modes(m, HDD_RD_AXIAL, 4, fz, &nfound, &al.ec), HDD_OK);
+    tag_three_assert_bc_empty(&al);
 
     hdd_rotordyn_plan_free(p);
     /* a bearing's tables replaced: the old ones go back to the model's allocator */
-    long a_model = live(&A);
-    assert_int_equal(hdd_rotordyn_bearing_alloc(m, 0, 5, &eb), HDD_OK);
-    assert_int_equal(live(&A), a_model);
+    long a_model = live(&al.A);
+    assert_int_equal(hdd_rotordyn_bearing_alloc(m, 0, 5, &al.eb), HDD_OK);
+    assert_int_equal(live(&al.A), a_model);
     hdd_rotordyn_model_free(m);
-    assert_int_equal(live(&A), 0);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.A), 0);
+    assert_int_equal(live(&al.B), 0);
     free(X);
     free(F);
 }
@@ -350,46 +335,44 @@ static int small_rotor_job(hdd_scenario *sc, hdd_error *ctx, hdd_error *run_ctx,
     return rc;
 }
 
+/* the small rotor job's creation (context ea, or the attempt's) and run (context eb, or the
+ * attempt's) */
+typedef struct rotor_arg {
+    hdd_scenario *sc;
+    hdd_error *ea, *eb; /* NULL: the attempt's context */
+    hdd_rotordyn_job *job;
+} rotor_arg;
+
+static int rotor_call(void *ud, hdd_error *e)
+{
+    rotor_arg *a = ud;
+    int rc = small_rotor_job(a->sc, a->ea ? a->ea : e, a->eb ? a->eb : e, &a->job);
+    if (rc != HDD_OK && rc != HDD_ENOMEM) fprintf(stderr, "%s\n", e->msg);
+    return rc;
+}
+
+static void rotor_free(void *ud)
+{
+    rotor_arg *a = ud;
+    hdd_rotordyn_job_free(a->job);
+    a->job = NULL;
+}
+
 static void rotor_job_failures(const char *file, const char *const *sets, size_t nsets)
 {
     hdd_scenario *sc = rotor_scenario(file, sets, nsets);
+    tag_alloc A, B;
+    tag_alloc_init(&A, 1);
+    tag_alloc_init(&B, 2);
+    hdd_error ea;
+    tag_alloc_context(&A, &ea);
     /* A fails: the job's own blocks, at creation and in the run */
-    long n = 1;
-    for (;; n++) {
-        tag_alloc A;
-        tag_alloc_init(&A, 1);
-        hdd_error ea;
-        tag_alloc_context(&A, &ea);
-        atomic_store(&A.fail_after, n);
-        hdd_rotordyn_job *job = NULL;
-        int rc = small_rotor_job(sc, &ea, &ea, &job);
-        hdd_rotordyn_job_free(job);
-        assert_int_equal(live(&A), 0);
-        if (rc == HDD_OK) break;
-        if (rc != HDD_ENOMEM) fprintf(stderr, "block %ld: %s\n", n, ea.msg);
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_true(n < 100000);
-    }
-    assert_true(n > 10);
-    /* B fails: the run's temporaries (the job's own blocks come from A) */
-    for (n = 1;; n++) {
-        tag_alloc A, B;
-        tag_alloc_init(&A, 1);
-        tag_alloc_init(&B, 2);
-        hdd_error ea, eb;
-        tag_alloc_context(&A, &ea);
-        tag_alloc_context(&B, &eb);
-        atomic_store(&B.fail_after, n);
-        hdd_rotordyn_job *job = NULL;
-        int rc = small_rotor_job(sc, &ea, &eb, &job);
-        assert_int_equal(live(&B), 0);
-        hdd_rotordyn_job_free(job);
-        assert_int_equal(live(&A), 0);
-        if (rc == HDD_OK) break;
-        assert_int_equal(rc, HDD_ENOMEM);
-        assert_true(n < 100000);
-    }
-    assert_true(n > 1);
+    rotor_arg ra = {sc, NULL, NULL, NULL};
+    assert_true(tag_alloc_fail_each(&A, rotor_call, rotor_free, &ra) > 9);
+    /* B fails: the run's temporaries (the job's own blocks come from A, which gets them back) */
+    rotor_arg rb = {sc, &ea, NULL, NULL};
+    tag_fail f = {.call = rotor_call, .undo = rotor_free, .ud = &rb, .watch = {&A}};
+    assert_true(tag_alloc_fail_each_with(&B, &f) > 0);
     hdd_scenario_free(sc);
 }
 
@@ -405,7 +388,47 @@ static void test_rotor_job_out_of_memory(void **state)
     rotor_job_failures("friswell_5_9_6.ini", (const char *[]){"analysis.speed_range_rpm=100,4000,4"}, 1);
 }
 
-/* plan, Campbell diagram and criticals on a failing allocator */
+/* plan, Campbell diagram and criticals on a failing allocator (a: its table, for the criticals'
+ * array) */
+typedef struct campbell_arg {
+    const hdd_rotordyn_model *m;
+    const hdd_rotordyn_opts *o;
+    const double *w, *h;
+    const hdd_allocator *a;
+    hdd_rotordyn_plan *p;
+    hdd_rd_campbell *camp;
+    hdd_rd_critical *cr;
+    size_t ncr;
+} campbell_arg;
+
+static int campbell_call(void *ud, hdd_error *e)
+{
+    campbell_arg *c = ud;
+    /* a call that fails returns no object */
+    int rc = hdd_rotordyn_plan_create(c->m, c->o, &c->p, e);
+    assert_true(rc == HDD_OK ? c->p != NULL : c->p == NULL);
+    if (!rc) {
+        rc = hdd_rotordyn_campbell(c->p, c->w, 6, NULL, &c->camp, e);
+        assert_true(rc == HDD_OK ? c->camp != NULL : c->camp == NULL);
+    }
+    if (!rc) {
+        rc = hdd_rotordyn_criticals(c->camp, c->h, 1, &c->cr, &c->ncr, e);
+        assert_true(rc == HDD_OK ? c->cr != NULL : c->cr == NULL && c->ncr == 0);
+    }
+    return rc;
+}
+
+static void campbell_free(void *ud)
+{
+    campbell_arg *c = ud;
+    hdd_mem_free(c->a, c->cr);
+    hdd_rd_campbell_free(c->camp);
+    hdd_rotordyn_plan_free(c->p);
+    c->cr = NULL;
+    c->camp = NULL;
+    c->p = NULL;
+    c->ncr = 0;
+}
 static void test_rotordyn_objects_out_of_memory(void **state)
 {
     (void)state;
@@ -421,36 +444,10 @@ static void test_rotordyn_objects_out_of_memory(void **state)
         hdd_rotordyn_opts_default(&o);
         o.nmodes = 4;
         o.solver = solver;
-        int rc = HDD_ENOMEM;
-        long n = 1;
-        for (; rc != HDD_OK; n++) {
-            tag_alloc A;
-            tag_alloc_init(&A, 1);
-            hdd_error ea;
-            tag_alloc_context(&A, &ea);
-            atomic_store(&A.fail_after, n);
-            hdd_rotordyn_plan *p = NULL;
-            hdd_rd_campbell *camp = NULL;
-            hdd_rd_critical *cr = NULL;
-            size_t ncr = 0;
-            /* a call that fails returns no object */
-            rc = hdd_rotordyn_plan_create(m, &o, &p, &ea);
-            assert_true(rc == HDD_OK ? p != NULL : p == NULL);
-            if (!rc) {
-                rc = hdd_rotordyn_campbell(p, w, 6, NULL, &camp, &ea);
-                assert_true(rc == HDD_OK ? camp != NULL : camp == NULL);
-            }
-            if (!rc) {
-                rc = hdd_rotordyn_criticals(camp, &h, 1, &cr, &ncr, &ea);
-                assert_true(rc == HDD_OK ? cr != NULL : cr == NULL && ncr == 0);
-            }
-            if (rc) assert_int_equal(rc, HDD_ENOMEM);
-            hdd_mem_free(hdd_error_allocator(&ea), cr);
-            hdd_rd_campbell_free(camp);
-            hdd_rotordyn_plan_free(p);
-            assert_int_equal(live(&A), 0);
-        }
-        assert_true(n > 20);
+        tag_alloc A;
+        tag_alloc_init(&A, 1);
+        campbell_arg ca = {m, &o, w, &h, &A.a, NULL, NULL, NULL, 0};
+        assert_true(tag_alloc_fail_each(&A, campbell_call, campbell_free, &ca) >= 19);
     }
     assert_int_equal(live(&M), m_live);
     hdd_rotordyn_model_free(m);
@@ -535,35 +532,29 @@ static hdd_scenario *spindle_scenario(const char *const *sets, size_t nsets)
 static void test_spindle_job(void **state)
 {
     (void)state;
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     /* an operating speed beyond real drives' gives a plausibility warning: the job keeps a copy */
     const char *sets[] = {"response.points=40", "spindle.rpm=40000"};
     hdd_scenario *sc = spindle_scenario(sets, 2);
     hdd_spindle_job *job = NULL;
-    assert_int_equal(hdd_spindle_job_create(sc, &job, &ea), HDD_OK);
+    assert_int_equal(hdd_spindle_job_create(sc, &job, &al.ea), HDD_OK);
     hdd_scenario_free(sc);
     assert_int_equal(tag_alloc_owner(job), 1);
     assert_int_equal(tag_alloc_owner(hdd_spindle_job_model(job)->mass), 1);
-    long a_created = live(&A);
-    assert_int_equal(hdd_spindle_job_run(job, NULL, &eb), HDD_OK);
-    assert_int_equal(live(&B), 0);
-    assert_true(made(&B) > 0);
-    long a_run = live(&A);
+    long a_created = live(&al.A);
+    assert_int_equal(hdd_spindle_job_run(job, NULL, &al.eb), HDD_OK);
+    assert_int_equal(live(&al.B), 0);
+    assert_true(made(&al.B) > 0);
+    long a_run = live(&al.A);
     assert_true(a_run > a_created);
     const hdd_rotor_modes *mw = hdd_spindle_job_modes(job, HDD_ROTOR_WHIRL);
     assert_int_equal(tag_alloc_owner(mw), 1);
     assert_true(fabs(mw->freq_hz[0] / 19310 - 1) < 1e-3); /* thesis Table 4.2 */
     assert_true(hdd_spindle_job_modal_direct_diff(job) < 1e-8);
-    assert_int_equal(hdd_spindle_job_run(job, NULL, &ec), HDD_OK);
-    assert_int_equal(live(&C), 0);
-    assert_int_equal(live(&A), a_run);
+    assert_int_equal(hdd_spindle_job_run(job, NULL, &al.ec), HDD_OK);
+    assert_int_equal(live(&al.C), 0);
+    assert_int_equal(live(&al.A), a_run);
 
     char dir[4200];
     temp_dir(dir, sizeof dir);
@@ -571,19 +562,46 @@ static void test_spindle_job(void **state)
     hdd_error_init(&d, NULL);
     hdd_outset *os = NULL;
     assert_int_equal(hdd_outset_create(dir, &os, &d), HDD_OK);
-    long na = made(&A);
-    assert_int_equal(hdd_spindle_job_write(job, os, &ec), HDD_OK);
+    long na = made(&al.A);
+    assert_int_equal(hdd_spindle_job_write(job, os, &al.ec), HDD_OK);
     assert_int_equal(hdd_outset_commit(os, &d), HDD_OK);
     hdd_outset_free(os);
-    assert_int_equal(live(&C), 0);
-    assert_int_equal(made(&A), na);
+    assert_int_equal(live(&al.C), 0);
+    assert_int_equal(made(&al.A), na);
     remove_tree(dir);
     FILE *f = fopen("/dev/null", "w");
     assert_non_null(f);
     hdd_spindle_job_print(job, f);
     fclose(f);
     hdd_spindle_job_free(job);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.A), 0);
+}
+
+/* the spindle job's creation under a context of allocator A and its run under one of B; the one
+ * that is not the attempt's (NULL) is made here, and its error comes back in the attempt's */
+typedef struct spindle_arg {
+    const hdd_scenario *sc;
+    tag_alloc *A, *B;
+    hdd_spindle_job *job;
+} spindle_arg;
+
+static int spindle_call(void *ud, hdd_error *e)
+{
+    spindle_arg *a = ud;
+    hdd_error other;
+    tag_alloc_context(a->A ? a->A : a->B, &other);
+    int rc = hdd_spindle_job_create(a->sc, &a->job, a->A ? &other : e);
+    if (!rc) rc = hdd_spindle_job_run(a->job, NULL, a->B ? &other : e);
+    if (rc && a->job) assert_null(hdd_spindle_job_modes(a->job, HDD_ROTOR_WHIRL)); /* a failed run: no result */
+    if (other.code) hdd_error_set(e, other.code, other.file, other.line, "%s", other.msg);
+    return rc;
+}
+
+static void spindle_free(void *ud)
+{
+    spindle_arg *a = ud;
+    hdd_spindle_job_free(a->job);
+    a->job = NULL;
 }
 
 static void test_spindle_job_out_of_memory(void **state)
@@ -591,28 +609,14 @@ static void test_spindle_job_out_of_memory(void **state)
     (void)state;
     const char *sets[] = {"response.points=5"};
     hdd_scenario *sc = spindle_scenario(sets, 1);
+    tag_alloc A, B;
+    tag_alloc_init(&A, 1);
+    tag_alloc_init(&B, 2);
     for (int which = 0; which < 2; which++) {
-        long n = 1;
-        for (;; n++) {
-            tag_alloc A, B;
-            tag_alloc_init(&A, 1);
-            tag_alloc_init(&B, 2);
-            hdd_error ea, eb;
-            tag_alloc_context(&A, &ea);
-            tag_alloc_context(&B, &eb);
-            atomic_store(which ? &B.fail_after : &A.fail_after, n);
-            hdd_spindle_job *job = NULL;
-            int rc = hdd_spindle_job_create(sc, &job, &ea);
-            if (!rc) rc = hdd_spindle_job_run(job, NULL, &eb);
-            assert_int_equal(live(&B), 0);
-            if (rc && job) assert_null(hdd_spindle_job_modes(job, HDD_ROTOR_WHIRL)); /* a failed run: no result */
-            hdd_spindle_job_free(job);
-            assert_int_equal(live(&A), 0);
-            if (rc == HDD_OK) break;
-            assert_int_equal(rc, HDD_ENOMEM);
-            assert_true(n < 10000);
-        }
-        assert_true(n > 2);
+        /* which 0: the creation's and the job's blocks (A) fail; 1: the run's (B) */
+        spindle_arg sa = {sc, which ? &A : NULL, which ? NULL : &B, NULL};
+        tag_fail f = {.call = spindle_call, .undo = spindle_free, .ud = &sa, .watch = {which ? &A : &B}};
+        assert_true(tag_alloc_fail_each_with(which ? &B : &A, &f) > 1);
     }
     hdd_scenario_free(sc);
 }

@@ -96,19 +96,13 @@ static void test_job(void **state)
 {
     (void)state;
     hdd_scenario *sc = ieej_small();
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
 
     hdd_servo_job *job = NULL;
-    assert_int_equal(hdd_servo_job_create(sc, HDD_SERVO_MODELS_ALL, &job, &ea), HDD_OK);
-    assert_true(atomic_load(&A.nalloc) > 0);
-    const long after_create = live(&A);
+    assert_int_equal(hdd_servo_job_create(sc, HDD_SERVO_MODELS_ALL, &job, &al.ea), HDD_OK);
+    assert_true(atomic_load(&al.A.nalloc) > 0);
+    const long after_create = live(&al.A);
     /* the descriptions are the job's: their arrays are A's blocks */
     const hdd_servo_plant *p = hdd_servo_job_plant(job);
     const hdd_servo_controller *c = hdd_servo_job_controller(job);
@@ -124,10 +118,10 @@ static void test_job(void **state)
     assert_int_equal(hdd_servo_family_size(&p->modal), 4);
 
     /* run with B's context, on one thread: the results are the job's (A), B holds nothing */
-    assert_int_equal(hdd_servo_job_run(job, NULL, 1, &eb), HDD_OK);
-    assert_int_equal(live(&B), 0);
-    assert_int_equal(atomic_load(&B.nalloc), 0);
-    assert_true(live(&A) > after_create);
+    assert_int_equal(hdd_servo_job_run(job, NULL, 1, &al.eb), HDD_OK);
+    assert_int_equal(live(&al.B), 0);
+    assert_int_equal(atomic_load(&al.B.nalloc), 0);
+    assert_true(live(&al.A) > after_create);
     hdd_servo_budget b1[4];
     for (size_t i = 0; i < 4; i++) assert_int_equal(hdd_servo_job_budget(job, i, NULL, &b1[i]), HDD_OK);
     hdd_servo_pes_view pv;
@@ -136,13 +130,13 @@ static void test_job(void **state)
     hdd_servo_case_view cv;
     assert_int_equal(hdd_servo_job_case(job, 0, &cv), HDD_OK);
     assert_non_null(cv.loop);
-    assert_ptr_equal(cv.loop->alloc.ud, &A);
+    assert_ptr_equal(cv.loop->alloc.ud, &al.A);
     assert_int_equal(tag_alloc_owner(cv.loop), 1);
 
     /* again with threads (the OpenMP workers allocate from the job's allocator), C's context:
      * the earlier results are dropped through A, the budgets come out the same */
-    assert_int_equal(hdd_servo_job_run(job, NULL, 2, &ec), HDD_OK);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(hdd_servo_job_run(job, NULL, 2, &al.ec), HDD_OK);
+    assert_int_equal(live(&al.C), 0);
     for (size_t i = 0; i < 4; i++) {
         hdd_servo_budget b;
         assert_int_equal(hdd_servo_job_budget(job, i, NULL, &b), HDD_OK);
@@ -151,36 +145,35 @@ static void test_job(void **state)
 
     /* a new object from a call is the call's: the responses of case 1 are B's */
     hdd_servo_loop_fr *fr = NULL;
-    assert_int_equal(hdd_servo_job_freqresp(job, 0, 0, &fr, &eb), HDD_OK);
+    assert_int_equal(hdd_servo_job_freqresp(job, 0, 0, &fr, &al.eb), HDD_OK);
     assert_true(fr->n > 0);
     assert_int_equal(tag_alloc_owner(fr), 2);
     assert_int_equal(tag_alloc_owner(fr->freq_hz), 2);
-    assert_true(live(&B) > 0);
+    assert_true(live(&al.B) > 0);
     hdd_servo_loop_fr_free(fr);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
 
     /* the files (PES trace and plots on: every writer's temporaries) with C's context */
     char dir[700];
     snprintf(dir, sizeof dir, "%s/job_out", g_tmp);
     hdd_outset *os = NULL;
     assert_int_equal(hdd_outset_create(dir, &os, NULL), HDD_OK);
-    const long nA_write = atomic_load(&A.nalloc) + atomic_load(&A.nrealloc), nC_write = atomic_load(&C.nalloc);
-    assert_int_equal(hdd_servo_job_write(job, os, &ec), HDD_OK);
-    assert_int_equal(live(&C), 0);
-    assert_true(atomic_load(&C.nalloc) > nC_write); /* the writers' temporaries are the call's */
-    assert_int_equal(atomic_load(&A.nalloc) + atomic_load(&A.nrealloc), nA_write);
+    const long nA_write = atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc), nC_write = atomic_load(&al.C.nalloc);
+    assert_int_equal(hdd_servo_job_write(job, os, &al.ec), HDD_OK);
+    assert_int_equal(live(&al.C), 0);
+    assert_true(atomic_load(&al.C.nalloc) > nC_write); /* the writers' temporaries are the call's */
+    assert_int_equal(atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc), nA_write);
     assert_int_equal(hdd_outset_commit(os, NULL), HDD_OK);
     hdd_outset_free(os);
     FILE *null = fopen("/dev/null", "w");
     hdd_servo_job_print(job, null);
     fclose(null);
 
-    const long nA = atomic_load(&A.nalloc);
+    const long nA = atomic_load(&al.A.nalloc);
     hdd_servo_job_free(job);
-    assert_int_equal(live(&A), 0);
-    assert_int_equal(atomic_load(&A.nalloc), nA); /* the free made nothing */
-    assert_int_equal(live(&B), 0);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.A), 0);
+    assert_int_equal(atomic_load(&al.A.nalloc), nA); /* the free made nothing */
+    tag_three_assert_bc_empty(&al);
     hdd_scenario_free(sc);
 }
 
@@ -196,35 +189,87 @@ static void test_job_pivot(void **state)
     assert_int_equal(hdd_scenario_load_file(sc, path, NULL), HDD_OK);
     assert_int_equal(hdd_scenario_set(sc, "servo.revolutions=4", NULL), HDD_OK);
     assert_int_equal(hdd_scenario_set(sc, "output.plots=none", NULL), HDD_OK);
-    tag_alloc A, B;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    hdd_error ea, eb;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
+    tag_three al;
+    tag_three_init(&al);
     hdd_servo_job *job = NULL;
-    assert_int_equal(hdd_servo_job_create(sc, HDD_SERVO_MODELS_NOMINAL, &job, &ea), HDD_OK);
+    assert_int_equal(hdd_servo_job_create(sc, HDD_SERVO_MODELS_NOMINAL, &job, &al.ea), HDD_OK);
     assert_ptr_equal(hdd_servo_job_plant(job)->ops, &hdd_servo_pivot_ops);
     assert_int_equal(tag_alloc_owner(hdd_servo_job_plant(job)->modal.loopgain), 1);
-    assert_int_equal(hdd_servo_job_run(job, NULL, 1, &eb), HDD_OK);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(hdd_servo_job_run(job, NULL, 1, &al.eb), HDD_OK);
+    assert_int_equal(live(&al.B), 0);
     hdd_servo_case_view cv;
     assert_int_equal(hdd_servo_job_case(job, 0, &cv), HDD_OK);
     assert_non_null(cv.loop_free);
     assert_int_equal(tag_alloc_owner(cv.loop_free), 1);
     hdd_servo_loop_fr *fr = NULL;
-    assert_int_equal(hdd_servo_job_freqresp(job, 0, 1, &fr, &eb), HDD_OK);
+    assert_int_equal(hdd_servo_job_freqresp(job, 0, 1, &fr, &al.eb), HDD_OK);
     assert_int_equal(tag_alloc_owner(fr->sens), 2);
     hdd_servo_loop_fr_free(fr);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     hdd_servo_job_free(job);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.A), 0);
     hdd_scenario_free(sc);
 }
 
 /* out of memory at the n-th allocation of the job's creation, then of its run (its results and
  * its workers' temporaries are the job's allocator's), for every n until the call succeeds:
  * HDD_ENOMEM each time, nothing left behind */
+typedef struct job_arg {
+    const hdd_scenario *sc;
+    hdd_servo_job *job;
+    const hdd_servo_budget *ref; /* the budget of a run without failures */
+    tag_alloc *A, *B;            /* the job's allocator, the run's */
+    int rc;
+} job_arg;
+
+static int job_create(void *ud, hdd_error *e)
+{
+    job_arg *a = ud;
+    int rc = hdd_servo_job_create(a->sc, HDD_SERVO_MODELS_NOMINAL, &a->job, e);
+    if (rc) assert_null(a->job);
+    return rc;
+}
+
+static void job_free(void *ud)
+{
+    job_arg *a = ud;
+    hdd_servo_job_free(a->job);
+    a->job = NULL;
+}
+
+/* a job created under A (the failing allocator, no failure armed yet) */
+static void job_setup(void *ud)
+{
+    job_arg *a = ud;
+    hdd_error ea;
+    tag_alloc_context(a->A, &ea);
+    assert_int_equal(hdd_servo_job_create(a->sc, HDD_SERVO_MODELS_NOMINAL, &a->job, &ea), HDD_OK);
+}
+
+static int job_run(void *ud, hdd_error *e)
+{
+    job_arg *a = ud;
+    a->rc = hdd_servo_job_run(a->job, NULL, 1, e);
+    return a->rc;
+}
+
+/* after a failed run the job stays usable: a run without the failure gives the result; either
+ * way its budget is the reference's */
+static void job_rerun_free(void *ud)
+{
+    job_arg *a = ud;
+    assert_int_equal(atomic_load(&a->B->live), 0);
+    if (a->rc == HDD_ENOMEM) {
+        hdd_error eb;
+        tag_alloc_context(a->B, &eb);
+        assert_int_equal(hdd_servo_job_run(a->job, NULL, 1, &eb), HDD_OK);
+    }
+    hdd_servo_budget b;
+    assert_int_equal(hdd_servo_job_budget(a->job, 0, NULL, &b), HDD_OK);
+    assert_memory_equal(&b, a->ref, sizeof b);
+    job_free(ud);
+}
+
 static void test_job_out_of_memory(void **state)
 {
     (void)state;
@@ -234,28 +279,11 @@ static void test_job_out_of_memory(void **state)
     tag_alloc A, B;
     tag_alloc_init(&A, 1);
     tag_alloc_init(&B, 2);
-    long n = 1, failures = 0;
-    for (;; n++) {
-        hdd_error ea;
-        tag_alloc_context(&A, &ea);
-        atomic_store(&A.fail_after, n);
-        hdd_servo_job *job = NULL;
-        int rc = hdd_servo_job_create(sc, HDD_SERVO_MODELS_NOMINAL, &job, &ea);
-        const int hit = atomic_load(&A.fail_after) == 0;
-        atomic_store(&A.fail_after, 0);
-        if (rc == HDD_OK) {
-            hdd_servo_job_free(job);
-            assert_int_equal(live(&A), 0);
-            if (!hit) break;
-            continue; /* a failure that the creation survived (none expected, but not wrong) */
-        }
-        if (rc != HDD_ENOMEM) fail_msg("job_create, allocation %ld failing: rc %d (%s)", n, rc, ea.msg);
-        assert_null(job);
-        assert_int_equal(live(&A), 0);
-        failures++;
-    }
-    assert_true(failures >= 10);
-    failures = 0;
+    /* every failure is HDD_ENOMEM (no request is one the creation or the run could go without) */
+    job_arg ja = {sc, NULL, NULL, &A, &B, 0};
+    tag_fail fc = {.call = job_create, .undo = job_free, .ud = &ja};
+    tag_alloc_fail_each_with(&A, &fc);
+    assert_true(fc.failed >= 10);
     hdd_servo_budget ref;
     {
         hdd_servo_job *job = NULL;
@@ -264,36 +292,10 @@ static void test_job_out_of_memory(void **state)
         assert_int_equal(hdd_servo_job_budget(job, 0, NULL, &ref), HDD_OK);
         hdd_servo_job_free(job);
     }
-    for (n = 1;; n++) {
-        hdd_error ea, eb;
-        tag_alloc_context(&A, &ea);
-        tag_alloc_context(&B, &eb);
-        hdd_servo_job *job = NULL;
-        assert_int_equal(hdd_servo_job_create(sc, HDD_SERVO_MODELS_NOMINAL, &job, &ea), HDD_OK);
-        atomic_store(&A.fail_after, n);
-        int rc = hdd_servo_job_run(job, NULL, 1, &eb);
-        const int hit = atomic_load(&A.fail_after) == 0;
-        atomic_store(&A.fail_after, 0);
-        assert_int_equal(live(&B), 0);
-        if (rc != HDD_OK && rc != HDD_ENOMEM)
-            fail_msg("job_run, allocation %ld failing: rc %d (%s)", n, rc, eb.msg);
-        if (rc == HDD_ENOMEM) {
-            failures++;
-            /* the job stays usable: a run without the failure gives the result */
-            hdd_error_dismiss(&eb);
-            assert_int_equal(hdd_servo_job_run(job, NULL, 1, &eb), HDD_OK);
-            assert_int_equal(live(&B), 0);
-        }
-        if (rc == HDD_ENOMEM || rc == HDD_OK) {
-            hdd_servo_budget b;
-            assert_int_equal(hdd_servo_job_budget(job, 0, NULL, &b), HDD_OK);
-            assert_memory_equal(&b, &ref, sizeof b);
-        }
-        hdd_servo_job_free(job);
-        assert_int_equal(live(&A), 0);
-        if (rc == HDD_OK && !hit) break;
-    }
-    assert_true(failures >= 10);
+    ja.ref = &ref;
+    tag_fail fr = {.call = job_run, .undo = job_rerun_free, .setup = job_setup, .ud = &ja, .ctx = &B};
+    tag_alloc_fail_each_with(&A, &fr);
+    assert_true(fr.failed >= 10);
     hdd_scenario_free(sc);
 }
 
@@ -344,18 +346,12 @@ static void test_job_two_threads(void **state)
 static void test_descriptions_sim_loop(void **state)
 {
     (void)state;
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
 
     /* a modal table a caller builds: its arrays from its own allocator, freed by the clear */
     hdd_servo_modal m = {0};
-    m.alloc = A.a;
+    m.alloc = al.A.a;
     m.nmodes = 2;
     m.modes = hdd_mem_calloc(&m.alloc, 2, sizeof *m.modes);
     m.modes[0] = (hdd_servo_mode){90, 0.5, 1};
@@ -377,21 +373,20 @@ static void test_descriptions_sim_loop(void **state)
     hdd_servo_controller c = {.multirate = 2};
     const double num[3] = {72 / 1665., -141.95 / 1665., 70 / 1665.}, den[3] = {1, -1, 0};
     double nn[3], nd[3];
-    assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, &ea), HDD_OK);
+    assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, &al.ea), HDD_OK);
     assert_int_equal(hdd_servo_design_notch(4100, -20, 0.2, 60.0 / (7200 * 220) / 2, nn, nd, NULL), HDD_OK);
-    assert_int_equal(hdd_servo_controller_add_tf(&c, "notch", HDD_SERVO_FAST, nn, 3, nd, 3, &eb), HDD_OK);
+    assert_int_equal(hdd_servo_controller_add_tf(&c, "notch", HDD_SERVO_FAST, nn, 3, nd, 3, &al.eb), HDD_OK);
     const double As[4] = {0.5, 0, 0, 0.25}, Bs[2] = {1, 1}, Cs[2] = {0, 0};
-    assert_int_equal(hdd_servo_controller_add_ss(&c, "ss", HDD_SERVO_FAST, 2, As, Bs, Cs, 1.0, &ec), HDD_OK);
-    assert_int_equal(live(&B), 0);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(hdd_servo_controller_add_ss(&c, "ss", HDD_SERVO_FAST, 2, As, Bs, Cs, 1.0, &al.ec), HDD_OK);
+    tag_three_assert_bc_empty(&al);
     assert_int_equal(tag_alloc_owner(c.blocks), 1);
     assert_int_equal(tag_alloc_owner(c.blocks[1].num), 1);
     assert_int_equal(tag_alloc_owner(c.blocks[2].A), 1);
-    assert_int_equal(hdd_servo_controller_validate(&c, 1, &eb), HDD_OK);
+    assert_int_equal(hdd_servo_controller_validate(&c, 1, &al.eb), HDD_OK);
 
     /* disturbances a caller builds, through their own allocator */
     hdd_servo_dist d = {0};
-    d.alloc = A.a;
+    d.alloc = al.A.a;
     d.nharm = 1;
     d.harm_order = hdd_mem_malloc(&d.alloc, sizeof(double));
     d.harm_amp = hdd_mem_malloc(&d.alloc, sizeof(double));
@@ -409,20 +404,20 @@ static void test_descriptions_sim_loop(void **state)
     hdd_servo_timing t = {7200, 220, 2, 5, 0.001};
     /* objects of later calls are those calls' */
     hdd_servo_dplant *dp = NULL;
-    assert_int_equal(hdd_servo_dplant_create(&p.modal, 1, hdd_servo_ts(&t) / 2, &dp, &eb), HDD_OK);
+    assert_int_equal(hdd_servo_dplant_create(&p.modal, 1, hdd_servo_ts(&t) / 2, &dp, &al.eb), HDD_OK);
     assert_int_equal(tag_alloc_owner(dp->phi), 2);
     hdd_servo_dplant_free(dp);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     hdd_servo_dseq *seq = NULL;
-    assert_int_equal(hdd_servo_dseq_create(&d, &t, &seq, &eb), HDD_OK);
+    assert_int_equal(hdd_servo_dseq_create(&d, &t, &seq, &al.eb), HDD_OK);
     assert_int_equal(tag_alloc_owner(seq->src[HDD_SERVO_SRC_FORCE]), 2);
-    assert_ptr_equal(seq->alloc.ud, &B);
-    const long b_seq = live(&B); /* the sequences' blocks, until their free */
+    assert_ptr_equal(seq->alloc.ud, &al.B);
+    const long b_seq = live(&al.B); /* the sequences' blocks, until their free */
     assert_int_equal(b_seq, 1 + HDD_SERVO_NSRC);
     hdd_servo_sim *sim = NULL;
-    assert_int_equal(hdd_servo_sim_create(&p, 0, &c, &t, &sim, &ec), HDD_OK);
+    assert_int_equal(hdd_servo_sim_create(&p, 0, &c, &t, &sim, &al.ec), HDD_OK);
     assert_int_equal(tag_alloc_owner(sim), 3);
-    const long c_made = atomic_load(&C.nalloc);
+    const long c_made = atomic_load(&al.C.nalloc);
     double *pes = malloc(seq->n * sizeof(double));
     tag_alloc D;
     tag_alloc_init(&D, 4);
@@ -434,123 +429,136 @@ static void test_descriptions_sim_loop(void **state)
     assert_int_equal(hdd_servo_sim_poles(sim, re, re + N, &rho, &ed), HDD_OK);
     assert_true(rho < 1);
     assert_int_equal(atomic_load(&D.nalloc), 0);
-    assert_int_equal(atomic_load(&C.nalloc), c_made);
+    assert_int_equal(atomic_load(&al.C.nalloc), c_made);
     hdd_servo_sim_free(sim);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
 
     /* many cases on threads: the workers' temporaries come from the call's allocator */
     hdd_servo_budget out[2];
-    assert_int_equal(hdd_servo_run_cases(&p, &c, &t, seq, 2, 40, 2, out, &ec), HDD_OK);
-    assert_int_equal(live(&C), 0);
-    assert_true(atomic_load(&C.nalloc) > c_made);
+    assert_int_equal(hdd_servo_run_cases(&p, &c, &t, seq, 2, 40, 2, out, &al.ec), HDD_OK);
+    assert_int_equal(live(&al.C), 0);
+    assert_true(atomic_load(&al.C.nalloc) > c_made);
 
     /* the loop of case 2: its systems and margins are A's (the constructor's context); its
      * responses B's; the NRPE spectrum and the plot take temporaries only */
     hdd_dlti *pc = NULL;
     double lg = 0;
-    assert_int_equal(hdd_servo_loop_modal_plant(&p.modal, 1, &pc, &lg, &ec), HDD_OK);
+    assert_int_equal(hdd_servo_loop_modal_plant(&p.modal, 1, &pc, &lg, &al.ec), HDD_OK);
     assert_true(lg == 1.1);
     hdd_servo_loop *l = NULL;
     hdd_servo_loop_opts lo = {0};
     lo.nspectral = 64;
-    assert_int_equal(hdd_servo_loop_create(pc, p.modal.delay_s, lg, &c, &t, &d, &lo, &l, &ea), HDD_OK);
+    assert_int_equal(hdd_servo_loop_create(pc, p.modal.delay_s, lg, &c, &t, &d, &lo, &l, &al.ea), HDD_OK);
     hdd_dlti_free(pc);
-    assert_int_equal(live(&C), 0);
-    assert_ptr_equal(l->alloc.ud, &A);
+    assert_int_equal(live(&al.C), 0);
+    assert_ptr_equal(l->alloc.ud, &al.A);
     assert_int_equal(tag_alloc_owner(l), 1);
     assert_true(l->stable);
     hdd_servo_loop_fr *fr = NULL;
     lo.nfreq = 50;
-    assert_int_equal(hdd_servo_loop_freqresp(l, &lo, &fr, &eb), HDD_OK);
+    assert_int_equal(hdd_servo_loop_freqresp(l, &lo, &fr, &al.eb), HDD_OK);
     assert_int_equal(tag_alloc_owner(fr->comp), 2);
     double f[3] = {100, 1000, 5000}, psd[3];
-    assert_int_equal(hdd_servo_loop_nrpe_psd(l, f, 3, psd, NULL, &ec), HDD_OK);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(hdd_servo_loop_nrpe_psd(l, f, 3, psd, NULL, &al.ec), HDD_OK);
+    assert_int_equal(live(&al.C), 0);
     char path[700];
     snprintf(path, sizeof path, "%s/bode.svg", g_tmp);
-    assert_int_equal(hdd_servo_loop_plot_bode(path, fr, "t", &ec), HDD_OK);
+    assert_int_equal(hdd_servo_loop_plot_bode(path, fr, "t", &al.ec), HDD_OK);
     snprintf(path, sizeof path, "%s/nyquist.svg", g_tmp);
-    assert_int_equal(hdd_servo_loop_plot_nyquist(path, fr, "t", &ec), HDD_OK);
+    assert_int_equal(hdd_servo_loop_plot_nyquist(path, fr, "t", &al.ec), HDD_OK);
     snprintf(path, sizeof path, "%s/sens.svg", g_tmp);
-    assert_int_equal(hdd_servo_loop_plot_sensitivity(path, fr, "t", &ec), HDD_OK);
+    assert_int_equal(hdd_servo_loop_plot_sensitivity(path, fr, "t", &al.ec), HDD_OK);
     const hdd_servo_loop *ls[1] = {l};
     snprintf(path, sizeof path, "%s/margins.svg", g_tmp);
-    assert_int_equal(hdd_servo_loop_plot_margins(path, ls, 1, &ec), HDD_OK);
+    assert_int_equal(hdd_servo_loop_plot_margins(path, ls, 1, &al.ec), HDD_OK);
     FILE *null = fopen("/dev/null", "w");
-    assert_int_equal(hdd_servo_loop_write_freqresp(null, fr, &ec), HDD_OK);
-    assert_int_equal(hdd_servo_loop_write_crossovers(null, 1, 2, l, &ec), HDD_OK);
+    assert_int_equal(hdd_servo_loop_write_freqresp(null, fr, &al.ec), HDD_OK);
+    assert_int_equal(hdd_servo_loop_write_crossovers(null, 1, 2, l, &al.ec), HDD_OK);
     fclose(null);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.C), 0);
     hdd_servo_loop_fr_free(fr);
-    assert_int_equal(live(&B), b_seq);
+    assert_int_equal(live(&al.B), b_seq);
     hdd_servo_loop_free(l);
 
     free(pes), free(re);
     hdd_servo_dseq_free(seq);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     hdd_servo_controller_clear(&c);
     hdd_servo_dist_clear(&d);
     hdd_servo_modal_clear(&p.modal);
-    assert_int_equal(live(&A), 0);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(live(&al.A), 0);
+    assert_int_equal(live(&al.C), 0);
 }
 
 /* ---- the pivot plant's plan and work ------------------------------------------------------ */
 
+typedef struct pivot_arg {
+    const hdd_servo_pivot_params *p;
+    hdd_servo_pivot_plan *pl;
+    hdd_servo_pivot_work *w;
+} pivot_arg;
+
+static int pivot_create(void *ud, hdd_error *e)
+{
+    pivot_arg *a = ud;
+    int rc = hdd_servo_pivot_plan_create(a->p, 5e-5, 1e-5, NULL, &a->pl, e);
+    if (!rc) rc = hdd_servo_pivot_work_create(a->pl, &a->w, e);
+    if (rc) assert_null(a->w);
+    return rc;
+}
+
+static void pivot_free(void *ud)
+{
+    pivot_arg *a = ud;
+    hdd_servo_pivot_work_free(a->w);
+    hdd_servo_pivot_plan_free(a->pl);
+    a->w = NULL;
+    a->pl = NULL;
+}
+
 static void test_pivot_plan_work(void **state)
 {
     (void)state;
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_servo_pivot_params p;
     hdd_servo_pivot_thesis_arm(&p, 1e-8, 0.02);
     hdd_servo_pivot_plan *pl = NULL;
     hdd_servo_pivot_work *w = NULL;
-    assert_int_equal(hdd_servo_pivot_plan_create(&p, 5e-5, 1e-5, NULL, &pl, &ea), HDD_OK);
+    assert_int_equal(hdd_servo_pivot_plan_create(&p, 5e-5, 1e-5, NULL, &pl, &al.ea), HDD_OK);
     assert_int_equal(tag_alloc_owner(pl), 1);
-    assert_int_equal(hdd_servo_pivot_work_create(pl, &w, &eb), HDD_OK); /* the work is B's */
+    assert_int_equal(hdd_servo_pivot_work_create(pl, &w, &al.eb), HDD_OK); /* the work is B's */
     assert_int_equal(tag_alloc_owner(w), 2);
-    const long made = atomic_load(&A.nalloc) + atomic_load(&B.nalloc);
+    const long made = atomic_load(&al.A.nalloc) + atomic_load(&al.B.nalloc);
     for (int k = 0; k < 200; k++) {
         const double u = k < 100 ? 2.0 : -2.0;
-        assert_int_equal(hdd_servo_pivot_step(pl, w, u, u, &ec), HDD_OK);
+        assert_int_equal(hdd_servo_pivot_step(pl, w, u, u, &al.ec), HDD_OK);
     }
     assert_true(hdd_servo_pivot_events_total(w) > 0);
-    assert_int_equal(atomic_load(&C.nalloc), 0);
-    assert_int_equal(atomic_load(&A.nalloc) + atomic_load(&B.nalloc), made);
+    assert_int_equal(atomic_load(&al.C.nalloc), 0);
+    assert_int_equal(atomic_load(&al.A.nalloc) + atomic_load(&al.B.nalloc), made);
     hdd_servo_pivot_work_free(w);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     hdd_servo_pivot_plan_free(pl);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.A), 0);
 
     /* out of memory at each allocation of the plan and of the work */
-    long failures = 0;
-    for (long n = 1;; n++) {
-        tag_alloc_context(&A, &ea);
-        atomic_store(&A.fail_after, n);
-        pl = NULL;
-        w = NULL;
-        int rc = hdd_servo_pivot_plan_create(&p, 5e-5, 1e-5, NULL, &pl, &ea);
-        if (!rc) rc = hdd_servo_pivot_work_create(pl, &w, &ea);
-        const int hit = atomic_load(&A.fail_after) == 0;
-        atomic_store(&A.fail_after, 0);
-        if (rc) {
-            assert_int_equal(rc, HDD_ENOMEM);
-            assert_null(w);
-            failures++;
-        }
-        hdd_servo_pivot_work_free(w);
-        hdd_servo_pivot_plan_free(pl);
-        assert_int_equal(live(&A), 0);
-        if (!rc && !hit) break;
-    }
-    assert_true(failures >= 10);
+    pivot_arg pa = {&p, NULL, NULL};
+    tag_fail f = {.call = pivot_create, .undo = pivot_free, .ud = &pa};
+    tag_alloc_fail_each_with(&al.A, &f);
+    assert_true(f.failed >= 10);
+}
+
+typedef struct read_fe_arg {
+    const char *dir;
+    const hdd_servo_pivot_fe_spec *spec;
+    hdd_servo_pivot_params *p;
+} read_fe_arg;
+
+static int read_fe(void *ud, hdd_error *e)
+{
+    read_fe_arg *a = ud;
+    return hdd_servo_pivot_read_fe(a->dir, a->spec, a->p, e);
 }
 
 /* the import of an FE arm (from the model in memory, and from the files of `hddyn modal`):
@@ -577,40 +585,24 @@ static void test_pivot_fe(void **state)
     assert_int_equal(hdd_outset_commit(os, NULL), HDD_OK);
     hdd_outset_free(os);
 
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     const hdd_servo_pivot_fe_spec spec = {17, 2, 11, 2, 0.02, 0.0, 1e-9};
     hdd_servo_pivot_params p1, p2;
     hdd_servo_pivot_params_default(&p1);
     hdd_servo_pivot_params_default(&p2);
-    assert_int_equal(hdd_servo_pivot_from_fe(fm, fr, &spec, &p1, &eb), HDD_OK);
-    assert_true(atomic_load(&B.nalloc) > 0);
-    assert_int_equal(live(&B), 0);
-    assert_int_equal(hdd_servo_pivot_read_fe(dir, &spec, &p2, &ec), HDD_OK);
-    assert_true(atomic_load(&C.nalloc) > 0);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(hdd_servo_pivot_from_fe(fm, fr, &spec, &p1, &al.eb), HDD_OK);
+    assert_true(atomic_load(&al.B.nalloc) > 0);
+    assert_int_equal(live(&al.B), 0);
+    assert_int_equal(hdd_servo_pivot_read_fe(dir, &spec, &p2, &al.ec), HDD_OK);
+    assert_true(atomic_load(&al.C.nalloc) > 0);
+    assert_int_equal(live(&al.C), 0);
     assert_int_equal(p1.nmodes, p2.nmodes);
     assert_true(p1.nmodes > 0);
-    long failures = 0;
-    for (long n = 1;; n++) {
-        tag_alloc_context(&C, &ec);
-        atomic_store(&C.fail_after, n);
-        int rc = hdd_servo_pivot_read_fe(dir, &spec, &p2, &ec);
-        const int hit = atomic_load(&C.fail_after) == 0;
-        atomic_store(&C.fail_after, 0);
-        assert_int_equal(live(&C), 0);
-        if (rc) {
-            assert_int_equal(rc, HDD_ENOMEM);
-            failures++;
-        }
-        if (!rc && !hit) break;
-    }
-    assert_true(failures >= 7); /* the seven growing arrays */
+    read_fe_arg ra = {dir, &spec, &p2};
+    tag_fail f = {.call = read_fe, .ud = &ra};
+    tag_alloc_fail_each_with(&al.C, &f);
+    assert_true(f.failed >= 7); /* the seven growing arrays */
     hdd_fe_modes_free(fr);
     hdd_fe_model_free(fm);
 
@@ -623,12 +615,11 @@ static void test_pivot_fe(void **state)
     assert_int_equal(hdd_scenario_set(sc, "pivot.arm=fe", NULL), HDD_OK);
     snprintf(set, sizeof set, "pivot.fe_dir=%s", dir);
     assert_int_equal(hdd_scenario_set(sc, set, NULL), HDD_OK);
-    tag_alloc_context(&A, &ea);
     hdd_servo_job *job = NULL;
-    assert_int_equal(hdd_servo_job_create(sc, HDD_SERVO_MODELS_NOMINAL, &job, &ea), HDD_OK);
-    assert_true(live(&A) > 0);
+    assert_int_equal(hdd_servo_job_create(sc, HDD_SERVO_MODELS_NOMINAL, &job, &al.ea), HDD_OK);
+    assert_true(live(&al.A) > 0);
     hdd_servo_job_free(job);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.A), 0);
     hdd_scenario_free(sc);
 }
 
@@ -661,43 +652,37 @@ static void test_sweep_model(void **state)
     src_path("examples/servo/ieej_v1.ini", path, sizeof path);
     static const char *const sets[] = {"servo.revolutions=4", "plant.dF_pct=0", "plant.loopgain=1",
                                        "servo.nrpe_spectral_points=0", "output.plots=none"};
-    tag_alloc A, B, C;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    tag_alloc_init(&C, 3);
-    hdd_error ea, eb, ec;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    tag_alloc_context(&C, &ec);
+    tag_three al;
+    tag_three_init(&al);
     hdd_servo_sweep *s = NULL;
-    assert_int_equal(hdd_servo_sweep_create(path, sets, 5, &s, &ea), HDD_OK);
-    const long after_create = live(&A);
+    assert_int_equal(hdd_servo_sweep_create(path, sets, 5, &s, &al.ea), HDD_OK);
+    const long after_create = live(&al.A);
     assert_true(after_create > 0);
     assert_int_equal(tag_alloc_owner(hdd_servo_sweep_base(s)), 1);
     /* the base text grows through the sweep's allocator */
-    assert_int_equal(hdd_servo_sweep_set_models(s, HDD_SERVO_MODELS_ALL, &eb), HDD_OK);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(hdd_servo_sweep_set_models(s, HDD_SERVO_MODELS_ALL, &al.eb), HDD_OK);
+    assert_int_equal(live(&al.B), 0);
     assert_int_equal(tag_alloc_owner(hdd_servo_sweep_base(s)), 1);
-    assert_int_equal(live(&A), after_create);
+    assert_int_equal(live(&al.A), after_create);
     const hdd_sweep_model *m = hdd_servo_sweep_model(s);
     /* a worker is a new object of the call that makes it; a point's run takes temporaries only */
     void *w = NULL;
-    assert_int_equal(m->worker_create(m->ctx, &w, &eb), HDD_OK);
+    assert_int_equal(m->worker_create(m->ctx, &w, &al.eb), HDD_OK);
     assert_int_equal(tag_alloc_owner(w), 2);
     assert_true(m->nmetrics <= 64);
     double met[64];
     static const char *const asg[] = {"servo.rpm=7100"};
-    assert_int_equal(m->eval(w, asg, 1, met, &ec), HDD_OK);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(m->eval(w, asg, 1, met, &al.ec), HDD_OK);
+    assert_int_equal(live(&al.C), 0);
     m->worker_free(w);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     /* the point check of a plan */
     hdd_sweep_plan *plan = NULL;
     assert_int_equal(hdd_sweep_plan_create(hdd_servo_keys, hdd_servo_nkeys, &plan, NULL), HDD_OK);
     assert_int_equal(hdd_sweep_plan_add(plan, "servo.rpm=lin:7000:7200:2", NULL), HDD_OK);
     assert_int_equal(hdd_sweep_plan_finish(plan, NULL), HDD_OK);
-    assert_int_equal(hdd_servo_sweep_check(s, plan, &ec), HDD_OK);
-    assert_int_equal(live(&C), 0);
+    assert_int_equal(hdd_servo_sweep_check(s, plan, &al.ec), HDD_OK);
+    assert_int_equal(live(&al.C), 0);
     hdd_sweep_plan_free(plan);
 
     /* two points at once on two threads, each under its own allocator */
@@ -715,9 +700,9 @@ static void test_sweep_model(void **state)
         assert_int_equal(live(&st[k].t), 0);
         assert_memory_equal(st[k].metrics, met, m->nmetrics * sizeof(double));
     }
-    assert_int_equal(live(&A), after_create);
+    assert_int_equal(live(&al.A), after_create);
     hdd_servo_sweep_free(s);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.A), 0);
 }
 
 /* ---- the report builder --------------------------------------------------------------------- */
@@ -736,50 +721,70 @@ static void build_report(hdd_report *r)
     hdd_report_code(r, "hddyn servo");
 }
 
+typedef struct report_arg {
+    tag_alloc *A; /* the report's allocator */
+    hdd_report *r;
+    FILE *out;
+} report_arg;
+
+static int report_create(void *ud, hdd_error *e)
+{
+    report_arg *a = ud;
+    int rc = hdd_report_create("title", &a->r, e);
+    if (rc) assert_null(a->r);
+    return rc;
+}
+
+static void report_free(void *ud)
+{
+    report_arg *a = ud;
+    hdd_report_free(a->r);
+    a->r = NULL;
+}
+
+static void report_setup(void *ud)
+{
+    report_arg *a = ud;
+    hdd_error ea;
+    tag_alloc_context(a->A, &ea);
+    assert_int_equal(hdd_report_create("title", &a->r, &ea), HDD_OK);
+}
+
+/* the builder's calls have no context: a failure is the report's, and its write's status */
+static int report_build_write(void *ud, hdd_error *e)
+{
+    report_arg *a = ud;
+    build_report(a->r);
+    const int failed = hdd_report_failed(a->r);
+    int rc = hdd_report_write(a->r, a->out, e);
+    assert_int_equal(rc, failed ? HDD_ENOMEM : HDD_OK);
+    return rc;
+}
+
 static void test_report(void **state)
 {
     (void)state;
-    tag_alloc A, B;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    hdd_error ea, eb;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
+    tag_three al;
+    tag_three_init(&al);
     hdd_report *r = NULL;
-    assert_int_equal(hdd_report_create("title", &r, &ea), HDD_OK);
+    assert_int_equal(hdd_report_create("title", &r, &al.ea), HDD_OK);
     assert_int_equal(tag_alloc_owner(r), 1);
     build_report(r); /* the builder's calls have no context: everything is the report's */
     assert_false(hdd_report_failed(r));
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(live(&al.B), 0);
     FILE *null = fopen("/dev/null", "w");
-    assert_int_equal(hdd_report_write(r, null, &eb), HDD_OK);
-    assert_int_equal(live(&B), 0);
+    assert_int_equal(hdd_report_write(r, null, &al.eb), HDD_OK);
+    assert_int_equal(live(&al.B), 0);
     hdd_report_free(r);
-    assert_int_equal(live(&A), 0);
+    assert_int_equal(live(&al.A), 0);
 
-    /* out of memory: at creation, then at each allocation of the builder calls */
-    atomic_store(&A.fail_after, 1);
-    assert_int_equal(hdd_report_create("title", &r, &ea), HDD_ENOMEM);
-    assert_int_equal(live(&A), 0);
-    long failures = 0;
-    for (long n = 1;; n++) {
-        tag_alloc_context(&A, &ea);
-        tag_alloc_context(&B, &eb);
-        assert_int_equal(hdd_report_create("title", &r, &ea), HDD_OK);
-        atomic_store(&A.fail_after, n);
-        build_report(r);
-        const int hit = atomic_load(&A.fail_after) == 0;
-        atomic_store(&A.fail_after, 0);
-        const int failed = hdd_report_failed(r);
-        assert_int_equal(failed, hit);
-        assert_int_equal(hdd_report_write(r, null, &eb), failed ? HDD_ENOMEM : HDD_OK);
-        hdd_report_free(r);
-        assert_int_equal(live(&A), 0);
-        assert_int_equal(live(&B), 0);
-        if (!failed) break;
-        failures++;
-    }
-    assert_true(failures >= 5);
+    /* out of memory: at each allocation of the creation, then of the builder calls (which
+     * record the failure in the report: its write says HDD_ENOMEM) */
+    report_arg ra = {&al.A, NULL, null};
+    assert_true(tag_alloc_fail_each(&al.A, report_create, report_free, &ra) >= 1);
+    tag_fail f = {.call = report_build_write, .undo = report_free, .setup = report_setup, .ud = &ra, .ctx = &al.B};
+    tag_alloc_fail_each_with(&al.A, &f);
+    assert_true(f.failed >= 5);
     fclose(null);
 }
 

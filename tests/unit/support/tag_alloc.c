@@ -1,6 +1,11 @@
 /* tag_alloc.c: the tests' checking allocator (tag_alloc.h). */
 #include "tag_alloc.h"
 
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <cmocka.h>
+
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -110,4 +115,98 @@ unsigned tag_alloc_owner(const void *p)
 {
     const tag_head *h = (const tag_head *)((const char *)p - sizeof(tag_head));
     return h->magic == TAG_MAGIC ? (unsigned)h->id : 0;
+}
+
+void tag_three_init(tag_three *t)
+{
+    tag_alloc_init(&t->A, 1);
+    tag_alloc_init(&t->B, 2);
+    tag_alloc_init(&t->C, 3);
+    tag_alloc_context(&t->A, &t->ea);
+    tag_alloc_context(&t->B, &t->eb);
+    tag_alloc_context(&t->C, &t->ec);
+}
+
+void tag_assert_live_at(tag_alloc *t, long n, const char *file, int line)
+{
+    long live = atomic_load(&t->live);
+    if (live != n) print_error("allocator %u holds %ld blocks, expected %ld\n", t->id, live, n);
+    _assert_int_equal((LargestIntegralType)live, (LargestIntegralType)n, file, line);
+}
+
+void tag_three_assert_at(tag_three *t, int with_a, const char *file, int line)
+{
+    if (with_a) tag_assert_live_at(&t->A, 0, file, line);
+    tag_assert_live_at(&t->B, 0, file, line);
+    tag_assert_live_at(&t->C, 0, file, line);
+    if (with_a) _assert_int_equal((LargestIntegralType)atomic_load(&t->A.live_bytes), 0, file, line);
+}
+
+/* the allocators an attempt must leave as it found them: t, ctx and the watched, each once */
+#define TAG_NWATCH 5
+static int watched(tag_alloc *t, const tag_fail *f, tag_alloc **w)
+{
+    int n = 0;
+    tag_alloc *cand[TAG_NWATCH] = {t, f->ctx, f->watch[0], f->watch[1], f->watch[2]};
+    for (int i = 0; i < TAG_NWATCH; i++) {
+        int dup = !cand[i];
+        for (int j = 0; j < n && !dup; j++) dup = w[j] == cand[i];
+        if (!dup) w[n++] = cand[i];
+    }
+    return n;
+}
+
+long tag_alloc_fail_at(tag_alloc *t, tag_fail *f, const char *file, int line)
+{
+    const char *what = f->what ? f->what : "call";
+    tag_alloc *ctx = f->ctx ? f->ctx : t;
+    tag_alloc *w[TAG_NWATCH];
+    long base[TAG_NWATCH];
+    int nw = watched(t, f, w);
+    for (int i = 0; i < nw; i++) base[i] = atomic_load(&w[i]->live);
+    long max = f->max > 0 ? f->max : 100000;
+    f->failed = 0;
+    for (long k = 1; k <= max + 1; k++) {
+        if (f->setup) f->setup(f->ud);
+        hdd_error e;
+        tag_alloc_context(ctx, &e);
+        atomic_store(&t->fail_after, k);
+        int rc = f->call(f->ud, &e);
+        const int met = atomic_load(&t->fail_after) == 0; /* the k-th request was made, and failed */
+        atomic_store(&t->fail_after, 0);
+        if (f->undo) f->undo(f->ud);
+        for (int i = 0; i < nw; i++) {
+            long live = atomic_load(&w[i]->live);
+            if (live != base[i]) {
+                print_error("%s, request %ld of allocator %u failing (status %d: %s): allocator %u holds %ld blocks, "
+                            "%ld before\n",
+                            what, k, t->id, rc, e.msg, w[i]->id, live, base[i]);
+                _fail(file, line);
+            }
+        }
+        if (!met) { /* the call made fewer than k requests: the complete run */
+            if (rc != 0) {
+                print_error("%s, with no request failing: status %d (%s)\n", what, rc, e.msg);
+                _fail(file, line);
+            }
+            if (f->what)
+                print_message("%s: %ld requests, %ld of them failing with HDD_ENOMEM, none leaving a block\n", what,
+                              k - 1, f->failed);
+            return k - 1;
+        }
+        if (rc == HDD_ENOMEM && e.code == HDD_ENOMEM) {
+            f->failed++;
+            continue;
+        }
+        if (rc == 0 && f->may_survive) {
+            if (f->what) print_message("%s: went without its request %ld\n", what, k);
+            continue;
+        }
+        print_error("%s, request %ld of allocator %u failing: status %d, context code %d (%s); expected HDD_ENOMEM\n",
+                    what, k, t->id, rc, e.code, e.msg);
+        _fail(file, line);
+    }
+    print_error("%s: more than %ld requests\n", what, max);
+    _fail(file, line);
+    return -1;
 }
