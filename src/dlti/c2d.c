@@ -139,14 +139,7 @@ int hdd_dlti_c2d_zoh(const hdd_dlti *gc, double ts, double delay, hdd_dlti **out
     rc = HDD_OK;
 fail:
     hdd_expm_work_free(w);
-    hdd_mem_free(al, Phi);
-    hdd_mem_free(al, G0);
-    hdd_mem_free(al, G1);
-    hdd_mem_free(al, Eh);
-    hdd_mem_free(al, Gf);
-    hdd_mem_free(al, Mb);
-    hdd_mem_free(al, E);
-    hdd_mem_free(al, sc);
+    HDD_MEM_FREE_ALL(al, Phi, G0, G1, Eh, Gf, Mb, E, sc);
     if (rc) {
         hdd_dlti_free(*out);
         *out = NULL;

@@ -111,11 +111,6 @@ int hdd_dlti_feedback(const hdd_dlti *g, const hdd_dlti *k, hdd_dlti **out, hdd_
     hdd_dlti_gemm(nz, m, nu, 1.0, g->D + ny, gp, Du, nu, 1.0, c->D + ny, p);
     rc = HDD_OK;
 done:
-    hdd_mem_free(al, Mw);
-    hdd_mem_free(al, Cyc);
-    hdd_mem_free(al, Dyc);
-    hdd_mem_free(al, Cu);
-    hdd_mem_free(al, Du);
-    hdd_mem_free(al, ipiv);
+    HDD_MEM_FREE_ALL(al, Mw, Cyc, Dyc, Cu, Du, ipiv);
     return rc;
 }

@@ -26,17 +26,7 @@ void hdd_dlti_fr_free(hdd_dlti_fr *f)
 {
     if (!f) return;
     hdd_allocator al = f->alloc;
-    hdd_mem_free(&al, f->bofs);
-    hdd_mem_free(&al, f->Hs);
-    hdd_mem_free(&al, f->Bt);
-    hdd_mem_free(&al, f->Ct);
-    hdd_mem_free(&al, f->D);
-    hdd_mem_free(&al, f->M);
-    hdd_mem_free(&al, f->X);
-    hdd_mem_free(&al, f->W);
-    hdd_mem_free(&al, f->lm);
-    hdd_mem_free(&al, f->sw);
-    hdd_mem_free(&al, f->mag);
+    HDD_MEM_FREE_ALL(&al, f->bofs, f->Hs, f->Bt, f->Ct, f->D, f->M, f->X, f->W, f->lm, f->sw, f->mag);
     hdd_dlti_fr_free(f->exact);
     hdd_mem_free(&al, f);
 }

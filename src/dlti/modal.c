@@ -139,12 +139,7 @@ int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dl
 done:
     hdd_dlti_fr_free(ex);
     hdd_dlti_fr_free(f);
-    hdd_mem_free(al, sc);
-    hdd_mem_free(al, Z);
-    hdd_mem_free(al, wr);
-    hdd_mem_free(al, dw);
-    hdd_mem_free(al, bs);
-    hdd_mem_free(al, ipiv);
+    HDD_MEM_FREE_ALL(al, sc, Z, wr, dw, bs, ipiv);
     return rc;
 }
 

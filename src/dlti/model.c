@@ -39,11 +39,7 @@ void hdd_dlti_free(hdd_dlti *g)
 {
     if (!g) return;
     hdd_allocator a = g->alloc;
-    hdd_mem_free(&a, g->A);
-    hdd_mem_free(&a, g->B);
-    hdd_mem_free(&a, g->C);
-    hdd_mem_free(&a, g->D);
-    hdd_mem_free(&a, g);
+    HDD_MEM_FREE_ALL(&a, g->A, g->B, g->C, g->D, g);
 }
 
 int hdd_dlti_copy(const hdd_dlti *g, hdd_dlti **out, hdd_error *err)

@@ -69,12 +69,6 @@ int hdd_eig_dense(size_t n, const double *K, const double *M, size_t ld, double 
             X[k * ldx + i] = Z[src * n + i] * sc;
     }
 done:
-    hdd_mem_free(a, A);
-    hdd_mem_free(a, B);
-    hdd_mem_free(a, W);
-    hdd_mem_free(a, Z);
-    hdd_mem_free(a, work);
-    hdd_mem_free(a, iwork);
-    hdd_mem_free(a, ifail);
+    HDD_MEM_FREE_ALL(a, A, B, W, Z, work, iwork, ifail);
     return rc;
 }

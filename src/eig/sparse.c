@@ -357,13 +357,7 @@ typedef struct lanczos_work {
 
 static void lanczos_free(lanczos_work *w)
 {
-    hdd_mem_free(w->a, w->resid);
-    hdd_mem_free(w->a, w->V);
-    hdd_mem_free(w->a, w->workd);
-    hdd_mem_free(w->a, w->workl);
-    hdd_mem_free(w->a, w->d);
-    hdd_mem_free(w->a, w->Z);
-    hdd_mem_free(w->a, w->select);
+    HDD_MEM_FREE_ALL(w->a, w->resid, w->V, w->workd, w->workl, w->d, w->Z, w->select);
 }
 
 static int lanczos_alloc(lanczos_work *w, size_t n, size_t ncv, size_t nev, hdd_error *err)

@@ -17,14 +17,7 @@ void hdd_correlation_free(hdd_correlation *c)
 {
     if (!c) return;
     const hdd_allocator a = c->alloc;
-    hdd_mem_free(&a, c->dof);
-    hdd_mem_free(&a, c->mac);
-    hdd_mem_free(&a, c->pa);
-    hdd_mem_free(&a, c->pb);
-    hdd_mem_free(&a, c->pair_mac);
-    hdd_mem_free(&a, c->freq_diff_pct);
-    hdd_mem_free(&a, c->comac);
-    hdd_mem_free(&a, c);
+    HDD_MEM_FREE_ALL(&a, c->dof, c->mac, c->pa, c->pb, c->pair_mac, c->freq_diff_pct, c->comac, c);
 }
 
 int hdd_correlate(const hdd_mode_set *a, const hdd_mode_set *b, double min_mac, hdd_correlation **out, hdd_error *err)

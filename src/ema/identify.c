@@ -28,21 +28,8 @@ void hdd_ema_result_free(hdd_ema_result *r)
 {
     if (!r) return;
     const hdd_allocator a = r->alloc;
-    hdd_mem_free(&a, r->poles);
-    hdd_mem_free(&a, r->participation);
-    hdd_mem_free(&a, r->freq_hz);
-    hdd_mem_free(&a, r->damping);
-    hdd_mem_free(&a, r->lambda);
-    hdd_mem_free(&a, r->shape);
-    hdd_mem_free(&a, r->cluster_size);
-    hdd_mem_free(&a, r->residue);
-    hdd_mem_free(&a, r->lower);
-    hdd_mem_free(&a, r->upper);
-    hdd_mem_free(&a, r->freq_fit_hz);
-    hdd_mem_free(&a, r->H_synth);
-    hdd_mem_free(&a, r->frac);
-    hdd_mem_free(&a, r->rel_error);
-    hdd_mem_free(&a, r);
+    HDD_MEM_FREE_ALL(&a, r->poles, r->participation, r->freq_hz, r->damping, r->lambda, r->shape, r->cluster_size,
+                     r->residue, r->lower, r->upper, r->freq_fit_hz, r->H_synth, r->frac, r->rel_error, r);
 }
 
 int hdd_ema_identify(const hdd_frf_set *f, const hdd_ema_options *o, hdd_ema_result **out, hdd_error *err)

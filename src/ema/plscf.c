@@ -250,27 +250,7 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
         r->norders++;
     }
 done:
-    hdd_mem_free(ta, Zp);
-    hdd_mem_free(ta, sig);
-    hdd_mem_free(ta, G);
-    hdd_mem_free(ta, tau);
-    hdd_mem_free(ta, w2);
-    hdd_mem_free(ta, gw);
-    hdd_mem_free(ta, Hw);
-    hdd_mem_free(ta, R);
-    hdd_mem_free(ta, Q);
-    hdd_mem_free(ta, T);
-    hdd_mem_free(ta, P);
-    hdd_mem_free(ta, Rn);
-    hdd_mem_free(ta, M);
-    hdd_mem_free(ta, X);
-    hdd_mem_free(ta, C);
-    hdd_mem_free(ta, VR);
-    hdd_mem_free(ta, wr);
-    hdd_mem_free(ta, wi);
-    hdd_mem_free(ta, Mc);
-    hdd_mem_free(ta, Xc);
-    hdd_mem_free(ta, jpvt);
+    HDD_MEM_FREE_ALL(ta, Zp, sig, G, tau, w2, gw, Hw, R, Q, T, P, Rn, M, X, C, VR, wr, wi, Mc, Xc, jpvt);
     r->seconds_poles = cpu_seconds() - t_start;
     return rc;
 }

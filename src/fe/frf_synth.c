@@ -188,11 +188,7 @@ int hdd_fe_frf_synthesise_into(const hdd_fe_model *m, const hdd_fe_modes *r, con
     f = NULL;
 done:
     hdd_frf_set_free(f);
-    hdd_mem_free(al, rin);
-    hdd_mem_free(al, rout);
-    hdd_mem_free(al, sin_);
-    hdd_mem_free(al, sout);
-    hdd_mem_free(al, scale);
+    HDD_MEM_FREE_ALL(al, rin, rout, sin_, sout, scale);
     return rc;
 }
 

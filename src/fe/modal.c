@@ -65,15 +65,8 @@ void hdd_fe_modes_free(hdd_fe_modes *r)
 {
     if (!r) return;
     hdd_allocator a = r->alloc; /* r itself is freed through it last */
-    hdd_mem_free(&a, r->omega2);
-    hdd_mem_free(&a, r->freq_hz);
-    hdd_mem_free(&a, r->rigid);
-    hdd_mem_free(&a, r->shape);
-    hdd_mem_free(&a, r->gen_mass);
-    hdd_mem_free(&a, r->residual);
-    hdd_mem_free(&a, r->partic);
-    hdd_mem_free(&a, r->eff_mass);
-    hdd_mem_free(&a, r);
+    HDD_MEM_FREE_ALL(&a, r->omega2, r->freq_hz, r->rigid, r->shape, r->gen_mass, r->residual, r->partic, r->eff_mass,
+                     r);
 }
 
 /* Rigid-body vector d (0..5: ux uy uz rx ry rz about ref) at node DOF (x, dof). */
@@ -572,11 +565,7 @@ static int build_result(modal_run *mr, hdd_fe_modes *r, hdd_error *err)
     for (size_t q = 0; q < keep && !rc; q++)
         rc = mode_result(mr, r, q, sel[q], MR, size, knorm, mnorm, tmp1, tmp2, err);
 done:
-    hdd_mem_free(a, sel);
-    hdd_mem_free(a, tmp1);
-    hdd_mem_free(a, tmp2);
-    hdd_mem_free(a, R);
-    hdd_mem_free(a, MR);
+    HDD_MEM_FREE_ALL(a, sel, tmp1, tmp2, R, MR);
     return rc;
 }
 

@@ -150,15 +150,8 @@ void hdd_fe_model_free(hdd_fe_model *m)
     hdd_mem_free(&a, m->heading);
     for (int i = 0; i < m->nsources; i++)
         hdd_mem_free(&a, m->sources[i]);
-    hdd_mem_free(&a, m->sources);
-    hdd_mem_free(&a, m->nodes);
-    hdd_mem_free(&a, m->elems);
-    hdd_mem_free(&a, m->materials);
-    hdd_mem_free(&a, m->beams);
-    hdd_mem_free(&a, m->shells);
-    hdd_mem_free(&a, m->masses);
-    hdd_mem_free(&a, m->rotary);
-    hdd_mem_free(&a, m->springs);
+    HDD_MEM_FREE_ALL(&a, m->sources, m->nodes, m->elems, m->materials, m->beams, m->shells, m->masses, m->rotary,
+                     m->springs);
     for (size_t i = 0; i < m->nsets; i++) {
         hdd_mem_free(&a, m->sets[i].ids);
         hdd_mem_free(&a, m->sets[i].locs);

@@ -39,11 +39,7 @@ typedef struct geom {
 static void geom_free(geom *g)
 {
     const hdd_allocator *a = &g->alloc;
-    hdd_mem_free(a, g->trail_start);
-    hdd_mem_free(a, g->trail_node);
-    hdd_mem_free(a, g->pt);
-    hdd_mem_free(a, g->bx);
-    hdd_mem_free(a, g->by);
+    HDD_MEM_FREE_ALL(a, g->trail_start, g->trail_node, g->pt, g->bx, g->by);
 }
 
 static int cmp_edge(const void *pa, const void *pb)
@@ -197,12 +193,7 @@ static int geom_build(const hdd_fe_model *m, int outline, geom *g, size_t *ntota
     g->by = hdd_mem_malloc(a, (nb + 1) * sizeof *g->by);
     if (!g->bx || !g->by) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
 done:
-    hdd_mem_free(a, ed);
-    hdd_mem_free(a, deg);
-    hdd_mem_free(a, adj);
-    hdd_mem_free(a, fill);
-    hdd_mem_free(a, cur);
-    hdd_mem_free(a, used);
+    HDD_MEM_FREE_ALL(a, ed, deg, adj, fill, cur, used);
     if (rc) geom_free(g);
     return rc;
 }

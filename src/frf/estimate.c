@@ -48,16 +48,8 @@ void hdd_frf_set_free(hdd_frf_set *f)
     hdd_mem_free(&a, f->freq_hz);
     frf_free_names(&a, f->resp_name, f->nresp);
     frf_free_names(&a, f->ref_name, f->nref);
-    hdd_mem_free(&a, f->resp_has_dof);
-    hdd_mem_free(&a, f->ref_has_dof);
-    hdd_mem_free(&a, f->resp_dof);
-    hdd_mem_free(&a, f->ref_dof);
-    hdd_mem_free(&a, f->H);
-    hdd_mem_free(&a, f->coh);
-    hdd_mem_free(&a, f->Gxx);
-    hdd_mem_free(&a, f->Gxy);
-    hdd_mem_free(&a, f->Gyy);
-    hdd_mem_free(&a, f);
+    HDD_MEM_FREE_ALL(&a, f->resp_has_dof, f->ref_has_dof, f->resp_dof, f->ref_dof, f->H, f->coh, f->Gxx, f->Gxy, f->Gyy,
+                     f);
 }
 
 void frf_summarise(const hdd_frf_set *s, size_t o, size_t i, frf_summary *out)
@@ -267,14 +259,7 @@ static void est_work_free(est_work *w)
     if (w->plan) fftw_destroy_plan(w->plan);
     fftw_free(w->in);
     fftw_free(w->spec);
-    hdd_mem_free(w->a, w->wref);
-    hdd_mem_free(w->a, w->wresp);
-    hdd_mem_free(w->a, w->X);
-    hdd_mem_free(w->a, w->A);
-    hdd_mem_free(w->a, w->B);
-    hdd_mem_free(w->a, w->ev);
-    hdd_mem_free(w->a, w->rwork);
-    hdd_mem_free(w->a, w->work);
+    HDD_MEM_FREE_ALL(w->a, w->wref, w->wresp, w->X, w->A, w->B, w->ev, w->rwork, w->work);
 }
 
 /* w must be zeroed with w->a set (est_work_free is then safe whatever this returns) */

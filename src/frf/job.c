@@ -52,12 +52,7 @@ void hdd_frf_job_free(hdd_frf_job *job)
     const hdd_allocator a = job->alloc;
     hdd_frf_signals_free(job->sig);
     hdd_frf_set_free(job->set);
-    hdd_mem_free(&a, job->ref);
-    hdd_mem_free(&a, job->ref_dof);
-    hdd_mem_free(&a, job->ref_has_dof);
-    hdd_mem_free(&a, job->resp);
-    hdd_mem_free(&a, job->data_path);
-    hdd_mem_free(&a, job);
+    HDD_MEM_FREE_ALL(&a, job->ref, job->ref_dof, job->ref_has_dof, job->resp, job->data_path, job);
 }
 
 static int is_word(const hdd_scenario *sc, const char *sec, const char *key, const char *w)

@@ -26,11 +26,7 @@ void hdd_frf_signals_free(hdd_frf_signals *s)
     if (s->name)
         for (size_t c = 0; c < s->nch; c++)
             hdd_mem_free(&a, s->name[c]);
-    hdd_mem_free(&a, s->name);
-    hdd_mem_free(&a, s->has_dof);
-    hdd_mem_free(&a, s->dof);
-    hdd_mem_free(&a, s->x);
-    hdd_mem_free(&a, s);
+    HDD_MEM_FREE_ALL(&a, s->name, s->has_dof, s->dof, s->x, s);
 }
 
 long hdd_frf_signals_find(const hdd_frf_signals *s, const char *name)

@@ -145,11 +145,7 @@ static int bifurcation(hdd_report *r, hdd_outset *os, const hdd_sweep_actuator *
         hdd_report_figure(r, "beyond/bifurcation_Yp.png", "Bifurcation diagram: Poincare samples of Y_p against R");
         hdd_report_figure(r, "beyond/bifurcation_Eh.png", "Bifurcation diagram: Poincare samples of E_h against R");
     }
-    hdd_mem_free(al, Yp);
-    hdd_mem_free(al, Eh);
-    hdd_mem_free(al, x);
-    hdd_mem_free(al, yy);
-    hdd_mem_free(al, st);
+    HDD_MEM_FREE_ALL(al, Yp, Eh, x, yy, st);
     hdd_sweep_plan_free(p);
     return rc;
 }

@@ -121,11 +121,7 @@ static void clear_results(hdd_stability_job *job)
     hdd_sweep_plan_free(job->vt_plan);
     job->map_plan = job->bif_plan = job->vt_plan = NULL;
     const hdd_allocator *al = &job->alloc;
-    hdd_mem_free(al, job->least);
-    hdd_mem_free(al, job->Yp);
-    hdd_mem_free(al, job->Eh);
-    hdd_mem_free(al, job->bif_status);
-    hdd_mem_free(al, job->vt_type);
+    HDD_MEM_FREE_ALL(al, job->least, job->Yp, job->Eh, job->bif_status, job->vt_type);
     job->least = job->Yp = job->Eh = job->vt_type = NULL;
     job->bif_status = NULL;
     hdd_sweep_results_free(job->vt_res);

@@ -44,11 +44,7 @@ void hdd_update_options_default(hdd_update_options *o)
 
 static void state_free(const hdd_allocator *a, hdd_update_state *s)
 {
-    hdd_mem_free(a, s->p);
-    hdd_mem_free(a, s->f_fe);
-    hdd_mem_free(a, s->fe_mode);
-    hdd_mem_free(a, s->mac);
-    hdd_mem_free(a, s->sens);
+    HDD_MEM_FREE_ALL(a, s->p, s->f_fe, s->fe_mode, s->mac, s->sens);
 }
 
 void hdd_update_result_free(hdd_update_result *r)
