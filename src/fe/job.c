@@ -2,7 +2,6 @@
  * here, with messages that name the option; the deck read; the modal analysis (modal.c) and the
  * FRF synthesis (frf_synth.c) run with a cancel flag; the output set written (write_results.c,
  * frf_synth.c) and the table of modes printed. */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,13 +55,12 @@ void hdd_modal_job_free(hdd_modal_job *job)
 }
 
 /* An integer option in [lo, hi]. */
-static int parse_count(const char *opt, const char *v, long lo, long hi, long *out, hdd_error *err)
+static int parse_count(const char *opt, const char *v, unsigned long long lo, unsigned long long hi,
+                       unsigned long long *out, hdd_error *err)
 {
-    char *end;
-    errno = 0;
-    long x = strtol(v, &end, 10);
-    if (errno || end == v || *end || x < lo || x > hi)
-        return hdd_error_set(err, HDD_EUSAGE, opt, 0, "%s wants an integer in [%ld, %ld], got '%s'", opt, lo, hi, v);
+    unsigned long long x;
+    if (hdd_parse_unsigned(v, hi, &x) || x < lo)
+        return hdd_error_set(err, HDD_EUSAGE, opt, 0, "%s wants an integer in [%llu, %llu], got '%s'", opt, lo, hi, v);
     *out = x;
     return HDD_OK;
 }
@@ -144,7 +142,7 @@ static int frf_options(hdd_modal_job *job, const hdd_modal_job_opts *o, hdd_erro
     job->fo.out = job->out;
     if (o->damping && (rc = parse_damping(job, o->damping, err))) return rc;
     if (o->frf_band && (rc = parse_band(job, o->frf_band, err))) return rc;
-    long n = 0;
+    unsigned long long n = 0;
     if (o->frf_lines) {
         if ((rc = parse_count("--frf-lines", o->frf_lines, 1, 10000000, &n, err))) return rc;
         job->fo.nlines = (size_t)n;
@@ -158,7 +156,7 @@ static int modal_options(hdd_modal_job *job, const hdd_modal_job_opts *o, hdd_er
     hdd_fe_options_default(&job->opt);
     hdd_fe_write_opts_default(&job->wo);
     job->wo.deck = job->deck;
-    long n = 0;
+    unsigned long long n = 0;
     int rc;
     if (o->modes) {
         if ((rc = parse_count("--modes", o->modes, 1, 100000, &n, err))) return rc;

@@ -1,7 +1,6 @@
 /* plan.c: sweep plans: parsing --param KEY=SPEC against the scenario's key table, the
  * Cartesian product of grid parameters, and Monte Carlo draws per sample (see sweep.h for
  * the grammar and the point numbering). */
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -145,19 +144,18 @@ static int parse_num(const char *arg, const char *text, const char *what, double
     return HDD_OK;
 }
 
+/* The count n of lin:a:b:n and log:a:b:n, in [1, HDD_SWEEP_MAX_POINTS]. */
 static int parse_count(const char *arg, const char *text, size_t *n, hdd_error *err)
 {
     if (!*text) return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: the count n is missing", arg);
-    const char *t = text;
-    if (*t == '-' || *t == '+') t++;
-    for (const char *c = t; *c; c++)
-        if (*c < '0' || *c > '9')
-            return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: the count n '%s' is not an integer", arg, text);
-    errno = 0;
-    long long v = strtoll(text, NULL, 10);
-    if (errno || v < 1)
+    int neg = *text == '-'; /* a negative count is an integer below 1, not a malformed one */
+    unsigned long long v = 0;
+    int rc = hdd_parse_unsigned(text + neg, HDD_SWEEP_MAX_POINTS, &v);
+    if (rc == HDD_EPARSE)
+        return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: the count n '%s' is not an integer", arg, text);
+    if (neg || (rc == HDD_OK && v < 1))
         return hdd_error_set(err, HDD_EPARSE, PARAM_ERR, 0, "%s: the count n must be at least 1 (got %s)", arg, text);
-    if ((unsigned long long)v > HDD_SWEEP_MAX_POINTS)
+    if (rc)
         return hdd_error_set(err, HDD_ELIMIT, PARAM_ERR, 0, "%s: the count n %s exceeds the limit of %zu points", arg,
                              text, HDD_SWEEP_MAX_POINTS);
     *n = (size_t)v;
