@@ -17,6 +17,7 @@
 #ifndef HDDYN_IO_H
 #define HDDYN_IO_H
 
+#include <stddef.h>
 #include <stdio.h>
 
 #include "hddyn/core.h"
@@ -129,6 +130,42 @@ int hdd_parse_real(const char *text, double *v);
  * than max, however large). The caller's message names its option and range: the one parser
  * of the library's and the CLI's integer options (counts, seeds, thread numbers). */
 int hdd_parse_unsigned(const char *text, unsigned long long max, unsigned long long *v);
+
+/* ---- Keys bound to the members of a struct: each option's default written once ----
+ * A binding names a key of a table and a member of a C struct. The key's default string is then
+ * the default of the C API as well (hdd_key_defaults: an hdd_*_options_default function applies
+ * its table's defaults) and a scenario's values fill the struct in one call (hdd_scenario_bind):
+ * a default and a range stand in the key's row and nowhere else. */
+typedef enum hdd_key_field {
+    HDD_FIELD_DOUBLE, /* double, from a REAL or INT key */
+    HDD_FIELD_SIZE,   /* size_t, from an INT key whose range is >= 0 */
+    HDD_FIELD_INT     /* int (or an enum of int's size), from an INT key within int's range, a BOOL
+                         (0/1) or an ENUM key (the index of the word in choices: "exact|thesis" gives
+                         0 for exact) */
+} hdd_key_field;
+
+typedef struct hdd_key_bind {
+    const char *section, *key;
+    hdd_key_field field;
+    size_t offset, size; /* offsetof and sizeof the member: HDD_KEY_BIND fills both */
+} hdd_key_bind;
+
+#define HDD_KEY_BIND(type, member, field, section, key) \
+    {(section), (key), (field), offsetof(type, member), sizeof(((type *)0)->member)}
+
+/* Whether each binding fits the table: its key is in specs, the field kind suits the key's type
+ * and the member's size the kind, no two bindings set one member, and a default that is given
+ * parses. 0, or HDD_EINVAL naming the first binding at fault (a programming error: the library's
+ * tables are checked by its tests). */
+int hdd_key_bind_check(const hdd_key_spec *specs, size_t nspecs, const hdd_key_bind *b, size_t nb, hdd_error *err);
+/* Stores the defaults of the bound keys (their `def` strings, parsed as a file's values are)
+ * into the struct at obj; a key without a default leaves its member as it was, as does a binding
+ * that fails hdd_key_bind_check. No allocation. */
+void hdd_key_defaults(const hdd_key_spec *specs, size_t nspecs, const hdd_key_bind *b, size_t nb, void *obj);
+/* Stores the scenario's values of the bound keys into the struct at obj; a key without value
+ * (optional, not given) leaves its member as it was. 0, or HDD_EINVAL (as hdd_key_bind_check,
+ * against the scenario's table). */
+int hdd_scenario_bind(const hdd_scenario *sc, const hdd_key_bind *b, size_t nb, void *obj, hdd_error *err);
 
 /* ---- Output set: every result file is written under a temporary name in DIR and renamed
  * into place by hdd_outset_commit(), so a failed or interrupted run leaves earlier results

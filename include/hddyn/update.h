@@ -79,7 +79,7 @@ typedef struct hdd_update_options {
     size_t max_iter;       /* LM iterations (BOBYQA: 20 (n + 1) x this evaluations); default 100 */
     double xtol;           /* stop when no relative parameter change exceeds this; default 1e-10 */
     double ftol;           /* stop when an accepted step lowers the cost by less than ftol (relative); 1e-10 */
-    double fd_step;        /* relative finite-difference step for the sensitivities; default 1e-6 */
+    double fd_step;        /* relative finite-difference step for the sensitivities; default 1e-5 */
     size_t fe_modes;       /* FE modes computed per solve; 0 (default): targets + 6, at least 10 */
     hdd_fe_options fe;     /* the eigensolver's options (nmodes is set from fe_modes) */
 } hdd_update_options;

@@ -10,6 +10,13 @@
 #include <string.h>
 
 #include "hddyn/actuator.h"
+#include "hddyn/io.h"
+
+/* The hdd_actuator_options members that keys of hdd_actuator_key_table set (keys.c): their
+ * defaults are the table's (hdd_actuator_options_default) and the scenario's reader takes them
+ * in one call. */
+extern const hdd_key_bind act_option_binds[];
+extern const size_t act_noption_binds;
 
 #define HDD_TWO_PI 6.283185307179586476925286766559
 

@@ -75,6 +75,24 @@ const hdd_key_spec hdd_actuator_key_table[] = {
 
 const size_t hdd_actuator_nkeys = sizeof hdd_actuator_key_table / sizeof hdd_actuator_key_table[0];
 
+/* method's words are in the order of hdd_actuator_method */
+#define SOLVER(member, field) HDD_KEY_BIND(hdd_actuator_options, member, field, "solver", #member)
+#define METRIC(member) HDD_KEY_BIND(hdd_actuator_options, member, HDD_FIELD_DOUBLE, "metrics", #member)
+const hdd_key_bind act_option_binds[] = {
+    SOLVER(method, HDD_FIELD_INT),
+    SOLVER(dt, HDD_FIELD_DOUBLE),
+    SOLVER(revolutions, HDD_FIELD_DOUBLE),
+    SOLVER(rtol, HDD_FIELD_DOUBLE),
+    SOLVER(atol, HDD_FIELD_DOUBLE),
+    SOLVER(max_events_per_step, HDD_FIELD_SIZE),
+    HDD_KEY_BIND(hdd_actuator_options, max_events, HDD_FIELD_SIZE, "output", "max_events"),
+    METRIC(steady_revs),
+    METRIC(fundamental_max_amp),
+    METRIC(settle_tol),
+    METRIC(max_growth),
+};
+const size_t act_noption_binds = sizeof act_option_binds / sizeof act_option_binds[0];
+
 const hdd_key_spec *hdd_actuator_keys(size_t *n)
 {
     if (n) *n = hdd_actuator_nkeys;
@@ -158,19 +176,8 @@ int hdd_actuator_params_from_scenario(const hdd_scenario *sc, hdd_actuator_param
     if (hdd_actuator_params_derive(p, HDD_ACTUATOR_FROM_DIM, &e2))
         return hdd_error_set(err, HDD_EPARSE, NULL, 0, "%s", e2.msg);
 
-    const char *m = hdd_scenario_text(sc, "solver", "method");
-    if (m && hdd_actuator_method_parse(m, &o->method))
-        return hdd_scenario_fail(sc, "solver", "method", err, "unknown method '%s'", m);
-    o->dt = hdd_scenario_real(sc, "solver", "dt");
-    o->revolutions = hdd_scenario_real(sc, "solver", "revolutions");
-    o->rtol = hdd_scenario_real(sc, "solver", "rtol");
-    o->atol = hdd_scenario_real(sc, "solver", "atol");
-    o->max_events_per_step = (size_t)hdd_scenario_real(sc, "solver", "max_events_per_step");
-    o->max_events = (size_t)hdd_scenario_real(sc, "output", "max_events");
-    o->steady_revs = hdd_scenario_real(sc, "metrics", "steady_revs");
-    o->fundamental_max_amp = hdd_scenario_real(sc, "metrics", "fundamental_max_amp");
-    o->settle_tol = hdd_scenario_real(sc, "metrics", "settle_tol");
-    o->max_growth = hdd_scenario_real(sc, "metrics", "max_growth");
+    int rc = hdd_scenario_bind(sc, act_option_binds, act_noption_binds, o, err);
+    if (rc) return rc;
     if (!whole_steps(1.0, o->dt))
         return hdd_scenario_fail(sc, "solver", "dt", err, "1/dt = %.10g is not a whole number of steps per revolution",
                                  1.0 / o->dt);

@@ -243,21 +243,9 @@ const char *hdd_actuator_vibration_name(hdd_actuator_vibration v)
 void hdd_actuator_options_default(hdd_actuator_options *o)
 {
     memset(o, 0, sizeof *o);
-    o->method = HDD_ACTUATOR_EXACT;
-    o->dt = 1e-3;
-    o->revolutions = 10.0;
-    o->rtol = 1e-10;
-    o->atol = 1e-12;
-    o->steady_revs = 4.0;
-    o->fundamental_max_amp = 1.05;
-    o->settle_tol = 1e-2;
-    o->max_growth = 2.0;
-    o->keep_history = 1;
-    o->max_events = 65536;
-    o->max_events_per_step = 64;
-    o->sample_every = 0;
-    o->sample_offset = 0;
+    o->keep_history = 1; /* not keys */
     o->reference = 1;
+    hdd_key_defaults(hdd_actuator_key_table, hdd_actuator_nkeys, act_option_binds, act_noption_binds, o);
 }
 
 int hdd_actuator_params_describe(const hdd_actuator_params *p, int markup, char *buf, size_t len)

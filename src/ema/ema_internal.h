@@ -8,6 +8,11 @@
  * equations (orders above what noise-free data hold). */
 #define HDD_EMA_RCOND 1e-13
 
+/* The hdd_ema_options members that keys of hdd_identify_keys set (identify_keys.c): their
+ * defaults are the table's (hdd_ema_options_default) and the job reads them in one call. */
+extern const hdd_key_bind ema_option_binds[];
+extern const size_t ema_noption_binds;
+
 /* hdd_ema_identify with the result (and every array it owns) from ra, the temporaries from
  * err's allocator: for the job, whose result belongs to the job's allocator (identify.c). In the
  * steps below, the result's arrays come from r->alloc and the temporaries from err's. */

@@ -9,19 +9,8 @@
 void hdd_ema_options_default(hdd_ema_options *o)
 {
     memset(o, 0, sizeof *o);
-    o->order_min = 4;
-    o->order_max = 40;
-    o->order_step = 1;
-    o->fmin_hz = 0;
-    o->fmax_hz = HUGE_VAL;
-    o->tol_freq = 0.01;
-    o->tol_damp = 0.05;
-    o->tol_vec = 0.02;
-    o->max_damping = 0.3;
-    o->cluster_tol = 0.003;
-    o->min_fraction = 0.3;
-    o->residuals = 1;
-    o->line_weighting = 0;
+    o->fmax_hz = HUGE_VAL; /* identify.fmax_hz has no default: the FRFs' last line */
+    hdd_key_defaults(hdd_identify_keys, hdd_identify_nkeys, ema_option_binds, ema_noption_binds, o);
 }
 
 void hdd_ema_result_free(hdd_ema_result *r)

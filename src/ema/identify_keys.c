@@ -3,7 +3,7 @@
  * selection tolerances their kind (a positive ratio up to a bound), each stated once here. */
 #include <math.h>
 
-#include "hddyn/ema.h"
+#include "ema_internal.h"
 
 #define INF HUGE_VAL
 #define ORDER_KEY(key, def, doc) \
@@ -43,3 +43,23 @@ const hdd_key_spec hdd_identify_keys[] = {
     {"output", "plots", HDD_KEY_ENUM, "", "png", 0, 0, 0, "png|svg|both|none", NULL, "plot file format", 0, 0},
 };
 const size_t hdd_identify_nkeys = sizeof hdd_identify_keys / sizeof hdd_identify_keys[0];
+
+#define ORDER(member) HDD_KEY_BIND(hdd_ema_options, member, HDD_FIELD_SIZE, "identify", #member)
+#define TOL(section, member) HDD_KEY_BIND(hdd_ema_options, member, HDD_FIELD_DOUBLE, section, #member)
+const hdd_key_bind ema_option_binds[] = {
+    ORDER(order_min),
+    ORDER(order_max),
+    ORDER(order_step),
+    HDD_KEY_BIND(hdd_ema_options, fmin_hz, HDD_FIELD_DOUBLE, "identify", "fmin_hz"),
+    HDD_KEY_BIND(hdd_ema_options, fmax_hz, HDD_FIELD_DOUBLE, "identify", "fmax_hz"),
+    HDD_KEY_BIND(hdd_ema_options, real_modes, HDD_FIELD_INT, "identify", "modes"),         /* complex|real */
+    HDD_KEY_BIND(hdd_ema_options, residuals, HDD_FIELD_INT, "identify", "residuals"),
+    HDD_KEY_BIND(hdd_ema_options, line_weighting, HDD_FIELD_INT, "identify", "weighting"), /* uniform|line */
+    TOL("stabilisation", tol_freq),
+    TOL("stabilisation", tol_damp),
+    TOL("stabilisation", tol_vec),
+    TOL("stabilisation", max_damping),
+    TOL("selection", cluster_tol),
+    TOL("selection", min_fraction),
+};
+const size_t ema_noption_binds = sizeof ema_option_binds / sizeof ema_option_binds[0];

@@ -25,21 +25,7 @@ static int job_options(const hdd_scenario *sc, hdd_identify_job *job, hdd_error 
     int rc = 0;
     hdd_ema_options *o = &job->opt;
     hdd_ema_options_default(o);
-    o->order_min = (size_t)hdd_scenario_real(sc, "identify", "order_min");
-    o->order_max = (size_t)hdd_scenario_real(sc, "identify", "order_max");
-    o->order_step = (size_t)hdd_scenario_real(sc, "identify", "order_step");
-    o->fmin_hz = hdd_scenario_real(sc, "identify", "fmin_hz");
-    if (hdd_scenario_source(sc, "identify", "fmax_hz") != HDD_SRC_NONE)
-        o->fmax_hz = hdd_scenario_real(sc, "identify", "fmax_hz");
-    o->real_modes = strcmp(hdd_scenario_text(sc, "identify", "modes"), "real") == 0;
-    o->residuals = hdd_scenario_bool(sc, "identify", "residuals") == 1;
-    o->line_weighting = strcmp(hdd_scenario_text(sc, "identify", "weighting"), "line") == 0;
-    o->tol_freq = hdd_scenario_real(sc, "stabilisation", "tol_freq");
-    o->tol_damp = hdd_scenario_real(sc, "stabilisation", "tol_damp");
-    o->tol_vec = hdd_scenario_real(sc, "stabilisation", "tol_vec");
-    o->max_damping = hdd_scenario_real(sc, "stabilisation", "max_damping");
-    o->cluster_tol = hdd_scenario_real(sc, "selection", "cluster_tol");
-    o->min_fraction = hdd_scenario_real(sc, "selection", "min_fraction");
+    if ((rc = hdd_scenario_bind(sc, ema_option_binds, ema_noption_binds, o, err))) goto fail;
     const char *pl = hdd_scenario_text(sc, "output", "plots");
     job->plot_png = strcmp(pl, "png") == 0 || strcmp(pl, "both") == 0;
     job->plot_svg = strcmp(pl, "svg") == 0 || strcmp(pl, "both") == 0;

@@ -3,6 +3,7 @@
  * (Debian's inih is built without INI_HANDLER_LINENO). Values are validated against the
  * command's hdd_key_spec table at the moment they are read. */
 #include "hddyn/io.h"
+#include "key_internal.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -131,6 +132,57 @@ static void describe_range(const hdd_key_spec *s, char *buf, size_t len)
     else snprintf(buf, len, "any finite number");
 }
 
+int key_parse_scalar(const hdd_key_spec *s, const char *buf, double *x, char *why, size_t whylen)
+{
+    switch (s->type) {
+    case HDD_KEY_REAL:
+    case HDD_KEY_INT:
+        if (hdd_parse_real(buf, x) != HDD_OK) {
+            snprintf(why, whylen, "'%.*s%s' is not a finite number", QUOTE(buf));
+            return HDD_EPARSE;
+        }
+        if (s->type == HDD_KEY_INT && (*x != floor(*x) || fabs(*x) > 9.0e15)) {
+            snprintf(why, whylen, "'%.*s%s' is not an integer", QUOTE(buf));
+            return HDD_EPARSE;
+        }
+        if (!range_ok(s, *x)) {
+            char r[160];
+            describe_range(s, r, sizeof r);
+            snprintf(why, whylen, "%.*s%s is out of range (must be %s)", QUOTE(buf), r);
+            return HDD_EPARSE;
+        }
+        return HDD_OK;
+    case HDD_KEY_BOOL:
+        if (!strcasecmp(buf, "true") || !strcasecmp(buf, "yes") || !strcasecmp(buf, "on") || !strcmp(buf, "1")) *x = 1;
+        else if (!strcasecmp(buf, "false") || !strcasecmp(buf, "no") || !strcasecmp(buf, "off") || !strcmp(buf, "0"))
+            *x = 0;
+        else {
+            snprintf(why, whylen, "'%.*s%s' is not a boolean (true/false)", QUOTE(buf));
+            return HDD_EPARSE;
+        }
+        return HDD_OK;
+    case HDD_KEY_ENUM: {
+        const char *c = s->choices ? s->choices : "";
+        size_t len = strlen(buf);
+        for (int idx = 0; *c; idx++) {
+            const char *bar = strchr(c, '|');
+            size_t wl = bar ? (size_t)(bar - c) : strlen(c);
+            if (wl == len && strncmp(c, buf, len) == 0) {
+                *x = idx;
+                return HDD_OK;
+            }
+            if (!bar) break;
+            c = bar + 1;
+        }
+        snprintf(why, whylen, "'%.*s%s' is not one of %s", QUOTE(buf), s->choices ? s->choices : "(none)");
+        return HDD_EPARSE;
+    }
+    default:
+        snprintf(why, whylen, "internal: a %s key has no single number", s->type == HDD_KEY_TEXT ? "text" : "list");
+        return HDD_EINVAL;
+    }
+}
+
 /* Makes x the entry's one value. Returns 0, or -1 when out of memory. */
 static int store_one(const hdd_allocator *a, entry *out, double x)
 {
@@ -156,22 +208,11 @@ static int parse_trimmed(const hdd_allocator *a, const hdd_key_spec *s, char *bu
     if (!out->text) return HDD_ENOMEM;
     switch (s->type) {
     case HDD_KEY_REAL:
-    case HDD_KEY_INT: {
+    case HDD_KEY_INT:
+    case HDD_KEY_BOOL:
+    case HDD_KEY_ENUM: {
         double x;
-        if (hdd_parse_real(buf, &x) != HDD_OK) {
-            snprintf(why, whylen, "'%.*s%s' is not a finite number", QUOTE(buf));
-            goto fail;
-        }
-        if (s->type == HDD_KEY_INT && (x != floor(x) || fabs(x) > 9.0e15)) {
-            snprintf(why, whylen, "'%.*s%s' is not an integer", QUOTE(buf));
-            goto fail;
-        }
-        if (!range_ok(s, x)) {
-            char r[160];
-            describe_range(s, r, sizeof r);
-            snprintf(why, whylen, "%.*s%s is out of range (must be %s)", QUOTE(buf), r);
-            goto fail;
-        }
+        if (key_parse_scalar(s, buf, &x, why, whylen)) goto fail;
         if (store_one(a, out, x)) goto nomem;
         return HDD_OK;
     }
@@ -212,38 +253,9 @@ static int parse_trimmed(const hdd_allocator *a, const hdd_key_spec *s, char *bu
         out->n = k;
         return HDD_OK;
     }
-    case HDD_KEY_BOOL: {
-        double x;
-        if (!strcasecmp(buf, "true") || !strcasecmp(buf, "yes") || !strcasecmp(buf, "on") || !strcmp(buf, "1")) x = 1;
-        else if (!strcasecmp(buf, "false") || !strcasecmp(buf, "no") || !strcasecmp(buf, "off") || !strcmp(buf, "0")) x = 0;
-        else {
-            snprintf(why, whylen, "'%.*s%s' is not a boolean (true/false)", QUOTE(buf));
-            goto fail;
-        }
-        if (store_one(a, out, x)) goto nomem;
-        return HDD_OK;
-    }
     case HDD_KEY_TEXT:
         if (store_one(a, out, 0)) goto nomem;
         return HDD_OK;
-    case HDD_KEY_ENUM: {
-        const char *c = s->choices ? s->choices : "";
-        size_t len = strlen(buf);
-        int idx = 0;
-        while (*c) {
-            const char *bar = strchr(c, '|');
-            size_t wl = bar ? (size_t)(bar - c) : strlen(c);
-            if (wl == len && strncmp(c, buf, len) == 0) {
-                if (store_one(a, out, idx)) goto nomem;
-                return HDD_OK;
-            }
-            idx++;
-            if (!bar) break;
-            c = bar + 1;
-        }
-        snprintf(why, whylen, "'%.*s%s' is not one of %s", QUOTE(buf), s->choices ? s->choices : "(none)");
-        goto fail;
-    }
     }
     snprintf(why, whylen, "internal: unknown key type");
 fail:
@@ -741,6 +753,12 @@ int hdd_scenario_set(hdd_scenario *sc, const char *assignment, hdd_error *err)
                              section, keys);
     }
     return apply(sc, (size_t)i, eq + 1, SRC_SET, 0, HDD_SRC_SET, NULL, 0, err);
+}
+
+const hdd_key_spec *key_scenario_specs(const hdd_scenario *sc, size_t *n)
+{
+    *n = sc->nspecs;
+    return sc->specs;
 }
 
 static const entry *get(const hdd_scenario *sc, const char *section, const char *key)

@@ -18,15 +18,9 @@
 
 void hdd_rotordyn_opts_default(hdd_rotordyn_opts *o)
 {
-    o->nmodes = 6;
-    o->wd_tol = 1e-7;
-    o->zeta_max = 0.999;
-    o->track_mac = 0.1;
-    o->track_ratio = 2;
-    o->track_resolved = 0.99;
-    o->track_refine = 8;
-    o->solver = HDD_RD_SOLVER_AUTO;
-    o->arpack_zeta = 0.5;
+    memset(o, 0, sizeof *o);
+    o->wd_tol = 1e-7; /* not a key */
+    hdd_key_defaults(hdd_rotordyn_keys, hdd_rotordyn_nkeys, rd_opts_binds, rd_nopts_binds, o);
 }
 
 const char *hdd_rotordyn_whirl_name(hdd_rd_whirl w)

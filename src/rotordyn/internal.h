@@ -6,7 +6,13 @@
 #include <complex.h>
 #include <lapacke.h>
 
+#include "hddyn/io.h"
 #include "hddyn/rotordyn.h"
+
+/* The hdd_rotordyn_opts members that [analysis] keys of hdd_rotordyn_keys set (keys.c): their
+ * defaults are the table's (hdd_rotordyn_opts_default) and the job reads them in one call. */
+extern const hdd_key_bind rd_opts_binds[];
+extern const size_t rd_nopts_binds;
 
 typedef struct cand {
     double wd;

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "internal.h"
 #include "job_internal.h"
 
 #define RPM (M_PI / 30) /* rad/s per rpm */
@@ -386,19 +387,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     if ((rc = speed_list(sc, "analysis", a, &job->speeds, &job->nspeeds, err))) goto fail;
     if ((rc = speed_list(sc, "response", a, &job->rspeeds, &job->nresp, err))) goto fail;
     hdd_rotordyn_opts_default(&job->opts);
-    job->opts.nmodes = (size_t)hdd_scenario_real(sc, "analysis", "modes");
-    {
-        const char *sv = hdd_scenario_text(sc, "analysis", "solver");
-        job->opts.solver = strcmp(sv, "dense") == 0    ? HDD_RD_SOLVER_DENSE
-                           : strcmp(sv, "arpack") == 0 ? HDD_RD_SOLVER_ARPACK
-                                                       : HDD_RD_SOLVER_AUTO;
-    }
-    job->opts.track_mac = hdd_scenario_real(sc, "analysis", "track_mac");
-    job->opts.track_ratio = hdd_scenario_real(sc, "analysis", "track_ratio");
-    job->opts.arpack_zeta = hdd_scenario_real(sc, "analysis", "arpack_zeta");
-    job->opts.zeta_max = hdd_scenario_real(sc, "analysis", "zeta_max");
-    job->opts.track_resolved = hdd_scenario_real(sc, "analysis", "track_resolved");
-    job->opts.track_refine = (size_t)hdd_scenario_real(sc, "analysis", "track_refine");
+    if ((rc = hdd_scenario_bind(sc, rd_opts_binds, rd_nopts_binds, &job->opts, err))) goto fail;
     if (job->opts.nmodes > 2 * 4 * nn) {
         rc = hdd_scenario_fail(sc, "analysis", "modes", err, "%zu modes asked; the model has %zu DOFs",
                                job->opts.nmodes, 4 * nn);

@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "hddyn/rotordyn.h"
+#include "internal.h"
 
 #define INF HUGE_VAL
 
@@ -130,3 +131,17 @@ const hdd_key_spec hdd_rotordyn_keys[] = {
      "modes drawn in 3D in whirl_modes_3d.png (their whirl orbits along the shaft; 0: no such plot)", 0, 0},
 };
 const size_t hdd_rotordyn_nkeys = sizeof hdd_rotordyn_keys / sizeof hdd_rotordyn_keys[0];
+
+/* solver's words are in the order of hdd_rd_solver */
+#define OPT(member, field) HDD_KEY_BIND(hdd_rotordyn_opts, member, field, "analysis", #member)
+const hdd_key_bind rd_opts_binds[] = {
+    HDD_KEY_BIND(hdd_rotordyn_opts, nmodes, HDD_FIELD_SIZE, "analysis", "modes"),
+    OPT(solver, HDD_FIELD_INT),
+    OPT(zeta_max, HDD_FIELD_DOUBLE),
+    OPT(track_mac, HDD_FIELD_DOUBLE),
+    OPT(track_ratio, HDD_FIELD_DOUBLE),
+    OPT(track_resolved, HDD_FIELD_DOUBLE),
+    OPT(track_refine, HDD_FIELD_SIZE),
+    OPT(arpack_zeta, HDD_FIELD_DOUBLE),
+};
+const size_t rd_nopts_binds = sizeof rd_opts_binds / sizeof rd_opts_binds[0];

@@ -23,15 +23,9 @@
 void hdd_servo_pivot_params_default(hdd_servo_pivot_params *p)
 {
     memset(p, 0, sizeof *p);
-    p->M = 0.5;
-    p->J = 1e-3;
-    p->l1 = 0.1;
-    p->l2 = 0.005;
-    p->l3 = 0.09;
-    p->k = 28.1e6;
-    p->c = 370.0;
-    p->r = 0.0;
-    p->nmodes = 0;
+    hdd_key_defaults(sp_keys, sp_nkeys, sp_rigid_binds, sp_nrigid_binds, p);
+    hdd_key_defaults(sp_keys, sp_nkeys, sp_bearing_binds, sp_nbearing_binds, p);
+    p->r = 0.0; /* the C default is the linear plant; the command's pivot.r is the thesis's clearance */
 }
 
 size_t hdd_servo_pivot_nstate(const hdd_servo_pivot_params *p) { return 2 * (2 + p->nmodes); }

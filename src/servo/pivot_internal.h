@@ -3,7 +3,16 @@
 #ifndef HDDYN_SERVO_PIVOT_INTERNAL_H
 #define HDDYN_SERVO_PIVOT_INTERNAL_H
 
+#include "hddyn/io.h"
 #include "hddyn/servo_pivot.h"
+
+/* The [pivot] keys (HDD_SERVO_PIVOT_KEY_SPECS) as a table of their own, and the members they set
+ * (pivot_keys.c): the rigid arm's and the bearing's (hdd_servo_pivot_params) and the stepping
+ * options (hdd_servo_pivot_options). The C defaults are the table's; the reader binds them. */
+extern const hdd_key_spec sp_keys[];
+extern const size_t sp_nkeys;
+extern const hdd_key_bind sp_rigid_binds[], sp_bearing_binds[], sp_option_binds[];
+extern const size_t sp_nrigid_binds, sp_nbearing_binds, sp_noption_binds;
 
 /* Taylor terms of the event search: at most this many (with rho h <= 0.5 the criterion
  * (rho h)^K / K! <= 1e-22 needs about 18). */

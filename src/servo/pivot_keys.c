@@ -7,6 +7,20 @@
 
 #include "pivot_internal.h"
 
+const hdd_key_spec sp_keys[] = {HDD_SERVO_PIVOT_KEY_SPECS};
+const size_t sp_nkeys = sizeof sp_keys / sizeof sp_keys[0];
+
+#define PARAM(member) HDD_KEY_BIND(hdd_servo_pivot_params, member, HDD_FIELD_DOUBLE, "pivot", #member)
+const hdd_key_bind sp_rigid_binds[] = {PARAM(M), PARAM(J), PARAM(l1), PARAM(l2), PARAM(l3)};
+const size_t sp_nrigid_binds = sizeof sp_rigid_binds / sizeof sp_rigid_binds[0];
+const hdd_key_bind sp_bearing_binds[] = {PARAM(k), PARAM(c), PARAM(r)};
+const size_t sp_nbearing_binds = sizeof sp_bearing_binds / sizeof sp_bearing_binds[0];
+const hdd_key_bind sp_option_binds[] = {
+    HDD_KEY_BIND(hdd_servo_pivot_options, rho_h, HDD_FIELD_DOUBLE, "pivot", "rho_h"),
+    HDD_KEY_BIND(hdd_servo_pivot_options, max_events_per_step, HDD_FIELD_SIZE, "pivot", "max_events_per_step"),
+};
+const size_t sp_noption_binds = sizeof sp_option_binds / sizeof sp_option_binds[0];
+
 static int given(const hdd_scenario *sc, const char *key)
 {
     const hdd_key_source s = hdd_scenario_source(sc, "pivot", key);
@@ -17,20 +31,19 @@ int hdd_servo_pivot_from_scenario(const hdd_scenario *sc, hdd_servo_pivot_kind *
 {
     hdd_servo_pivot_params *p = &kind->params;
     hdd_servo_pivot_options_default(&kind->options);
-    kind->options.rho_h = hdd_scenario_real(sc, "pivot", "rho_h");
-    kind->options.max_events_per_step = (size_t)hdd_scenario_real(sc, "pivot", "max_events_per_step");
+    int rc = hdd_scenario_bind(sc, sp_option_binds, sp_noption_binds, &kind->options, err);
+    if (rc) return rc;
     const char *arm = hdd_scenario_text(sc, "pivot", "arm");
     const double zeta = hdd_scenario_real(sc, "pivot", "zeta");
-    static const char *const rigid_keys[] = {"M", "J", "l1", "l2", "l3"};
     static const char *const fe_keys[] = {"fe_dir", "input_node", "output_node", "max_freq_hz"};
     const int is_rigid = strcmp(arm, "rigid") == 0, is_fe = strcmp(arm, "fe") == 0;
     if (!is_rigid)
-        for (size_t i = 0; i < 5; i++)
-            if (given(sc, rigid_keys[i]))
-                return hdd_scenario_fail(sc, "pivot", rigid_keys[i], err,
+        for (size_t i = 0; i < sp_nrigid_binds; i++)
+            if (given(sc, sp_rigid_binds[i].key))
+                return hdd_scenario_fail(sc, "pivot", sp_rigid_binds[i].key, err,
                                          "pivot.%s applies to arm = rigid only: the FE arm brings its own rigid body "
                                          "(docs/theory.md 7.1)",
-                                         rigid_keys[i]);
+                                         sp_rigid_binds[i].key);
     if (!is_fe)
         for (size_t i = 0; i < 4; i++)
             if (given(sc, fe_keys[i]))
@@ -38,11 +51,7 @@ int hdd_servo_pivot_from_scenario(const hdd_scenario *sc, hdd_servo_pivot_kind *
                                          fe_keys[i]);
     if (is_rigid) {
         hdd_servo_pivot_params_default(p);
-        p->M = hdd_scenario_real(sc, "pivot", "M");
-        p->J = hdd_scenario_real(sc, "pivot", "J");
-        p->l1 = hdd_scenario_real(sc, "pivot", "l1");
-        p->l2 = hdd_scenario_real(sc, "pivot", "l2");
-        p->l3 = hdd_scenario_real(sc, "pivot", "l3");
+        if ((rc = hdd_scenario_bind(sc, sp_rigid_binds, sp_nrigid_binds, p, err))) return rc;
     } else if (is_fe) {
         char dir[4096];
         if (hdd_scenario_source(sc, "pivot", "fe_dir") == HDD_SRC_NONE)
@@ -55,7 +64,7 @@ int hdd_servo_pivot_from_scenario(const hdd_scenario *sc, hdd_servo_pivot_kind *
                                         hdd_scenario_real(sc, "pivot", "max_freq_hz"), 1e-9};
         hdd_error fe;
         hdd_error_init(&fe, hdd_error_allocator(err));
-        int rc = hdd_servo_pivot_read_fe(dir, &spec, p, &fe);
+        rc = hdd_servo_pivot_read_fe(dir, &spec, p, &fe);
         if (rc) {
             char buf[HDD_ERROR_MSG_MAX + HDD_ERROR_FILE_MAX + 32];
             hdd_error_format(&fe, buf, sizeof buf);
@@ -65,9 +74,7 @@ int hdd_servo_pivot_from_scenario(const hdd_scenario *sc, hdd_servo_pivot_kind *
     } else {
         hdd_servo_pivot_thesis_arm(p, 0.0, zeta);
     }
-    p->k = hdd_scenario_real(sc, "pivot", "k");
-    p->c = hdd_scenario_real(sc, "pivot", "c");
-    p->r = hdd_scenario_real(sc, "pivot", "r");
+    if ((rc = hdd_scenario_bind(sc, sp_bearing_binds, sp_nbearing_binds, p, err))) return rc;
     hdd_error pe;
     hdd_error_init(&pe, hdd_error_allocator(err));
     if (hdd_servo_pivot_params_check(p, &pe))

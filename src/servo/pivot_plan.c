@@ -20,8 +20,8 @@
 
 void hdd_servo_pivot_options_default(hdd_servo_pivot_options *o)
 {
-    o->rho_h = 0.5;
-    o->max_events_per_step = 256;
+    memset(o, 0, sizeof *o);
+    hdd_key_defaults(sp_keys, sp_nkeys, sp_option_binds, sp_noption_binds, o);
 }
 
 void hdd_servo_pivot_plan_free(hdd_servo_pivot_plan *pl)

@@ -57,16 +57,8 @@ int hdd_update_job_create(const hdd_scenario *sc, const char *deck, const char *
     int rc = 0;
     hdd_update_options *o = &job->opt;
     hdd_update_options_default(o);
-    o->method = strcmp(hdd_scenario_text(sc, "update", "method"), "bobyqa") == 0 ? HDD_UPDATE_BOBYQA : HDD_UPDATE_LM;
+    if ((rc = hdd_scenario_bind(sc, update_option_binds, update_noption_binds, o, err))) goto fail;
     job->bound_factor = hdd_scenario_real(sc, "update", "bound_factor");
-    o->mac_weight = hdd_scenario_real(sc, "update", "mac_weight");
-    o->min_mac = hdd_scenario_real(sc, "update", "min_mac");
-    o->regularisation = hdd_scenario_real(sc, "update", "regularisation");
-    o->max_iter = (size_t)hdd_scenario_real(sc, "update", "max_iter");
-    o->xtol = hdd_scenario_real(sc, "update", "xtol");
-    o->ftol = hdd_scenario_real(sc, "update", "ftol");
-    o->fd_step = hdd_scenario_real(sc, "update", "fd_step");
-    o->fe_modes = (size_t)hdd_scenario_real(sc, "update", "fe_modes");
     hdd_error de;
     hdd_error_init(&de, hdd_error_allocator(err));
     if (hdd_fe_dofs_parse(hdd_scenario_text(sc, "update", "dofs"), &o->fe.dof_mask, &de)) {

@@ -1,7 +1,7 @@
 /* keys.c: the scenario keys of `hddyn update` (docs/ema.md); the job that reads them is job.c. */
 #include <math.h>
 
-#include "hddyn/update.h"
+#include "update_internal.h"
 
 #define INF HUGE_VAL
 
@@ -33,3 +33,18 @@ const hdd_key_spec hdd_update_keys[] = {
     {"output", "plots", HDD_KEY_ENUM, "", "png", 0, 0, 0, "png|svg|both|none", NULL, "plot file format", 0, 0},
 };
 const size_t hdd_update_nkeys = sizeof hdd_update_keys / sizeof hdd_update_keys[0];
+
+/* method's words are in the order of hdd_update_method */
+#define OPT(member, field) HDD_KEY_BIND(hdd_update_options, member, field, "update", #member)
+const hdd_key_bind update_option_binds[] = {
+    OPT(method, HDD_FIELD_INT),
+    OPT(mac_weight, HDD_FIELD_DOUBLE),
+    OPT(min_mac, HDD_FIELD_DOUBLE),
+    OPT(regularisation, HDD_FIELD_DOUBLE),
+    OPT(max_iter, HDD_FIELD_SIZE),
+    OPT(xtol, HDD_FIELD_DOUBLE),
+    OPT(ftol, HDD_FIELD_DOUBLE),
+    OPT(fd_step, HDD_FIELD_DOUBLE),
+    OPT(fe_modes, HDD_FIELD_SIZE),
+};
+const size_t update_noption_binds = sizeof update_option_binds / sizeof update_option_binds[0];

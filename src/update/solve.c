@@ -30,15 +30,7 @@
 void hdd_update_options_default(hdd_update_options *o)
 {
     memset(o, 0, sizeof *o);
-    o->method = HDD_UPDATE_LM;
-    o->mac_weight = 0.1;
-    o->min_mac = 0.5;
-    o->regularisation = 0;
-    o->max_iter = 100;
-    o->xtol = 1e-10;
-    o->ftol = 1e-10;
-    o->fd_step = 1e-5;
-    o->fe_modes = 0;
+    hdd_key_defaults(hdd_update_keys, hdd_update_nkeys, update_option_binds, update_noption_binds, o);
     hdd_fe_options_default(&o->fe);
 }
 
