@@ -312,7 +312,7 @@ typedef struct hdd_actuator_result {
  * exactly as execute does. */
 void hdd_actuator_classify(const hdd_actuator_options *o, double ref_max_abs_Eh, hdd_actuator_summary *s);
 
-/* The result of the last execute on w (owned by w, valid until the next execute or free). */
+/* The result of the last execute on w that returned 0 (owned by w, valid until the next execute or free). */
 const hdd_actuator_result *hdd_actuator_work_result(const hdd_actuator_work *w);
 
 /* ---- Writers ---------------------------------------------------------------------------- */

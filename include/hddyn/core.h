@@ -106,6 +106,10 @@ int hdd_error_set(hdd_error *err, int code, const char *file, long line, const c
 #endif
     ;
 
+/* hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory"): the library's one message for a
+ * failed allocation. Returns HDD_ENOMEM. */
+int hdd_error_nomem(hdd_error *err);
+
 /* Formats err as "file:line: message" (or "file: message", or "message") into buf. A message
  * that already starts with its source (source "--set", message "--set bearing.k: ...") is
  * written alone, so the source never appears twice. */
@@ -123,6 +127,15 @@ void hdd_mem_free(const hdd_allocator *a, void *ptr);
 void hdd_mem_free_each(const hdd_allocator *a, void *const *blocks, size_t n);
 #define HDD_MEM_FREE_ALL(a, ...)                                                                   \
     hdd_mem_free_each((a), (void *const[]){__VA_ARGS__}, sizeof((void *const[]){__VA_ARGS__}) / sizeof(void *))
+/* The counterpart of hdd_mem_free_each for the members of an object that have one length:
+ * makes each of the count arrays *arrays[i] of n zeroed doubles through a, all or none.
+ * Returns HDD_OK, or HDD_ENOMEM when one of them cannot be made: then the ones made are freed
+ * again and every *arrays[i] is NULL (the caller sets its message, e.g. hdd_error_nomem).
+ * HDD_MEM_CALLOC_DOUBLES(a, n, &p->x, &p->y, ...) lists them in place (C only). */
+int hdd_mem_calloc_doubles(const hdd_allocator *a, size_t n, double **const *arrays, size_t count);
+#define HDD_MEM_CALLOC_DOUBLES(a, n, ...)                                                                              \
+    hdd_mem_calloc_doubles((a), (n), (double **const[]){__VA_ARGS__},                                                  \
+                           sizeof((double **const[]){__VA_ARGS__}) / sizeof(double **))
 char *hdd_mem_strdup(const hdd_allocator *a, const char *s);
 /* A formatted string of any length from a (free it through a), or NULL when out of memory:
  * for text that no fixed buffer may cut. */

@@ -421,7 +421,7 @@ void hdd_rotordyn_job_free(hdd_rotordyn_job *job);
  * for programs that read the results without the files. */
 typedef struct hdd_rd_results {
     size_t refine;              /* mesh nodes per input-node interval: input node i is mesh node i refine */
-    double operating;           /* rotor.operating_rpm in rad/s (0: not given) */
+    double operating;           /* analysis.operating_rpm in rad/s (-1: not given) */
     double zeta_tol;            /* the stability threshold on the damping ratio */
     int unstable;               /* 1 when a branch goes unstable in the range: */
     double onset;               /*   its onset speed, rad/s */

@@ -463,7 +463,7 @@ int act_run_exact(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, doubl
     if (rc) return rc;
     if (!hdd_all_finite(z, 4))
         return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "actuator: state not finite at the end of the run");
-    r->s.grazings = es.grazings;
+    r->res.summary.grazings = es.grazings;
     memcpy(zf, z, 4 * sizeof *zf);
     return HDD_OK;
 }

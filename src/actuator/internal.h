@@ -96,16 +96,20 @@ struct hdd_actuator_plan {
 typedef struct act_recorder act_recorder;
 struct act_recorder {
     const hdd_actuator_plan *plan;
-    double *history; size_t nhistory, cap_history;
-    hdd_actuator_event *events; size_t nevents_stored;
-    double *samples; size_t nsamples, cap_samples;
-    double *settling; size_t nseeks;
+    /* the run's result as hdd_actuator_work_result gives it: the summary and the counts are kept
+     * here as the run records them; its array views are the arrays below (set by work_create) */
+    hdd_actuator_result res;
+    double *history;
+    size_t cap_history;         /* res.nhistory rows */
+    hdd_actuator_event *events; /* res.nevents stored */
+    double *samples;
+    size_t cap_samples;   /* res.nsamples rows */
+    double *settling;     /* res.nseeks values */
     double *last_exceed;  /* per seek */
     double *ring; size_t nring; /* E_h over the last revolution */
     size_t i_steady;      /* first output step index in the steady window */
     double tau_steady;
-    size_t steps_total;   /* output steps of this run */
-    hdd_actuator_summary s;
+    size_t steps_total; /* output steps of this run */
     size_t steady_steps, steady_contact, onsets_steady;
     size_t events_this_step;
     size_t i0;            /* global index of this run's first output step */
@@ -120,8 +124,7 @@ struct act_recorder {
 
 struct hdd_actuator_work {
     const hdd_actuator_plan *plan;
-    act_recorder rec;
-    hdd_actuator_result res;
+    act_recorder rec; /* rec.res: the result of the last execute */
     hdd_actuator_work *ref;
     void *cvode;          /* cvode method: solver state (cvode.c) */
     hdd_allocator alloc;  /* the creating context's: every array of rec, cvode, ref and w itself */
@@ -171,17 +174,17 @@ __attribute__((always_inline)) static inline void act_rec_step(act_recorder *r, 
         row[2] = Eh;
         memcpy(row + 3, z, 4 * sizeof *z); /* z1 .. z4 */
         row[7] = (double)side;
-        r->nhistory = i + 1;
+        r->res.nhistory = i + 1;
     }
     if (i >= r->i_steady) {
-        if (fabs(Yp) > r->s.max_abs_Yp) r->s.max_abs_Yp = fabs(Yp);
-        if (fabs(Eh) > r->s.max_abs_Eh) r->s.max_abs_Eh = fabs(Eh);
+        if (fabs(Yp) > r->res.summary.max_abs_Yp) r->res.summary.max_abs_Yp = fabs(Yp);
+        if (fabs(Eh) > r->res.summary.max_abs_Eh) r->res.summary.max_abs_Eh = fabs(Eh);
         r->steady_steps++;
         r->steady_contact += side != 0;
     }
     if (r->samples && i >= pl->o.sample_offset && (i - pl->o.sample_offset) % pl->o.sample_every == 0 &&
-        r->nsamples < r->cap_samples) {
-        double *row = r->samples + (size_t)HDD_ACTUATOR_SAMPLE_COLS * r->nsamples++;
+        r->res.nsamples < r->cap_samples) {
+        double *row = r->samples + (size_t)HDD_ACTUATOR_SAMPLE_COLS * r->res.nsamples++;
         row[0] = tau;
         memcpy(row + 1, z, 4 * sizeof *z);
         row[5] = (double)side;
@@ -196,7 +199,8 @@ __attribute__((always_inline)) static inline void act_rec_step(act_recorder *r, 
     if (i < r->nring || fabs(Eh - r->ring[slot]) > pl->o.settle_tol) r->last_exceed[r->k_seek] = tau;
     r->ring[slot] = Eh;
     r->slot = slot + 1 == r->nring ? 0 : slot + 1;
-    if (r->events_this_step > r->s.max_events_in_step) r->s.max_events_in_step = r->events_this_step;
+    if (r->events_this_step > r->res.summary.max_events_in_step)
+        r->res.summary.max_events_in_step = r->events_this_step;
     r->events_this_step = 0;
     if (i > r->g_first) {
         const double a = fmax(fabs(Yp), fabs(Eh));
@@ -217,7 +221,7 @@ int act_run_cvode(const hdd_actuator_plan *pl, void *cv, act_recorder *r, size_t
                   const double z0[4], size_t nsteps, const volatile hdd_cancel_flag *cancel, double zf[4], hdd_error *err);
 
 /* The R = 0 reference run of a plan with reference_run set (reference.c): the rows before
- * the steady window in one jump (jump_steps), then the rest stepped. Sets r->s.max_abs_Eh
+ * the steady window in one jump (jump_steps), then the rest stepped. Sets r->res.summary.max_abs_Eh
  * (steady window) only: nothing else of the recorder is meaningful afterwards. */
 int act_run_reference(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, double tau0, const double z0[4],
                       const volatile hdd_cancel_flag *cancel, hdd_error *err);

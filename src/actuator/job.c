@@ -43,11 +43,10 @@ static int keep_warnings(hdd_actuator_job *job, const hdd_scenario *sc, hdd_erro
     const hdd_allocator *al = &job->alloc, *tmp = hdd_error_allocator(err);
     const char **w = hdd_mem_calloc(tmp, n, sizeof *w);
     job->warnings = hdd_mem_calloc(al, n, sizeof *job->warnings);
-    int rc = w && job->warnings ? HDD_OK : hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    int rc = w && job->warnings ? HDD_OK : hdd_error_nomem(err);
     if (!rc) hdd_scenario_warnings(sc, w, n);
     for (size_t i = 0; !rc && i < n; i++)
-        if (!(job->warnings[job->nwarnings++] = hdd_mem_strdup(al, w[i])))
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!(job->warnings[job->nwarnings++] = hdd_mem_strdup(al, w[i]))) rc = hdd_error_nomem(err);
     hdd_mem_free(tmp, w);
     return rc;
 }

@@ -319,6 +319,10 @@ int hdd_actuator_work_create(const hdd_actuator_plan *pl, hdd_actuator_work **ou
     r->nring = pl->steps_per_rev;
     r->ring = hdd_mem_calloc(al, r->nring, sizeof(double));
     if (!r->settling || !r->last_exceed || !r->ring) goto nomem;
+    r->res.history = r->history;
+    r->res.events = r->events;
+    r->res.samples = r->samples;
+    r->res.settling_rev = r->settling;
     if (pl->o.method == HDD_ACTUATOR_CVODE && (rc = act_cvode_create(pl, &w->cvode, err))) goto fail;
     if (pl->ref && (rc = hdd_actuator_work_create(pl->ref, &w->ref, err))) goto fail;
     *out = w;
@@ -335,12 +339,7 @@ void hdd_actuator_work_free(hdd_actuator_work *w)
     if (!w) return;
     act_recorder *r = &w->rec;
     hdd_allocator al = w->alloc;
-    hdd_mem_free(&al, r->history);
-    hdd_mem_free(&al, r->events);
-    hdd_mem_free(&al, r->samples);
-    hdd_mem_free(&al, r->settling);
-    hdd_mem_free(&al, r->last_exceed);
-    hdd_mem_free(&al, r->ring);
+    HDD_MEM_FREE_ALL(&al, r->history, r->events, r->samples, r->settling, r->last_exceed, r->ring);
     act_cvode_free(w->cvode);
     hdd_actuator_work_free(w->ref);
     hdd_mem_free(&al, w);
@@ -386,7 +385,7 @@ int hdd_actuator_execute(const hdd_actuator_plan *pl, hdd_actuator_work *w, cons
         } else if (rc) {
             return hdd_error_set(err, rc, re.file[0] ? re.file : NULL, re.line, "%s", re.msg);
         } else {
-            ref_max = w->ref->rec.s.max_abs_Eh;
+            ref_max = w->ref->rec.res.summary.max_abs_Eh;
         }
     }
     act_recorder *r = &w->rec;
@@ -394,26 +393,19 @@ int hdd_actuator_execute(const hdd_actuator_plan *pl, hdd_actuator_work *w, cons
     double zf[4];
     int rc = run_method(pl, w, i0, tau0, z0, cancel, zf, err);
     if (rc) return rc;
-    if (!pl->ref && pl->p.nd.R <= 0) ref_max = r->s.max_abs_Eh; /* the run is its own R = 0 reference */
-    if (!pl->o.reference && !pl->ref) ref_max = pl->p.nd.R <= 0 ? r->s.max_abs_Eh : NAN;
+    if (!pl->ref && pl->p.nd.R <= 0) ref_max = r->res.summary.max_abs_Eh; /* the run is its own R = 0 reference */
+    if (!pl->o.reference && !pl->ref) ref_max = pl->p.nd.R <= 0 ? r->res.summary.max_abs_Eh : NAN;
     if (pl->o.reference_max_abs_Eh > 0 && pl->p.nd.R > 0) ref_max = pl->o.reference_max_abs_Eh;
     act_rec_finish(r, ref_max);
-    r->s.reference_unbounded = ref_unbounded;
+    r->res.summary.reference_unbounded = ref_unbounded;
     /* an unbounded response is a numerical failure, not a result (docs/theory.md 3.5) */
     if ((rc = act_check_bounded(pl, r, err))) return rc;
-    hdd_actuator_result *res = &w->res;
-    res->summary = r->s;
-    res->history = r->history;
-    res->nhistory = r->nhistory;
-    res->events = r->events;
-    res->nevents = r->nevents_stored;
-    res->samples = r->samples;
-    res->nsamples = r->nsamples;
-    res->settling_rev = r->settling;
-    res->nseeks = r->nseeks;
-    memcpy(res->z_final, zf, sizeof zf);
-    res->tau_final = tau0 + (double)pl->nsteps * pl->o.dt;
+    memcpy(r->res.z_final, zf, sizeof zf);
+    r->res.tau_final = tau0 + (double)pl->nsteps * pl->o.dt;
     return HDD_OK;
 }
 
-const hdd_actuator_result *hdd_actuator_work_result(const hdd_actuator_work *w) { return &w->res; }
+const hdd_actuator_result *hdd_actuator_work_result(const hdd_actuator_work *w)
+{
+    return &w->rec.res;
+}

@@ -9,12 +9,12 @@
 void act_rec_begin(act_recorder *r, size_t i0, double tau0, size_t nsteps)
 {
     const hdd_actuator_plan *pl = r->plan;
-    memset(&r->s, 0, sizeof r->s);
-    r->s.ref_max_abs_Eh = NAN;
-    r->s.eh_amplification = NAN;
-    r->nhistory = 0;
-    r->nevents_stored = 0;
-    r->nsamples = 0;
+    memset(&r->res.summary, 0, sizeof r->res.summary);
+    r->res.summary.ref_max_abs_Eh = NAN;
+    r->res.summary.eh_amplification = NAN;
+    r->res.nhistory = 0;
+    r->res.nevents = 0;
+    r->res.nsamples = 0;
     r->i0 = i0;
     r->steps_total = nsteps;
     size_t nsteady = (size_t)llround(pl->o.steady_revs / pl->o.dt);
@@ -47,19 +47,20 @@ int act_rec_event(act_recorder *r, double tau, hdd_actuator_event_kind kind, int
                   hdd_error *err)
 {
     const hdd_actuator_plan *pl = r->plan;
-    if (r->nevents_stored < pl->o.max_events) {
-        hdd_actuator_event *e = &r->events[r->nevents_stored++];
+    if (r->res.nevents < pl->o.max_events) {
+        hdd_actuator_event *e = &r->events[r->res.nevents++];
         e->tau = tau;
         e->kind = kind;
         e->side = side;
         e->impact_velocity = v;
         memcpy(e->z, z, sizeof e->z);
     }
-    r->s.events++;
-    if (kind == HDD_ACTUATOR_ONSET) r->s.onsets++;
+    r->res.summary.events++;
+    if (kind == HDD_ACTUATOR_ONSET) r->res.summary.onsets++;
     if (tau >= r->tau_steady) {
         if (kind == HDD_ACTUATOR_ONSET) r->onsets_steady++;
-        else r->s.separations_steady++;
+        else
+            r->res.summary.separations_steady++;
     }
     if (++r->events_this_step > pl->o.max_events_per_step)
         return hdd_error_set(err, HDD_ENOCONV, NULL, 0,
@@ -118,7 +119,7 @@ static void regime_text(char *buf, size_t len, const char *name, const act_regim
 
 int act_check_bounded(const hdd_actuator_plan *pl, const act_recorder *r, hdd_error *err)
 {
-    const hdd_actuator_summary *s = &r->s;
+    const hdd_actuator_summary *s = &r->res.summary;
     /* the regimes the steady window visits: with R = 0 the bearing never leaves contact */
     const int in_contact = r->steady_contact > 0 || r->onsets_steady > 0;
     const int in_free = pl->p.nd.R > 0 && (r->steady_contact < r->steady_steps || s->separations_steady > 0);
@@ -178,7 +179,7 @@ int act_check_bounded(const hdd_actuator_plan *pl, const act_recorder *r, hdd_er
 void act_rec_finish(act_recorder *r, double ref_max_eh)
 {
     const hdd_actuator_plan *pl = r->plan;
-    hdd_actuator_summary *s = &r->s;
+    hdd_actuator_summary *s = &r->res.summary;
     const double dt = pl->o.dt;
     const double window = (double)(r->steps_total - r->i_steady) * dt;
     s->impacts_per_rev = window > 0 ? (double)r->onsets_steady / window : 0.0;
@@ -188,7 +189,7 @@ void act_rec_finish(act_recorder *r, double ref_max_eh)
      * whole revolution without exceedance follows before the next seek or the run's end */
     const double tau0 = pl->o.dt * (double)r->i0;
     const double tau_end = tau0 + (double)r->steps_total * dt;
-    r->nseeks = 0;
+    r->res.nseeks = 0;
     for (size_t k = 0; k < r->cap_seeks; k++) {
         double t_k, t_next;
         if (pl->seek_steps == 0) {
@@ -210,6 +211,6 @@ void act_rec_finish(act_recorder *r, double ref_max_eh)
             settle = fmax(0.0, n) * dt;
         }
         r->settling[k] = settle;
-        r->nseeks = k + 1;
+        r->res.nseeks = k + 1;
     }
 }

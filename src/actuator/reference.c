@@ -110,6 +110,6 @@ int act_run_reference(const hdd_actuator_plan *pl, act_recorder *r, size_t i0, d
     /* the steady window: rows i_steady..nsteps of the run (all of it when it is shorter) */
     const size_t nsteady = (size_t)llround(pl->o.steady_revs / pl->o.dt);
     const size_t i_steady = nsteady >= pl->nsteps ? 0 : pl->nsteps - nsteady;
-    memset(&r->s, 0, sizeof r->s);
-    return window_max_eh(pl, i0 + L, pl->nsteps - L, i_steady - L, z, cancel, &r->s.max_abs_Eh, err);
+    memset(&r->res.summary, 0, sizeof r->res.summary);
+    return window_max_eh(pl, i0 + L, pl->nsteps - L, i_steady - L, z, cancel, &r->res.summary.max_abs_Eh, err);
 }

@@ -86,6 +86,19 @@ void hdd_mem_free_each(const hdd_allocator *a, void *const *blocks, size_t n)
     for (size_t i = 0; i < n; i++) hdd_mem_free(a, blocks[i]);
 }
 
+int hdd_mem_calloc_doubles(const hdd_allocator *a, size_t n, double **const *arrays, size_t count)
+{
+    for (size_t i = 0; i < count; i++) {
+        if ((*arrays[i] = hdd_mem_calloc(a, n, sizeof(double)))) continue;
+        for (size_t j = 0; j < count; j++) {
+            if (j < i) hdd_mem_free(a, *arrays[j]);
+            *arrays[j] = NULL;
+        }
+        return HDD_ENOMEM;
+    }
+    return HDD_OK;
+}
+
 char *hdd_mem_strdup(const hdd_allocator *a, const char *s)
 {
     if (!s) return NULL;

@@ -87,6 +87,11 @@ int hdd_error_set(hdd_error *err, int code, const char *file, long line, const c
     return code;
 }
 
+int hdd_error_nomem(hdd_error *err)
+{
+    return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+}
+
 void hdd_error_format(const hdd_error *err, char *buf, size_t len)
 {
     if (!buf || len == 0) return;

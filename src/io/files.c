@@ -67,7 +67,7 @@ int hdd_io_mkdir_p(const char *dir, int *created, hdd_error *err)
     if (!dir || !dir[0]) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "empty directory name");
     const hdd_allocator *a = hdd_error_allocator(err);
     char *p = hdd_mem_strdup(a, dir);
-    if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!p) return hdd_error_nomem(err);
     const size_t len = strlen(p);
     for (size_t i = 1; i <= len; i++) {
         if (p[i] != '/' && p[i] != '\0') continue;

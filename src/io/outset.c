@@ -50,14 +50,14 @@ static int ensure_subdirs(hdd_outset *os, const char *rel, hdd_error *err)
     for (const char *p = strchr(rel, '/'); p && p <= last; p = strchr(p + 1, '/')) {
         size_t n = dl + 1 + (size_t)(p - rel);
         char *path = hdd_mem_malloc(&os->alloc, n + 1);
-        if (!path) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!path) return hdd_error_nomem(err);
         snprintf(path, n + 1, "%s/%.*s", os->dir, (int)(p - rel), rel);
         if (mkdir(path, 0777) == 0) {
             char **nm = hdd_mem_realloc(&os->alloc, os->made, (os->nmade + 1) * sizeof(char *));
             if (!nm) {
                 rmdir(path);
                 hdd_mem_free(&os->alloc, path);
-                return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                return hdd_error_nomem(err);
             }
             os->made = nm;
             os->made[os->nmade++] = path;
@@ -124,12 +124,12 @@ int hdd_outset_create(const char *dir, hdd_outset **out, hdd_error *err)
     if (!dir || !dir[0]) return hdd_error_set(err, HDD_EINVAL, NULL, 0, "empty output directory name");
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_outset *os = hdd_mem_calloc(a, 1, sizeof *os);
-    if (!os) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!os) return hdd_error_nomem(err);
     os->alloc = *a;
     os->dir = hdd_mem_strdup(a, dir);
     if (!os->dir) {
         hdd_mem_free(a, os);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     struct stat st;
     if (stat(dir, &st) == 0 && !S_ISDIR(st.st_mode)) {
@@ -189,7 +189,7 @@ static int add_file(hdd_outset *os, const char *leaf, int open_stream, hdd_error
     if (os->n == os->cap) {
         size_t nc = os->cap ? 2 * os->cap : 8;
         ofile *nf = hdd_mem_realloc(&os->alloc, os->files, nc * sizeof *nf);
-        if (!nf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!nf) return hdd_error_nomem(err);
         os->files = nf;
         os->cap = nc;
     }
@@ -200,7 +200,7 @@ static int add_file(hdd_outset *os, const char *leaf, int open_stream, hdd_error
     if (!of.name || !of.tmp) {
         hdd_mem_free(&os->alloc, of.name);
         hdd_mem_free(&os->alloc, of.tmp);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     snprintf(of.name, dl + nl + 2, "%s/%s", os->dir, name);
     {
@@ -353,7 +353,7 @@ int hdd_write_atomic(const char *path, int (*write_fn)(FILE *f, void *ud), void 
     const hdd_allocator *a = hdd_error_allocator(err);
     size_t len = strlen(path);
     char *tmp = hdd_mem_malloc(a, len + 64);
-    if (!tmp) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!tmp) return hdd_error_nomem(err);
     snprintf(tmp, len + 64, "%s.tmp.%ld", path, (long)getpid());
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0) {

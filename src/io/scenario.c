@@ -76,9 +76,7 @@ int hdd_parse_unsigned(const char *text, unsigned long long max, unsigned long l
 
 static void entry_clear(const hdd_allocator *a, entry *en)
 {
-    hdd_mem_free(a, en->vals);
-    hdd_mem_free(a, en->text);
-    hdd_mem_free(a, en->warn);
+    HDD_MEM_FREE_ALL(a, en->vals, en->text, en->warn);
     memset(en, 0, sizeof *en);
 }
 
@@ -303,14 +301,14 @@ int hdd_scenario_create(const hdd_key_spec *specs, size_t n, hdd_scenario **out,
     *out = NULL;
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_scenario *sc = hdd_mem_calloc(a, 1, sizeof *sc);
-    if (!sc) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!sc) return hdd_error_nomem(err);
     sc->alloc = *a;
     sc->specs = specs;
     sc->nspecs = n;
     sc->e = hdd_mem_calloc(a, n ? n : 1, sizeof(entry));
     if (!sc->e) {
         hdd_scenario_free(sc);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     for (size_t i = 0; i < n; i++) {
         if (!specs[i].def) continue;
@@ -1037,7 +1035,7 @@ int hdd_scenario_create_families(const hdd_key_spec *specs, size_t n, const char
     sc = NULL; /* the caller's */
     goto done;
 nomem:
-    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    rc = hdd_error_nomem(err);
 done:
     hdd_mem_free(a, own);
     hdd_mem_free(a, ex);

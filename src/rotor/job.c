@@ -96,10 +96,7 @@ static void drop_results(hdd_spindle_job *job)
 {
     const hdd_allocator *a = &job->alloc;
     hdd_rotor_plan_free(job->plan);
-    hdd_mem_free(a, job->speeds);
-    hdd_mem_free(a, job->resp);
-    hdd_mem_free(a, job->margin[0]);
-    hdd_mem_free(a, job->margin[1]);
+    HDD_MEM_FREE_ALL(a, job->speeds, job->resp, job->margin[0], job->margin[1]);
     job->plan = NULL;
     job->speeds = job->resp = NULL;
     job->margin[0] = job->margin[1] = NULL;
@@ -111,10 +108,7 @@ void hdd_spindle_job_free(hdd_spindle_job *job)
     const hdd_allocator a = job->alloc;
     hdd_rotor_model_free(job->model);
     drop_results(job);
-    hdd_mem_free(&a, job->me);
-    hdd_mem_free(&a, job->phase);
-    hdd_mem_free(&a, job->zw);
-    hdd_mem_free(&a, job->zt);
+    HDD_MEM_FREE_ALL(&a, job->me, job->phase, job->zw, job->zt);
     for (size_t i = 0; i < job->nwarnings; i++)
         hdd_mem_free(&a, job->warnings[i]);
     hdd_mem_free(&a, job->warnings);
@@ -283,7 +277,7 @@ static int spindle_solve(hdd_spindle_job *job, const volatile hdd_cancel_flag *c
                              mw->residual, mt->residual, mw->orth_error, mt->orth_error);
     job->margin[0] = hdd_mem_malloc(a, n * sizeof(hdd_rotor_margin));
     job->margin[1] = hdd_mem_malloc(a, n * sizeof(hdd_rotor_margin));
-    if (!job->margin[0] || !job->margin[1]) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job->margin[0] || !job->margin[1]) return hdd_error_nomem(err);
     for (size_t k = 0; k < n; k++) {
         hdd_rotor_margin_compute(mw->freq_hz[k], job->rpm, &job->margin[0][k]);
         hdd_rotor_margin_compute(mt->freq_hz[k], job->rpm, &job->margin[1][k]);

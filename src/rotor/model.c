@@ -13,12 +13,7 @@ void hdd_rotor_model_free(hdd_rotor_model *m)
 {
     if (!m) return;
     const hdd_allocator a = m->alloc;
-    hdd_mem_free(&a, m->mass);
-    hdd_mem_free(&a, m->inertia);
-    hdd_mem_free(&a, m->k_whirl);
-    hdd_mem_free(&a, m->k_torsion);
-    hdd_mem_free(&a, m->z);
-    hdd_mem_free(&a, m);
+    HDD_MEM_FREE_ALL(&a, m->mass, m->inertia, m->k_whirl, m->k_torsion, m->z, m);
 }
 
 int hdd_rotor_model_create(size_t n, hdd_rotor_model **out, hdd_error *err)
@@ -29,18 +24,13 @@ int hdd_rotor_model_create(size_t n, hdd_rotor_model **out, hdd_error *err)
                              HDD_ROTOR_MAX_STATIONS);
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_rotor_model *m = hdd_mem_calloc(a, 1, sizeof *m);
-    if (!m) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!m) return hdd_error_nomem(err);
     m->alloc = *a;
     a = &m->alloc;
     m->n = n;
-    m->mass = hdd_mem_calloc(a, n, sizeof(double));
-    m->inertia = hdd_mem_calloc(a, n, sizeof(double));
-    m->k_whirl = hdd_mem_calloc(a, n, sizeof(double));
-    m->k_torsion = hdd_mem_calloc(a, n, sizeof(double));
-    m->z = hdd_mem_calloc(a, n, sizeof(double));
-    if (!m->mass || !m->inertia || !m->k_whirl || !m->k_torsion || !m->z) {
+    if (HDD_MEM_CALLOC_DOUBLES(a, n, &m->mass, &m->inertia, &m->k_whirl, &m->k_torsion, &m->z)) {
         hdd_rotor_model_free(m);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     *out = m;
     return HDD_OK;

@@ -11,10 +11,7 @@ void hdd_rotor_modes_free(hdd_rotor_modes *modes)
 {
     if (!modes) return;
     const hdd_allocator a = modes->alloc;
-    hdd_mem_free(&a, modes->omega);
-    hdd_mem_free(&a, modes->freq_hz);
-    hdd_mem_free(&a, modes->shapes);
-    hdd_mem_free(&a, modes);
+    HDD_MEM_FREE_ALL(&a, modes->omega, modes->freq_hz, modes->shapes, modes);
 }
 
 int hdd_rotor_modes_solve(const hdd_rotor_model *m, hdd_rotor_chain chain, hdd_rotor_modes **result, hdd_error *err)
@@ -25,7 +22,7 @@ int hdd_rotor_modes_solve(const hdd_rotor_model *m, hdd_rotor_chain chain, hdd_r
     /* the result and the call's temporaries from err's allocator (the work matrix A becomes the shapes) */
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_rotor_modes *out = hdd_mem_calloc(a, 1, sizeof *out);
-    if (!out) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!out) return hdd_error_nomem(err);
     out->alloc = *a;
     size_t n = m->n;
     double *M = hdd_mem_malloc(a, n * n * sizeof(double)), *K = hdd_mem_malloc(a, n * n * sizeof(double));
@@ -34,7 +31,7 @@ int hdd_rotor_modes_solve(const hdd_rotor_model *m, hdd_rotor_chain chain, hdd_r
     out->omega = hdd_mem_malloc(a, n * sizeof(double));
     out->freq_hz = hdd_mem_malloc(a, n * sizeof(double));
     if (!M || !K || !A || !B || !w || !out->omega || !out->freq_hz) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     hdd_rotor_assemble(m, chain, M, K);
@@ -102,11 +99,7 @@ int hdd_rotor_modes_solve(const hdd_rotor_model *m, hdd_rotor_chain chain, hdd_r
     A = NULL;
     rc = HDD_OK;
 fail:
-    hdd_mem_free(a, M);
-    hdd_mem_free(a, K);
-    hdd_mem_free(a, A);
-    hdd_mem_free(a, B);
-    hdd_mem_free(a, w);
+    HDD_MEM_FREE_ALL(a, M, K, A, B, w);
     if (rc)
         hdd_rotor_modes_free(out);
     else

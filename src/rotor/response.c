@@ -45,11 +45,7 @@ struct hdd_rotor_work {
 static void chain_free(const hdd_allocator *a, chain_plan *c)
 {
     hdd_rotor_modes_free(c->modes);
-    hdd_mem_free(a, c->M);
-    hdd_mem_free(a, c->K);
-    hdd_mem_free(a, c->C);
-    hdd_mem_free(a, c->zeta);
-    hdd_mem_free(a, c->F0);
+    HDD_MEM_FREE_ALL(a, c->M, c->K, c->C, c->zeta, c->F0);
 }
 
 void hdd_rotor_plan_free(hdd_rotor_plan *p)
@@ -66,9 +62,7 @@ void hdd_rotor_work_free(hdd_rotor_work *w)
     if (!w) return;
     const hdd_allocator a = w->alloc;
     for (int c = 0; c < 2; c++) {
-        hdd_mem_free(&a, w->ch[c].P);
-        hdd_mem_free(&a, w->ch[c].D);
-        hdd_mem_free(&a, w->ch[c].ipiv);
+        HDD_MEM_FREE_ALL(&a, w->ch[c].P, w->ch[c].D, w->ch[c].ipiv);
     }
     hdd_mem_free(&a, w);
 }
@@ -78,7 +72,7 @@ int hdd_rotor_work_create(const hdd_rotor_plan *p, hdd_rotor_work **out, hdd_err
     *out = NULL;
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_rotor_work *w = hdd_mem_calloc(a, 1, sizeof *w);
-    if (!w) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!w) return hdd_error_nomem(err);
     w->alloc = *a;
     a = &w->alloc;
     size_t n = w->n = p->n;
@@ -88,7 +82,7 @@ int hdd_rotor_work_create(const hdd_rotor_plan *p, hdd_rotor_work **out, hdd_err
         w->ch[c].ipiv = hdd_mem_calloc(a, n, sizeof(lapack_int));
         if (!w->ch[c].P || !w->ch[c].D || !w->ch[c].ipiv) {
             hdd_rotor_work_free(w);
-            return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            return hdd_error_nomem(err);
         }
     }
     *out = w;
@@ -112,8 +106,7 @@ static int chain_init(const hdd_allocator *a, chain_plan *c, const hdd_rotor_mod
     c->C = hdd_mem_calloc(a, n * n, sizeof(double));
     c->zeta = hdd_mem_malloc(a, n * sizeof(double));
     c->F0 = hdd_mem_calloc(a, n, sizeof(double complex));
-    if (!c->M || !c->K || !c->C || !c->zeta || !c->F0)
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!c->M || !c->K || !c->C || !c->zeta || !c->F0) return hdd_error_nomem(err);
     hdd_rotor_assemble(m, chain, c->M, c->K);
     for (size_t k = 0; k < n; k++) {
         double z = zeta ? zeta[k] : 0.0;
@@ -145,7 +138,7 @@ int hdd_rotor_plan_create(const hdd_rotor_model *m, const hdd_rotor_excitation *
     *out = NULL;
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_rotor_plan *p = hdd_mem_calloc(a, 1, sizeof *p);
-    if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!p) return hdd_error_nomem(err);
     p->alloc = *a;
     a = &p->alloc;
     p->n = m->n;

@@ -251,7 +251,7 @@ static int write_plots(const hdd_spindle_job *job, hdd_outset *os, hdd_error *er
     size_t nsel = n < 8 ? n : 8;
     const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
     double *amp = hdd_mem_malloc(ta, nsel * job->npoints * sizeof(double));
-    if (!amp) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!amp) return hdd_error_nomem(err);
     char labels[8][32];
     hdd_series s[8];
     for (int c = 0; c < 2; c++) {

@@ -27,7 +27,7 @@ int hdd_rotordyn_chain_modes(const hdd_rotordyn_model *m, hdd_rd_chain kind, siz
     const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
     size_t nn = m->nnodes, n = 0;
     long *red = hdd_mem_malloc(ta, nn * sizeof(long));
-    if (!red) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!red) return hdd_error_nomem(err);
     for (size_t i = 0; i < nn; i++)
         red[i] = m->clamp_ta[i] ? -1 : (long)n++;
     double *K = n ? hdd_mem_calloc(ta, n * n, sizeof(double)) : NULL;
@@ -36,7 +36,7 @@ int hdd_rotordyn_chain_modes(const hdd_rotordyn_model *m, hdd_rd_chain kind, siz
     double *X = n ? hdd_mem_malloc(ta, n * n * sizeof(double)) : NULL;
     if (n == 0) goto done; /* everything clamped: no modes */
     if (!K || !M || !lam || !X) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     double scale = 0;
@@ -80,10 +80,6 @@ int hdd_rotordyn_chain_modes(const hdd_rotordyn_model *m, hdd_rd_chain kind, siz
         freq_hz[(*nfound)++] = sqrt(lam[j]) / (2 * M_PI);
     }
 done:
-    hdd_mem_free(ta, red);
-    hdd_mem_free(ta, K);
-    hdd_mem_free(ta, M);
-    hdd_mem_free(ta, lam);
-    hdd_mem_free(ta, X);
+    HDD_MEM_FREE_ALL(ta, red, K, M, lam, X);
     return rc;
 }

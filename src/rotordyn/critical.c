@@ -29,7 +29,7 @@ int hdd_rotordyn_criticals(const hdd_rd_campbell *c, const double *h, size_t nh,
     const hdd_allocator *a = hdd_error_allocator(err); /* the caller frees *out through it */
     size_t cap = 16, n = 0;
     hdd_rd_critical *v = hdd_mem_malloc(a, cap * sizeof *v);
-    if (!v) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!v) return hdd_error_nomem(err);
     for (size_t q = 0; q < nh; q++)
         for (size_t b = 0; b < c->nbranches; b++)
             for (size_t k = 1; k < c->nspeeds; k++) {
@@ -44,7 +44,7 @@ int hdd_rotordyn_criticals(const hdd_rd_campbell *c, const double *h, size_t nh,
                     hdd_rd_critical *nv = hdd_mem_realloc(a, v, 2 * cap * sizeof *v);
                     if (!nv) {
                         hdd_mem_free(a, v);
-                        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                        return hdd_error_nomem(err);
                     }
                     v = nv;
                     cap *= 2;

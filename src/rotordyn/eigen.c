@@ -52,15 +52,8 @@ void rd_modes_clear(hdd_rd_modes *md)
 {
     if (!md) return;
     const hdd_allocator *a = &md->alloc;
-    hdd_mem_free(a, md->s_re);
-    hdd_mem_free(a, md->s_im);
-    hdd_mem_free(a, md->wn);
-    hdd_mem_free(a, md->wd);
-    hdd_mem_free(a, md->zeta);
-    hdd_mem_free(a, md->logdec);
-    hdd_mem_free(a, md->whirl);
-    hdd_mem_free(a, md->shape_re);
-    hdd_mem_free(a, md->shape_im);
+    HDD_MEM_FREE_ALL(a, md->s_re, md->s_im, md->wn, md->wd, md->zeta, md->logdec, md->whirl, md->shape_re,
+                     md->shape_im);
     memset(md, 0, sizeof *md);
 }
 
@@ -76,7 +69,7 @@ int hdd_rd_modes_create(size_t nmodes, size_t ndof, hdd_rd_modes **out, hdd_erro
 {
     const hdd_allocator *a = hdd_error_allocator(err);
     *out = hdd_mem_malloc(a, sizeof **out);
-    if (!*out) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!*out) return hdd_error_nomem(err);
     int rc = rd_modes_init(a, nmodes, ndof, *out, err);
     if (rc) {
         hdd_mem_free(a, *out);
@@ -92,19 +85,12 @@ int rd_modes_init(const hdd_allocator *alloc, size_t nmodes, size_t ndof, hdd_rd
     const hdd_allocator *a = &md->alloc;
     size_t k = nmodes ? nmodes : 1;
     md->ndof = ndof;
-    md->s_re = hdd_mem_calloc(a, k, sizeof(double));
-    md->s_im = hdd_mem_calloc(a, k, sizeof(double));
-    md->wn = hdd_mem_calloc(a, k, sizeof(double));
-    md->wd = hdd_mem_calloc(a, k, sizeof(double));
-    md->zeta = hdd_mem_calloc(a, k, sizeof(double));
-    md->logdec = hdd_mem_calloc(a, k, sizeof(double));
+    int rc = HDD_MEM_CALLOC_DOUBLES(a, k, &md->s_re, &md->s_im, &md->wn, &md->wd, &md->zeta, &md->logdec);
+    if (!rc) rc = HDD_MEM_CALLOC_DOUBLES(a, k * ndof, &md->shape_re, &md->shape_im);
     md->whirl = hdd_mem_calloc(a, k, sizeof(int));
-    md->shape_re = hdd_mem_calloc(a, k * ndof, sizeof(double));
-    md->shape_im = hdd_mem_calloc(a, k * ndof, sizeof(double));
-    if (!md->s_re || !md->s_im || !md->wn || !md->wd || !md->zeta || !md->logdec || !md->whirl || !md->shape_re ||
-        !md->shape_im) {
+    if (rc || !md->whirl) {
         rd_modes_clear(md);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     return HDD_OK;
 }
@@ -113,27 +99,8 @@ void hdd_rotordyn_plan_free(hdd_rotordyn_plan *p)
 {
     if (!p) return;
     const hdd_allocator a = p->alloc;
-    hdd_mem_free(&a, p->free_of);
-    hdd_mem_free(&a, p->red);
-    hdd_mem_free(&a, p->M);
-    hdd_mem_free(&a, p->G);
-    hdd_mem_free(&a, p->K0);
-    hdd_mem_free(&a, p->L);
-    hdd_mem_free(&a, p->K);
-    hdd_mem_free(&a, p->D);
-    hdd_mem_free(&a, p->T);
-    hdd_mem_free(&a, p->A);
-    hdd_mem_free(&a, p->B);
-    hdd_mem_free(&a, p->VR);
-    hdd_mem_free(&a, p->wr);
-    hdd_mem_free(&a, p->wi);
-    hdd_mem_free(&a, p->beta);
-    hdd_mem_free(&a, p->work);
-    hdd_mem_free(&a, p->c);
-    hdd_mem_free(&a, p->x);
-    hdd_mem_free(&a, p->r);
-    hdd_mem_free(&a, p->Z);
-    hdd_mem_free(&a, p->ipiv);
+    HDD_MEM_FREE_ALL(&a, p->free_of, p->red, p->M, p->G, p->K0, p->L, p->K, p->D, p->T, p->A, p->B, p->VR, p->wr, p->wi,
+                     p->beta, p->work, p->c, p->x, p->r, p->Z, p->ipiv);
     rd_banded_free(p);
     hdd_mem_free(&a, p);
 }
@@ -232,7 +199,7 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "wd_tol %g: a value in [0, 1) is needed", o->wd_tol);
     const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
     hdd_rotordyn_plan *p = hdd_mem_calloc(ta, 1, sizeof *p);
-    if (!p) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!p) return hdd_error_nomem(err);
     p->alloc = *ta;
     const hdd_allocator *a = &p->alloc; /* the plan's arrays */
     p->m = m;
@@ -303,9 +270,7 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
         }
     p->Mnorm = norm_inf(p->M, n);
     if (p->banded) {
-        hdd_mem_free(ta, Mf);
-        hdd_mem_free(ta, Gf);
-        hdd_mem_free(ta, Kf);
+        HDD_MEM_FREE_ALL(ta, Mf, Gf, Kf);
         Mf = Gf = Kf = NULL;
         if ((rc = rd_banded_setup(p, err))) goto fail;
         *out = p;
@@ -340,18 +305,14 @@ int hdd_rotordyn_plan_create(const hdd_rotordyn_model *m, const hdd_rotordyn_opt
     p->lwork = (lapack_int)wq;
     p->work = hdd_mem_malloc(a, (size_t)p->lwork * sizeof(double));
     if (!p->work) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto fail;
     }
-    hdd_mem_free(ta, Mf);
-    hdd_mem_free(ta, Gf);
-    hdd_mem_free(ta, Kf);
+    HDD_MEM_FREE_ALL(ta, Mf, Gf, Kf);
     *out = p;
     return HDD_OK;
 fail:
-    hdd_mem_free(ta, Mf);
-    hdd_mem_free(ta, Gf);
-    hdd_mem_free(ta, Kf);
+    HDD_MEM_FREE_ALL(ta, Mf, Gf, Kf);
     hdd_rotordyn_plan_free(p);
     return rc;
 }

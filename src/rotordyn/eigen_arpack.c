@@ -36,9 +36,7 @@ void rd_banded_free(hdd_rotordyn_plan *p)
         hdd_mem_free(a, *d[i]);
         *d[i] = NULL;
     }
-    hdd_mem_free(a, p->bpiv);
-    hdd_mem_free(a, p->select);
-    hdd_mem_free(a, p->Zb);
+    HDD_MEM_FREE_ALL(a, p->bpiv, p->select, p->Zb);
     p->Zb = NULL;
     p->bpiv = NULL;
     p->select = NULL;
@@ -69,11 +67,7 @@ int rd_banded_setup(hdd_rotordyn_plan *p, hdd_error *err)
     p->ncv_max = arpack_ncv(p->nev_max, Nop);
     size_t ncv = p->ncv_max, nev = p->nev_max;
     const hdd_allocator *a = &p->alloc;
-    p->Mb = hdd_mem_calloc(a, ld * n, sizeof(double));
-    p->Gb = hdd_mem_calloc(a, ld * n, sizeof(double));
-    p->K0b = hdd_mem_calloc(a, ld * n, sizeof(double));
-    p->Kb = hdd_mem_calloc(a, ld * n, sizeof(double));
-    p->Db = hdd_mem_calloc(a, ld * n, sizeof(double));
+    int rc = HDD_MEM_CALLOC_DOUBLES(a, ld * n, &p->Mb, &p->Gb, &p->K0b, &p->Kb, &p->Db);
     p->LU = hdd_mem_calloc(a, (3 * bw + 1) * n, sizeof(double));
     p->bpiv = hdd_mem_calloc(a, n, sizeof(lapack_int));
     p->resid = hdd_mem_calloc(a, Nop, sizeof(double));
@@ -87,8 +81,8 @@ int rd_banded_setup(hdd_rotordyn_plan *p, hdd_error *err)
     p->tmp = hdd_mem_calloc(a, n, sizeof(double));
     p->select = hdd_mem_calloc(a, ncv, sizeof(int));
     p->Zb = hdd_mem_calloc(a, (3 * bw + 1) * n, sizeof(double complex));
-    if (!p->Mb || !p->Gb || !p->K0b || !p->Kb || !p->Db || !p->LU || !p->bpiv || !p->resid || !p->V || !p->workd ||
-        !p->workl || !p->workev || !p->Zr || !p->dr || !p->di || !p->tmp || !p->select || !p->Zb)
+    if (rc || !p->LU || !p->bpiv || !p->resid || !p->V || !p->workd || !p->workl || !p->workev || !p->Zr || !p->dr ||
+        !p->di || !p->tmp || !p->select || !p->Zb)
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory for the banded eigensolver (%zu DOFs)", n);
     for (size_t j = 0; j < n; j++)
         for (size_t i = (j > bw ? j - bw : 0); i < n && i <= j + bw; i++) {

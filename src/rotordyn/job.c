@@ -25,19 +25,18 @@ static void drop_results(hdd_rotordyn_job *job)
     const hdd_allocator *a = &job->alloc;
     hdd_rotordyn_plan_free(job->plan);
     hdd_rd_campbell_free(job->camp);
-    hdd_mem_free(a, job->crit);
-    hdd_mem_free(a, job->resp_re);
-    hdd_mem_free(a, job->resp_im);
-    hdd_mem_free(a, job->chain_hz[0]);
-    hdd_mem_free(a, job->chain_hz[1]);
+    HDD_MEM_FREE_ALL(a, job->crit, job->resp_re, job->resp_im, job->chain_hz[0], job->chain_hz[1]);
     job->plan = NULL;
     job->camp = NULL;
     job->crit = NULL;
     job->ncrit = 0;
     job->resp_re = job->resp_im = NULL;
     job->chain_hz[0] = job->chain_hz[1] = NULL;
-    job->nchain[0] = job->nchain[1] = 0;
-    job->unstable = 0;
+    job->res.nchain[0] = job->res.nchain[1] = 0;
+    job->res.chain_hz[0] = job->res.chain_hz[1] = NULL;
+    job->res.resp_re = job->res.resp_im = NULL;
+    job->res.nresp = 0;
+    job->res.unstable = 0;
 }
 
 void hdd_rotordyn_job_free(hdd_rotordyn_job *job)
@@ -46,11 +45,7 @@ void hdd_rotordyn_job_free(hdd_rotordyn_job *job)
     const hdd_allocator a = job->alloc;
     drop_results(job);
     hdd_rotordyn_model_free(job->model);
-    hdd_mem_free(&a, job->speeds);
-    hdd_mem_free(&a, job->harmonics);
-    hdd_mem_free(&a, job->unb);
-    hdd_mem_free(&a, job->rspeeds);
-    hdd_mem_free(&a, job);
+    HDD_MEM_FREE_ALL(&a, job->speeds, job->harmonics, job->unb, job->rspeeds, job);
 }
 
 /* rc from a call made with a context of the job's allocator (sub: for what the job keeps), its
@@ -63,7 +58,7 @@ static int take_error(int rc, const hdd_error *sub, hdd_error *err)
 
 static int nomem(hdd_error *err)
 {
-    return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    return hdd_error_nomem(err);
 }
 
 /* A list of speeds from `sec`.speeds_rpm or `sec`.speed_range_rpm (first, last, count), in rad/s,
@@ -118,7 +113,7 @@ static int node_of(const hdd_rotordyn_job *job, const hdd_scenario *sc, const ch
     if (v >= (double)job->nin)
         return hdd_scenario_fail(sc, sec, "node", err, "node %.0f does not exist: the rotor has nodes 0..%zu", v,
                                  job->nin - 1);
-    *node = (size_t)v * job->refine;
+    *node = (size_t)v * job->res.refine;
     return HDD_OK;
 }
 
@@ -317,10 +312,10 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
         goto fail;
     }
     job->nin = nz;
-    job->refine = (size_t)hdd_scenario_real(sc, "rotor", "refine");
-    if ((double)(nz - 1) * (double)job->refine + 1 > HDD_RD_MAX_NODES) {
+    job->res.refine = (size_t)hdd_scenario_real(sc, "rotor", "refine");
+    if ((double)(nz - 1) * (double)job->res.refine + 1 > HDD_RD_MAX_NODES) {
         rc = hdd_scenario_fail(sc, "rotor", "refine", err, "%zu nodes x refine %zu exceeds %d mesh nodes", nz,
-                               job->refine, HDD_RD_MAX_NODES);
+                               job->res.refine, HDD_RD_MAX_NODES);
         goto fail;
     }
     size_t ndisk = hdd_scenario_family(sc, "disk", NULL, 0), nbr = hdd_scenario_family(sc, "bearing", NULL, 0);
@@ -337,7 +332,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     hdd_scenario_family(sc, "bearing", bn, nbr);
     hdd_scenario_family(sc, "support", sn, nsup);
     hdd_scenario_family(sc, "unbalance", un, nunb);
-    size_t r = job->refine, nn = (nz - 1) * r + 1;
+    size_t r = job->res.refine, nn = (nz - 1) * r + 1;
     if ((rc = hdd_rotordyn_model_create(nn, ndisk, nbr, &job->model, err))) goto fail;
     hdd_rotordyn_model *m = job->model;
     for (size_t i = 0; i + 1 < nz; i++)
@@ -379,7 +374,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     m->shear = hdd_scenario_bool(sc, "rotor", "shear");
     m->rotary_inertia = hdd_scenario_bool(sc, "rotor", "rotary_inertia");
     m->gyroscopic = hdd_scenario_bool(sc, "rotor", "gyroscopic");
-    job->torsion = hdd_scenario_bool(sc, "rotor", "torsion");
+    job->res.torsion = hdd_scenario_bool(sc, "rotor", "torsion");
     if (strcmp(hdd_scenario_text(sc, "rotor", "tilts"), "locked") == 0)
         for (size_t i = 0; i < nn; i++)
             m->fixed[4 * i + 2] = m->fixed[4 * i + 3] = 1;
@@ -409,13 +404,13 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
         }
         memcpy(job->harmonics, h, job->nh * sizeof(double));
     }
-    job->operating = hdd_scenario_source(sc, "analysis", "operating_rpm") != HDD_SRC_NONE
-                         ? hdd_scenario_real(sc, "analysis", "operating_rpm") * RPM
-                         : -1;
-    job->zeta_tol = hdd_scenario_real(sc, "analysis", "zeta_tol");
+    job->res.operating = hdd_scenario_source(sc, "analysis", "operating_rpm") != HDD_SRC_NONE
+                             ? hdd_scenario_real(sc, "analysis", "operating_rpm") * RPM
+                             : -1;
+    job->res.zeta_tol = hdd_scenario_real(sc, "analysis", "zeta_tol");
     job->mode_speed = hdd_scenario_source(sc, "output", "modes_rpm") != HDD_SRC_NONE
                           ? hdd_scenario_real(sc, "output", "modes_rpm") * RPM
-                          : job->operating;
+                          : job->res.operating;
     job->mode_plots = (size_t)hdd_scenario_real(sc, "output", "mode_plots");
     /* disks, supports, unbalance, bearings (the tables are checked against the speeds) */
     if ((rc = build_disks(job, sc, dn, err))) goto fail;
@@ -468,17 +463,11 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
         rc = hdd_error_set(err, HDD_EPARSE, job->source, 0, "%s", local.msg);
         goto fail;
     }
-    hdd_mem_free(ta, dn);
-    hdd_mem_free(ta, bn);
-    hdd_mem_free(ta, sn);
-    hdd_mem_free(ta, un);
+    HDD_MEM_FREE_ALL(ta, dn, bn, sn, un);
     *out = job;
     return HDD_OK;
 fail:
-    hdd_mem_free(ta, dn);
-    hdd_mem_free(ta, bn);
-    hdd_mem_free(ta, sn);
-    hdd_mem_free(ta, un);
+    HDD_MEM_FREE_ALL(ta, dn, bn, sn, un);
     hdd_rotordyn_job_free(job);
     return rc;
 }
@@ -504,7 +493,9 @@ static int job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel
     const hdd_allocator *a = &job->alloc, *ta = hdd_error_allocator(err);
     int rc = take_error(hdd_rotordyn_plan_create(m, &job->opts, &job->plan, own), own, err);
     if (rc) return rc;
-    size_t nf = 4 * m->nnodes;
+    size_t nf = HDD_RD_NDOF_NODE * m->nnodes;
+    job->res.ndof = nf;
+    job->res.resp_speeds = job->rspeeds;
     /* an unsupported rotor (rigid-body motion): its stiffness is singular */
     {
         double *F = hdd_mem_calloc(ta, 2 * nf, sizeof(double)), *X = hdd_mem_malloc(ta, 2 * nf * sizeof(double));
@@ -527,30 +518,31 @@ static int job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel
     }
     rc = hdd_rotordyn_campbell(job->plan, job->speeds, job->nspeeds, cancel, &job->camp, own);
     if ((rc = take_error(rc, own, err))) return rc;
-    job->max_residual = 0;
+    job->res.max_residual = 0;
     job->complete_zeta = 1;
     job->complete_zeta_rpm = job->speeds[0] / RPM;
     for (size_t k = 0; k < job->nspeeds; k++) {
-        job->max_residual = fmax(job->max_residual, job->camp->at[k].residual);
+        job->res.max_residual = fmax(job->res.max_residual, job->camp->at[k].residual);
         if (job->camp->at[k].complete_zeta < job->complete_zeta) {
             job->complete_zeta = job->camp->at[k].complete_zeta;
             job->complete_zeta_rpm = job->speeds[k] / RPM;
         }
     }
     const double tol = 1e-8; /* far above round-off (1e-14), far below any modelling error */
-    if (job->max_residual > tol)
+    if (job->res.max_residual > tol)
         return hdd_error_set(err, HDD_ENOCONV, NULL, 0, "eigen solution failed its check: residual %.3g",
-                             job->max_residual);
+                             job->res.max_residual);
     rc = hdd_rotordyn_criticals(job->camp, job->harmonics, job->nh, &job->crit, &job->ncrit, own);
     if ((rc = take_error(rc, own, err))) return rc;
-    job->unstable = hdd_rotordyn_onset(job->camp, job->zeta_tol, &job->onset, &job->onset_branch);
-    for (int q = 0; q < 2 && job->torsion; q++) {
+    job->res.unstable = hdd_rotordyn_onset(job->camp, job->res.zeta_tol, &job->res.onset, &job->res.onset_branch);
+    for (int q = 0; q < 2 && job->res.torsion; q++) {
         job->chain_hz[q] = hdd_mem_malloc(a, job->opts.nmodes * sizeof(double));
         if (!job->chain_hz[q]) return nomem(err);
+        job->res.chain_hz[q] = job->chain_hz[q];
         hdd_error local;
         hdd_error_init(&local, ta);
         rc = hdd_rotordyn_chain_modes(m, q ? HDD_RD_AXIAL : HDD_RD_TORSION, job->opts.nmodes, job->chain_hz[q],
-                                      &job->nchain[q], &local);
+                                      &job->res.nchain[q], &local);
         if (rc)
             return hdd_error_set(err, rc == HDD_EINVAL ? HDD_EPARSE : rc, job->source, 0, "rotor.torsion: %s",
                                  local.msg);
@@ -559,6 +551,9 @@ static int job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel
         job->resp_re = hdd_mem_malloc(a, job->nresp * nf * sizeof(double));
         job->resp_im = hdd_mem_malloc(a, job->nresp * nf * sizeof(double));
         if (!job->resp_re || !job->resp_im) return nomem(err);
+        job->res.resp_re = job->resp_re;
+        job->res.resp_im = job->resp_im;
+        job->res.nresp = job->nresp;
         for (size_t k = 0; k < job->nresp; k++) {
             if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted");
             rc = hdd_rotordyn_unbalance(job->plan, job->rspeeds[k], job->nunb, job->unb, job->resp_re + k * nf,
@@ -592,6 +587,6 @@ const hdd_rd_critical *hdd_rotordyn_job_criticals(const hdd_rotordyn_job *job, s
 }
 int hdd_rotordyn_job_onset(const hdd_rotordyn_job *job, double *omega)
 {
-    if (job->unstable) *omega = job->onset;
-    return job->unstable;
+    if (job->res.unstable) *omega = job->res.onset;
+    return job->res.unstable;
 }

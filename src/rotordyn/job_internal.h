@@ -13,35 +13,31 @@ struct hdd_rotordyn_job {
     hdd_rotordyn_model *model;
     hdd_rotordyn_opts opts;
     hdd_rotordyn_plan *plan;
-    size_t refine;  /* mesh nodes per input node interval */
     size_t nin;     /* input nodes (nodes_z) */
     double *speeds; /* Campbell speeds, rad/s */
     size_t nspeeds;
     double *harmonics;
     size_t nh;
-    double operating; /* rad/s (-1: not given) */
     double mode_speed; /* rad/s: the mode-shape outputs show the Campbell speed nearest it (-1: the last) */
     size_t mode_plots; /* modes drawn in whirl_modes_3d.png (0: none) */
-    double zeta_tol;
     hdd_rd_unbalance *unb;
     size_t nunb;
     double *rspeeds; /* response speeds, rad/s */
     size_t nresp;
     int plot_png, plot_svg;
+    /* the view hdd_rotordyn_job_results gives, kept here as create and run fill it: refine (mesh
+     * nodes per input node interval), operating (rad/s, -1: not given) and zeta_tol from the
+     * scenario; the onset, max_residual, torsion (rotor.torsion), nchain and the views of
+     * rspeeds, resp_re, resp_im, chain_hz below */
+    hdd_rd_results res;
     /* results */
     hdd_rd_campbell *camp;
     hdd_rd_critical *crit;
     size_t ncrit;
-    int unstable;
-    double onset;
-    size_t onset_branch;
     double *resp_re, *resp_im; /* nresp x 4 nnodes */
-    double max_residual;
     double complete_zeta; /* the least hdd_rd_modes.complete_zeta over the Campbell speeds (1: dense) */
     double complete_zeta_rpm; /* the speed where it is least, rpm */
-    int torsion;         /* rotor.torsion: also the torsional and axial chains */
-    double *chain_hz[2]; /* HDD_RD_TORSION, HDD_RD_AXIAL: opts.nmodes values each */
-    size_t nchain[2];
+    double *chain_hz[2];      /* HDD_RD_TORSION, HDD_RD_AXIAL: opts.nmodes values each (res.torsion) */
 };
 
 /* modes.vtu (write_vtu.c): the index of the Campbell speed that it and the mode plots show

@@ -22,17 +22,11 @@ void hdd_rotordyn_model_free(hdd_rotordyn_model *m)
 {
     if (!m) return;
     const hdd_allocator a = m->alloc; /* m itself is freed through it last */
-    hdd_mem_free(&a, m->z);
-    hdd_mem_free(&a, m->od);
-    hdd_mem_free(&a, m->id);
-    hdd_mem_free(&a, m->disks);
+    HDD_MEM_FREE_ALL(&a, m->z, m->od, m->id, m->disks);
     if (m->bearings)
         for (size_t b = 0; b < m->nbearings; b++)
             bearing_tables_free(&a, &m->bearings[b]);
-    hdd_mem_free(&a, m->bearings);
-    hdd_mem_free(&a, m->fixed);
-    hdd_mem_free(&a, m->clamp_ta);
-    hdd_mem_free(&a, m);
+    HDD_MEM_FREE_ALL(&a, m->bearings, m->fixed, m->clamp_ta, m);
 }
 
 int hdd_rotordyn_model_create(size_t nnodes, size_t ndisks, size_t nbearings, hdd_rotordyn_model **out, hdd_error *err)
@@ -43,7 +37,7 @@ int hdd_rotordyn_model_create(size_t nnodes, size_t ndisks, size_t nbearings, hd
                              nnodes);
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_rotordyn_model *m = hdd_mem_calloc(a, 1, sizeof *m);
-    if (!m) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!m) return hdd_error_nomem(err);
     m->alloc = *a;
     a = &m->alloc;
     m->nnodes = nnodes;
@@ -59,7 +53,7 @@ int hdd_rotordyn_model_create(size_t nnodes, size_t ndisks, size_t nbearings, hd
     m->bearings = hdd_mem_calloc(a, nbearings ? nbearings : 1, sizeof(hdd_rd_bearing));
     if (!m->z || !m->od || !m->id || !m->fixed || !m->clamp_ta || !m->disks || !m->bearings) {
         hdd_rotordyn_model_free(m);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     *out = m;
     return HDD_OK;
@@ -83,7 +77,7 @@ int hdd_rotordyn_bearing_alloc(hdd_rotordyn_model *m, size_t b, size_t nspeeds, 
     }
     if (ok) return HDD_OK;
     bearing_tables_free(a, br);
-    return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    return hdd_error_nomem(err);
 }
 
 static int finite_all(const double *v, size_t n)

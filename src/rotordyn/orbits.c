@@ -15,12 +15,7 @@ void hdd_rd_orbits_free(hdd_rd_orbits *o)
 {
     if (!o) return;
     const hdd_allocator a = o->alloc;
-    hdd_mem_free(&a, o->x);
-    hdd_mem_free(&a, o->y);
-    hdd_mem_free(&a, o->major);
-    hdd_mem_free(&a, o->minor);
-    hdd_mem_free(&a, o->dir);
-    hdd_mem_free(&a, o);
+    HDD_MEM_FREE_ALL(&a, o->x, o->y, o->major, o->minor, o->dir, o);
 }
 
 int hdd_rd_orbits_create(size_t nnodes, size_t npts, hdd_rd_orbits **out, hdd_error *err)
@@ -31,7 +26,7 @@ int hdd_rd_orbits_create(size_t nnodes, size_t npts, hdd_rd_orbits **out, hdd_er
                              nnodes, npts);
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_rd_orbits *o = hdd_mem_calloc(a, 1, sizeof *o);
-    if (!o) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!o) return hdd_error_nomem(err);
     o->alloc = *a;
     a = &o->alloc;
     o->nnodes = nnodes;
@@ -43,7 +38,7 @@ int hdd_rd_orbits_create(size_t nnodes, size_t npts, hdd_rd_orbits **out, hdd_er
     o->dir = hdd_mem_malloc(a, nnodes * sizeof(int));
     if (!o->x || !o->y || !o->major || !o->minor || !o->dir) {
         hdd_rd_orbits_free(o);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     *out = o;
     return HDD_OK;

@@ -36,10 +36,7 @@ void hdd_rd_campbell_free(hdd_rd_campbell *c)
     if (c->at)
         for (size_t k = 0; k < c->nspeeds; k++)
             rd_modes_clear(&c->at[k]);
-    hdd_mem_free(&a, c->at);
-    hdd_mem_free(&a, c->branch);
-    hdd_mem_free(&a, c->undecided);
-    hdd_mem_free(&a, c);
+    HDD_MEM_FREE_ALL(&a, c->at, c->branch, c->undecided, c);
 }
 
 /* the tracker's workspace, made once per Campbell diagram */
@@ -152,7 +149,7 @@ int hdd_rotordyn_campbell(hdd_rotordyn_plan *p, const double *omega, size_t nspe
     *outp = NULL;
     const hdd_allocator *a = hdd_error_allocator(err); /* the diagram and the tracker's workspace */
     hdd_rd_campbell *out = hdd_mem_calloc(a, 1, sizeof *out);
-    if (!out) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!out) return hdd_error_nomem(err);
     out->alloc = *a;
     size_t nm = hdd_rotordyn_plan_nmodes(p), ndof = hdd_rotordyn_plan_ndof(p), nmx = nm ? nm : 1;
     track_ws w = {.p = p, .nm = nm, .ndof = ndof, .depth_max = p->o.track_refine, .mac_min = 1};

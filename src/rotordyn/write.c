@@ -80,9 +80,9 @@ static int write_unbalance(const hdd_rotordyn_job *job, hdd_outset *os, hdd_erro
             hdd_fmt_real(b[6], sizeof b[6], maj);
             hdd_fmt_real(b[7], sizeof b[7], mnr);
             /* input node number when the node is one of nodes_z, else the mesh node as i/refine */
-            if (i % job->refine == 0)
-                fprintf(f, "%s,%zu,%s,%s,%s,%s,%s,%s,%s\n", b[0], i / job->refine, b[1], b[2], b[3], b[4], b[5], b[6],
-                        b[7]);
+            if (i % job->res.refine == 0)
+                fprintf(f, "%s,%zu,%s,%s,%s,%s,%s,%s,%s\n", b[0], i / job->res.refine, b[1], b[2], b[3], b[4], b[5],
+                        b[6], b[7]);
         }
     }
     return HDD_OK;
@@ -94,7 +94,7 @@ static int write_chain(const hdd_rotordyn_job *job, int q, hdd_outset *os, hdd_e
     int rc = hdd_outset_fopen(os, q ? "axial.csv" : "torsion.csv", &f, err);
     if (rc) return rc;
     fprintf(f, "mode,freq_hz\n");
-    for (size_t j = 0; j < job->nchain[q]; j++) {
+    for (size_t j = 0; j < job->res.nchain[q]; j++) {
         char b[40];
         hdd_fmt_real(b, sizeof b, job->chain_hz[q][j]);
         fprintf(f, "%zu,%s\n", j + 1, b);
@@ -147,7 +147,7 @@ static int write_summary(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error 
             json_array_append_new(und, st);
         }
     json_object_set_new(an, "tracking_undecided_rpm", und);
-    json_object_set_new(an, "max_residual", json_real(job->max_residual));
+    json_object_set_new(an, "max_residual", json_real(job->res.max_residual));
     /* every mode among the lowest by wd with a damping ratio below this was found (1: the dense path) */
     json_object_set_new(an, "complete_zeta", json_real(job->complete_zeta));
     json_object_set_new(root, "analysis_range", an);
@@ -165,36 +165,37 @@ static int write_summary(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error 
     json_object_set_new(root, "first_forward_critical_rpm", fw > 0 ? json_real(fw / RPM) : json_null());
     json_object_set_new(root, "first_backward_critical_rpm", bw > 0 ? json_real(bw / RPM) : json_null());
     json_t *st = json_object();
-    json_object_set_new(st, "onset_rpm", job->unstable ? json_real(job->onset / RPM) : json_null());
-    if (job->unstable) json_object_set_new(st, "branch", json_integer((json_int_t)(job->onset_branch + 1)));
-    json_object_set_new(st, "zeta_tol", json_real(job->zeta_tol));
+    json_object_set_new(st, "onset_rpm", job->res.unstable ? json_real(job->res.onset / RPM) : json_null());
+    if (job->res.unstable) json_object_set_new(st, "branch", json_integer((json_int_t)(job->res.onset_branch + 1)));
+    json_object_set_new(st, "zeta_tol", json_real(job->res.zeta_tol));
     json_object_set_new(root, "stability", st);
     static const char *const chain_key[2] = {"torsion_hz", "axial_hz"};
     for (int q = 0; q < 2; q++) {
-        if (!job->torsion) {
+        if (!job->res.torsion) {
             json_object_set_new(root, chain_key[q], json_null());
             continue;
         }
         json_t *a = json_array();
-        for (size_t j = 0; j < job->nchain[q]; j++)
+        for (size_t j = 0; j < job->res.nchain[q]; j++)
             json_array_append_new(a, json_real(job->chain_hz[q][j]));
         json_object_set_new(root, chain_key[q], a);
     }
-    if (job->operating > 0) {
+    if (job->res.operating > 0) {
         json_t *op = json_object();
-        json_object_set_new(op, "operating_rpm", json_real(job->operating / RPM));
+        json_object_set_new(op, "operating_rpm", json_real(job->res.operating / RPM));
         /* the nearest 1X critical speed (either direction), as a signed separation */
         double best = -1;
         for (size_t i = 0; i < job->ncrit; i++)
             if (job->crit[i].harmonic == 1 &&
-                (best < 0 || fabs(job->crit[i].omega - job->operating) < fabs(best - job->operating)))
+                (best < 0 || fabs(job->crit[i].omega - job->res.operating) < fabs(best - job->res.operating)))
                 best = job->crit[i].omega;
         json_object_set_new(op, "nearest_critical_rpm", best > 0 ? json_real(best / RPM) : json_null());
         json_object_set_new(op, "critical_margin_pct",
-                            best > 0 ? json_real(100 * (best - job->operating) / job->operating) : json_null());
+                            best > 0 ? json_real(100 * (best - job->res.operating) / job->res.operating) : json_null());
         json_object_set_new(op, "stability_margin_pct",
-                            job->unstable ? json_real(100 * (job->onset - job->operating) / job->operating)
-                                          : json_null());
+                            job->res.unstable
+                                ? json_real(100 * (job->res.onset - job->res.operating) / job->res.operating)
+                                : json_null());
         json_object_set_new(root, "operating", op);
     }
     int rc = hdd_outset_write_json(os, "summary.json", root, err);
@@ -220,7 +221,7 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
     /* x: speed (rpm), y: frequency (Hz) or damping ratio; forward / backward / mixed */
     const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
     double *buf = hdd_mem_malloc(ta, (6 * np + 4 * MAX_LINES + 2 * job->ncrit + 8) * sizeof(double));
-    if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!buf) return hdd_error_nomem(err);
     double *xs[3], *ys[3], *zs[3];
     size_t cnt[3] = {0, 0, 0};
     for (int w = 0; w < 3; w++) {
@@ -230,7 +231,7 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
     double *zb = hdd_mem_malloc(ta, (3 * np + 1) * sizeof(double));
     if (!zb) {
         hdd_mem_free(ta, buf);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     for (int w = 0; w < 3; w++)
         zs[w] = zb + np * (size_t)w;
@@ -299,7 +300,7 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
         if (!dup) sel[nsel++] = node;
     }
     double *bx = hdd_mem_malloc(ta, job->nresp * (1 + 2 * nsel) * sizeof(double));
-    if (!bx) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!bx) return hdd_error_nomem(err);
     char lab[MAX_LINES][32];
     hdd_series bs[MAX_LINES], ps[MAX_LINES];
     for (size_t k = 0; k < job->nresp; k++)
@@ -313,7 +314,7 @@ static int write_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_error *e
             a[k] = fmax(a[k], 1e-300);
             ph[k] = deg(re[4 * i], im[4 * i]);
         }
-        snprintf(lab[q], sizeof lab[q], "node %zu", sel[q] / job->refine);
+        snprintf(lab[q], sizeof lab[q], "node %zu", sel[q] / job->res.refine);
         bs[q] = (hdd_series){bx, a, job->nresp, lab[q], 0};
         ps[q] = (hdd_series){bx, ph, job->nresp, lab[q], 0};
     }
@@ -338,7 +339,7 @@ static int write_orbit_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_er
     size_t nn = m->nnodes, nf = 4 * nn, nm = md->nmodes < MAX_LINES ? md->nmodes : MAX_LINES;
     const hdd_allocator *ta = hdd_error_allocator(err);
     double *buf = hdd_mem_malloc(ta, (nn * (1 + nm) + 2 * MAX_LINES * 73) * sizeof(double));
-    if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!buf) return hdd_error_nomem(err);
     hdd_series s[MAX_LINES];
     char lab[MAX_LINES][48];
     double *z = buf;
@@ -371,9 +372,9 @@ static int write_orbit_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_er
     }
     if (!rc && job->nresp) {
         size_t kr = job->nresp - 1;
-        if (job->operating > 0)
+        if (job->res.operating > 0)
             for (size_t k = 0; k < job->nresp; k++)
-                if (fabs(job->rspeeds[k] - job->operating) < fabs(job->rspeeds[kr] - job->operating)) kr = k;
+                if (fabs(job->rspeeds[k] - job->res.operating) < fabs(job->rspeeds[kr] - job->res.operating)) kr = k;
         size_t nsel = 0, sel[MAX_LINES];
         for (size_t i = 0; i < job->nunb + m->ndisks && nsel < MAX_LINES; i++) {
             size_t node = i < job->nunb ? job->unb[i].node : m->disks[i - job->nunb].node, dup = 0;
@@ -391,7 +392,7 @@ static int write_orbit_plots(const hdd_rotordyn_job *job, hdd_outset *os, hdd_er
                 x[t] = re[4 * i] * c - im[4 * i] * sn;
                 y[t] = re[4 * i + 1] * c - im[4 * i + 1] * sn;
             }
-            snprintf(lab[q], sizeof lab[q], "node %zu", i / job->refine);
+            snprintf(lab[q], sizeof lab[q], "node %zu", i / job->res.refine);
             s[q] = (hdd_series){x, y, 73, lab[q], 0};
         }
         snprintf(title, sizeof title, "Unbalance response orbits at %.6g rpm", job->rspeeds[kr] / RPM);
@@ -407,7 +408,7 @@ int hdd_rotordyn_job_write(const hdd_rotordyn_job *job, hdd_outset *os, hdd_erro
     int rc = write_campbell(job, os, err);
     if (!rc) rc = write_criticals(job, os, err);
     if (!rc && job->nresp) rc = write_unbalance(job, os, err);
-    for (int q = 0; q < 2 && !rc && job->torsion; q++)
+    for (int q = 0; q < 2 && !rc && job->res.torsion; q++)
         rc = write_chain(job, q, os, err);
     if (!rc) rc = write_summary(job, os, err);
     if (!rc) rc = write_plots(job, os, err);
@@ -456,8 +457,8 @@ void hdd_rotordyn_job_print(const hdd_rotordyn_job *job, FILE *f)
                     "there are a best guess; give more speeds in that range\n",
                     job->speeds[k - 1] / RPM, job->speeds[k] / RPM, job->opts.track_refine);
     if (job->camp->nundecided > 3) fprintf(f, "  (%zu such steps in all)\n", job->camp->nundecided);
-    if (job->unstable)
-        fprintf(f, "  unstable above %.5g rpm (branch %zu)\n", job->onset / RPM, job->onset_branch + 1);
+    if (job->res.unstable)
+        fprintf(f, "  unstable above %.5g rpm (branch %zu)\n", job->res.onset / RPM, job->res.onset_branch + 1);
     else
         fprintf(f, "  stable over the range\n");
 }

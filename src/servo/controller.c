@@ -20,11 +20,7 @@
 
 static void block_free(const hdd_allocator *a, hdd_servo_block *b)
 {
-    hdd_mem_free(a, b->A);
-    hdd_mem_free(a, b->B);
-    hdd_mem_free(a, b->C);
-    hdd_mem_free(a, b->num);
-    hdd_mem_free(a, b->den);
+    HDD_MEM_FREE_ALL(a, b->A, b->B, b->C, b->num, b->den);
     memset(b, 0, sizeof *b);
 }
 
@@ -51,7 +47,7 @@ static int push_block(hdd_servo_controller *c, const char *name, hdd_servo_rate 
     if (!c->blocks) c->alloc = *hdd_error_allocator(err);
     const hdd_allocator *a = &c->alloc;
     hdd_servo_block *nb = hdd_mem_realloc(a, c->blocks, (c->nblocks + 1) * sizeof *nb);
-    if (!nb) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!nb) return hdd_error_nomem(err);
     c->blocks = nb;
     hdd_servo_block *b = &nb[c->nblocks];
     memset(b, 0, sizeof *b);
@@ -64,7 +60,7 @@ static int push_block(hdd_servo_controller *c, const char *name, hdd_servo_rate 
     b->C = hdd_mem_calloc(a, nn, sizeof(double));
     if (!b->A || !b->B || !b->C) {
         block_free(a, b);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     c->nblocks++;
     *out = b;
@@ -97,7 +93,7 @@ int hdd_servo_controller_add_tf(hdd_servo_controller *c, const char *name, hdd_s
     if (!b->num || !b->den) {
         block_free(&c->alloc, b);
         c->nblocks--;
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     memcpy(b->num, bb, (n + 1) * sizeof(double));
     memcpy(b->den, aa, (n + 1) * sizeof(double));

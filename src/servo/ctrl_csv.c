@@ -101,7 +101,7 @@ int hdd_servo_read_tf_csv(const char *path, double **num, size_t *nb, double **d
             if (a) *num = a;
             if (b) *den = b;
             if (!a || !b) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 break;
             }
             cap = nc2;

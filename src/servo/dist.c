@@ -28,13 +28,7 @@ void hdd_servo_dist_clear(hdd_servo_dist *d)
 {
     if (!d) return;
     const hdd_allocator a = d->alloc;
-    hdd_mem_free(&a, d->harm_order);
-    hdd_mem_free(&a, d->harm_amp);
-    hdd_mem_free(&a, d->harm_phase);
-    hdd_mem_free(&a, d->rro_seq);
-    hdd_mem_free(&a, d->force_num);
-    hdd_mem_free(&a, d->force_den);
-    hdd_mem_free(&a, d->flutter);
+    HDD_MEM_FREE_ALL(&a, d->harm_order, d->harm_amp, d->harm_phase, d->rro_seq, d->force_num, d->force_den, d->flutter);
     memset(d, 0, sizeof *d);
 }
 
@@ -76,7 +70,7 @@ int hdd_servo_dseq_create(const hdd_servo_dist *d, const hdd_servo_timing *t, hd
     hdd_expm_work *w = NULL;
     double *z = NULL;
     int rc = HDD_OK;
-    if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!s) return hdd_error_nomem(err);
     s->alloc = *al;
     s->n = t->revolutions * t->sectors;
     s->nu = s->n * t->multirate;

@@ -20,10 +20,7 @@ void hdd_servo_dplant_free(hdd_servo_dplant *dp)
 {
     if (!dp) return;
     const hdd_allocator a = dp->alloc;
-    hdd_mem_free(&a, dp->phi);
-    hdd_mem_free(&a, dp->g0);
-    hdd_mem_free(&a, dp->g1);
-    hdd_mem_free(&a, dp);
+    HDD_MEM_FREE_ALL(&a, dp->phi, dp->g0, dp->g1, dp);
 }
 
 /* Phi = exp(A t) and G = int_0^t exp(A s) ds b of one mode. The exponential is taken in the
@@ -82,7 +79,7 @@ int hdd_servo_dplant_create(const hdd_servo_modal *m, size_t icase, double tu, h
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_servo_dplant *dp = hdd_mem_calloc(a, 1, sizeof *dp);
     hdd_expm_work *w = NULL;
-    if (!dp) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!dp) return hdd_error_nomem(err);
     dp->alloc = *a;
     size_t n = m->nmodes;
     dp->nmodes = n;
@@ -93,7 +90,7 @@ int hdd_servo_dplant_create(const hdd_servo_modal *m, size_t icase, double tu, h
     dp->g0 = hdd_mem_malloc(a, 2 * n * sizeof(double));
     dp->g1 = hdd_mem_malloc(a, 2 * n * sizeof(double));
     if (!dp->phi || !dp->g0 || !dp->g1) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     if ((rc = hdd_expm_work_create(3, &w, err))) goto fail;
@@ -130,7 +127,7 @@ static int modal_create(const hdd_servo_plant *p, size_t icase, double tu, doubl
     *state = NULL;
     const hdd_allocator *a = hdd_error_allocator(err);
     modal_state *s = hdd_mem_calloc(a, 1, sizeof *s);
-    if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!s) return hdd_error_nomem(err);
     s->alloc = *a;
     int rc = hdd_servo_dplant_create(&p->modal, icase, tu, &s->dp, err);
     if (rc) {
@@ -148,7 +145,7 @@ static int modal_create(const hdd_servo_plant *p, size_t icase, double tu, doubl
     if (!s->x) {
         hdd_servo_dplant_free(s->dp);
         hdd_mem_free(a, s);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     *state = s;
     return HDD_OK;

@@ -73,10 +73,6 @@ void hdd_servo_modal_clear(hdd_servo_modal *m)
 {
     if (!m) return;
     const hdd_allocator a = m->alloc;
-    hdd_mem_free(&a, m->modes);
-    hdd_mem_free(&a, m->dF);
-    hdd_mem_free(&a, m->dZ);
-    hdd_mem_free(&a, m->dG);
-    hdd_mem_free(&a, m->loopgain);
+    HDD_MEM_FREE_ALL(&a, m->modes, m->dF, m->dZ, m->dG, m->loopgain);
     memset(m, 0, sizeof *m);
 }

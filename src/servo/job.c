@@ -13,7 +13,7 @@
 #include "hddyn/servo_loop.h"
 #include "servo_internal.h"
 
-#define NOMEM(err) hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory")
+#define NOMEM(err) hdd_error_nomem(err)
 
 /* Frees what a run made (the job is as created again: no result to write). */
 static void drop_results(hdd_servo_job *job)
@@ -25,13 +25,11 @@ static void drop_results(hdd_servo_job *job)
     }
     hdd_mem_free(a, job->res);
     hdd_servo_dseq_free(job->seq);
-    hdd_mem_free(a, job->pes);
-    hdd_mem_free(a, job->u);
-    hdd_mem_free(a, job->y);
-    hdd_mem_free(a, job->rpe);
+    HDD_MEM_FREE_ALL(a, job->pes, job->u, job->y, job->rpe);
     job->res = NULL;
     job->seq = NULL;
     job->pes = job->u = job->y = job->rpe = NULL;
+    job->pes_view = (hdd_servo_pes_view){0};
     job->ncases = 0;
 }
 
@@ -635,8 +633,8 @@ static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *
     int rc = hdd_servo_sim_create(&job->plant, c, &job->ctrl, &job->timing, &s, err);
     if (rc) return rc;
     hdd_servo_sim_set_cancel(s, cancel);
-    hdd_servo_family_case(&job->plant.modal, c, &r->cs, NULL);
-    r->stable = -1;
+    hdd_servo_family_case(&job->plant.modal, c, &r->v.cs, NULL);
+    r->v.stable = -1;
     r->regime = "";
     const int pivot = job->plant.ops == &hdd_servo_pivot_ops;
     if ((job->plant.linear || pivot) && (rc = hdd_servo_job_loop_case(job, c, r, err))) {
@@ -647,12 +645,12 @@ static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *
      * unstable loop there is not simulated); the free regime is reported, not judged (a free
      * flight ends at the clearance, docs/servo.md) */
     if (!job->plant.linear && pivot && r->loop) {
-        r->stable = r->loop->stable;
-        r->rho = r->loop->pole_radius;
-        r->pole_re = r->loop->pole_re;
-        r->pole_im = r->loop->pole_im;
+        r->v.stable = r->loop->stable;
+        r->v.rho = r->loop->pole_radius;
+        r->v.pole_re = r->loop->pole_re;
+        r->v.pole_im = r->loop->pole_im;
         r->regime = " in contact (the bearing's linear regime)";
-        if (!r->stable) {
+        if (!r->v.stable) {
             hdd_servo_sim_free(s);
             return HDD_OK;
         }
@@ -670,29 +668,31 @@ static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *
             size_t imax = 0;
             for (size_t i = 0; i < N; i++)
                 if (hypot(re[i], re[N + i]) > hypot(re[imax], re[N + imax])) imax = i;
-            r->pole_re = re[imax];
-            r->pole_im = re[N + imax];
-            r->rho = rho;
-            r->stable = rho < 1.0;
+            r->v.pole_re = re[imax];
+            r->v.pole_im = re[N + imax];
+            r->v.rho = rho;
+            r->v.stable = rho < 1.0;
         }
         hdd_mem_free(hdd_error_allocator(err), re);
-        if (rc || !r->stable) {
+        if (rc || !r->v.stable) {
             hdd_servo_sim_free(s);
             return rc;
         }
     }
     const unsigned all = (1u << HDD_SERVO_NSRC) - 1;
     rc = hdd_servo_sim_run(s, job->seq, all, pes, keep ? job->u : NULL, keep ? job->y : NULL, err);
-    if (!rc) rc = hdd_servo_budget_compute(pes, job->seq->n, job->timing.sectors, job->skip, keep ? job->rpe : NULL,
-                                           &r->total, err);
+    if (!rc)
+        rc = hdd_servo_budget_compute(pes, job->seq->n, job->timing.sectors, job->skip, keep ? job->rpe : NULL,
+                                      &r->v.total, err);
     /* each source alone: superposition holds for a linear plant */
     if (!rc && job->plant.linear) {
         for (int k = 0; k < HDD_SERVO_NSRC && !rc; k++) {
             rc = hdd_servo_sim_run(s, job->seq, 1u << k, pes, NULL, NULL, err);
             if (!rc)
-                rc = hdd_servo_budget_compute(pes, job->seq->n, job->timing.sectors, job->skip, NULL, &r->part[k], err);
+                rc = hdd_servo_budget_compute(pes, job->seq->n, job->timing.sectors, job->skip, NULL, &r->v.part[k],
+                                              err);
         }
-        r->have_parts = !rc;
+        r->v.have_parts = !rc;
         if (keep && !rc) rc = hdd_servo_sim_run(s, job->seq, all, pes, job->u, job->y, err);
     }
     hdd_servo_sim_free(s);
@@ -712,7 +712,6 @@ int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel
     if (rc) return hdd_servo_error_forward(err, &je, rc);
     size_t total = hdd_servo_family_size(&job->plant.modal);
     job->ncases = job->models == HDD_SERVO_MODELS_ALL ? total : 1;
-    job->pes_index = job->models == HDD_SERVO_MODELS_ALL ? job->pes_case : 0;
     size_t n = job->seq->n;
     job->res = hdd_mem_calloc(a, job->ncases, sizeof *job->res);
     job->pes = hdd_mem_malloc(a, n * sizeof(double));
@@ -720,6 +719,15 @@ int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel
     job->u = hdd_mem_malloc(a, job->seq->nu * sizeof(double));
     job->rpe = hdd_mem_malloc(a, job->timing.sectors * sizeof(double));
     if (!job->res || !job->pes || !job->y || !job->u || !job->rpe) return NOMEM(err);
+    job->pes_view = (hdd_servo_pes_view){.index = job->models == HDD_SERVO_MODELS_ALL ? job->pes_case : 0,
+                                         .n = n,
+                                         .nu = job->seq->nu,
+                                         .unit_m = job->unit_m,
+                                         .pes = job->pes,
+                                         .u = job->u,
+                                         .y = job->y,
+                                         .rpe = job->rpe};
+    memcpy(job->pes_view.src, job->seq->src, sizeof job->pes_view.src);
     int nth = threads > 0 ? threads : 0;
     int first_bad = -1;
     hdd_error e_first;
@@ -736,7 +744,7 @@ int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel
             hdd_error e;
             hdd_error_init(&e, a);
             size_t c = (size_t)i;
-            int keep = c == job->pes_index;
+            int keep = c == job->pes_view.index;
             int r = buf ? run_case(job, c, &job->res[c], keep ? job->pes : buf, keep, cancel, &e) : HDD_ENOMEM;
             if (r == HDD_ENOMEM && !buf) hdd_error_set(&e, r, NULL, 0, "out of memory");
 #pragma omp critical(servo_first_error)
@@ -745,7 +753,7 @@ int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel
                     interrupted = 1;
                     e_intr = e;
                 }
-                int bad = r != HDD_OK || job->res[c].stable == 0;
+                int bad = r != HDD_OK || job->res[c].v.stable == 0;
                 if (bad && (first_bad < 0 || (long)c < first_bad)) {
                     first_bad = (int)c;
                     rc_first = r;
@@ -766,10 +774,9 @@ int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel
         return hdd_error_set(err, HDD_EUNSTABLE, NULL, 0,
                              "case %d (model %zu, loop gain %g): the closed loop%s is unstable: pole z = %.9g%+.9gi, "
                              "|z| = %.9g >= 1 (at Ts = %g s: %.6g Hz)",
-                             first_bad + 1, r->cs.model, r->cs.loopgain, r->regime ? r->regime : "", r->pole_re,
-                             r->pole_im, r->rho,
-                             hdd_servo_ts(&job->timing),
-                             atan2(fabs(r->pole_im), r->pole_re) / (2 * M_PI * hdd_servo_ts(&job->timing)));
+                             first_bad + 1, r->v.cs.model, r->v.cs.loopgain, r->regime ? r->regime : "", r->v.pole_re,
+                             r->v.pole_im, r->v.rho, hdd_servo_ts(&job->timing),
+                             atan2(fabs(r->v.pole_im), r->v.pole_re) / (2 * M_PI * hdd_servo_ts(&job->timing)));
     }
     return HDD_OK;
 }
@@ -785,7 +792,7 @@ size_t hdd_servo_job_skip(const hdd_servo_job *job) { return job->skip; }
 int hdd_servo_job_budget(const hdd_servo_job *job, size_t i, hdd_servo_case *cs, hdd_servo_budget *b)
 {
     if (!job->res || i >= job->ncases) return HDD_EINVAL;
-    if (cs) *cs = job->res[i].cs;
-    if (b) *b = job->res[i].total;
+    if (cs) *cs = job->res[i].v.cs;
+    if (b) *b = job->res[i].v.total;
     return HDD_OK;
 }

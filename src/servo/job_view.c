@@ -9,14 +9,7 @@ int hdd_servo_job_case(const hdd_servo_job *job, size_t i, hdd_servo_case_view *
 {
     if (!job->res || i >= job->ncases) return HDD_EINVAL;
     const servo_case_result *r = &job->res[i];
-    out->cs = r->cs;
-    out->stable = r->stable;
-    out->rho = r->rho;
-    out->pole_re = r->pole_re;
-    out->pole_im = r->pole_im;
-    out->total = r->total;
-    out->have_parts = r->have_parts;
-    for (int k = 0; k < HDD_SERVO_NSRC; k++) out->part[k] = r->part[k];
+    *out = r->v;
     out->loop = r->loop;
     out->loop_free = r->loop_free;
     return HDD_OK;
@@ -25,15 +18,7 @@ int hdd_servo_job_case(const hdd_servo_job *job, size_t i, hdd_servo_case_view *
 int hdd_servo_job_pes(const hdd_servo_job *job, hdd_servo_pes_view *out)
 {
     if (!job->res || !job->seq) return HDD_EINVAL;
-    out->index = job->pes_index;
-    out->n = job->seq->n;
-    out->nu = job->seq->nu;
-    out->pes = job->pes;
-    out->u = job->u;
-    out->y = job->y;
-    out->rpe = job->rpe;
-    for (int k = 0; k < HDD_SERVO_NSRC; k++) out->src[k] = job->seq->src[k];
-    out->unit_m = job->unit_m;
+    *out = job->pes_view;
     return HDD_OK;
 }
 

@@ -32,8 +32,8 @@ int hdd_servo_job_loop_case(const hdd_servo_job *job, size_t c, servo_case_resul
 {
     r->loop = r->loop_free = NULL;
     if (job->plant.ops == &hdd_servo_pivot_ops) {
-        int rc = pivot_loop(job, &r->cs, 0, &r->loop, err);
-        if (!rc && job->pivot.params.r > 0) rc = pivot_loop(job, &r->cs, 1, &r->loop_free, err);
+        int rc = pivot_loop(job, &r->v.cs, 0, &r->loop, err);
+        if (!rc && job->pivot.params.r > 0) rc = pivot_loop(job, &r->v.cs, 1, &r->loop_free, err);
         return rc;
     }
     if (job->plant.ops != &hdd_servo_modal_ops) return HDD_OK;
@@ -59,9 +59,9 @@ static int plot_to(const hdd_servo_job *job, hdd_outset *os, const char *stem, c
         const char *tmp;
         int rc = hdd_outset_path(os, name, &tmp, err);
         if (rc) return rc;
-        const servo_case_result *r = &job->res[job->pes_index];
-        snprintf(title, sizeof title, "case %zu (model %zu, loop gain %g)", r->cs.index + 1, r->cs.model,
-                 r->cs.loopgain);
+        const servo_case_result *r = &job->res[job->pes_view.index];
+        snprintf(title, sizeof title, "case %zu (model %zu, loop gain %g)", r->v.cs.index + 1, r->v.cs.model,
+                 r->v.cs.loopgain);
         if (kind == 0)
             rc = hdd_servo_loop_plot_bode(tmp, fr, title, err);
         else if (kind == 1)
@@ -77,7 +77,7 @@ static int plot_to(const hdd_servo_job *job, hdd_outset *os, const char *stem, c
 
 int hdd_servo_job_loop_write(const hdd_servo_job *job, hdd_outset *os, hdd_error *err)
 {
-    const servo_case_result *pr = &job->res[job->pes_index];
+    const servo_case_result *pr = &job->res[job->pes_view.index];
     if (!pr->loop) return HDD_OK;
     hdd_servo_loop_fr *fr;
     int rc = hdd_servo_loop_freqresp(pr->loop, NULL, &fr, err);
@@ -87,15 +87,15 @@ int hdd_servo_job_loop_write(const hdd_servo_job *job, hdd_outset *os, hdd_error
     if (!rc && !(rc = hdd_outset_fopen(os, "crossovers.csv", &f, err)))
         for (size_t i = 0; i < job->ncases && !rc; i++)
             if (job->res[i].loop)
-                rc = hdd_servo_loop_write_crossovers(f, i == 0, job->res[i].cs.model, job->res[i].loop, err);
+                rc = hdd_servo_loop_write_crossovers(f, i == 0, job->res[i].v.cs.model, job->res[i].loop, err);
     if (!rc && pr->loop_free && !(rc = hdd_outset_fopen(os, "crossovers_free.csv", &f, err)))
         for (size_t i = 0; i < job->ncases && !rc; i++)
             if (job->res[i].loop_free)
-                rc = hdd_servo_loop_write_crossovers(f, i == 0, job->res[i].cs.model, job->res[i].loop_free, err);
+                rc = hdd_servo_loop_write_crossovers(f, i == 0, job->res[i].v.cs.model, job->res[i].loop_free, err);
     const hdd_servo_loop **loops = NULL;
     if (!rc) {
         loops = hdd_mem_calloc(hdd_error_allocator(err), job->ncases, sizeof *loops);
-        if (!loops) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!loops) rc = hdd_error_nomem(err);
     }
     size_t nl = 0;
     for (size_t i = 0; !rc && i < job->ncases; i++)
@@ -112,7 +112,7 @@ int hdd_servo_job_loop_write(const hdd_servo_job *job, hdd_outset *os, hdd_error
 void hdd_servo_job_loop_json(const hdd_servo_job *job, int free_regime, FILE *f)
 {
     double pitch_units = job->pitch / job->unit_m;
-    const servo_case_result *r = &job->res[job->pes_index];
+    const servo_case_result *r = &job->res[job->pes_view.index];
     const hdd_servo_loop *l = free_regime ? r->loop_free : r->loop;
     if (!l) {
         fprintf(f, "null");
@@ -186,7 +186,7 @@ static void print_prediction(const hdd_servo_job *job, const servo_case_result *
         fprintf(f,
                 "  NRPE 3 sigma predicted from the disturbance spectra: 0 (no random disturbance: force, flutter and "
                 "sensor noise are off); simulated %.4g nm (%.4f %%TP): %s\n",
-                1e9 * job->unit_m * r->total.nrpe_3sigma, to_pct * r->total.nrpe_3sigma,
+                1e9 * job->unit_m * r->v.total.nrpe_3sigma, to_pct * r->v.total.nrpe_3sigma,
                 strcmp(origin, "clearance") == 0
                     ? "the motion of the pivot in its clearance, whose contacts do not repeat from one revolution to "
                       "the next (deterministic, not noise; the linear prediction does not describe it)"
@@ -197,12 +197,12 @@ static void print_prediction(const hdd_servo_job *job, const servo_case_result *
     fprintf(f, "  NRPE 3 sigma predicted from the disturbance spectra and |S|^2%s: %.4f %%TP (Lyapunov)",
             job->plant.linear ? "" : " (loop in contact)", to_pct * l->nrpe3_lyap_total);
     if (!isnan(l->nrpe3_spec_total)) fprintf(f, ", %.4f %%TP (spectral)", to_pct * l->nrpe3_spec_total);
-    fprintf(f, "; simulated %.4f %%TP\n", to_pct * r->total.nrpe_3sigma);
+    fprintf(f, "; simulated %.4f %%TP\n", to_pct * r->v.total.nrpe_3sigma);
 }
 
 void hdd_servo_job_loop_print(const hdd_servo_job *job, FILE *f)
 {
-    const servo_case_result *r = &job->res[job->pes_index];
+    const servo_case_result *r = &job->res[job->pes_view.index];
     const int pivot = job->plant.ops == &hdd_servo_pivot_ops;
     if (r->loop)
         print_loop(pivot && job->pivot.params.r > 0 ? " in contact (the bearing's linear regime, the plant of r = 0)" : "",

@@ -33,9 +33,7 @@ typedef struct nrpe_inputs {
 static void inputs_free(nrpe_inputs *in)
 {
     hdd_dlti_fr_free(in->fr);
-    hdd_mem_free(&in->alloc, in->src);
-    hdd_mem_free(&in->alloc, in->Wd);
-    hdd_mem_free(&in->alloc, in->H);
+    HDD_MEM_FREE_ALL(&in->alloc, in->src, in->Wd, in->H);
 }
 
 static int inputs_create(const hdd_servo_loop *l, nrpe_inputs *in, hdd_error *err)

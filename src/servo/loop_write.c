@@ -10,13 +10,7 @@ void hdd_servo_loop_fr_free(hdd_servo_loop_fr *fr)
 {
     if (!fr) return;
     const hdd_allocator a = fr->alloc;
-    hdd_mem_free(&a, fr->freq_hz);
-    hdd_mem_free(&a, fr->plant);
-    hdd_mem_free(&a, fr->controller);
-    hdd_mem_free(&a, fr->open_loop);
-    hdd_mem_free(&a, fr->sens);
-    hdd_mem_free(&a, fr->comp);
-    hdd_mem_free(&a, fr);
+    HDD_MEM_FREE_ALL(&a, fr->freq_hz, fr->plant, fr->controller, fr->open_loop, fr->sens, fr->comp, fr);
 }
 
 int hdd_servo_loop_freqresp(const hdd_servo_loop *l, const hdd_servo_loop_opts *opts, hdd_servo_loop_fr **out,

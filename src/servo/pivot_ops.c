@@ -118,7 +118,7 @@ int hdd_servo_pivot_build_plant(const hdd_scenario *sc, hdd_servo_plant *plant, 
     size_t ng;
     hdd_scenario_list(sc, "plant", "loopgain", &g, &ng);
     m->loopgain = hdd_mem_malloc(&m->alloc, ng * sizeof *m->loopgain);
-    if (!m->loopgain) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!m->loopgain) return hdd_error_nomem(err);
     memcpy(m->loopgain, g, ng * sizeof *g);
     m->ngains = ng;
     plant->ops = &hdd_servo_pivot_ops;

@@ -30,9 +30,7 @@ void hdd_servo_pivot_plan_free(hdd_servo_pivot_plan *pl)
     const hdd_allocator a = pl->alloc;
     for (int g = 0; g < 2; g++)
         for (int q = 0; q < 3; q++) {
-            hdd_mem_free(&a, pl->seg[g].reg[q].E);
-            hdd_mem_free(&a, pl->seg[g].reg[q].T);
-            hdd_mem_free(&a, pl->seg[g].reg[q].Ty);
+            HDD_MEM_FREE_ALL(&a, pl->seg[g].reg[q].E, pl->seg[g].reg[q].T, pl->seg[g].reg[q].Ty);
         }
     hdd_mem_free(&a, pl);
 }
@@ -197,16 +195,12 @@ int hdd_servo_pivot_plan_create(const hdd_servo_pivot_params *p, double T, doubl
         }
     }
     hdd_expm_work_free(ew);
-    hdd_mem_free(a, Maug);
-    hdd_mem_free(a, E);
-    hdd_mem_free(a, Ms);
+    HDD_MEM_FREE_ALL(a, Maug, E, Ms);
     *out = pl;
     return HDD_OK;
 fail:
     hdd_expm_work_free(ew);
-    hdd_mem_free(a, Maug);
-    hdd_mem_free(a, E);
-    hdd_mem_free(a, Ms);
+    HDD_MEM_FREE_ALL(a, Maug, E, Ms);
     hdd_servo_pivot_plan_free(pl);
     return rc;
 }

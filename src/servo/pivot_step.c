@@ -46,13 +46,7 @@ void hdd_servo_pivot_work_free(hdd_servo_pivot_work *w)
 {
     if (!w) return;
     const hdd_allocator a = w->alloc;
-    hdd_mem_free(&a, w->x);
-    hdd_mem_free(&a, w->w);
-    hdd_mem_free(&a, w->coef);
-    hdd_mem_free(&a, w->ycoef);
-    hdd_mem_free(&a, w->tmp);
-    hdd_mem_free(&a, w->ev);
-    hdd_mem_free(&a, w);
+    HDD_MEM_FREE_ALL(&a, w->x, w->w, w->coef, w->ycoef, w->tmp, w->ev, w);
 }
 
 static int side_of(const hdd_servo_pivot_plan *pl, const double *x)

@@ -9,12 +9,10 @@
 
 /* Result of one case of the family. */
 typedef struct servo_case_result {
-    hdd_servo_case cs;
-    int stable;                       /* 1, 0, or -1 (not determined: nonlinear kind) */
-    double pole_re, pole_im, rho;     /* the largest closed-loop pole at Ts */
-    hdd_servo_budget total;
-    hdd_servo_budget part[HDD_SERVO_NSRC]; /* each source alone (linear kinds) */
-    int have_parts;
+    hdd_servo_case_view v;       /* what hdd_servo_job_case gives, kept here as run_case fills it: the case,
+                                    stable (1, 0, or -1: not determined, nonlinear kind), the largest
+                                    closed-loop pole at Ts, the budget and each source alone (linear kinds);
+                                    its loop, loop_free stay NULL: the view points at the two below */
     struct hdd_servo_loop *loop; /* the frequency-domain analysis (loop_job.c); NULL if none. For the
                                     pivot plant: its linear regime in contact (the plant of r = 0) */
     struct hdd_servo_loop *loop_free; /* pivot plant with r > 0: the free regime (no bearing force,
@@ -45,7 +43,9 @@ struct hdd_servo_job {
     hdd_servo_dseq *seq;
     double *pes, *u, *y;    /* the pes case's run (n, nu, n) */
     double *rpe;            /* its RPE per sector */
-    size_t pes_index;       /* position of the pes case in res */
+    hdd_servo_pes_view pes_view; /* what hdd_servo_job_pes gives, set by run where it makes the arrays
+                                    above: index (the pes case's position in res), seq's sizes and
+                                    sources, these arrays, unit_m */
 };
 
 /* Welch PSD (Hann window, 50 % overlap, nfft a power of two) of x (n samples at period T):

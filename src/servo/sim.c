@@ -41,14 +41,7 @@ void hdd_servo_sim_free(hdd_servo_sim *s)
     if (!s) return;
     const hdd_allocator a = s->alloc;
     if (s->pstate) s->plant->ops->destroy(s->pstate);
-    hdd_mem_free(&a, s->hist);
-    hdd_mem_free(&a, s->cx);
-    hdd_mem_free(&a, s->coff);
-    hdd_mem_free(&a, s->tmp);
-    hdd_mem_free(&a, s->M);
-    hdd_mem_free(&a, s->wr);
-    hdd_mem_free(&a, s->wi);
-    hdd_mem_free(&a, s);
+    HDD_MEM_FREE_ALL(&a, s->hist, s->cx, s->coff, s->tmp, s->M, s->wr, s->wi, s);
 }
 
 int hdd_servo_sim_create(const hdd_servo_plant *p, size_t icase, const hdd_servo_controller *c,
@@ -62,7 +55,7 @@ int hdd_servo_sim_create(const hdd_servo_plant *p, size_t icase, const hdd_servo
     if ((rc = hdd_servo_controller_validate(c, 1, err))) return rc;
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_servo_sim *s = hdd_mem_calloc(a, 1, sizeof *s);
-    if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!s) return hdd_error_nomem(err);
     s->alloc = *a;
     s->plant = p;
     s->ctrl = c;
@@ -110,7 +103,7 @@ int hdd_servo_sim_create(const hdd_servo_plant *p, size_t icase, const hdd_servo
     *out = s;
     return HDD_OK;
 nomem:
-    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    rc = hdd_error_nomem(err);
 fail:
     hdd_servo_sim_free(s);
     return rc;

@@ -138,7 +138,7 @@ static int worker_create(void *ctx, void **w, hdd_error *err)
     *w = NULL;
     const hdd_allocator *a = hdd_error_allocator(err);
     servo_worker *k = hdd_mem_calloc(a, 1, sizeof *k);
-    if (!k) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!k) return hdd_error_nomem(err);
     k->alloc = *a;
     k->s = ctx;
     int rc = base_scenario(k->s, &k->sc, err);
@@ -163,12 +163,12 @@ static void fill_metrics(const hdd_servo_job *job, double *m)
 {
     const servo_case_result *r = &job->res[0];
     const double nm = 1e9 * job->unit_m, pct = 100.0 * job->unit_m / job->pitch;
-    m[M_RPE_NM] = nm * r->total.rpe_pp;
-    m[M_NRPE_NM] = nm * r->total.nrpe_3sigma;
-    m[M_TOTAL_NM] = nm * r->total.pes_3sigma;
-    m[M_RPE_PCT] = pct * r->total.rpe_pp;
-    m[M_NRPE_PCT] = pct * r->total.nrpe_3sigma;
-    m[M_TOTAL_PCT] = pct * r->total.pes_3sigma;
+    m[M_RPE_NM] = nm * r->v.total.rpe_pp;
+    m[M_NRPE_NM] = nm * r->v.total.nrpe_3sigma;
+    m[M_TOTAL_NM] = nm * r->v.total.pes_3sigma;
+    m[M_RPE_PCT] = pct * r->v.total.rpe_pp;
+    m[M_NRPE_PCT] = pct * r->v.total.nrpe_3sigma;
+    m[M_TOTAL_PCT] = pct * r->v.total.pes_3sigma;
     m[M_NRPE_PRED_NM] = m[M_GM] = m[M_PM] = m[M_XOVER] = m[M_PEAK_S] = NAN;
     const hdd_servo_loop *l = r->loop;
     if (l) {
@@ -178,7 +178,7 @@ static void fill_metrics(const hdd_servo_job *job, double *m)
         m[M_XOVER] = l->margins->ngain ? l->margins->gain[0].w / (2 * M_PI) : NAN;
         m[M_PEAK_S] = l->margins->peak_s_db;
     }
-    m[M_STABLE] = r->stable > 0 ? 1.0 : NAN; /* a nonlinear kind without a linear regime: unknown */
+    m[M_STABLE] = r->v.stable > 0 ? 1.0 : NAN; /* a nonlinear kind without a linear regime: unknown */
 }
 
 /* the mean and worst over the point's cases (sum in case order, as write.c's summary does) */
@@ -192,7 +192,7 @@ static void fill_metrics_all(const hdd_servo_job *job, double *m)
     int stable = 1, have_loop = 1;
     for (size_t i = 0; i < nc; i++) {
         const servo_case_result *r = &job->res[i];
-        const double v[4] = {pct * r->total.rpe_pp, pct * r->total.nrpe_3sigma, pct * r->total.pes_3sigma, 0};
+        const double v[4] = {pct * r->v.total.rpe_pp, pct * r->v.total.nrpe_3sigma, pct * r->v.total.pes_3sigma, 0};
         for (int k = 0; k < 3; k++) {
             sum[k] += v[k];
             if (v[k] > worst[k]) {
@@ -200,7 +200,7 @@ static void fill_metrics_all(const hdd_servo_job *job, double *m)
                 if (k == 1) iw = i;
             }
         }
-        if (r->stable <= 0) stable = 0;
+        if (r->v.stable <= 0) stable = 0;
         const hdd_servo_loop *l = r->loop;
         if (!l) {
             have_loop = 0;
@@ -231,7 +231,7 @@ static void fill_metrics_all(const hdd_servo_job *job, double *m)
     m[A_PM_WORST] = have_loop && isfinite(pm) ? pm : NAN;
     m[A_PEAK_S_WORST] = have_loop ? peak : NAN;
     m[A_STABLE] = stable ? 1.0 : NAN;
-    m[A_NRPE_WORST_CASE] = (double)(job->res[iw].cs.index + 1);
+    m[A_NRPE_WORST_CASE] = (double)(job->res[iw].v.cs.index + 1);
     m[A_CASES] = (double)nc;
 }
 
@@ -267,8 +267,7 @@ static int build_base_text(hdd_servo_sweep *s, hdd_error *err)
         const char *t = hdd_scenario_text(sc, hdd_servo_keys[i].section, hdd_servo_keys[i].key);
         cap += strlen(hdd_servo_keys[i].section) + strlen(hdd_servo_keys[i].key) + (t ? strlen(t) : 8) + 4;
     }
-    if (!rc && !(s->base = hdd_mem_malloc(&s->alloc, cap)))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc && !(s->base = hdd_mem_malloc(&s->alloc, cap))) rc = hdd_error_nomem(err);
     if (!rc) s->base[0] = '\0';
     for (size_t i = 0; !rc && i < hdd_servo_nkeys; i++) {
         const char *t = hdd_scenario_text(sc, hdd_servo_keys[i].section, hdd_servo_keys[i].key);
@@ -285,14 +284,14 @@ int hdd_servo_sweep_create(const char *file, const char *const *sets, size_t nse
     *out = NULL;
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_servo_sweep *s = hdd_mem_calloc(a, 1, sizeof *s);
-    if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!s) return hdd_error_nomem(err);
     s->alloc = *a;
     int rc = HDD_OK;
-    if (file && !(s->file = hdd_mem_strdup(a, file))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
-    if (!rc && nsets && !(s->sets = hdd_mem_calloc(a, nsets, sizeof *s->sets)))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (file && !(s->file = hdd_mem_strdup(a, file))) rc = hdd_error_nomem(err);
+    if (!rc && nsets && !(s->sets = hdd_mem_calloc(a, nsets, sizeof *s->sets))) rc = hdd_error_nomem(err);
     for (size_t i = 0; !rc && i < nsets; i++) {
-        if (!(s->sets[i] = hdd_mem_strdup(a, sets[i]))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!(s->sets[i] = hdd_mem_strdup(a, sets[i])))
+            rc = hdd_error_nomem(err);
         else s->nsets++;
     }
     if (!rc) rc = build_base_text(s, err);
@@ -316,10 +315,7 @@ void hdd_servo_sweep_free(hdd_servo_sweep *s)
     if (!s) return;
     const hdd_allocator a = s->alloc;
     for (size_t i = 0; i < s->nsets; i++) hdd_mem_free(&a, s->sets[i]);
-    hdd_mem_free(&a, s->sets);
-    hdd_mem_free(&a, s->file);
-    hdd_mem_free(&a, s->base);
-    hdd_mem_free(&a, s);
+    HDD_MEM_FREE_ALL(&a, s->sets, s->file, s->base, s);
 }
 
 int hdd_servo_sweep_set_models(hdd_servo_sweep *s, hdd_servo_models models, hdd_error *err)
@@ -331,7 +327,7 @@ int hdd_servo_sweep_set_models(hdd_servo_sweep *s, hdd_servo_models models, hdd_
     size_t len = strlen(s->base);
     if (models == HDD_SERVO_MODELS_ALL) {
         char *b = hdd_mem_malloc(&s->alloc, len + sizeof tag);
-        if (!b) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!b) return hdd_error_nomem(err);
         memcpy(b, s->base, len);
         memcpy(b + len, tag, sizeof tag);
         hdd_mem_free(&s->alloc, s->base);
@@ -359,7 +355,7 @@ int hdd_servo_sweep_check(const hdd_servo_sweep *s, const struct hdd_sweep_plan 
     const hdd_allocator *a = hdd_error_allocator(err);
     char *buf = hdd_mem_malloc(a, (np ? np : 1) * HDD_SWEEP_ASSIGN_MAX);
     const char **asg = hdd_mem_calloc(a, np ? np : 1, sizeof *asg);
-    if (!buf || !asg) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!buf || !asg) rc = hdd_error_nomem(err);
     for (size_t i = 0; !rc && i < n; i++) {
         hdd_error e;
         hdd_error_init(&e, a);

@@ -74,9 +74,9 @@ static int write_budget(const hdd_servo_job *job, hdd_outset *os, hdd_error *err
     fprintf(f, "\n");
     for (size_t i = 0; i < job->ncases; i++) {
         const servo_case_result *r = &job->res[i];
-        const hdd_servo_budget *b = &r->total;
-        fprintf(f, "%zu,%zu,", r->cs.index + 1, r->cs.model);
-        put(f, r->cs.loopgain, ",");
+        const hdd_servo_budget *b = &r->v.total;
+        fprintf(f, "%zu,%zu,", r->v.cs.index + 1, r->v.cs.model);
+        put(f, r->v.cs.loopgain, ",");
         put(f, nm(job, b->rpe_pp), ",");
         put(f, pct(job, b->rpe_pp), ",");
         put(f, nm(job, b->nrpe_3sigma), ",");
@@ -86,10 +86,10 @@ static int write_budget(const hdd_servo_job *job, hdd_outset *os, hdd_error *err
         put(f, nm(job, b->pes_3sigma), ",");
         put(f, pct(job, b->pes_3sigma), "");
         for (int k = 0; k < HDD_SERVO_NSRC; k++) {
-            if (r->have_parts) {
+            if (r->v.have_parts) {
                 fputc(',', f);
-                put(f, pct(job, r->part[k].rpe_pp), ",");
-                put(f, pct(job, r->part[k].nrpe_3sigma), "");
+                put(f, pct(job, r->v.part[k].rpe_pp), ",");
+                put(f, pct(job, r->v.part[k].nrpe_3sigma), "");
             } else {
                 fprintf(f, ",,");
             }
@@ -111,16 +111,17 @@ static int write_margins(const hdd_servo_job *job, hdd_outset *os, hdd_error *er
                "closed_loop_pole_modulus,rpe_pp_pct,nrpe_3sigma_pct\n");
     for (size_t i = 0; i < job->ncases; i++) {
         const servo_case_result *r = &job->res[i];
-        fprintf(f, "%zu,", r->cs.model);
-        put(f, r->cs.loopgain, ",");
+        fprintf(f, "%zu,", r->v.cs.model);
+        put(f, r->v.cs.loopgain, ",");
         char mf[160] = ",,,";
         if (r->loop) hdd_servo_loop_margin_fields(r->loop, mf, sizeof mf);
         fprintf(f, "%s,", mf);
-        fprintf(f, "%s,", r->stable > 0 ? "true" : (r->stable == 0 ? "false" : ""));
-        if (r->stable >= 0) put(f, r->rho, ",");
+        fprintf(f, "%s,", r->v.stable > 0 ? "true" : (r->v.stable == 0 ? "false" : ""));
+        if (r->v.stable >= 0)
+            put(f, r->v.rho, ",");
         else fputc(',', f);
-        put(f, pct(job, r->total.rpe_pp), ",");
-        put(f, pct(job, r->total.nrpe_3sigma), "\n");
+        put(f, pct(job, r->v.total.rpe_pp), ",");
+        put(f, pct(job, r->v.total.nrpe_3sigma), "\n");
     }
     return HDD_OK;
 }
@@ -149,9 +150,7 @@ typedef struct nrpe_spectrum {
 
 static void spectrum_free(const hdd_allocator *a, nrpe_spectrum *sp)
 {
-    hdd_mem_free(a, sp->fr);
-    hdd_mem_free(a, sp->psd);
-    hdd_mem_free(a, sp->pred);
+    HDD_MEM_FREE_ALL(a, sp->fr, sp->psd, sp->pred);
     memset(sp, 0, sizeof *sp);
 }
 
@@ -161,7 +160,7 @@ static int spectrum(const hdd_servo_job *job, nrpe_spectrum *sp, hdd_error *err)
     n -= n % ns;
     memset(sp, 0, sizeof *sp);
     if (n < NFFT) return HDD_OK;
-    const hdd_servo_loop *l = job->res[job->pes_index].loop;
+    const hdd_servo_loop *l = job->res[job->pes_view.index].loop;
     int want_pred = l && l->stable && l->nrpe3_lyap_total > 0;
     const hdd_allocator *a = hdd_error_allocator(err);
     double *x = hdd_mem_malloc(a, n * sizeof(double)), *w = hdd_mem_malloc(a, 2 * NFFT * sizeof(double));
@@ -170,7 +169,7 @@ static int spectrum(const hdd_servo_job *job, nrpe_spectrum *sp, hdd_error *err)
     if (want_pred) sp->pred = hdd_mem_malloc(a, (NFFT / 2 + 1) * sizeof(double));
     int rc = HDD_OK;
     if (!x || !w || !sp->psd || !sp->fr || (want_pred && !sp->pred)) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     const double to_pct = 100.0 * job->unit_m / job->pitch;
@@ -210,7 +209,7 @@ static void mean_worst(const hdd_servo_job *job, int which, double *mean, double
 {
     double s = 0, w = -1;
     for (size_t i = 0; i < job->ncases; i++) {
-        const hdd_servo_budget *b = &job->res[i].total;
+        const hdd_servo_budget *b = &job->res[i].v.total;
         double v = which == 0 ? b->rpe_pp : which == 1 ? b->nrpe_3sigma : which == 2 ? b->tpe_pp : b->pes_3sigma;
         v = pct(job, v);
         s += v;
@@ -234,7 +233,7 @@ static int write_summary(const hdd_servo_job *job, hdd_outset *os, hdd_error *er
     fprintf(f, "  \"rpm\": %.17g,\n  \"sectors\": %zu,\n  \"multirate\": %u,\n  \"ts_s\": %.17g,\n", t->rpm, t->sectors,
             t->multirate, ts);
     fprintf(f, "  \"revolutions\": %zu,\n  \"skipped_samples\": %zu,\n  \"revolutions_evaluated\": %zu,\n",
-            t->revolutions, job->skip, job->res[0].total.revolutions);
+            t->revolutions, job->skip, job->res[0].v.total.revolutions);
     fprintf(f, "  \"track_pitch_m\": %.17g,\n  \"unit\": \"%s\",\n  \"modes\": %zu,\n  \"cases\": %zu,\n", job->pitch,
             job->plant.unit == HDD_SERVO_UNIT_M ? "m" : "track", plant_modes(job), job->ncases);
     fprintf(f, "  \"controller_blocks\": [");
@@ -257,13 +256,14 @@ static int write_summary(const hdd_servo_job *job, hdd_outset *os, hdd_error *er
         size_t iw = 0;
         mean_worst(job, w, &mean, &worst, &iw);
         fprintf(f, "  \"%s\": {\"mean\": %.9g, \"worst\": %.9g, \"worst_case\": %zu},\n", names[w], mean, worst,
-                job->res[iw].cs.index + 1);
+                job->res[iw].v.cs.index + 1);
     }
-    const servo_case_result *r = &job->res[job->pes_index];
-    fprintf(f, "  \"pes_case\": {\"case\": %zu, \"model\": %zu, \"loopgain\": %.17g, \"stable\": %s,\n", r->cs.index + 1,
-            r->cs.model, r->cs.loopgain, r->stable > 0 ? "true" : (r->stable == 0 ? "false" : "null"));
-    fprintf(f, "    \"rpe_pp_nm\": %.9g, \"nrpe_3sigma_nm\": %.9g, \"tpe_pp_nm\": %.9g,\n", nm(job, r->total.rpe_pp),
-            nm(job, r->total.nrpe_3sigma), nm(job, r->total.tpe_pp));
+    const servo_case_result *r = &job->res[job->pes_view.index];
+    fprintf(f, "  \"pes_case\": {\"case\": %zu, \"model\": %zu, \"loopgain\": %.17g, \"stable\": %s,\n",
+            r->v.cs.index + 1, r->v.cs.model, r->v.cs.loopgain,
+            r->v.stable > 0 ? "true" : (r->v.stable == 0 ? "false" : "null"));
+    fprintf(f, "    \"rpe_pp_nm\": %.9g, \"nrpe_3sigma_nm\": %.9g, \"tpe_pp_nm\": %.9g,\n", nm(job, r->v.total.rpe_pp),
+            nm(job, r->v.total.nrpe_3sigma), nm(job, r->v.total.tpe_pp));
     /* what the simulated NRPE is (the prediction in "margins" covers the random inputs only) */
     const char *origin = hdd_servo_job_nrpe_origin(job);
     fprintf(f, "    \"nrpe_origin\": \"%s\", \"nrpe_note\": \"%s\",\n", origin,
@@ -276,19 +276,19 @@ static int write_summary(const hdd_servo_job *job, hdd_outset *os, hdd_error *er
                       : "no random disturbance is on, so the predicted NRPE is 0; the simulated NRPE is the remainder "
                         "of the transient after the skipped time");
     fprintf(f, "    \"contributions\": ");
-    if (r->have_parts) {
+    if (r->v.have_parts) {
         fprintf(f, "{");
         for (int k = 0; k < HDD_SERVO_NSRC; k++)
             fprintf(f, "%s\"%s\": {\"rpe_pp_pct\": %.9g, \"nrpe_3sigma_pct\": %.9g}", k ? ", " : "",
-                    hdd_servo_source_name((hdd_servo_source)k), pct(job, r->part[k].rpe_pp),
-                    pct(job, r->part[k].nrpe_3sigma));
+                    hdd_servo_source_name((hdd_servo_source)k), pct(job, r->v.part[k].rpe_pp),
+                    pct(job, r->v.part[k].nrpe_3sigma));
         fprintf(f, "}");
     } else {
         fprintf(f, "null");
     }
     fprintf(f, "},\n  \"margins\": ");
     hdd_servo_job_loop_json(job, 0, f);
-    if (job->res[job->pes_index].loop_free) {
+    if (job->res[job->pes_view.index].loop_free) {
         fprintf(f, ",\n  \"margins_free\": ");
         hdd_servo_job_loop_json(job, 1, f);
     }
@@ -311,7 +311,7 @@ static int write_plots(const hdd_servo_job *job, const nrpe_spectrum *sp, hdd_ou
     size_t k0 = job->skip, len = 5 * ns;
     if (k0 + len > n) len = n - k0;
     double *buf = hdd_mem_malloc(hdd_error_allocator(err), 3 * len * sizeof(double));
-    if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!buf) return hdd_error_nomem(err);
     double *tx = buf, *py = buf + len, *ry = buf + 2 * len;
     for (size_t i = 0; i < len; i++) {
         tx[i] = (double)(k0 + i) * ts * 1e3;
@@ -319,9 +319,10 @@ static int write_plots(const hdd_servo_job *job, const nrpe_spectrum *sp, hdd_ou
         ry[i] = pct(job, rpe_at_sample(job, k0 + i));
     }
     char title[200];
-    const servo_case_result *r = &job->res[job->pes_index];
+    const servo_case_result *r = &job->res[job->pes_view.index];
     snprintf(title, sizeof title, "PES, case %zu (model %zu, loop gain %g): RPE p-p %.3g %%TP, NRPE 3 sigma %.3g %%TP",
-             r->cs.index + 1, r->cs.model, r->cs.loopgain, pct(job, r->total.rpe_pp), pct(job, r->total.nrpe_3sigma));
+             r->v.cs.index + 1, r->v.cs.model, r->v.cs.loopgain, pct(job, r->v.total.rpe_pp),
+             pct(job, r->v.total.nrpe_3sigma));
     hdd_plot_spec st = {title, "time [ms]", "PES [% of track pitch]", 0, 0, 0, 0};
     hdd_series s[2] = {{tx, py, len, "PES", 0}, {tx, ry, len, "RPE", 0}};
     int rc = plot_one(job, os, "pes_trace", &st, s, 2, err);
@@ -378,16 +379,16 @@ void hdd_servo_job_print(const hdd_servo_job *job, FILE *f)
             "TPE pp %TP");
     for (size_t i = 0; i < job->ncases; i++) {
         const servo_case_result *r = &job->res[i];
-        fprintf(f, "  %4zu %5zu %8.3g %12.4f %16.4f %12.4f\n", r->cs.index + 1, r->cs.model, r->cs.loopgain,
-                pct(job, r->total.rpe_pp), pct(job, r->total.nrpe_3sigma), pct(job, r->total.tpe_pp));
+        fprintf(f, "  %4zu %5zu %8.3g %12.4f %16.4f %12.4f\n", r->v.cs.index + 1, r->v.cs.model, r->v.cs.loopgain,
+                pct(job, r->v.total.rpe_pp), pct(job, r->v.total.nrpe_3sigma), pct(job, r->v.total.tpe_pp));
     }
     double m0, w0, m1, w1;
     size_t i0 = 0, i1 = 0;
     mean_worst(job, 0, &m0, &w0, &i0);
     mean_worst(job, 1, &m1, &w1, &i1);
     fprintf(f, "  mean            %12.4f %16.4f\n", m0, m1);
-    fprintf(f, "  worst           %12.4f %16.4f   (cases %zu, %zu)\n", w0, w1, job->res[i0].cs.index + 1,
-            job->res[i1].cs.index + 1);
+    fprintf(f, "  worst           %12.4f %16.4f   (cases %zu, %zu)\n", w0, w1, job->res[i0].v.cs.index + 1,
+            job->res[i1].v.cs.index + 1);
     fprintf(f, "  track pitch %.4g nm: NRPE 3 sigma mean %.4g nm, RPE p-p mean %.4g nm\n", job->pitch * 1e9,
             m1 * job->pitch * 1e7, m0 * job->pitch * 1e7);
     hdd_servo_job_loop_print(job, f);
