@@ -96,10 +96,33 @@ int hdd_dlti_fr_create(const hdd_dlti *g, hdd_dlti_fr **out, hdd_error *err)
                 for (size_t j = 0; j < p; j++)
                     f->Ct[j + p * i] *= tau[i];
             }
-            info = LAPACKE_dgehrd(LAPACK_COL_MAJOR, ln, 1, ln, f->Hs, ln, tau);
         }
-        if (info == 0) info = LAPACKE_dormhr(LAPACK_COL_MAJOR, 'L', 'T', ln, lm, 1, ln, f->Hs, ln, tau, f->Bt, ln);
-        if (info == 0) info = LAPACKE_dormhr(LAPACK_COL_MAJOR, 'R', 'N', lp, ln, 1, ln, f->Hs, ln, tau, f->Ct, lp);
+        /* one workspace for dgehrd and the two dormhr from the context (LAPACKE's high-level calls
+         * would take three from malloc); each runs with the size of its own query, as there */
+        double wq[3] = {0, 0, 0}, *work = NULL;
+        if (info == 0) info = LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, ln, 1, ln, f->Hs, ln, tau, wq, -1);
+        if (info == 0)
+            info =
+                LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'L', 'T', ln, lm, 1, ln, f->Hs, ln, tau, f->Bt, ln, wq + 1, -1);
+        if (info == 0)
+            info =
+                LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'R', 'N', lp, ln, 1, ln, f->Hs, ln, tau, f->Ct, lp, wq + 2, -1);
+        if (info == 0) {
+            double lw = fmax(wq[0], fmax(wq[1], wq[2]));
+            if (!(work = hdd_mem_malloc(al, (size_t)lw * sizeof(double)))) {
+                hdd_mem_free(al, tau);
+                hdd_dlti_fr_free(f);
+                return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "freqresp: out of memory");
+            }
+            info = LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, ln, 1, ln, f->Hs, ln, tau, work, (lapack_int)wq[0]);
+        }
+        if (info == 0)
+            info = LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'L', 'T', ln, lm, 1, ln, f->Hs, ln, tau, f->Bt, ln, work,
+                                       (lapack_int)wq[1]);
+        if (info == 0)
+            info = LAPACKE_dormhr_work(LAPACK_COL_MAJOR, 'R', 'N', lp, ln, 1, ln, f->Hs, ln, tau, f->Ct, lp, work,
+                                       (lapack_int)wq[2]);
+        hdd_mem_free(al, work);
         if (info != 0) {
             hdd_mem_free(al, tau);
             hdd_dlti_fr_free(f);

@@ -57,7 +57,8 @@ int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dl
     double *sc = hdd_mem_calloc(al, n + 1, sizeof(double)), *Z = hdd_mem_calloc(al, n * n + 1, sizeof(double));
     double *wr = hdd_mem_calloc(al, 2 * n + 2, sizeof(double)), *dw = hdd_mem_calloc(al, n + 1, sizeof(double));
     int *bs = hdd_mem_calloc(al, n + 1, sizeof(int));
-    lapack_int *ipiv = hdd_mem_calloc(al, n + 1, sizeof(lapack_int));
+    lapack_int *ipiv = hdd_mem_calloc(al, n + 1, sizeof(lapack_int)), *iwork = NULL;
+    double *work = NULL;
     if (!f || !sc || !Z || !wr || !dw || !bs || !ipiv) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "freqresp: out of memory");
         goto done;
@@ -83,8 +84,22 @@ int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dl
     if (n > 0) {
         lapack_int ln = (lapack_int)n, ilo, ihi, sdim;
         lapack_int info = LAPACKE_dgebal(LAPACK_COL_MAJOR, 'S', ln, f->Hs, ln, &ilo, &ihi, sc);
+        /* the workspaces of dgees (the size of its query, as LAPACKE_dgees takes) and dgecon (4n
+         * and n, as LAPACKE_dgecon's) from the context instead of malloc */
+        double wq = 0;
         if (info == 0)
-            info = LAPACKE_dgees(LAPACK_COL_MAJOR, 'V', 'N', no_select, ln, f->Hs, ln, &sdim, wr, wr + n, Z, ln);
+            info = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', no_select, ln, f->Hs, ln, &sdim, wr, wr + n, Z, ln,
+                                      &wq, -1, NULL);
+        if (info == 0) {
+            work = hdd_mem_malloc(al, ((size_t)wq > 4 * n ? (size_t)wq : 4 * n) * sizeof(double));
+            iwork = hdd_mem_malloc(al, n * sizeof(lapack_int));
+            if (!work || !iwork) {
+                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "freqresp: out of memory");
+                goto done;
+            }
+            info = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', no_select, ln, f->Hs, ln, &sdim, wr, wr + n, Z, ln,
+                                      work, (lapack_int)wq, NULL);
+        }
         if (info != 0) {
             rc = hdd_error_set(err, HDD_ELAPACK, NULL, 0, "freqresp: Schur form failed (info %d)", (int)info);
             goto done;
@@ -116,7 +131,7 @@ int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dl
             }
         double anorm = LAPACKE_dlange(LAPACK_COL_MAJOR, '1', ln, ln, Z, ln), rcond = 0;
         info = LAPACKE_dgetrf(LAPACK_COL_MAJOR, ln, ln, Z, ln, ipiv);
-        if (info == 0) info = LAPACKE_dgecon(LAPACK_COL_MAJOR, '1', ln, Z, ln, anorm, &rcond);
+        if (info == 0) info = LAPACKE_dgecon_work(LAPACK_COL_MAJOR, '1', ln, Z, ln, anorm, &rcond, work, iwork);
         if (info == 0 && m > 0)
             info = LAPACKE_dgetrs(LAPACK_COL_MAJOR, 'N', ln, (lapack_int)m, Z, ln, ipiv, f->Bt, ln);
         if (info != 0 || !(rcond > 0)) {
@@ -139,7 +154,7 @@ int hdd_dlti_fr_create_modal(const hdd_dlti *g, double pmax, double rtol, hdd_dl
 done:
     hdd_dlti_fr_free(ex);
     hdd_dlti_fr_free(f);
-    HDD_MEM_FREE_ALL(al, sc, Z, wr, dw, bs, ipiv);
+    HDD_MEM_FREE_ALL(al, sc, Z, wr, dw, bs, ipiv, work, iwork);
     return rc;
 }
 

@@ -15,13 +15,22 @@ int hdd_dlti_poles(const hdd_dlti *g, double *re, double *im, hdd_error *err)
     size_t n = g->n;
     if (n == 0) return HDD_OK;
     if (!hdd_all_finite(g->A, n * n)) return hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "poles: A not finite");
-    double *a = hdd_mem_calloc(al, n * n, sizeof(double));
+    double *a = hdd_mem_calloc(al, n * n, sizeof(double)), *work = NULL;
     if (!a) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "poles: out of memory");
     memcpy(a, g->A, n * n * sizeof(double));
-    double dummy = 0;
-    lapack_int info =
-        LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)n, a, (lapack_int)n, re, im, &dummy, 1, &dummy, 1);
-    hdd_mem_free(al, a);
+    /* dgeev's workspace from the context, not from malloc as in LAPACKE_dgeev, of the size the
+     * routine's query gives (as LAPACKE_dgeev sizes it: the same LAPACK call runs) */
+    double dummy = 0, wq = 0;
+    lapack_int ln = (lapack_int)n;
+    lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', ln, a, ln, re, im, &dummy, 1, &dummy, 1, &wq, -1);
+    if (info == 0 && !(work = hdd_mem_malloc(al, (size_t)wq * sizeof(double)))) {
+        hdd_mem_free(al, a);
+        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "poles: out of memory");
+    }
+    if (info == 0)
+        info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', ln, a, ln, re, im, &dummy, 1, &dummy, 1, work,
+                                  (lapack_int)wq);
+    HDD_MEM_FREE_ALL(al, a, work);
     if (info != 0) return hdd_error_set(err, HDD_ELAPACK, NULL, 0, "poles: dgeev failed (info %d)", (int)info);
     return HDD_OK;
 }

@@ -46,7 +46,7 @@ int hdd_ema_lsfd(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_optio
     int rc = 0;
     const hdd_allocator *ta = hdd_error_allocator(err), *ra = &r->alloc; /* temporaries; the result's */
     double *A = hdd_mem_calloc(ta, nrow * ncol, sizeof(double)), *B = hdd_mem_malloc(ta, nrow * l * sizeof(double));
-    double *scale = hdd_mem_malloc(ta, ncol * sizeof(double));
+    double *scale = hdd_mem_malloc(ta, ncol * sizeof(double)), *work = NULL;
     double complex *lp = hdd_mem_malloc(ta, nm * m * sizeof(double complex));
     r->residue = hdd_mem_calloc(ra, l * m * nm, sizeof(double complex));
     r->lower = hdd_mem_calloc(ra, l * m, sizeof(double));
@@ -116,8 +116,20 @@ int hdd_ema_lsfd(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_optio
             A[i + nrow * c] *= scale[c];
     }
     /* rank check through the condition of the scaled design (QR of dgels has none) */
-    lapack_int info = LAPACKE_dgels(LAPACK_COL_MAJOR, 'N', (lapack_int)nrow, (lapack_int)ncol, (lapack_int)l, A,
-                                    (lapack_int)nrow, B, (lapack_int)nrow);
+    /* dgels on finite data only (LAPACKE_dgels refused NaN: the _work call checks nothing), its
+     * workspace of the query's size (as LAPACKE_dgels takes from malloc) from the context */
+    const lapack_int lr = (lapack_int)nrow, lcol = (lapack_int)ncol, ll = (lapack_int)l;
+    double wq = 0;
+    lapack_int info = !hdd_all_finite(A, nrow * ncol) || !hdd_all_finite(B, nrow * l)
+                          ? -6
+                          : LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', lr, lcol, ll, A, lr, B, lr, &wq, -1);
+    if (info == 0) {
+        if (!(work = hdd_mem_malloc(ta, (size_t)wq * sizeof(double)))) {
+            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            goto done;
+        }
+        info = LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', lr, lcol, ll, A, lr, B, lr, work, (lapack_int)wq);
+    }
     if (info != 0) {
         rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
                            "LSFD: the design matrix is rank deficient (two chosen poles coincide, or a residual term "
@@ -214,10 +226,7 @@ int hdd_ema_lsfd(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_optio
         !hdd_all_finite((const double *)r->residue, 2 * l * m * nm))
         rc = hdd_error_set(err, HDD_ENUMERIC, NULL, 0, "LSFD: the residues are not finite");
 done:
-    hdd_mem_free(ta, A);
-    hdd_mem_free(ta, B);
-    hdd_mem_free(ta, scale);
-    hdd_mem_free(ta, lp);
+    HDD_MEM_FREE_ALL(ta, A, B, scale, lp, work);
     r->seconds_lsfd = (double)clock() / CLOCKS_PER_SEC - t0;
     return rc;
 }

@@ -30,6 +30,22 @@ static double cpu_seconds(void)
     return (double)clock() / CLOCKS_PER_SEC;
 }
 
+/* The workspace (in doubles) that LAPACK's queries ask for at nm unknowns: dgelsy of the
+ * rank-deficient fallback (*ls) and dgeev of the companion (*ev), the sizes LAPACKE's high-level
+ * calls would take from malloc. The arrays are the caller's (the queries read none of them). */
+static lapack_int order_lwork(size_t nm, size_t m, double *Mc, double *Xc, lapack_int *jpvt, double *C, double *wr,
+                              double *wi, double *VR, lapack_int *ls, lapack_int *ev)
+{
+    double q[2] = {0, 0};
+    lapack_int rank, n = (lapack_int)nm;
+    lapack_int info =
+        LAPACKE_dgelsy_work(LAPACK_COL_MAJOR, n, n, (lapack_int)m, Mc, n, Xc, n, jpvt, HDD_EMA_RCOND, &rank, q, -1);
+    if (info == 0) info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, C, n, wr, wi, NULL, 1, VR, n, q + 1, -1);
+    *ls = (lapack_int)q[0];
+    *ev = (lapack_int)q[1];
+    return info;
+}
+
 int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_options *o, hdd_ema_result *r,
                   hdd_error *err)
 {
@@ -55,11 +71,28 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
     double *Mc = hdd_mem_malloc(ta, N * m * N * m * sizeof(double)),
            *Xc = hdd_mem_malloc(ta, N * m * m * sizeof(double));
     lapack_int *jpvt = hdd_mem_malloc(ta, N * m * sizeof(lapack_int));
+    double *work = NULL; /* dgelsy's and dgeev's, the largest any order's query asks for */
     size_t cap = 0;
     if (!Zp || !sig || !G || !tau || !w2 || !gw || !Hw || !R || !Q || !T || !P || !Rn || !M || !X || !C || !VR || !wr ||
         !wi || !Mc || !Xc || !jpvt) {
         rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
         goto done;
+    }
+    {
+        lapack_int lw = 1, ls, ev;
+        for (size_t n = o->order_min > 1 ? o->order_min : 1; n <= N; n++) {
+            if ((n - o->order_min) % o->order_step) continue;
+            if (order_lwork(n * m, m, Mc, Xc, jpvt, C, wr, wi, VR, &ls, &ev) != 0) {
+                rc = hdd_error_set(err, HDD_ELAPACK, NULL, 0, "pLSCF: LAPACK's workspace query of order %zu failed", n);
+                goto done;
+            }
+            if (ls > lw) lw = ls;
+            if (ev > lw) lw = ev;
+        }
+        if (!(work = hdd_mem_malloc(ta, (size_t)lw * sizeof(double)))) {
+            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            goto done;
+        }
     }
     /* weights and powers of z */
     for (size_t q = 0; q < l; q++) {
@@ -173,6 +206,8 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
             memmove(M11 + nm * c, M + Kn * c, nm * sizeof(double));
         memcpy(Mc, M11, nm * nm * sizeof(double));
         memcpy(Xc, X, nm * m * sizeof(double));
+        lapack_int lw_ls, lw_ev; /* this order's query succeeded before the loop */
+        (void)order_lwork(nm, m, Mc, Xc, jpvt, C, wr, wi, VR, &lw_ls, &lw_ev);
         lapack_int info =
             LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', (lapack_int)nm, (lapack_int)m, M11, (lapack_int)nm, X, (lapack_int)nm);
         if (info != 0) {
@@ -181,8 +216,12 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
              * are computational and do not stabilise. */
             memset(jpvt, 0, nm * sizeof(lapack_int));
             lapack_int rank;
-            info = LAPACKE_dgelsy(LAPACK_COL_MAJOR, (lapack_int)nm, (lapack_int)nm, (lapack_int)m, Mc, (lapack_int)nm,
-                                  Xc, (lapack_int)nm, jpvt, HDD_EMA_RCOND, &rank);
+            /* finite data only (LAPACKE_dgelsy refused NaN; the _work call checks nothing) */
+            info =
+                !hdd_all_finite(Mc, nm * nm) || !hdd_all_finite(Xc, nm * m)
+                    ? -5
+                    : LAPACKE_dgelsy_work(LAPACK_COL_MAJOR, (lapack_int)nm, (lapack_int)nm, (lapack_int)m, Mc,
+                                          (lapack_int)nm, Xc, (lapack_int)nm, jpvt, HDD_EMA_RCOND, &rank, work, lw_ls);
             if (info != 0 || rank < 1) {
                 rc = hdd_error_set(err, HDD_ESINGULAR, NULL, 0,
                                    "pLSCF: the reduced normal equations of order %zu are singular", n);
@@ -200,8 +239,10 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
             for (size_t i = 0; i < m; i++)
                 for (size_t j = 0; j < m; j++) /* row (n-1, i), column (r, j): -alpha_r[j, i] */
                     C[((n - 1) * m + i) + nm * (rr * m + j)] = -X[(rr * m + j) + nm * i];
-        info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)nm, C, (lapack_int)nm, wr, wi, NULL, 1, VR,
-                             (lapack_int)nm);
+        info = !hdd_all_finite(C, nm * nm)
+                   ? -5
+                   : LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)nm, C, (lapack_int)nm, wr, wi, NULL, 1,
+                                        VR, (lapack_int)nm, work, lw_ev);
         if (info != 0) {
             rc = hdd_error_set(err, HDD_ELAPACK, NULL, 0, "pLSCF: the companion eigenproblem of order %zu failed", n);
             goto done;
@@ -250,7 +291,7 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
         r->norders++;
     }
 done:
-    HDD_MEM_FREE_ALL(ta, Zp, sig, G, tau, w2, gw, Hw, R, Q, T, P, Rn, M, X, C, VR, wr, wi, Mc, Xc, jpvt);
+    HDD_MEM_FREE_ALL(ta, Zp, sig, G, tau, w2, gw, Hw, R, Q, T, P, Rn, M, X, C, VR, wr, wi, Mc, Xc, jpvt, work);
     r->seconds_poles = cpu_seconds() - t_start;
     return rc;
 }
