@@ -103,8 +103,7 @@ static void frf_cleanup(void *ud)
 int hdd_cmd_frf(int argc, char **argv)
 {
     static const char *const valued[] = {"--ref", "--config", NULL};
-    static frf_cli c;
-    memset(&c, 0, sizeof c);
+    frf_cli c = {0}; /* the run's state, on this call's stack: the CLI keeps none of its own */
     const hdd_cli_job cj = {.cmd = "frf",
                             .out_default = "out/frf",
                             .valued = valued,

@@ -308,10 +308,11 @@ int hdd_plot_lines_ex(const char *path, const hdd_plot_spec *spec, const hdd_plo
     size_t maxn = 0;
     for (size_t k = 0; k < ns; k++)
         if (s[k].n > maxn) maxn = s[k].n;
-    PLFLT *xb = malloc(maxn ? maxn * sizeof(PLFLT) : 1), *yb = malloc(maxn ? maxn * sizeof(PLFLT) : 1);
+    const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
+    PLFLT *xb = hdd_mem_malloc(ta, maxn ? maxn * sizeof(PLFLT) : 1),
+          *yb = hdd_mem_malloc(ta, maxn ? maxn * sizeof(PLFLT) : 1);
     if (!xb || !yb) {
-        free(xb);
-        free(yb);
+        HDD_MEM_FREE_ALL(ta, xb, yb);
         end();
         pthread_mutex_unlock(&plot_lock);
         return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
@@ -392,8 +393,7 @@ int hdd_plot_lines_ex(const char *path, const hdd_plot_spec *spec, const hdd_plo
                  0.01, 0.06, 0, 1, 1, 0, 0, nleg, opt_array, 1.0, 0.8, 2.0, 0.0, text_colors, texts, NULL, NULL, NULL,
                  NULL, line_colors, line_styles, line_widths, sym_colors, sym_scales, sym_numbers, symbols);
     }
-    free(xb);
-    free(yb);
+    HDD_MEM_FREE_ALL(ta, xb, yb);
     end();
     pthread_mutex_unlock(&plot_lock);
     return HDD_OK;
@@ -493,7 +493,8 @@ int hdd_plot_map_ex(const char *path, const hdd_plot_spec *spec, const hdd_plot_
     if (draw_contour && nx > 1 && ny > 1 && contour > zmin && contour < zmax) {
         PLFLT **f;
         plAlloc2dGrid(&f, (PLINT)nx, (PLINT)ny);
-        PLFLT *cx = malloc(nx * sizeof(PLFLT)), *cy = malloc(ny * sizeof(PLFLT));
+        const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
+        PLFLT *cx = hdd_mem_malloc(ta, nx * sizeof(PLFLT)), *cy = hdd_mem_malloc(ta, ny * sizeof(PLFLT));
         if (f && cx && cy) {
             for (size_t i = 0; i < nx; i++) cx[i] = logx ? log10(x[i]) : x[i];
             for (size_t j = 0; j < ny; j++) cy[j] = logy ? log10(y[j]) : y[j];
@@ -511,8 +512,7 @@ int hdd_plot_map_ex(const char *path, const hdd_plot_spec *spec, const hdd_plot_
             plcont((PLFLT_MATRIX)f, (PLINT)nx, (PLINT)ny, 1, (PLINT)nx, 1, (PLINT)ny, &lev, 1, pltr1, &cg);
             plwidth(1.0);
         }
-        free(cx);
-        free(cy);
+        HDD_MEM_FREE_ALL(ta, cx, cy);
         if (f) plFree2dGrid(f, (PLINT)nx, (PLINT)ny);
     }
     plcol0(1);
