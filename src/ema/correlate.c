@@ -289,7 +289,7 @@ int hdd_correlate_job_run(hdd_correlate_job *job, const volatile hdd_cancel_flag
     int rc = ema_correlate_map(job->a, job->a_node, job->b, job->min_mac, cancel, &job->alloc, &c, err);
     hdd_correlation_free(job->c);
     job->c = c; /* NULL after a failed or cancelled run: nothing to write */
-    if (rc == HDD_EINVAL) err->code = HDD_EPARSE; /* the inputs do not fit together: bad input */
+    if (rc == HDD_EINVAL && err) err->code = HDD_EPARSE; /* the inputs do not fit together: bad input */
     return rc == HDD_EINVAL ? HDD_EPARSE : rc;
 }
 

@@ -205,7 +205,7 @@ int hdd_modal_job_create(const char *deck, const hdd_modal_job_opts *o, hdd_moda
     }
     int rc = frf_options(job, o, err);
     if (!rc) rc = modal_options(job, o, err);
-    if (!rc && (rc = hdd_fe_inp_read(job->deck, &job->m, &job->inp_notes, err)) && !err->file[0])
+    if (!rc && (rc = hdd_fe_inp_read(job->deck, &job->m, &job->inp_notes, err)) && err && !err->file[0])
         snprintf(err->file, sizeof err->file, "%s", job->deck); /* a fault of the whole deck */
     if (rc) {
         hdd_modal_job_free(job);
@@ -242,11 +242,11 @@ int hdd_modal_job_run(hdd_modal_job *job, const volatile hdd_cancel_flag *cancel
     job->opt.cancel = cancel;
     /* the steps, with the flag polled before each (and by the sparse eigensolver inside hdd_fe_modal) */
     int rc = interrupted(cancel, err);
-    if (!rc && (rc = hdd_fe_modal_into(job->m, &job->opt, &job->alloc, &job->r, err)) && !err->file[0])
+    if (!rc && (rc = hdd_fe_modal_into(job->m, &job->opt, &job->alloc, &job->r, err)) && err && !err->file[0])
         snprintf(err->file, sizeof err->file, "%s", job->deck); /* a fault of the whole deck */
     if (!rc) rc = interrupted(cancel, err);
     if (!rc && job->frf && (rc = hdd_fe_frf_synthesise_into(job->m, job->r, &job->fo, &job->alloc, &job->set, err)) &&
-        !err->file[0])
+        err && !err->file[0])
         snprintf(err->file, sizeof err->file, "%s", job->deck);
     if (!rc) rc = interrupted(cancel, err);
     if (rc) {

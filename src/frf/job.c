@@ -202,7 +202,7 @@ int hdd_frf_job_run(hdd_frf_job *job, const volatile hdd_cancel_flag *cancel, hd
                           &job->alloc, &set, err);
     hdd_frf_set_free(job->set);
     job->set = set; /* NULL after a failed or cancelled run: nothing to write */
-    if (rc && !err->file[0] && rc == HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->data_path);
+    if (rc && err && !err->file[0] && rc == HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->data_path);
     return rc;
 }
 

@@ -120,7 +120,7 @@ int hdd_update_job_run(hdd_update_job *job, const volatile hdd_cancel_flag *canc
     int rc = update_run(job->m, job->t, job->target_name, job->p, job->np, &o, &job->alloc, &res, err);
     hdd_update_result_free(job->res);
     job->res = res; /* NULL after a failed or cancelled run: nothing to write */
-    if (rc && !err->file[0] && rc != HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->deck);
+    if (rc && err && !err->file[0] && rc != HDD_EPARSE) snprintf(err->file, sizeof err->file, "%s", job->deck);
     return rc;
 }
 

@@ -346,14 +346,13 @@ static void restore_results(void *arg)
     if (!hdd_modal_job_modes(a->job)) assert_int_equal(hdd_modal_job_run(a->job, NULL, &e0), 0);
 }
 
-/* a run whose first request of A fails: the job as created */
+/* a run whose first request of A fails: the job as created (the run has no context: a NULL
+ * context is allowed, the error then goes unrecorded) */
 static void drop_results(void *arg)
 {
     results_arg *a = arg;
-    hdd_error e0;
-    hdd_error_init(&e0, NULL);
     atomic_store(&a->A->fail_after, 1);
-    assert_int_equal(hdd_modal_job_run(a->job, NULL, &e0), HDD_ENOMEM);
+    assert_int_equal(hdd_modal_job_run(a->job, NULL, NULL), HDD_ENOMEM);
     assert_int_equal(atomic_load(&a->A->fail_after), 0);
     assert_null(hdd_modal_job_modes(a->job));
     assert_int_equal(LIVE(*a->A), a->created);
