@@ -9,6 +9,7 @@ file(GLOB HDD_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/su
 add_library(hdd_test_support STATIC ${HDD_TEST_SUPPORT})
 target_include_directories(hdd_test_support PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 target_link_libraries(hdd_test_support PUBLIC hddyn PkgConfig::CMOCKA)
+target_compile_definitions(hdd_test_support PRIVATE HDD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 file(GLOB HDD_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
 foreach(src ${HDD_UNIT_TESTS})

@@ -4,7 +4,7 @@
 # way round, 2% noise): every FE mode pairs with its own. Bad inputs exit 2. Skips without numpy.
 source "$(dirname "$0")/lib/common.bash"
 need_numpy
-"$HDDYN" modal "$SRC/examples/thesis/arm.inp" --plots 0 --out "$T/fe" --quiet || fail "modal"
+arm_modes "$T/fe"
 $PY - "$T" <<'PYEOF' || { fail "could not make the mode sets"; finish; }
 import sys, numpy as np
 T = sys.argv[1]

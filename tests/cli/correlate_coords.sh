@@ -8,7 +8,7 @@
 # a missing coordinate table exit 2 naming the file. Skips without numpy.
 source "$(dirname "$0")/lib/common.bash"
 need_numpy
-"$HDDYN" modal "$SRC/examples/thesis/arm.inp" --plots 0 --out "$T/fe" --quiet || fail "modal"
+arm_modes "$T/fe"
 $PY - "$T" <<'PYEOF' || { fail "could not make the mode sets"; finish; }
 import sys, numpy as np
 T = sys.argv[1]

@@ -454,12 +454,8 @@ static void test_no_alloc(void **state)
     (void)state;
     const hdd_actuator_method ms[3] = {HDD_ACTUATOR_EXACT, HDD_ACTUATOR_THESIS, HDD_ACTUATOR_RKGILL};
     for (int k = 0; k < 3; k++) {
-        tag_alloc A, B;
-        tag_alloc_init(&A, 1);
-        tag_alloc_init(&B, 2);
-        hdd_error ea, eb;
-        tag_alloc_context(&A, &ea);
-        tag_alloc_context(&B, &eb);
+        tag_three al;
+        tag_three_init(&al);
         hdd_actuator_params p;
         hdd_actuator_options o;
         hdd_actuator_params_default(&p);
@@ -469,18 +465,18 @@ static void test_no_alloc(void **state)
         o.steady_revs = 2;
         hdd_actuator_plan *pl;
         hdd_actuator_work *w;
-        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &ea), 0);
-        assert_int_equal(hdd_actuator_work_create(pl, &w, &ea), 0);
-        long before = atomic_load(&A.nalloc) + atomic_load(&A.nrealloc);
+        assert_int_equal(hdd_actuator_plan_create(&p, &o, &pl, &al.ea), 0);
+        assert_int_equal(hdd_actuator_work_create(pl, &w, &al.ea), 0);
+        long before = atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc);
         assert_true(before > 0); /* the counter sees the plan's and workspace's blocks */
-        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &ea), 0);
-        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &eb), 0);
+        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &al.ea), 0);
+        assert_int_equal(hdd_actuator_execute(pl, w, NULL, NULL, &al.eb), 0);
         assert_true(hdd_actuator_work_result(w)->summary.events > 0);
-        assert_int_equal(atomic_load(&A.nalloc) + atomic_load(&A.nrealloc), before);
-        assert_int_equal(atomic_load(&B.nalloc) + atomic_load(&B.nrealloc), 0);
+        assert_int_equal(atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc), before);
+        assert_int_equal(atomic_load(&al.B.nalloc) + atomic_load(&al.B.nrealloc), 0);
         hdd_actuator_work_free(w);
         hdd_actuator_plan_free(pl);
-        assert_int_equal(atomic_load(&A.live), 0);
+        assert_int_equal(atomic_load(&al.A.live), 0);
     }
 }
 

@@ -14,7 +14,6 @@
  * under a tag allocator equal, bit for bit, those made under the default one. */
 #include <complex.h>
 #include <math.h>
-#include <pthread.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -33,6 +32,7 @@
 #include "hddyn/stability.h"
 #include "hddyn/sweep.h"
 #include "support/tag_alloc.h"
+#include "support/threads.h"
 
 #define LIVE(t) atomic_load(&(t).live)
 #define NALLOC(t) (atomic_load(&(t).nalloc) + atomic_load(&(t).nrealloc))
@@ -556,13 +556,11 @@ static void test_two_threads(void **state)
 {
     (void)state;
     thread_arg a[2];
-    pthread_t th[2];
     for (int i = 0; i < 2; i++) {
         memset(&a[i], 0, sizeof a[i]);
         tag_alloc_init(&a[i].t, (unsigned)(10 + i));
-        assert_int_equal(pthread_create(&th[i], NULL, thread_body, &a[i]), 0);
     }
-    for (int i = 0; i < 2; i++) assert_int_equal(pthread_join(th[i], NULL), 0);
+    test_threads_run(2, thread_body, a, sizeof a[0]);
     for (int i = 0; i < 2; i++) {
         assert_int_equal(a[i].rc, 0);
         assert_true(NALLOC(a[i].t) > 10);

@@ -13,7 +13,6 @@
 
 #include <complex.h>
 #include <math.h>
-#include <pthread.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -30,6 +29,7 @@
 #include "hddyn/fe_inp.h"
 #include "hddyn/frf.h"
 #include "support/tag_alloc.h"
+#include "support/threads.h"
 
 /* ---- helpers ---- */
 
@@ -550,7 +550,6 @@ static void test_identify_threads(void **state)
     snprintf(frf, sizeof frf, "%s/frf.csv", dir);
     write_frf_csv(frf);
     id_thread a[2];
-    pthread_t th[2];
     for (int k = 0; k < 2; k++) {
         memset(&a[k], 0, sizeof a[k]);
         snprintf(out[k], sizeof out[k], "%s/out%d", dir, k);
@@ -558,10 +557,7 @@ static void test_identify_threads(void **state)
         a[k].out = out[k];
         tag_alloc_init(&a[k].t, 5 + (unsigned)k);
     }
-    for (int k = 0; k < 2; k++)
-        assert_int_equal(pthread_create(&th[k], NULL, identify_thread, &a[k]), 0);
-    for (int k = 0; k < 2; k++)
-        assert_int_equal(pthread_join(th[k], NULL), 0);
+    test_threads_run(2, identify_thread, a, sizeof a[0]);
     for (int k = 0; k < 2; k++) {
         assert_int_equal(a[k].rc, 0);
         assert_int_equal(a[k].owner, 5 + (unsigned)k);

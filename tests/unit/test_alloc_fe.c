@@ -25,7 +25,6 @@
  * CHOLMOD's memory (the sparse factor) comes from the default allocator (eig.h); the FRF set's
  * own arrays come from the frf module (its allocator rules are that module's). */
 #include <math.h>
-#include <pthread.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -46,6 +45,7 @@
 #include "hddyn/io.h"
 #include "hddyn/uff.h"
 #include "support/tag_alloc.h"
+#include "support/threads.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -466,15 +466,10 @@ static void test_job_threads(void **state)
     memset(jt, 0, sizeof jt);
     tag_alloc_init(&jt[0].t, 5);
     tag_alloc_init(&jt[1].t, 6);
-    pthread_t th[2];
-    int threads = hdd_blas_thread_safe(); /* else one after the other */
-    for (int i = 0; i < 2; i++) {
-        if (threads)
-            assert_int_equal(pthread_create(&th[i], NULL, run_job_thread, &jt[i]), 0);
-        else
-            run_job_thread(&jt[i]);
-    }
-    for (int i = 0; threads && i < 2; i++) assert_int_equal(pthread_join(th[i], NULL), 0);
+    if (hdd_blas_thread_safe())
+        test_threads_run(2, run_job_thread, jt, sizeof jt[0]);
+    else /* one after the other */
+        for (int i = 0; i < 2; i++) run_job_thread(&jt[i]);
     for (int i = 0; i < 2; i++) {
         assert_int_equal(jt[i].rc, 0);
         assert_true(jt[i].nalloc > 0);

@@ -19,7 +19,6 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +28,7 @@
 #include "hddyn/rotor.h"
 #include "hddyn/rotordyn.h"
 #include "support/tag_alloc.h"
+#include "support/threads.h"
 
 #define ROTOR_DIR HDD_SOURCE_DIR "/examples/rotor/"
 
@@ -499,11 +499,7 @@ static void test_rotor_jobs_in_two_threads(void **state)
             job_thread j[2] = {{.sc = sc}, {.sc = sc}};
             tag_alloc_init(&j[0].t, 5);
             tag_alloc_init(&j[1].t, 6);
-            pthread_t th[2];
-            for (int k = 0; k < 2; k++)
-                assert_int_equal(pthread_create(&th[k], NULL, run_job_thread, &j[k]), 0);
-            for (int k = 0; k < 2; k++)
-                assert_int_equal(pthread_join(th[k], NULL), 0);
+            test_threads_run(2, run_job_thread, j, sizeof j[0]);
             for (int k = 0; k < 2; k++) {
                 assert_int_equal(j[k].rc, HDD_OK);
                 assert_true(made(&j[k].t) > 0);
@@ -680,11 +676,7 @@ static void test_spindle_plan_threads(void **state)
     work_thread j[2] = {{.p = p}, {.p = p}};
     tag_alloc_init(&j[0].t, 2);
     tag_alloc_init(&j[1].t, 3);
-    pthread_t th[2];
-    for (int k = 0; k < 2; k++)
-        assert_int_equal(pthread_create(&th[k], NULL, respond_thread, &j[k]), 0);
-    for (int k = 0; k < 2; k++)
-        assert_int_equal(pthread_join(th[k], NULL), 0);
+    test_threads_run(2, respond_thread, j, sizeof j[0]);
     for (int k = 0; k < 2; k++) {
         assert_int_equal(j[k].rc, HDD_OK);
         assert_true(made(&j[k].t) > 0);

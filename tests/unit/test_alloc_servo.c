@@ -20,7 +20,6 @@
 #include <cmocka.h>
 
 #include <math.h>
-#include <pthread.h>
 #include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,6 +36,7 @@
 #include "hddyn/servo_pivot.h"
 #include "hddyn/sweep.h"
 #include "support/tag_alloc.h"
+#include "support/threads.h"
 
 static long live(tag_alloc *t) { return atomic_load(&t->live); }
 
@@ -325,13 +325,11 @@ static void test_job_two_threads(void **state)
     (void)state;
     hdd_scenario *sc = ieej_small();
     job_thread jt[2];
-    pthread_t th[2];
     for (int k = 0; k < 2; k++) {
         jt[k].sc = sc;
         tag_alloc_init(&jt[k].t, 11u + (unsigned)k);
-        assert_int_equal(pthread_create(&th[k], NULL, run_job_thread, &jt[k]), 0);
     }
-    for (int k = 0; k < 2; k++) assert_int_equal(pthread_join(th[k], NULL), 0);
+    test_threads_run(2, run_job_thread, jt, sizeof jt[0]);
     for (int k = 0; k < 2; k++) {
         assert_int_equal(jt[k].rc, HDD_OK);
         assert_true(atomic_load(&jt[k].t.nalloc) > 0);
@@ -687,13 +685,11 @@ static void test_sweep_model(void **state)
 
     /* two points at once on two threads, each under its own allocator */
     sweep_thread st[2];
-    pthread_t th[2];
     for (int k = 0; k < 2; k++) {
         st[k].m = m;
         tag_alloc_init(&st[k].t, 21u + (unsigned)k);
-        assert_int_equal(pthread_create(&th[k], NULL, sweep_point, &st[k]), 0);
     }
-    for (int k = 0; k < 2; k++) assert_int_equal(pthread_join(th[k], NULL), 0);
+    test_threads_run(2, sweep_point, st, sizeof st[0]);
     for (int k = 0; k < 2; k++) {
         assert_int_equal(st[k].rc, HDD_OK);
         assert_true(atomic_load(&st[k].t.nalloc) > 0);

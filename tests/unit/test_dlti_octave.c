@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include "hddyn/dlti.h"
+#include "support/peer.h"
 
 static const double f0[7] = {90, 4100, 8200, 12300, 16400, 3000, 5000};
 static const double z0[7] = {0.5, 0.02, 0.02, 0.02, 0.02, 0.005, 0.001};
@@ -138,27 +139,11 @@ static void test_alias_term(void **state)
 
 static char dir[256];
 
-static int have_octave(void)
-{
-    return system("octave --no-gui --norc -q --eval 'pkg load control' >/dev/null 2>&1") == 0;
-}
-
-/* Runs tests/peer/<script> into a fresh directory `dir` (skips the test without Octave). */
+/* Runs tests/peer/<script> into a fresh directory `dir` (support/peer.h; skips the test
+ * without Octave). */
 static void run_peer(const char *script)
 {
-    if (!have_octave()) {
-        print_message("octave with the control package not found: skipped\n");
-        skip();
-    }
-    const char *src = getenv("HDD_SOURCE_DIR");
-    if (!src) src = HDD_SOURCE_DIR;
-    const char *tmp = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/hdd_octXXXXXX", tmp ? tmp : "/tmp");
-    assert_non_null(mkdtemp(dir));
-    char cmd[1024];
-    snprintf(cmd, sizeof cmd, "octave --no-gui --norc -q '%s/tests/peer/%s' '%s' >'%s/octave.log' 2>&1", src, script,
-             dir, dir);
-    assert_int_equal(system(cmd), 0);
+    peer_octave(script, dir, sizeof dir);
 }
 
 static void test_octave_peer(void **state)

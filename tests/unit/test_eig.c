@@ -16,7 +16,6 @@
 #include <stdint.h>
 #include <cmocka.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -24,6 +23,7 @@
 #include <suitesparse/SuiteSparse_config.h>
 
 #include "hddyn/eig.h"
+#include "support/threads.h"
 #include "support/tag_alloc.h"
 
 #ifndef M_PI
@@ -380,9 +380,7 @@ static void test_sparse_threads(void **state)
     double ref[8];
     for (int k = 0; k < 8; k++) ref[k] = chain_lambda(&c, k + 1);
     solve_thread st[2] = {{&c, ref, 0}, {&c, ref, 0}};
-    pthread_t th[2];
-    for (int i = 0; i < 2; i++) assert_int_equal(pthread_create(&th[i], NULL, solve_many, &st[i]), 0);
-    for (int i = 0; i < 2; i++) assert_int_equal(pthread_join(th[i], NULL), 0);
+    test_threads_run(2, solve_many, st, sizeof st[0]);
     assert_int_equal(st[0].bad, 0);
     assert_int_equal(st[1].bad, 0);
     free_chain(&c);

@@ -15,24 +15,10 @@
 
 #include "fe_testmodels.h"
 #include "fe/fe_internal.h"
+#include "support/fe_solve.h"
 
 static const double E = 210e9, NU = 0.3, RHO = 7800;
 static const double BL[4] = {1.8751040687119611, 4.6940911329741745, 7.8547574382376126, 10.995540734875467};
-
-static hdd_fe_modes *solve(hdd_fe_model *m, int nmodes, unsigned mask)
-{
-    hdd_fe_options o;
-    hdd_fe_options_default(&o);
-    o.nmodes = nmodes;
-    o.dof_mask = mask;
-    hdd_fe_modes *r = NULL;
-    hdd_error e;
-    hdd_error_clear(&e);
-    int rc = hdd_fe_modal(m, &o, &r, &e);
-    if (rc != 0) fprintf(stderr, "modal: %s\n", e.msg);
-    assert_int_equal(rc, HDD_OK);
-    return r;
-}
 
 /* Fraction of a mode's squared shape in DOF d (0..5) over all nodes, rotations weighted
  * by a length of 1 cm: enough to outweigh roundoff translations of a torsion mode, small
@@ -69,7 +55,7 @@ static void test_cantilever_bending_both_planes(void **state)
     for (int lvl = 0; lvl < 4; lvl++) {
         int nel = 4 << lvl;
         hdd_fe_model *m = fe_beam(nel, L, dir, HDD_FE_RECT, dim, n1, E, NU, RHO, 1);
-        hdd_fe_modes *r = solve(m, 10, HDD_FE_DOF_ALL);
+        hdd_fe_modes *r = fe_solve(m, 10, HDD_FE_DOF_ALL);
         for (int plane = 0; plane < 2; plane++)
             assert_int_equal(pick(r, plane == 0 ? 1 : 2, f[lvl][plane], 3), 3);
         hdd_fe_modes_free(r);
@@ -101,7 +87,7 @@ static void test_torsion_and_axial(void **state)
     for (int nel = 8; nel <= 32; nel *= 2) {
         hdd_fe_model *m = fe_beam(nel, L, dir, HDD_FE_CIRC, dim, n1, E, NU, RHO, 1);
         /* keep uz (axial) and rz (torsion) only: the other DOFs are bending */
-        hdd_fe_modes *r = solve(m, 4, (1u << 2) | (1u << 5));
+        hdd_fe_modes *r = fe_solve(m, 4, (1u << 2) | (1u << 5));
         double ft[2], fa[2];
         assert_int_equal(pick(r, 5, ft, 2), 2);
         assert_int_equal(pick(r, 2, fa, 2), 2);
@@ -144,7 +130,7 @@ static void test_thick_beam_against_timoshenko(void **state)
     hdd_fe_model *m = fe_beam(64, L, dir, HDD_FE_RECT, dim, n1, E, NU, RHO, 0);
     FE_OK(hdd_fe_model_add_boundary(m, NULL, 1, 1, 4, fe_at(40), NULL)); /* pin, and stop twist */
     FE_OK(hdd_fe_model_add_boundary(m, NULL, 65, 2, 3, fe_at(41), NULL));
-    hdd_fe_modes *r = solve(m, 8, (1u << 0) | (1u << 1) | (1u << 5)); /* x-y plane: ux, uy, rz */
+    hdd_fe_modes *r = fe_solve(m, 8, (1u << 0) | (1u << 1) | (1u << 5)); /* x-y plane: ux, uy, rz */
     double A = a * a, I = a * a * a * a / 12, kappa = 10 * (1 + NU) / (12 + 11 * NU), f[3];
     assert_int_equal(pick(r, 1, f, 3), 3);
     for (int n = 1; n <= 3; n++) {
@@ -177,7 +163,7 @@ static void test_rotation_invariance(void **state)
         nr[i] = y[i] * ct + vxy[i] * st + v[i] * vy * (1 - ct);
     hdd_fe_model *m1 = fe_beam(10, 0.7, dx, HDD_FE_BOX, dim, nx, E, NU, RHO, 1);
     hdd_fe_model *m2 = fe_beam(10, 0.7, dr, HDD_FE_BOX, dim, nr, E, NU, RHO, 1);
-    hdd_fe_modes *r1 = solve(m1, 12, HDD_FE_DOF_ALL), *r2 = solve(m2, 12, HDD_FE_DOF_ALL);
+    hdd_fe_modes *r1 = fe_solve(m1, 12, HDD_FE_DOF_ALL), *r2 = fe_solve(m2, 12, HDD_FE_DOF_ALL);
     for (size_t k = 0; k < 12; k++)
         assert_true(fabs(r1->freq_hz[k] - r2->freq_hz[k]) < 1e-9 * r1->freq_hz[k]);
     hdd_fe_modes_free(r1);

@@ -12,6 +12,7 @@
 
 #include "hddyn/fe_frf.h"
 #include "hddyn/fe_inp.h"
+#include "support/fe_solve.h"
 
 #include <math.h>
 #include <string.h>
@@ -37,13 +38,7 @@ static hdd_fe_model *chain(void)
 
 static hdd_fe_modes *modes(const hdd_fe_model *m)
 {
-    hdd_fe_options o;
-    hdd_fe_options_default(&o);
-    o.nmodes = 2;
-    hdd_fe_modes *r = NULL;
-    hdd_error e;
-    hdd_error_clear(&e);
-    assert_int_equal(hdd_fe_modal(m, &o, &r, &e), 0);
+    hdd_fe_modes *r = fe_solve(m, 2, HDD_FE_DOF_ALL);
     assert_int_equal(r->nmodes, 2);
     return r;
 }

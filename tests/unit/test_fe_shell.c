@@ -18,6 +18,7 @@
 
 #include "fe_testmodels.h"
 #include "fe/fe_internal.h"
+#include "support/fe_solve.h"
 
 extern void dposv_(const char *uplo, const int *n, const int *nrhs, double *a, const int *lda, double *b,
                    const int *ldb, int *info, size_t);
@@ -26,20 +27,6 @@ extern void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, 
 
 static const double E = 70e9, NU = 0.3, RHO = 2700;
 static const double EX[3] = {1, 0, 0}, EY[3] = {0, 1, 0};
-
-static hdd_fe_modes *solve(hdd_fe_model *m, int nmodes)
-{
-    hdd_fe_options o;
-    hdd_fe_options_default(&o);
-    o.nmodes = nmodes;
-    hdd_fe_modes *r = NULL;
-    hdd_error e;
-    hdd_error_clear(&e);
-    int rc = hdd_fe_modal(m, &o, &r, &e);
-    if (rc != 0) fprintf(stderr, "modal: %s\n", e.msg);
-    assert_int_equal(rc, HDD_OK);
-    return r;
-}
 
 /* Simply supported edges: w = 0 and the in-plane motion fixed; hard = also the rotation
  * about the edge normal (tangential rotation of the normal) fixed. */
@@ -91,7 +78,7 @@ static void plate_convergence(int tri, double t)
         int nx = 8 << lvl, ny = (int)(0.7 * nx + 0.5);
         hdd_fe_model *m = fe_plate(nx, ny, a, b, EX, EY, t, E, NU, RHO, tri);
         support_edges(m, nx, ny, 1);
-        hdd_fe_modes *r = solve(m, 3);
+        hdd_fe_modes *r = fe_solve(m, 3, HDD_FE_DOF_ALL);
         for (int k = 0; k < 3; k++) {
             err[lvl][k] = fabs(r->freq_hz[k] - fm[k]) / fm[k];
             if (getenv("FE_DEBUG"))
@@ -131,7 +118,7 @@ static void test_thick_plate_mindlin(void **state)
     for (int tri = 0; tri < 2; tri++) {
         hdd_fe_model *m = fe_plate(nx, nx, a, a, EX, EY, t, E, NU, RHO, tri);
         support_edges(m, nx, nx, 1);
-        hdd_fe_modes *r = solve(m, 1);
+        hdd_fe_modes *r = fe_solve(m, 1, HDD_FE_DOF_ALL);
         double k2 = 2 * M_PI * M_PI / (a * a), D = E * t * t * t / (12 * (1 - NU * NU)), kGt = kappa * G * t;
         double I = t * t * t / 12;
         /* (kGt k^2 - rho t w2)(D k^2 + kGt - rho I w2) - kGt^2 k^2 = 0, lower root */
@@ -298,7 +285,7 @@ static void test_rotation_invariance(void **state)
             FE_OK(hdd_fe_model_add_boundary(m1, NULL, 1 + j * 7, 1, 6, fe_at(1), NULL));
             FE_OK(hdd_fe_model_add_boundary(m2, NULL, 1 + j * 7, 1, 6, fe_at(1), NULL));
         }
-        hdd_fe_modes *r1 = solve(m1, 8), *r2 = solve(m2, 8);
+        hdd_fe_modes *r1 = fe_solve(m1, 8, HDD_FE_DOF_ALL), *r2 = fe_solve(m2, 8, HDD_FE_DOF_ALL);
         for (int k = 0; k < 8; k++)
             assert_true(fabs(r1->freq_hz[k] - r2->freq_hz[k]) < 1e-8 * r1->freq_hz[k]);
         hdd_fe_modes_free(r1);

@@ -14,22 +14,7 @@
 
 #include "hddyn/fe.h"
 #include "hddyn/fe_inp.h"
-
-static char *slurp(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)len + 1);
-    assert_non_null(b);
-    assert_int_equal(fread(b, 1, (size_t)len, f), (size_t)len);
-    b[len] = '\0';
-    fclose(f);
-    *n = (size_t)len;
-    return b;
-}
+#include "support/files.h"
 
 static uint64_t rng_state = 0x9E3779B97F4A7C15ULL;
 static uint64_t rnd(void)
@@ -117,7 +102,7 @@ static void test_mutants(void **state)
     char path[1024];
     snprintf(path, sizeof path, "%s/examples/thesis/arm.inp", HDD_SOURCE_DIR);
     size_t n;
-    char *src = slurp(path, &n);
+    char *src = test_slurp_must(path, &n);
     size_t cap = 2 * n + 64;
     char *buf = malloc(cap);
     assert_non_null(buf);

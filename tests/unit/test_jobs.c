@@ -19,6 +19,7 @@
 #include "hddyn/actuator.h"
 #include "hddyn/eig.h"
 #include "hddyn/stability.h"
+#include "support/sweep_point.h"
 
 static const char *scratch(const char *name)
 {
@@ -175,12 +176,9 @@ static void test_stability_job_views(void **state)
     hdd_sweep_actuator *act = NULL;
     assert_int_equal(hdd_sweep_actuator_create(NULL, NULL, 0, &act, &err), 0);
     for (size_t i = 0; i < 6; i++) {
-        char buf[8 * HDD_SWEEP_ASSIGN_MAX];
-        const char *ptrs[8];
-        hdd_sweep_plan_assign(mp, i, buf, ptrs);
         hdd_actuator_params p;
         hdd_actuator_options ao;
-        assert_int_equal(hdd_sweep_actuator_params(act, ptrs, 2, &p, &ao, &err), 0);
+        sweep_point_params(act, mp, i, &p, &ao);
         hdd_stability_mode m[4];
         assert_int_equal(hdd_stability_modes(&p, 1, m, &err), 0);
         assert_true(hdd_stability_least_damping(m) == least[i]);

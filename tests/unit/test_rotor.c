@@ -7,10 +7,10 @@
 #include <cmocka.h>
 #include <complex.h>
 #include <math.h>
-#include <pthread.h>
 #include <string.h>
 
 #include "hddyn/rotor.h"
+#include "support/threads.h"
 
 static const double table42_whirl[8] = {19310, 57670, 94930, 129800, 160700, 186300, 205400, 217200};
 static const double table42_torsion[8] = {1921, 5705, 9315, 12630, 15540, 17930, 19700, 20800};
@@ -77,6 +77,20 @@ static void test_uniform_chain_closed_form(void **state)
     }
 }
 
+/* the plan of m under ex and a workspace of it (the default allocator) */
+static void plan_work(const hdd_rotor_model *m, const hdd_rotor_excitation *ex, hdd_rotor_plan **p, hdd_rotor_work **wk)
+{
+    assert_int_equal(hdd_rotor_plan_create(m, ex, p, NULL), HDD_OK);
+    assert_int_equal(hdd_rotor_work_create(*p, wk, NULL), HDD_OK);
+}
+
+static void free_all(hdd_rotor_model *m, hdd_rotor_plan *p, hdd_rotor_work *wk)
+{
+    hdd_rotor_work_free(wk);
+    hdd_rotor_plan_free(p);
+    hdd_rotor_model_free(m);
+}
+
 static void test_modal_equals_direct(void **state)
 {
     (void)state;
@@ -91,9 +105,8 @@ static void test_modal_equals_direct(void **state)
     }
     hdd_rotor_excitation ex = {me, ph, zw, zt, 0.05, 3.0, 0};
     hdd_rotor_plan *p;
-    assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
     hdd_rotor_work *wk;
-    assert_int_equal(hdd_rotor_work_create(p, &wk, NULL), HDD_OK);
+    plan_work(m, &ex, &p, &wk);
     const hdd_rotor_modes *w = hdd_rotor_plan_modes(p, HDD_ROTOR_WHIRL);
     const hdd_rotor_modes *t = hdd_rotor_plan_modes(p, HDD_ROTOR_TORSION);
     /* speeds through the resonances: whirl mode 1, torsion mode 1 (order 3), plus ordinary */
@@ -112,9 +125,7 @@ static void test_modal_equals_direct(void **state)
             assert_true(num / den < 1e-9);
         }
     }
-    hdd_rotor_work_free(wk);
-    hdd_rotor_plan_free(p);
-    hdd_rotor_model_free(m);
+    free_all(m, p, wk);
 }
 
 /* One station: X = me w^2 / (k - m w^2 + 2 i zeta sqrt(k m) w). */
@@ -130,9 +141,8 @@ static void test_single_station_analytic(void **state)
     double me = 2e-6, ph = 30, zeta = 0.05, zt = 0.1;
     hdd_rotor_excitation ex = {&me, &ph, &zeta, &zt, 0.2, 0, 100.0};
     hdd_rotor_plan *p;
-    assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
     hdd_rotor_work *wk;
-    assert_int_equal(hdd_rotor_work_create(p, &wk, NULL), HDD_OK);
+    plan_work(m, &ex, &p, &wk);
     double rpm = 40000, w = 2 * M_PI * rpm / 60, wt = 2 * M_PI * 100.0;
     double xr, xi, tr, ti;
     assert_int_equal(hdd_rotor_response_modal(p, wk, rpm, &xr, &xi, &tr, &ti), HDD_OK);
@@ -141,9 +151,7 @@ static void test_single_station_analytic(void **state)
     double complex T = 0.2 / (1e4 - 0.01 * wt * wt + 2 * I * zt * sqrt(1e4 * 0.01) * wt);
     assert_true(cabs(xr + I * xi - X) / cabs(X) < 1e-12);
     assert_true(cabs(tr + I * ti - T) / cabs(T) < 1e-12);
-    hdd_rotor_work_free(wk);
-    hdd_rotor_plan_free(p);
-    hdd_rotor_model_free(m);
+    free_all(m, p, wk);
 }
 
 /* Undamped resonance: driven exactly at a natural frequency with zeta = 0, the dynamic
@@ -161,9 +169,8 @@ static void test_undamped_resonance(void **state)
     }
     hdd_rotor_excitation ex = {me, ph, z0, z0, 0.05, 1.0, 0};
     hdd_rotor_plan *p;
-    assert_int_equal(hdd_rotor_plan_create(m, &ex, &p, NULL), HDD_OK);
     hdd_rotor_work *wk;
-    assert_int_equal(hdd_rotor_work_create(p, &wk, NULL), HDD_OK);
+    plan_work(m, &ex, &p, &wk);
     const hdd_rotor_modes *w = hdd_rotor_plan_modes(p, HDD_ROTOR_WHIRL);
     const hdd_rotor_modes *t = hdd_rotor_plan_modes(p, HDD_ROTOR_TORSION);
     double a[4][8];
@@ -179,9 +186,7 @@ static void test_undamped_resonance(void **state)
         double x1 = w->shapes[i] * wf * wf * s1 / (w1 * w1 - wf * wf);
         assert_true(isfinite(a[0][i]) && fabs(a[0][i] - x1) <= 1e-3 * fabs(x1));
     }
-    hdd_rotor_work_free(wk);
-    hdd_rotor_plan_free(p);
-    hdd_rotor_model_free(m);
+    free_all(m, p, wk);
 }
 
 static void test_bad_models(void **state)
@@ -251,13 +256,9 @@ static void test_plan_shared_by_threads(void **state)
     alone.p = p;
     shared_thread(&alone);
     assert_int_equal(alone.rc, HDD_OK);
-    pthread_t th[4];
+    for (int t = 0; t < 4; t++) run[t].p = p;
+    test_threads_run(4, shared_thread, run, sizeof run[0]);
     for (int t = 0; t < 4; t++) {
-        run[t].p = p;
-        assert_int_equal(pthread_create(&th[t], NULL, shared_thread, &run[t]), 0);
-    }
-    for (int t = 0; t < 4; t++) {
-        assert_int_equal(pthread_join(th[t], NULL), 0);
         assert_int_equal(run[t].rc, HDD_OK);
         assert_memory_equal(run[t].x, alone.x, sizeof alone.x);
     }

@@ -12,30 +12,13 @@
 #include <string.h>
 
 #include "hddyn/rotordyn.h"
+#include "support/rotor_models.h"
 
-/* Friswell 5.9.1: 1.5 m shaft, d 50 mm, 6 elements, disks at nodes 2 and 4, bearings at 0 and 6 */
-static hdd_rotordyn_model *friswell_591(int shear)
+/* Friswell 5.9.1 (support/rotor_models.h) on its 1 MN/m bearings, with or without shear */
+static hdd_rotordyn_model *friswell(int shear)
 {
-    hdd_rotordyn_model *m = NULL;
-    assert_int_equal(hdd_rotordyn_model_create(7, 2, 2, &m, NULL), HDD_OK);
-    for (size_t i = 0; i < 7; i++)
-        m->z[i] = 0.25 * (double)i;
-    for (size_t e = 0; e < 6; e++)
-        m->od[e] = 0.05;
-    m->E = 211e9;
-    m->G = 81.2e9;
-    m->rho = 7810;
+    hdd_rotordyn_model *m = friswell_591(1e6, 1e6, 0);
     m->shear = shear;
-    m->disks[0].node = 2;
-    hdd_rotordyn_disk_annulus(0.07, 0.28, 0.05, 7810, &m->disks[0]);
-    m->disks[1].node = 4;
-    hdd_rotordyn_disk_annulus(0.07, 0.35, 0.05, 7810, &m->disks[1]);
-    for (size_t b = 0; b < 2; b++) {
-        assert_int_equal(hdd_rotordyn_bearing_alloc(m, b, 1, NULL), HDD_OK);
-        m->bearings[b].node = b ? 6 : 0;
-        m->bearings[b].k[HDD_RD_XX][0] = 1e6;
-        m->bearings[b].k[HDD_RD_YY][0] = 1e6;
-    }
     return m;
 }
 
@@ -47,7 +30,7 @@ static void test_friswell_5_9_1(void **state)
     static const double w4000[6] = {85.39, 87.80, 251.78, 294.71, 600.18, 827.08};
     static const int whirl4000[6] = {HDD_RD_BACKWARD, HDD_RD_FORWARD,  HDD_RD_BACKWARD,
                                      HDD_RD_FORWARD,  HDD_RD_BACKWARD, HDD_RD_FORWARD};
-    hdd_rotordyn_model *m = friswell_591(1);
+    hdd_rotordyn_model *m = friswell(1);
     hdd_rotordyn_plan *p = NULL;
     assert_int_equal(hdd_rotordyn_plan_create(m, NULL, &p, NULL), HDD_OK);
     assert_int_equal(hdd_rotordyn_plan_nfree(p), 28);
@@ -69,7 +52,7 @@ static void test_friswell_5_9_1(void **state)
         }
     }
     /* Euler-Bernoulli is measurably off the book: the book's model is Timoshenko */
-    hdd_rotordyn_model *eb = friswell_591(0);
+    hdd_rotordyn_model *eb = friswell(0);
     hdd_rotordyn_plan *pe = NULL;
     assert_int_equal(hdd_rotordyn_plan_create(eb, NULL, &pe, NULL), HDD_OK);
     assert_int_equal(hdd_rotordyn_solve(pe, 0, md, NULL), HDD_OK);
@@ -360,7 +343,7 @@ static void test_orbit(void **state)
 static void test_bearing_table_and_validation(void **state)
 {
     (void)state;
-    hdd_rotordyn_model *m = friswell_591(1);
+    hdd_rotordyn_model *m = friswell(1);
     hdd_rd_bearing *b = &m->bearings[1];
     assert_int_equal(hdd_rotordyn_bearing_alloc(m, 1, 3, NULL), HDD_OK); /* replaces its constant table */
     const double sp[3] = {100, 200, 400};

@@ -163,6 +163,45 @@ static double zeta_min(hdd_rotordyn_plan *p, hdd_rd_modes *md, double omega, dou
     return z;
 }
 
+/* bearings 0 and 1 of m: short journals j at nodes n0 and n1 */
+static void on_journals(hdd_rotordyn_model *m, size_t n0, size_t n1, const hdd_rd_short_bearing *j)
+{
+    for (size_t b = 0; b < 2; b++) {
+        assert_int_equal(hdd_rotordyn_bearing_alloc(m, b, 1, NULL), HDD_OK);
+        m->bearings[b].node = b ? n1 : n0;
+        m->bearings[b].kind = HDD_RD_BEARING_SHORT;
+        m->bearings[b].journal = *j;
+    }
+}
+
+/* the plan of m for nmodes modes, and a result of that many (*md) */
+static hdd_rotordyn_plan *plan_of(const hdd_rotordyn_model *m, size_t nmodes, hdd_rd_modes **md)
+{
+    hdd_rotordyn_opts o;
+    hdd_rotordyn_opts_default(&o);
+    o.nmodes = nmodes;
+    hdd_rotordyn_plan *p = NULL;
+    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, NULL), HDD_OK);
+    assert_int_equal(hdd_rd_modes_create(nmodes, 4 * m->nnodes, md, NULL), HDD_OK);
+    return p;
+}
+
+/* The bisected onset of the least damping ratio of p's modes in (lo, hi) (rad/s), and the whirl
+ * ratio wd / omega of the mode that goes unstable. */
+static double onset_of(hdd_rotordyn_plan *p, hdd_rd_modes *md, double lo, double hi, double *ratio)
+{
+    assert_true(zeta_min(p, md, lo, NULL) > 0 && zeta_min(p, md, hi, NULL) < 0);
+    for (int it = 0; it < 100 && hi - lo > 1e-13 * hi; it++) {
+        double mid = 0.5 * (lo + hi);
+        if (zeta_min(p, md, mid, NULL) > 0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    zeta_min(p, md, hi, ratio);
+    return hi;
+}
+
 static void test_lund_onset(void **state)
 {
     (void)state;
@@ -180,35 +219,17 @@ static void test_lund_onset(void **state)
     for (size_t i = 0; i < 2; i++) {
         m->disks[i] = (hdd_rd_disk){i, m1, 0, 0};
         m->fixed[4 * i + 2] = m->fixed[4 * i + 3] = 1;
-        assert_int_equal(hdd_rotordyn_bearing_alloc(m, i, 1, NULL), HDD_OK);
-        m->bearings[i].node = i;
-        m->bearings[i].kind = HDD_RD_BEARING_SHORT;
-        m->bearings[i].journal = journal;
     }
-    hdd_rotordyn_opts o;
-    hdd_rotordyn_opts_default(&o);
-    o.nmodes = 4;
-    hdd_rotordyn_plan *p = NULL;
+    on_journals(m, 0, 1, &journal);
     hdd_rd_modes *md = NULL;
-    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, NULL), HDD_OK);
-    assert_int_equal(hdd_rd_modes_create(4, 8, &md, NULL), HDD_OK);
+    hdd_rotordyn_plan *p = plan_of(m, 4, &md);
     /* the analytic threshold: gamma^2 > 0 below e* (about 0.756); the root of the gap in (0, e*) */
     double estar = bisect(gamma2_of, 0, 0.5, 0.95);
     assert_true(estar > 0.75 && estar < 0.76);
     double eon = bisect(threshold_gap, m1, 1e-4, estar * (1 - 1e-9)), keq;
     double won = speed_of(&journal, eon), gon = sqrt(lund(eon, &keq));
     /* the eigenvalues' onset: scan for the sign change of the least damping, then bisect */
-    double lo = 0.5 * won, hi = 2 * won;
-    assert_true(zeta_min(p, md, lo, NULL) > 0 && zeta_min(p, md, hi, NULL) < 0);
-    for (int it = 0; it < 100 && hi - lo > 1e-13 * hi; it++) {
-        double mid = 0.5 * (lo + hi);
-        if (zeta_min(p, md, mid, NULL) > 0)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double ratio = 0;
-    zeta_min(p, md, hi, &ratio);
+    double ratio = 0, hi = onset_of(p, md, 0.5 * won, 2 * won, &ratio);
     print_message("onset %.10g rpm (Lund %.10g rpm), whirl ratio %.8f (gamma %.8f), e %.6f\n", hi / RPM, won / RPM,
                   ratio, gon, eon);
     assert_true(fabs(hi / won - 1) < 1e-8);
@@ -240,22 +261,6 @@ static double flex_gamma2(double e, double unused)
     return lund_of(&journal596, e, &keq);
 }
 
-/* The bisected onset of the least damping ratio of p's modes in (lo, hi) (rad/s), and the whirl
- * ratio wd / omega of the mode that goes unstable. */
-static double onset_of(hdd_rotordyn_plan *p, hdd_rd_modes *md, double lo, double hi, double *ratio)
-{
-    assert_true(zeta_min(p, md, lo, NULL) > 0 && zeta_min(p, md, hi, NULL) < 0);
-    for (int it = 0; it < 100 && hi - lo > 1e-13 * hi; it++) {
-        double mid = 0.5 * (lo + hi);
-        if (zeta_min(p, md, mid, NULL) > 0)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    zeta_min(p, md, hi, ratio);
-    return hi;
-}
-
 /* A flexible rotor on two short bearings (the Jeffcott rotor of Lund, "Stability and damped critical
  * speeds of a flexible rotor in fluid-film bearings", J. Eng. Ind. 96 (1974) 509-517): a disk of
  * mass 2 m1 at the middle of a massless shaft of stiffness 2 k1 = 48 E I / l^3 there, journals of
@@ -282,20 +287,10 @@ static void test_flexible_onset(void **state)
     m->shear = 0;
     m->gyroscopic = 0;
     m->disks[0] = (hdd_rd_disk){1, M, 0, 0};
-    for (size_t b = 0; b < 2; b++) {
-        assert_int_equal(hdd_rotordyn_bearing_alloc(m, b, 1, NULL), HDD_OK);
-        m->bearings[b].node = 2 * b;
-        m->bearings[b].kind = HDD_RD_BEARING_SHORT;
-        m->bearings[b].journal = journal596;
-    }
-    hdd_rotordyn_opts o;
-    hdd_rotordyn_opts_default(&o);
-    o.nmodes = 2;
-    hdd_rotordyn_plan *p = NULL;
+    on_journals(m, 0, 2, &journal596);
     hdd_rd_modes *md = NULL;
-    assert_int_equal(hdd_rotordyn_plan_create(m, &o, &p, NULL), HDD_OK);
+    hdd_rotordyn_plan *p = plan_of(m, 2, &md);
     assert_int_equal(hdd_rotordyn_plan_uses_ggev(p), 1);
-    assert_int_equal(hdd_rd_modes_create(2, 12, &md, NULL), HDD_OK);
     double estar = bisect(flex_gamma2, 0, 0.5, 0.95);
     flex_p[0] = m1;
     flex_p[1] = k1;

@@ -20,34 +20,10 @@
 #include <unistd.h>
 
 #include "hddyn/rotordyn.h"
+#include "support/files.h"
+#include "support/rotor_models.h"
 
 #define RPM (M_PI / 30)
-
-static hdd_rotordyn_model *friswell_aniso(double kxx, double kyy, double c)
-{
-    hdd_rotordyn_model *m = NULL;
-    assert_int_equal(hdd_rotordyn_model_create(7, 2, 2, &m, NULL), HDD_OK);
-    for (size_t i = 0; i < 7; i++)
-        m->z[i] = 0.25 * (double)i;
-    for (size_t e = 0; e < 6; e++)
-        m->od[e] = 0.05;
-    m->E = 211e9;
-    m->G = 81.2e9;
-    m->rho = 7810;
-    m->disks[0].node = 2;
-    hdd_rotordyn_disk_annulus(0.07, 0.28, 0.05, 7810, &m->disks[0]);
-    m->disks[1].node = 4;
-    hdd_rotordyn_disk_annulus(0.07, 0.35, 0.05, 7810, &m->disks[1]);
-    for (size_t b = 0; b < 2; b++) {
-        assert_int_equal(hdd_rotordyn_bearing_alloc(m, b, 1, NULL), HDD_OK);
-        m->bearings[b].node = b ? 6 : 0;
-        m->bearings[b].k[HDD_RD_XX][0] = kxx;
-        m->bearings[b].k[HDD_RD_YY][0] = kyy;
-        m->bearings[b].c[HDD_RD_XX][0] = c;
-        m->bearings[b].c[HDD_RD_YY][0] = c;
-    }
-    return m;
-}
 
 static hdd_rd_modes *solve_at(const hdd_rotordyn_model *m, double rpm, size_t nmodes)
 {
@@ -75,7 +51,7 @@ static void svd2(double a, double b, double c, double d, double *smax, double *s
 static void test_orbits_against_eigenvectors(void **state)
 {
     (void)state;
-    hdd_rotordyn_model *m = friswell_aniso(1e6, 3e6, 300);
+    hdd_rotordyn_model *m = friswell_591(1e6, 3e6, 300);
     hdd_rd_modes *md = solve_at(m, 4000, 6);
     assert_int_equal(md->nmodes, 6);
     const size_t nn = m->nnodes, n = 48;
@@ -157,7 +133,7 @@ static void test_orbits_against_eigenvectors(void **state)
 static void test_orbits_isotropic_circles(void **state)
 {
     (void)state;
-    hdd_rotordyn_model *m = friswell_aniso(1e6, 1e6, 0);
+    hdd_rotordyn_model *m = friswell_591(1e6, 1e6, 0);
     hdd_rd_modes *md = solve_at(m, 4000, 4);
     hdd_rd_orbits *o = NULL;
     assert_int_equal(hdd_rd_orbits_create(m->nnodes, 36, &o, NULL), HDD_OK);
@@ -175,19 +151,10 @@ static void test_orbits_isotropic_circles(void **state)
     hdd_rotordyn_model_free(m);
 }
 
-/* counts "rgb(R%,G%,B%)" occurrences of a colour in an SVG */
+/* whether an SVG holds a colour "rgb(R%,G%,B%)" */
 static int svg_has_colour(const char *path, const char *rgb)
 {
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    assert_non_null(buf);
-    assert_int_equal(fread(buf, 1, (size_t)n, f), (size_t)n);
-    buf[n] = '\0';
-    fclose(f);
+    char *buf = test_slurp_must(path, NULL);
     int found = strstr(buf, rgb) != NULL;
     free(buf);
     return found;
@@ -196,7 +163,7 @@ static int svg_has_colour(const char *path, const char *rgb)
 static void test_plot_colours_follow_direction(void **state)
 {
     (void)state;
-    hdd_rotordyn_model *m = friswell_aniso(1e6, 1e6, 0);
+    hdd_rotordyn_model *m = friswell_591(1e6, 1e6, 0);
     hdd_rd_modes *md = solve_at(m, 4000, 2); /* mode 1 backward, mode 2 forward */
     char dir[] = "/tmp/hddyn_orbits_XXXXXX";
     assert_non_null(mkdtemp(dir));

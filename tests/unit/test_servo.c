@@ -472,33 +472,29 @@ static void test_sim_no_alloc(void **state)
     hdd_servo_modal m = {2, md, 3.744882e9, 10e-6, 1, 1, 1, zero, zero, zero, 1, &one, {0}};
     hdd_servo_plant p = {&hdd_servo_modal_ops, m, HDD_SERVO_UNIT_TRACK, NULL, 1};
     hdd_servo_controller c = {.multirate = 2};
-    tag_alloc A, B;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    hdd_error ea, eb;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
+    tag_three al;
+    tag_three_init(&al);
     const double num[3] = {72 / 1665., -141.95 / 1665., 70 / 1665.}, den[3] = {1, -1, 0};
     double nn[3], nd[3];
-    assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, &ea), HDD_OK);
+    assert_int_equal(hdd_servo_controller_add_tf(&c, "pid", HDD_SERVO_SLOW, num, 3, den, 3, &al.ea), HDD_OK);
     assert_int_equal(hdd_servo_design_notch(4100, -20, 0.2, 60.0 / (7200 * 220) / 2, nn, nd, NULL), HDD_OK);
-    assert_int_equal(hdd_servo_controller_add_tf(&c, "notch", HDD_SERVO_FAST, nn, 3, nd, 3, &ea), HDD_OK);
+    assert_int_equal(hdd_servo_controller_add_tf(&c, "notch", HDD_SERVO_FAST, nn, 3, nd, 3, &al.ea), HDD_OK);
     hdd_servo_timing t = {7200, 220, 2, 5, 0.001};
     hdd_servo_flutter_mode fm = {900, 0.01, 1e-3};
     double order = 1, amp = 0.1, ph = 0.3;
     hdd_servo_dist d = {1, &order, &amp, &ph, NULL, 1e-6, 0, 0, NULL, NULL, 1, 1, &fm, 3, 0.01, 2, {0}};
     hdd_servo_dseq *seq = NULL;
     hdd_servo_sim *sim = NULL;
-    assert_int_equal(hdd_servo_dseq_create(&d, &t, &seq, &ea), HDD_OK);
-    assert_int_equal(hdd_servo_sim_create(&p, 0, &c, &t, &sim, &ea), HDD_OK);
-    assert_true(atomic_load(&A.nalloc) > 0);
+    assert_int_equal(hdd_servo_dseq_create(&d, &t, &seq, &al.ea), HDD_OK);
+    assert_int_equal(hdd_servo_sim_create(&p, 0, &c, &t, &sim, &al.ea), HDD_OK);
+    assert_true(atomic_load(&al.A.nalloc) > 0);
     double *pes = malloc(seq->n * sizeof(double)), *u = malloc(seq->nu * sizeof(double)),
            *y = malloc(seq->n * sizeof(double));
-    const long made = atomic_load(&A.nalloc) + atomic_load(&A.nrealloc);
-    int rc = hdd_servo_sim_run(sim, seq, (1u << HDD_SERVO_NSRC) - 1, pes, u, y, &eb);
+    const long made = atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc);
+    int rc = hdd_servo_sim_run(sim, seq, (1u << HDD_SERVO_NSRC) - 1, pes, u, y, &al.eb);
     assert_int_equal(rc, HDD_OK);
-    assert_int_equal(atomic_load(&A.nalloc) + atomic_load(&A.nrealloc), made);
-    assert_int_equal(atomic_load(&B.nalloc) + atomic_load(&B.nrealloc), 0);
+    assert_int_equal(atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc), made);
+    assert_int_equal(atomic_load(&al.B.nalloc) + atomic_load(&al.B.nrealloc), 0);
     /* two runs from zero state give the same PES */
     double *pes2 = malloc(seq->n * sizeof(double));
     assert_int_equal(hdd_servo_sim_run(sim, seq, (1u << HDD_SERVO_NSRC) - 1, pes2, NULL, NULL, NULL), HDD_OK);
@@ -519,7 +515,7 @@ static void test_sim_no_alloc(void **state)
     hdd_servo_sim_free(sim);
     hdd_servo_dseq_free(seq);
     hdd_servo_controller_clear(&c);
-    assert_int_equal(atomic_load(&A.live), 0);
+    assert_int_equal(atomic_load(&al.A.live), 0);
 }
 
 int main(void)

@@ -28,6 +28,7 @@
 #include "hddyn/servo.h"
 #include "hddyn/servo_loop.h"
 #include "hddyn/servo_pivot.h"
+#include "support/peer.h"
 
 #include <complex.h>
 
@@ -246,27 +247,11 @@ static void test_unstable(void **state)
     hdd_servo_job_free(job);
 }
 
-static int have_octave(void)
-{
-    return system("octave --no-gui --norc -q --eval 'pkg load control' >/dev/null 2>&1") == 0;
-}
-
 static void test_octave_peer(void **state)
 {
     (void)state;
-    if (!have_octave()) {
-        print_message("octave with the control package not found: skipped\n");
-        skip();
-    }
-    const char *src = getenv("HDD_SOURCE_DIR");
-    if (!src) src = HDD_SOURCE_DIR;
-    const char *tmp = getenv("TMPDIR");
     char dir[256], cmd[1024], path[512], line[256];
-    snprintf(dir, sizeof dir, "%s/hdd_sloopXXXXXX", tmp ? tmp : "/tmp");
-    assert_non_null(mkdtemp(dir));
-    snprintf(cmd, sizeof cmd, "octave --no-gui --norc -q '%s/tests/peer/ieej_loop.m' '%s' >'%s/octave.log' 2>&1", src,
-             dir, dir);
-    assert_int_equal(system(cmd), 0);
+    peer_octave("ieej_loop.m", dir, sizeof dir); /* support/peer.h: skips without Octave */
     hdd_servo_job *job = load_job(HDD_SERVO_MODELS_ALL);
     hdd_servo_loop *loops[31] = {0};
     for (size_t c = 0; c < 30; c++)

@@ -724,26 +724,22 @@ static void test_no_alloc_and_chatter(void **state)
     hdd_servo_pivot_thesis_arm(&p, 1e-8, 0.02);
     hdd_servo_pivot_plan *pl;
     hdd_servo_pivot_work *w;
-    tag_alloc A, B;
-    tag_alloc_init(&A, 1);
-    tag_alloc_init(&B, 2);
-    hdd_error ea, eb;
-    tag_alloc_context(&A, &ea);
-    tag_alloc_context(&B, &eb);
-    assert_int_equal(hdd_servo_pivot_plan_create(&p, 5e-5, 0.0, NULL, &pl, &ea), 0);
-    assert_int_equal(hdd_servo_pivot_work_create(pl, &w, &ea), 0);
-    const long made = atomic_load(&A.nalloc) + atomic_load(&A.nrealloc);
+    tag_three al;
+    tag_three_init(&al);
+    assert_int_equal(hdd_servo_pivot_plan_create(&p, 5e-5, 0.0, NULL, &pl, &al.ea), 0);
+    assert_int_equal(hdd_servo_pivot_work_create(pl, &w, &al.ea), 0);
+    const long made = atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc);
     assert_true(made > 0);
     for (int k = 0; k < 400; k++) {
         const double u = k < 200 ? 2.0 : -2.0;
-        assert_int_equal(hdd_servo_pivot_step(pl, w, u, u, &eb), 0);
+        assert_int_equal(hdd_servo_pivot_step(pl, w, u, u, &al.eb), 0);
     }
-    assert_int_equal(atomic_load(&A.nalloc) + atomic_load(&A.nrealloc), made);
-    assert_int_equal(atomic_load(&B.nalloc) + atomic_load(&B.nrealloc), 0);
+    assert_int_equal(atomic_load(&al.A.nalloc) + atomic_load(&al.A.nrealloc), made);
+    assert_int_equal(atomic_load(&al.B.nalloc) + atomic_load(&al.B.nrealloc), 0);
     assert_true(hdd_servo_pivot_events_total(w) > 0);
     hdd_servo_pivot_work_free(w);
     hdd_servo_pivot_plan_free(pl);
-    assert_int_equal(atomic_load(&A.live), 0);
+    assert_int_equal(atomic_load(&al.A.live), 0);
     /* a bound of one transition per period: the first period with two fails, naming the time */
     hdd_servo_pivot_options o;
     hdd_servo_pivot_options_default(&o);

@@ -15,6 +15,7 @@
 
 #include "hddyn/eig.h"
 #include "hddyn/stability.h"
+#include "support/sweep_point.h"
 
 #define TWO_PI 6.283185307179586476925286766559
 
@@ -347,12 +348,9 @@ static void test_plan_reuse_bitwise(void **state)
             assert_int_equal(st[i], 0);
     }
     for (size_t i = 0; i < NPT; i++) {
-        char buf[8 * HDD_SWEEP_ASSIGN_MAX];
-        const char *ptrs[8];
-        hdd_sweep_plan_assign(sp, i, buf, ptrs);
         hdd_actuator_params p;
         hdd_actuator_options o;
-        assert_int_equal(hdd_sweep_actuator_params(a, ptrs, 2, &p, &o, &err), 0);
+        sweep_point_params(a, sp, i, &p, &o);
         const size_t spr = (size_t)floor(1.0 / o.dt + 0.5);
         o.keep_history = 0;
         o.reference = 0;

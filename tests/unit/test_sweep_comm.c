@@ -5,7 +5,6 @@
  * rank 0's table equals a one-process run, every rank knows the failed count, and a resume
  * of a one-process journal under two ranks runs only the rest. */
 #include <math.h>
-#include <pthread.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -19,101 +18,15 @@
 #include <cmocka.h>
 
 #include "hddyn/sweep.h"
+#include "support/fake_comm.h"
+#include "support/toy_sweep.h"
 
-static const hdd_key_spec keys[] = {
-    {"p", "a", HDD_KEY_REAL, "1", "1", -HUGE_VAL, HUGE_VAL, 0, NULL, NULL, "a", 0, 0},
-    {"p", "b", HDD_KEY_REAL, "1", "0", -HUGE_VAL, HUGE_VAL, 0, NULL, NULL, "b", 0, 0},
-};
-
-/* f = a^2 + b (fails above 1e3); counts each point's evaluations */
-typedef struct toy_ctx {
-    int evals[64];
-} toy_ctx;
-static const hdd_sweep_metric toy_metrics[] = {{"f", HDD_METRIC_REAL, NULL, 0}};
-static int toy_create(void *ctx, void **w, hdd_error *err)
-{
-    (void)err;
-    *w = ctx;
-    return 0;
-}
-static void toy_free(void *w)
-{
-    (void)w;
-}
-static int toy_eval(void *w, const char *const *assign, size_t n, double *m, hdd_error *err)
-{
-    toy_ctx *c = w;
-    double a = 0, b = 0;
-    for (size_t i = 0; i < n; i++) {
-        if (strncmp(assign[i], "p.a=", 4) == 0) a = strtod(assign[i] + 4, NULL);
-        if (strncmp(assign[i], "p.b=", 4) == 0) b = strtod(assign[i] + 4, NULL);
-    }
-    int point = (int)a * 3 + (b == 0 ? 0 : b == 1 ? 1 : 2); /* the plan's index (a slowest) */
-    __atomic_add_fetch(&c->evals[point], 1, __ATOMIC_SEQ_CST);
-    if (a * a + b > 1e3) return hdd_error_set(err, HDD_ENOCONV, NULL, 0, "toy: too large");
-    m[0] = a * a + b;
-    return 0;
-}
-
-/* ---- two ranks as two threads ---- */
-typedef struct shared {
-    pthread_barrier_t bar;
-    int *v[2];
-    hdd_sweep_results *res[2];
-} shared;
-typedef struct rank_ctx {
-    shared *s;
-    int rank;
-} rank_ctx;
-
-static int t_min_int(void *ctx, int *v, size_t n)
-{
-    rank_ctx *c = ctx;
-    c->s->v[c->rank] = v;
-    pthread_barrier_wait(&c->s->bar);
-    int *other = c->s->v[1 - c->rank], *tmp = malloc((n ? n : 1) * sizeof *tmp);
-    for (size_t i = 0; i < n; i++)
-        tmp[i] = v[i] < other[i] ? v[i] : other[i];
-    pthread_barrier_wait(&c->s->bar); /* both have read before either writes */
-    memcpy(v, tmp, n * sizeof *v);
-    free(tmp);
-    pthread_barrier_wait(&c->s->bar);
-    return HDD_OK;
-}
-static int t_bcast_int(void *ctx, int *v, size_t n)
-{
-    rank_ctx *c = ctx;
-    c->s->v[c->rank] = v;
-    pthread_barrier_wait(&c->s->bar);
-    if (c->rank) memcpy(v, c->s->v[0], n * sizeof *v);
-    pthread_barrier_wait(&c->s->bar);
-    return HDD_OK;
-}
-static void t_barrier(void *ctx)
-{
-    pthread_barrier_wait(&((rank_ctx *)ctx)->s->bar);
-}
-static int t_gather(void *ctx, const int *owner, hdd_sweep_results *r, hdd_error *err)
-{
-    (void)err;
-    rank_ctx *c = ctx;
-    c->s->res[c->rank] = r;
-    pthread_barrier_wait(&c->s->bar);
-    if (c->rank == 0) {
-        const hdd_sweep_results *o = c->s->res[1];
-        for (size_t i = 0; i < r->npoints; i++) {
-            if (owner[i] != 1) continue;
-            r->status[i] = o->status[i];
-            memcpy(r->metrics + i * r->nmetrics, o->metrics + i * r->nmetrics, r->nmetrics * sizeof *r->metrics);
-            r->done[i] = 1;
-        }
-    }
-    pthread_barrier_wait(&c->s->bar);
-    return HDD_OK;
-}
+/* the model: support/toy_sweep.h (f = a^2 + b, fails above 1e3; each point's evaluations
+ * counted); the ranks: support/fake_comm.h */
 
 typedef struct rank_run {
-    rank_ctx rc;
+    fake_world *w;
+    int rank;
     const hdd_sweep_target *t;
     const char *dir;
     int resume;
@@ -162,7 +75,9 @@ static char *csv_of(const hdd_sweep_job *job)
 static void *rank_main(void *arg)
 {
     rank_run *r = arg;
-    hdd_sweep_comm comm = {r->rc.rank, 2, &r->rc, t_min_int, t_bcast_int, t_barrier, t_gather};
+    fake_rank fr;
+    hdd_sweep_comm comm;
+    fake_comm(r->w, r->rank, &fr, &comm);
     hdd_sweep_job *job = make_job(r->t, r->dir, r->resume, &comm);
     hdd_error err;
     hdd_error_clear(&err);
@@ -170,7 +85,7 @@ static void *rank_main(void *arg)
     if (job) {
         r->nfailed = hdd_sweep_job_nfailed(job);
         r->resumed = hdd_sweep_job_resumed(job);
-        if (r->rc.rank == 0 && r->status == 0) r->csv = csv_of(job);
+        if (r->rank == 0 && r->status == 0) r->csv = csv_of(job);
     }
     hdd_sweep_job_free(job);
     return NULL;
@@ -178,22 +93,20 @@ static void *rank_main(void *arg)
 
 static void run_two(const hdd_sweep_target *t, const char *dir, int resume, rank_run out[2])
 {
-    static shared s;
-    memset(&s, 0, sizeof s);
-    assert_int_equal(pthread_barrier_init(&s.bar, NULL, 2), 0);
-    pthread_t th[2];
+    fake_world w;
+    fake_world_init(&w, 2);
+    void *args[2];
     for (int k = 0; k < 2; k++) {
         memset(&out[k], 0, sizeof out[k]);
-        out[k].rc.s = &s;
-        out[k].rc.rank = k;
+        out[k].w = &w;
+        out[k].rank = k;
         out[k].t = t;
         out[k].dir = dir;
         out[k].resume = resume;
-        assert_int_equal(pthread_create(&th[k], NULL, rank_main, &out[k]), 0);
+        args[k] = &out[k];
     }
-    for (int k = 0; k < 2; k++)
-        pthread_join(th[k], NULL);
-    pthread_barrier_destroy(&s.bar);
+    fake_world_run(&w, rank_main, args);
+    fake_world_destroy(&w);
 }
 
 static int file_size(const char *dir, const char *name, long *size)
@@ -211,13 +124,8 @@ static void test_two_ranks(void **state)
     (void)state;
     toy_ctx c;
     memset(&c, 0, sizeof c);
-    hdd_sweep_model m = {"toy", toy_metrics, 1, &c, toy_create, toy_free, toy_eval};
-    hdd_sweep_target t;
-    memset(&t, 0, sizeof t);
-    t.model = &m;
-    t.keys = keys;
-    t.nkeys = 2;
-    t.base = "p.a=1\np.b=0\n";
+    hdd_sweep_model m = toy_model(&c);
+    hdd_sweep_target t = toy_target(&m);
     char dir[512];
     const char *base = getenv("TMPDIR");
     snprintf(dir, sizeof dir, "%s/hddyn_test_sweep_comm_%ld", base ? base : "/tmp", (long)getpid());
@@ -239,7 +147,8 @@ static void test_two_ranks(void **state)
     assert_int_equal(r[0].status, 0);
     assert_int_equal(r[1].status, 0);
     for (int i = 0; i < 30; i++)
-        assert_int_equal(c.evals[i], 1); /* every point once, over both ranks */
+        assert_int_equal(c.point_evals[i], 1); /* every point once, over both ranks */
+    assert_int_equal(c.evals, 30);
     assert_non_null(r[0].csv);
     assert_string_equal(r[0].csv, want);
     assert_int_equal(r[0].nfailed, 10); /* b = 2000 at every a */
@@ -247,7 +156,7 @@ static void test_two_ranks(void **state)
     long s0 = 0, s1 = 0;
     assert_int_equal(file_size(dir, "journal.0", &s0), 0);
     assert_int_equal(file_size(dir, "journal.1", &s1), 0);
-    const long rec = 24 + 8 * 1;
+    const long rec = 24 + 8 * TOY_NMETRICS; /* a journal record */
     assert_int_equal((s0 - 32) / rec + (s1 - 32) / rec, 30); /* round-robin: 15 each */
     assert_int_equal((s0 - 32) / rec, 15);
     free(r[0].csv);
@@ -263,10 +172,11 @@ static void test_two_ranks(void **state)
     assert_int_equal(r[1].resumed, 7);
     int total = 0;
     for (int i = 0; i < 30; i++) {
-        assert_true(c.evals[i] <= 1);
-        total += c.evals[i];
+        assert_true(c.point_evals[i] <= 1);
+        total += c.point_evals[i];
     }
     assert_int_equal(total, 23);
+    assert_int_equal(c.evals, 23);
     assert_string_equal(r[0].csv, want);
     free(r[0].csv);
     free(want);

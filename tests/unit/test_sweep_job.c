@@ -19,65 +19,10 @@
 
 #include "hddyn/actuator.h"
 #include "hddyn/sweep.h"
+#include "support/files.h"
+#include "support/toy_sweep.h"
 
-static const hdd_key_spec keys[] = {
-    {"p", "a", HDD_KEY_REAL, "1", "1", -HUGE_VAL, HUGE_VAL, 0, NULL, NULL, "a", 0, 0},
-    {"p", "b", HDD_KEY_REAL, "1", "0", -HUGE_VAL, HUGE_VAL, 0, NULL, NULL, "b", 0, 0},
-};
-
-/* The model: f = a^2 + b and the point's evaluation count; f > 1e3 fails. The context counts
- * evaluations over all workers and may raise a cancel flag after `cancel_after` of them. */
-typedef struct toy_ctx {
-    int evals, cancel_after;
-    volatile hdd_cancel_flag *cancel;
-} toy_ctx;
-
-static const hdd_sweep_metric toy_metrics[] = {{"f", HDD_METRIC_REAL, NULL, 0}, {"n", HDD_METRIC_INT, NULL, 0}};
-
-static int toy_create(void *ctx, void **w, hdd_error *err)
-{
-    (void)err;
-    *w = ctx;
-    return 0;
-}
-static void toy_free(void *w)
-{
-    (void)w;
-}
-static int toy_eval(void *w, const char *const *assign, size_t n, double *m, hdd_error *err)
-{
-    toy_ctx *c = w;
-    double a = 1, b = 0;
-    for (size_t i = 0; i < n; i++) {
-        const char *eq = strchr(assign[i], '=');
-        if (strncmp(assign[i], "p.a=", 4) == 0) a = strtod(eq + 1, NULL);
-        if (strncmp(assign[i], "p.b=", 4) == 0) b = strtod(eq + 1, NULL);
-    }
-    int k = __atomic_add_fetch(&c->evals, 1, __ATOMIC_SEQ_CST);
-    if (c->cancel && k == c->cancel_after) *c->cancel = 1;
-    if (a * a + b > 1e3) return hdd_error_set(err, HDD_ENOCONV, NULL, 0, "toy: too large");
-    m[0] = a * a + b;
-    m[1] = (double)n;
-    return 0;
-}
-
-static hdd_sweep_model toy_model(toy_ctx *c)
-{
-    hdd_sweep_model m = {"toy", toy_metrics, 2, c, toy_create, toy_free, toy_eval};
-    return m;
-}
-
-static hdd_sweep_target toy_target(const hdd_sweep_model *m)
-{
-    hdd_sweep_target t;
-    memset(&t, 0, sizeof t);
-    t.model = m;
-    t.keys = keys;
-    t.nkeys = 2;
-    t.base = "p.a=1\np.b=0\n";
-    t.default_plots = "f";
-    return t;
-}
+/* the model: support/toy_sweep.h (f = a^2 + b, n = the assignments; f > 1e3 fails) */
 
 static const char *scratch(const char *name)
 {
@@ -92,17 +37,6 @@ static void rm_dir(const char *dir)
     char cmd[700];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     assert_int_equal(system(cmd), 0);
-}
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    char *buf = calloc(1, 1 << 20);
-    size_t n = fread(buf, 1, (1 << 20) - 1, f);
-    buf[n] = '\0';
-    fclose(f);
-    return buf;
 }
 
 typedef struct progress_log {
@@ -123,7 +57,7 @@ static void log_progress(void *ud, size_t done, size_t total)
 static void test_job_in_memory(void **state)
 {
     (void)state;
-    toy_ctx c = {0, 0, NULL};
+    toy_ctx c = {0};
     hdd_sweep_model m = toy_model(&c);
     hdd_sweep_target t = toy_target(&m);
     const char *params[] = {"p.a=lin:0:4:5", "p.b=0,10,2000"};
@@ -177,7 +111,7 @@ static void test_job_in_memory(void **state)
     hdd_outset_free(os);
     char path[600];
     snprintf(path, sizeof path, "%s/results.csv", dir);
-    char *csv = slurp(path);
+    char *csv = test_slurp(path, NULL);
     assert_non_null(csv);
     assert_true(strncmp(csv, "point,p.a,p.b,f,n,status\n0,0,0,0,2,ok\n", 38) == 0);
     assert_non_null(strstr(csv, "\n14,4,2000,,,no convergence\n")); /* a failed point: empty cells, its status */
@@ -197,7 +131,7 @@ static void test_job_in_memory(void **state)
 static void test_job_cancel_before_start(void **state)
 {
     (void)state;
-    toy_ctx c = {0, 0, NULL};
+    toy_ctx c = {0};
     hdd_sweep_model m = toy_model(&c);
     hdd_sweep_target t = toy_target(&m);
     const char *params[] = {"p.a=lin:0:1:10"};
@@ -257,7 +191,7 @@ static void test_job_resume(void **state)
 {
     (void)state;
     volatile hdd_cancel_flag flag = 0;
-    toy_ctx c = {0, 7, &flag};
+    toy_ctx c = {.cancel_after = 7, .cancel = &flag};
     hdd_sweep_model m = toy_model(&c);
     hdd_sweep_target t = toy_target(&m);
     const char *dir = scratch("resume");
@@ -308,7 +242,7 @@ static void test_job_resume(void **state)
     assert_int_equal(hdd_outset_commit(os, &err), 0);
     hdd_outset_free(os);
     hdd_sweep_job_free(job);
-    char *resumed = slurp(path);
+    char *resumed = test_slurp(path, NULL);
 
     /* an uninterrupted run in memory gives the same file */
     hdd_sweep_job *whole = dir_job(&t, NULL, 0, 1, &err);
@@ -340,7 +274,7 @@ static void test_job_resume(void **state)
 static void test_job_bad_options(void **state)
 {
     (void)state;
-    toy_ctx c = {0, 0, NULL};
+    toy_ctx c = {0};
     hdd_sweep_model m = toy_model(&c);
     hdd_sweep_target t = toy_target(&m);
     const char *params[] = {"p.a=lin:0:1:3"};

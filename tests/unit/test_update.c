@@ -23,6 +23,7 @@
 #include "hddyn/update.h"
 
 #include "hddyn/ema.h"
+#include "support/fe_solve.h"
 
 /* 20 B31 elements, 1 m, RECT 20 x 10 mm, tip mass */
 static char *cantilever(double E, double tip)
@@ -96,13 +97,7 @@ static hdd_update_param param(const hdd_fe_model *m, const char *spec)
 /* The modes of m at chosen DOFs as a target set (real shapes). */
 static hdd_mode_set *fe_target(const hdd_fe_model *m, const hdd_dof *dofs, size_t nd, size_t nmodes)
 {
-    hdd_fe_options o;
-    hdd_fe_options_default(&o);
-    o.nmodes = (int)nmodes;
-    hdd_fe_modes *r = NULL;
-    hdd_error e;
-    hdd_error_clear(&e);
-    assert_int_equal(hdd_fe_modal(m, &o, &r, &e), 0);
+    hdd_fe_modes *r = fe_solve(m, (int)nmodes, HDD_FE_DOF_ALL);
     hdd_mode_set *s = hdd_mem_calloc(NULL, 1, sizeof *s); /* alloc all zero: the default's arrays */
     s->nmodes = r->nmodes;
     s->ndof = nd;

@@ -91,6 +91,12 @@ need_numpy() {
   done
 }
 
+# arm_modes DIR: the modes of the thesis arm (examples/thesis/arm.inp) by `hddyn modal` into DIR,
+# no plots (frequencies.csv, mode_shapes.csv, nodes.csv, ...); a failure is the test's.
+arm_modes() {
+  "$HDDYN" modal "$SRC/examples/thesis/arm.inp" --plots 0 --out "$1" --quiet || fail "modal of the thesis arm"
+}
+
 # tip_mass_decks DIR: DIR/true.inp, the cantilever example with a 0.5 kg tip mass, and
 # DIR/wrong.inp, the same with E 19% high (2.5e11) and the tip mass 30% low (0.35 kg): the
 # "test article" and the model to be updated of the modal -> identify -> update chain.
