@@ -209,18 +209,12 @@ void hdd_correlate_job_free(hdd_correlate_job *job)
 {
     if (!job) return;
     const hdd_allocator a = job->alloc;
-    hdd_mem_free(&a, job->pa);
-    hdd_mem_free(&a, job->pb);
     hdd_mode_set_free(job->a);
     hdd_mode_set_free(job->b);
     hdd_correlation_free(job->c);
-    hdd_mem_free(&a, job->na);
-    hdd_mem_free(&a, job->nb);
     hdd_node_table_free(job->ta);
     hdd_node_table_free(job->tb);
-    hdd_mem_free(&a, job->a_node);
-    hdd_mem_free(&a, job->dist);
-    hdd_mem_free(&a, job);
+    HDD_MEM_FREE_ALL(&a, job->pa, job->pb, job->na, job->nb, job->a_node, job->dist, job);
 }
 
 int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const char *path_b, hdd_correlate_job **out,

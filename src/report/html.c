@@ -78,12 +78,8 @@ void hdd_report_free(hdd_report *r)
 {
     if (!r) return;
     const hdd_allocator a = r->alloc;
-    hdd_mem_free(&a, r->buf);
-    hdd_mem_free(&a, r->title);
-    hdd_mem_free(&a, r->toc);
     for (size_t i = 0; i < r->nstrs; i++) hdd_mem_free(&a, r->strs[i]);
-    hdd_mem_free(&a, r->strs);
-    hdd_mem_free(&a, r);
+    HDD_MEM_FREE_ALL(&a, r->buf, r->title, r->toc, r->strs, r);
 }
 
 /* The formatted string (the caller frees it through r->alloc), or NULL with the report marked out of memory. */

@@ -350,14 +350,9 @@ void hdd_sweep_actuator_free(hdd_sweep_actuator *a)
     hdd_allocator al = a->alloc;
     for (size_t i = 0; i < a->nsets; i++)
         hdd_mem_free(&al, a->sets[i]);
-    hdd_mem_free(&al, a->sets);
-    hdd_mem_free(&al, a->file);
-    hdd_mem_free(&al, a->text);
-    hdd_mem_free(&al, a->base);
     for (size_t i = 0; i < a->nwarnings; i++)
         hdd_mem_free(&al, a->warnings[i]);
-    hdd_mem_free(&al, a->warnings);
-    hdd_mem_free(&al, a);
+    HDD_MEM_FREE_ALL(&al, a->sets, a->file, a->text, a->base, a->warnings, a);
 }
 
 const hdd_sweep_model *hdd_sweep_actuator_model(const hdd_sweep_actuator *a)
