@@ -75,7 +75,7 @@ int hdd_actuator_job_create(const hdd_scenario *sc, hdd_actuator_job **out, hdd_
 {
     *out = NULL;
     hdd_actuator_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *hdd_error_allocator(err);
     int rc = job_setup(job, sc, err);
     if (rc) {

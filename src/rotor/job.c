@@ -120,7 +120,7 @@ int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_er
     *out = NULL;
     const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
     hdd_spindle_job *job = hdd_mem_calloc(ta, 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *ta;
     const hdd_allocator *a = &job->alloc; /* what the job keeps */
     int rc = HDD_OK;
@@ -185,7 +185,7 @@ int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_er
     job->zw = hdd_mem_malloc(a, n * sizeof(double));
     job->zt = hdd_mem_malloc(a, n * sizeof(double));
     if (!job->me || !job->phase || !job->zw || !job->zt) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     if ((rc = station_list(sc, "unbalance", "me", n, 1, job->me, err)) ||
@@ -238,13 +238,12 @@ int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_er
         job->warnings = hdd_mem_calloc(a, nw, sizeof *job->warnings);
         if (!w || !job->warnings) {
             hdd_mem_free(ta, w);
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            rc = hdd_error_nomem(err);
             goto fail;
         }
         hdd_scenario_warnings(sc, w, nw);
         for (size_t i = 0; i < nw && rc == HDD_OK; i++)
-            if (!(job->warnings[job->nwarnings++] = hdd_mem_strdup(a, w[i])))
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            if (!(job->warnings[job->nwarnings++] = hdd_mem_strdup(a, w[i]))) rc = hdd_error_nomem(err);
         hdd_mem_free(ta, w);
         if (rc) goto fail;
     }

@@ -56,11 +56,6 @@ static int take_error(int rc, const hdd_error *sub, hdd_error *err)
     return rc;
 }
 
-static int nomem(hdd_error *err)
-{
-    return hdd_error_nomem(err);
-}
-
 /* A list of speeds from `sec`.speeds_rpm or `sec`.speed_range_rpm (first, last, count), in rad/s,
  * allocated from a. */
 static int speed_list(const hdd_scenario *sc, const char *sec, const hdd_allocator *a, double **out, size_t *n,
@@ -78,7 +73,7 @@ static int speed_list(const hdd_scenario *sc, const char *sec, const hdd_allocat
                 return hdd_scenario_fail(sc, sec, "speeds_rpm", err, "speeds must increase (%g follows %g)", v[i],
                                          v[i - 1]);
         *out = hdd_mem_malloc(a, k * sizeof(double));
-        if (!*out) return nomem(err);
+        if (!*out) return hdd_error_nomem(err);
         for (size_t i = 0; i < k; i++)
             (*out)[i] = v[i] * RPM;
         *n = k;
@@ -97,7 +92,7 @@ static int speed_list(const hdd_scenario *sc, const char *sec, const hdd_allocat
                                  "last speed %g and count %zu do not make an increasing range from %g", v[1], cnt,
                                  v[0]);
     *out = hdd_mem_malloc(a, cnt * sizeof(double));
-    if (!*out) return nomem(err);
+    if (!*out) return hdd_error_nomem(err);
     for (size_t i = 0; i < cnt; i++)
         (*out)[i] = (cnt == 1 ? v[0] : v[0] + (v[1] - v[0]) * (double)i / (double)(cnt - 1)) * RPM;
     *n = cnt;
@@ -281,7 +276,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     const hdd_allocator *ta = hdd_error_allocator(err); /* the call's temporaries */
     hdd_rotordyn_job *job = hdd_mem_calloc(ta, 1, sizeof *job);
     const char **dn = NULL, **bn = NULL, **sn = NULL, **un = NULL;
-    if (!job) return nomem(err);
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *ta;
     const hdd_allocator *a = &job->alloc; /* what the job keeps */
     int rc = HDD_OK;
@@ -325,7 +320,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     sn = hdd_mem_calloc(ta, nsup + 1, sizeof *sn);
     un = hdd_mem_calloc(ta, nunb + 1, sizeof *un);
     if (!dn || !bn || !sn || !un) {
-        rc = nomem(err);
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     hdd_scenario_family(sc, "disk", dn, ndisk);
@@ -343,7 +338,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     if (!od || !id) {
         hdd_mem_free(ta, od);
         hdd_mem_free(ta, id);
-        rc = nomem(err);
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     rc = per_element(sc, "outer_diameter", nz - 1, od, err);
@@ -399,7 +394,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
         hdd_scenario_list(sc, "analysis", "harmonics", &h, &job->nh);
         job->harmonics = hdd_mem_malloc(a, (job->nh ? job->nh : 1) * sizeof(double));
         if (!job->harmonics) {
-            rc = nomem(err);
+            rc = hdd_error_nomem(err);
             goto fail;
         }
         memcpy(job->harmonics, h, job->nh * sizeof(double));
@@ -426,7 +421,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
     job->nunb = nunb;
     job->unb = hdd_mem_calloc(a, nunb + 1, sizeof *job->unb);
     if (!job->unb) {
-        rc = nomem(err);
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     for (size_t k = 0; k < nunb; k++) {
@@ -442,7 +437,7 @@ int hdd_rotordyn_job_create(const hdd_scenario *sc, hdd_rotordyn_job **out, hdd_
         /* default response speeds: the Campbell speeds above 0 */
         job->rspeeds = hdd_mem_malloc(a, job->nspeeds * sizeof(double));
         if (!job->rspeeds) {
-            rc = nomem(err);
+            rc = hdd_error_nomem(err);
             goto fail;
         }
         for (size_t i = 0; i < job->nspeeds; i++)
@@ -502,7 +497,7 @@ static int job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel
         if (!F || !X) {
             hdd_mem_free(ta, F);
             hdd_mem_free(ta, X);
-            return nomem(err);
+            return hdd_error_nomem(err);
         }
         hdd_error local;
         hdd_error_init(&local, ta);
@@ -537,7 +532,7 @@ static int job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel
     job->res.unstable = hdd_rotordyn_onset(job->camp, job->res.zeta_tol, &job->res.onset, &job->res.onset_branch);
     for (int q = 0; q < 2 && job->res.torsion; q++) {
         job->chain_hz[q] = hdd_mem_malloc(a, job->opts.nmodes * sizeof(double));
-        if (!job->chain_hz[q]) return nomem(err);
+        if (!job->chain_hz[q]) return hdd_error_nomem(err);
         job->res.chain_hz[q] = job->chain_hz[q];
         hdd_error local;
         hdd_error_init(&local, ta);
@@ -550,7 +545,7 @@ static int job_run(hdd_rotordyn_job *job, const volatile hdd_cancel_flag *cancel
     if (job->nunb && job->nresp) {
         job->resp_re = hdd_mem_malloc(a, job->nresp * nf * sizeof(double));
         job->resp_im = hdd_mem_malloc(a, job->nresp * nf * sizeof(double));
-        if (!job->resp_re || !job->resp_im) return nomem(err);
+        if (!job->resp_re || !job->resp_im) return hdd_error_nomem(err);
         job->res.resp_re = job->resp_re;
         job->res.resp_im = job->resp_im;
         job->res.nresp = job->nresp;

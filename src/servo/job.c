@@ -13,8 +13,6 @@
 #include "hddyn/servo_loop.h"
 #include "servo_internal.h"
 
-#define NOMEM(err) hdd_error_nomem(err)
-
 /* Frees what a run made (the job is as created again: no result to write). */
 static void drop_results(hdd_servo_job *job)
 {
@@ -78,7 +76,7 @@ static int perturb_table(const hdd_scenario *sc, const hdd_allocator *a, const c
     if (n == 1 && v[0] == 0) { /* the default: no perturbation */
         *rows = 1;
         *out = hdd_mem_calloc(a, nmodes, sizeof(double));
-        return *out ? HDD_OK : NOMEM(err);
+        return *out ? HDD_OK : hdd_error_nomem(err);
     }
     if (n == 0 || n % nmodes)
         return hdd_scenario_fail(sc, "plant", key, err,
@@ -86,7 +84,7 @@ static int perturb_table(const hdd_scenario *sc, const hdd_allocator *a, const c
                                  nmodes);
     *rows = n / nmodes;
     *out = dup_list(a, v, n, 0.01);
-    return *out ? HDD_OK : NOMEM(err);
+    return *out ? HDD_OK : hdd_error_nomem(err);
 }
 
 /* the delay's whole periods must fit the history the loop keeps (every plant kind) */
@@ -138,7 +136,7 @@ static int build_plant(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *er
     m->alloc = job->alloc;
     m->nmodes = nm;
     m->modes = hdd_mem_calloc(&m->alloc, nm, sizeof *m->modes);
-    if (!m->modes) return NOMEM(err);
+    if (!m->modes) return hdd_error_nomem(err);
     const double *f = list_of(sc, "plant", "freq_hz"), *z = list_of(sc, "plant", "zeta"),
                  *g = list_of(sc, "plant", "gain");
     for (size_t i = 0; i < nm; i++) {
@@ -158,7 +156,7 @@ static int build_plant(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *er
         return rc;
     m->ngains = list_len(sc, "plant", "loopgain");
     m->loopgain = dup_list(&m->alloc, list_of(sc, "plant", "loopgain"), m->ngains, 1.0);
-    if (!m->loopgain) return NOMEM(err);
+    if (!m->loopgain) return hdd_error_nomem(err);
     job->plant.ops = &hdd_servo_modal_ops;
     job->plant.kind_data = NULL;
     job->plant.linear = 1;
@@ -198,7 +196,7 @@ static int add_designed(const hdd_scenario *sc, hdd_servo_job *job, const char *
     hdd_error e2; /* the job's allocator: the first block sets the chain's (servo.h) */
     hdd_error_init(&e2, &job->alloc);
     int rc = hdd_servo_controller_add_tf(&job->ctrl, name, rate, num, nb, den, na, &e2);
-    if (rc == HDD_ENOMEM) return NOMEM(err);
+    if (rc == HDD_ENOMEM) return hdd_error_nomem(err);
     if (rc) return hdd_scenario_fail(sc, sec, key, err, "%s", e2.msg);
     return HDD_OK;
 }
@@ -274,7 +272,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
             if ((rc = hdd_servo_read_ss_csv(path, HDD_SERVO_MAX_ORDER, &n, A, B, C, &D, err))) return rc;
             hdd_error_init(&de, &job->alloc);
             rc = hdd_servo_controller_add_ss(&job->ctrl, sec, r, n, A, B, C, D, &de);
-            if (rc == HDD_ENOMEM) return NOMEM(err);
+            if (rc == HDD_ENOMEM) return hdd_error_nomem(err);
             if (rc) return hdd_scenario_fail(sc, sec, "csv", err, "%s", de.msg);
             continue;
         }
@@ -293,7 +291,7 @@ static int build_controller(const hdd_scenario *sc, hdd_servo_job *job, hdd_erro
         hdd_error_init(&de, &job->alloc);
         rc = hdd_servo_controller_add_ss(&job->ctrl, sec, r, n, A, list_of(sc, sec, "B"), list_of(sc, sec, "C"),
                                          hdd_scenario_real(sc, sec, "D"), &de);
-        if (rc == HDD_ENOMEM) return NOMEM(err);
+        if (rc == HDD_ENOMEM) return hdd_error_nomem(err);
         if (rc) return hdd_scenario_fail(sc, sec, "A", err, "%s", de.msg);
     }
     r = block_rate(sc, "lowpass", &on);
@@ -359,7 +357,7 @@ static int read_rro_csv(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *e
     job->dist.rro_seq = hdd_mem_calloc(&job->dist.alloc, ns, sizeof(double));
     if (!job->dist.rro_seq) {
         fclose(f);
-        return NOMEM(err);
+        return hdd_error_nomem(err);
     }
     char line[512];
     long ln = 0;
@@ -419,7 +417,7 @@ static int add_whirl(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
     }
     buf = hdd_mem_malloc(hdd_error_allocator(err), 8 * n * sizeof(double));
     if (!buf) {
-        rc = NOMEM(err);
+        rc = hdd_error_nomem(err);
         goto done;
     }
     double *me = buf, *ph = buf + n, *zw = buf + 2 * n, *x = buf + 4 * n;
@@ -448,7 +446,7 @@ static int add_whirl(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err)
     double *p = hdd_mem_realloc(&d->alloc, d->harm_phase, (k + 1) * sizeof(double));
     if (p) d->harm_phase = p;
     if (!o || !a || !p) {
-        rc = NOMEM(err);
+        rc = hdd_error_nomem(err);
         goto done;
     }
     d->harm_order[k] = 1;
@@ -480,7 +478,7 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
         d->harm_order = dup_list(a, list_of(sc, "rro", "order"), no, 1);
         d->harm_amp = dup_list(a, list_of(sc, "rro", "amp"), no, 1);
         d->harm_phase = dup_list(a, list_of(sc, "rro", "phase_rad"), no, 1);
-        if (!d->harm_order || !d->harm_amp || !d->harm_phase) return NOMEM(err);
+        if (!d->harm_order || !d->harm_amp || !d->harm_phase) return hdd_error_nomem(err);
         for (size_t k = 0; k < no; k++)
             if (d->harm_order[k] * job->timing.rpm / 60.0 >= 0.5 / hdd_servo_ts(&job->timing))
                 return hdd_scenario_fail(sc, "rro", "order", err,
@@ -494,7 +492,7 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
             return hdd_scenario_fail(sc, "rro", "sequence", err, "has %zu values; servo.sectors is %zu", n,
                                      job->timing.sectors);
         d->rro_seq = dup_list(a, list_of(sc, "rro", "sequence"), n, 1);
-        if (!d->rro_seq) return NOMEM(err);
+        if (!d->rro_seq) return hdd_error_nomem(err);
     } else if (hdd_scenario_source(sc, "rro", "sequence_csv") != HDD_SRC_NONE) {
         if ((rc = read_rro_csv(sc, job, err))) return rc;
     }
@@ -515,7 +513,7 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
         d->force_nden = fd;
         d->force_num = dup_list(a, list_of(sc, "force", "num"), fn, 1);
         d->force_den = dup_list(a, list_of(sc, "force", "den"), fd, 1);
-        if (!d->force_num || !d->force_den) return NOMEM(err);
+        if (!d->force_num || !d->force_den) return hdd_error_nomem(err);
         hdd_servo_controller tmp = {.multirate = 1};
         hdd_error de;
         hdd_error_init(&de, hdd_error_allocator(err));
@@ -523,7 +521,7 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
                                          fd, &de);
         if (!rc) rc = hdd_servo_controller_validate(&tmp, 0, &de);
         hdd_servo_controller_clear(&tmp);
-        if (rc == HDD_ENOMEM) return NOMEM(err);
+        if (rc == HDD_ENOMEM) return hdd_error_nomem(err);
         if (rc) return hdd_scenario_fail(sc, "force", "den", err, "%s", de.msg);
     }
     size_t mf = list_len(sc, "flutter", "freq_hz"), mz = list_len(sc, "flutter", "zeta"),
@@ -535,7 +533,7 @@ static int build_dist(const hdd_scenario *sc, hdd_servo_job *job, hdd_error *err
                                      mz, ma);
         d->nflutter = mf;
         d->flutter = hdd_mem_calloc(a, mf, sizeof *d->flutter);
-        if (!d->flutter) return NOMEM(err);
+        if (!d->flutter) return hdd_error_nomem(err);
         for (size_t k = 0; k < mf; k++) {
             d->flutter[k].freq_hz = list_of(sc, "flutter", "freq_hz")[k];
             d->flutter[k].zeta = list_of(sc, "flutter", "zeta")[k];
@@ -553,7 +551,7 @@ int hdd_servo_job_create(const hdd_scenario *sc, hdd_servo_models models, hdd_se
     *out = NULL;
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_servo_job *job = hdd_mem_calloc(a, 1, sizeof *job);
-    if (!job) return NOMEM(err);
+    if (!job) return hdd_error_nomem(err);
     /* the job and everything it owns (plant table, controller chain, disturbances, results) */
     job->alloc = *a;
     job->plant.modal.alloc = *a;
@@ -660,7 +658,7 @@ static int run_case(hdd_servo_job *job, size_t c, servo_case_result *r, double *
         double *re = hdd_mem_malloc(hdd_error_allocator(err), 2 * N * sizeof(double));
         if (!re) {
             hdd_servo_sim_free(s);
-            return NOMEM(err);
+            return hdd_error_nomem(err);
         }
         double rho;
         rc = hdd_servo_sim_poles(s, re, re + N, &rho, err);
@@ -718,7 +716,7 @@ int hdd_servo_job_run(hdd_servo_job *job, const volatile hdd_cancel_flag *cancel
     job->y = hdd_mem_malloc(a, n * sizeof(double));
     job->u = hdd_mem_malloc(a, job->seq->nu * sizeof(double));
     job->rpe = hdd_mem_malloc(a, job->timing.sectors * sizeof(double));
-    if (!job->res || !job->pes || !job->y || !job->u || !job->rpe) return NOMEM(err);
+    if (!job->res || !job->pes || !job->y || !job->u || !job->rpe) return hdd_error_nomem(err);
     job->pes_view = (hdd_servo_pes_view){.index = job->models == HDD_SERVO_MODELS_ALL ? job->pes_case : 0,
                                          .n = n,
                                          .nu = job->seq->nu,
