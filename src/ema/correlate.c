@@ -45,7 +45,7 @@ int ema_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
     int *sg = hdd_mem_malloc(ta, (a->ndof + 1) * sizeof(int));
     int rc = 0;
     if (!c || !ia || !ib || !sg) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     size_t nd = 0;
@@ -83,7 +83,7 @@ int ema_correlate_map(const hdd_mode_set *a, const long *a_node, const hdd_mode_
         !used_b) {
         hdd_mem_free(ta, used_a);
         hdd_mem_free(ta, used_b);
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     for (size_t d = 0; d < nd; d++)
@@ -222,7 +222,7 @@ int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const c
 {
     *out = NULL;
     hdd_correlate_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *hdd_error_allocator(err);
     const hdd_allocator *al = &job->alloc;
     job->min_mac = hdd_scenario_real(sc, "correlate", "min_mac");
@@ -231,7 +231,7 @@ int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const c
     job->plot_svg = strcmp(pl, "svg") == 0 || strcmp(pl, "both") == 0;
     int rc = 0;
     if (!(job->pa = hdd_mem_strdup(al, path_a)) || (path_b && !(job->pb = hdd_mem_strdup(al, path_b))))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
     if (!rc) rc = hdd_mode_set_read(path_a, &job->a, err);
     if (!rc && path_b) rc = hdd_mode_set_read(path_b, &job->b, err);
     job->coords = strcmp(hdd_scenario_text(sc, "correlate", "match"), "coordinates") == 0;
@@ -256,13 +256,13 @@ int hdd_correlate_job_create(const hdd_scenario *sc, const char *path_a, const c
                                        k ? "B" : "A");
             if (rc == HDD_ELIMIT) rc = hdd_scenario_fail(sc, "correlate", key[k], err, "path too long");
             if (!rc && !(*name[k] = hdd_mem_strdup(al, buf)))
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
             if (!rc) rc = hdd_node_table_read(buf, tab[k], err);
         }
         if (!rc) {
             job->a_node = hdd_mem_malloc(al, (job->a->ndof + 1) * sizeof(long));
             job->dist = hdd_mem_malloc(al, (job->a->ndof + 1) * sizeof(double));
-            if (!job->a_node || !job->dist) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            if (!job->a_node || !job->dist) rc = hdd_error_nomem(err);
         }
         if (!rc)
             rc = hdd_correlate_nearest(job->a, job->ta, job->na, job->b, job->tb, job->nb, job->max_dist, job->a_node,
@@ -390,7 +390,7 @@ int hdd_correlate_job_write(const hdd_correlate_job *job, hdd_outset *os, hdd_er
     json_decref(root);
     if (rc || (!job->plot_png && !job->plot_svg)) return rc;
     double *xa = hdd_mem_malloc(hdd_error_allocator(err), (c->na + c->nb) * sizeof(double));
-    if (!xa) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!xa) return hdd_error_nomem(err);
     for (size_t i = 0; i < c->na; i++)
         xa[i] = (double)(i + 1);
     for (size_t j = 0; j < c->nb; j++)

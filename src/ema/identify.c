@@ -57,7 +57,7 @@ int ema_identify(const hdd_frf_set *f, const hdd_ema_options *o, const hdd_alloc
                              "needed (lower identify.order_max or widen the band)",
                              o->order_max, nf, o->order_max + 1);
     hdd_ema_result *r = hdd_mem_calloc(ra, 1, sizeof *r);
-    if (!r) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!r) return hdd_error_nomem(err);
     r->alloc = *ra;
     double complex *lam = NULL, *part = NULL;
     int rc = hdd_ema_poles(f, k0, nf, o, r, err);

@@ -66,7 +66,7 @@ static int job_options(const hdd_scenario *sc, hdd_identify_job *job, hdd_error 
     }
     return 0;
 nomem:
-    return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    return hdd_error_nomem(err);
 fail:
     return rc;
 }
@@ -105,11 +105,11 @@ int hdd_identify_job_create(const hdd_scenario *sc, const char *frf_path, hdd_id
 {
     *out = NULL;
     hdd_identify_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *hdd_error_allocator(err);
     int rc = job_options(sc, job, err);
     if (!rc && !(job->path = hdd_mem_strdup(&job->alloc, frf_path)))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
     if (!rc && !(rc = hdd_frf_set_read(frf_path, &job->frf_owned, err))) job->frf = job->frf_owned;
     if (!rc) rc = job_data(sc, job, frf_path, err);
     if (rc) {
@@ -125,11 +125,11 @@ int hdd_identify_job_create_set(const hdd_scenario *sc, const hdd_frf_set *frf, 
 {
     *out = NULL;
     hdd_identify_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *hdd_error_allocator(err);
     int rc = job_options(sc, job, err);
     if (!rc && !(job->path = hdd_mem_strdup(&job->alloc, name)))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
     job->frf = frf;
     if (!rc) rc = job_data(sc, job, name, err);
     if (rc) {

@@ -61,7 +61,7 @@ int hdd_ema_lsfd(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_optio
     r->damping = hdd_mem_malloc(ra, nm * sizeof(double));
     if (!A || !B || !scale || !lp || !r->residue || !r->lower || !r->upper || !r->shape || !r->H_synth || !r->frac ||
         !r->rel_error || !r->freq_fit_hz || !r->lambda || !r->freq_hz || !r->damping) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     r->ndof = l;
@@ -125,7 +125,7 @@ int hdd_ema_lsfd(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_optio
                           : LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', lr, lcol, ll, A, lr, B, lr, &wq, -1);
     if (info == 0) {
         if (!(work = hdd_mem_malloc(ta, (size_t)wq * sizeof(double)))) {
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            rc = hdd_error_nomem(err);
             goto done;
         }
         info = LAPACKE_dgels_work(LAPACK_COL_MAJOR, 'N', lr, lcol, ll, A, lr, B, lr, work, (lapack_int)wq);

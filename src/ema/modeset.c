@@ -70,7 +70,7 @@ static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
     int rc = 0, *kind = NULL, *col_dof = NULL;
     if (!f) {
         fclose(fp);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     size_t n;
     while (next_record(fp, &line, &cap, &ln, f, MAXCOL, &n)) {
@@ -88,7 +88,7 @@ static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
             col_dof = hdd_mem_calloc(ta, n, sizeof(int));
             s->dof = hdd_mem_calloc(a, n, sizeof(hdd_dof));
             if (!kind || !col_dof || !s->dof) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 break;
             }
             for (size_t c = 2; c < n && !rc; c++) {
@@ -134,7 +134,7 @@ static int read_modes_csv(const char *path, hdd_mode_set *s, hdd_error *err)
             double complex *ns = hdd_mem_realloc(a, s->shape, (nc * s->ndof + 1) * sizeof(double complex));
             if (ns) s->shape = ns;
             if (!nf || !ns) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 break;
             }
             cap_m = nc;
@@ -200,7 +200,7 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
             size_t nc = rcap ? 2 * rcap : 1024;
             double *nv = hdd_mem_realloc(ta, v, nc * 9 * sizeof(double));
             if (!nv) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 break;
             }
             v = nv;
@@ -235,7 +235,7 @@ static int read_modal_dir(const char *dir, hdd_mode_set *s, hdd_error *err)
     s->shape = hdd_mem_malloc(a, s->ndof * nm * sizeof(double complex));
     if (!s->freq_hz || !s->dof || !s->shape) {
         hdd_mem_free(ta, v);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     for (size_t i = 0; i < nn; i++)
         for (int d = 0; d < 6; d++) {
@@ -264,7 +264,7 @@ int hdd_mode_set_read(const char *path, hdd_mode_set **out, hdd_error *err)
 {
     *out = NULL;
     hdd_mode_set *s = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *s);
-    if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!s) return hdd_error_nomem(err);
     s->alloc = *hdd_error_allocator(err);
     struct stat st;
     int rc = stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? read_modal_dir(path, s, err) : read_modes_csv(path, s, err);

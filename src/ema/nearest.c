@@ -29,7 +29,7 @@ int hdd_node_table_read(const char *path, hdd_node_table **out, hdd_error *err)
     size_t cap = 0, tcap = 0;
     long ln = 0;
     int rc = 0, header = 0;
-    if (!t) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!t) rc = hdd_error_nomem(err);
     else
         t->alloc = *hdd_error_allocator(err);
     while (!rc && getline(&line, &cap, fp) >= 0) {
@@ -73,7 +73,7 @@ int hdd_node_table_read(const char *path, hdd_node_table **out, hdd_error *err)
             double *nx = hdd_mem_realloc(&t->alloc, t->x, 3 * nc * sizeof(double));
             if (nx) t->x = nx;
             if (!ni || !nx) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 break;
             }
             tcap = nc;
@@ -121,7 +121,7 @@ int hdd_correlate_nearest(const hdd_mode_set *a, const hdd_node_table *ta, const
     /* the candidates: B's DOF nodes that have coordinates */
     size_t nc = 0;
     long *cand = hdd_mem_malloc(hdd_error_allocator(err), (b->ndof + 1) * sizeof(long));
-    if (!cand) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!cand) return hdd_error_nomem(err);
     for (size_t j = 0; j < b->ndof; j++) {
         long q = find(tb, b->dof[j].node);
         if (q < 0) {

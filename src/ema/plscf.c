@@ -75,7 +75,7 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
     size_t cap = 0;
     if (!Zp || !sig || !G || !tau || !w2 || !gw || !Hw || !R || !Q || !T || !P || !Rn || !M || !X || !C || !VR || !wr ||
         !wi || !Mc || !Xc || !jpvt) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     {
@@ -90,7 +90,7 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
             if (ev > lw) lw = ev;
         }
         if (!(work = hdd_mem_malloc(ta, (size_t)lw * sizeof(double)))) {
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            rc = hdd_error_nomem(err);
             goto done;
         }
     }
@@ -261,7 +261,7 @@ int hdd_ema_poles(const hdd_frf_set *f, size_t k0, size_t nf, const hdd_ema_opti
                 double complex *pp = hdd_mem_realloc(&r->alloc, r->participation, nc * m * sizeof *pp);
                 if (pp) r->participation = pp;
                 if (!np || !pp) {
-                    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                    rc = hdd_error_nomem(err);
                     goto done;
                 }
                 cap = nc;

@@ -120,7 +120,7 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
     size_t nc = 0, n = 0;
     int rc = 0;
     if (!idx || !cls || !tmp) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     for (size_t p = 0; p < r->npoles; p++)
@@ -178,7 +178,7 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
     size_t *chosen = hdd_mem_malloc(ta, (nc + o->nbands + o->npoles + 1) * sizeof(size_t));
     size_t nch = 0;
     if (!chosen) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     if (o->nbands || o->npoles) {
@@ -246,7 +246,7 @@ int hdd_ema_select(hdd_ema_result *r, const hdd_ema_options *o, double complex *
     *part = hdd_mem_malloc(ta, nch * m * sizeof(double complex));
     if (!r->cluster_size || !*lam_fit || !*part) {
         hdd_mem_free(ta, chosen);
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     for (size_t k = 0; k < nch; k++) {

@@ -111,7 +111,7 @@ static int write_plots(const hdd_identify_job *job, hdd_outset *os, hdd_error *e
     const size_t np = r->npoles, nf = r->nf, nfrf = f->nresp * f->nref;
     const hdd_allocator *ta = hdd_error_allocator(err);
     double *buf = hdd_mem_malloc(ta, (4 * np + 2 * nf + 2 * r->nmodes + 8) * sizeof(double));
-    if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!buf) return hdd_error_nomem(err);
     /* stabilisation: new / frequency-stable / fully stable / chosen, over the mode indicator */
     double *x[3];
     size_t n[3] = {0, 0, 0};
@@ -121,7 +121,7 @@ static int write_plots(const hdd_identify_job *job, hdd_outset *os, hdd_error *e
     double *ord = hdd_mem_malloc(ta, 3 * np * sizeof(double) + 1);
     if (!ord) {
         hdd_mem_free(ta, buf);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     for (size_t p = 0; p < np; p++) {
         const hdd_ema_pole *q = &r->poles[p];
@@ -163,7 +163,7 @@ static int write_plots(const hdd_identify_job *job, hdd_outset *os, hdd_error *e
     if (!rc) {
         size_t ns = nfrf < 4 ? nfrf : 4;
         double *mag = hdd_mem_malloc(ta, 2 * ns * nf * sizeof(double));
-        if (!mag) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!mag) rc = hdd_error_nomem(err);
         hdd_series ss[8];
         char lab[8][96];
         int pos = 1;

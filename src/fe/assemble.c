@@ -309,7 +309,7 @@ int hdd_fe_assemble(const hdd_fe_model *m, unsigned dof_mask, hdd_fe_system **ou
     /* equation numbers */
     s->eq = hdd_mem_malloc(a, (nd + 1) * sizeof *s->eq);
     if (!s->eq) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     for (size_t i = 0; i < nd; i++)
@@ -328,7 +328,7 @@ int hdd_fe_assemble(const hdd_fe_model *m, unsigned dof_mask, hdd_fe_system **ou
         goto fail;
     }
     if (extract(a, &s->K_all, s->eq, nfree, &s->K) != HDD_OK || extract(a, &s->M_all, s->eq, nfree, &s->M) != HDD_OK) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     hdd_mem_free(a, nbr_ptr);

@@ -29,7 +29,7 @@ int hdd_fe_frf_dofs_parse(const char *list, hdd_dof **dofs, size_t *n, hdd_error
         cap += *p == ',';
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_dof *d = hdd_mem_malloc(a, cap * sizeof *d);
-    if (!d) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!d) return hdd_error_nomem(err);
     const char *s = list;
     for (;;) {
         const char *e = strchr(s, ',');
@@ -107,7 +107,7 @@ int hdd_fe_frf_synthesise_into(const hdd_fe_model *m, const hdd_fe_modes *r, con
     hdd_frf_set *f = NULL;
     int rc = 0;
     if (!rin || !rout || !sin_ || !sout || !scale) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     for (size_t j = 0; j < o->nin && !rc; j++)
@@ -154,7 +154,7 @@ int hdd_fe_frf_synthesise_into(const hdd_fe_model *m, const hdd_fe_modes *r, con
             /* freed by hdd_frf_set_free, through the set's allocator */
             char *nm_ = hdd_mem_strdup(&f->alloc, lab);
             if (!nm_) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 break;
             }
             if (s == 0) {

@@ -201,7 +201,7 @@ int hdd_modal_job_create(const char *deck, const hdd_modal_job_opts *o, hdd_moda
     if (job) job->alloc = *a;
     if (!job || !(job->deck = hdd_mem_strdup(a, deck))) {
         hdd_mem_free(a, job);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     int rc = frf_options(job, o, err);
     if (!rc) rc = modal_options(job, o, err);

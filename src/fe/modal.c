@@ -369,7 +369,7 @@ static int rigid_body_properties(const modal_run *mr, hdd_fe_modes *r, hdd_error
     int rc = choose_ref(mr->a, mr->m, mr->s, &mr->opt, r->ref);
     if (rc != HDD_OK) return hdd_error_set(err, rc, NULL, 0, "cannot place the reference point (no mass?)");
     if (rigid_mass(mr->a, mr->m, mr->s, r->ref, r->rigid_mass) != HDD_OK)
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     const double *rb = r->rigid_mass;
     r->total_mass = (rb[0] + rb[7] + rb[14]) / 3.0;
     if (r->total_mass > 0) {
@@ -599,7 +599,7 @@ int hdd_fe_modal_into(const hdd_fe_model *m, const hdd_fe_options *opt_in, const
     refine_free_shift(&mr);
     r = hdd_mem_calloc(res, 1, sizeof *r);
     if (!r) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     r->alloc = *res;

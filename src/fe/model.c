@@ -181,10 +181,10 @@ int hdd_fe_model_add_source(hdd_fe_model *m, const char *name, int *file, hdd_er
             return HDD_OK;
         }
     char **ns = hdd_mem_realloc(&m->alloc, m->sources, (size_t)(m->nsources + 1) * sizeof *ns);
-    if (!ns) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!ns) return hdd_error_nomem(err);
     m->sources = ns;
     ns[m->nsources] = hdd_mem_strdup(&m->alloc, name);
-    if (!ns[m->nsources]) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!ns[m->nsources]) return hdd_error_nomem(err);
     *file = m->nsources++;
     return HDD_OK;
 }
@@ -192,7 +192,7 @@ int hdd_fe_model_add_source(hdd_fe_model *m, const char *name, int *file, hdd_er
 int hdd_fe_model_set_heading(hdd_fe_model *m, const char *text, hdd_error *err)
 {
     char *h = hdd_mem_strdup(&m->alloc, text ? text : "");
-    if (!h) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!h) return hdd_error_nomem(err);
     hdd_mem_free(&m->alloc, m->heading);
     m->heading = h;
     return HDD_OK;

@@ -66,7 +66,7 @@ int hdd_fe_idmap_build(const hdd_fe_model *m, hdd_fe_idmap *map, hdd_error *err)
     if (!p || !map->id || !map->index) {
         hdd_mem_free(a, p);
         hdd_fe_idmap_free(map);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     for (size_t i = 0; i < n; i++) {
         p[i].id = m->nodes[i].id;

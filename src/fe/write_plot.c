@@ -75,7 +75,7 @@ static int collect_edges(const hdd_fe_model *m, int outline, size_t **edge, size
     if (!ed || !g->pt) {
         hdd_mem_free(al, ed);
         hdd_fe_idmap_free(&map);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     size_t k = 0;
     for (size_t e = 0; e < m->nelems; e++) {
@@ -146,7 +146,7 @@ static int geom_build(const hdd_fe_model *m, int outline, geom *g, size_t *ntota
     g->trail_start = hdd_mem_malloc(a, (ne + 2) * sizeof *g->trail_start);
     g->trail_node = hdd_mem_malloc(a, (2 * ne + 1) * sizeof *g->trail_node);
     if (!deg || !adj || !fill || !cur || !used || !g->trail_start || !g->trail_node) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     /* adjacency in CSR form: deg[v] .. deg[v+1] index adj, which holds edge numbers */
@@ -191,7 +191,7 @@ static int geom_build(const hdd_fe_model *m, int outline, geom *g, size_t *ntota
     size_t nb = g->maxlen > g->npt ? g->maxlen : g->npt;
     g->bx = hdd_mem_malloc(a, (nb + 1) * sizeof *g->bx);
     g->by = hdd_mem_malloc(a, (nb + 1) * sizeof *g->by);
-    if (!g->bx || !g->by) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!g->bx || !g->by) rc = hdd_error_nomem(err);
 done:
     HDD_MEM_FREE_ALL(a, ed, deg, adj, fill, cur, used);
     if (rc) geom_free(g);

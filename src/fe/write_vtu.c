@@ -46,7 +46,7 @@ int hdd_fe_write_vtu(FILE *f, const hdd_fe_model *m, const hdd_fe_modes *r, hdd_
     long *conn = hdd_mem_malloc(hdd_error_allocator(err), (nconn ? nconn : 1) * sizeof *conn);
     if (!conn) {
         hdd_fe_idmap_free(&map);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     size_t c = 0;
     for (size_t e = 0; e < m->nelems; e++)

@@ -87,7 +87,7 @@ int frf_set_create(size_t nf, size_t nresp, size_t nref, int with_spectra, const
 {
     *out = NULL;
     hdd_frf_set *f = hdd_mem_calloc(ra, 1, sizeof *f);
-    if (!f) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!f) return hdd_error_nomem(err);
     f->alloc = *ra;
     const hdd_allocator *a = &f->alloc;
     f->nf = nf;
@@ -112,7 +112,7 @@ int frf_set_create(size_t nf, size_t nresp, size_t nref, int with_spectra, const
     }
     if (!ok) {
         hdd_frf_set_free(f);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     *out = f;
     return 0;
@@ -221,7 +221,7 @@ static int record_starts(const hdd_frf_signals *s, size_t ref0, const hdd_frf_op
     if (!o->impact) maxrec = (ns - N) / step + 1;
     *nrec = *rejected = *skipped = 0;
     *starts = hdd_mem_malloc(hdd_error_allocator(err), maxrec * sizeof(size_t));
-    if (!*starts) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!*starts) return hdd_error_nomem(err);
     if (!o->impact) {
         for (size_t st = 0; st + N <= ns; st += step)
             (*starts)[(*nrec)++] = st;
@@ -282,7 +282,7 @@ static int est_work_init(est_work *w, size_t N, size_t nf, size_t nref, size_t n
     w->lwork = (lapack_int)(4 * nr1 + 64);
     w->work = hdd_mem_malloc(w->a, (size_t)w->lwork * sizeof(double complex));
     if (!w->in || !w->spec || !w->wref || !w->wresp || !w->X || !w->A || !w->B || !w->ev || !w->rwork || !w->work)
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     w->plan = fftw_plan_dft_r2c_1d((int)N, w->in, (fftw_complex *)w->spec, FFTW_ESTIMATE);
     if (!w->plan) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "FFTW could not plan a transform of %zu points", N);
     return HDD_OK;
@@ -459,7 +459,7 @@ static int name_channels(hdd_frf_set *f, const hdd_frf_signals *s, const size_t 
 {
     for (size_t i = 0; i < f->nref; i++) {
         if (!(f->ref_name[i] = hdd_mem_strdup(&f->alloc, s->name[ref[i]])))
-            return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            return hdd_error_nomem(err);
         if (ref_has_dof && ref_has_dof[i]) {
             f->ref_has_dof[i] = 1;
             f->ref_dof[i] = ref_dof[i];
@@ -470,7 +470,7 @@ static int name_channels(hdd_frf_set *f, const hdd_frf_signals *s, const size_t 
     }
     for (size_t q = 0; q < f->nresp; q++) {
         if (!(f->resp_name[q] = hdd_mem_strdup(&f->alloc, s->name[resp[q]])))
-            return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            return hdd_error_nomem(err);
         f->resp_has_dof[q] = s->has_dof[resp[q]];
         f->resp_dof[q] = s->dof[resp[q]];
     }

@@ -206,7 +206,7 @@ typedef struct csv_reader {
 
 static int csv_nomem(csv_reader *r)
 {
-    return hdd_error_set(r->err, HDD_ENOMEM, NULL, 0, "out of memory");
+    return hdd_error_nomem(r->err);
 }
 
 /* The line without its leading and trailing white space (in place). */
@@ -475,7 +475,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
         char a[64], b[96];
         uff_labels(r, a, b);
         if (add_label(al, &resp, &nresp, a) < 0 || add_label(al, &ref, &nref, b) < 0) {
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            rc = hdd_error_nomem(err);
             goto done;
         }
         const char *t = strstr(r->id[3], "exp_window_tau_s=");
@@ -489,7 +489,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_set **out, 
     if ((rc = hdd_frf_set_create(r0->n, nresp, nref, 0, &f, err))) goto done;
     unsigned char *seen = hdd_mem_calloc(al, nresp * nref, 1);
     if (!seen) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     size_t ncoh = 0;

@@ -66,7 +66,7 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
 {
     *out = NULL;
     hdd_frf_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *hdd_error_allocator(err);
     const hdd_allocator *a = &job->alloc;
     int rc = 0;
@@ -112,7 +112,7 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
         goto fail;
     }
     if (!(job->data_path = hdd_mem_strdup(a, data_path))) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     if ((rc = hdd_frf_signals_read(data_path, &job->sig, err))) goto fail;
@@ -127,7 +127,7 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
     job->ref_has_dof = hdd_mem_calloc(a, nrefs, sizeof(int));
     job->resp = hdd_mem_calloc(a, s->nch, sizeof(size_t));
     if (!job->ref || !job->ref_dof || !job->ref_has_dof || !job->resp) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto fail;
     }
     for (size_t i = 0; i < nrefs; i++) {
@@ -150,7 +150,7 @@ int hdd_frf_job_create(const hdd_scenario *sc, const char *data_path, const char
             for (size_t k = 0; k < s->nch; k++) need += strlen(s->name[k]) + 2;
             char *list = hdd_mem_malloc(a, need);
             if (!list) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 goto fail;
             }
             size_t l = 0;

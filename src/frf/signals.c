@@ -42,7 +42,7 @@ static int alloc_channels(hdd_frf_signals *s, size_t nch, hdd_error *err)
     s->name = hdd_mem_calloc(&s->alloc, nch, sizeof *s->name);
     s->has_dof = hdd_mem_calloc(&s->alloc, nch, sizeof *s->has_dof);
     s->dof = hdd_mem_calloc(&s->alloc, nch, sizeof *s->dof);
-    if (!s->name || !s->has_dof || !s->dof) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!s->name || !s->has_dof || !s->dof) return hdd_error_nomem(err);
     return 0;
 }
 
@@ -108,7 +108,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
             }
             f = hdd_mem_malloc(ta, n * sizeof *f);
             if (!f || (rc = alloc_channels(s, n - 1, err))) {
-                if (!rc) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                if (!rc) rc = hdd_error_nomem(err);
                 goto done;
             }
             split(p, f, n);
@@ -127,7 +127,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
                         goto done;
                     }
                 if (!(s->name[c] = hdd_mem_strdup(&s->alloc, f[c + 1]))) {
-                    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                    rc = hdd_error_nomem(err);
                     goto done;
                 }
                 s->has_dof[c] = hdd_dof_parse(s->name[c], &s->dof[c]) == 0;
@@ -147,7 +147,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
             long *nl = hdd_mem_realloc(ta, lines, nc * sizeof(long));
             if (nl) lines = nl;
             if (!nr || !nl) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 goto done;
             }
             rcap = nc;
@@ -188,7 +188,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
     {
         double *d = hdd_mem_malloc(ta, (nrow - 1) * sizeof(double));
         if (!d) {
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            rc = hdd_error_nomem(err);
             goto done;
         }
         for (size_t i = 1; i < nrow; i++)
@@ -212,7 +212,7 @@ static int read_csv(const char *path, FILE *fp, hdd_frf_signals *s, hdd_error *e
     }
     s->x = hdd_mem_malloc(&s->alloc, nrow * (ncol - 1) * sizeof(double));
     if (!s->x) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     for (size_t i = 0; i < nrow; i++)
@@ -253,7 +253,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_signals *s,
                 return hdd_error_set(err, HDD_EPARSE, path, u->line[k], "UFF record %zu: %zu samples", u->record[k],
                                      r->n);
             if (!(s->x = hdd_mem_malloc(&s->alloc, s->ns * nt * sizeof(double))))
-                return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                return hdd_error_nomem(err);
         } else if (r->n != s->ns || r->dx != s->dt) {
             return hdd_error_set(err, HDD_EPARSE, path, u->line[k],
                                  "UFF record %zu: %zu samples at %.6g s; the first time record has %zu at %.6g s",
@@ -272,7 +272,7 @@ static int from_uff(const char *path, const hdd_uff_file *u, hdd_frf_signals *s,
                 return hdd_error_set(err, HDD_EPARSE, path, u->line[k], "UFF record %zu: channel '%s' appears twice",
                                      u->record[k], label);
         if (!(s->name[c] = hdd_mem_strdup(&s->alloc, label)))
-            return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            return hdd_error_nomem(err);
         memcpy(s->x + s->ns * c, r->re, s->ns * sizeof(double));
         c++;
     }
@@ -283,7 +283,7 @@ int hdd_frf_signals_read(const char *path, hdd_frf_signals **out, hdd_error *err
 {
     *out = NULL;
     hdd_frf_signals *s = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *s);
-    if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!s) return hdd_error_nomem(err);
     s->alloc = *hdd_error_allocator(err);
     FILE *fp;
     hdd_uff_file *u;

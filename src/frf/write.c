@@ -17,7 +17,7 @@ static int write_plots(const hdd_frf_job *job, hdd_outset *os, hdd_error *err)
     const hdd_frf_set *s = job->set;
     size_t nfrf = s->nresp * s->nref, np = nfrf < MAX_PLOTTED ? nfrf : MAX_PLOTTED, nf = s->nf;
     double *buf = hdd_mem_malloc(hdd_error_allocator(err), 3 * np * nf * sizeof(double));
-    if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!buf) return hdd_error_nomem(err);
     char labels[MAX_PLOTTED][136];
     hdd_series mag[MAX_PLOTTED], ph[MAX_PLOTTED], co[MAX_PLOTTED];
     int positive = 1;

@@ -315,7 +315,7 @@ int hdd_plot_lines_ex(const char *path, const hdd_plot_spec *spec, const hdd_plo
         HDD_MEM_FREE_ALL(ta, xb, yb);
         end();
         pthread_mutex_unlock(&plot_lock);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     PLINT nleg = 0;
     PLINT opt_array[16], line_colors[16], line_styles[16], sym_colors[16], sym_numbers[16];

@@ -68,7 +68,7 @@ int hdd_report_create(const char *title, hdd_report **out, hdd_error *err)
     if (r) r->alloc = *a;
     if (!r || !(r->title = hdd_mem_strdup(a, title))) {
         hdd_mem_free(a, r);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     *out = r;
     return HDD_OK;

@@ -140,7 +140,7 @@ static int plot_fig(hdd_outset *os, const hdd_actuator_result *res, int fig, int
     if (!x || !y) {
         hdd_mem_free(al, x);
         hdd_mem_free(al, y);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     for (size_t i = 0; i < n; i++) {
         x[i] = res->history[i * HDD_ACTUATOR_HIST_COLS];

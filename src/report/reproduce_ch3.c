@@ -27,7 +27,7 @@ static int draw_model(hdd_outset *os, const hdd_fe_model *m, hdd_error *err)
     for (int k = 0; k < 3; k++) {
         x[k] = hdd_mem_malloc(al, cap * sizeof(double));
         y[k] = hdd_mem_malloc(al, cap * sizeof(double));
-        if (!x[k] || !y[k]) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!x[k] || !y[k]) rc = hdd_error_nomem(err);
     }
     for (size_t e = 0; !rc && e < m->nelems; e++) {
         const hdd_fe_element *el = &m->elems[e];

@@ -179,7 +179,7 @@ static int ieej_part(hdd_report *r, hdd_error *err)
     char revs[48];
     snprintf(revs, sizeof revs, "servo.revolutions=%d", REVS_IEEJ);
     char *seq = rro_sequence_set(al);
-    if (!seq) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!seq) return hdd_error_nomem(err);
     const char *sets[] = {revs, seq, "servo.nrpe_spectral_points=0", "output.pes_csv=false", "output.plots=none"};
     hdd_servo_job *job = NULL;
     /* a quick report (--quick, the valgrind stage's smoke run) runs the nominal case: the 30 cases'

@@ -58,7 +58,7 @@ static int stability_map(hdd_report *r, hdd_outset *os, const hdd_sweep_actuator
     size_t nx = hdd_sweep_plan_grid_n(p, 0), ny = hdd_sweep_plan_grid_n(p, 1), n = nx * ny;
     double *least = hdd_mem_malloc(al, n * sizeof(double)), *z = hdd_mem_malloc(al, n * sizeof(double));
     double *x = hdd_mem_malloc(al, nx * sizeof(double)), *y = hdd_mem_malloc(al, ny * sizeof(double));
-    if (!least || !z || !x || !y) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!least || !z || !x || !y) rc = hdd_error_nomem(err);
     if (!rc) rc = hdd_stability_map(act, p, 1, least, err);
     size_t unstable = 0;
     double lmin = HUGE_VAL;
@@ -107,7 +107,7 @@ static int bifurcation(hdd_report *r, hdd_outset *os, const hdd_sweep_actuator *
     double *Yp = hdd_mem_malloc(al, n * ns * sizeof(double)), *Eh = hdd_mem_malloc(al, n * ns * sizeof(double));
     double *x = hdd_mem_malloc(al, n * ns * sizeof(double)), *yy = hdd_mem_malloc(al, n * ns * sizeof(double));
     int *st = hdd_mem_malloc(al, n * sizeof(int));
-    if (!Yp || !Eh || !x || !yy || !st) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!Yp || !Eh || !x || !yy || !st) rc = hdd_error_nomem(err);
     hdd_error perr;
     hdd_error_init(&perr, hdd_error_allocator(err));
     hdd_stability_bif_opts bo;

@@ -29,7 +29,7 @@ int hdd_servo_run_cases(const hdd_servo_plant *p, const hdd_servo_controller *c,
             hdd_error_init(&e, a);
             hdd_servo_sim *s = NULL;
             int rc = pes ? hdd_servo_sim_create(p, (size_t)i, c, t, &s, &e)
-                         : hdd_error_set(&e, HDD_ENOMEM, NULL, 0, "out of memory");
+                         : hdd_error_nomem(&e);
             if (!rc) rc = hdd_servo_sim_run(s, seq, (1u << HDD_SERVO_NSRC) - 1, pes, NULL, NULL, &e);
             if (!rc) rc = hdd_servo_budget_compute(pes, seq->n, t->sectors, skip, NULL, &out[i], &e);
             hdd_servo_sim_free(s);

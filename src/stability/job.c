@@ -43,13 +43,13 @@ int hdd_stability_parts_parse(const char *s, unsigned *parts, hdd_error *err)
 int stj_note(hdd_stability_job *job, hdd_error *err, const char *fmt, ...)
 {
     char **n = hdd_mem_realloc(&job->alloc, job->notes, (job->nnotes + 1) * sizeof *n);
-    if (!n) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!n) return hdd_error_nomem(err);
     job->notes = n;
     va_list ap;
     va_start(ap, fmt);
     n[job->nnotes] = hdd_mem_vstrdupf(&job->alloc, fmt, ap);
     va_end(ap);
-    if (!n[job->nnotes]) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!n[job->nnotes]) return hdd_error_nomem(err);
     job->nnotes++;
     return HDD_OK;
 }
@@ -173,7 +173,7 @@ static int job_create(const char *file, const char *text, const char *const *set
     int rc = check_opts(o, err);
     if (rc) return rc;
     hdd_stability_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *hdd_error_allocator(err);
     job->opt = *o;
     job->orbit = -1;
@@ -182,7 +182,7 @@ static int job_create(const char *file, const char *text, const char *const *set
                                    HDD_STABILITY_DEF_VMAP_X, HDD_STABILITY_DEF_VMAP_Y};
     for (int i = 0; !rc && i < STJ_NSPECS; i++)
         if (!(job->spec[i] = hdd_mem_strdup(&job->alloc, given[i] ? given[i] : def[i])))
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            rc = hdd_error_nomem(err);
     job->opt.map_x = job->opt.map_y = job->opt.bif = job->opt.vmap_x = job->opt.vmap_y = NULL;
     if (!rc)
         rc = text ? hdd_sweep_actuator_create_text(file, text, sets, nsets, &job->act, err)
@@ -250,7 +250,7 @@ int hdd_stability_job_run(hdd_stability_job *job, const volatile hdd_cancel_flag
 {
     clear_results(job);
     if (cancel && *cancel) return hdd_error_set(err, HDD_EINTR, NULL, 0, "interrupted; nothing written");
-    if (!(job->sum = json_object())) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!(job->sum = json_object())) return hdd_error_nomem(err);
     job->cancel = cancel;
     job->progress = progress;
     job->progress_ud = progress_ud;

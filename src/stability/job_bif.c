@@ -17,7 +17,7 @@ int stj_bif_run(hdd_stability_job *job, hdd_error *err)
         job->Yp = hdd_mem_malloc(&job->alloc, n * ns * sizeof *job->Yp);
         job->Eh = hdd_mem_malloc(&job->alloc, n * ns * sizeof *job->Eh);
         job->bif_status = hdd_mem_malloc(&job->alloc, n * sizeof *job->bif_status);
-        if (!job->Yp || !job->Eh || !job->bif_status) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!job->Yp || !job->Eh || !job->bif_status) rc = hdd_error_nomem(err);
     }
     hdd_error perr;
     hdd_error_init(&perr, hdd_error_allocator(err));
@@ -105,7 +105,7 @@ int stj_bif_write(const hdd_stability_job *job, hdd_outset *os, hdd_error *err)
     const hdd_allocator *al = hdd_error_allocator(err);
     double *x = rc ? NULL : hdd_mem_malloc(al, (m ? m : 1) * sizeof *x),
            *y = rc ? NULL : hdd_mem_malloc(al, (m ? m : 1) * sizeof *y);
-    if (!rc && (!x || !y)) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc && (!x || !y)) rc = hdd_error_nomem(err);
     if (!rc) rc = plot_samples(job, os, "bifurcation_Yp.png", job->Yp, "Y_p (Poincare)", x, y, err);
     if (!rc) rc = plot_samples(job, os, "bifurcation_Eh.png", job->Eh, "E_h (Poincare)", x, y, err);
     hdd_mem_free(al, x);

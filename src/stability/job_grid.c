@@ -28,7 +28,7 @@ static int plot_grid(hdd_outset *os, const char *name, const hdd_sweep_plan *p, 
     const hdd_allocator *al = hdd_error_allocator(err);
     double *x = hdd_mem_malloc(al, nx * sizeof *x), *y = hdd_mem_malloc(al, ny * sizeof *y),
            *z = hdd_mem_malloc(al, nx * ny * sizeof *z);
-    int rc = (!x || !y || !z) ? hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory") : HDD_OK;
+    int rc = (!x || !y || !z) ? hdd_error_nomem(err) : HDD_OK;
     const char *path;
     if (!rc) rc = hdd_outset_path(os, name, &path, err);
     if (!rc) {
@@ -70,7 +70,7 @@ int stj_map_run(hdd_stability_job *job, hdd_error *err)
     int rc = stj_make_plan(&job->alloc, specs, 2, &job->map_plan, err);
     size_t n = rc ? 0 : hdd_sweep_plan_npoints(job->map_plan);
     if (!rc && !(job->least = hdd_mem_malloc(&job->alloc, n * sizeof *job->least)))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
     if (!rc) rc = hdd_stability_map(job->act, job->map_plan, 1, job->least, err);
     if (rc) return rc;
     job->unstable = 0;
@@ -162,7 +162,7 @@ int stj_vtype_run(hdd_stability_job *job, hdd_error *err)
     }
     size_t n = rc ? 0 : job->vt_res->npoints;
     if (!rc && !(job->vt_type = hdd_mem_malloc(&job->alloc, (n ? n : 1) * sizeof *job->vt_type)))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
     if (rc) return rc;
     job->vt_kind = metric_index(m, "vibration_type");
     job->vt_amp = metric_index(m, "eh_amplification");

@@ -105,7 +105,7 @@ static int worker_create(void *ctx, void **w, hdd_error *err)
 {
     *w = NULL;
     actuator_worker *k = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *k);
-    if (!k) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!k) return hdd_error_nomem(err);
     k->alloc = *hdd_error_allocator(err);
     k->a = ctx;
     int rc = base_scenario(k->a, &k->sc, err);
@@ -274,7 +274,7 @@ static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
         cap += strlen(keys[i].section) + strlen(keys[i].key) + (t ? strlen(t) : 8) + 4;
     }
     const hdd_allocator *al = &a->alloc, *tmp = hdd_error_allocator(err);
-    if (!rc && !(a->base = hdd_mem_malloc(al, cap))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rc && !(a->base = hdd_mem_malloc(al, cap))) rc = hdd_error_nomem(err);
     for (size_t i = 0; !rc && i < nk; i++) {
         const char *t = hdd_scenario_text(sc, keys[i].section, keys[i].key);
         len +=
@@ -284,10 +284,10 @@ static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
     size_t nw = rc ? 0 : hdd_scenario_warnings(sc, NULL, 0);
     const char **w = nw ? hdd_mem_calloc(tmp, nw, sizeof *w) : NULL;
     if (nw && (!w || !(a->warnings = hdd_mem_calloc(al, nw, sizeof *a->warnings))))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
     if (!rc && nw) hdd_scenario_warnings(sc, w, nw);
     for (size_t i = 0; !rc && i < nw; i++)
-        if (!(a->warnings[a->nwarnings++] = hdd_mem_strdup(al, w[i]))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!(a->warnings[a->nwarnings++] = hdd_mem_strdup(al, w[i]))) rc = hdd_error_nomem(err);
     hdd_mem_free(tmp, w);
     hdd_scenario_free(sc);
     return rc;
@@ -299,16 +299,16 @@ int hdd_sweep_actuator_create_text(const char *name, const char *text, const cha
     *out = NULL;
     const hdd_allocator *al = hdd_error_allocator(err);
     hdd_sweep_actuator *a = hdd_mem_calloc(al, 1, sizeof *a);
-    if (!a) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!a) return hdd_error_nomem(err);
     a->alloc = *al;
     int rc = HDD_OK;
     if (text && (!(a->file = hdd_mem_strdup(al, name ? name : "<text>")) || !(a->text = hdd_mem_strdup(al, text))))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
     if (!rc && nsets && !(a->sets = hdd_mem_calloc(al, nsets, sizeof *a->sets)))
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
     for (size_t i = 0; !rc && i < nsets; i++) {
         if (!(a->sets[i] = hdd_mem_strdup(al, sets[i])))
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            rc = hdd_error_nomem(err);
         else
             a->nsets++;
     }

@@ -63,7 +63,7 @@ static int job_setup(hdd_sweep_job *job, const hdd_sweep_job_opts *o, hdd_error 
     job->resume = o->resume;
     job->threads = o->threads;
     job->sync_interval = o->sync_interval;
-    if (o->dir && !(job->dir = hdd_mem_strdup(&job->alloc, o->dir))) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (o->dir && !(job->dir = hdd_mem_strdup(&job->alloc, o->dir))) return hdd_error_nomem(err);
     int rc = build_plan(job, o, err);
     if (!rc) rc = sj_plots_setup(job, o->plots, err);
     if (!rc) rc = hdd_sweep_identity(job->plan, job->target.model, job->target.base, &job->identity, err);
@@ -80,7 +80,7 @@ int hdd_sweep_job_create_target(const hdd_sweep_target *t, const hdd_sweep_job_o
 {
     *out = NULL;
     hdd_sweep_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *hdd_error_allocator(err);
     job->target = *t;
     int rc = job_setup(job, o, err);
@@ -98,7 +98,7 @@ static int actuator_job(hdd_sweep_actuator *a, const hdd_sweep_job_opts *o, hdd_
     hdd_sweep_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
     if (!job) {
         hdd_sweep_actuator_free(a);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     job->alloc = *hdd_error_allocator(err);
     job->act = a;
@@ -206,7 +206,7 @@ int hdd_sweep_job_run(hdd_sweep_job *job, const volatile hdd_cancel_flag *cancel
     int *owner = hdd_mem_malloc(al, (npoints ? npoints : 1) * sizeof *owner);
     size_t *todo = hdd_mem_malloc(al, (npoints ? npoints : 1) * sizeof *todo);
     size_t ntodo = 0;
-    rc = owner && todo ? HDD_OK : hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    rc = owner && todo ? HDD_OK : hdd_error_nomem(err);
     rc = sj_all_status(job, rc);
     if (!rc) rc = sj_all_status(job, sj_deal(job, owner, todo, &ntodo, &job->resumed, err));
     if (!rc) rc = sj_all_status(job, run_points(job, todo, ntodo, job->resumed, cancel, progress, progress_ud, err));

@@ -59,7 +59,7 @@ static int plot_list(const char *arg, const hdd_sweep_model *m, int *idx, size_t
 
 static int set_note(hdd_sweep_job *job, const char *text, hdd_error *err)
 {
-    if (!(job->note = hdd_mem_strdup(&job->alloc, text))) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!(job->note = hdd_mem_strdup(&job->alloc, text))) return hdd_error_nomem(err);
     return HDD_OK;
 }
 
@@ -156,7 +156,7 @@ int sj_plots_write(const hdd_sweep_job *job, hdd_outset *os, hdd_error *err)
     size_t n = job->res->npoints;
     const hdd_allocator *al = hdd_error_allocator(err);
     double *x = hdd_mem_malloc(al, n * sizeof *x), *y = hdd_mem_malloc(al, n * sizeof *y);
-    int rc = (!x || !y) ? hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory") : HDD_OK;
+    int rc = (!x || !y) ? hdd_error_nomem(err) : HDD_OK;
     for (size_t q = 0; !rc && q < job->nplot; q++) {
         size_t k = (size_t)job->plot_idx[q];
         const hdd_sweep_metric *met = &job->target.model->metrics[k];

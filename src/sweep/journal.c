@@ -320,7 +320,7 @@ int hdd_sweep_journal_load_dir(const char *dir, uint64_t fingerprint, hdd_sweep_
     unsigned char *buf = hdd_mem_malloc(al, recsize);
     if (!buf) {
         closedir(d);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     int rc = HDD_OK;
     load_ctx c = {r, 0, 0, 0};
@@ -330,7 +330,7 @@ int hdd_sweep_journal_load_dir(const char *dir, uint64_t fingerprint, hdd_sweep_
         size_t lp = strlen(dir) + strlen(e->d_name) + 2;
         char *path = hdd_mem_malloc(al, lp);
         if (!path) {
-            rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            rc = hdd_error_nomem(err);
             break;
         }
         snprintf(path, lp, "%s/%s", dir, e->d_name);

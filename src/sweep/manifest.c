@@ -19,7 +19,7 @@ int hdd_sweep_identity(const hdd_sweep_plan *p, const hdd_sweep_model *m, const 
     for (size_t k = 0; k < m->nmetrics; k++)
         len += strlen(m->metrics[k].name) + 1;
     char *s = hdd_mem_malloc(hdd_error_allocator(err), len);
-    if (!s) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!s) return hdd_error_nomem(err);
     size_t at = (size_t)snprintf(s, len, "hddyn-sweep 1\nmodel %s\nmetrics ", m->name);
     for (size_t k = 0; k < m->nmetrics; k++)
         at += (size_t)snprintf(s + at, len - at, "%s%s", k ? "," : "", m->metrics[k].name);

@@ -195,7 +195,7 @@ static int parse_list(const char *arg, const char *text, sweep_param *q, hdd_err
         } else {
             q->value[i] = NAN;
             rc = check_word(arg, q->spec, item, err);
-            if (!rc && !(q->word[i] = hdd_mem_strdup(q->alloc, item))) rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            if (!rc && !(q->word[i] = hdd_mem_strdup(q->alloc, item))) rc = hdd_error_nomem(err);
         }
         if (rc) return rc;
         c = e ? e + 1 : c + len;
@@ -303,7 +303,7 @@ int hdd_sweep_plan_add(hdd_sweep_plan *p, const char *arg, hdd_error *err)
     }
     const hdd_allocator *tmp = hdd_error_allocator(err);
     char *text = hdd_mem_strdup(tmp, eq + 1);
-    if (!text) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!text) return hdd_error_nomem(err);
     int rc = parse_spec(arg, text, &q, err);
     hdd_mem_free(tmp, text);
     if (rc) {
@@ -315,7 +315,7 @@ int hdd_sweep_plan_add(hdd_sweep_plan *p, const char *arg, hdd_error *err)
         sweep_param *np = hdd_mem_realloc(&p->alloc, p->param, cap * sizeof *np);
         if (!np) {
             param_free(&q);
-            return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+            return hdd_error_nomem(err);
         }
         p->param = np;
         p->cap = cap;
@@ -458,7 +458,7 @@ int hdd_sweep_plan_finish(hdd_sweep_plan *p, hdd_error *err)
     }
     if (build_describe(p)) {
         p->finished = 0;
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     return HDD_OK;
 }

@@ -45,7 +45,7 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
         ntodo = opts->npoints;
     } else {
         todo = hdd_mem_malloc(al, (r->npoints ? r->npoints : 1) * sizeof *todo);
-        if (!todo) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        if (!todo) return hdd_error_nomem(err);
         for (size_t i = 0; i < r->npoints; i++)
             if (!r->done[i]) todo[ntodo++] = i;
     }
@@ -58,7 +58,7 @@ int hdd_sweep_run(const hdd_sweep_plan *p, const hdd_sweep_model *m, const hdd_s
     const char **aptr = hdd_mem_malloc(al, (size_t)nt * (np ? np : 1) * sizeof *aptr);
     int rc = HDD_OK;
     if (!workers || !abuf || !aptr) {
-        rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(err);
         goto done;
     }
     for (int t = 0; t < nt && !rc; t++) {

@@ -162,7 +162,7 @@ int hdd_uff58_create(size_t n, int ord_type, hdd_uff58 **out, hdd_error *err)
         return hdd_error_set(err, HDD_EINVAL, NULL, 0, "UFF 58: ordinate data type %d", ord_type);
     const hdd_allocator *a = hdd_error_allocator(err);
     hdd_uff58 *r = hdd_mem_malloc(a, sizeof *r);
-    if (!r) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!r) return hdd_error_nomem(err);
     record_defaults(r, a);
     r->ord_type = ord_type;
     r->n = n;
@@ -172,7 +172,7 @@ int hdd_uff58_create(size_t n, int ord_type, hdd_uff58 **out, hdd_error *err)
     if (is_complex(ord_type)) r->im = hdd_mem_calloc(a, m, sizeof *r->im);
     if (!r->x || !r->re || (is_complex(ord_type) && !r->im)) {
         hdd_uff58_free(r);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     *out = r;
     return HDD_OK;
@@ -482,7 +482,7 @@ int hdd_uff_read_buffer(const char *name, const char *buf, size_t len, hdd_uff_f
 {
     *out = NULL;
     hdd_uff_file *f = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *f);
-    if (!f) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!f) return hdd_error_nomem(err);
     f->alloc = *hdd_error_allocator(err);
     cursor c = {name, buf, len, 0, 0, 0};
     const char *s;
@@ -525,7 +525,7 @@ int hdd_uff_read_buffer(const char *name, const char *buf, size_t len, hdd_uff_f
                 size_t *nd = hdd_mem_realloc(&f->alloc, f->record, nc * sizeof *nd);
                 if (nd) f->record = nd;
                 if (!nr || !nl || !nd) {
-                    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                    rc = hdd_error_nomem(err);
                     goto fail;
                 }
                 cap = nc;
@@ -580,13 +580,13 @@ int hdd_uff_read(const char *path, hdd_uff_file **out, hdd_error *err)
     int rc = 0;
     if (!buf) {
         fclose(fp);
-        return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(err);
     }
     for (;;) {
         if (len == cap) {
             char *nb = hdd_mem_realloc(a, buf, 2 * cap);
             if (!nb) {
-                rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+                rc = hdd_error_nomem(err);
                 break;
             }
             buf = nb;

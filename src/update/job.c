@@ -51,7 +51,7 @@ int hdd_update_job_create(const hdd_scenario *sc, const char *deck, const char *
 {
     *out = NULL;
     hdd_update_job *job = hdd_mem_calloc(hdd_error_allocator(err), 1, sizeof *job);
-    if (!job) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!job) return hdd_error_nomem(err);
     job->alloc = *hdd_error_allocator(err);
     const hdd_allocator *a = &job->alloc;
     int rc = 0;
@@ -103,7 +103,7 @@ int hdd_update_job_create(const hdd_scenario *sc, const char *deck, const char *
     *out = job;
     return 0;
 nomem:
-    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    rc = hdd_error_nomem(err);
 fail:
     hdd_update_job_free(job);
     return rc;

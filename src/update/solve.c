@@ -193,11 +193,11 @@ static int fill_state(ctx *c, const hdd_allocator *a, hdd_update_state *s, const
     s->mac = hdd_mem_malloc(a, c->npairs * sizeof(double));
     s->sens = hdd_mem_malloc(a, c->npairs * c->np * sizeof(double));
     if (!s->p || !s->f_fe || !s->fe_mode || !s->mac || !s->sens)
-        return hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(c->err);
     for (size_t j = 0; j < c->np; j++)
         s->p[j] = x[j] * c->x0[j];
     double *rr = hdd_mem_malloc(c->ta, c->nres * sizeof(double));
-    if (!rr) return hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!rr) return hdd_error_nomem(c->err);
     int rc = evaluate(c, x, rr, s->f_fe, s->fe_mode, s->mac, NULL);
     if (!rc) {
         s->cost = sumsq(r, c->nres);
@@ -242,7 +242,7 @@ static int run_bobyqa(ctx *c, double *x, hdd_update_result *res)
     if (!d.r || !d.shapes) {
         hdd_mem_free(c->ta, d.r);
         hdd_mem_free(c->ta, d.shapes);
-        return hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
+        return hdd_error_nomem(c->err);
     }
     /* BOBYQA needs two variables or more; one is searched by COBYLA, also bounded and derivative-free */
     nlopt_algorithm alg = c->np >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_COBYLA;
@@ -314,7 +314,7 @@ static int run_lm(ctx *c, double *x, double *r, double *J, hdd_update_result *re
     size_t *fr = hdd_mem_malloc(c->ta, np * sizeof(size_t)), *ff = hdd_mem_malloc(c->ta, np * sizeof(size_t));
     int rc = 0;
     if (!A || !g || !dx || !xn || !rn || !t1 || !t2 || !xt || !sh || !fr || !JJ || !d || !ff) {
-        rc = hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
+        rc = hdd_error_nomem(c->err);
         goto done;
     }
     snprintf(res->method, sizeof res->method, "Levenberg-Marquardt");
@@ -448,7 +448,7 @@ static int run_lm(ctx *c, double *x, double *r, double *J, hdd_update_result *re
                     size_t ncap = 2 * *hcap;
                     double *h = hdd_mem_realloc(&res->alloc, *hist, ncap * (1 + np) * sizeof(double));
                     if (!h) {
-                        rc = hdd_error_set(c->err, HDD_ENOMEM, NULL, 0, "out of memory");
+                        rc = hdd_error_nomem(c->err);
                         goto done;
                     }
                     *hist = h;
@@ -555,7 +555,7 @@ int update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *target_n
     double *ft = NULL, *x = NULL, *r = NULL, *J = NULL, *xt = NULL, *t1 = NULL, *t2 = NULL, *hist = NULL;
     size_t hcap = 16;
     int rc = 0;
-    if (!res) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!res) return hdd_error_nomem(err);
     res->alloc = *ra;
     ra = &res->alloc; /* the result's arrays: target_mode, f_target, history, the states */
     res->nparam = np;
@@ -698,7 +698,7 @@ int update_run(hdd_fe_model *m, const hdd_mode_set *target, const char *target_n
     *out = res;
     goto done;
 nomem:
-    rc = hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    rc = hdd_error_nomem(err);
 fail:
     for (size_t j = 0; j < np; j++) /* the deck's values back */
         hdd_update_param_set(m, &p[j], p[j].start);

@@ -116,7 +116,7 @@ int hdd_update_job_write(const hdd_update_job *job, hdd_outset *os, hdd_error *e
     if (!job->plot_png && !job->plot_svg) return 0;
     /* the frequency differences per pair, before and after */
     double *buf = hdd_mem_malloc(hdd_error_allocator(err), 3 * r->npairs * sizeof(double) + 1);
-    if (!buf) return hdd_error_set(err, HDD_ENOMEM, NULL, 0, "out of memory");
+    if (!buf) return hdd_error_nomem(err);
     double *x = buf, *y0 = buf + r->npairs, *y1 = buf + 2 * r->npairs;
     for (size_t i = 0; i < r->npairs; i++) {
         x[i] = (double)(r->target_mode[i] + 1);
