@@ -203,7 +203,7 @@ static int parse_trimmed(const hdd_allocator *a, const hdd_key_spec *s, char *bu
         return HDD_EPARSE;
     }
     out->text = hdd_mem_strdup(a, buf);
-    if (!out->text) return HDD_ENOMEM;
+    if (!out->text) goto nomem; /* nomem says why: the caller quotes it */
     switch (s->type) {
     case HDD_KEY_REAL:
     case HDD_KEY_INT:

@@ -70,6 +70,7 @@ static int create_scenario(void *ud, hdd_error *e)
     const char *sets[] = {"arm.c.mass=0.04"};
     int rc = hdd_scenario_create_families(specs, NSPECS, "deck.ini", TEXT, sets, 1, sc, e);
     if (rc) assert_null(*sc);
+    if (rc == HDD_ENOMEM) assert_non_null(strstr(e->msg, "out of memory")); /* the message says so */
     return rc;
 }
 
