@@ -127,6 +127,9 @@ void hdd_mem_free(const hdd_allocator *a, void *ptr);
 void hdd_mem_free_each(const hdd_allocator *a, void *const *blocks, size_t n);
 #define HDD_MEM_FREE_ALL(a, ...)                                                                   \
     hdd_mem_free_each((a), (void *const[]){__VA_ARGS__}, sizeof((void *const[]){__VA_ARGS__}) / sizeof(void *))
+/* Frees the n strings of the array s (NULL entries allowed) and the array itself, through a: an
+ * object's list of names, notes or warnings. */
+void hdd_mem_free_strings(const hdd_allocator *a, char **s, size_t n);
 /* The counterpart of hdd_mem_free_each for the members of an object that have one length:
  * makes each of the count arrays *arrays[i] of n zeroed doubles through a, all or none.
  * Returns HDD_OK, or HDD_ENOMEM when one of them cannot be made: then the ones made are freed

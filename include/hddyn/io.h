@@ -92,6 +92,12 @@ const char *hdd_scenario_text(const hdd_scenario *sc, const char *section, const
  * key is set again or sc is freed) in out (may be NULL) in table order; returns the count. */
 size_t hdd_scenario_warnings(const hdd_scenario *sc, const char **out, size_t max);
 
+/* Copies of the plausibility warnings (hdd_scenario_warnings, in table order), the strings and the
+ * array from allocator a, for an object that outlives the scenario: *out (NULL when there are
+ * none) holds *n of them, freed with hdd_mem_free_strings(a, *out, *n). 0, or HDD_ENOMEM with
+ * nothing kept (*out NULL, *n 0). */
+int hdd_scenario_warnings_copy(const hdd_scenario *sc, const hdd_allocator *a, char ***out, size_t *n, hdd_error *err);
+
 /* The value of a text key taken as a path: relative to the directory of the file that gave it
  * (as given for --set and defaults). Writes into buf (len bytes); 0, HDD_EINVAL absent, HDD_ELIMIT too long. */
 int hdd_scenario_path(const hdd_scenario *sc, const char *section, const char *key, char *buf, size_t len);

@@ -29,26 +29,8 @@ void hdd_actuator_job_free(hdd_actuator_job *job)
     hdd_actuator_work_free(job->work);
     hdd_actuator_plan_free(job->plan);
     hdd_allocator al = job->alloc;
-    for (size_t i = 0; i < job->nwarnings; i++)
-        hdd_mem_free(&al, job->warnings[i]);
-    hdd_mem_free(&al, job->warnings);
+    hdd_mem_free_strings(&al, job->warnings, job->nwarnings);
     hdd_mem_free(&al, job);
-}
-
-/* copies of the scenario's plausibility warnings (the scenario may go before the job) */
-static int keep_warnings(hdd_actuator_job *job, const hdd_scenario *sc, hdd_error *err)
-{
-    size_t n = hdd_scenario_warnings(sc, NULL, 0);
-    if (n == 0) return HDD_OK;
-    const hdd_allocator *al = &job->alloc, *tmp = hdd_error_allocator(err);
-    const char **w = hdd_mem_calloc(tmp, n, sizeof *w);
-    job->warnings = hdd_mem_calloc(al, n, sizeof *job->warnings);
-    int rc = w && job->warnings ? HDD_OK : hdd_error_nomem(err);
-    if (!rc) hdd_scenario_warnings(sc, w, n);
-    for (size_t i = 0; !rc && i < n; i++)
-        if (!(job->warnings[job->nwarnings++] = hdd_mem_strdup(al, w[i]))) rc = hdd_error_nomem(err);
-    hdd_mem_free(tmp, w);
-    return rc;
 }
 
 static int job_setup(hdd_actuator_job *job, const hdd_scenario *sc, hdd_error *err)
@@ -57,17 +39,17 @@ static int job_setup(hdd_actuator_job *job, const hdd_scenario *sc, hdd_error *e
     int rc = hdd_actuator_params_from_scenario(sc, &job->p, &job->opt, &job->history, err);
     if (rc) return rc;
     job->plots = hdd_scenario_bool(sc, "output", "plots") == 1;
-    if ((rc = keep_warnings(job, sc, err))) return rc;
+    /* copies of the scenario's plausibility warnings (the scenario may go before the job) */
+    if ((rc = hdd_scenario_warnings_copy(sc, &job->alloc, &job->warnings, &job->nwarnings, err))) return rc;
     job->opt.keep_history = job->history || job->plots;
-    if (hdd_actuator_plan_create(&job->p, &job->opt, &job->plan, err) ==
-        HDD_ELIMIT) { /* a size the run's keys asked for */
-        hdd_error e2;
-        hdd_error_init(&e2, hdd_error_allocator(err));
-        hdd_scenario_fail(sc, "solver", "revolutions", &e2, "%s", err->msg);
-        *err = e2;
-        return e2.code ? e2.code : HDD_ELIMIT;
+    hdd_error pe; /* the plan's error, named at the key that asked for the size (HDD_ELIMIT) */
+    hdd_error_init(&pe, hdd_error_allocator(err));
+    rc = hdd_actuator_plan_create(&job->p, &job->opt, &job->plan, &pe);
+    if (rc == HDD_ELIMIT) return hdd_scenario_fail(sc, "solver", "revolutions", err, "%s", pe.msg);
+    if (rc) {
+        if (err) *err = pe;
+        return rc;
     }
-    if (err->code) return err->code;
     return hdd_actuator_work_create(job->plan, &job->work, err);
 }
 

@@ -86,6 +86,13 @@ void hdd_mem_free_each(const hdd_allocator *a, void *const *blocks, size_t n)
     for (size_t i = 0; i < n; i++) hdd_mem_free(a, blocks[i]);
 }
 
+void hdd_mem_free_strings(const hdd_allocator *a, char **s, size_t n)
+{
+    if (!s) return;
+    for (size_t i = 0; i < n; i++) hdd_mem_free(a, s[i]);
+    hdd_mem_free(a, s);
+}
+
 int hdd_mem_calloc_doubles(const hdd_allocator *a, size_t n, double **const *arrays, size_t count)
 {
     for (size_t i = 0; i < count; i++) {

@@ -339,8 +339,7 @@ void hdd_outset_free(hdd_outset *os)
     }
     if (!os->committed)
         for (size_t i = os->nmade; i-- > 0;) rmdir(os->made[i]); /* only succeeds if empty */
-    for (size_t i = 0; i < os->nmade; i++) hdd_mem_free(&os->alloc, os->made[i]);
-    hdd_mem_free(&os->alloc, os->made);
+    hdd_mem_free_strings(&os->alloc, os->made, os->nmade);
     if (!os->committed && os->created) rmdir(os->dir); /* only succeeds if empty */
     hdd_mem_free(&os->alloc, os->files);
     hdd_mem_free(&os->alloc, os->dir);

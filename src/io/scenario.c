@@ -287,11 +287,9 @@ void hdd_scenario_free(hdd_scenario *sc)
     if (sc->e)
         for (size_t i = 0; i < sc->nspecs; i++) entry_clear(&sc->alloc, &sc->e[i]);
     hdd_mem_free(&sc->alloc, sc->e);
-    for (size_t i = 0; i < sc->nfiles; i++) hdd_mem_free(&sc->alloc, sc->files[i]);
-    hdd_mem_free(&sc->alloc, sc->files);
+    hdd_mem_free_strings(&sc->alloc, sc->files, sc->nfiles);
     hdd_mem_free(&sc->alloc, sc->own_specs);
-    for (size_t i = 0; i < sc->nown_names; i++) hdd_mem_free(&sc->alloc, sc->own_names[i]);
-    hdd_mem_free(&sc->alloc, sc->own_names);
+    hdd_mem_free_strings(&sc->alloc, sc->own_names, sc->nown_names);
     const hdd_allocator a = sc->alloc;
     hdd_mem_free(&a, sc);
 }
@@ -365,7 +363,25 @@ size_t hdd_scenario_warnings(const hdd_scenario *sc, const char **out, size_t ma
     return n;
 }
 
-/* Applies a parsed value for spec index i coming from (file, line, src). */
+int hdd_scenario_warnings_copy(const hdd_scenario *sc, const hdd_allocator *a, char ***out, size_t *n, hdd_error *err)
+{
+    *out = NULL;
+    *n = 0;
+    const size_t nw = hdd_scenario_warnings(sc, NULL, 0);
+    if (nw == 0) return HDD_OK;
+    char **w = hdd_mem_calloc(a, nw, sizeof *w);
+    if (!w) return hdd_error_nomem(err);
+    size_t k = 0;
+    for (size_t i = 0; i < sc->nspecs; i++)
+        if (sc->e[i].warn && !(w[k++] = hdd_mem_strdup(a, sc->e[i].warn))) {
+            hdd_mem_free_strings(a, w, k);
+            return hdd_error_nomem(err);
+        }
+    *out = w;
+    *n = k;
+    return HDD_OK;
+}
+
 /* Applies a parsed value for spec index i coming from (file, line, src). item_lines (NULL
  * or nitems entries) gives the line of each list item, so that an error in an item of a list
  * continued over several lines names the line that holds it. */
@@ -1039,8 +1055,7 @@ nomem:
 done:
     hdd_mem_free(a, own);
     hdd_mem_free(a, ex);
-    for (size_t j = 0; j < nn; j++) hdd_mem_free(a, names[j]);
-    hdd_mem_free(a, names);
+    hdd_mem_free_strings(a, names, nn);
     hdd_scenario_free(sc);
     return rc;
 }

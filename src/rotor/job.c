@@ -109,9 +109,7 @@ void hdd_spindle_job_free(hdd_spindle_job *job)
     hdd_rotor_model_free(job->model);
     drop_results(job);
     HDD_MEM_FREE_ALL(&a, job->me, job->phase, job->zw, job->zt);
-    for (size_t i = 0; i < job->nwarnings; i++)
-        hdd_mem_free(&a, job->warnings[i]);
-    hdd_mem_free(&a, job->warnings);
+    hdd_mem_free_strings(&a, job->warnings, job->nwarnings);
     hdd_mem_free(&a, job);
 }
 
@@ -232,21 +230,7 @@ int hdd_spindle_job_create(const hdd_scenario *sc, hdd_spindle_job **out, hdd_er
     rc = hdd_rotor_model_validate(job->model, err);
     if (rc) goto fail;
     /* plausibility warnings (values far outside real drives) go into summary.json */
-    size_t nw = hdd_scenario_warnings(sc, NULL, 0);
-    if (nw) {
-        const char **w = hdd_mem_calloc(ta, nw, sizeof *w);
-        job->warnings = hdd_mem_calloc(a, nw, sizeof *job->warnings);
-        if (!w || !job->warnings) {
-            hdd_mem_free(ta, w);
-            rc = hdd_error_nomem(err);
-            goto fail;
-        }
-        hdd_scenario_warnings(sc, w, nw);
-        for (size_t i = 0; i < nw && rc == HDD_OK; i++)
-            if (!(job->warnings[job->nwarnings++] = hdd_mem_strdup(a, w[i]))) rc = hdd_error_nomem(err);
-        hdd_mem_free(ta, w);
-        if (rc) goto fail;
-    }
+    if ((rc = hdd_scenario_warnings_copy(sc, a, &job->warnings, &job->nwarnings, err))) goto fail;
     *out = job;
     return HDD_OK;
 fail:

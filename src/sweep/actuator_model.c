@@ -273,7 +273,7 @@ static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
         const char *t = hdd_scenario_text(sc, keys[i].section, keys[i].key);
         cap += strlen(keys[i].section) + strlen(keys[i].key) + (t ? strlen(t) : 8) + 4;
     }
-    const hdd_allocator *al = &a->alloc, *tmp = hdd_error_allocator(err);
+    const hdd_allocator *al = &a->alloc;
     if (!rc && !(a->base = hdd_mem_malloc(al, cap))) rc = hdd_error_nomem(err);
     for (size_t i = 0; !rc && i < nk; i++) {
         const char *t = hdd_scenario_text(sc, keys[i].section, keys[i].key);
@@ -281,14 +281,7 @@ static int build_base_text(hdd_sweep_actuator *a, hdd_error *err)
             (size_t)snprintf(a->base + len, cap - len, "%s.%s=%s\n", keys[i].section, keys[i].key, t ? t : "(unset)");
     }
     if (!rc && nk == 0) a->base[0] = '\0';
-    size_t nw = rc ? 0 : hdd_scenario_warnings(sc, NULL, 0);
-    const char **w = nw ? hdd_mem_calloc(tmp, nw, sizeof *w) : NULL;
-    if (nw && (!w || !(a->warnings = hdd_mem_calloc(al, nw, sizeof *a->warnings))))
-        rc = hdd_error_nomem(err);
-    if (!rc && nw) hdd_scenario_warnings(sc, w, nw);
-    for (size_t i = 0; !rc && i < nw; i++)
-        if (!(a->warnings[a->nwarnings++] = hdd_mem_strdup(al, w[i]))) rc = hdd_error_nomem(err);
-    hdd_mem_free(tmp, w);
+    if (!rc) rc = hdd_scenario_warnings_copy(sc, al, &a->warnings, &a->nwarnings, err);
     hdd_scenario_free(sc);
     return rc;
 }
@@ -348,11 +341,9 @@ void hdd_sweep_actuator_free(hdd_sweep_actuator *a)
 {
     if (!a) return;
     hdd_allocator al = a->alloc;
-    for (size_t i = 0; i < a->nsets; i++)
-        hdd_mem_free(&al, a->sets[i]);
-    for (size_t i = 0; i < a->nwarnings; i++)
-        hdd_mem_free(&al, a->warnings[i]);
-    HDD_MEM_FREE_ALL(&al, a->sets, a->file, a->text, a->base, a->warnings, a);
+    hdd_mem_free_strings(&al, a->sets, a->nsets);
+    hdd_mem_free_strings(&al, a->warnings, a->nwarnings);
+    HDD_MEM_FREE_ALL(&al, a->file, a->text, a->base, a);
 }
 
 const hdd_sweep_model *hdd_sweep_actuator_model(const hdd_sweep_actuator *a)

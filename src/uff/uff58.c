@@ -294,7 +294,8 @@ static int read58_record6(cursor *c, hdd_uff58 *r, hdd_error *err)
 {
     const char *s = NULL;
     size_t n = 0;
-    if (want_line(c, &s, &n, "record 6", err)) return err->code;
+    int rc;
+    if ((rc = want_line(c, &s, &n, "record 6", err))) return rc;
     long ft, fid, ver, lc, rn, rd, fn, fd;
     if (field_long(s, n, 0, 5, &ft) || field_long(s, n, 5, 10, &fid) || field_long(s, n, 15, 5, &ver) ||
         field_long(s, n, 20, 10, &lc) || field_long(s, n, 41, 10, &rn) || field_long(s, n, 51, 4, &rd) ||
@@ -319,7 +320,8 @@ static int read58_record7(cursor *c, hdd_uff58 *r, hdd_error *err)
 {
     const char *s = NULL;
     size_t n = 0;
-    if (want_line(c, &s, &n, "record 7", err)) return err->code;
+    int rc;
+    if ((rc = want_line(c, &s, &n, "record 7", err))) return rc;
     long ot, np, sp;
     if (field_long(s, n, 0, 10, &ot) || field_long(s, n, 10, 10, &np) || field_long(s, n, 20, 10, &sp) ||
         field_real(s, n, 30, 13, &r->xmin) || field_real(s, n, 43, 13, &r->dx) || field_real(s, n, 56, 13, &r->zval))
@@ -341,15 +343,16 @@ static int read58_header(cursor *c, hdd_uff58 *r, hdd_error *err)
 {
     const char *s = NULL;
     size_t n = 0;
+    int rc;
     for (int i = 0; i < 5; i++) {
-        if (want_line(c, &s, &n, "ID lines 1-5", err)) return err->code;
+        if ((rc = want_line(c, &s, &n, "ID lines 1-5", err))) return rc;
         field(s, n, 0, 80, r->id[i], sizeof r->id[i]);
     }
-    int rc = read58_record6(c, r, err);
+    rc = read58_record6(c, r, err);
     if (!rc) rc = read58_record7(c, r, err);
     if (rc) return rc;
     for (int a = 0; a < 4; a++) {
-        if (want_line(c, &s, &n, "records 8-11", err)) return err->code;
+        if ((rc = want_line(c, &s, &n, "records 8-11", err))) return rc;
         long st, le, fe, te;
         if (field_long(s, n, 0, 10, &st) || field_long(s, n, 10, 5, &le) || field_long(s, n, 15, 5, &fe) ||
             field_long(s, n, 20, 5, &te))

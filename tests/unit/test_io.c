@@ -19,6 +19,8 @@
 #include "hddyn/io.h"
 #include "hddyn/rotor.h"
 
+#include "support/tag_alloc.h"
+
 static const hdd_key_spec specs[] = {
     {"bearing", "k", HDD_KEY_REAL, "N/m", "28.1e6", 0, HUGE_VAL, HDD_KEY_MIN_OPEN, NULL, "stiff", "stiffness", 0, 0},
     {"bearing", "Omega1", HDD_KEY_REAL, "1", NULL, 0, HUGE_VAL, HDD_KEY_MIN_OPEN, NULL, "stiff", "nondim", 0, 0},
@@ -250,6 +252,64 @@ static void test_plausibility_warnings(void **state)
     /* a value that is refused leaves no warning behind */
     assert_int_equal(hdd_scenario_set(sc, "bearing.zeta=2", &e), HDD_EPARSE);
     assert_int_equal(hdd_scenario_warnings(sc, NULL, 0), 1);
+    hdd_scenario_free(sc);
+}
+
+/* hdd_scenario_warnings_copy: the same sentences, in the same order, owned by the copy's
+ * allocator (they outlive the scenario); all or nothing when an allocation fails. */
+typedef struct warn_copy {
+    const hdd_scenario *sc;
+    tag_alloc *t;
+    char **w;
+    size_t n;
+} warn_copy;
+
+static int warn_copy_call(void *ud, hdd_error *err)
+{
+    warn_copy *c = ud;
+    int rc = hdd_scenario_warnings_copy(c->sc, &c->t->a, &c->w, &c->n, err);
+    if (rc) assert_true(c->w == NULL && c->n == 0);
+    return rc;
+}
+
+static void warn_copy_undo(void *ud)
+{
+    warn_copy *c = ud;
+    hdd_mem_free_strings(&c->t->a, c->w, c->n);
+    c->w = NULL;
+    c->n = 0;
+}
+
+static void test_warnings_copy(void **state)
+{
+    (void)state;
+    hdd_scenario *sc = make();
+    hdd_error e;
+    tag_alloc t;
+    tag_alloc_init(&t, 7);
+    warn_copy c = {sc, &t, NULL, 0};
+    assert_int_equal(warn_copy_call(&c, NULL), HDD_OK); /* no warning: nothing made */
+    assert_null(c.w);
+    assert_int_equal(c.n, 0);
+    tag_assert_live(&t, 0);
+    assert_int_equal(load(sc, "[bearing]\nzeta = 0.9\n", &e), HDD_OK);
+    assert_int_equal(hdd_scenario_set(sc, "disk.me=1,20,3", &e), HDD_OK);
+    const char *w[2];
+    assert_int_equal(hdd_scenario_warnings(sc, w, 2), 2);
+    assert_int_equal(warn_copy_call(&c, NULL), HDD_OK);
+    assert_int_equal(c.n, 2);
+    for (size_t i = 0; i < 2; i++) {
+        assert_string_equal(c.w[i], w[i]);
+        assert_ptr_not_equal(c.w[i], w[i]);
+        assert_int_equal(tag_alloc_owner(c.w[i]), 7);
+    }
+    tag_assert_live(&t, 3);
+    warn_copy_undo(&c);
+    tag_assert_live(&t, 0);
+    /* each of the three requests failing in turn */
+    tag_fail f = {.call = warn_copy_call, .undo = warn_copy_undo, .ud = &c, .what = "warnings copy"};
+    assert_int_equal(tag_alloc_fail_each_with(&t, &f), 3);
+    assert_int_equal(f.failed, 3);
     hdd_scenario_free(sc);
 }
 
@@ -649,7 +709,7 @@ int main(void)
         cmocka_unit_test(test_set_and_forms),       cmocka_unit_test(test_outset_atomic),
         cmocka_unit_test(test_fmt_real_round_trips), cmocka_unit_test(test_fmt_real_matches_definition),
         cmocka_unit_test(test_fmt_real_plain), cmocka_unit_test(test_key_list_elided_visibly), cmocka_unit_test(test_actuator_describe),
-        cmocka_unit_test(test_json_dump), cmocka_unit_test(test_plausibility_warnings),
+        cmocka_unit_test(test_json_dump), cmocka_unit_test(test_plausibility_warnings), cmocka_unit_test(test_warnings_copy),
         cmocka_unit_test(test_defaults_are_plausible), cmocka_unit_test(test_files_mkdir_and_read),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -51,6 +51,25 @@ static hdd_scenario *actuator_scenario(const char *const *sets, size_t n)
     return sc;
 }
 
+/* A run too long for its history is refused at solver.revolutions, with a context (the message
+ * names the key) and without one (NULL: the status alone, no crash). */
+static void test_actuator_job_limit(void **state)
+{
+    (void)state;
+    const char *sets[] = {"solver.revolutions=100000"};
+    hdd_scenario *sc = actuator_scenario(sets, 1);
+    hdd_error err;
+    hdd_error_clear(&err);
+    hdd_actuator_job *job = NULL;
+    assert_int_equal(hdd_actuator_job_create(sc, &job, &err), HDD_EPARSE);
+    assert_null(job);
+    assert_non_null(strstr(err.msg, "solver.revolutions"));
+    assert_non_null(strstr(err.msg, "GiB of memory"));
+    assert_int_equal(hdd_actuator_job_create(sc, &job, NULL), HDD_EPARSE);
+    assert_null(job);
+    hdd_scenario_free(sc);
+}
+
 static void test_actuator_job(void **state)
 {
     (void)state;
@@ -333,7 +352,7 @@ static void test_stability_job(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_actuator_job), cmocka_unit_test(test_stability_job),
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_actuator_job), cmocka_unit_test(test_actuator_job_limit), cmocka_unit_test(test_stability_job),
                                        cmocka_unit_test(test_stability_job_views)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
