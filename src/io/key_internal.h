@@ -13,5 +13,8 @@ int key_parse_scalar(const hdd_key_spec *s, const char *buf, double *x, char *wh
 
 /* The key table the scenario was created over (the expanded one for families). */
 const hdd_key_spec *key_scenario_specs(const hdd_scenario *sc, size_t *n);
+/* The first value of the table's key i into *x: 1, or 0 when the key has none (optional, not
+ * given). */
+int key_scenario_value(const hdd_scenario *sc, size_t i, double *x);
 
 #endif

@@ -1,7 +1,6 @@
 /* keybind.c: keys bound to the members of a struct (see io.h): the key table's default strings
  * as the C API's defaults, and a scenario's values into the struct in one call. */
 #include <limits.h>
-#include <math.h>
 #include <string.h>
 
 #include "key_internal.h"
@@ -84,10 +83,11 @@ int hdd_scenario_bind(const hdd_scenario *sc, const hdd_key_bind *b, size_t nb, 
     size_t nspecs;
     const hdd_key_spec *specs = key_scenario_specs(sc, &nspecs);
     for (size_t i = 0; i < nb; i++) {
-        const char *why = misfit(find(specs, nspecs, b[i].section, b[i].key), &b[i]);
+        const hdd_key_spec *s = find(specs, nspecs, b[i].section, b[i].key);
+        const char *why = misfit(s, &b[i]);
         if (why) return fail(err, i, &b[i], why);
-        if (hdd_scenario_source(sc, b[i].section, b[i].key) == HDD_SRC_NONE) continue;
-        store(&b[i], hdd_scenario_real(sc, b[i].section, b[i].key), obj);
+        double x;
+        if (key_scenario_value(sc, (size_t)(s - specs), &x)) store(&b[i], x, obj);
     }
     return HDD_OK;
 }

@@ -220,11 +220,9 @@ static int parse_trimmed(const hdd_allocator *a, const hdd_key_spec *s, char *bu
             if (*p == ',') cap++;
         out->vals = hdd_mem_malloc(a, cap * sizeof(double));
         if (!out->vals) goto nomem;
-        char *save = NULL;
         size_t k = 0;
         /* strtok_r would skip empty items; walk by hand to reject "1,,2" */
         char *p = buf;
-        (void)save;
         for (;;) {
             char *comma = strchr(p, ',');
             if (comma) *comma = '\0';
@@ -773,6 +771,14 @@ const hdd_key_spec *key_scenario_specs(const hdd_scenario *sc, size_t *n)
 {
     *n = sc->nspecs;
     return sc->specs;
+}
+
+int key_scenario_value(const hdd_scenario *sc, size_t i, double *x)
+{
+    const entry *en = &sc->e[i];
+    if (en->src == HDD_SRC_NONE || en->n < 1) return 0;
+    *x = en->vals[0];
+    return 1;
 }
 
 static const entry *get(const hdd_scenario *sc, const char *section, const char *key)

@@ -201,7 +201,9 @@ static void test_library_tables(void **state)
     }
 }
 
-/* The C defaults are those the headers document (and, being the tables', those of the commands). */
+/* The C defaults are those the headers document (and, being the tables', those of the commands).
+ * Exact comparisons: a default string is read by strtod, which rounds correctly, so "1e-3" gives
+ * the same double as the literal 1e-3. */
 static void test_library_defaults(void **state)
 {
     (void)state;
